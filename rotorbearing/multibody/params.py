@@ -1,0 +1,445 @@
+"""Parameters of the multibody model (SI units), with the reasoning behind each default.
+
+The paper gives the shaft (5 m, 185 mm), the bearing length (608 mm), the load
+(0.2 MPa) and the friction curve (Table 1). Everything else is an assumption,
+documented here and in ``models/README.md``, and studied for sensitivity.
+
+Axial coordinate x [m] runs from the forward (drive) end x = 0 to the aft end
+x = L. Lateral axes: y horizontal, z vertical (up); gravity acts along -z.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from rotorbearing._validation import ParameterError, check_choice, check_int, check_real
+
+__all__ = [
+    "ShaftParams",
+    "SupportParams",
+    "SternBearingParams",
+    "StaveParams",
+    "LoadCase",
+    "OperatingParams",
+    "MultibodySolverSettings",
+    "MultibodyParams",
+]
+
+
+@dataclass(frozen=True)
+class ShaftParams:
+    """Solid steel stern shaft.
+
+    Parameters
+    ----------
+    length_m : float
+        Shaft length [m]; 5 m (paper, section 2.2).
+    diameter_m : float
+        Shaft (journal) diameter [m]; 185 mm (paper, section 2.2).
+    youngs_modulus_pa : float
+        Young's modulus [Pa]; 210 GPa, structural steel.
+    density_kg_m3 : float
+        Density [kg/m^3]; 7850, structural steel.
+    poisson_ratio : float
+        Poisson's ratio [-]; 0.3, steel.
+    n_elements : int
+        Number of shaft elements along the length (representation chosen by
+        measurement, see ``rotorbearing.multibody.shaft``).
+    """
+
+    length_m: float = 5.0
+    diameter_m: float = 0.185
+    youngs_modulus_pa: float = 210e9
+    density_kg_m3: float = 7850.0
+    poisson_ratio: float = 0.3
+    n_elements: int = 20
+
+    def __post_init__(self):
+        check_real("shaft.length_m", self.length_m, 0.0, 100.0, lo_open=True)
+        check_real("shaft.diameter_m", self.diameter_m, 0.0, 2.0, lo_open=True)
+        check_real("shaft.youngs_modulus_pa", self.youngs_modulus_pa, 0.0, 1e13, lo_open=True)
+        check_real("shaft.density_kg_m3", self.density_kg_m3, 0.0, 1e5, lo_open=True)
+        check_real("shaft.poisson_ratio", self.poisson_ratio, -1.0, 0.5, lo_open=True, hi_open=True)
+        check_int("shaft.n_elements", self.n_elements, 2, 400)
+
+    @property
+    def radius_m(self) -> float:
+        """Journal radius R [m]."""
+        return 0.5 * self.diameter_m
+
+    @property
+    def area_m2(self) -> float:
+        """Cross-section area A [m^2]."""
+        return math.pi * self.diameter_m**2 / 4.0
+
+    @property
+    def second_moment_m4(self) -> float:
+        """Second moment of area I = pi D^4 / 64 [m^4]."""
+        return math.pi * self.diameter_m**4 / 64.0
+
+    @property
+    def polar_moment_m4(self) -> float:
+        """Polar moment J = pi D^4 / 32 [m^4]."""
+        return math.pi * self.diameter_m**4 / 32.0
+
+    @property
+    def shear_modulus_pa(self) -> float:
+        """G = E / (2 (1 + nu)) [Pa]."""
+        return self.youngs_modulus_pa / (2.0 * (1.0 + self.poisson_ratio))
+
+    @property
+    def shear_coefficient(self) -> float:
+        """Timoshenko shear coefficient of a solid circle, 6(1+nu)/(7+6nu) (Cowper 1966) [-]."""
+        nu = self.poisson_ratio
+        return 6.0 * (1.0 + nu) / (7.0 + 6.0 * nu)
+
+    @property
+    def mass_kg(self) -> float:
+        """Total shaft mass [kg] (about 1055 kg)."""
+        return self.density_kg_m3 * self.area_m2 * self.length_m
+
+
+@dataclass(frozen=True)
+class SupportParams:
+    """Forward (oil-lubricated) support bearing: linear, isotropic spring-damper.
+
+    Parameters
+    ----------
+    position_m : float
+        Axial position of the bearing centre [m]; 0.3 m (reference layout).
+    stiffness_n_m : float
+        Radial stiffness [N/m]; 5e8. An oil-film journal bearing of this size
+        under a few kN has a film stiffness of order 1e8-1e9 N/m.
+    damping_n_s_m : float
+        Radial damping [N s/m]; 5e4 (c/k = 1e-4 s, order of oil-film damping).
+    """
+
+    position_m: float = 0.3
+    stiffness_n_m: float = 5e8
+    damping_n_s_m: float = 5e4
+
+    def __post_init__(self):
+        check_real("forward_support.position_m", self.position_m, 0.0, 100.0)
+        check_real("forward_support.stiffness_n_m", self.stiffness_n_m, 0.0, 1e13, lo_open=True)
+        check_real("forward_support.damping_n_s_m", self.damping_n_s_m, 0.0, 1e10)
+
+
+@dataclass(frozen=True)
+class SternBearingParams:
+    """Water-lubricated stern bearing with a compliant liner and distributed contact.
+
+    Parameters
+    ----------
+    length_m : float
+        Bearing length [m]; 608 mm (paper).
+    aft_end_m : float or None
+        Axial position of the bearing's aft end [m]; None = flush with the shaft end.
+    clearance_m : float
+        Radial clearance c [m]; 0.25 mm. Water-lubricated polymer/rubber bearings
+        run with a diametral clearance of roughly 0.2-0.3 % of the journal
+        diameter; 0.5 mm diametral on 185 mm is 0.27 %.
+    n_segments : int
+        Number of axial contact segments (>= 1; default 6).
+    liner_stiffness_n_m2 : float
+        Liner contact stiffness per unit bearing length [N/m per m]; 5e8. A
+        polymer liner about 15 mm thick with compression modulus of order 100 MPa
+        over a contact arc of about 75 mm gives E*b/t = 5e8 N/m^2.
+    liner_exponent : float
+        Exponent of the liner law F = k * d**p (1 = linear).
+    contact_damping_ratio_s : float
+        Contact damping as c = ratio * k (stiffness-proportional) [s]; 1e-4 s,
+        i.e. a loss factor of about 0.1 at 160 Hz, typical of elastomers.
+    bore_offset_y_m, bore_offset_z_m : float
+        Offset of the bore centre at the bearing's mid-length from the line of
+        the forward support [m] (misalignment).
+    bore_slope_y, bore_slope_z : float
+        Inclination of the bore axis [rad] (slope boring / misalignment).
+    """
+
+    length_m: float = 0.608
+    aft_end_m: float | None = None
+    clearance_m: float = 0.25e-3
+    n_segments: int = 6
+    liner_stiffness_n_m2: float = 5e8
+    liner_exponent: float = 1.0
+    contact_damping_ratio_s: float = 1e-4
+    bore_offset_y_m: float = 0.0
+    bore_offset_z_m: float = 0.0
+    bore_slope_y: float = 0.0
+    bore_slope_z: float = 0.0
+
+    def __post_init__(self):
+        check_real("stern_bearing.length_m", self.length_m, 0.0, 100.0, lo_open=True)
+        if self.aft_end_m is not None:
+            check_real("stern_bearing.aft_end_m", self.aft_end_m, 0.0, 100.0)
+        check_real("stern_bearing.clearance_m", self.clearance_m, 0.0, 0.05, lo_open=True)
+        check_int("stern_bearing.n_segments", self.n_segments, 1, 200)
+        check_real("stern_bearing.liner_stiffness_n_m2", self.liner_stiffness_n_m2, 0.0, 1e14, lo_open=True)
+        check_real("stern_bearing.liner_exponent", self.liner_exponent, 1.0, 3.0)
+        check_real("stern_bearing.contact_damping_ratio_s", self.contact_damping_ratio_s, 0.0, 1.0)
+        for name in ("bore_offset_y_m", "bore_offset_z_m"):
+            check_real(f"stern_bearing.{name}", getattr(self, name), -0.05, 0.05)
+        for name in ("bore_slope_y", "bore_slope_z"):
+            check_real(f"stern_bearing.{name}", getattr(self, name), -0.1, 0.1)
+
+
+@dataclass(frozen=True)
+class StaveParams:
+    """Bearing stave: a 1-DOF mass-spring-damper in the sliding (circumferential) direction.
+
+    Parameters
+    ----------
+    mass_kg : float
+        Modal mass of one segment's stave [kg]; 0.25 kg: a bottom stave about
+        48 mm wide (pi D / 12), 20 mm polymer (1300 kg/m^3) on a 3 mm steel
+        backing strip, over one of six 101 mm segments.
+    natural_frequency_hz : float
+        Natural frequency [Hz]; 1350 Hz, the centre of the 1.1-1.6 kHz band in
+        which the paper measured friction vibration (section 3.1, Fig. 3). The
+        stiffness follows as k = m (2 pi f)^2.
+    damping_ratio : float
+        Modal damping ratio [-]; 0.02, typical of a polymer stave bonded in a
+        metal shell (1-5 %); a sensitivity study varies it.
+    lumped : bool
+        If True, a single stave carries all segments (option of the issue).
+    """
+
+    mass_kg: float = 0.25
+    natural_frequency_hz: float = 1350.0
+    damping_ratio: float = 0.02
+    lumped: bool = False
+
+    def __post_init__(self):
+        check_real("stave.mass_kg", self.mass_kg, 0.0, 1e4, lo_open=True)
+        check_real("stave.natural_frequency_hz", self.natural_frequency_hz, 0.0, 1e5, lo_open=True)
+        check_real("stave.damping_ratio", self.damping_ratio, 0.0, 10.0)
+        if not isinstance(self.lumped, bool):
+            raise ParameterError(f"stave.lumped must be true or false, got {self.lumped!r}")
+
+    @property
+    def stiffness_n_m(self) -> float:
+        """k = m (2 pi f)^2 [N/m]."""
+        return self.mass_kg * (2.0 * math.pi * self.natural_frequency_hz) ** 2
+
+    @property
+    def damping_n_s_m(self) -> float:
+        """c = 2 zeta sqrt(k m) [N s/m]."""
+        return 2.0 * self.damping_ratio * math.sqrt(self.stiffness_n_m * self.mass_kg)
+
+
+@dataclass(frozen=True)
+class LoadCase:
+    """Static and rotating loads.
+
+    Parameters
+    ----------
+    name : str
+        ``"zero-load"`` (self weight only) or ``"0.2mpa"`` etc.
+    bearing_pressure_pa : float
+        Specific bearing pressure of the extra radial load [Pa]; the load is
+        p * D * L (0.2 MPa * 0.185 m * 0.608 m = 22.5 kN), acting downwards on
+        the shaft, distributed uniformly over the bearing length (the rig's
+        hydraulic loading stands in for the propeller weight).
+    gravity : bool
+        Include self weight (g = 9.81 m/s^2, along -z).
+    unbalance_kg_m : float
+        Unbalance m*e [kg m] at the aft end (rotates with the shaft).
+    unbalance_phase_rad : float
+        Angular position of the unbalance at t = 0 [rad].
+    """
+
+    name: str = "zero-load"
+    bearing_pressure_pa: float = 0.0
+    gravity: bool = True
+    unbalance_kg_m: float = 0.0
+    unbalance_phase_rad: float = 0.0
+
+    def __post_init__(self):
+        if not isinstance(self.name, str) or not self.name:
+            raise ParameterError(f"load_case.name must be a non-empty string, got {self.name!r}")
+        check_real("load_case.bearing_pressure_pa", self.bearing_pressure_pa, 0.0, 50e6)
+        check_real("load_case.unbalance_kg_m", self.unbalance_kg_m, 0.0, 100.0)
+        check_real("load_case.unbalance_phase_rad", self.unbalance_phase_rad, -10.0, 10.0)
+
+
+@dataclass(frozen=True)
+class OperatingParams:
+    """Operating point and time windows.
+
+    Parameters
+    ----------
+    speed_rpm : float
+        Shaft speed n [rpm], imposed at the forward end (> 0; the paper's range is 22-489 rpm).
+    ramp_s : float
+        Duration of the start-up ramp from rest [s].
+    settle_s : float
+        Settling time after the ramp, not recorded [s].
+    record_s : float
+        Length of the recorded window [s].
+    sample_rate_hz : float
+        Output sampling rate [Hz] (>= 10 kHz).
+    """
+
+    speed_rpm: float = 87.0
+    ramp_s: float = 0.05
+    settle_s: float = 0.05
+    record_s: float = 0.2
+    sample_rate_hz: float = 20000.0
+
+    def __post_init__(self):
+        check_real("operating.speed_rpm", self.speed_rpm, 0.0, 2000.0, lo_open=True)
+        check_real("operating.ramp_s", self.ramp_s, 0.0, 100.0)
+        check_real("operating.settle_s", self.settle_s, 0.0, 100.0)
+        check_real("operating.record_s", self.record_s, 0.0, 1000.0, lo_open=True)
+        check_real("operating.sample_rate_hz", self.sample_rate_hz, 10000.0, 1e7)
+
+
+@dataclass(frozen=True)
+class MultibodySolverSettings:
+    """Implicit time integration (generalized-alpha) settings.
+
+    Parameters
+    ----------
+    step_s : float
+        Time step [s]; 2e-5 s resolves the 1.35 kHz stave with about 37 steps per period.
+    newton_rel_tol : float
+        Newton relative tolerance; 1e-6 (1e-8 stalls, see docs).
+    spectral_radius : float
+        Generalized-alpha spectral radius at infinity (numerical damping of high modes).
+    friction_v_reg_m_s : float
+        Regularisation speed of the friction sign [m/s].
+    """
+
+    step_s: float = 2e-5
+    newton_rel_tol: float = 1e-6
+    spectral_radius: float = 0.8
+    friction_v_reg_m_s: float = 1e-2
+
+    def __post_init__(self):
+        check_real("solver.step_s", self.step_s, 0.0, 1e-2, lo_open=True)
+        check_real("solver.newton_rel_tol", self.newton_rel_tol, 0.0, 1e-2, lo_open=True)
+        check_real("solver.spectral_radius", self.spectral_radius, 0.0, 1.0)
+        check_real("solver.friction_v_reg_m_s", self.friction_v_reg_m_s, 0.0, 1.0, lo_open=True)
+
+
+@dataclass(frozen=True)
+class MultibodyParams:
+    """All parameters of one multibody case, with cross-component checks."""
+
+    shaft: ShaftParams = field(default_factory=ShaftParams)
+    forward_support: SupportParams = field(default_factory=SupportParams)
+    stern_bearing: SternBearingParams = field(default_factory=SternBearingParams)
+    stave: StaveParams = field(default_factory=StaveParams)
+    load_case: LoadCase = field(default_factory=LoadCase)
+    operating: OperatingParams = field(default_factory=OperatingParams)
+    solver: MultibodySolverSettings = field(default_factory=MultibodySolverSettings)
+    friction_law: str = "best"
+
+    def __post_init__(self):
+        L = self.shaft.length_m
+        sb = self.stern_bearing
+        if sb.length_m >= L:
+            raise ParameterError(
+                f"stern_bearing.length_m = {sb.length_m:g} must be shorter than shaft.length_m = {L:g}"
+            )
+        aft = self.bearing_aft_end_m
+        if aft > L:
+            raise ParameterError(f"stern_bearing.aft_end_m = {aft:g} lies beyond the shaft end {L:g} m")
+        fwd = self.forward_support.position_m
+        if not 0.0 <= fwd < aft - sb.length_m:
+            raise ParameterError(
+                f"forward_support.position_m = {fwd:g} must lie in [0, {aft - sb.length_m:g}) m, "
+                "forward of the stern bearing"
+            )
+        if not isinstance(self.friction_law, str):
+            raise ParameterError(f"friction_law must be a law name, got {self.friction_law!r}")
+
+    @property
+    def bearing_aft_end_m(self) -> float:
+        """Aft end of the stern bearing [m]."""
+        sb = self.stern_bearing
+        return self.shaft.length_m if sb.aft_end_m is None else sb.aft_end_m
+
+    @property
+    def bearing_centre_m(self) -> float:
+        """Axial position of the stern bearing's mid-length [m]."""
+        return self.bearing_aft_end_m - 0.5 * self.stern_bearing.length_m
+
+    def segment_centres_m(self):
+        """Axial centres of the contact segments [m] (equal lengths)."""
+        sb = self.stern_bearing
+        n = sb.n_segments
+        start = self.bearing_aft_end_m - sb.length_m
+        seg = sb.length_m / n
+        return [start + (i + 0.5) * seg for i in range(n)]
+
+    @property
+    def segment_length_m(self) -> float:
+        """Axial length of one contact segment [m]."""
+        return self.stern_bearing.length_m / self.stern_bearing.n_segments
+
+    @property
+    def extra_load_n(self) -> float:
+        """Extra radial load p D L [N] (22.5 kN at 0.2 MPa)."""
+        return self.load_case.bearing_pressure_pa * self.shaft.diameter_m * self.stern_bearing.length_m
+
+
+def check_load_case_name(name):
+    """Return ``name`` if it is a known load-case file name stem (see models/load_cases/)."""
+    return check_choice("load_case", name, ("zero-load", "0.2mpa"))
+
+
+_SECTIONS = {
+    "shaft": ShaftParams,
+    "forward_support": SupportParams,
+    "stern_bearing": SternBearingParams,
+    "stave": StaveParams,
+    "load_case": LoadCase,
+    "operating": OperatingParams,
+    "solver": MultibodySolverSettings,
+}
+
+
+def multibody_params_from_dict(data: dict, *, where: str = "multibody parameters", base=None):
+    """Build :class:`MultibodyParams` from nested tables, overriding ``base`` (default: defaults).
+
+    Unknown tables or keys raise ParameterError naming them and ``where``.
+    """
+    import dataclasses
+
+    from rotorbearing.io import dataclass_from_dict
+
+    base = MultibodyParams() if base is None else base
+    allowed = set(_SECTIONS) | {"friction_law"}
+    unknown = sorted(set(data) - allowed)
+    if unknown:
+        raise ParameterError(f"{where}: unknown table(s) {unknown}; allowed: {sorted(allowed)}")
+    kwargs = {}
+    for name, cls in _SECTIONS.items():
+        if name not in data:
+            continue
+        table = data[name]
+        if not isinstance(table, dict):
+            raise ParameterError(f"{where}: [{name}] must be a table, got {type(table).__name__}")
+        allowed_keys = {f.name for f in dataclasses.fields(cls)}
+        bad = sorted(set(table) - allowed_keys)
+        if bad:
+            raise ParameterError(
+                f"{where} [{name}]: unknown parameter(s) {bad}; allowed: {sorted(allowed_keys)}"
+            )
+        merged = {**dataclasses.asdict(getattr(base, name)), **table}
+        kwargs[name] = dataclass_from_dict(cls, merged, where=f"{where} [{name}]")
+    if "friction_law" in data:
+        kwargs["friction_law"] = data["friction_law"]
+    return dataclasses.replace(base, **kwargs)
+
+
+def load_multibody_params(*paths, base=None):
+    """Read one or more TOML files (later files override earlier ones) into MultibodyParams."""
+    from rotorbearing.io import read_toml
+
+    params = MultibodyParams() if base is None else base
+    for path in paths:
+        params = multibody_params_from_dict(read_toml(path), where=str(path), base=params)
+    return params
