@@ -24,6 +24,8 @@ __all__ = [
     "OperatingParams",
     "MultibodySolverSettings",
     "MultibodyParams",
+    "multibody_params_from_dict",
+    "load_multibody_params",
 ]
 
 
