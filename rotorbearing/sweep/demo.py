@@ -1,0 +1,31 @@
+"""A cheap, importable case function for exercising the sweep engine.
+
+Worker processes (local or Dask) import case functions by module path, so test
+and demonstration cases live here rather than in test files.
+"""
+
+from __future__ import annotations
+
+import math
+
+from rotorbearing.io import save_json
+
+
+def damped_oscillator_case(record, case_dir):
+    """Peak dynamic amplification of a damped oscillator (closed form).
+
+    Record keys: ``zeta`` [-] (0 < zeta < 1/sqrt(2)), ``fail`` (bool, raise on purpose),
+    ``write_raw`` (bool). Returns ``{"zeta", "peak_amplification", "resonance_ratio"}``:
+    ``1 / (2 zeta sqrt(1 - zeta^2))`` at ``r = sqrt(1 - 2 zeta^2)``.
+    """
+    if record.get("fail"):
+        raise RuntimeError(f"case with zeta={record['zeta']} fails on purpose")
+    z = float(record["zeta"])
+    out = {
+        "zeta": z,
+        "peak_amplification": 1.0 / (2.0 * z * math.sqrt(1.0 - z * z)),
+        "resonance_ratio": math.sqrt(1.0 - 2.0 * z * z),
+    }
+    if record.get("write_raw"):
+        save_json(case_dir / "raw.json", out)
+    return out
