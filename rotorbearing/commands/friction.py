@@ -1,0 +1,117 @@
+"""``rotorbearing friction``: fit the friction laws to Table 1 and check the table.
+
+Prints the fits (coefficients, rms residual, worst error and where), the check of the
+velocity column, what the slope column is, and whether eq. (8) reproduces the table.
+``--json`` prints the same as JSON; ``--out DIR`` writes ``friction_fits.png`` and
+``friction_fits.json``.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+from rotorbearing.io import save_figure, save_json, to_jsonable, versions
+
+__all__ = ["add_parser", "run", "friction_summary"]
+
+
+def add_parser(sub):
+    p = sub.add_parser(
+        "friction",
+        help="fit friction laws to the paper's Table 1 and check the table",
+        description=(
+            "Fit eq. (8), least-squares quadratics, Stribeck laws and a PCHIP interpolation "
+            "to Table 1 (models/table1_friction.csv); check its velocity and slope columns."
+        ),
+    )
+    p.add_argument("--json", action="store_true", help="print the results as JSON")
+    p.add_argument("--out", metavar="DIR", help="write friction_fits.png and friction_fits.json to DIR")
+    p.add_argument("--table", metavar="CSV", help="friction table (default: models/table1_friction.csv)")
+    p.set_defaults(func=run)
+
+
+def friction_summary(table) -> tuple[dict, dict]:
+    """``(summary, fits)``: the JSON-ready summary and the FitReport objects."""
+    from rotorbearing.friction.fit import best_law, best_slope_hypothesis, fit_all, slope_column_analysis
+    from rotorbearing.friction.table import velocity_check_summary
+
+    fits = fit_all(table)
+    slopes = slope_column_analysis(table)
+    best = best_law(table, fits)
+    summary = {
+        "table": {"path": table.path, "n_rows": table.n_rows, "diameter_m": table.diameter_m},
+        "fits": {name: rep.to_dict() for name, rep in fits.items()},
+        "best_law": best.name,
+        "velocity_check": velocity_check_summary(table, table.diameter_m),
+        "slope_column": {
+            "best_hypothesis": best_slope_hypothesis(slopes),
+            "best_hypothesis_abs": best_slope_hypothesis(slopes, metric="rms_abs_per_rpm"),
+            "candidates": slopes,
+        },
+        "paper_eq8_reproduces_table": bool(fits["paper_eq8"].reproduces_table),
+        "paper_eq8_verdict": fits["paper_eq8"].note,
+    }
+    return summary, fits
+
+
+def _fmt_coefficients(coefs: dict) -> str:
+    if "v_nodes_m_s" in coefs:
+        return f"{len(coefs['v_nodes_m_s'])} nodes (interpolation)"
+    return ", ".join(f"{k}={v:.6g}" for k, v in coefs.items())
+
+
+def _text(summary: dict) -> str:
+    lines = [f"Friction laws against Table 1 ({summary['table']['n_rows']} rows, {summary['table']['path']})", ""]
+    lines.append(f"{'law':18s} {'rms':>8s} {'worst':>8s} {'at rpm':>7s}  coefficients")
+    for name, f in summary["fits"].items():
+        lines.append(
+            f"{name:18s} {f['rms']:8.4f} {f['max_abs_error']:8.4f} {f['speed_at_max_rpm']:7g}  "
+            f"{_fmt_coefficients(f['coefficients'])}"
+        )
+    lines.append(f"best smooth fit (lowest rms; pchip excluded, exact by construction): {summary['best_law']}")
+    vc = summary["velocity_check"]
+    lines += [
+        "",
+        f"Velocity column vs pi*D*n/60 (D = {vc['diameter_m']} m): max |relative deviation| "
+        f"{100 * vc['max_abs_rel_deviation']:.2f} % at {vc['speed_at_max_rpm']:g} rpm; rows beyond the "
+        f"+-{vc['rounding_m_s']} m/s rounding: {', '.join(f'{x:g}' for x in vc['rows_beyond_rounding_rpm'])} rpm.",
+    ]
+    sc = summary["slope_column"]
+    cands = sc["candidates"]
+    lines += ["", "Slope column vs candidate definitions [1/rpm]:"]
+    lines.append(f"{'candidate':36s} {'n':>3s} {'rms abs':>9s} {'rms rel':>8s} {'max rel (q_s<0)':>16s}")
+    for name, e in cands.items():
+        neg = e["max_rel_negative_rows"]
+        lines.append(
+            f"{name:36s} {e['n_compared']:3d} {e['rms_abs_per_rpm']:9.2e} {e['rms_rel']:8.3f} "
+            f"{'' if neg is None else f'{neg:16.3f}'}"
+        )
+    lines.append(
+        f"Best match: {sc['best_hypothesis']} (relative) / {sc['best_hypothesis_abs']} (absolute): the slope "
+        "column is the forward difference of mu (segment to the next higher speed), empty at 489 rpm."
+    )
+    lines += ["", summary["paper_eq8_verdict"]]
+    return "\n".join(lines)
+
+
+def run(args) -> int:
+    from rotorbearing.friction.table import load_table1
+
+    table = load_table1(args.table)
+    summary, fits = friction_summary(table)
+    if args.out:
+        from rotorbearing.friction.plot import plot_fits
+
+        out = Path(args.out)
+        save_figure(plot_fits(table, fits, slope_panel=True), out / "friction_fits.png")
+        save_json(out / "friction_fits.json", {**summary, "versions": versions()})
+    if args.json:
+        json.dump(to_jsonable(summary), sys.stdout, indent=2)
+        sys.stdout.write("\n")
+    else:
+        print(_text(summary))
+        if args.out:
+            print(f"\nwrote {Path(args.out) / 'friction_fits.png'} and {Path(args.out) / 'friction_fits.json'}")
+    return 0
