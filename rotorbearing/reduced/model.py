@@ -1,0 +1,346 @@
+"""The reduced 1-DOF friction oscillator with a time-varying normal force.
+
+Paper eq (7), generalised to any normal-force history ``N(t)`` and friction law::
+
+    m x'' + c x' + k x = N(t) * mu(v - x')                                  (7')
+
+With the paper's linearised friction ``mu = C0 + q_s (v - x')`` (eq 6) this is
+linear in the state::
+
+    m x'' + [c + q_s N(t)] x' + k x = N(t) (C0 + q_s v)
+
+and with ``m = k = K_b = 1``, ``c = 0``, ``N = y_j = A sin(w t)`` it is eq (10)::
+
+    x1' = x2,
+    x2' = -q_s A sin(w t) x2 - x1 + A sin(w t) (C0 + q_s v).               (10)
+
+:func:`build_reduced` is pure and returns a frozen :class:`ReducedSystem`;
+:func:`paper_system` builds eq (10) exactly.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from rotorbearing._validation import ParameterError, check_choice, check_real
+from rotorbearing.friction.base import FrictionLaw, signed_coefficient, signed_coefficient_slope
+from rotorbearing.reduced.normal_force import ConstantNormal, NormalForce, PaperNormal
+from rotorbearing.reduced.params import (
+    UNIT_SYSTEMS,
+    LinearizedFriction,
+    OperatingPoint,
+    OscillatorParams,
+)
+from rotorbearing.units import hz_to_rad_s
+
+__all__ = ["ReducedSystem", "build_reduced", "build_case", "paper_system"]
+
+#: Paper values (section 3.2 and Table 1): v [m/s], q_s [s/m], C0 [-].
+PAPER_SPEED_M_S = 0.83
+PAPER_Q_S = -0.000722545
+PAPER_C0 = 0.409
+
+
+@dataclass(frozen=True, eq=False)
+class ReducedSystem:
+    """A built reduced model: right-hand side, Jacobian and derived quantities.
+
+    Build with :func:`build_reduced`; do not mutate. State ``y = (x, x')``.
+
+    Attributes
+    ----------
+    oscillator : OscillatorParams
+    friction : LinearizedFriction or FrictionLaw
+    normal : NormalForce
+    speed_m_s : float
+        Journal surface speed ``v`` [m/s].
+    v_reg_m_s : float
+        Regularisation speed of the sign of a FrictionLaw [m/s] (unused by the
+        linearised law).
+    unit_system : {"SI", "paper"}
+    notes : dict
+        Provenance (e.g. the angular frequency as given and its unit).
+    """
+
+    oscillator: OscillatorParams
+    friction: object
+    normal: NormalForce
+    speed_m_s: float
+    v_reg_m_s: float = 1e-3
+    unit_system: str = "SI"
+    notes: dict = field(default_factory=dict)
+
+    # -- friction ----------------------------------------------------------
+    @property
+    def is_linear(self) -> bool:
+        """True for :class:`LinearizedFriction`: the equation is linear in the state."""
+        return isinstance(self.friction, LinearizedFriction)
+
+    def mu(self, v_rel_m_s):
+        """Friction coefficient [-] at the signed relative speed ``v - x'`` [m/s]."""
+        if self.is_linear:
+            return self.friction.mu_relative(v_rel_m_s)
+        return signed_coefficient(self.friction, v_rel_m_s, self.v_reg_m_s)
+
+    def dmu(self, v_rel_m_s):
+        """``d mu / d v_rel`` [s/m] at the signed relative speed [m/s]."""
+        if self.is_linear:
+            return self.friction.slope_relative(v_rel_m_s)
+        return signed_coefficient_slope(self.friction, v_rel_m_s, self.v_reg_m_s)
+
+    # -- dynamics ----------------------------------------------------------
+    def rhs(self, t, y):
+        """``dy/dt`` for ``y = (x, x')``; ``y`` may be (2,) or (2, k) (solve_ivp vectorised).
+
+        Parameters
+        ----------
+        t : float or ndarray
+            Time [s] (broadcast against ``y[0]``).
+        y : array_like, shape (2,) or (2, k)
+            Displacement [m] and velocity [m/s].
+        """
+        y = np.asarray(y, dtype=float)
+        x, xd = y[0], y[1]
+        o = self.oscillator
+        n = self.normal(t)
+        xdd = (n * self.mu(self.speed_m_s - xd) - o.damping_n_s_m * xd
+               - o.stiffness_n_m * x) / o.mass_kg
+        return np.stack([np.broadcast_to(xd, np.shape(xdd)), xdd])
+
+    def rhs_scalar(self):
+        """A fast ``f(t, y)`` for one time and a (2,) state (what ``solve_ivp`` calls).
+
+        Same values as :meth:`rhs`; avoids numpy broadcasting overhead for the
+        linearised friction with an analytic normal force.
+        """
+        o = self.oscillator
+        m, c, k = o.mass_kg, o.damping_n_s_m, o.stiffness_n_m
+        v = self.speed_m_s
+        ns = self.normal.scalar
+        if not self.is_linear:
+            mu = self.mu
+
+            def f_law(t, y):
+                x, xd = y[0], y[1]
+                return np.array([xd, (ns(t) * float(mu(v - xd)) - c * xd - k * x) / m])
+
+            return f_law
+        c0, q = self.friction.c0, self.friction.q_s
+
+        def f_lin(t, y):
+            x, xd = y[0], y[1]
+            return np.array([xd, (ns(t) * (c0 + q * (v - xd)) - c * xd - k * x) / m])
+
+        return f_lin
+
+    def jacobian(self, t, y=None):
+        """``d rhs / d y`` (2x2) at time ``t`` [s]; exact for the linearised friction.
+
+        For :class:`LinearizedFriction` it does not depend on ``y`` (may be None).
+        """
+        o = self.oscillator
+        if y is None:
+            if not self.is_linear:
+                raise ParameterError("jacobian of a nonlinear friction law needs the state y")
+            xd = 0.0
+        else:
+            xd = float(np.asarray(y, dtype=float)[1])
+        n = float(self.normal(float(t)))
+        a22 = -(o.damping_n_s_m + n * float(self.dmu(self.speed_m_s - xd))) / o.mass_kg
+        return np.array([[0.0, 1.0], [-o.stiffness_n_m / o.mass_kg, a22]])
+
+    def damping_coefficient(self, t, y=None):
+        """Coefficient of ``x'`` in ``x'' + d(t) x' + (k/m) x = ...`` [1/s].
+
+        ``d(t) = (c + q_s N(t)) / m`` for the linearised friction (the paper's eq 9 has
+        ``y_j q_s``); for a FrictionLaw, the local value ``(c + N mu'(v - x')) / m`` at the
+        state ``y``. The trace of the Jacobian is ``-d(t)``, so by Liouville
+        ``det Phi(T) = exp(-int_0^T d dt)``.
+
+        Notes
+        -----
+        With ``q_s < 0`` (the negative-slope region) a positive ``N`` gives a
+        *negative* coefficient: friction pumps energy in.
+        """
+        o = self.oscillator
+        n = self.normal(t)
+        if self.is_linear:
+            return (o.damping_n_s_m + self.friction.q_s * n) / o.mass_kg
+        if y is None:
+            raise ParameterError("damping_coefficient of a nonlinear friction law needs the state y")
+        xd = np.asarray(y, dtype=float)[1]
+        return (o.damping_n_s_m + n * self.dmu(self.speed_m_s - xd)) / o.mass_kg
+
+    def forcing(self, t):
+        """State-independent part ``N(t) (C0 + q_s v) / m`` of ``x''`` [m/s^2] (linear case)."""
+        if not self.is_linear:
+            raise ParameterError("forcing() is defined for the linearised friction only")
+        return self.normal(t) * float(self.friction.mu_relative(self.speed_m_s)) / self.oscillator.mass_kg
+
+    @property
+    def period(self):
+        """Period of the coefficients [s] (that of N(t)), or None."""
+        return self.normal.period
+
+    def static_equilibrium(self) -> float:
+        """Static offset ``x* = N mu(v) / k`` [m] for a constant normal force.
+
+        For the paper's y_j = 1 case, ``x* = C0 + q_s v``.
+
+        Raises
+        ------
+        ParameterError
+            If N is not constant or k = 0.
+        """
+        if not isinstance(self.normal, ConstantNormal):
+            raise ParameterError(
+                f"static_equilibrium needs a ConstantNormal force, got {type(self.normal).__name__}"
+            )
+        k = self.oscillator.stiffness_n_m
+        if k == 0.0:
+            raise ParameterError("static_equilibrium needs stiffness_n_m > 0")
+        return float(self.normal(0.0) * self.mu(self.speed_m_s) / k)
+
+    # -- units and provenance ----------------------------------------------
+    def units(self) -> dict:
+        """Units of the recorded signals."""
+        if self.unit_system == "paper":
+            d = "dimensionless"
+            return {"x": d, "xdot": d, "normal_force": d, "mu": d}
+        return {"x": "m", "xdot": "m/s", "normal_force": "N", "mu": "dimensionless"}
+
+    def describe(self) -> dict:
+        """Plain-data description (parameters, friction, normal force, unit system)."""
+        from rotorbearing.io import to_jsonable
+
+        fr = self.friction
+        if self.is_linear:
+            fdesc = {"kind": "linearized", "c0": fr.c0, "q_s": fr.q_s}
+        else:
+            fdesc = {"kind": "law", "class": type(fr).__name__,
+                     "name": getattr(fr, "name", ""), "v_reg_m_s": self.v_reg_m_s}
+            try:
+                fdesc["fields"] = to_jsonable(fr)
+            except Exception:  # pragma: no cover - non-dataclass law
+                pass
+        return {
+            "oscillator": to_jsonable(self.oscillator),
+            "speed_m_s": self.speed_m_s,
+            "friction": fdesc,
+            "normal": to_jsonable(self.normal.describe()),
+            "unit_system": self.unit_system,
+            "notes": to_jsonable(self.notes),
+        }
+
+
+def build_reduced(oscillator, friction, normal, speed_m_s, *, v_reg_m_s=1e-3,
+                  unit_system="SI", notes=None) -> ReducedSystem:
+    """Build the reduced model (7') from its parts (pure).
+
+    Parameters
+    ----------
+    oscillator : OscillatorParams
+    friction : LinearizedFriction or rotorbearing.friction.base.FrictionLaw
+        A FrictionLaw gives ``mu(|v - x'|)`` signed by
+        :func:`rotorbearing.friction.base.signed_coefficient`.
+    normal : NormalForce
+        Normal-force history [N].
+    speed_m_s : float or OperatingPoint
+        Journal surface speed ``v`` [m/s], > 0.
+    v_reg_m_s : float
+        Regularisation speed of the friction sign [m/s], > 0 (FrictionLaw only).
+    unit_system : {"SI", "paper"}
+    notes : dict or None
+        Provenance carried into results.
+
+    Returns
+    -------
+    ReducedSystem
+
+    Examples
+    --------
+    >>> sysm = build_reduced(OscillatorParams(), LinearizedFriction(0.409, -0.0007),
+    ...                      ConstantNormal(1.0), 0.83)
+    >>> sysm.is_linear
+    True
+    """
+    if not isinstance(oscillator, OscillatorParams):
+        raise ParameterError(f"oscillator must be an OscillatorParams, got {type(oscillator).__name__}")
+    if not isinstance(friction, (LinearizedFriction, FrictionLaw)):
+        raise ParameterError(
+            f"friction must be a LinearizedFriction or a FrictionLaw, got {type(friction).__name__}"
+        )
+    if not isinstance(normal, NormalForce):
+        raise ParameterError(f"normal must be a NormalForce, got {type(normal).__name__}")
+    if isinstance(speed_m_s, OperatingPoint):
+        speed_m_s = speed_m_s.speed_m_s
+    speed = check_real("speed_m_s", speed_m_s, lo=0.0, lo_open=True)
+    v_reg = check_real("v_reg_m_s", v_reg_m_s, lo=0.0, lo_open=True)
+    check_choice("unit_system", unit_system, UNIT_SYSTEMS)
+    return ReducedSystem(oscillator, friction, normal, speed, v_reg, unit_system, dict(notes or {}))
+
+
+def build_case(case) -> ReducedSystem:
+    """Build the system of a :class:`rotorbearing.reduced.params.ReducedCase`."""
+    notes = {"case": case.name}
+    if case.normal.omega is not None:
+        notes["omega_input"] = case.normal.omega
+        notes["omega_unit"] = case.normal.omega_unit or "rad/s"
+        notes["omega_rad_s"] = case.normal.omega_rad_s
+    return build_reduced(case.oscillator, case.friction_model(), case.normal_force(),
+                         case.operating_point.speed_m_s, unit_system=case.unit_system, notes=notes)
+
+
+def paper_system(amplitude=None, omega_rad_s=None, speed_m_s=PAPER_SPEED_M_S, q_s=PAPER_Q_S,
+                 c0=PAPER_C0, *, omega_hz=None, k_b=1.0) -> ReducedSystem:
+    """The paper's eq (10): m = k = K_b = 1, c = 0, linearised friction.
+
+    Parameters
+    ----------
+    amplitude : float or None
+        ``A`` of ``y_j = A sin(w t)``; None gives ``y_j = 1`` (Fig. 6).
+    omega_rad_s : float or None
+        ``w`` [rad/s] (the paper's ``sin(wt)`` read literally: Fig. 7 uses 10).
+    speed_m_s, q_s, c0 : float
+        ``v`` [m/s], ``q_s`` [s/m], ``C0`` [-] (paper: 0.83, -0.000722545, 0.409).
+    omega_hz : float or None
+        Alternative to ``omega_rad_s``: the paper's "10 Hz" read as a frequency,
+        converted with ``hz_to_rad_s``. Give at most one of the two.
+    k_b : float
+        ``K_b`` (paper: 1).
+
+    Returns
+    -------
+    ReducedSystem
+        ``unit_system = "paper"``; ``notes`` records the frequency as given and its unit.
+
+    Examples
+    --------
+    >>> s = paper_system()
+    >>> round(s.static_equilibrium(), 9)  # C0 + q_s v
+    0.408400288
+    """
+    notes = {"equation": "paper eq (10)"}
+    if amplitude is None:
+        if omega_rad_s is not None or omega_hz is not None:
+            raise ParameterError("omega is only used with an amplitude (y_j = A sin(w t))")
+        normal = ConstantNormal(k_b * 1.0)
+        notes["y_j"] = 1.0
+    else:
+        if (omega_rad_s is None) == (omega_hz is None):
+            raise ParameterError("give exactly one of omega_rad_s and omega_hz with an amplitude")
+        if omega_hz is not None:
+            w_hz = check_real("omega_hz", omega_hz, lo=0.0, lo_open=True)
+            omega = float(hz_to_rad_s(w_hz))
+            notes.update(omega_input=w_hz, omega_unit="Hz")
+        else:
+            omega = check_real("omega_rad_s", omega_rad_s, lo=0.0, lo_open=True)
+            notes.update(omega_input=omega, omega_unit="rad/s")
+        notes["omega_rad_s"] = omega
+        notes["period_s"] = 2.0 * math.pi / omega
+        normal = PaperNormal(k_b, amplitude, omega)
+    return build_reduced(OscillatorParams(1.0, 1.0, 0.0), LinearizedFriction(c0, q_s), normal,
+                         speed_m_s, unit_system="paper", notes=notes)
