@@ -1,0 +1,275 @@
+"""Contact and friction law of one stern-bearing segment (pure numpy, vectorised).
+
+The journal of radius R runs in a bore of radial clearance c. At the centre of each
+axial segment the journal centre's displacement relative to the bore centre is the
+eccentricity vector ``e = (e_y, e_z)`` (lateral plane y horizontal, z up); its
+magnitude is ``e = |e|`` and its direction ``n = e / e`` points from the bore centre
+to the contact point on the liner.
+
+Normal force (liner compression), per segment::
+
+    d      = e - c                                   penetration [m]
+    d_dot  = e_dot . n                               penetration rate [m/s]
+    F_n    = max(0, s(d/delta) * (k d**p + c_d d_dot))   for d > 0
+    F_n    = 0                                       for d <= 0 (exactly)
+
+with ``k = liner_stiffness_n_m2 * segment_length`` [N/m], ``c_d = ratio * k``
+[N s/m] (damping only acts in contact) and the onset smoothing
+``s(x) = x**2 (3 - 2 x)`` for ``0 <= x < 1``, ``s = 1`` for ``x >= 1``. The
+smoothing makes the force continuously differentiable at the onset of contact
+(C1 at ``d = 0`` and at ``d = delta``), which the numerically differentiated
+Jacobian of the implicit integrator needs; it alters the law only for
+penetrations below ``delta`` (default 1 micrometre, a few percent of the static
+penetration of the zero-load case). ``delta = 0`` gives the plain law. The
+``max(0, .)`` keeps the damping term from pulling (no tensile contact force).
+
+Friction, per segment in contact. The contact point moves with ``n``; the
+journal surface there moves along the tangent ``t = e_x x n = (-n_z, n_y)``
+(for spin +Omega about +x)::
+
+    v_s   = Omega R + e_dot . t - v_stave           sliding speed [m/s]
+    mu    = mu(|v_s|) tanh(v_s / v_reg)             signed_coefficient (rotorbearing.friction.base)
+    F_f   = mu F_n                                  friction force [N] (signed, along t)
+
+The forces on the shaft at the journal centre are ``-F_n n - F_f t`` (lateral) and
+the torque ``-F_f R`` about the shaft axis +x; the stave (1-DOF oscillator in the
+sliding direction) receives ``+F_f``.
+
+References
+----------
+Paper eq. (7): friction force ``K_b y_j [C_0 + q_s (x_j_dot - x_b_dot)]`` -- the
+normal force proportional to the journal's normal displacement, the friction
+coefficient a function of the relative sliding speed; this module is its
+distributed, two-dimensional form.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+
+from rotorbearing._validation import check_real
+from rotorbearing.friction.base import signed_coefficient
+
+__all__ = [
+    "DEFAULT_ONSET_M",
+    "ContactLawParams",
+    "ContactState",
+    "contact_law_params",
+    "onset_factor",
+    "normal_force",
+    "contact_forces",
+]
+
+#: Default onset smoothing depth delta [m] (1 micrometre).
+DEFAULT_ONSET_M = 1e-6
+
+
+@dataclass(frozen=True)
+class ContactLawParams:
+    """Constants of the segment contact law (SI).
+
+    Parameters
+    ----------
+    clearance_m : float
+        Radial clearance c [m].
+    stiffness_n_m : float
+        Segment liner stiffness k [N/m] (for p != 1: [N/m**p]).
+    exponent : float
+        Liner exponent p [-] (>= 1).
+    damping_n_s_m : float
+        Segment contact damping c_d [N s/m].
+    radius_m : float
+        Journal radius R [m].
+    v_reg_m_s : float
+        Friction regularisation speed [m/s].
+    onset_m : float
+        Onset smoothing depth delta [m]; 0 = none.
+    """
+
+    clearance_m: float
+    stiffness_n_m: float
+    exponent: float = 1.0
+    damping_n_s_m: float = 0.0
+    radius_m: float = 0.0925
+    v_reg_m_s: float = 1e-2
+    onset_m: float = DEFAULT_ONSET_M
+
+    def __post_init__(self):
+        check_real("clearance_m", self.clearance_m, 0.0, 1.0, lo_open=True)
+        check_real("stiffness_n_m", self.stiffness_n_m, 0.0, lo_open=True)
+        check_real("exponent", self.exponent, 1.0, 3.0)
+        check_real("damping_n_s_m", self.damping_n_s_m, 0.0)
+        check_real("radius_m", self.radius_m, 0.0, 10.0, lo_open=True)
+        check_real("v_reg_m_s", self.v_reg_m_s, 0.0, 1.0, lo_open=True)
+        check_real("onset_m", self.onset_m, 0.0, 1e-3)
+
+    def replace(self, **changes):
+        """Return a copy with some fields changed."""
+        return dataclasses.replace(self, **changes)
+
+
+def contact_law_params(params, *, onset_m=DEFAULT_ONSET_M) -> ContactLawParams:
+    """Segment law constants from :class:`rotorbearing.multibody.params.MultibodyParams`.
+
+    ``k = liner_stiffness_n_m2 * segment_length_m``, ``c_d = contact_damping_ratio_s * k``.
+    """
+    sb = params.stern_bearing
+    k = sb.liner_stiffness_n_m2 * params.segment_length_m
+    return ContactLawParams(
+        clearance_m=sb.clearance_m,
+        stiffness_n_m=k,
+        exponent=sb.liner_exponent,
+        damping_n_s_m=sb.contact_damping_ratio_s * k,
+        radius_m=params.shaft.radius_m,
+        v_reg_m_s=params.solver.friction_v_reg_m_s,
+        onset_m=onset_m,
+    )
+
+
+def onset_factor(d_m, onset_m):
+    """Onset smoothing ``s(d/delta)``: 0 for d <= 0, ``x^2 (3 - 2x)`` on (0, 1), 1 beyond.
+
+    Parameters
+    ----------
+    d_m : array_like
+        Penetration [m].
+    onset_m : float
+        Smoothing depth delta [m]; 0 gives the step ``d > 0``.
+    """
+    d = np.asarray(d_m, dtype=float)
+    if onset_m <= 0.0:
+        return (d > 0.0).astype(float)
+    x = np.clip(d / onset_m, 0.0, 1.0)
+    return x * x * (3.0 - 2.0 * x)
+
+
+def normal_force(d_m, d_dot_m_s, cp: ContactLawParams):
+    """Normal contact force of a segment [N] (never negative, exactly 0 for d <= 0).
+
+    Parameters
+    ----------
+    d_m : array_like
+        Penetration ``e - c`` [m].
+    d_dot_m_s : array_like
+        Penetration rate [m/s].
+    cp : ContactLawParams
+
+    Returns
+    -------
+    ndarray
+        ``max(0, s(d/delta) (k d^p + c_d d_dot))`` where d > 0, else 0 [N].
+    """
+    d = np.asarray(d_m, dtype=float)
+    dpos = np.maximum(d, 0.0)
+    elastic = cp.stiffness_n_m * (dpos if cp.exponent == 1.0 else dpos**cp.exponent)
+    f = onset_factor(d, cp.onset_m) * (elastic + cp.damping_n_s_m * np.asarray(d_dot_m_s, dtype=float))
+    return np.where(d > 0.0, np.maximum(f, 0.0), 0.0)
+
+
+@dataclass(frozen=True)
+class ContactState:
+    """Everything the contact law computes for a set of segments (arrays, leading dims kept).
+
+    Attributes
+    ----------
+    eccentricity_m : ndarray (...)
+        ``|e|`` [m].
+    normal : ndarray (..., 2)
+        Unit vector n (y, z) [-].
+    tangent : ndarray (..., 2)
+        Unit vector t = e_x x n (y, z) [-].
+    penetration_m : ndarray (...)
+        ``e - c`` [m] (negative in clearance).
+    normal_force_n : ndarray (...)
+        F_n [N].
+    sliding_speed_m_s : ndarray (...)
+        v_s [m/s].
+    mu : ndarray (...)
+        Signed friction coefficient [-].
+    friction_force_n : ndarray (...)
+        F_f = mu F_n [N], along t on the stave, against t on the shaft.
+    shaft_force_n : ndarray (..., 2)
+        Lateral force on the journal centre, ``-F_n n - F_f t`` (y, z) [N].
+    shaft_torque_n_m : ndarray (...)
+        Torque on the shaft about +x, ``-F_f R`` [N m].
+    """
+
+    eccentricity_m: np.ndarray
+    normal: np.ndarray
+    tangent: np.ndarray
+    penetration_m: np.ndarray
+    normal_force_n: np.ndarray
+    sliding_speed_m_s: np.ndarray
+    mu: np.ndarray
+    friction_force_n: np.ndarray
+    shaft_force_n: np.ndarray
+    shaft_torque_n_m: np.ndarray
+
+
+def contact_forces(e_m, e_dot_m_s, omega_rad_s, v_stave_m_s, law, cp: ContactLawParams, *, friction=True):
+    """Normal and friction forces of the segments for given journal and stave states.
+
+    Parameters
+    ----------
+    e_m : array_like, shape (..., 2)
+        Journal-centre displacement relative to the bore centre (y, z) [m].
+    e_dot_m_s : array_like, shape (..., 2)
+        Its velocity [m/s].
+    omega_rad_s : array_like, broadcastable to (...)
+        Spin rate of the shaft about +x [rad/s].
+    v_stave_m_s : array_like, broadcastable to (...)
+        Velocity of the stave in contact with each segment, along t [m/s].
+    law : FrictionLaw or None
+        Friction law; None (or ``friction=False``) gives frictionless contact.
+    cp : ContactLawParams
+    friction : bool
+        Switch friction off (static equilibrium).
+
+    Returns
+    -------
+    ContactState
+        See the module docstring for the equations.
+
+    Examples
+    --------
+    >>> cp = ContactLawParams(clearance_m=1e-4, stiffness_n_m=1e8, onset_m=0.0)
+    >>> st = contact_forces([[0.0, -1.5e-4]], [[0.0, 0.0]], 0.0, 0.0, None, cp)
+    >>> round(float(st.normal_force_n[0]), 6), st.shaft_force_n[0].tolist()
+    (5000.0, [0.0, 5000.0])
+    """
+    e = np.asarray(e_m, dtype=float)
+    ed = np.asarray(e_dot_m_s, dtype=float)
+    ey, ez = e[..., 0], e[..., 1]
+    emag = np.hypot(ey, ez)
+    safe = np.where(emag > 0.0, emag, 1.0)
+    ny = np.where(emag > 0.0, ey / safe, 0.0)
+    nz = np.where(emag > 0.0, ez / safe, -1.0)
+    ty, tz = -nz, ny
+    d = emag - cp.clearance_m
+    d_dot = ed[..., 0] * ny + ed[..., 1] * nz
+    fn = normal_force(d, d_dot, cp)
+    vs = np.asarray(omega_rad_s, dtype=float) * cp.radius_m + ed[..., 0] * ty + ed[..., 1] * tz
+    vs = vs - np.asarray(v_stave_m_s, dtype=float)
+    vs = np.broadcast_to(vs, fn.shape)
+    if friction and law is not None:
+        mu = np.asarray(signed_coefficient(law, vs, cp.v_reg_m_s), dtype=float)
+    else:
+        mu = np.zeros_like(fn)
+    ff = mu * fn
+    fy = -fn * ny - ff * ty
+    fz = -fn * nz - ff * tz
+    return ContactState(
+        eccentricity_m=emag,
+        normal=np.stack([ny, nz], axis=-1),
+        tangent=np.stack([ty, tz], axis=-1),
+        penetration_m=d,
+        normal_force_n=fn,
+        sliding_speed_m_s=np.array(vs),
+        mu=mu,
+        friction_force_n=ff,
+        shaft_force_n=np.stack([fy, fz], axis=-1),
+        shaft_torque_n_m=-ff * cp.radius_m,
+    )

@@ -1,0 +1,213 @@
+"""Pure tests of the stern-bearing contact + friction law and its per-step kernels (no Exudyn)."""
+
+from dataclasses import dataclass
+
+import numpy as np
+import pytest
+
+from rotorbearing._validation import ParameterError
+from rotorbearing.friction.base import FrictionLaw
+from rotorbearing.multibody.bearing import _BearingEvaluator, node_kinematics
+from rotorbearing.multibody.contact import ContactLawParams, contact_forces, contact_law_params, normal_force
+from rotorbearing.multibody.params import MultibodyParams
+
+C = 2.5e-4
+K = 5e8 * 0.608 / 6
+CP = ContactLawParams(clearance_m=C, stiffness_n_m=K, damping_n_s_m=1e-4 * K, radius_m=0.0925, v_reg_m_s=1e-2,
+                      onset_m=1e-6)
+
+
+@dataclass(frozen=True)
+class LinearLaw(FrictionLaw):
+    """mu = mu0 + slope * v (test stand-in)."""
+
+    mu0: float = 0.2
+    slope: float = -0.02
+    name: str = "linear-test"
+
+    def mu(self, v_m_s):
+        return self.mu0 + self.slope * np.asarray(v_m_s, dtype=float)
+
+    def dmu_dv(self, v_m_s):
+        return self.slope + 0.0 * np.asarray(v_m_s, dtype=float)
+
+
+LAW = LinearLaw()
+
+
+def _random_states(n, seed):
+    rng = np.random.default_rng(seed)
+    ang = rng.uniform(-np.pi, np.pi, n)
+    mag = rng.uniform(0.0, 2.0 * C, n)
+    e = np.stack([mag * np.cos(ang), mag * np.sin(ang)], axis=-1)
+    ed = rng.normal(0.0, 0.2, (n, 2))  # up to metres per second: damping would pull hard
+    om = rng.uniform(-20.0, 20.0, n)
+    vst = rng.normal(0.0, 1.0, n)
+    return e, ed, om, vst
+
+
+def test_never_tensile_for_random_states():
+    """F_n >= 0 for 20000 random states (seeded), including fast separation where c d_dot < -k d."""
+    e, ed, om, vst = _random_states(20000, 1)
+    st = contact_forces(e, ed, om, vst, LAW, CP)
+    assert st.normal_force_n.min() >= 0.0
+    # the clip is active for some states, so the check is not vacuous
+    d = st.penetration_m
+    raw = K * d + CP.damping_n_s_m * np.einsum("ij,ij->i", ed, st.normal)
+    assert np.sum((d > CP.onset_m) & (raw < 0.0)) > 100
+
+
+def test_exactly_zero_in_clearance():
+    """Every force and torque is exactly 0.0 for |e| <= c, whatever the velocities."""
+    e, ed, om, vst = _random_states(5000, 2)
+    st = contact_forces(e, ed, om, vst, LAW, CP)
+    free = st.eccentricity_m <= C
+    assert free.sum() > 1000
+    assert np.all(st.normal_force_n[free] == 0.0)
+    assert np.all(st.friction_force_n[free] == 0.0)
+    assert np.all(st.shaft_force_n[free] == 0.0)
+    assert np.all(st.shaft_torque_n_m[free] == 0.0)
+
+
+def test_force_continuous_and_smooth_at_onset():
+    """F(d) -> 0 as d -> 0+ (C1 onset: F <= 3 k d^2 / delta), and F = k d + c d_dot beyond delta (exact law)."""
+    d = np.array([-1e-9, 0.0, 1e-10, 1e-8, 0.5e-6, 2e-6, 5e-5])
+    f = normal_force(d, 0.0, CP)
+    assert f[0] == 0.0 and f[1] == 0.0
+    assert f[2] <= 3 * K * 1e-20 / CP.onset_m + 1e-12
+    assert f[3] == pytest.approx(K * 1e-8 * (3 * 1e-4 - 2 * 1e-6), rel=1e-9)
+    assert f[4] == pytest.approx(K * 0.5e-6 * 0.5, rel=1e-12)  # s(1/2) = 1/2
+    assert f[5] == pytest.approx(K * 2e-6, rel=1e-12)
+    assert normal_force(5e-5, 0.01, CP) == pytest.approx(K * 5e-5 + 1e-4 * K * 0.01, rel=1e-12)
+    # without smoothing the law is the plain piecewise-linear one, still continuous at 0
+    cp0 = CP.replace(onset_m=0.0)
+    assert normal_force(1e-12, 0.0, cp0) == pytest.approx(K * 1e-12, rel=1e-12)
+    # slope continuity at delta: one-sided difference quotients agree to 1 %
+    h = 1e-10
+    left = (normal_force(1e-6, 0.0, CP) - normal_force(1e-6 - h, 0.0, CP)) / h
+    right = (normal_force(1e-6 + h, 0.0, CP) - normal_force(1e-6, 0.0, CP)) / h
+    assert left == pytest.approx(right, rel=1e-2)
+
+
+def test_normal_force_along_n_and_friction_along_t():
+    """Shaft force = -F_n n - F_f t; t = e_x x n = (-n_z, n_y); sign(F_f) = sign(v_s); torque = -F_f R."""
+    e, ed, om, vst = _random_states(5000, 3)
+    st = contact_forces(e, ed, om, vst, LAW, CP)
+    n, t = st.normal, st.tangent
+    # frictionless: force antiparallel to n
+    st0 = contact_forces(e, ed, om, vst, LAW, CP, friction=False)
+    f0 = st0.shaft_force_n
+    assert np.allclose(f0[:, 0] * n[:, 1] - f0[:, 1] * n[:, 0], 0.0, atol=1e-9)
+    assert np.allclose(np.einsum("ij,ij->i", f0, n), -st0.normal_force_n, rtol=1e-12, atol=1e-9)
+    # tangent
+    assert np.allclose(t, np.stack([-n[:, 1], n[:, 0]], axis=-1))
+    # friction component along -t, magnitude mu F_n, sign of the sliding speed
+    ff = -np.einsum("ij,ij->i", st.shaft_force_n, t)
+    assert np.allclose(ff, st.friction_force_n, rtol=1e-12, atol=1e-9)
+    on = st.normal_force_n > 1.0
+    assert np.all(np.sign(st.friction_force_n[on]) == np.sign(st.sliding_speed_m_s[on]))
+    v = st.sliding_speed_m_s
+    expect = (LAW.mu0 + LAW.slope * np.abs(v)) * np.tanh(v / CP.v_reg_m_s) * st.normal_force_n
+    assert np.allclose(st.friction_force_n, expect, rtol=1e-12, atol=1e-9)
+    assert np.allclose(st.shaft_torque_n_m, -st.friction_force_n * CP.radius_m, rtol=1e-12)
+
+
+def test_sliding_speed_definition():
+    """v_s = Omega R + e_dot . t - v_stave, e.g. journal at the bottom: t = +y."""
+    st = contact_forces([[0.0, -3e-4]], [[0.1, 0.05]], 9.0, 0.2, LAW, CP)
+    assert st.tangent[0].tolist() == [1.0, 0.0]
+    assert st.sliding_speed_m_s[0] == pytest.approx(9.0 * 0.0925 + 0.1 - 0.2, rel=1e-12)
+    # a journal at the bottom pushed down: upward normal force on the shaft
+    assert st.shaft_force_n[0, 1] > 0.0
+
+
+def test_contact_law_params_from_multibody_params():
+    """k_seg = liner stiffness * segment length, c_seg = ratio * k_seg, R = D/2."""
+    p = MultibodyParams()
+    cp = contact_law_params(p)
+    assert cp.stiffness_n_m == pytest.approx(5e8 * 0.608 / 6, rel=1e-12)
+    assert cp.damping_n_s_m == pytest.approx(1e-4 * cp.stiffness_n_m, rel=1e-12)
+    assert cp.radius_m == pytest.approx(0.0925)
+    with pytest.raises(ParameterError, match="clearance_m"):
+        ContactLawParams(clearance_m=-1.0, stiffness_n_m=1.0)
+
+
+# ----------------------------------------------------------------------------- kernels
+def _evaluator(seed=0):
+    """Three Rxyz nodes carrying six segments (like the default bearing on 20 shaft segments)."""
+    p = MultibodyParams()
+    xs = np.array(p.segment_centres_m())
+    x_nodes = np.array([4.375, 4.625, 4.875])
+    seg_node = np.array([0, 0, 1, 1, 1, 2])
+    offs = np.zeros((6, 3))
+    offs[:, 0] = xs - x_nodes[seg_node]
+    ref = np.zeros((3, 6))
+    ref[:, 0] = x_nodes
+    bore = np.array([[1e-5, -2e-5]] * 6)
+    ev = _BearingEvaluator("rxyz", 6, 3, 6, ref, seg_node, offs, np.arange(6), bore, CP, LAW, True)
+    rng = np.random.default_rng(seed)
+    q = np.zeros(ev.n)
+    qt = np.zeros(ev.n)
+    for j in range(3):
+        q[6 * j + 1] = 2e-5 * rng.standard_normal()
+        q[6 * j + 2] = -3.4e-4 + 2e-5 * j
+        q[6 * j + 3] = 1.3 + 0.01 * j
+        q[6 * j + 4] = 1e-4 * rng.standard_normal()
+        q[6 * j + 5] = 1e-4 * rng.standard_normal()
+        qt[6 * j + 1: 6 * j + 3] = 1e-3 * rng.standard_normal(2)
+        qt[6 * j + 3] = 9.1
+        qt[6 * j + 4: 6 * j + 6] = 1e-3 * rng.standard_normal(2)
+    qt[18:] = 0.84 + 0.05 * rng.standard_normal(6)
+    return ev, q, qt
+
+
+def test_node_kinematics_rxyz_matches_rotation_product():
+    """R = Rx Ry Rz and omega = G theta_dot of Tait-Bryan xyz angles (closed form, numerical derivative of R)."""
+    th = np.array([0.7, -0.2, 0.3])
+    tht = np.array([9.0, 0.5, -0.4])
+    q = np.concatenate([[0, 0, 0], th])
+    qt = np.concatenate([[0, 0, 0], tht])
+    R, om, _ = node_kinematics("rxyz", q, qt)
+
+    def rot(a):
+        cx, sx, cy, sy, cz, sz = np.cos(a[0]), np.sin(a[0]), np.cos(a[1]), np.sin(a[1]), np.cos(a[2]), np.sin(a[2])
+        Rx = np.array([[1, 0, 0], [0, cx, -sx], [0, sx, cx]])
+        Ry = np.array([[cy, 0, sy], [0, 1, 0], [-sy, 0, cy]])
+        Rz = np.array([[cz, -sz, 0], [sz, cz, 0], [0, 0, 1]])
+        return Rx @ Ry @ Rz
+
+    assert np.allclose(R, rot(th), atol=1e-14)
+    h = 1e-7
+    Rd = (rot(th + h * tht) - rot(th - h * tht)) / (2 * h)
+    W = Rd @ rot(th).T
+    assert np.allclose(om, [W[2, 1], W[0, 2], W[1, 0]], atol=1e-6)
+
+
+def test_kernel_force_matches_vectorised_law():
+    """The per-step kernel gives the same segment forces as contact_forces (to 1e-9 relative)."""
+    ev, q, qt = _evaluator(4)
+    Q = ev.force(q, qt)
+    st = ev.state(q, qt)
+    assert st.normal_force_n.min() > 0.0
+    assert Q[1:18:6].sum() == pytest.approx(st.shaft_force_n[:, 0].sum(), rel=1e-9)
+    assert Q[2:18:6].sum() == pytest.approx(st.shaft_force_n[:, 1].sum(), rel=1e-9)
+    assert np.allclose(Q[18:], st.friction_force_n, rtol=1e-9)
+    # spin torque: -F_f R plus the moments of the lateral forces about the node axes (small)
+    assert Q[3:18:6].sum() == pytest.approx(st.shaft_torque_n_m.sum(), rel=2e-2)
+
+
+def test_kernel_jacobian_matches_finite_differences():
+    """Analytic Jacobian vs central differences of the kernel force: the law terms are exact; the
+    omitted geometric terms (lever-arm rotation x force) are below 1e-3 of the largest entry."""
+    ev, q, qt = _evaluator(5)
+    for f_q, f_v, h in ((1.0, 0.0, 1e-10), (0.0, 1.0, 1e-7)):
+        J = ev.jacobian(q, qt, f_q, f_v)
+        Jn = np.zeros_like(J)
+        for k in range(ev.n):
+            dq = np.zeros(ev.n)
+            dq[k] = h
+            if f_q:
+                Jn[:, k] = -(ev.force(q + dq, qt) - ev.force(q - dq, qt)) / (2 * h)
+            else:
+                Jn[:, k] = -(ev.force(q, qt + dq) - ev.force(q, qt - dq)) / (2 * h)
+        assert np.abs(J - Jn).max() < 1e-3 * np.abs(Jn).max()

@@ -1,0 +1,205 @@
+"""Exudyn runs of the shaft in the stern bearing: statics, friction torque, stave stability, convergence."""
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+import pytest
+
+from rotorbearing.friction.base import FrictionLaw
+from rotorbearing.multibody.params import LoadCase, MultibodyParams, OperatingParams, StaveParams
+from rotorbearing.multibody.shaft import GRAVITY_M_S2
+
+pytestmark = pytest.mark.exudyn
+
+ZERO = LoadCase(name="zero-load", bearing_pressure_pa=0.0)
+LOADED = LoadCase(name="0.2mpa", bearing_pressure_pa=0.2e6)
+
+
+@dataclass(frozen=True)
+class LinearLaw(FrictionLaw):
+    """mu = mu0 + slope * v (test stand-in: constant for slope = 0)."""
+
+    mu0: float = 0.15
+    slope: float = 0.0
+    name: str = "linear-test"
+
+    def mu(self, v_m_s):
+        return self.mu0 + self.slope * np.asarray(v_m_s, dtype=float)
+
+    def dmu_dv(self, v_m_s):
+        return self.slope + 0.0 * np.asarray(v_m_s, dtype=float)
+
+
+def _params(load=ZERO, **op):
+    return MultibodyParams(load_case=load, operating=OperatingParams(**op))
+
+
+def _check_run(res):
+    """Every run: success, finite signals, no negative segment force."""
+    assert res.status == "success", res.message
+    for name, arr in res.signals.items():
+        assert np.all(np.isfinite(arr)), name
+    assert res["normal_force"].min() >= 0.0
+
+
+@pytest.mark.parametrize("load", [ZERO, LOADED], ids=["zero-load", "0.2mpa"])
+def test_static_reactions_add_up_to_weight_plus_load(load):
+    """Stern + forward reactions = 1055 kg * 9.81 + p D L (0 or 22.5 kN) within 0.5 %; the moment
+    balance about the forward support (lever rule of the shaft as a rigid body, exact in statics for
+    small deflections) holds within 0.5 % with the stern reaction at the centroid of the segment
+    forces; and that centroid lies inside the bearing, which bounds the stern share between the
+    lever-rule values for a reaction at the aft and at the forward end of the bearing."""
+    from rotorbearing.multibody.static import solve_static
+
+    p = _params(load)
+    r = solve_static(p)
+    assert r.converged
+    weight = p.shaft.mass_kg * GRAVITY_M_S2
+    assert p.shaft.mass_kg == pytest.approx(1055.0, rel=1e-3)
+    applied = weight + p.extra_load_n
+    total = r.stern_bearing_force_yz_n[1] + r.forward_bearing_force_n[1]
+    assert total == pytest.approx(applied, rel=5e-3)
+    assert r.stern_bearing_force_n == pytest.approx(r.stern_bearing_force_yz_n[1], rel=1e-6)  # all vertical
+    xf = p.forward_support.position_m
+    x_c = np.sum(r.segment_forces_n * r.segment_x_m) / r.segment_forces_n.sum()
+    moment_load = weight * (0.5 * p.shaft.length_m - xf) + p.extra_load_n * (p.bearing_centre_m - xf)
+    assert r.stern_bearing_force_n == pytest.approx(moment_load / (x_c - xf), rel=5e-3)
+    b0 = p.bearing_aft_end_m - p.stern_bearing.length_m
+    assert b0 <= x_c <= p.bearing_aft_end_m
+    assert moment_load / (p.bearing_aft_end_m - xf) <= r.stern_bearing_force_n <= moment_load / (b0 - xf)
+    # rigid-shaft lever rule with the reaction at mid-bearing: within 6 % (the centroid shift)
+    assert r.stern_bearing_force_n == pytest.approx(moment_load / (p.bearing_centre_m - xf), rel=0.06)
+    assert r.relative_residual < 1e-6
+    assert r.segment_forces_n.min() >= 0.0
+    assert r.eccentricity_m.max() > p.stern_bearing.clearance_m  # the journal rests in the liner
+
+
+def test_steady_sliding_friction_torque_with_held_staves():
+    """Staves held, constant mu = 0.15: the mean drive torque equals sum mu F_n R (the friction torque
+    from the recorded contact state) within 1 %, and that equals mu R times the total normal force
+    (tanh(v_s/v_reg) = 1 at 0.84 m/s). The shaft damping is raised to 1e-3 s so that the torsional
+    oscillation excited by the ramp has decayed in the recorded window."""
+    from rotorbearing.multibody.simulate import simulate_multibody
+
+    p = _params(LOADED, ramp_s=0.02, settle_s=0.08, record_s=0.04)
+    law = LinearLaw(mu0=0.15)
+    res = simulate_multibody(p, law=law, build_options=dict(hold_staves=True,
+                                                            shaft_options=dict(shaft_damping_s=1e-3)))
+    _check_run(res)
+    assert np.abs(res["stave_x"]).max() < 1e-12
+    tf = res["friction_torque"]
+    expect = 0.15 * p.shaft.radius_m * res["normal_force_total"]
+    assert np.allclose(tf, expect, rtol=1e-6)
+    assert res["drive_torque"].mean() == pytest.approx(tf.mean(), rel=1e-2)
+    v = res["sliding_speed"]
+    assert v.mean() == pytest.approx(87.0 * np.pi * 0.185 / 60.0, rel=1e-2)
+
+
+def _stave_params(load, zeta, law, t_end):
+    p = _params(load, ramp_s=0.0, settle_s=0.0, record_s=t_end)
+    return dataclasses.replace(p, stave=StaveParams(damping_ratio=zeta)), law
+
+
+def _band(x, fs, lo=1000.0, hi=1700.0):
+    from scipy.signal import butter, sosfiltfilt
+
+    return sosfiltfilt(butter(4, [lo, hi], btype="band", fs=fs, output="sos"), x)
+
+
+def test_stave_vibration_decays_with_constant_mu():
+    """Constant mu (zero slope) and stave damping ratio 0.02: the stave oscillation excited when the
+    friction force steps onto the unloaded staves at t = 0 decays like exp(-zeta omega_n t)
+    (omega_n = 2 pi 1350 Hz: 170 1/s, a factor 0.03 over 20 ms). Checked on the 1.0-1.7 kHz band:
+    the RMS in 22-30 ms is below 10 % of that in 2-10 ms, and the fitted decay rate is within
+    25 % of zeta omega_n (the residual friction damping F_n mu' is zero for a constant mu)."""
+    from rotorbearing.multibody.simulate import simulate_multibody
+
+    p, law = _stave_params(ZERO, 0.02, LinearLaw(mu0=0.15), 0.03)
+    res = simulate_multibody(p, law=law, preload=False)
+    _check_run(res)
+    t = res.t
+    xb = _band(res["stave_x"][:, 0], p.operating.sample_rate_hz)
+    rms = lambda a, b: np.sqrt(np.mean(xb[(t >= a) & (t < b)] ** 2))  # noqa: E731
+    assert rms(0.022, 0.03) < 0.1 * rms(0.002, 0.01)
+    rate = np.log(rms(0.002, 0.006) / rms(0.014, 0.018)) / 0.012
+    assert rate == pytest.approx(0.02 * 2 * np.pi * 1350.0, rel=0.25)
+
+
+def test_stave_vibration_grows_at_natural_frequency_with_negative_slope():
+    """mu = 0.3 - 0.02 v [v in m/s], stave damping ratio 0.001, zero load (segment 0 carries
+    F_n = 3.78 kN): the linearised stave damping c - F_n |dmu/dv| = 4.2 - 75.6 N s/m is negative,
+    so the stave vibration grows at sigma = 71.3 / (2 * 0.25 kg) = 143 1/s (measured on the
+    1.0-1.7 kHz band between 2-6 ms and 34-38 ms; within 20 %: F_n varies by +-10 % with the
+    lateral shaft motion) at the stave natural frequency 1350 Hz (spectral peak of the raw signal
+    above 500 Hz, last 20 ms, within 5 %)."""
+    from rotorbearing.multibody.simulate import simulate_multibody
+
+    p, law = _stave_params(ZERO, 0.001, LinearLaw(mu0=0.3, slope=-0.02), 0.04)
+    res = simulate_multibody(p, law=law)
+    _check_run(res)
+    t = res.t
+    x = res["stave_x"][:, 0]
+    xb = _band(x, p.operating.sample_rate_hz)
+    rms = lambda a, b: np.sqrt(np.mean(xb[(t >= a) & (t < b)] ** 2))  # noqa: E731
+    fn0 = res.info["static"]["segment_forces_n"][0]
+    sigma = (fn0 * 0.02 - p.stave.damping_n_s_m) / (2.0 * p.stave.mass_kg)
+    rate = np.log(rms(0.034, 0.038) / rms(0.002, 0.006)) / 0.032
+    assert rate == pytest.approx(sigma, rel=0.2)
+    sel = t >= 0.02
+    xs = x[sel] - np.polyval(np.polyfit(t[sel], x[sel], 1), t[sel])
+    n = 16 * len(xs)
+    spec = np.abs(np.fft.rfft(xs * np.hanning(len(xs)), n))
+    f = np.fft.rfftfreq(n, 1.0 / p.operating.sample_rate_hz)
+    above = f > 500.0
+    f_peak = f[above][np.argmax(spec[above])]
+    assert f_peak == pytest.approx(p.stave.natural_frequency_hz, rel=0.05)
+
+
+def test_step_size_convergence_of_mean_stern_force():
+    """Default model (best-fit law, stick-slip at 87 rpm, zero load): the mean stern-bearing force over
+    the recorded window changes by less than 0.5 % between steps of 2e-5 and 1e-5 s (it is dominated
+    by the static share of the weight, 5.46 kN; the dynamic part is resolved to a few percent)."""
+    from rotorbearing.multibody.simulate import simulate_multibody
+
+    means = []
+    for step in (2e-5, 1e-5):
+        p = _params(ZERO, ramp_s=0.01, settle_s=0.005, record_s=0.01)
+        p = dataclasses.replace(p, solver=dataclasses.replace(p.solver, step_s=step))
+        res = simulate_multibody(p)
+        _check_run(res)
+        means.append(res["normal_force_total"].mean())
+    assert means[1] == pytest.approx(means[0], rel=5e-3)
+
+
+@pytest.mark.parametrize("load", [ZERO, LOADED], ids=["zero-load", "0.2mpa"])
+def test_short_run_at_87_rpm(load):
+    """A short run of each load case at 87 rpm with the default law ends with status success, finite
+    signals of the documented shapes and units, and non-negative segment forces."""
+    from rotorbearing.multibody.simulate import SIGNAL_UNITS, simulate_multibody
+
+    p = _params(load, ramp_s=0.01, settle_s=0.005, record_s=0.01)
+    res = simulate_multibody(p)
+    _check_run(res)
+    n = len(res.t)
+    assert n == pytest.approx(0.01 * p.operating.sample_rate_hz + 1, abs=1)
+    for name in ("journal_y", "journal_z", "normal_force", "sliding_speed", "friction_force", "stave_a"):
+        assert res[name].shape == (n, 6)
+    assert res["forward_bearing_force"].shape == (n, 2)
+    assert set(res.units) == set(SIGNAL_UNITS) == set(res.signals)
+    assert res.info["seconds_per_simulated_second"] > 0.0
+    # the mean vertical reactions carry the weight (+ load) within 5 % in a short dynamic window
+    applied = p.shaft.mass_kg * GRAVITY_M_S2 + p.extra_load_n
+    lift = res["forward_bearing_force"][:, 1].mean() + (res["normal_force"] * -res["journal_z"]
+                                                        / res["eccentricity"]).sum(axis=1).mean()
+    assert lift == pytest.approx(applied, rel=0.05)
+
+
+def test_failing_run_returns_result_not_exception():
+    """A run stopped by its wall-time limit returns status "failed" with t_fail, no exception."""
+    from rotorbearing.multibody.simulate import simulate_multibody
+
+    p = _params(ZERO, ramp_s=0.01, settle_s=0.0, record_s=0.01)
+    res = simulate_multibody(p, max_wall_s=0.0)
+    assert res.status == "failed"
+    assert res.t_fail is not None and res.t_fail < 0.01
