@@ -1,0 +1,339 @@
+"""One case of the load comparison: a multibody run, its constant-friction reference, reduced replays.
+
+A case is a pure function of its record ``{"case_id", "load_case", "speed_rpm",
+"preset"}`` (see :func:`campaign_records`). It
+
+1. runs the Exudyn model (:func:`rotorbearing.multibody.simulate.simulate_multibody`)
+   with the campaign's friction law, and again with a speed-independent friction
+   coefficient ``mu(Omega R)`` (the *reference*: the same loads and the same mean
+   friction, but no negative slope, so no friction-induced instability);
+2. computes the FIV metrics of the bearing vibration signal -- the sliding-direction
+   acceleration of the stave of the most loaded segment, which at the bottom of the
+   bore is the horizontal direction the paper measured -- the regime of that stave's
+   motion, and the emergent normal motion (the normal force of that segment and the
+   journal orbit at mid-bearing);
+3. replays the reduced model (paper eq 7 generalised) with the same stave and the same
+   friction law, driven by (a) the recorded normal force of that segment, (b) its best
+   fit ``mean + A sin(w t + phi)`` (the paper's assumption with A and w from the
+   recording), (c) its mean (constant normal force);
+4. saves the few signals the figures need into ``case_dir/signals.npz`` and returns a
+   JSON-able summary.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from rotorbearing._validation import ParameterError, check_choice
+from rotorbearing.analysis.chaos01 import zero_one_test
+from rotorbearing.analysis.classify import classify_regime
+from rotorbearing.analysis.fiv import FIVSettings, band_metrics, fiv_present, normal_force_metrics
+from rotorbearing.analysis.spectrum import amplitude_spectrum, dominant_frequencies
+from rotorbearing.io import save_npz
+from rotorbearing.units import rpm_to_rad_s
+
+__all__ = [
+    "SPEEDS_RPM",
+    "LOAD_CASES",
+    "PRESETS",
+    "campaign_params",
+    "campaign_records",
+    "load_comparison_case",
+    "stave_regime",
+    "replay_reduced",
+]
+
+#: The paper's negative-slope speed points (Table 1, section 2.3) [rpm].
+SPEEDS_RPM = (22.0, 27.0, 33.0, 43.0, 54.0, 87.0, 141.0)
+
+#: Load cases: name -> specific bearing pressure [Pa] (models/load_cases/).
+LOAD_CASES = {"zero-load": 0.0, "0.2mpa": 0.2e6}
+
+#: Presets: parameter overrides (nested tables of MultibodyParams) and replay settings.
+PRESETS = {
+    "quick": {
+        "params": {
+            "shaft": {"n_elements": 10},
+            "stern_bearing": {"n_segments": 4},
+            "operating": {"ramp_s": 0.02, "settle_s": 0.02, "record_s": 0.05, "sample_rate_hz": 20000.0},
+        },
+        "replay_rtol": 1e-6,
+    },
+    "default": {
+        "params": {
+            "operating": {"ramp_s": 0.05, "settle_s": 0.05, "record_s": 0.2, "sample_rate_hz": 20000.0},
+        },
+        "replay_rtol": 1e-6,
+    },
+}
+
+
+def campaign_params(load_case, speed_rpm, preset="default", overrides=None):
+    """MultibodyParams of one case (pure).
+
+    Parameters
+    ----------
+    load_case : {"zero-load", "0.2mpa"}
+    speed_rpm : float
+        Shaft speed [rpm].
+    preset : {"quick", "default"}
+    overrides : dict or None
+        Further nested parameter tables (e.g. ``{"stave": {"damping_ratio": 0.05}}``).
+    """
+    from rotorbearing.multibody.params import LoadCase, MultibodyParams, multibody_params_from_dict
+
+    check_choice("load_case", load_case, tuple(LOAD_CASES))
+    check_choice("preset", preset, tuple(PRESETS))
+    base = MultibodyParams(load_case=LoadCase(name=load_case, bearing_pressure_pa=LOAD_CASES[load_case]))
+    table = {k: dict(v) for k, v in PRESETS[preset]["params"].items()}
+    table.setdefault("operating", {})["speed_rpm"] = float(speed_rpm)
+    for name, sub in (overrides or {}).items():
+        if isinstance(sub, dict):
+            table.setdefault(name, {}).update(sub)
+        else:
+            table[name] = sub
+    return multibody_params_from_dict(table, where=f"campaign case {load_case} {speed_rpm} rpm", base=base)
+
+
+def campaign_records(preset="default", speeds_rpm=SPEEDS_RPM, load_cases=tuple(LOAD_CASES), overrides=None):
+    """Parameter records of the campaign, validated before anything runs."""
+    records = []
+    for lc in load_cases:
+        for n in speeds_rpm:
+            campaign_params(lc, n, preset, overrides)  # raises on bad input, naming the entry
+            rec = {"case_id": f"{lc}_{n:g}rpm", "load_case": lc, "speed_rpm": float(n), "preset": preset}
+            if overrides:
+                rec["overrides"] = overrides
+            records.append(rec)
+    if not records:
+        raise ParameterError("the campaign has no cases: give at least one speed and one load case")
+    return records
+
+
+def _constant_law(law, v_m_s):
+    from rotorbearing.friction.laws import Quadratic
+
+    return Quadratic(c0=float(law.mu(v_m_s)), c1=0.0, c2=0.0, variable="m_s", name="constant_reference")
+
+
+def _peak_points(t, x, aux):
+    """Maxima of ``x`` (downward zero crossings of its derivative): times, (x, aux) points."""
+    from rotorbearing.analysis.poincare import section_crossings
+
+    v = np.gradient(x, t)
+    tc, states = section_crossings(t, np.c_[v, x, aux], index=0, value=0.0, direction=-1)
+    return np.asarray(tc), np.asarray(states)[:, 1:] if len(tc) else np.empty((0, 2))
+
+
+def stave_regime(t, x, aux):
+    """Regime of a stave displacement record (autonomous section: the displacement maxima).
+
+    The section points are ``(x, aux)`` at each maximum of ``x`` (``aux`` is the
+    segment's normal force, so a normal-force modulation shows as a curve); the largest
+    Lyapunov exponent is Rosenstein's estimate from ``x`` and the 0-1 test runs on the
+    sequence of maxima.
+
+    Returns
+    -------
+    dict
+        ``regime``, ``period``, ``reasons`` and the evidence numbers.
+    """
+    from rotorbearing.analysis.lyapunov import largest_lyapunov_series
+
+    t = np.asarray(t, dtype=float)
+    x = np.asarray(x, dtype=float)
+    tc, pts = _peak_points(t, x, np.asarray(aux, dtype=float))
+    lam = None
+    k01 = None
+    if len(tc) >= 30:  # the 0-1 test needs at least 30 samples
+        k01 = float(zero_one_test(pts[:, 0]))
+        try:
+            lam = float(largest_lyapunov_series(x, float(t[1] - t[0]))[0])
+        except Exception:  # noqa: BLE001 - too short or degenerate record: no exponent
+            lam = None
+    # scale the aux column to the x column so the geometry tests see both
+    P = pts.copy()
+    if len(P):
+        for j in range(P.shape[1]):
+            span = np.ptp(P[:, j])
+            P[:, j] = (P[:, j] - P[:, j].mean()) / (span if span > 0 else 1.0)
+    res = classify_regime(points=P if len(P) else None, t=t, x=x, lyapunov=lam, k01=k01,
+                          section_times=tc if len(tc) >= 2 else None)
+    ev = {k: v for k, v in res.evidence.items() if k in ("lyapunov", "lyapunov_per_time_scale", "k01",
+                                                          "n_points", "time_scale_s")}
+    return {"regime": res.regime, "period": res.period, "reasons": list(res.reasons), **ev}
+
+
+def _amplitude(x):
+    """Half the peak-to-peak of the second half of a record [unit of x]."""
+    x = np.asarray(x, dtype=float)
+    return 0.5 * float(np.ptp(x[x.size // 2:])) if x.size else float("nan")
+
+
+def _dominant_hz(t, x):
+    f, a = amplitude_spectrum(t, x, detrend="constant")
+    peaks = dominant_frequencies(f, a, n=1, fmin=f[1])
+    return float(peaks[0][0]) if peaks else float("nan")
+
+
+def replay_reduced(t, normal_n, x0, params, law, *, rtol=1e-6, settings=None, reference_band_peak=None):
+    """The reduced model driven three ways by a recorded normal force (issue 4, section 4).
+
+    Parameters
+    ----------
+    t : ndarray
+        Uniform times of the recorded window [s].
+    normal_n : ndarray
+        Recorded normal force of the segment [N].
+    x0 : (float, float)
+        Stave displacement [m] and velocity [m/s] at ``t[0]``.
+    params : MultibodyParams
+        Supplies the stave (m, k, c), the speed and the friction regularisation.
+    law : FrictionLaw
+    rtol : float
+        Relative tolerance of the (DOP853) replays.
+    reference_band_peak : float or None
+        Band peak of the multibody constant-friction reference, for the presence rule.
+
+    Returns
+    -------
+    dict
+        For each of ``"recorded"``, ``"sine_fit"``, ``"constant"``: stave amplitude [m],
+        dominant frequency [Hz], band peak [m/s^2], FIV presence, regime, status; and the
+        sine fit used.
+    """
+    from rotorbearing.reduced.model import build_reduced
+    from rotorbearing.reduced.normal_force import ConstantNormal, SampledNormal, SineNormal
+    from rotorbearing.reduced.params import OscillatorParams, SolverSettings
+    from rotorbearing.reduced.solve import simulate_reduced
+
+    fiv_settings = FIVSettings() if settings is None else settings
+    st = params.stave
+    osc = OscillatorParams(mass_kg=st.mass_kg, stiffness_n_m=st.stiffness_n_m, damping_n_s_m=st.damping_n_s_m)
+    v = float(rpm_to_rad_s(params.operating.speed_rpm)) * params.shaft.radius_m
+    tt = np.asarray(t, dtype=float) - float(t[0])
+    nf = normal_force_metrics(tt, normal_n)
+    fit = nf["sine_fit"]
+    drives = {
+        "recorded": SampledNormal(tt, np.asarray(normal_n, dtype=float), interpolation="cubic", unilateral=True),
+        "sine_fit": SineNormal(fit["mean"], fit["amplitude"], max(fit["omega_rad_s"], 1e-9), fit["phase_rad"],
+                               unilateral=True),
+        "constant": ConstantNormal(max(nf["mean_n"], 0.0)),
+    }
+    out = {"sine_fit": fit, "speed_m_s": v}
+    for name, normal in drives.items():
+        system = build_reduced(osc, law, normal, v, v_reg_m_s=params.solver.friction_v_reg_m_s)
+        ss = SolverSettings(t_end_s=float(tt[-1]), method="reference", rtol=rtol, atol=1e-12,
+                            n_samples=tt.size, max_wall_time_s=120.0)
+        res = simulate_reduced(system, x0, ss)
+        entry = {"status": res.status, "message": res.message}
+        if res.t.size > 8:
+            x, xd = res["x"], res["xdot"]
+            acc = (res["normal_force"] * res["mu"] - osc.damping_n_s_m * xd - osc.stiffness_n_m * x) / osc.mass_kg
+            bm = band_metrics(res.t, acc, fiv_settings)
+            entry.update(
+                amplitude_m=_amplitude(x),
+                dominant_hz=_dominant_hz(res.t, x),
+                band_peak=bm["band_peak"],
+                band_peak_hz=bm["band_peak_hz"],
+                regime=stave_regime(res.t, x, res["normal_force"])["regime"],
+            )
+            if reference_band_peak is not None:
+                entry["fiv_present"] = fiv_present(bm["band_peak"], reference_band_peak, fiv_settings)[0]
+        out[name] = entry
+    return out
+
+
+def _most_loaded(result):
+    return int(np.argmax(np.mean(result["normal_force"], axis=0)))
+
+
+def load_comparison_case(record, case_dir):
+    """Run one case of the campaign (see the module docstring) and return its summary."""
+    from rotorbearing.multibody.build import resolve_friction_law
+    from rotorbearing.multibody.simulate import simulate_multibody
+
+    preset = record.get("preset", "default")
+    params = campaign_params(record["load_case"], record["speed_rpm"], preset, record.get("overrides"))
+    fiv_settings = FIVSettings()
+    law = resolve_friction_law(params.friction_law)
+    v = float(rpm_to_rad_s(params.operating.speed_rpm)) * params.shaft.radius_m
+    res = simulate_multibody(params, law=law)
+    ref = simulate_multibody(params, law=_constant_law(law, v))
+    summary = {
+        "load_case": record["load_case"],
+        "speed_rpm": float(record["speed_rpm"]),
+        "surface_speed_m_s": v,
+        "preset": preset,
+        "friction_law": law.name,
+        "status": res.status,
+        "message": res.message,
+        "reference_status": ref.status,
+        "static_stern_bearing_force_n": res.info.get("static", {}).get("stern_bearing_force_n"),
+        "static_segment_forces_n": res.info.get("static", {}).get("segment_forces_n"),
+        "seconds_per_simulated_second": res.info.get("seconds_per_simulated_second"),
+        "stave_natural_frequency_hz": params.stave.natural_frequency_hz,
+        "band_hz": [fiv_settings.band_lo_hz, fiv_settings.band_hi_hz],
+    }
+    if not (res.success and ref.success and res.t.size > 16 and ref.t.size > 16):
+        summary["fiv_present"] = None
+        return summary
+    t = res.t
+    j = _most_loaded(res)
+    sig = res["stave_a"][:, j] if res["stave_a"].shape[1] > 1 else res["stave_a"][:, 0]
+    sig_ref = ref["stave_a"][:, j] if ref["stave_a"].shape[1] > 1 else ref["stave_a"][:, 0]
+    bm = band_metrics(t, sig, fiv_settings)
+    bm_ref = band_metrics(ref.t, sig_ref, fiv_settings)
+    present, rule = fiv_present(bm["band_peak"], bm_ref["band_peak"], fiv_settings)
+    stave_col = j if res["stave_x"].shape[1] > 1 else 0
+    x_st = res["stave_x"][:, stave_col]
+    n_seg = res["normal_force"][:, j]
+    nf_total = normal_force_metrics(t, res["normal_force_total"])
+    nf_seg = normal_force_metrics(t, n_seg)
+    orbit_y, orbit_z = res["journal_y_mid"], res["journal_z_mid"]
+    replay = replay_reduced(t, n_seg, (float(x_st[0]), float(res["stave_v"][0, stave_col])), params, law,
+                            rtol=PRESETS[preset]["replay_rtol"], settings=fiv_settings,
+                            reference_band_peak=bm_ref["band_peak"])
+    slope = float(law.dmu_dv(v))
+    summary.update(
+        segment_index=j,
+        friction_slope_s_m=slope,
+        stave_damping_n_s_m=params.stave.damping_n_s_m,
+        linear_damping_n_s_m=params.stave.damping_n_s_m + nf_seg["mean_n"] * slope,
+        band_peak=bm["band_peak"],
+        band_peak_hz=bm["band_peak_hz"],
+        band_rms=bm["band_rms"],
+        lateral_rms=bm["lateral_rms"],
+        lateral_peaks=bm["lateral_peaks"],
+        reference_band_peak=bm_ref["band_peak"],
+        fiv_present=bool(present),
+        fiv_rule=rule,
+        stave_amplitude_m=_amplitude(x_st),
+        stave_dominant_hz=_dominant_hz(t, x_st),
+        regime=stave_regime(t, x_st, n_seg),
+        normal_force_total=nf_total,
+        normal_force_segment=nf_seg,
+        normal_force_min_segment_n=float(np.min(res["normal_force"])),
+        orbit_amplitude_y_m=0.5 * float(np.ptp(orbit_y)),
+        orbit_amplitude_z_m=0.5 * float(np.ptp(orbit_z)),
+        orbit_mean_eccentricity_m=float(np.mean(np.hypot(orbit_y, orbit_z))),
+        friction_torque_mean_n_m=float(np.mean(res["friction_torque"])),
+        drive_torque_mean_n_m=float(np.mean(res["drive_torque"])),
+        reduced=replay,
+    )
+    save_npz(
+        case_dir / "signals.npz",
+        t=t,
+        bearing_acceleration=sig,
+        reference_bearing_acceleration=sig_ref,
+        stave_x=x_st,
+        normal_force_segment=n_seg,
+        normal_force_total=res["normal_force_total"],
+        journal_y_mid=orbit_y,
+        journal_z_mid=orbit_z,
+    )
+    if not math.isfinite(summary["band_peak"]):
+        summary["fiv_present"] = None
+    return summary

@@ -1,0 +1,124 @@
+"""Figures of the load comparison, made from saved summaries and per-case signals.
+
+Every function takes ``ax=None`` (or creates its own figure) and returns the figure.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+import rotorbearing.plotting  # noqa: F401  (selects Agg before pyplot is imported)
+import matplotlib.pyplot as plt  # noqa: E402
+from rotorbearing.analysis.plot import plot_spectrum
+from rotorbearing.analysis.spectrum import amplitude_spectrum
+from rotorbearing.plotting import new_axes
+
+__all__ = ["plot_band_peak_vs_speed", "plot_case_spectrum", "plot_case_time_history", "plot_case_orbit",
+           "plot_reduced_comparison"]
+
+_STYLE = {"zero-load": dict(color="tab:blue", marker="o"), "0.2mpa": dict(color="tab:red", marker="s")}
+_LABEL = {"zero-load": "zero load (self weight)", "0.2mpa": "0.2 MPa"}
+
+
+def _by_load(rows):
+    out = {}
+    for r in rows:
+        out.setdefault(r["load_case"], []).append(r)
+    for v in out.values():
+        v.sort(key=lambda r: r["speed_rpm"])
+    return out
+
+
+def plot_band_peak_vs_speed(rows, ax=None):
+    """The paper's Fig 11 from the model: friction-band peak against speed, both load cases.
+
+    Filled markers: FIV present by the presence rule; open markers: absent. The
+    constant-friction reference peaks are drawn dashed.
+    """
+    fig, ax = new_axes(ax, figsize=(6.5, 4.2))
+    for lc, rs in _by_load(rows).items():
+        st = _STYLE.get(lc, dict(color="k", marker="^"))
+        ok = [r for r in rs if r.get("band_peak") is not None]
+        n = np.array([r["speed_rpm"] for r in ok])
+        peak = np.array([r["band_peak"] for r in ok])
+        ref = np.array([r["reference_band_peak"] for r in ok])
+        present = np.array([bool(r.get("fiv_present")) for r in ok])
+        ax.plot(n, peak, "-", color=st["color"], label=_LABEL.get(lc, lc))
+        ax.plot(n[present], peak[present], st["marker"], color=st["color"], ls="none")
+        ax.plot(n[~present], peak[~present], st["marker"], mfc="white", color=st["color"], ls="none")
+        ax.plot(n, ref, "--", color=st["color"], lw=0.8, label=f"{_LABEL.get(lc, lc)}, constant-mu reference")
+    ax.set_yscale("log")
+    ax.set_xlabel("shaft speed n [rpm]")
+    ax.set_ylabel("friction-band peak of bearing acceleration [m/s^2]")
+    ax.set_title("Friction-band (1.1-1.6 kHz) peak; filled = FIV present")
+    ax.legend(fontsize=7)
+    ax.grid(True, which="both", alpha=0.3)
+    return fig
+
+
+def plot_case_spectrum(data, title, band_hz=(1100.0, 1600.0), stave_hz=None, lateral_max_hz=800.0):
+    """Horizontal bearing-acceleration spectrum of one case (paper Figs 3 and 10)."""
+    f, a = amplitude_spectrum(data["t"], data["bearing_acceleration"])
+    fr, ar = amplitude_spectrum(data["t"], data["reference_bearing_acceleration"])
+    fig, ax = new_axes(None, figsize=(6.5, 3.8))
+    plot_spectrum(f, np.maximum(a, 1e-12), ax=ax, band=band_hz, ylabel="amplitude [m/s^2]", label="model")
+    ax.plot(fr, np.maximum(ar, 1e-12), color="0.6", lw=0.7, label="constant-mu reference")
+    if stave_hz is not None:
+        ax.axvline(stave_hz, color="k", ls=":", lw=1.0, label=f"stave natural frequency {stave_hz:g} Hz")
+    ax.axvline(lateral_max_hz, color="tab:green", ls="--", lw=0.8, label=f"lateral region < {lateral_max_hz:g} Hz")
+    ax.set_xlim(0, min(4000.0, f[-1]))
+    ax.set_title(title)
+    ax.legend(fontsize=7)
+    return fig
+
+
+def plot_case_time_history(data, title):
+    """Bearing acceleration against time (paper Fig 4) with the segment normal force."""
+    fig, axes = plt.subplots(2, 1, figsize=(6.5, 4.6), sharex=True)
+    t = data["t"]
+    axes[0].plot(t, data["bearing_acceleration"], lw=0.5)
+    axes[0].set_ylabel("bearing acceleration [m/s^2]")
+    axes[0].set_title(title)
+    axes[1].plot(t, data["normal_force_segment"] / 1e3, lw=0.7, label="most loaded segment")
+    axes[1].plot(t, data["normal_force_total"] / 1e3, lw=0.7, label="whole bearing")
+    axes[1].set_ylabel("normal force [kN]")
+    axes[1].set_xlabel("t [s]")
+    axes[1].legend(fontsize=7)
+    return fig
+
+
+def plot_case_orbit(data, title, clearance_m=None):
+    """Journal-centre orbit at mid-bearing (paper Fig 5), in micrometres."""
+    fig, ax = new_axes(None, figsize=(4.6, 4.4))
+    ax.plot(data["journal_y_mid"] * 1e6, data["journal_z_mid"] * 1e6, lw=0.6)
+    if clearance_m is not None:
+        th = np.linspace(0, 2 * np.pi, 200)
+        ax.plot(clearance_m * 1e6 * np.cos(th), clearance_m * 1e6 * np.sin(th), "k--", lw=0.6, label="clearance")
+        ax.legend(fontsize=7)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("horizontal y [um]")
+    ax.set_ylabel("vertical z [um]")
+    ax.set_title(title)
+    return fig
+
+
+def plot_reduced_comparison(rows):
+    """Stave amplitude against speed: multibody model and the three reduced-model replays."""
+    groups = _by_load(rows)
+    fig, axes = plt.subplots(1, len(groups), figsize=(5.2 * len(groups), 4.0), squeeze=False)
+    kinds = (("recorded", "reduced, recorded N(t)", "tab:orange", "s"),
+             ("sine_fit", "reduced, mean + A sin(wt)", "tab:green", "^"),
+             ("constant", "reduced, constant N", "tab:purple", "v"))
+    for ax, (lc, rs) in zip(axes[0], groups.items()):
+        ok = [r for r in rs if r.get("stave_amplitude_m") is not None]
+        n = [r["speed_rpm"] for r in ok]
+        ax.plot(n, [r["stave_amplitude_m"] * 1e6 for r in ok], "k-o", label="multibody")
+        for key, label, color, marker in kinds:
+            amp = [r.get("reduced", {}).get(key, {}).get("amplitude_m", np.nan) for r in ok]
+            ax.plot(n, np.asarray(amp, dtype=float) * 1e6, marker=marker, color=color, ls="--", label=label)
+        ax.set_xlabel("shaft speed n [rpm]")
+        ax.set_ylabel("stave amplitude [um]")
+        ax.set_title(_LABEL.get(lc, lc))
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7)
+    return fig

@@ -1,0 +1,269 @@
+"""Tables and the report of the load comparison, built from the case summaries (pure text)."""
+
+from __future__ import annotations
+
+import csv
+import io
+
+import numpy as np
+
+__all__ = ["SUMMARY_COLUMNS", "summary_rows", "summary_csv", "fiv_speed_ranges", "report_markdown"]
+
+#: Columns of summary.csv (units in the names).
+SUMMARY_COLUMNS = (
+    "load_case", "speed_rpm", "status", "band_peak_m_s2", "band_peak_hz", "reference_band_peak_m_s2",
+    "fiv_present", "regime", "lateral_rms_m_s2", "stave_amplitude_um", "stave_dominant_hz",
+    "normal_force_mean_n", "normal_force_std_n", "normal_force_dominant_hz", "segment_force_mean_n",
+    "segment_force_std_n", "segment_sine_fit_amplitude_n", "segment_sine_fit_hz", "segment_sine_fit_r2",
+    "static_stern_bearing_force_n", "orbit_amplitude_y_um", "orbit_amplitude_z_um", "linear_damping_n_s_m",
+    "reduced_recorded_amplitude_um", "reduced_sine_amplitude_um", "reduced_constant_amplitude_um",
+    "reduced_recorded_fiv", "reduced_sine_fiv", "reduced_constant_fiv", "seconds_per_simulated_second",
+)
+
+
+def _g(d, *keys, default=None):
+    for k in keys:
+        if not isinstance(d, dict) or k not in d:
+            return default
+        d = d[k]
+    return d
+
+
+def _um(x):
+    return None if x is None else 1e6 * float(x)
+
+
+def summary_rows(outcomes):
+    """Flatten case summaries (CaseOutcome list) into rows with :data:`SUMMARY_COLUMNS`."""
+    rows = []
+    for o in outcomes:
+        s = o.summary or {}
+        if not s:
+            rows.append({"load_case": o.case_id, "status": f"error: {str(o.error).splitlines()[0]}"})
+            continue
+        dom = _g(s, "normal_force_total", "dominant_hz") or []
+        rows.append({
+            "load_case": s["load_case"],
+            "speed_rpm": s["speed_rpm"],
+            "status": s["status"],
+            "band_peak_m_s2": s.get("band_peak"),
+            "band_peak_hz": s.get("band_peak_hz"),
+            "reference_band_peak_m_s2": s.get("reference_band_peak"),
+            "fiv_present": s.get("fiv_present"),
+            "regime": _g(s, "regime", "regime"),
+            "lateral_rms_m_s2": s.get("lateral_rms"),
+            "stave_amplitude_um": _um(s.get("stave_amplitude_m")),
+            "stave_dominant_hz": s.get("stave_dominant_hz"),
+            "normal_force_mean_n": _g(s, "normal_force_total", "mean_n"),
+            "normal_force_std_n": _g(s, "normal_force_total", "std_n"),
+            "normal_force_dominant_hz": dom[0][0] if dom else None,
+            "segment_force_mean_n": _g(s, "normal_force_segment", "mean_n"),
+            "segment_force_std_n": _g(s, "normal_force_segment", "std_n"),
+            "segment_sine_fit_amplitude_n": _g(s, "normal_force_segment", "sine_fit", "amplitude"),
+            "segment_sine_fit_hz": _g(s, "normal_force_segment", "sine_fit", "frequency_hz"),
+            "segment_sine_fit_r2": _g(s, "normal_force_segment", "sine_fit", "r2"),
+            "static_stern_bearing_force_n": s.get("static_stern_bearing_force_n"),
+            "orbit_amplitude_y_um": _um(s.get("orbit_amplitude_y_m")),
+            "orbit_amplitude_z_um": _um(s.get("orbit_amplitude_z_m")),
+            "linear_damping_n_s_m": s.get("linear_damping_n_s_m"),
+            "reduced_recorded_amplitude_um": _um(_g(s, "reduced", "recorded", "amplitude_m")),
+            "reduced_sine_amplitude_um": _um(_g(s, "reduced", "sine_fit", "amplitude_m")),
+            "reduced_constant_amplitude_um": _um(_g(s, "reduced", "constant", "amplitude_m")),
+            "reduced_recorded_fiv": _g(s, "reduced", "recorded", "fiv_present"),
+            "reduced_sine_fiv": _g(s, "reduced", "sine_fit", "fiv_present"),
+            "reduced_constant_fiv": _g(s, "reduced", "constant", "fiv_present"),
+            "seconds_per_simulated_second": s.get("seconds_per_simulated_second"),
+        })
+    rows.sort(key=lambda r: (str(r.get("load_case")), r.get("speed_rpm") or 0.0))
+    return rows
+
+
+def _fmt(v):
+    if v is None:
+        return ""
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, float):
+        return f"{v:.6g}"
+    return str(v)
+
+
+def summary_csv(rows):
+    """CSV text of the rows (every column of :data:`SUMMARY_COLUMNS`)."""
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(SUMMARY_COLUMNS)
+    for r in rows:
+        w.writerow([_fmt(r.get(c)) for c in SUMMARY_COLUMNS])
+    return buf.getvalue()
+
+
+def fiv_speed_ranges(rows):
+    """Load case -> sorted speeds [rpm] at which FIV is present."""
+    out = {}
+    for r in rows:
+        out.setdefault(r["load_case"], [])
+        if r.get("fiv_present"):
+            out[r["load_case"]].append(r["speed_rpm"])
+    return {k: sorted(v) for k, v in out.items()}
+
+
+def _table(rows, cols, headers):
+    lines = ["| " + " | ".join(headers) + " |", "|" + "---|" * len(headers)]
+    for r in rows:
+        lines.append("| " + " | ".join(_fmt(r.get(c)) if not isinstance(r.get(c), float)
+                                       else f"{r[c]:.4g}" for c in cols) + " |")
+    return "\n".join(lines)
+
+
+def _verdict_load(ranges):
+    z = set(ranges.get("zero-load", []))
+    p = set(ranges.get("0.2mpa", []))
+    if p < z:
+        return "holds", f"FIV at {sorted(z)} rpm without load but only at {sorted(p)} rpm under 0.2 MPa"
+    if p == z:
+        return "does not hold", f"FIV appears at the same speeds with and without load ({sorted(z)} rpm)"
+    if z < p:
+        return "does not hold (the opposite)", (
+            f"the load widens the range: FIV at {sorted(p)} rpm under 0.2 MPa but only at {sorted(z)} rpm without load")
+    return "does not hold", f"the ranges differ without one containing the other: zero load {sorted(z)}, 0.2 MPa {sorted(p)}"
+
+
+def _damping_note(rows):
+    """Compare the linearised stave damping c + N dmu/dv of the two load cases speed by speed."""
+    by = {}
+    for r in rows:
+        if r.get("linear_damping_n_s_m") is not None:
+            by.setdefault(r["speed_rpm"], {})[r["load_case"]] = r["linear_damping_n_s_m"]
+    pairs = [(n, d["zero-load"], d["0.2mpa"]) for n, d in sorted(by.items()) if {"zero-load", "0.2mpa"} <= set(d)]
+    if not pairs:
+        return ""
+    lower = sum(1 for _, z, p in pairs if p < z)
+    text = (f"The linearised stave damping c + N dmu/dv (cases table) is lower under load at {lower} of "
+            f"{len(pairs)} speeds. The friction force is the normal force times mu(v), so the negative slope "
+            "enters the damping multiplied by the normal force")
+    if lower == len(pairs):
+        return text + ": a larger load makes steady sliding less stable in this model."
+    return text + "; here the load redistributes the segment forces, so the effect is mixed."
+
+
+def _verdict_normal(diffs, n_same, max_rel, rows):
+    """Verdict on 'normal vibration makes FIV quasi-periodic/chaotic and harder to sustain'."""
+    rel_fluct = [r["segment_force_std_n"] / r["segment_force_mean_n"] for r in rows
+                 if r.get("segment_force_std_n") is not None and r.get("segment_force_mean_n")]
+    fl = (f"The emergent normal-force fluctuation of the most loaded segment is {100 * min(rel_fluct):.3g}-"
+          f"{100 * max(rel_fluct):.3g} % (RMS) of its mean. ") if rel_fluct else ""
+    base = (f"{fl}Replaying each stave with its recorded normal force (a) and with that force's mean (c) gives "
+            f"the same FIV verdict in {n_same} of {len(diffs)} cases, with stave amplitudes that differ by at most "
+            f"{100 * max_rel:.3g} %.")
+    if not diffs:
+        return "Verdict: not decided (no successful replays)."
+    if n_same == len(diffs) and max_rel < 0.2:
+        return ("Verdict: does not hold in this model. " + base + " The whirl-induced normal vibration that the "
+                "model produces modulates the friction vibration but neither suppresses it nor decides its regime.")
+    changed = [f"{d[0]} {d[1]:g} rpm" for d in diffs if d[3] != d[4]]
+    return ("Verdict: partly. " + base + (f" The fluctuating force changes the verdict at {', '.join(changed)}."
+                                          if changed else ""))
+
+
+def report_markdown(rows, *, setup, figures, timing, preset):
+    """The campaign report (markdown) with a claim-by-claim verdict computed from ``rows``.
+
+    Parameters
+    ----------
+    rows : list of dict
+        From :func:`summary_rows`.
+    setup : list of (str, str, str)
+        Parameter table: name, value, source or reasoning.
+    figures : dict
+        Figure key -> relative path.
+    timing : dict
+        Wall times of the campaign.
+    preset : str
+    """
+    ok = [r for r in rows if r.get("status") == "success"]
+    ranges = fiv_speed_ranges(ok)
+    v_load, why_load = _verdict_load(ranges)
+    # normal vibration: recorded N(t) against its mean, in the reduced replay
+    diffs = []
+    for r in ok:
+        a_rec, a_con = r.get("reduced_recorded_amplitude_um"), r.get("reduced_constant_amplitude_um")
+        if a_rec and a_con:
+            diffs.append((r["load_case"], r["speed_rpm"], a_rec / a_con - 1.0,
+                          r.get("reduced_recorded_fiv"), r.get("reduced_constant_fiv")))
+    n_same = sum(1 for d in diffs if d[3] == d[4])
+    max_rel = max((abs(d[2]) for d in diffs), default=float("nan"))
+    regimes = {}
+    for r in ok:
+        regimes.setdefault(r.get("regime"), []).append(f"{r['load_case']} {r['speed_rpm']:g}")
+    lines = [
+        "# Load comparison: zero load against 0.2 MPa, multibody model against the reduced model",
+        "",
+        f"Preset `{preset}`; {len(ok)} of {len(rows)} cases succeeded. Generated by "
+        "`rotorbearing run load-comparison`; every number below is computed from `summary.csv`.",
+        "",
+        "## Set-up",
+        "",
+        "| parameter | value | source or reasoning |",
+        "|---|---|---|",
+        *[f"| {a} | {b} | {c} |" for a, b, c in setup],
+        "",
+        "FIV rule: the friction-band (1.1-1.6 kHz) peak of the bearing acceleration (the sliding-direction "
+        "acceleration of the stave under the most loaded segment, horizontal at the bottom of the bore) is at "
+        "least 10x (20 dB) the peak of the same case run with a speed-independent friction coefficient mu(Omega R), "
+        "and at least 1 m/s^2.",
+        "",
+        "## The paper's Fig 11 from the model",
+        "",
+        f"![band peak against speed]({figures['fig11']})",
+        "",
+        "Speeds with FIV: " + "; ".join(f"{k}: {v if v else 'none'}" for k, v in sorted(ranges.items())) + ".",
+        "",
+        "## Cases",
+        "",
+        _table(ok, ("load_case", "speed_rpm", "band_peak_m_s2", "band_peak_hz", "reference_band_peak_m_s2",
+                    "fiv_present", "regime", "stave_amplitude_um", "stave_dominant_hz", "linear_damping_n_s_m"),
+               ("load", "n [rpm]", "band peak [m/s^2]", "at [Hz]", "reference peak [m/s^2]", "FIV", "regime",
+                "stave amplitude [um]", "stave dominant [Hz]", "c + N dmu/dv [N s/m]")),
+        "",
+        "`c + N dmu/dv` is the stave's linearised damping at the mean segment force: negative means steady "
+        "sliding is unstable (negative-slope friction outweighs the stave damping).",
+        "",
+        "## The emergent normal motion (what the paper prescribed as A sin(wt))",
+        "",
+        _table(ok, ("load_case", "speed_rpm", "normal_force_mean_n", "static_stern_bearing_force_n",
+                    "normal_force_std_n", "normal_force_dominant_hz", "segment_force_mean_n",
+                    "segment_sine_fit_amplitude_n", "segment_sine_fit_hz", "segment_sine_fit_r2",
+                    "orbit_amplitude_y_um", "orbit_amplitude_z_um"),
+               ("load", "n [rpm]", "mean N [N]", "static N [N]", "N fluctuation RMS [N]", "dominant [Hz]",
+                "segment mean [N]", "sine-fit A [N]", "sine-fit f [Hz]", "sine-fit r2", "orbit y [um]",
+                "orbit z [um]")),
+        "",
+        "## Against the reduced model",
+        "",
+        f"![reduced against multibody]({figures['reduced']})",
+        "",
+        _table(ok, ("load_case", "speed_rpm", "stave_amplitude_um", "reduced_recorded_amplitude_um",
+                    "reduced_sine_amplitude_um", "reduced_constant_amplitude_um", "fiv_present",
+                    "reduced_recorded_fiv", "reduced_sine_fiv", "reduced_constant_fiv"),
+               ("load", "n [rpm]", "multibody [um]", "(a) recorded N [um]", "(b) sine fit [um]",
+                "(c) constant N [um]", "FIV multibody", "FIV (a)", "FIV (b)", "FIV (c)")),
+        "",
+        "## Verdicts on the paper's conclusions",
+        "",
+        "**1. \"The increase of load compresses the speed range where the friction-induced vibration occurs.\"**",
+        f"Verdict: {v_load}. In the model, {why_load}. " + _damping_note(ok),
+        "",
+        "**2. \"The normal vibration makes the friction-induced vibration quasi-periodic or chaotic and harder to "
+        "sustain.\"**",
+        _verdict_normal(diffs, n_same, max_rel, ok),
+        "",
+        "Regimes of the stave motion in the multibody model: "
+        + "; ".join(f"{k}: {', '.join(v)}" for k, v in regimes.items()) + ".",
+        "",
+        "## Timing",
+        "",
+        *[f"- {k}: {v}" for k, v in timing.items()],
+        "",
+    ]
+    return "\n".join(lines)
