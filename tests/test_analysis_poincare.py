@@ -156,3 +156,13 @@ def test_plot_poincare_labels():
         plot_poincare(P[:, 0])
     plt.close(fig)
     plt.close(fig2)
+
+
+def test_correlation_dimension_of_a_small_set_is_undetermined():
+    """Twenty points leave no scaling range below 10 % of the pairs: NaN, not an error
+    (regression: a 20-point stave section made the classifier raise)."""
+    import numpy as np
+
+    from rotorbearing.analysis.poincare import correlation_dimension
+
+    assert np.isnan(correlation_dimension(np.random.default_rng(0).random((20, 2))))

@@ -292,7 +292,8 @@ def correlation_dimension(points, max_points=1500, c_range=None, seed=0):
     -------
     float
         Fitted slope ``d log C / d log r``; ``0.0`` when all pairs are (nearly)
-        coincident at the fit scale, NaN when the set has fewer than 10 points.
+        coincident at the fit scale, NaN when the set has too few points for the
+        default scaling range (fewer than about 21).
 
     Notes
     -----
@@ -311,6 +312,8 @@ def correlation_dimension(points, max_points=1500, c_range=None, seed=0):
     d = np.sort(pdist(P))
     n_pairs = d.size
     c_lo, c_hi = (max(10.0 / n_pairs, 2.0 / n), 0.1) if c_range is None else c_range
+    if c_range is None and c_lo >= c_hi:
+        return float("nan")  # too few points (n <= 20) for a scaling range below 10 % of the pairs
     if not 0.0 < c_lo < c_hi <= 1.0:
         raise ParameterError(f"c_range = ({c_lo:g}, {c_hi:g}) must satisfy 0 < lo < hi <= 1")
     scale = d[-1]
