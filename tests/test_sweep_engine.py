@@ -70,3 +70,11 @@ def test_bad_engine_arguments(tmp_path):
     with pytest.raises(ParameterError, match="duplicate"):
         run_cases(damped_oscillator_case, RECORDS + RECORDS[:1], tmp_path, executor="serial")
     assert not (tmp_path / "cases").exists() or not list((tmp_path / "cases").glob("*.json"))
+
+
+def test_worker_crash_is_recorded_not_fatal(tmp_path):
+    """A worker process that dies (as with a segfault) becomes an error record instead of aborting the run."""
+    recs = [{"case_id": "crash", "zeta": 0.1, "crash": True}]
+    out = run_cases(damped_oscillator_case, recs, tmp_path, executor="processes", workers=1, progress=False)
+    assert out[0].status == "error"
+    assert "worker failed" in out[0].error

@@ -88,6 +88,14 @@ def _execute(case_fn, record, case_dir):
         return {"summary": None, "error": msg, "wall_time_s": time.perf_counter() - t0}
 
 
+def _result_or_error(fut):
+    """The worker's result, or an error record when the worker itself died (e.g. a crash in C++)."""
+    try:
+        return fut.result()
+    except Exception as exc:  # noqa: BLE001 - BrokenProcessPool, a killed Dask worker ...
+        return {"summary": None, "error": f"worker failed: {type(exc).__name__}: {exc}", "wall_time_s": 0.0}
+
+
 def _progress(total, desc, enabled):
     from tqdm.auto import tqdm
 
@@ -177,7 +185,7 @@ def run_cases(
                 futs = {pool.submit(_execute, case_fn, rec, cases_dir / cid): (cid, rec) for cid, rec in todo}
                 for fut in as_completed(futs):
                     cid, rec = futs[fut]
-                    finish(cid, rec, fut.result())
+                    finish(cid, rec, _result_or_error(fut))
                     bar.update()
         else:
             _run_dask(case_fn, todo, cases_dir, workers, scheduler, finish, bar)
@@ -209,7 +217,7 @@ def _run_dask(case_fn, todo, cases_dir, workers, scheduler, finish, bar):
         meta = {f.key: (cid, rec) for f, (cid, rec) in zip(futs, todo)}
         for fut in dask_as_completed(futs):
             cid, rec = meta[fut.key]
-            finish(cid, rec, fut.result())
+            finish(cid, rec, _result_or_error(fut))
             bar.update()
     finally:
         client.close()
