@@ -1,0 +1,588 @@
+"""Regime map of the reduced model over the modulation amplitude A and frequency w (pure).
+
+The reduced model with the linearised friction and ``N = K_b (N0 + A sin(w t))``
+(paper eq 10 for ``N0 = 0``, ``c = 0``, ``m = k = K_b = 1``) is the linear periodic system::
+
+    m x'' + [c + q_s K_b N0 + q_s K_b A sin(w t)] x' + k x = N(t) (C0 + q_s v).
+
+Its homogeneous part is a damping-modulated oscillator. The modulation has zero mean,
+so the mean damping is ``c_mean = c + q_s K_b N0`` and, by Liouville's formula, the
+product of the two Floquet multipliers is ``exp(-c_mean T / m)``. Instability of the
+zero-mean case comes only from parametric resonance, in tongues around
+``w = 2 w_n / j`` (``w_n = sqrt(k/m)``, ``j = 1, 2, ...``) whose width grows like
+``eps^j`` with ``eps = |q_s| K_b A / m``; the first tongue is ``|w - 2 w_n| < eps/2`` to
+first order in ``eps`` (averaging). With the paper's ``q_s = -7.2e-4`` s/m the tongues
+are invisible unless ``eps`` is O(1), i.e. ``A`` of order 1000: the map therefore runs
+over ``A`` in ``[0, A_max]`` with ``A_max = 2500`` by default (``|q_s| A`` up to 1.8) and
+reports ``q_s K_b A`` alongside.
+
+:func:`monodromy_grid` is a batched fourth-order Magnus integrator written for the map
+(see its Notes for why it is faster than
+:func:`rotorbearing.reduced.floquet.monodromy_batch`); :func:`classify_multipliers`
+and :func:`tongue_index` turn multipliers into regimes and tongues;
+:func:`compute_regime_map` does the whole grid.
+
+Regime rules (``tol`` = :attr:`RegimeMapParams.tol`, multipliers ``mu``, ``|mu_1| >= |mu_2|``):
+
+0. **decaying** -- ``|mu_1| < 1 - tol`` and the forcing is constant (``A = 0``) or zero
+   (``C0 + q_s v = 0``): the motion dies out onto the static equilibrium;
+1. **periodic** -- ``|mu_1| < 1 - tol`` with a periodic forcing: the forced T-periodic
+   orbit attracts every solution; also ``| |mu_1| - 1 | <= tol`` with a rotation number
+   within ``rotation_tol`` of ``p/q``, ``q <= max_denominator`` (the free motion is
+   qT-periodic; ``period`` = q);
+2. **quasi-periodic** -- ``| |mu_1| - 1 | <= tol`` otherwise: multipliers on the unit
+   circle with an irrational rotation number, the free oscillation neither grows nor
+   decays and is incommensurate with the forcing;
+3. **divergent** -- ``|mu_1| > 1 + tol``.
+
+The rotation number is ``rho = |arg mu_1| / (2 pi)`` in ``[0, 1/2]`` (the multiplier gives
+it modulo 1 and up to sign).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from rotorbearing._validation import ParameterError, check_int, check_real
+from rotorbearing.reduced.floquet import batch_steps_required, multipliers_from_monodromy
+from rotorbearing.reduced.model import PAPER_C0, PAPER_Q_S, PAPER_SPEED_M_S
+
+__all__ = [
+    "REGIMES",
+    "RegimeMapParams",
+    "RegimeMap",
+    "monodromy_grid",
+    "multipliers_2x2",
+    "multiplier_error",
+    "classify_multipliers",
+    "tongue_index",
+    "compute_regime_map",
+]
+
+#: Regime names by integer code (index).
+REGIMES = ("decaying", "periodic", "quasi-periodic", "divergent")
+
+#: Default Magnus step bound of the map: measured largest-multiplier error about 4e-7 on the
+#: default grid (benchmarks/bench_regime_map.py), inside the 1e-6 accuracy target.
+MAP_ETA = 0.07
+
+_ELEMENT_BUDGET = 1 << 14   # elements per (steps x points) block: 128 kB per array (cache-resident)
+
+
+# --------------------------------------------------------------------------
+# Parameters
+# --------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class RegimeMapParams:
+    """Grid and model of the A-w regime map.
+
+    Parameters
+    ----------
+    a_max : float
+        Largest amplitude ``A`` [m] of ``y_j = A sin(w t)`` (> 0; default 2500, so that
+        ``|q_s| K_b A`` reaches 1.8 with the paper's ``q_s``). The grid starts at 0.
+    n_a : int
+        Number of amplitudes (>= 2; default 200).
+    omega_min_rad_s, omega_max_rad_s : float
+        Frequency range [rad/s] (0 < min < max; default 0.25 to 4, which holds the first
+        four tongues at ``w = 2, 1, 2/3, 1/2`` for ``w_n = 1``).
+    n_omega : int
+        Number of frequencies (>= 2; default 200).
+    q_s : float
+        Friction slope [s/m] (paper Table 1: -0.000722545).
+    k_b : float
+        Contact stiffness ``K_b`` [N/m] (> 0; paper: 1).
+    n0 : float
+        Mean normal displacement ``N0`` [m] of ``N = K_b (N0 + A sin(w t))`` (default 0,
+        the paper's eq 10; 1 is its ``y_j = 1`` baseline, a mean negative damping
+        ``q_s K_b N0``).
+    damping_n_s_m, mass_kg, stiffness_n_m : float
+        ``c`` [N s/m] (>= 0), ``m`` [kg] (> 0), ``k`` [N/m] (> 0); paper: 0, 1, 1.
+    c0, speed_m_s : float
+        ``C0`` [-] and ``v`` [m/s] (> 0): only decide whether the forcing
+        ``N (C0 + q_s v)`` vanishes (regime "decaying").
+    tol : float
+        Unit-circle tolerance on ``|mu|`` (default 1e-6, above the integration error).
+    rotation_tol : float
+        Distance of the rotation number to ``p/q`` that counts as rational (default 1e-6).
+    max_denominator : int
+        Largest ``q`` of a rational rotation number (default 12).
+    eta : float
+        Step bound of the Magnus integrator (see :func:`monodromy_grid`).
+    """
+
+    a_max: float = 2500.0
+    n_a: int = 200
+    omega_min_rad_s: float = 0.25
+    omega_max_rad_s: float = 4.0
+    n_omega: int = 200
+    q_s: float = PAPER_Q_S
+    k_b: float = 1.0
+    n0: float = 0.0
+    damping_n_s_m: float = 0.0
+    mass_kg: float = 1.0
+    stiffness_n_m: float = 1.0
+    c0: float = PAPER_C0
+    speed_m_s: float = PAPER_SPEED_M_S
+    tol: float = 1e-6
+    rotation_tol: float = 1e-6
+    max_denominator: int = 12
+    eta: float = MAP_ETA
+
+    def __post_init__(self):
+        s = object.__setattr__
+        s(self, "a_max", check_real("a_max", self.a_max, lo=0.0, lo_open=True))
+        s(self, "n_a", check_int("n_a", self.n_a, lo=2, hi=20000))
+        s(self, "omega_min_rad_s", check_real("omega_min_rad_s", self.omega_min_rad_s, lo=0.0, lo_open=True))
+        s(self, "omega_max_rad_s", check_real("omega_max_rad_s", self.omega_max_rad_s,
+                                              lo=self.omega_min_rad_s, lo_open=True))
+        s(self, "n_omega", check_int("n_omega", self.n_omega, lo=2, hi=20000))
+        s(self, "q_s", check_real("q_s", self.q_s))
+        s(self, "k_b", check_real("k_b", self.k_b, lo=0.0, lo_open=True))
+        s(self, "n0", check_real("n0", self.n0))
+        s(self, "damping_n_s_m", check_real("damping_n_s_m", self.damping_n_s_m, lo=0.0))
+        s(self, "mass_kg", check_real("mass_kg", self.mass_kg, lo=0.0, lo_open=True))
+        s(self, "stiffness_n_m", check_real("stiffness_n_m", self.stiffness_n_m, lo=0.0, lo_open=True))
+        s(self, "c0", check_real("c0", self.c0))
+        s(self, "speed_m_s", check_real("speed_m_s", self.speed_m_s, lo=0.0, lo_open=True))
+        s(self, "tol", check_real("tol", self.tol, lo=0.0, hi=0.1))
+        s(self, "rotation_tol", check_real("rotation_tol", self.rotation_tol, lo=0.0, hi=0.1))
+        s(self, "max_denominator", check_int("max_denominator", self.max_denominator, lo=1, hi=1000))
+        s(self, "eta", check_real("eta", self.eta, lo=0.0, hi=0.5, lo_open=True))
+
+    @property
+    def c_mean(self) -> float:
+        """Mean damping ``c + q_s K_b N0`` [N s/m] (negative: friction pumps energy in)."""
+        return self.damping_n_s_m + self.q_s * self.k_b * self.n0
+
+    @property
+    def natural_frequency_rad_s(self) -> float:
+        """``w_n = sqrt(k/m)`` [rad/s]."""
+        return math.sqrt(self.stiffness_n_m / self.mass_kg)
+
+    def amplitudes(self) -> np.ndarray:
+        """Grid of ``A`` [m], shape (n_a,)."""
+        return np.linspace(0.0, self.a_max, self.n_a)
+
+    def omegas(self) -> np.ndarray:
+        """Grid of ``w`` [rad/s], shape (n_omega,)."""
+        return np.linspace(self.omega_min_rad_s, self.omega_max_rad_s, self.n_omega)
+
+
+# --------------------------------------------------------------------------
+# Batched monodromy
+# --------------------------------------------------------------------------
+
+
+def _taylor_terms(delta_max):
+    """Terms j = 0..J-1 of cosh(sqrt d) = sum d^j/(2j)! so the first neglected one is < 2^-60."""
+    j, term = 1, delta_max
+    while term / math.factorial(2 * j) > 2.0 ** -60:
+        j += 1
+        term *= delta_max
+        if j > 40:
+            raise ParameterError(f"Magnus step too large (|delta| = {delta_max:g}); lower eta")
+    return j
+
+
+def _chunk_product(qm, u, a, cm, n, span):
+    """Product of the ``n`` Magnus-4 step matrices over tau in [0, span] for 1-D point arrays.
+
+    Returns the four entries and the log of the scalar factor ``exp(sum tr(Omega)/2)``.
+    """
+    h = span / n
+    g = math.sqrt(3.0) / 6.0
+    tau = np.arange(n) * h
+    s1 = np.sin(tau + (0.5 - g) * h)[:, None]
+    s2 = np.sin(tau + (0.5 + g) * h)[:, None]
+    ds, ss = s1 - s2, s1 + s2
+    f = math.sqrt(3.0) / 12.0 * h * h
+    beta1 = -qm * u                      # b_i = -(cm + qm sin) u = beta0 + beta1 sin
+    beta0 = -cm * u
+    o01 = (u * h)[None, :] + (f * u * beta1)[None, :] * ds      # (n, P)
+    o10 = (a * h)[None, :] - (f * a * beta1)[None, :] * ds
+    n00 = (-0.5 * h * beta0)[None, :] - (0.25 * h * beta1)[None, :] * ss
+    delta = n00 * n00 + o01 * o10
+    jt = _taylor_terms(float(np.max(np.abs(delta))) if delta.size else 0.0)
+    # C = sum d^j/(2j)!, S = sum d^j/(2j+1)!  (Horner)
+    C = np.full_like(delta, 1.0 / math.factorial(2 * jt - 2))
+    S = np.full_like(delta, 1.0 / math.factorial(2 * jt - 1))
+    for j in range(jt - 2, -1, -1):
+        C *= delta
+        C += 1.0 / math.factorial(2 * j)
+        S *= delta
+        S += 1.0 / math.factorial(2 * j + 1)
+    e00 = C + S * n00
+    e11 = C - S * n00
+    e01 = S * o01
+    e10 = S * o10
+    # tree product Phi = E_{n-1} ... E_1 E_0
+    while e00.shape[0] > 1:
+        m = e00.shape[0]
+        odd = m % 2
+        a00, a01, a10, a11 = e00[0:m - odd:2], e01[0:m - odd:2], e10[0:m - odd:2], e11[0:m - odd:2]
+        b00, b01, b10, b11 = e00[1::2], e01[1::2], e10[1::2], e11[1::2]
+        p00 = b00 * a00 + b01 * a10
+        p01 = b00 * a01 + b01 * a11
+        p10 = b10 * a00 + b11 * a10
+        p11 = b10 * a01 + b11 * a11
+        if odd:
+            p00, p01, p10, p11 = (np.concatenate([p, e[-1:]]) for p, e in
+                                  ((p00, e00), (p01, e01), (p10, e10), (p11, e11)))
+        e00, e01, e10, e11 = p00, p01, p10, p11
+    # sum over steps of tr(Omega)/2 = -sum n00
+    log_scale = 0.5 * h * beta0 * n + 0.25 * h * beta1 * float(np.sum(ss))
+    return e00[0], e01[0], e10[0], e11[0], log_scale
+
+
+def monodromy_grid(q_s_times_a, omega_rad_s, c=0.0, k=1.0, m=1.0, *, eta=MAP_ETA, max_steps=2_000_000):
+    """Monodromy matrices ``Phi(2 pi / w, 0)`` of ``m x'' + [c + qa sin(w t)] x' + k x = 0``.
+
+    Same problem and method (fourth-order Magnus, two Gauss nodes, on ``tau = w t``) as
+    :func:`rotorbearing.reduced.floquet.monodromy_batch`, organised for large grids.
+
+    Parameters
+    ----------
+    q_s_times_a : array_like
+        ``qa = q_s K_b A`` [N s/m], broadcast with ``omega_rad_s``.
+    omega_rad_s : array_like
+        ``w`` [rad/s], > 0.
+    c, k, m : float
+        Mean damping [N s/m] (any sign), stiffness [N/m] (> 0), mass [kg] (> 0).
+    eta : float
+        Step bound: ``n = ceil(2 pi max(1, rate/w) / eta)`` steps per period, as in
+        :func:`~rotorbearing.reduced.floquet.batch_steps_required`.
+    max_steps : int
+        Refuse points that need more steps per period.
+
+    Returns
+    -------
+    ndarray, shape broadcast_shape + (2, 2)
+
+    Notes
+    -----
+    Differences from ``monodromy_batch``, each measured in benchmarks/bench_regime_map.py:
+
+    * **No transcendental function per step.** ``exp(Omega) = e^{tr/2} (C I + S N)`` with
+      ``N`` the traceless part, ``delta = -det N``, ``C = cosh sqrt(delta)`` and
+      ``S = sinh sqrt(delta) / sqrt(delta)``; since ``|delta| = O(eta^2)`` both are summed
+      as short Taylor series in ``delta`` (Horner, first neglected term < 2^-60), and the
+      scalar factors ``e^{tr/2}`` commute and are multiplied once per point at the end.
+    * **Half a period when c = 0.** ``J(-tau) = -R J(tau) R`` with ``R = diag(1, -1)``
+      (the system is reversible), so ``Phi(-tau) = R Phi(tau) R`` and with
+      ``P = Phi(pi, 0)``: ``Phi(2 pi, 0) = Phi(0, -pi) P = R P^{-1} R P``, i.e.
+      ``[[ps + qr, 2qs], [2pr, ps + qr]] / det P``; ``det Phi = 1`` exactly.
+    * **All steps at once.** Points are grouped by step count in buckets of ratio
+      ``2^(1/8)`` (at most 9 % extra steps, against up to 100 % with power-of-two
+      groups); the step matrices of a block of points are built for every step in a
+      few array operations and multiplied by a pairwise (tree) product, so the number of
+      numpy calls grows like ``log2(n)`` rather than ``n``.
+    """
+    qa, w = np.broadcast_arrays(np.asarray(q_s_times_a, dtype=float), np.asarray(omega_rad_s, dtype=float))
+    shape = qa.shape
+    qa, w = qa.ravel(), w.ravel()
+    if not (np.all(np.isfinite(qa)) and np.all(np.isfinite(w))):
+        raise ParameterError("q_s_times_a and omega_rad_s must be finite")
+    if w.size and np.any(w <= 0):
+        raise ParameterError(f"omega_rad_s must be > 0, got min {w.min():g}")
+    c = check_real("c", c)
+    k = check_real("k", k, lo=0.0, lo_open=True)
+    m = check_real("m", m, lo=0.0, lo_open=True)
+    eta = check_real("eta", eta, lo=0.0, hi=0.5, lo_open=True)
+    out = np.empty((qa.size, 2, 2))
+    if qa.size == 0:
+        return out.reshape(shape + (2, 2))
+    need = batch_steps_required(qa, w, c, k, m, eta)
+    if need.max() > max_steps:
+        i = int(need.argmax())
+        raise ParameterError(f"point q_s*A = {qa[i]:g}, w = {w[i]:g} rad/s needs {need[i]} steps > {max_steps}")
+    half = c == 0.0
+    span = math.pi if half else 2.0 * math.pi
+    if half:
+        need = np.ceil(need / 2.0).astype(np.int64)
+    bucket = np.ceil(8.0 * np.log2(need) - 1e-9).astype(np.int64)
+    order = np.argsort(bucket, kind="stable")
+    bounds = np.flatnonzero(np.diff(bucket[order])) + 1
+    for idx in np.split(order, bounds):
+        n = int(need[idx].max())
+        per = max(1, _ELEMENT_BUDGET // n)
+        for start in range(0, idx.size, per):
+            sel = idx[start:start + per]
+            u = 1.0 / w[sel]
+            p, q, r, s, log_scale = _chunk_product(qa[sel] / m, u, -(k / m) * u, c / m, n, span)
+            if half:
+                det_p = p * s - q * r
+                diag = (p * s + q * r) / det_p
+                out[sel, 0, 0], out[sel, 1, 1] = diag, diag
+                out[sel, 0, 1] = 2.0 * q * s / det_p
+                out[sel, 1, 0] = 2.0 * p * r / det_p
+            else:
+                scale = np.exp(log_scale)
+                out[sel, 0, 0], out[sel, 0, 1] = scale * p, scale * q
+                out[sel, 1, 0], out[sel, 1, 1] = scale * r, scale * s
+    return out.reshape(shape + (2, 2))
+
+
+# --------------------------------------------------------------------------
+# Multipliers, regimes, tongues
+# --------------------------------------------------------------------------
+
+
+def multipliers_2x2(phi):
+    """Eigenvalues of stacked 2x2 matrices, largest modulus first, and whether they are real.
+
+    Returns
+    -------
+    mu : ndarray, complex, shape (..., 2)
+    real : ndarray of bool, shape (...)
+        ``(tr/2)^2 >= det``: a real pair (parametric-resonance type).
+    """
+    phi = np.asarray(phi, dtype=float)
+    tr = phi[..., 0, 0] + phi[..., 1, 1]
+    det = phi[..., 0, 0] * phi[..., 1, 1] - phi[..., 0, 1] * phi[..., 1, 0]
+    return multipliers_from_monodromy(phi), (0.25 * tr * tr >= det)
+
+
+def multiplier_error(mu, mu_ref):
+    """Error of a multiplier pair against a reference pair, relative to ``max(1, |mu_ref_1|)``.
+
+    ``min`` over the two pairings of ``max_i |mu_i - mu_ref_j|`` (a complex pair may come out
+    in either order), so both the modulus and the rotation (argument) count.
+    """
+    mu = np.asarray(mu, dtype=complex)
+    ref = np.asarray(mu_ref, dtype=complex)
+    straight = np.maximum(np.abs(mu[..., 0] - ref[..., 0]), np.abs(mu[..., 1] - ref[..., 1]))
+    swapped = np.maximum(np.abs(mu[..., 0] - ref[..., 1]), np.abs(mu[..., 1] - ref[..., 0]))
+    return np.minimum(straight, swapped) / np.maximum(1.0, np.abs(ref[..., 0]))
+
+
+def _rational_period(rho, rotation_tol, max_denominator):
+    """Smallest q <= max_denominator with |rho - p/q| <= rotation_tol (0 when none)."""
+    period = np.zeros(np.shape(rho), dtype=np.int64)
+    for q in range(1, max_denominator + 1):
+        hit = (period == 0) & (np.abs(rho * q - np.round(rho * q)) <= rotation_tol * q)
+        period[hit] = q
+    return period
+
+
+def classify_multipliers(mu, forced, *, tol=1e-6, rotation_tol=1e-6, max_denominator=12):
+    """Regime code (index into :data:`REGIMES`) and period for each multiplier pair.
+
+    Parameters
+    ----------
+    mu : array_like, complex, shape (..., 2)
+        Multipliers, largest modulus first.
+    forced : array_like of bool, broadcast to ``mu.shape[:-1]``
+        Whether the forcing is periodic (not constant or zero).
+    tol, rotation_tol, max_denominator
+        See :class:`RegimeMapParams` and the module docstring for the rules.
+
+    Returns
+    -------
+    code : ndarray of int8
+    period : ndarray of int
+        Period in forcing periods for "periodic" (1 for an attracting forced orbit, q for
+        a rational rotation on the unit circle), 0 otherwise.
+    rotation_number : ndarray
+        ``|arg mu_1| / (2 pi)`` in [0, 1/2].
+    """
+    mu = np.asarray(mu, dtype=complex)
+    mod = np.abs(mu[..., 0])
+    rho = np.abs(np.angle(mu[..., 0])) / (2.0 * math.pi)
+    forced = np.broadcast_to(np.asarray(forced, dtype=bool), mod.shape)
+    code = np.full(mod.shape, REGIMES.index("quasi-periodic"), dtype=np.int8)
+    period = np.zeros(mod.shape, dtype=np.int64)
+    inside = mod < 1.0 - tol
+    code[inside & ~forced] = REGIMES.index("decaying")
+    code[inside & forced] = REGIMES.index("periodic")
+    period[inside & forced] = 1
+    on_circle = ~inside & (mod <= 1.0 + tol)
+    q = _rational_period(rho, rotation_tol, max_denominator)
+    rational = on_circle & (q > 0)
+    code[rational] = REGIMES.index("periodic")
+    period[rational] = q[rational]
+    code[mod > 1.0 + tol] = REGIMES.index("divergent")
+    return code, period, rho
+
+
+def tongue_index(mu, real, omega_rad_s, natural_frequency_rad_s=1.0, *, tol=1e-6):
+    """Parametric-resonance tongue of each unstable point (0 = not in a tongue).
+
+    A point is in a tongue when ``|mu_1| > 1 + tol`` and the multipliers are real. Tongue
+    ``j`` is centred at ``w = 2 w_n / j``; its multipliers are negative for odd ``j``
+    (period-2 response) and positive for even ``j``. The index is the integer of the
+    multiplier's parity nearest to ``2 w_n / w``.
+    """
+    mu = np.asarray(mu, dtype=complex)
+    w = np.broadcast_to(np.asarray(omega_rad_s, dtype=float), mu.shape[:-1])
+    x = 2.0 * natural_frequency_rad_s / w
+    neg = mu[..., 0].real < 0
+    odd = 2 * np.floor((x - 1.0) / 2.0 + 0.5) + 1          # nearest odd integer
+    even = np.maximum(2 * np.floor(x / 2.0 + 0.5), 2)        # nearest even integer >= 2
+    j = np.where(neg, np.maximum(odd, 1), even).astype(np.int64)
+    unstable = (np.abs(mu[..., 0]) > 1.0 + tol) & np.asarray(real, dtype=bool)
+    return np.where(unstable, j, 0)
+
+
+# --------------------------------------------------------------------------
+# The map
+# --------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, eq=False)
+class RegimeMap:
+    """Floquet regime map on an ``A x w`` grid (arrays indexed ``[i_a, i_w]``).
+
+    Attributes
+    ----------
+    params : RegimeMapParams
+    amplitude : ndarray (n_a,)
+        ``A`` [m].
+    omega_rad_s : ndarray (n_omega,)
+        ``w`` [rad/s].
+    q_s_times_a : ndarray (n_a,)
+        ``q_s K_b A`` [N s/m], the modulation amplitude of the damping coefficient.
+    multipliers : ndarray complex (n_a, n_omega, 2)
+    largest_modulus, rotation_number : ndarray (n_a, n_omega)
+    stable : ndarray bool
+        ``max |mu| <= 1 + tol``.
+    regime : ndarray int8
+        Index into :data:`REGIMES`.
+    period : ndarray int
+        Period (forcing periods) of "periodic" points, else 0.
+    tongue : ndarray int
+        Tongue index (0 = none), see :func:`tongue_index`.
+    real_multipliers : ndarray bool
+    """
+
+    params: RegimeMapParams
+    amplitude: np.ndarray
+    omega_rad_s: np.ndarray
+    q_s_times_a: np.ndarray
+    multipliers: np.ndarray
+    largest_modulus: np.ndarray
+    rotation_number: np.ndarray
+    stable: np.ndarray
+    regime: np.ndarray
+    period: np.ndarray
+    tongue: np.ndarray
+    real_multipliers: np.ndarray
+    info: dict = field(default_factory=dict)
+
+    def arrays(self) -> dict:
+        """Arrays for ``save_npz`` (complex multipliers split into real and imaginary parts)."""
+        return {
+            "amplitude_m": self.amplitude,
+            "omega_rad_s": self.omega_rad_s,
+            "q_s_times_a_n_s_m": self.q_s_times_a,
+            "multipliers_real": self.multipliers.real,
+            "multipliers_imag": self.multipliers.imag,
+            "largest_modulus": self.largest_modulus,
+            "rotation_number": self.rotation_number,
+            "stable": self.stable,
+            "regime": self.regime,
+            "period": self.period,
+            "tongue": self.tongue,
+            "real_multipliers": self.real_multipliers,
+        }
+
+    def tongue_edges(self, j=1, i_a=None):
+        """Frequencies [rad/s] of the first and last grid point of tongue ``j`` in row ``i_a``.
+
+        Returns ``(nan, nan)`` if the row has no point of that tongue. Default row: the last
+        (largest A).
+        """
+        i_a = self.amplitude.size - 1 if i_a is None else i_a
+        hit = np.flatnonzero(self.tongue[i_a] == j)
+        if hit.size == 0:
+            return (float("nan"), float("nan"))
+        return (float(self.omega_rad_s[hit[0]]), float(self.omega_rad_s[hit[-1]]))
+
+    def summary(self) -> dict:
+        """Plain-data summary: grid, model, regime fractions, tongue areas and edges."""
+        p = self.params
+        n = self.regime.size
+        fractions = {name: float(np.count_nonzero(self.regime == i)) / n for i, name in enumerate(REGIMES)}
+        tongues = {}
+        for j in sorted(int(t) for t in np.unique(self.tongue) if t > 0):
+            lo, hi = self.tongue_edges(j)
+            tongues[str(j)] = {
+                "centre_rad_s": 2.0 * p.natural_frequency_rad_s / j,
+                "area_fraction": float(np.count_nonzero(self.tongue == j)) / n,
+                "edges_at_a_max_rad_s": [lo, hi],
+                "max_modulus": float(np.max(np.where(self.tongue == j, self.largest_modulus, 0.0))),
+            }
+        # first tongue against first-order averaging |w - 2 w_n| < eps / 2, at eps ~ 0.2 w_n
+        eps = np.abs(self.q_s_times_a) / p.mass_kg
+        i_small = int(np.argmin(np.abs(eps - 0.2 * p.natural_frequency_rad_s)))
+        lo, hi = self.tongue_edges(1, i_small)
+        dw = float(self.omega_rad_s[1] - self.omega_rad_s[0])
+        return {
+            "equation": "m x'' + [c + q_s K_b N0 + q_s K_b A sin(w t)] x' + k x = K_b (N0 + A sin(w t)) (C0 + q_s v)",
+            "params": {k_: getattr(p, k_) for k_ in p.__dataclass_fields__},
+            "c_mean_n_s_m": p.c_mean,
+            "grid": {"n_a": p.n_a, "n_omega": p.n_omega, "a_range_m": [0.0, p.a_max],
+                     "omega_range_rad_s": [p.omega_min_rad_s, p.omega_max_rad_s],
+                     "q_s_times_a_range_n_s_m": [float(self.q_s_times_a[0]), float(self.q_s_times_a[-1])]},
+            "regimes": list(REGIMES),
+            "regime_fractions": fractions,
+            "stable_fraction": float(np.count_nonzero(self.stable)) / n,
+            "largest_modulus_max": float(self.largest_modulus.max()),
+            "tongues": tongues,
+            "first_tongue_check": {
+                "eps": float(eps[i_small]),
+                "amplitude_m": float(self.amplitude[i_small]),
+                "edges_rad_s": [lo, hi],
+                "averaging_edges_rad_s": [2.0 * p.natural_frequency_rad_s - eps[i_small] / 2.0,
+                                          2.0 * p.natural_frequency_rad_s + eps[i_small] / 2.0],
+                "grid_spacing_rad_s": dw,
+            },
+            **self.info,
+        }
+
+
+def compute_regime_map(params=None, *, method="grid") -> RegimeMap:
+    """Floquet multipliers, stability, regimes and tongues on the A-w grid.
+
+    Parameters
+    ----------
+    params : RegimeMapParams or None
+    method : {"grid", "batch"}
+        ``"grid"``: :func:`monodromy_grid`; ``"batch"``:
+        :func:`rotorbearing.reduced.floquet.monodromy_batch` (same method, for comparison).
+
+    Returns
+    -------
+    RegimeMap
+    """
+    from rotorbearing.reduced.floquet import monodromy_batch
+
+    p = RegimeMapParams() if params is None else params
+    if not isinstance(p, RegimeMapParams):
+        raise ParameterError(f"params must be a RegimeMapParams, got {type(p).__name__}")
+    a = p.amplitudes()
+    w = p.omegas()
+    qa = p.q_s * p.k_b * a
+    if method == "grid":
+        phi = monodromy_grid(qa[:, None], w[None, :], p.c_mean, p.stiffness_n_m, p.mass_kg, eta=p.eta)
+    elif method == "batch":
+        phi = monodromy_batch(qa[:, None], w[None, :], p.c_mean, p.stiffness_n_m, p.mass_kg, eta=p.eta)
+    else:
+        raise ParameterError(f"method = {method!r} is not one of ['batch', 'grid']")
+    mu, real = multipliers_2x2(phi)
+    forcing_amp = p.c0 + p.q_s * p.speed_m_s
+    forced = (a[:, None] != 0.0) & (forcing_amp != 0.0) & np.ones((1, w.size), dtype=bool)
+    code, period, rho = classify_multipliers(mu, forced, tol=p.tol, rotation_tol=p.rotation_tol,
+                                             max_denominator=p.max_denominator)
+    mod = np.abs(mu[..., 0])
+    tongue = tongue_index(mu, real, w[None, :], p.natural_frequency_rad_s, tol=p.tol)
+    return RegimeMap(
+        params=p, amplitude=a, omega_rad_s=w, q_s_times_a=qa, multipliers=mu, largest_modulus=mod,
+        rotation_number=rho, stable=mod <= 1.0 + p.tol, regime=code, period=period, tongue=tongue,
+        real_multipliers=real, info={"method": method},
+    )

@@ -1,0 +1,463 @@
+"""Base models of parameter sweeps: parameter validation and the case functions.
+
+:data:`BASE_MODELS` maps a base-model name to a :class:`BaseModel`: its case function
+(a top-level, importable ``case_fn(record, case_dir) -> dict`` for
+:func:`rotorbearing.sweep.engine.run_cases`), its parameter validator, and the units
+of its parameters and results. A new base model plugs in with
+:func:`register_base_model`.
+
+* ``"reduced"`` -- the reduced 1-DOF model (paper eq 10, generalised):
+  :class:`ReducedSweepParams`, :func:`reduced_case`.
+* ``"multibody"`` -- the Exudyn model: parameters are the dotted field names of
+  :class:`rotorbearing.multibody.params.MultibodyParams` (``"operating.speed_rpm"``),
+  validated with :func:`~rotorbearing.multibody.params.multibody_params_from_dict`;
+  :func:`multibody_case` imports :mod:`rotorbearing.multibody.simulate` only when it runs.
+
+A record (built by :mod:`rotorbearing.sweep.spec`) is plain data::
+
+    {"case_id": "c0003-1a2b3c4d", "base_model": "reduced", "index": 3,
+     "params": {...every parameter...}, "swept": {...the swept ones...},
+     "options": {"save_signals": false}}
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from rotorbearing._validation import ParameterError, check_array, check_choice, check_int, check_real
+from rotorbearing.io import dataclass_from_dict
+from rotorbearing.reduced.model import PAPER_C0, PAPER_Q_S, PAPER_SPEED_M_S
+
+__all__ = [
+    "BaseModel",
+    "BASE_MODELS",
+    "register_base_model",
+    "ReducedSweepParams",
+    "reduced_case",
+    "multibody_case",
+    "flatten",
+    "unflatten",
+    "multibody_unit",
+]
+
+
+# --------------------------------------------------------------------------
+# Registry
+# --------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class BaseModel:
+    """A base model that sweeps can vary.
+
+    Attributes
+    ----------
+    name : str
+    case_fn : callable
+        Top-level ``case_fn(record, case_dir) -> dict``.
+    validate : callable
+        ``validate(overrides: dict, *, where: str, context) -> dict``: every parameter
+        (flat, JSON-able) after applying ``overrides``; raises ParameterError naming
+        ``where``. Called for every record before anything runs.
+    parameter_names : callable
+        ``parameter_names(context) -> set of str``: the names a spec may vary.
+    make_context : callable
+        ``make_context(base_files: list of Path) -> object`` handed to ``validate``
+        (e.g. the base parameters read from files); raises ParameterError.
+    unit : callable
+        ``unit(name) -> str``: unit of a parameter, for table headers.
+    result_units : dict
+        Result keys in table order, with their units.
+    """
+
+    name: str
+    case_fn: Callable
+    validate: Callable
+    parameter_names: Callable
+    make_context: Callable
+    unit: Callable
+    result_units: dict
+
+
+BASE_MODELS: dict = {}
+
+
+def register_base_model(model: BaseModel) -> BaseModel:
+    """Add (or replace) a base model in :data:`BASE_MODELS`."""
+    if not isinstance(model, BaseModel):
+        raise ParameterError(f"expected a BaseModel, got {type(model).__name__}")
+    BASE_MODELS[model.name] = model
+    return model
+
+
+def flatten(data: dict, prefix: str = "") -> dict:
+    """Nested tables -> dotted names (``{"a": {"b": 1}}`` -> ``{"a.b": 1}``); lists are values."""
+    out = {}
+    for key, value in data.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, dict):
+            out.update(flatten(value, name + "."))
+        else:
+            out[name] = value
+    return out
+
+
+def unflatten(flat: dict) -> dict:
+    """Dotted names -> nested tables (inverse of :func:`flatten`)."""
+    out: dict = {}
+    for name, value in flat.items():
+        parts = name.split(".")
+        node = out
+        for part in parts[:-1]:
+            node = node.setdefault(part, {})
+            if not isinstance(node, dict):
+                raise ParameterError(f"parameter {name!r} conflicts with a value at {part!r}")
+        node[parts[-1]] = value
+    return out
+
+
+# --------------------------------------------------------------------------
+# Reduced model
+# --------------------------------------------------------------------------
+
+_REDUCED_UNITS = {
+    "amplitude": "m", "omega_rad_s": "rad/s", "speed_m_s": "m/s", "q_s": "s/m", "c0": "1",
+    "n0": "m", "k_b": "N/m", "mass_kg": "kg", "stiffness_n_m": "N/m", "damping_n_s_m": "N s/m",
+    "unilateral": "bool", "x0": "m, m/s", "t_end_s": "s", "method": "-", "samples_per_period": "1",
+    "max_wall_time_s": "s",
+}
+
+_REDUCED_RESULTS = {
+    "status": "-", "t_reached_s": "s", "x_end": "m", "xdot_end": "m/s", "max_abs_x_last_half": "m",
+    "regime": "-", "regime_period": "periods", "regime_source": "-", "regime_poincare": "-",
+    "floquet_max_modulus": "1", "rotation_number": "1", "dominant_frequency_hz": "Hz",
+}
+
+
+@dataclass(frozen=True)
+class ReducedSweepParams:
+    """One case of the reduced model ``m x'' + c x' + k x = N(t) [C0 + q_s (v - x')]``.
+
+    ``N = K_b (N0 + A sin(w t))``; with ``N0 = 0``, ``c = 0``, ``m = k = K_b = 1`` this is the
+    paper's eq (10). Defaults are the paper's Fig. 8 case.
+
+    Parameters
+    ----------
+    amplitude : float
+        ``A`` [m] (any finite value; paper 1 or 10).
+    omega_rad_s : float
+        ``w`` [rad/s] (> 0; paper 10 or 100).
+    speed_m_s : float
+        Journal surface speed ``v`` [m/s] (> 0; paper 0.83).
+    q_s, c0 : float
+        Friction slope [s/m] and intercept [-] (paper -0.000722545, 0.409).
+    n0 : float
+        Mean normal displacement ``N0`` [m] (default 0; 1 is the paper's ``y_j = 1``).
+    k_b, mass_kg, stiffness_n_m, damping_n_s_m : float
+        ``K_b`` [N/m] (> 0), ``m`` [kg] (> 0), ``k`` [N/m] (>= 0), ``c`` [N s/m] (>= 0).
+    unilateral : bool
+        Clamp ``N >= 0``.
+    x0 : tuple of float
+        Initial ``(x, x')`` [m, m/s] (paper (0.1, 0.1)).
+    t_end_s : float
+        End time [s] (>= one forcing period; paper 100).
+    method : {"reference", "ode45"}
+        Integrator preset of :class:`rotorbearing.reduced.params.SolverSettings`.
+    samples_per_period : int
+        Output samples per forcing period (8 to 1000).
+    max_wall_time_s : float
+        Wall-clock budget of the run [s] (> 0); past it the run fails and the case raises.
+    """
+
+    amplitude: float = 10.0
+    omega_rad_s: float = 10.0
+    speed_m_s: float = PAPER_SPEED_M_S
+    q_s: float = PAPER_Q_S
+    c0: float = PAPER_C0
+    n0: float = 0.0
+    k_b: float = 1.0
+    mass_kg: float = 1.0
+    stiffness_n_m: float = 1.0
+    damping_n_s_m: float = 0.0
+    unilateral: bool = False
+    x0: tuple = (0.1, 0.1)
+    t_end_s: float = 100.0
+    method: str = "reference"
+    samples_per_period: int = 32
+    max_wall_time_s: float = 60.0
+
+    def __post_init__(self):
+        s = object.__setattr__
+        for name in ("amplitude", "q_s", "c0", "n0"):
+            s(self, name, check_real(name, getattr(self, name)))
+        s(self, "omega_rad_s", check_real("omega_rad_s", self.omega_rad_s, lo=0.0, lo_open=True))
+        s(self, "speed_m_s", check_real("speed_m_s", self.speed_m_s, lo=0.0, lo_open=True))
+        if not isinstance(self.unilateral, bool):
+            raise ParameterError(f"unilateral must be true or false, got {self.unilateral!r}")
+        x0 = check_array("x0", self.x0, ndim=1, min_len=2)
+        if x0.shape != (2,):
+            raise ParameterError(f"x0 must have 2 entries (x, x'), got {x0.shape[0]}")
+        s(self, "x0", (float(x0[0]), float(x0[1])))
+        s(self, "samples_per_period", check_int("samples_per_period", self.samples_per_period, lo=8, hi=1000))
+        period = 2.0 * math.pi / self.omega_rad_s
+        s(self, "t_end_s", check_real("t_end_s", self.t_end_s, lo=period))
+        n_samples = self.t_end_s / period * self.samples_per_period
+        if n_samples > 5e6:
+            raise ParameterError(
+                f"t_end_s = {self.t_end_s:g} s with {self.samples_per_period} samples per period of "
+                f"{period:g} s gives {n_samples:.3g} samples (> 5e6); shorten t_end_s"
+            )
+        self.build_system()      # validates k_b, mass, stiffness, damping
+        self.solver_settings()   # validates method, max_wall_time_s
+
+    @property
+    def period_s(self) -> float:
+        """Forcing period ``2 pi / w`` [s]."""
+        return 2.0 * math.pi / self.omega_rad_s
+
+    def build_system(self):
+        """The :class:`~rotorbearing.reduced.model.ReducedSystem` of this case."""
+        from rotorbearing.reduced.model import build_reduced
+        from rotorbearing.reduced.normal_force import PaperNormal, SineNormal
+        from rotorbearing.reduced.params import LinearizedFriction, OscillatorParams
+
+        if self.n0 == 0.0:
+            normal = PaperNormal(self.k_b, self.amplitude, self.omega_rad_s, unilateral=self.unilateral)
+        else:
+            normal = SineNormal(self.k_b * self.n0, self.k_b * self.amplitude, self.omega_rad_s,
+                                unilateral=self.unilateral)
+        return build_reduced(OscillatorParams(self.mass_kg, self.stiffness_n_m, self.damping_n_s_m),
+                             LinearizedFriction(self.c0, self.q_s), normal, self.speed_m_s)
+
+    def solver_settings(self):
+        """The :class:`~rotorbearing.reduced.params.SolverSettings` of this case."""
+        from rotorbearing.reduced.params import SolverSettings
+
+        check_choice("method", self.method, ("reference", "ode45"))
+        return SolverSettings(t_end_s=self.t_end_s, method=self.method,
+                              sample_dt=self.period_s / self.samples_per_period,
+                              max_wall_time_s=self.max_wall_time_s)
+
+
+def _reduced_validate(overrides, *, where, context=None):
+    merged = {**dataclasses.asdict(ReducedSweepParams()), **overrides}
+    try:
+        p = dataclass_from_dict(ReducedSweepParams, merged, where=where)
+    except TypeError as exc:  # pragma: no cover - defensive
+        raise ParameterError(f"{where}: {exc}") from None
+    d = dataclasses.asdict(p)
+    d["x0"] = list(d["x0"])
+    return d
+
+
+def _reduced_names(context=None):
+    return {f.name for f in dataclasses.fields(ReducedSweepParams)}
+
+
+def _no_base_files(base_files):
+    if base_files:
+        raise ParameterError("base model 'reduced' takes its fixed values from [base], not base_files")
+    return None
+
+
+def _regime_poincare(t, x, xd, period, t_from):
+    """classify_regime on the stroboscopic points after ``t_from``; None with fewer than 30 points."""
+    from rotorbearing.analysis.classify import classify_regime
+    from rotorbearing.analysis.poincare import stroboscopic_sampled
+
+    keep = t >= t_from - 1e-12
+    if np.count_nonzero(keep) < 16:
+        return None
+    try:
+        _, pts = stroboscopic_sampled(t[keep], np.column_stack([x[keep], xd[keep]]), 0.0, period)
+        if pts.shape[0] < 30:   # fewer points cannot tell a closed curve from a cloud
+            return None
+        res = classify_regime(pts, t, np.column_stack([x, xd]), period=period)
+    except ParameterError:
+        return None
+    return res.regime if res.period is None else f"{res.regime}-{res.period}"
+
+
+def reduced_case(record, case_dir):
+    """Run one reduced-model case: simulation, Floquet regime, summary numbers.
+
+    Returns
+    -------
+    dict
+        ``status`` (of the simulation: success or divergent), ``t_reached_s``, the end
+        state ``x_end`` [m], ``xdot_end`` [m/s] (reference integrator by default),
+        ``max_abs_x_last_half`` [m] (over ``t >= t_reached / 2``), ``regime`` and
+        ``regime_period`` (from the Floquet multipliers of the linear periodic system by
+        the rules of :func:`rotorbearing.reduced.regime_map.classify_multipliers`; from
+        :func:`rotorbearing.analysis.classify.classify_regime` on the stroboscopic points
+        when the system is not linear and periodic), ``regime_source``, ``regime_poincare``
+        (classify_regime on the stroboscopic points of the second half, for comparison),
+        ``floquet_max_modulus``, ``rotation_number``, ``dominant_frequency_hz`` (largest
+        peak of the amplitude spectrum of x over the second half).
+
+    Raises
+    ------
+    RuntimeError
+        When the simulation fails (solver failure, wall-clock budget): the engine records
+        the case as an error and a later run retries it.
+    """
+    from rotorbearing.analysis.spectrum import amplitude_spectrum, dominant_frequencies
+    from rotorbearing.reduced.floquet import floquet_analysis
+    from rotorbearing.reduced.regime_map import REGIMES, classify_multipliers
+    from rotorbearing.reduced.solve import simulate_reduced
+
+    p = dataclass_from_dict(ReducedSweepParams, dict(record["params"]), where=f"case {record.get('case_id')}")
+    system = p.build_system()
+    res = simulate_reduced(system, p.x0, p.solver_settings())
+    if res.status == "failed":
+        raise RuntimeError(f"reduced simulation failed: {res.message}")
+    t, x, xd = res.t, res["x"], res["xdot"]
+    t_last = float(t[-1])
+    half = t >= 0.5 * t_last
+    out = {
+        "status": res.status,
+        "t_reached_s": t_last,
+        "x_end": float(x[-1]),
+        "xdot_end": float(xd[-1]),
+        "max_abs_x_last_half": float(np.max(np.abs(x[half]))),
+        "regime_poincare": _regime_poincare(t, x, xd, p.period_s, 0.5 * t_last),
+    }
+    if system.is_linear and system.period is not None:
+        fl = floquet_analysis(system)
+        forced = p.amplitude != 0.0 and float(system.friction.mu_relative(p.speed_m_s)) != 0.0
+        code, period, rho = classify_multipliers(fl.multipliers[None, :], forced)
+        regime = REGIMES[int(code[0])]
+        out.update(regime=regime, regime_period=int(period[0]) if regime == "periodic" else None,
+                   regime_source="floquet", floquet_max_modulus=fl.largest_modulus,
+                   rotation_number=float(rho[0]))
+    else:  # pragma: no cover - every reduced sweep case is linear and periodic today
+        rp = out["regime_poincare"] or "unknown"
+        name, _, k = rp.partition("-")
+        out.update(regime=name, regime_period=int(k) if k else None, regime_source="poincare",
+                   floquet_max_modulus=None, rotation_number=None)
+    if res.status == "divergent":
+        out["regime"], out["regime_period"] = "divergent", None
+    out["dominant_frequency_hz"] = None
+    if np.count_nonzero(half) >= 16:
+        f, a = amplitude_spectrum(t[half], x[half])
+        peaks = dominant_frequencies(f, a, n=1, fmin=f[1])
+        if peaks:
+            out["dominant_frequency_hz"] = peaks[0][0]
+    if record.get("options", {}).get("save_signals"):
+        res.save(Path(case_dir))
+    return out
+
+
+register_base_model(BaseModel(
+    name="reduced", case_fn=reduced_case, validate=_reduced_validate, parameter_names=_reduced_names,
+    make_context=_no_base_files, unit=lambda name: _REDUCED_UNITS.get(name, "-"),
+    result_units=dict(_REDUCED_RESULTS),
+))
+
+
+# --------------------------------------------------------------------------
+# Multibody model
+# --------------------------------------------------------------------------
+
+_SUFFIX_UNITS = (
+    ("_kg_m3", "kg/m^3"), ("_kg_m", "kg m"), ("_n_s_m", "N s/m"), ("_n_m2", "N/m^2"), ("_n_m", "N/m"),
+    ("_m_s", "m/s"), ("_rad_s", "rad/s"), ("_rpm", "rpm"), ("_pa", "Pa"), ("_hz", "Hz"), ("_kg", "kg"),
+    ("_rad", "rad"), ("_ratio_s", "s"), ("_m", "m"), ("_s", "s"),
+)
+
+_MULTIBODY_RESULTS = {
+    "status": "-", "message": "-", "t_fail_s": "s",
+    "eccentricity_max": "m", "normal_force_total_mean": "N", "friction_coefficient_mean": "1",
+    "stave_a_rms": "m/s^2", "stave_a_peak_hz": "Hz", "stave_a_band_peak": "m/s^2",
+}
+
+
+def multibody_unit(name: str) -> str:
+    """Unit of a dotted multibody parameter from its name suffix (``"..._rpm"`` -> ``"rpm"``)."""
+    leaf = name.rsplit(".", 1)[-1]
+    for suffix, unit in _SUFFIX_UNITS:
+        if leaf.endswith(suffix):
+            return unit
+    return "1" if leaf in ("damping_ratio", "n_segments", "n_elements", "poisson_ratio", "liner_exponent",
+                           "spectral_radius", "newton_rel_tol") else "-"
+
+
+def _multibody_context(base_files):
+    from rotorbearing.multibody.params import load_multibody_params
+
+    return load_multibody_params(*base_files) if base_files else None
+
+
+def _multibody_names(context=None):
+    from rotorbearing.multibody.params import MultibodyParams
+
+    return set(flatten(dataclasses.asdict(MultibodyParams())))
+
+
+def _multibody_validate(overrides, *, where, context=None):
+    from rotorbearing.multibody.params import multibody_params_from_dict
+
+    params = multibody_params_from_dict(unflatten(overrides), where=where, base=context)
+    return flatten(dataclasses.asdict(params))
+
+
+def multibody_case(record, case_dir):
+    """Run one multibody case with :func:`rotorbearing.multibody.simulate.simulate_multibody`.
+
+    The simulate module is imported here, when the case runs, so that sweeps can be
+    specified and validated without it. The result is saved into ``case_dir``
+    (``signals.npz``, ``meta.json``) when ``options.save_signals`` is set. Returns the
+    status, and, for the signals present: the largest eccentricity [m], the mean total
+    normal force [N] and friction coefficient [-], the rms stave acceleration [m/s^2], its
+    dominant frequency [Hz] and largest amplitude in the 1.1-1.6 kHz band (paper Fig. 3).
+
+    Raises
+    ------
+    RuntimeError
+        When the simulation status is "failed".
+    """
+    from rotorbearing.multibody.params import multibody_params_from_dict
+    from rotorbearing.multibody.simulate import simulate_multibody
+
+    params = multibody_params_from_dict(unflatten(dict(record["params"])), where=f"case {record.get('case_id')}")
+    res = simulate_multibody(params)
+    if res.status == "failed":
+        raise RuntimeError(f"multibody simulation failed: {res.message}")
+    if record.get("options", {}).get("save_signals"):
+        res.save(Path(case_dir))
+    out = {"status": res.status, "message": res.message, "t_fail_s": res.t_fail}
+    sig = res.signals
+
+    def has(name):
+        return name in sig and np.size(sig[name]) > 0 and np.all(np.isfinite(sig[name]))
+
+    if has("eccentricity"):
+        out["eccentricity_max"] = float(np.max(sig["eccentricity"]))
+    if has("normal_force_total"):
+        out["normal_force_total_mean"] = float(np.mean(sig["normal_force_total"]))
+    if has("friction_coefficient"):
+        out["friction_coefficient_mean"] = float(np.mean(sig["friction_coefficient"]))
+    if has("stave_a") and res.t.size >= 16:
+        from rotorbearing.analysis.spectrum import amplitude_spectrum, band_peak, dominant_frequencies
+
+        a = np.asarray(sig["stave_a"], dtype=float)
+        a = a if a.ndim == 1 else a[:, 0]
+        out["stave_a_rms"] = float(np.sqrt(np.mean(a * a)))
+        f, amp = amplitude_spectrum(res.t, a)
+        peaks = dominant_frequencies(f, amp, n=1, fmin=f[1])
+        out["stave_a_peak_hz"] = peaks[0][0] if peaks else None
+        if f[-1] >= 1600.0:
+            out["stave_a_band_peak"] = float(band_peak(f, amp, 1100.0, 1600.0)[1])
+    return out
+
+
+register_base_model(BaseModel(
+    name="multibody", case_fn=multibody_case, validate=_multibody_validate, parameter_names=_multibody_names,
+    make_context=_multibody_context, unit=multibody_unit, result_units=dict(_MULTIBODY_RESULTS),
+))

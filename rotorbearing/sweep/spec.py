@@ -1,0 +1,260 @@
+"""Sweep specifications: a TOML file naming a base model, fixed values and the swept ones.
+
+Format (see ``docs/sweeps.md`` and ``models/sweeps/reduced_example.toml``)::
+
+    base_model = "reduced"            # a key of rotorbearing.sweep.cases.BASE_MODELS
+    name = "fig8-neighbourhood"       # optional; default: the file name
+    description = "..."               # optional
+    base_files = ["../stern_shaft.toml"]   # optional, multibody only (relative to this file)
+    save_signals = false              # optional: case functions save their raw signals
+
+    [base]                            # fixed values (override the model defaults)
+    t_end_s = 50.0
+
+    [grid]                            # cartesian product, first key varies slowest
+    amplitude = [1.0, 10.0]
+    omega_rad_s = [2.0, 10.0]
+
+    [list]                            # zipped: equal lengths, one case per position
+    speed_m_s = [0.5, 0.83]
+    c0 = [0.40, 0.409]
+
+Parameter names are those of the base model; multibody names are dotted
+(``"operating.speed_rpm"``; a TOML sub-table ``[grid.operating]`` gives the same). With
+both ``[grid]`` and ``[list]`` the zipped list is one more axis of the product, varying
+fastest. Every record is validated by building the base model's parameter dataclasses
+before anything runs; errors are :class:`~rotorbearing._validation.ParameterError` naming
+the spec file and the entry.
+
+Case ids are ``c<index>-<hash>``: the position in the expansion (so a sorted table is in
+grid order) and 8 hex digits of the record's content (so a changed record never reuses
+an old result).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from rotorbearing._validation import ParameterError
+from rotorbearing.io import read_toml, to_jsonable
+from rotorbearing.sweep.cases import BASE_MODELS, flatten
+
+__all__ = ["SweepSpec", "load_spec", "parse_spec", "TOP_LEVEL_KEYS"]
+
+TOP_LEVEL_KEYS = ("base_model", "name", "description", "base_files", "save_signals", "base", "grid", "list")
+
+
+def _fmt(v):
+    return json.dumps(to_jsonable(v))
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """A parsed and validated sweep.
+
+    Attributes
+    ----------
+    base_model : str
+    name, description : str
+    source : str
+        Where the spec came from (file path or ``"<dict>"``).
+    text : str
+        The spec file's text ("" for a dict).
+    fixed : dict
+        Fixed values as given (flat names).
+    grid, zipped : dict of str -> tuple
+        Swept values as given (flat names), in file order.
+    base_files : tuple of str
+        Resolved base parameter files (multibody).
+    save_signals : bool
+    records : tuple of dict
+        The validated records (see :mod:`rotorbearing.sweep.cases`).
+    """
+
+    base_model: str
+    name: str
+    description: str
+    source: str
+    text: str
+    fixed: dict
+    grid: dict
+    zipped: dict
+    base_files: tuple
+    save_signals: bool
+    records: tuple = field(repr=False)
+
+    @property
+    def swept_names(self) -> list:
+        """Swept parameter names: grid axes in order, then the zipped ones."""
+        return list(self.grid) + list(self.zipped)
+
+    @property
+    def n_cases(self) -> int:
+        return len(self.records)
+
+    @property
+    def model(self):
+        """The :class:`~rotorbearing.sweep.cases.BaseModel`."""
+        return BASE_MODELS[self.base_model]
+
+
+def _table(data, key, where):
+    value = data.get(key, {})
+    if not isinstance(value, dict):
+        raise ParameterError(f"{where}: [{key}] must be a table, got {type(value).__name__}")
+    return flatten(value)
+
+
+def _axes(table, kind, where):
+    axes = {}
+    for name, values in table.items():
+        if not isinstance(values, list):
+            raise ParameterError(
+                f"{where}: {kind}.{name} must be a list of values, got {type(values).__name__} {values!r}"
+            )
+        if not values:
+            raise ParameterError(f"{where}: {kind}.{name} is empty: the sweep would have no cases")
+        axes[name] = tuple(values)
+    return axes
+
+
+def parse_spec(data: dict, *, where: str = "<dict>", root_dir=None, text: str = "", default_name="sweep"):
+    """Validate a spec given as a dict (the parsed TOML) and expand it into records.
+
+    Parameters
+    ----------
+    data : dict
+        Top-level keys :data:`TOP_LEVEL_KEYS` only.
+    where : str
+        Name used in error messages (the file).
+    root_dir : path-like or None
+        Folder that relative ``base_files`` are resolved against (default: cwd).
+    text : str
+        Original text, kept for the spec copy in the output folder.
+    default_name : str
+        Name when the spec gives none.
+
+    Returns
+    -------
+    SweepSpec
+
+    Raises
+    ------
+    ParameterError
+        Unknown top-level key or base model, unknown parameter, a parameter given twice,
+        an empty grid or list entry, zipped lists of unequal length, no swept parameter,
+        or a record whose parameters do not validate (the message names the case, its
+        swept values and their positions).
+    """
+    if not isinstance(data, dict):
+        raise ParameterError(f"{where}: a sweep spec must be a table, got {type(data).__name__}")
+    unknown = sorted(set(data) - set(TOP_LEVEL_KEYS))
+    if unknown:
+        raise ParameterError(f"{where}: unknown top-level key(s) {unknown}; allowed: {list(TOP_LEVEL_KEYS)}")
+    if "base_model" not in data:
+        raise ParameterError(f"{where}: missing base_model (one of {sorted(BASE_MODELS)})")
+    base_model = data["base_model"]
+    if base_model not in BASE_MODELS:
+        raise ParameterError(f"{where}: base_model = {base_model!r} is not one of {sorted(BASE_MODELS)}")
+    model = BASE_MODELS[base_model]
+    name = data.get("name", default_name)
+    description = data.get("description", "")
+    for key, val in (("name", name), ("description", description)):
+        if not isinstance(val, str):
+            raise ParameterError(f"{where}: {key} must be a string, got {val!r}")
+    if not name or any(c in name for c in "/\\:") or name.startswith("."):
+        raise ParameterError(f"{where}: name = {name!r} must be a non-empty file-name-safe string")
+    save_signals = data.get("save_signals", False)
+    if not isinstance(save_signals, bool):
+        raise ParameterError(f"{where}: save_signals must be true or false, got {save_signals!r}")
+    base_files = data.get("base_files", [])
+    if not isinstance(base_files, list) or not all(isinstance(f, str) for f in base_files):
+        raise ParameterError(f"{where}: base_files must be a list of file names, got {base_files!r}")
+    root = Path.cwd() if root_dir is None else Path(root_dir)
+    resolved = tuple(str((root / f).resolve()) for f in base_files)
+    try:
+        context = model.make_context([Path(f) for f in resolved])
+    except ParameterError as exc:
+        raise ParameterError(f"{where}: base_files: {exc}") from None
+
+    fixed = _table(data, "base", where)
+    grid = _axes(_table(data, "grid", where), "grid", where)
+    zipped = _axes(_table(data, "list", where), "list", where)
+    if not grid and not zipped:
+        raise ParameterError(f"{where}: the sweep needs a non-empty [grid] or [list] table")
+
+    allowed = model.parameter_names(context)
+    for kind, table in (("base", fixed), ("grid", grid), ("list", zipped)):
+        for pname in table:
+            if pname not in allowed:
+                raise ParameterError(
+                    f"{where}: {kind}.{pname}: unknown parameter of base model {base_model!r}; "
+                    f"allowed: {sorted(allowed)}"
+                )
+    for a_kind, a_tab, b_kind, b_tab in (("base", fixed, "grid", grid), ("base", fixed, "list", zipped),
+                                         ("grid", grid, "list", zipped)):
+        both = sorted(set(a_tab) & set(b_tab))
+        if both:
+            raise ParameterError(f"{where}: parameter(s) {both} given in both [{a_kind}] and [{b_kind}]")
+    lengths = {k: len(v) for k, v in zipped.items()}
+    if len(set(lengths.values())) > 1:
+        raise ParameterError(f"{where}: [list] entries have unequal lengths {lengths}; zipped lists must match")
+
+    # expand: product over grid axes (first slowest), zipped block as the last (fastest) axis
+    axes = [[(name, i, v) for i, v in enumerate(values)] for name, values in grid.items()]
+    if zipped:
+        n_zip = next(iter(lengths.values()))
+        axes.append([tuple((name, i, values[i]) for name, values in zipped.items()) for i in range(n_zip)])
+    combos = []
+    for combo in itertools.product(*axes):
+        entries = []
+        for item in combo:
+            entries.extend(item if isinstance(item[0], tuple) else [item])
+        combos.append(entries)
+
+    options = {"save_signals": save_signals}
+    width = max(4, len(str(len(combos) - 1)))
+    records, seen = [], {}
+    for index, entries in enumerate(combos):
+        swept = {name: v for name, _, v in entries}
+        label = ", ".join(f"{name}={_fmt(v)}" for name, _, v in entries)
+        origin = ", ".join(f"{'grid' if name in grid else 'list'}.{name}[{i}]" for name, i, _ in entries)
+        try:
+            params = model.validate({**fixed, **swept}, where=f"{where}: case {index} ({label})", context=context)
+        except ParameterError as exc:
+            msg = str(exc)
+            prefix = f"{where}: case {index} ({label})"
+            if not msg.startswith(prefix):
+                msg = f"{prefix}: {msg}"
+            raise ParameterError(f"{msg} [entries {origin}]") from None
+        params = to_jsonable(params)
+        blob = json.dumps({"base_model": base_model, "params": params, "options": options}, sort_keys=True)
+        if blob in seen:
+            raise ParameterError(
+                f"{where}: case {index} ({label}) repeats case {seen[blob]}: every case must be distinct"
+            )
+        seen[blob] = index
+        digest = hashlib.sha1(blob.encode()).hexdigest()[:8]
+        records.append({
+            "case_id": f"c{index:0{width}d}-{digest}",
+            "base_model": base_model,
+            "index": index,
+            "params": params,
+            "swept": to_jsonable(swept),
+            "options": dict(options),
+        })
+    return SweepSpec(base_model=base_model, name=name, description=description, source=where, text=text,
+                     fixed=fixed, grid=grid, zipped=zipped, base_files=resolved, save_signals=save_signals,
+                     records=tuple(records))
+
+
+def load_spec(path) -> SweepSpec:
+    """Read and validate a sweep spec file (see the module docstring for the format)."""
+    path = Path(path)
+    data = read_toml(path)
+    text = path.read_text(encoding="utf-8")
+    return parse_spec(data, where=str(path), root_dir=path.parent, text=text, default_name=path.stem)
