@@ -41,6 +41,7 @@ __all__ = [
     "campaign_params",
     "campaign_records",
     "load_comparison_case",
+    "fiv_case",
     "stave_regime",
     "replay_reduced",
 ]
@@ -252,21 +253,47 @@ def _most_loaded(result):
 
 def load_comparison_case(record, case_dir):
     """Run one case of the campaign (see the module docstring) and return its summary."""
+    preset = record.get("preset", "default")
+    params = campaign_params(record["load_case"], record["speed_rpm"], preset, record.get("overrides"))
+    summary = fiv_case(params, case_dir, replay=True, replay_rtol=PRESETS[preset]["replay_rtol"])
+    summary.update(load_case=record["load_case"], preset=preset)
+    return summary
+
+
+def fiv_case(params, case_dir, *, replay=True, replay_rtol=1e-6, settings=None):
+    """Multibody run + constant-friction reference + FIV metrics (+ reduced replays) of one parameter set.
+
+    Shared by the load comparison and by multibody sweeps (``rotorbearing sweep``), so that
+    both judge FIV by the same rule.
+
+    Parameters
+    ----------
+    params : MultibodyParams
+    case_dir : Path
+        Folder for ``signals.npz`` (the signals the figures need).
+    replay : bool
+        Also run the three reduced-model replays.
+    replay_rtol : float
+        Relative tolerance of the replays.
+    settings : FIVSettings or None
+
+    Returns
+    -------
+    dict
+        JSON-able summary; ``fiv_present`` is None when a run did not succeed.
+    """
     from rotorbearing.multibody.build import resolve_friction_law
     from rotorbearing.multibody.simulate import simulate_multibody
 
-    preset = record.get("preset", "default")
-    params = campaign_params(record["load_case"], record["speed_rpm"], preset, record.get("overrides"))
-    fiv_settings = FIVSettings()
+    fiv_settings = FIVSettings() if settings is None else settings
     law = resolve_friction_law(params.friction_law)
     v = float(rpm_to_rad_s(params.operating.speed_rpm)) * params.shaft.radius_m
     res = simulate_multibody(params, law=law)
     ref = simulate_multibody(params, law=_constant_law(law, v))
     summary = {
-        "load_case": record["load_case"],
-        "speed_rpm": float(record["speed_rpm"]),
+        "load_case": params.load_case.name,
+        "speed_rpm": float(params.operating.speed_rpm),
         "surface_speed_m_s": v,
-        "preset": preset,
         "friction_law": law.name,
         "status": res.status,
         "message": res.message,
@@ -275,6 +302,7 @@ def load_comparison_case(record, case_dir):
         "static_segment_forces_n": res.info.get("static", {}).get("segment_forces_n"),
         "seconds_per_simulated_second": res.info.get("seconds_per_simulated_second"),
         "stave_natural_frequency_hz": params.stave.natural_frequency_hz,
+        "stave_damping_ratio": params.stave.damping_ratio,
         "band_hz": [fiv_settings.band_lo_hz, fiv_settings.band_hi_hz],
     }
     if not (res.success and ref.success and res.t.size > 16 and ref.t.size > 16):
@@ -293,9 +321,10 @@ def load_comparison_case(record, case_dir):
     nf_total = normal_force_metrics(t, res["normal_force_total"])
     nf_seg = normal_force_metrics(t, n_seg)
     orbit_y, orbit_z = res["journal_y_mid"], res["journal_z_mid"]
-    replay = replay_reduced(t, n_seg, (float(x_st[0]), float(res["stave_v"][0, stave_col])), params, law,
-                            rtol=PRESETS[preset]["replay_rtol"], settings=fiv_settings,
-                            reference_band_peak=bm_ref["band_peak"])
+    if replay:
+        summary["reduced"] = replay_reduced(
+            t, n_seg, (float(x_st[0]), float(res["stave_v"][0, stave_col])), params, law, rtol=replay_rtol,
+            settings=fiv_settings, reference_band_peak=bm_ref["band_peak"])
     slope = float(law.dmu_dv(v))
     summary.update(
         segment_index=j,
@@ -321,7 +350,6 @@ def load_comparison_case(record, case_dir):
         orbit_mean_eccentricity_m=float(np.mean(np.hypot(orbit_y, orbit_z))),
         friction_torque_mean_n_m=float(np.mean(res["friction_torque"])),
         drive_torque_mean_n_m=float(np.mean(res["drive_torque"])),
-        reduced=replay,
     )
     save_npz(
         case_dir / "signals.npz",

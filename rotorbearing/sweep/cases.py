@@ -372,9 +372,11 @@ _SUFFIX_UNITS = (
 )
 
 _MULTIBODY_RESULTS = {
-    "status": "-", "message": "-", "t_fail_s": "s",
-    "eccentricity_max": "m", "normal_force_total_mean": "N", "friction_coefficient_mean": "1",
-    "stave_a_rms": "m/s^2", "stave_a_peak_hz": "Hz", "stave_a_band_peak": "m/s^2",
+    "status": "-", "message": "-", "fiv_present": "-", "regime": "-",
+    "band_peak": "m/s^2", "band_peak_hz": "Hz", "reference_band_peak": "m/s^2",
+    "stave_amplitude_m": "m", "stave_dominant_hz": "Hz", "linear_damping_n_s_m": "N s/m",
+    "normal_force_total_mean": "N", "segment_force_mean": "N", "orbit_amplitude_y_m": "m",
+    "orbit_amplitude_z_m": "m",
 }
 
 
@@ -408,52 +410,31 @@ def _multibody_validate(overrides, *, where, context=None):
 
 
 def multibody_case(record, case_dir):
-    """Run one multibody case with :func:`rotorbearing.multibody.simulate.simulate_multibody`.
+    """Run one multibody case through :func:`rotorbearing.campaign.load_comparison.fiv_case`.
 
-    The simulate module is imported here, when the case runs, so that sweeps can be
-    specified and validated without it. The result is saved into ``case_dir``
-    (``signals.npz``, ``meta.json``) when ``options.save_signals`` is set. Returns the
-    status, and, for the signals present: the largest eccentricity [m], the mean total
-    normal force [N] and friction coefficient [-], the rms stave acceleration [m/s^2], its
-    dominant frequency [Hz] and largest amplitude in the 1.1-1.6 kHz band (paper Fig. 3).
+    The same FIV judgement as the load comparison: the Exudyn run, its constant-friction
+    reference, the friction-band peak of the stave under the most loaded segment and the
+    presence rule; the reduced replays only when ``options.replay`` is set. The simulator
+    is imported when the case runs, so that sweeps can be specified and validated without
+    it. Returns the flat scalars listed in ``_MULTIBODY_RESULTS``.
 
     Raises
     ------
     RuntimeError
         When the simulation status is "failed".
     """
+    from rotorbearing.campaign.load_comparison import fiv_case
     from rotorbearing.multibody.params import multibody_params_from_dict
-    from rotorbearing.multibody.simulate import simulate_multibody
 
     params = multibody_params_from_dict(unflatten(dict(record["params"])), where=f"case {record.get('case_id')}")
-    res = simulate_multibody(params)
-    if res.status == "failed":
-        raise RuntimeError(f"multibody simulation failed: {res.message}")
-    if record.get("options", {}).get("save_signals"):
-        res.save(Path(case_dir))
-    out = {"status": res.status, "message": res.message, "t_fail_s": res.t_fail}
-    sig = res.signals
-
-    def has(name):
-        return name in sig and np.size(sig[name]) > 0 and np.all(np.isfinite(sig[name]))
-
-    if has("eccentricity"):
-        out["eccentricity_max"] = float(np.max(sig["eccentricity"]))
-    if has("normal_force_total"):
-        out["normal_force_total_mean"] = float(np.mean(sig["normal_force_total"]))
-    if has("friction_coefficient"):
-        out["friction_coefficient_mean"] = float(np.mean(sig["friction_coefficient"]))
-    if has("stave_a") and res.t.size >= 16:
-        from rotorbearing.analysis.spectrum import amplitude_spectrum, band_peak, dominant_frequencies
-
-        a = np.asarray(sig["stave_a"], dtype=float)
-        a = a if a.ndim == 1 else a[:, 0]
-        out["stave_a_rms"] = float(np.sqrt(np.mean(a * a)))
-        f, amp = amplitude_spectrum(res.t, a)
-        peaks = dominant_frequencies(f, amp, n=1, fmin=f[1])
-        out["stave_a_peak_hz"] = peaks[0][0] if peaks else None
-        if f[-1] >= 1600.0:
-            out["stave_a_band_peak"] = float(band_peak(f, amp, 1100.0, 1600.0)[1])
+    options = record.get("options", {})
+    s = fiv_case(params, Path(case_dir), replay=bool(options.get("replay", False)))
+    if s["status"] == "failed" or s["reference_status"] == "failed":
+        raise RuntimeError(f"multibody simulation failed: {s['message']}")
+    out = {k: s.get(k) for k in _MULTIBODY_RESULTS if k in s}
+    out["regime"] = (s.get("regime") or {}).get("regime")
+    out["normal_force_total_mean"] = (s.get("normal_force_total") or {}).get("mean_n")
+    out["segment_force_mean"] = (s.get("normal_force_segment") or {}).get("mean_n")
     return out
 
 

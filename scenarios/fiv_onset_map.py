@@ -1,0 +1,119 @@
+"""Where FIV appears in the multibody model, over speed and stave damping, against linear stability.
+
+Run with ``rotorbearing run fiv-onset-map [--quick] [--out DIR] [--spec TOML] [--workers N]
+[--executor processes|serial|dask] [--scheduler ADDR]``. The cases go through the sweep
+engine (``rotorbearing sweep``), each judged by the same FIV rule as the load comparison;
+the figure overlays the linear-stability boundary of steady sliding,
+``c + N dmu/dv = 0``, i.e. the critical damping ratio
+``zeta_crit = -N dmu/dv(v) / (2 sqrt(k m))`` with N the mean normal force of the most
+loaded segment.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+import rotorbearing.plotting  # noqa: F401  (Agg)
+import matplotlib.pyplot as plt  # noqa: E402
+from rotorbearing.commands.sweep import run_sweep  # noqa: E402
+from rotorbearing.io import atomic_write_text, read_toml, save_figure, save_json  # noqa: E402
+from rotorbearing.sweep.spec import parse_spec  # noqa: E402
+from rotorbearing.units import rpm_to_surface_speed  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+DEFAULT_SPEC = ROOT / "models" / "sweeps" / "fiv_onset.toml"
+QUICK_GRID = {"operating.speed_rpm": [33.0, 141.0], "stave.damping_ratio": [0.02, 1.0]}
+QUICK_BASE = {"operating.ramp_s": 0.015, "operating.settle_s": 0.015, "operating.record_s": 0.03}
+
+
+def parse_args(argv):
+    p = argparse.ArgumentParser(prog="rotorbearing run fiv-onset-map", description=__doc__.splitlines()[0])
+    p.add_argument("--spec", type=Path, default=DEFAULT_SPEC)
+    p.add_argument("--quick", action="store_true", help="2 x 2 grid with short windows (tests)")
+    p.add_argument("--out", type=Path, default=None)
+    p.add_argument("--workers", type=int, default=None)
+    p.add_argument("--executor", choices=("serial", "processes", "dask"), default=None)
+    p.add_argument("--scheduler", default=None)
+    p.add_argument("--no-progress", action="store_true")
+    return p.parse_args(argv)
+
+
+def critical_damping_ratio(segment_force_n, speed_rpm, law, stave, diameter_m):
+    """zeta at which c + N dmu/dv = 0 for the stave: ``-N mu'(v) / (2 sqrt(k m))`` [-]."""
+    v = float(rpm_to_surface_speed(speed_rpm, diameter_m))
+    return -segment_force_n * float(law.dmu_dv(v)) / (2.0 * math.sqrt(stave.stiffness_n_m * stave.mass_kg))
+
+
+def main(argv=None) -> int:
+    from rotorbearing.multibody.build import resolve_friction_law
+    from rotorbearing.multibody.params import load_multibody_params
+
+    args = parse_args(argv)
+    data = read_toml(args.spec)
+    if args.quick:
+        data = {**data, "name": data.get("name", "fiv_onset") + "_quick", "grid": QUICK_GRID,
+                "base": {**data.get("base", {}), **QUICK_BASE}}
+    spec = parse_spec(data, where=str(args.spec), root_dir=args.spec.parent, text=args.spec.read_text())
+    out = args.out or ROOT / "results" / spec.name
+    spec, outcomes, summary = run_sweep(spec, out, executor=args.executor, workers=args.workers,
+                                        scheduler=args.scheduler, progress=not args.no_progress)
+    base = load_multibody_params(*[args.spec.parent / f for f in data.get("base_files", [])])
+    law = resolve_friction_law(base.friction_law)
+    pts = []
+    for o, rec in zip(outcomes, spec.records):
+        if not o.ok or o.summary.get("fiv_present") is None:
+            continue
+        p = rec["params"]
+        pts.append((p["operating.speed_rpm"], p["stave.damping_ratio"], o.summary["band_peak"],
+                    bool(o.summary["fiv_present"]), o.summary["segment_force_mean"],
+                    o.summary["linear_damping_n_s_m"]))
+    if not pts:
+        print("fiv-onset-map: no successful case", file=sys.stderr)
+        return 1
+    P = np.array(pts, dtype=float)
+    speeds = np.unique(P[:, 0])
+    n_seg = {n: float(np.mean(P[P[:, 0] == n, 4])) for n in speeds}
+    zc = {n: critical_damping_ratio(n_seg[n], n, law, base.stave, base.shaft.diameter_m) for n in speeds}
+    # agreement with linear stability: FIV present iff c + N dmu/dv < 0
+    predicted = P[:, 5] < 0.0
+    agree = int(np.sum(predicted == P[:, 3].astype(bool)))
+    fig, ax = plt.subplots(figsize=(6.6, 4.4))
+    sc = ax.scatter(P[:, 0], P[:, 1], c=np.log10(np.maximum(P[:, 2], 1e-6)), cmap="viridis", s=90,
+                    marker="s", edgecolors=np.where(P[:, 3] > 0, "red", "none"), linewidths=1.5)
+    fig.colorbar(sc, ax=ax, label="log10 friction-band peak [m/s^2]")
+    ax.plot(speeds, [zc[n] for n in speeds], "k--", label="linear stability boundary c + N dmu/dv = 0")
+    ax.set_xlabel("shaft speed n [rpm]")
+    ax.set_ylabel("stave damping ratio zeta [-]")
+    ax.set_yscale("log")
+    ax.set_title(f"FIV (red edge = present), {base.load_case.name}")
+    ax.legend(fontsize=7, loc="upper right")
+    save_figure(fig, out / "fiv_onset_map.png")
+    result = {
+        "load_case": base.load_case.name,
+        "friction_law": law.name,
+        "critical_damping_ratio": {f"{n:g}": zc[n] for n in speeds},
+        "segment_force_mean_n": {f"{n:g}": n_seg[n] for n in speeds},
+        "cases": len(P),
+        "fiv_present": int(P[:, 3].sum()),
+        "agree_with_linear_stability": agree,
+    }
+    save_json(out / "fiv_onset.json", result)
+    lines = ["# FIV onset map", "", f"Load case {base.load_case.name}, friction law {law.name}.", "",
+             f"![map](fiv_onset_map.png)", "",
+             f"FIV present in {result['fiv_present']} of {len(P)} cases; the linear-stability rule "
+             f"(FIV iff c + N dmu/dv < 0 at the mean force of the most loaded segment) agrees in {agree} of "
+             f"{len(P)}.", "", "| n [rpm] | critical zeta [-] | segment force [N] |", "|---|---|---|"]
+    lines += [f"| {n:g} | {zc[n]:.4g} | {n_seg[n]:.4g} |" for n in speeds]
+    atomic_write_text(out / "report.md", "\n".join(lines) + "\n")
+    print(f"fiv-onset-map: {len(P)} cases, FIV in {result['fiv_present']}, linear stability agrees in {agree}; "
+          f"{out / 'fiv_onset_map.png'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

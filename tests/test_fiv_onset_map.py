@@ -1,0 +1,52 @@
+"""The fiv-onset-map study through the sweep engine (issue 5, section 3), quick 2 x 2 grid.
+
+Expected values: the linear-stability boundary zeta_crit = -N mu'(v) / (2 sqrt(k m)) in closed
+form, and the FIV verdicts that it predicts for points far from the boundary (zeta = 0.02 at
+33 rpm is far below zeta_crit ~ 1.6; zeta = 1 at 141 rpm is far above zeta_crit ~ 0.06).
+"""
+
+import importlib.util
+import json
+import math
+from pathlib import Path
+
+import pytest
+
+pytestmark = pytest.mark.exudyn
+
+SCENARIO = Path(__file__).resolve().parents[1] / "scenarios" / "fiv_onset_map.py"
+
+
+def _scenario():
+    spec = importlib.util.spec_from_file_location("fiv_onset_map_scenario", SCENARIO)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_critical_damping_ratio_closed_form():
+    """zeta_crit for N = 1e4 N at 87 rpm equals -N mu'(v)/(2 sqrt(k m)) computed by hand."""
+    from rotorbearing.friction import law_by_name
+    from rotorbearing.multibody.params import StaveParams
+
+    mod = _scenario()
+    law = law_by_name("stribeck_viscous")
+    st = StaveParams()
+    v = math.pi * 0.185 * 87 / 60
+    expected = -1e4 * law.dmu_dv(v) / (2 * math.sqrt(st.stiffness_n_m * st.mass_kg))
+    assert mod.critical_damping_ratio(1e4, 87.0, law, st, 0.185) == pytest.approx(expected, rel=1e-12)
+
+
+def test_quick_map_agrees_with_linear_stability_far_from_the_boundary(tmp_path):
+    """The quick map writes its files; FIV is present at (33 rpm, zeta 0.02) and absent at (141 rpm, zeta 1)."""
+    rc = _scenario().main(["--quick", "--out", str(tmp_path), "--no-progress", "--workers", "2"])
+    assert rc == 0
+    for name in ("summary.csv", "summary.json", "fiv_onset_map.png", "fiv_onset.json", "report.md"):
+        assert (tmp_path / name).exists(), name
+    cases = json.loads((tmp_path / "summary.json").read_text())["cases"]
+    verdict = {(c["swept"]["operating.speed_rpm"], c["swept"]["stave.damping_ratio"]): c["result"]["fiv_present"]
+               for c in cases}
+    assert verdict[(33.0, 0.02)] is True
+    assert verdict[(141.0, 1.0)] is False
+    res = json.loads((tmp_path / "fiv_onset.json").read_text())
+    assert res["critical_damping_ratio"]["33"] > 1.0 > res["critical_damping_ratio"]["141"]
