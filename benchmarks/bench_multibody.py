@@ -11,6 +11,14 @@ at the segment centres instead of contact, friction and staves. It prints a tabl
 and writes ``benchmarks/results.json`` with the timings, Exudyn's timer split,
 Newton iterations, Jacobian updates, user-function calls and, with ``--profile``,
 the top cProfile entries of the 0.2 MPa run.
+
+With ``--study`` it also runs the accuracy/speed study of the solver and model options
+(time step, Newton tolerance and iteration limit, friction regularisation v_reg, shaft
+segments) on the 0.2 MPa case through :func:`rotorbearing.multibody.simulate.simulate_multibody`
+(ramp 0.05 s, settle 0.05 s, recorded 0.05 s) and reports, per option, the time and the
+change of the stave amplitude, the friction-band peak of the stave acceleration
+(:func:`rotorbearing.analysis.fiv.band_metrics`), the mean stern-bearing force and the
+mean friction torque against the default run of the same study.
 """
 
 from __future__ import annotations
@@ -101,12 +109,92 @@ def time_linear(params, t_end, *, quiet=True):
     }
 
 
+#: Options of the study: label -> (solver-field changes, shaft n_elements, extra Exudyn settings).
+STUDY = {
+    "default": ({}, None, {}),
+    "step 1e-5 s": ({"step_s": 1e-5}, None, {}),
+    "step 4e-5 s": ({"step_s": 4e-5}, None, {}),
+    "Newton rel 1e-7": ({"newton_rel_tol": 1e-7}, None, {}),
+    "Newton rel 1e-5": ({"newton_rel_tol": 1e-5}, None, {}),
+    "Newton maxIt 25 (old)": ({}, None, {"maxIterations": 25}),
+    "v_reg 5e-3": ({"friction_v_reg_m_s": 5e-3}, None, {}),
+    "v_reg 2e-2": ({"friction_v_reg_m_s": 2e-2}, None, {}),
+    "v_reg 5e-2": ({"friction_v_reg_m_s": 5e-2}, None, {}),
+    "10 shaft segments": ({}, 10, {}),
+}
+
+
+def _study_metrics(res):
+    import numpy as np
+
+    from rotorbearing.analysis.fiv import band_metrics
+
+    x = res["stave_x"]
+    a = res["stave_a"]
+    bm = [band_metrics(res.t, a[:, i]) for i in range(a.shape[1])]
+    return {
+        "stave_amplitude_m": float(np.mean(0.5 * (x.max(axis=0) - x.min(axis=0)))),
+        "band_peak_m_s2": float(np.mean([b["band_peak"] for b in bm])),
+        "band_peak_hz": float(np.mean([b["band_peak_hz"] for b in bm])),
+        "mean_stern_force_n": float(res["normal_force_total"].mean()),
+        "mean_friction_torque_n_m": float(res["friction_torque"].mean()),
+    }
+
+
+def run_study(load=None, labels=None):
+    """The option study (see module docstring); returns label -> timing, solver statistics, metrics."""
+    import rotorbearing.multibody.build as build_mod
+    from rotorbearing.multibody.simulate import simulate_multibody
+
+    load = CASES["0.2mpa"] if load is None else load
+    out = {}
+    orig = build_mod.solver_settings
+    for label, (solver, n_el, newton) in STUDY.items():
+        if labels is not None and label not in labels:
+            continue
+        p = _params(load, n_el, ramp_s=0.05, settle_s=0.05, record_s=0.05)
+        p = dataclasses.replace(p, solver=dataclasses.replace(p.solver, **solver))
+
+        def patched(*a, _newton=newton, **k):
+            ss = orig(*a, **k)
+            for key, val in _newton.items():
+                setattr(ss.timeIntegration.newton, key, val)
+            return ss
+
+        build_mod.solver_settings = patched
+        try:
+            t0 = time.perf_counter()
+            res = simulate_multibody(p)
+            wall = time.perf_counter() - t0
+        finally:
+            build_mod.solver_settings = orig
+        inf = res.info
+        row = {"status": res.status, "s_per_s": inf.get("seconds_per_simulated_second"), "wall_s": wall,
+               "newton_per_step": inf.get("newton_iterations", 0) / max(inf.get("steps", 1), 1),
+               "jacobians_per_step": inf.get("jacobian_updates", 0) / max(inf.get("steps", 1), 1),
+               "steps": inf.get("steps")}
+        if res.status == "success":
+            row.update(_study_metrics(res))
+        out[label] = row
+        print(f"study {label}: {row}", flush=True)
+    ref = out.get("default")
+    if ref and ref["status"] == "success":
+        for row in out.values():
+            if row["status"] == "success":
+                row["change_vs_default"] = {k: row[k] / ref[k] - 1.0 for k in
+                                            ("stave_amplitude_m", "band_peak_m_s2", "mean_stern_force_n",
+                                             "mean_friction_torque_n_m")}
+                row["time_vs_default"] = row["s_per_s"] / ref["s_per_s"]
+    return out
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--t-end", type=float, default=0.1, help="simulated time per case [s] (default 0.1)")
     ap.add_argument("--ramp", type=float, default=0.05, help="start-up ramp [s] (default 0.05)")
     ap.add_argument("--profile", action="store_true", help="cProfile the 0.2 MPa contact run")
     ap.add_argument("--n-elements", type=int, default=None, help="shaft segments (default from params)")
+    ap.add_argument("--study", action="store_true", help="also run the option study (0.2 MPa, 0.15 s each)")
     ap.add_argument("--out", type=Path, default=HERE / "results.json")
     args = ap.parse_args(argv)
     rows = {}
@@ -135,8 +223,21 @@ def main(argv=None) -> int:
                   f"{x['s_per_s'] / lo:>6.1f}")
     if profile:
         print(profile)
+    study = run_study() if args.study else None
+    if study:
+        print(f"{'option':<22} {'s/s':>7} {'x default':>9} {'Newton/step':>11} {'amp':>7} {'band pk':>8} "
+              f"{'F_n':>7} {'T_f':>7}")
+        for label, r in study.items():
+            if r["status"] != "success":
+                print(f"{label:<22} {r['status']}")
+                continue
+            c = r.get("change_vs_default", {})
+            print(f"{label:<22} {r['s_per_s']:>7.1f} {r.get('time_vs_default', float('nan')):>9.2f} "
+                  f"{r['newton_per_step']:>11.2f} "
+                  + " ".join(f"{100 * c.get(k, float('nan')):>+6.1f}%" for k in
+                             ("stave_amplitude_m", "band_peak_m_s2", "mean_stern_force_n", "mean_friction_torque_n_m")))
     save_json(args.out, {"t_end_s": args.t_end, "ramp_s": args.ramp, "n_elements": args.n_elements,
-                         "cpu_count": os.cpu_count(), "results": rows, "profile": profile,
+                         "cpu_count": os.cpu_count(), "results": rows, "profile": profile, "study": study,
                          "versions": versions()})
     print(f"wrote {args.out}")
     return 0

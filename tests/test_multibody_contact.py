@@ -211,3 +211,90 @@ def test_kernel_jacobian_matches_finite_differences():
             else:
                 Jn[:, k] = -(ev.force(q, qt + dq) - ev.force(q, qt - dq)) / (2 * h)
         assert np.abs(J - Jn).max() < 1e-3 * np.abs(Jn).max()
+
+
+# ----------------------------------------------------------------------------- fast paths
+def test_scalar_stribeck_kernel_matches_signed_coefficient():
+    """The plain-math friction kernel of the bearing (best-fit Stribeck law) equals
+    signed_coefficient and signed_coefficient_slope (numpy reference) to 1e-12 relative,
+    over stick (|v| < v_reg), slip and both signs, including v = 0."""
+    from rotorbearing.friction.base import signed_coefficient, signed_coefficient_slope
+    from rotorbearing.friction.fit import best_law
+    from rotorbearing.multibody.bearing import _scalar_friction_kernel
+
+    law = best_law()
+    kernel = _scalar_friction_kernel(law, 1e-2)
+    assert kernel is not None
+    assert _scalar_friction_kernel(LAW, 1e-2) is None  # other laws use the numpy path
+    v = np.concatenate([[0.0, 1e-4, -1e-4, 5e-3, -5e-3], np.linspace(-3.0, 5.0, 81)])
+    mu, dmu = kernel(v.tolist(), True)
+    ref_mu = signed_coefficient(law, v, 1e-2)
+    ref_dmu = signed_coefficient_slope(law, v, 1e-2)
+    assert np.allclose(mu, ref_mu, rtol=1e-12, atol=1e-15)
+    assert np.allclose(dmu, ref_dmu, rtol=1e-12, atol=1e-12)
+
+
+def _evaluator_pair(seed, kreg=0.0):
+    from rotorbearing.friction.fit import best_law
+
+    ev, q, qt = _evaluator(seed)
+    fast = _BearingEvaluator("rxyz", 6, 3, 6, ev.node_ref, ev.seg_node, ev.seg_off, ev.seg_stave, ev.bore, CP,
+                             best_law(), True)
+    slow = _BearingEvaluator("rxyz", 6, 3, 6, ev.node_ref, ev.seg_node, ev.seg_off, ev.seg_stave, ev.bore, CP,
+                             best_law(), True)
+    slow._mu_kernel = None  # numpy friction law
+    fast.k_reg_n_m = slow.k_reg_n_m = kreg
+    # lift node 2 out of the liner: one segment in clearance
+    q[6 * 2 + 2] = -1e-4
+    return fast, slow, q, qt
+
+
+@pytest.mark.parametrize("kreg", [0.0, 1e7])
+def test_fused_force_kernel_matches_segment_kernel(kreg):
+    """force_list (fused, scalar friction kernel) = the segment-table force with the numpy law to
+    1e-12 relative, with and without the static regularising stiffness, with a segment out of contact."""
+    fast, slow, q, qt = _evaluator_pair(7, kreg)
+    st = slow.state(q, qt)
+    assert (st.normal_force_n == 0.0).any() and (st.normal_force_n > 0.0).any()
+    a = np.array(fast.force_list(q.tolist(), qt.tolist()))
+    segs = slow._segments(q, qt)
+    mu, _ = slow._mu([s[15] for s in segs], False)
+    # reference: the generalised forces assembled from the segment table
+    ref = np.zeros(slow.n)
+    for (j, ks, rx, ry, rz, ey, ez, edy, edz, em, ny, nz, fn, _, _, _, nd, _), m in zip(segs, mu):
+        c0, s0, c1, s1 = nd[4], nd[5], nd[6], nd[7]
+        ff = m * fn
+        fy = -fn * ny + ff * nz - kreg * ey
+        fz = -fn * nz - ff * ny - kreg * ez
+        mx, my, mz = ry * fz - rz * fy - ff * CP.radius_m, -rx * fz, rx * fy
+        b = 6 * j
+        ref[b + 1: b + 6] += [fy, fz, mx, c0 * my + s0 * mz, s1 * mx - c1 * s0 * my + c0 * c1 * mz]
+        ref[ks] += ff
+    assert np.abs(a - ref).max() <= 1e-12 * np.abs(ref).max()
+    assert np.array_equal(fast.force(q, qt), a)
+
+
+@pytest.mark.parametrize("kreg", [0.0, 1e7])
+def test_sparse_jacobian_matches_reference_products(kreg):
+    """jacobian (products written out) = jacobian_reference (numpy W D B products) to 1e-12 of the
+    largest entry, for position, velocity and mixed factors."""
+    fast, slow, q, qt = _evaluator_pair(8, kreg)
+    for f_q, f_v in ((1.0, 0.0), (0.0, 1.0), (1.3, 0.7)):
+        A = fast.jacobian(q.tolist(), qt.tolist(), f_q, f_v)
+        B = slow.jacobian_reference(q, qt, f_q, f_v)
+        assert np.abs(A - B).max() <= 1e-12 * np.abs(B).max()
+
+
+def test_speed_profile_scalar_fast_path_equals_array_path():
+    """SpeedProfile.omega/angle/alpha for Python floats (plain-math path used by the Exudyn drive
+    user functions) equal the numpy path to 1e-12, before, during and after the ramp, and for T = 0."""
+    from rotorbearing.multibody.shaft import SpeedProfile
+
+    for T in (0.0, 0.05):
+        prof = SpeedProfile(9.11, T)
+        ts = [-0.01, 0.0, 1e-5, 0.0125, 0.025, 0.05, 0.0500001, 0.3]
+        for name in ("omega", "angle", "alpha"):
+            f = getattr(prof, name)
+            fast = [f(t) for t in ts]
+            assert all(type(x) is float for x in fast)
+            assert np.allclose(fast, f(np.array(ts)), rtol=1e-12, atol=1e-12)

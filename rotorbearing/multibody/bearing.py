@@ -29,7 +29,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from math import cos, sin, sqrt
+from math import cos, exp, sin, sqrt, tanh
 
 import numpy as np
 
@@ -189,6 +189,38 @@ class SternBearingSystem:
         return len(self.stave_nodes)
 
 
+def _scalar_friction_kernel(law, v_reg_m_s):
+    """Plain-math signed friction coefficient and slope for a list of sliding speeds, or None.
+
+    Returns ``f(vs, slope) -> (mu, dmu)`` (lists of floats) that evaluates exactly
+    :func:`rotorbearing.friction.base.signed_coefficient` (and its slope) for laws with a
+    known closed form (:class:`rotorbearing.friction.laws.Stribeck` with
+    ``outside="extrapolate"``), without numpy (a few microseconds for six segments
+    instead of about 20). None for any other law: the caller uses the numpy path.
+    """
+    from rotorbearing.friction.laws import Stribeck
+
+    if type(law) is not Stribeck or law.outside != "extrapolate":
+        return None
+    mu1, dm, a, b = float(law.mu1), float(law.mu0 - law.mu1), float(law.a), float(law.b)
+    inv = 1.0 / float(v_reg_m_s)
+
+    def kernel(vs, slope):
+        mus, dmus = [], []
+        for v in vs:
+            av = v if v >= 0.0 else -v
+            ex = dm * exp(-a * av)
+            m = mu1 + ex + b * av
+            th = tanh(v * inv)
+            mus.append(m * th)
+            if slope:
+                sg = 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
+                dmus.append((b - a * ex) * sg * th + m * (1.0 - th * th) * inv)
+        return mus, (dmus if slope else mus)
+
+    return kernel
+
+
 class _BearingEvaluator:
     """Force and Jacobian of the bearing element from its coordinate vector.
 
@@ -221,6 +253,12 @@ class _BearingEvaluator:
             for j, a, (by, bz), k in zip(self.seg_node, self.seg_off[:, 0], self.bore, self.seg_stave)
         ]
         self._ref = [tuple(float(v) for v in row) for row in self.node_ref]
+        self._mu_kernel = _scalar_friction_kernel(law, cp.v_reg_m_s) if law is not None else None
+        # segments grouped by node for the fused force kernel: (node index, [(a, by, bz, stave coordinate)])
+        groups = {}
+        for j, a, by, bz, ks in self._seg:
+            groups.setdefault(j, []).append((a, by, bz, ks))
+        self._groups = [(j, self._ref[j], tuple(g)) for j, g in sorted(groups.items())]
         idx = np.array([[j * nc + 1, j * nc + 2, j * nc + 3, j * nc + 4, j * nc + 5, self.n_shaft + k]
                         for j, k in zip(self.seg_node, self.seg_stave)])
         self._jidx = (idx[:, :, None], idx[:, None, :])
@@ -302,40 +340,91 @@ class _BearingEvaluator:
         if not self.friction or self.law is None:
             z = [0.0] * len(vs_list)
             return z, z
+        if self._mu_kernel is not None:
+            return self._mu_kernel(vs_list, slope)
         v = np.array(vs_list)
         mu = signed_coefficient(self.law, v, self.cp.v_reg_m_s)
         dmu = signed_coefficient_slope(self.law, v, self.cp.v_reg_m_s) if slope else mu
         return np.asarray(mu, dtype=float).tolist(), np.asarray(dmu, dtype=float).tolist()
 
     def force(self, q, q_t):
-        """Generalised force vector of the element (RHS) for coordinates q, q_t."""
-        segs = self._segments(q, q_t)
-        mu, _ = self._mu([s[15] for s in segs], False)
-        R, kreg = self.cp.radius_m, self.k_reg_n_m
+        """Generalised force vector of the element (RHS) for coordinates q, q_t (ndarray)."""
+        return np.array(self.force_list(q, q_t))
+
+    def force_list(self, q, q_t):
+        """:meth:`force` as a list of floats (the per-step kernel, fused; no numpy).
+
+        Same arithmetic as :meth:`_segments` + :meth:`force`, evaluated node by node
+        (the trigonometry of each node once) and with the friction law evaluated only
+        for the segments in contact.
+        """
+        cp = self.cp
+        clr, k, p, cd, dl, R = cp.clearance_m, cp.stiffness_n_m, cp.exponent, cp.damping_n_s_m, cp.onset_m, cp.radius_m
+        kreg = self.k_reg_n_m
+        lin = p == 1.0
         Q = [0.0] * self.n
-        nc = self.nc
-        for (j, ks, rx, ry, rz, ey, ez, edy, edz, em, ny, nz, fn, _, _, _, nd, _), m in zip(segs, mu):
-            c0, s0, c1, s1 = nd[4], nd[5], nd[6], nd[7]
+        acc = []  # (b, ks, rx, ry, rz, ny, nz, fn, c0, s0, c1, s1) of segments in contact
+        vsl = []
+        for j, ref, segs in self._groups:
+            b = 6 * j
+            y, z = ref[1] + q[b + 1], ref[2] + q[b + 2]
+            t0, t1, t2 = ref[3] + q[b + 3], ref[4] + q[b + 4], ref[5] + q[b + 5]
+            c0, s0, c1, s1, c2, s2 = cos(t0), sin(t0), cos(t1), sin(t1), cos(t2), sin(t2)
+            w0, w1, w2 = q_t[b + 3], q_t[b + 4], q_t[b + 5]
+            vy, vz = q_t[b + 1], q_t[b + 2]
+            ox, oy, oz = w0 + s1 * w2, c0 * w1 - c1 * s0 * w2, s0 * w1 + c0 * c1 * w2
+            ux, uy, uz = c1 * c2, s0 * s1 * c2 + c0 * s2, -c0 * s1 * c2 + s0 * s2
+            for a, by, bz, ks in segs:
+                rx, ry, rz = a * ux, a * uy, a * uz
+                ey, ez = y + ry - by, z + rz - bz
+                em = sqrt(ey * ey + ez * ez)
+                d = em - clr
+                fn = 0.0
+                if d > 0.0:
+                    ny, nz = ey / em, ez / em
+                    edy, edz = vy + oz * rx - ox * rz, vz + ox * ry - oy * rx
+                    raw = (k * d if lin else k * d**p) + cd * (edy * ny + edz * nz)
+                    if raw > 0.0:
+                        if dl > 0.0 and d < dl:
+                            x = d / dl
+                            raw *= x * x * (3.0 - 2.0 * x)
+                        fn = raw
+                        acc.append((b, ks, rx, ry, rz, ny, nz, fn, c0, s0, c1, s1))
+                        vsl.append(ox * R - edy * nz + edz * ny - q_t[ks])
+                if kreg != 0.0:
+                    fy, fz = -kreg * ey, -kreg * ez
+                    mx, my, mz = ry * fz - rz * fy, -rx * fz, rx * fy
+                    Q[b + 1] += fy
+                    Q[b + 2] += fz
+                    Q[b + 3] += mx
+                    Q[b + 4] += c0 * my + s0 * mz
+                    Q[b + 5] += s1 * mx - c1 * s0 * my + c0 * c1 * mz
+        if not acc:
+            return Q
+        mu = self._mu(vsl, False)[0]
+        for (b, ks, rx, ry, rz, ny, nz, fn, c0, s0, c1, s1), m in zip(acc, mu):
             ff = m * fn
-            fy = -fn * ny + ff * nz - kreg * ey  # t = (-nz, ny)
-            fz = -fn * nz - ff * ny - kreg * ez
+            fy = -fn * ny + ff * nz  # t = (-nz, ny)
+            fz = -fn * nz - ff * ny
             mx = ry * fz - rz * fy - ff * R
             my, mz = -rx * fz, rx * fy
-            b = j * nc
             Q[b + 1] += fy
             Q[b + 2] += fz
             Q[b + 3] += mx
             Q[b + 4] += c0 * my + s0 * mz
             Q[b + 5] += s1 * mx - c1 * s0 * my + c0 * c1 * mz
             Q[ks] += ff
-        return np.array(Q)
+        return Q
 
     def __call__(self, mbs, t, itemNumber, q, q_t):
         self.calls += 1
-        return self.force(q, q_t)
+        return self.force_list(q, q_t)
 
-    def jacobian(self, q, q_t, f_q, f_v):
+    def jacobian_reference(self, q, q_t, f_q, f_v):
         """LHS Jacobian ``-(f_q dQ/dq + f_v dQ/dq_t)`` (Exudyn adds the constant matrices).
+
+        Reference form of :meth:`jacobian` (per-segment matrices W D B multiplied with
+        numpy); the same numbers, about 5x slower.
 
         Exact derivatives of the segment law; kinematics linearised about the current
         state (the lever-arm rotation times the force and the derivative of G are left
@@ -387,6 +476,75 @@ class _BearingEvaluator:
         J = np.zeros((self.n, self.n))
         np.add.at(J, self._jidx, -blocks)
         return J
+
+    def jacobian(self, q, q_t, f_q, f_v):
+        """LHS Jacobian ``-(f_q dQ/dq + f_v dQ/dq_t)`` (Exudyn adds the constant matrices).
+
+        Exact derivatives of the segment law; kinematics linearised about the current
+        state (the lever-arm rotation times the force and the derivative of G are left
+        out: they change Newton's convergence rate, not the solution). The products
+        ``W D B`` of :meth:`jacobian_reference` written out with the sparsity of W and B
+        (plain floats; segments out of contact without regularisation contribute nothing).
+        """
+        segs = self._segments(q, q_t)
+        mu, dmu = self._mu([s[15] for s in segs], True)
+        R, kreg = self.cp.radius_m, self.k_reg_n_m
+        n = self.n
+        J = [[0.0] * n for _ in range(n)]
+        for (j, ks, rx, ry, rz, ey, ez, edy, edz, em, ny, nz, fn, fdd, fdv, vs, nd, a), m, dm in zip(segs, mu, dmu):
+            if fn == 0.0 and fdd == 0.0 and kreg == 0.0:
+                continue
+            c0, s0, c1, s1, c2, s2, ox = nd[4], nd[5], nd[6], nd[7], nd[8], nd[9], nd[10]
+            inv = 1.0 / em if em > 0.0 else 0.0
+            dny0, dny1 = (1.0 - ny * ny) * inv, -ny * nz * inv
+            dnz0, dnz1 = dny1, (1.0 - nz * nz) * inv
+            # segment law over the inputs (ey, ez, edy, edz, Om, vst)
+            dfn = (fdd * ny + fdv * (edy * dny0 + edz * dnz0), fdd * nz + fdv * (edy * dny1 + edz * dnz1),
+                   fdv * ny, fdv * nz, 0.0, 0.0)
+            fdm = fn * dm
+            dvs = (-edy * dnz0 + edz * dny0, -edy * dnz1 + edz * dny1, -nz, ny, R, -1.0)
+            dff = [m * dfn[i] + fdm * dvs[i] for i in range(6)]
+            ff = m * fn
+            dfy = [-dfn[i] * ny + dff[i] * nz for i in range(6)]
+            dfz = [-dfn[i] * nz - dff[i] * ny for i in range(6)]
+            dfy[0] += -fn * dny0 + ff * dnz0 - kreg
+            dfy[1] += -fn * dny1 + ff * dnz1
+            dfz[0] += -fn * dnz0 - ff * dny0
+            dfz[1] += -fn * dnz1 - ff * dny1 - kreg
+            # input rows of B = f_q Bq + f_v Bv over the angle columns (th0, th1, th2)
+            duy = (-nd[15], s0 * c1 * c2, -s0 * s1 * s2 + c0 * c2)
+            duz = (nd[14], -c0 * c1 * c2, c0 * s1 * s2 + s0 * c2)
+            g0, g1, g2 = (1.0, 0.0, s1), (0.0, c0, -c1 * s0), (0.0, s0, c0 * c1)
+            fa = f_q * a
+            b0 = [fa * duy[c] for c in range(3)]
+            b1 = [fa * duz[c] for c in range(3)]
+            b2 = [-ox * fa * duz[c] + f_v * (g2[c] * rx - g0[c] * rz) for c in range(3)]
+            b3 = [ox * fa * duy[c] + f_v * (g0[c] * ry - g1[c] * rx) for c in range(3)]
+            b4 = [f_v * g0[c] for c in range(3)]
+            rows = []
+            for D in (dfy, dfz, dff):
+                d0, d1, d2, d3, d4, d5 = D
+                rows.append((d0 * f_q + d2 * f_v, d1 * f_q + d3 * f_v,
+                             d0 * b0[0] + d1 * b1[0] + d2 * b2[0] + d3 * b3[0] + d4 * b4[0],
+                             d0 * b0[1] + d1 * b1[1] + d2 * b2[1] + d3 * b3[1] + d4 * b4[1],
+                             d0 * b0[2] + d1 * b1[2] + d2 * b2[2] + d3 * b3[2] + d4 * b4[2],
+                             d5 * f_v))
+            Ry, Rz, Rf = rows  # d(fy, fz, ff) over the coordinates (y, z, th0, th1, th2, stave); tx = -R ff
+            b = j * 6
+            cols = (b + 1, b + 2, b + 3, b + 4, b + 5, ks)
+            w40, w41 = s0 * rx, -c0 * rx
+            w50, w51 = -s1 * rz + c0 * c1 * rx, s1 * ry + c1 * s0 * rx
+            J1, J2, J3, J4, J5, Js = J[b + 1], J[b + 2], J[b + 3], J[b + 4], J[b + 5], J[ks]
+            for c, col in enumerate(cols):
+                y_, z_, f_ = Ry[c], Rz[c], Rf[c]
+                t_ = -R * f_
+                J1[col] -= y_
+                J2[col] -= z_
+                J3[col] -= -rz * y_ + ry * z_ + t_
+                J4[col] -= w40 * y_ + w41 * z_
+                J5[col] -= w50 * y_ + w51 * z_ + s1 * t_
+                Js[col] -= f_
+        return np.array(J)
 
     def jacobian_uf(self, mbs, t, itemNumber, q, q_t, fODE2, fODE2_t):
         self.jac_calls += 1

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from rotorbearing._validation import ParameterError, check_choice
 from rotorbearing.multibody.contact import DEFAULT_ONSET_M
 
-__all__ = ["BEARING_MODELS", "DEFAULT_NEWTON_ABS_TOL", "BuiltModel", "resolve_friction_law", "build_multibody", "solver_settings"]
+__all__ = ["BEARING_MODELS", "DEFAULT_NEWTON_ABS_TOL", "DEFAULT_NEWTON_MAX_ITERATIONS", "BuiltModel", "resolve_friction_law", "build_multibody", "solver_settings"]
 
 #: ``"contact"``: the segment contact + friction element; ``"linear"``: Exudyn's built-in
 #: linear springs at the segment centres (no clearance, no friction; the speed lower bound).
@@ -155,6 +155,14 @@ def build_multibody(
 DEFAULT_NEWTON_ABS_TOL = 1e-4
 
 
+#: Newton iterations per step before the step is rejected and halved (Exudyn's default 25).
+#: In stave stick-slip a step that has not converged in about 10 modified-Newton iterations
+#: rarely converges later; failing it early and halving the step is cheaper. Measured
+#: (benchmarks/README.md): 15-25 % less wall time, results within 0.5 % (band peak 2 %);
+#: 8 failed (step below the minimum). Not a field of MultibodySolverSettings.
+DEFAULT_NEWTON_MAX_ITERATIONS = 12
+
+
 def solver_settings(params, t_end_s, *, t_start_s=0.0, sensor_period_s=None, verbose=0,
                     newton_abs_tol=DEFAULT_NEWTON_ABS_TOL):
     """Generalized-alpha settings from ``params.solver`` (EigenSparse, no files, sensors in memory).
@@ -183,6 +191,7 @@ def solver_settings(params, t_end_s, *, t_start_s=0.0, sensor_period_s=None, ver
     ti.numberOfSteps = max(1, int(round((t_end_s - t_start_s) / sv.step_s)))
     ti.newton.relativeTolerance = sv.newton_rel_tol
     ti.newton.absoluteTolerance = float(newton_abs_tol)
+    ti.newton.maxIterations = DEFAULT_NEWTON_MAX_ITERATIONS
     ti.newton.useModifiedNewton = True
     ti.generalizedAlpha.spectralRadius = sv.spectral_radius
     ti.verboseMode = int(verbose)

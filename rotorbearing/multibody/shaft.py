@@ -184,6 +184,12 @@ class SpeedProfile:
     def omega(self, t):
         """Angular speed [rad/s] at time ``t`` [s] (scalar or array)."""
         W, T = self.speed_rad_s, self.ramp_s
+        if type(t) is float or type(t) is int:  # scalar fast path (Exudyn user functions), plain math
+            if T <= 0.0:
+                return float(W)
+            if t < 0.0:
+                return 0.0
+            return 0.5 * W * (1.0 - math.cos(math.pi * t / T)) if t < T else float(W)
         t = np.asarray(t, dtype=float)
         if T <= 0.0:
             out = np.full_like(t, W)
@@ -196,6 +202,14 @@ class SpeedProfile:
     def angle(self, t):
         """Drive angle [rad] at time ``t`` [s] (integral of :meth:`omega`, zero at t = 0)."""
         W, T = self.speed_rad_s, self.ramp_s
+        if type(t) is float or type(t) is int:  # scalar fast path, plain math
+            if T <= 0.0:
+                return W * float(t)
+            if t < 0.0:
+                return 0.0
+            if t < T:
+                return 0.5 * W * (t - T / math.pi * math.sin(math.pi * t / T))
+            return 0.5 * W * T + W * (t - T)
         t = np.asarray(t, dtype=float)
         if T <= 0.0:
             out = W * t
@@ -209,6 +223,10 @@ class SpeedProfile:
     def alpha(self, t):
         """Angular acceleration [rad/s^2] at time ``t`` [s]."""
         W, T = self.speed_rad_s, self.ramp_s
+        if type(t) is float or type(t) is int:  # scalar fast path, plain math
+            if T <= 0.0 or t < 0.0 or t >= T:
+                return 0.0
+            return 0.5 * W * math.pi / T * math.sin(math.pi * t / T)
         t = np.asarray(t, dtype=float)
         if T <= 0.0:
             out = np.zeros_like(t)
