@@ -1,0 +1,834 @@
+"""One reduced-model case analysed end to end: the paper's Figs 6-9 and ``rotorbearing reduced``.
+
+:func:`analyze_case` runs a :class:`~rotorbearing.reduced.params.ReducedCase` twice (the
+paper's integrator, MATLAB-ode45-like RK45 at rtol 1e-3, and the DOP853 reference at
+rtol 1e-10), and collects what the paper's figures show and what decides the regime:
+
+* the time history and phase trajectory (uniform samples of both runs);
+* the Poincare set: stroboscopic points at ``t = k T`` (``T = 2 pi / w``, the forcing
+  period) for a sine normal force, the downward zero crossings of ``x'`` (the maxima of
+  ``x``) for a constant one;
+* the linear analysis -- eq (10) is linear in the state: Floquet multipliers, rotation
+  number, forced periodic orbit and the invariant quadratic form of the stroboscopic map
+  for a periodic normal force; eigenvalues, growth rate, equilibrium and the closed-form
+  solution for a constant one;
+* the chaos indicators: the largest Lyapunov exponent *exactly* from the Floquet
+  exponents (``lambda = ln max|mu| / T``, or ``max Re`` of the eigenvalues; for a linear
+  system this is the exponent, no trajectory estimate is needed) and the 0-1 test on the
+  stroboscopic series of ``x``;
+* the regime from :func:`rotorbearing.analysis.classify.classify_regime` (for a constant normal
+  force with ``max Re lambda < 0`` the eigenvalues decide directly: "decaying");
+* amplitude spectra of ``x``.
+
+Everything here is a pure function of its inputs (no I/O, no plotting);
+:mod:`rotorbearing.reduced.plot` draws the figures. The investigation of the paper's
+integrator's Poincare sampling is :func:`ode45_artefact_study`; the paper-specific verdicts
+are written by ``scenarios/paper_reduced_cases.py`` from these numbers.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from rotorbearing._validation import ParameterError, check_int, check_real
+from rotorbearing.analysis.chaos01 import zero_one_test
+from rotorbearing.analysis.classify import RegimeResult, RegimeThresholds, classify_regime
+from rotorbearing.analysis.poincare import poincare_structure, section_crossings, stroboscopic_sampled
+from rotorbearing.analysis.spectrum import amplitude_spectrum, dominant_frequencies
+from rotorbearing.io import to_jsonable
+from rotorbearing.reduced.floquet import floquet_analysis, forced_periodic_orbit
+from rotorbearing.reduced.model import build_case
+from rotorbearing.reduced.normal_force import ConstantNormal
+from rotorbearing.reduced.params import (
+    FrictionSpec,
+    NormalSpec,
+    OperatingPoint,
+    OscillatorParams,
+    ReducedCase,
+    SolverSettings,
+)
+from rotorbearing.reduced.solve import simulate_reduced
+
+__all__ = [
+    "StudySettings",
+    "CaseAnalysis",
+    "paper_case",
+    "with_omega_unit",
+    "analyze_case",
+    "constant_normal_solution",
+    "invariant_quadratic_form",
+    "invariant_amplitude",
+    "ode45_native_output",
+    "ode45_artefact_study",
+    "MAX_SAMPLES",
+    "MIN_POINTS_01",
+]
+
+#: Largest number of uniform output samples per run (memory guard for long, fast cases).
+MAX_SAMPLES = 4_000_000
+#: Fewest Poincare points for the 0-1 test (its lag range is N/10; with fewer points K is noise:
+#: measured K = 0.96 for an exactly period-10 series of 32 points, 0.00 with 160).
+MIN_POINTS_01 = 100
+
+
+@dataclass(frozen=True)
+class StudySettings:
+    """Sampling and classification settings of :func:`analyze_case`.
+
+    Parameters
+    ----------
+    min_samples_per_period : int
+        Fewest output samples per forcing period (>= 8, default 20). The sample spacing is
+        ``T / k`` with an integer ``k``, so that every ``k``-th sample is a stroboscopic point.
+    max_sample_dt_s : float
+        Largest output spacing [s] (default 0.02, i.e. > 300 samples per free period
+        ``2 pi`` s of the paper's oscillator); for a constant normal force the spacing is
+        ``max_sample_dt_s / 2``.
+    max_period : int
+        Largest period-k looked for in the Poincare set (default 128: the paper's w = 100
+        rad/s gives a rotation number 1/100, a 100-point set).
+    rel_tol : float
+        Point-coincidence tolerance of the Poincare set relative to its scale (default 1e-3).
+    n_c : int
+        Number of random frequencies of the 0-1 test (default 100).
+    """
+
+    min_samples_per_period: int = 20
+    max_sample_dt_s: float = 0.02
+    max_period: int = 128
+    rel_tol: float = 1e-3
+    n_c: int = 100
+
+    def __post_init__(self):
+        check_int("min_samples_per_period", self.min_samples_per_period, lo=8, hi=10_000)
+        check_real("max_sample_dt_s", self.max_sample_dt_s, lo=0.0, hi=1.0, lo_open=True)
+        check_int("max_period", self.max_period, lo=1, hi=10_000)
+        check_real("rel_tol", self.rel_tol, lo=0.0, hi=0.5, lo_open=True)
+        check_int("n_c", self.n_c, lo=1, hi=10_000)
+
+    def sample_step(self, period_s):
+        """``(dt_s, k)``: output spacing [s] and samples per period (``k`` = None without a period)."""
+        if period_s is None:
+            return 0.5 * self.max_sample_dt_s, None
+        k = max(self.min_samples_per_period, int(math.ceil(period_s / self.max_sample_dt_s - 1e-12)))
+        return period_s / k, k
+
+
+def paper_case(*, amplitude=1.0, omega=10.0, omega_unit="rad/s", speed_m_s=0.83, q_s=-0.000722545,
+               c0=0.409, x0=(0.1, 0.1), t_end_s=100.0, constant_normal=False, name="cli") -> ReducedCase:
+    """A :class:`ReducedCase` of the paper's eq (10) (m = k = K_b = 1, c = 0, paper units).
+
+    Parameters
+    ----------
+    amplitude : float
+        ``A`` of ``y_j = A sin(w t)`` [-] (ignored with ``constant_normal``).
+    omega : float
+        ``w`` in ``omega_unit`` (ignored with ``constant_normal``).
+    omega_unit : {"rad/s", "Hz"}
+        Unit of ``omega``; Hz is converted with ``2 pi``.
+    speed_m_s, q_s, c0 : float
+        ``v`` [m/s], ``q_s`` [s/m], ``C0`` [-].
+    x0 : (float, float)
+        Initial ``(x, x')``.
+    t_end_s : float
+        End time [s].
+    constant_normal : bool
+        ``y_j = 1`` (the paper's Fig 6) instead of the sine.
+    name : str
+        Case name.
+
+    Returns
+    -------
+    ReducedCase
+    """
+    if constant_normal:
+        normal = NormalSpec(kind="constant", n0_n=1.0)
+        desc = "y_j = 1 (constant unit normal motion)"
+    else:
+        normal = NormalSpec(kind="paper", k_b=1.0, amplitude=amplitude, omega=omega, omega_unit=omega_unit)
+        desc = f"y_j = A sin(w t), A = {amplitude:g}, w = {omega:g} {omega_unit}"
+    return ReducedCase(
+        name=name, oscillator=OscillatorParams(1.0, 1.0, 0.0), operating_point=OperatingPoint(speed_m_s),
+        friction=FrictionSpec(kind="linearized", c0=c0, q_s=q_s), normal=normal, x0=tuple(x0),
+        t_end_s=t_end_s, unit_system="paper", description=desc, source="rotorbearing reduced (paper eq 10)",
+    )
+
+
+def with_omega_unit(case: ReducedCase, unit: str, name: str | None = None) -> ReducedCase:
+    """The same case with its quoted ``omega`` read in ``unit`` ("rad/s" or "Hz").
+
+    A constant-normal case is returned unchanged. ``name`` renames the case (default: keep).
+    """
+    if case.normal.omega is None:
+        return case
+    return replace(case, normal=replace(case.normal, omega_unit=unit), name=name or case.name)
+
+
+# --------------------------------------------------------------------------
+# closed forms and invariants of the linear model
+# --------------------------------------------------------------------------
+
+def constant_normal_solution(system, x0, t_s):
+    """Closed-form solution of the model with a constant normal force.
+
+    Parameters
+    ----------
+    system : ReducedSystem
+        Linearised friction, :class:`ConstantNormal` ``N``, ``k > 0``.
+    x0 : (float, float)
+        ``(x, x')`` at ``t = 0``.
+    t_s : array_like
+        Times [s].
+
+    Returns
+    -------
+    x, xdot : ndarray
+        Displacement and velocity at ``t_s``.
+
+    Notes
+    -----
+    ``m x'' + (c + q_s N) x' + k x = N (C0 + q_s v)`` has the equilibrium
+    ``x* = N (C0 + q_s v) / k`` and, with ``u = x - x*``, the roots
+    ``lambda_1,2 = sigma +- i w_d`` of ``m lambda^2 + (c + q_s N) lambda + k = 0``,
+    ``sigma = -(c + q_s N) / (2 m)``. For the paper's Fig 6 (m = k = N = 1, c = 0):
+    ``sigma = -q_s / 2``, ``w_d = sqrt(1 - q_s^2 / 4)`` and
+    ``x(t) = x* + exp(sigma t) [u0 cos(w_d t) + (v0 - sigma u0) / w_d sin(w_d t)]``.
+    Distinct roots are handled in complex arithmetic (also overdamped); a double root raises.
+    """
+    if not (system.is_linear and isinstance(system.normal, ConstantNormal)):
+        raise ParameterError("constant_normal_solution needs the linearised friction and a ConstantNormal force")
+    lam = _eigenvalues(system)
+    if abs(lam[0] - lam[1]) <= 1e-12 * max(1.0, abs(lam[0])):
+        raise ParameterError("constant_normal_solution: double root (critically damped); not implemented")
+    x_star = system.static_equilibrium()
+    t = np.asarray(t_s, dtype=float)
+    u0, v0 = float(x0[0]) - x_star, float(x0[1])
+    c1 = (v0 - lam[1] * u0) / (lam[0] - lam[1])
+    c2 = u0 - c1
+    e1, e2 = np.exp(lam[0] * t), np.exp(lam[1] * t)
+    x = x_star + (c1 * e1 + c2 * e2).real
+    xd = (lam[0] * c1 * e1 + lam[1] * c2 * e2).real
+    return x, xd
+
+
+def _eigenvalues(system) -> np.ndarray:
+    """Eigenvalues of the constant-coefficient Jacobian, largest real part first."""
+    lam = np.linalg.eigvals(system.jacobian(0.0)).astype(complex)
+    return lam[np.argsort(-lam.real, kind="stable")]
+
+
+def invariant_quadratic_form(phi):
+    """Symmetric ``S`` with ``Phi^T S Phi = S`` (positive definite, trace 1), or None.
+
+    An elliptic monodromy matrix (``det = 1``, ``|tr| < 2``) conserves a positive-definite
+    quadratic form: the stroboscopic points of the free motion stay on one ellipse
+    ``z^T S z = const``. The form is the null vector of the 4x3 linear system
+    ``vec(Phi^T E_i Phi - E_i)`` over the symmetric basis ``E_i``.
+    """
+    phi = np.asarray(phi, dtype=float)
+    basis = (np.array([[1.0, 0.0], [0.0, 0.0]]), np.array([[0.0, 1.0], [1.0, 0.0]]),
+             np.array([[0.0, 0.0], [0.0, 1.0]]))
+    m = np.column_stack([(phi.T @ e @ phi - e).ravel() for e in basis])
+    _, sv, vt = np.linalg.svd(m)
+    s = vt[-1]
+    S = s[0] * basis[0] + s[1] * basis[1] + s[2] * basis[2]
+    if np.trace(S) < 0:
+        S = -S
+    w = np.linalg.eigvalsh(S)
+    if w[0] <= 0 or sv[-1] > 1e-6 * max(sv[0], 1e-300):
+        return None
+    return S / np.trace(S)
+
+
+def invariant_amplitude(points, centre, S):
+    """``sqrt((p - centre)^T S (p - centre))`` for every row ``p`` of ``points``."""
+    d = np.asarray(points, dtype=float) - np.asarray(centre, dtype=float)
+    return np.sqrt(np.einsum("ni,ij,nj->n", d, S, d))
+
+
+def relative_spread(r):
+    """``(max r - min r) / median r`` (0 for a set on one invariant curve)."""
+    r = np.asarray(r, dtype=float)
+    if r.size == 0:
+        return float("nan")
+    med = float(np.median(r))
+    return float((r.max() - r.min()) / med) if med > 0 else float("nan")
+
+
+# --------------------------------------------------------------------------
+# the analysis of one case
+# --------------------------------------------------------------------------
+
+@dataclass(frozen=True, eq=False)
+class CaseAnalysis:
+    """Everything :func:`analyze_case` found for one case.
+
+    Attributes
+    ----------
+    case : ReducedCase
+    system : ReducedSystem
+    settings : StudySettings
+    reference, ode45 : SimulationResult
+        Uniformly sampled runs (spacing ``dt_s``): DOP853 rtol 1e-10 and RK45 rtol 1e-3.
+    dt_s : float
+        Output spacing [s].
+    comparison : dict
+        ode45 against the reference on the common grid: ``max_abs_diff_x``,
+        ``max_abs_x_reference``, ``rel_error_end``, ``state_end_*``, ``nfev_*``.
+    poincare_kind : str
+        How the Poincare points were taken.
+    poincare_reference, poincare_ode45 : ndarray, shape (n, 2)
+        Poincare points ``(x, x')``; ``poincare_t_*`` their times [s].
+    linear : dict
+        The linear analysis (see :func:`analyze_case`).
+    floquet : FloquetResult or None
+        For a periodic normal force.
+    lyapunov_1_s : float or None
+        Largest Lyapunov exponent [1/s], exact for the linear model.
+    k01 : float or None
+        0-1 test K of the reference Poincare series of ``x`` (None with < 30 points).
+    regime : RegimeResult or None
+        None when the reference run failed.
+    spectrum_reference, spectrum_ode45 : (ndarray, ndarray)
+        ``(f_hz, amplitude)`` of ``x``.
+    peaks : list of (float, float)
+        The four largest spectral peaks of the reference ``x``.
+    timings_s : dict
+        Wall-clock times [s].
+    """
+
+    case: ReducedCase
+    system: object
+    settings: StudySettings
+    reference: object
+    ode45: object
+    dt_s: float
+    comparison: dict
+    poincare_kind: str
+    poincare_t_reference: np.ndarray
+    poincare_reference: np.ndarray
+    poincare_t_ode45: np.ndarray
+    poincare_ode45: np.ndarray
+    linear: dict
+    floquet: object
+    lyapunov_1_s: float | None
+    k01: float | None
+    regime: RegimeResult | None
+    spectrum_reference: tuple
+    spectrum_ode45: tuple
+    peaks: list
+    timings_s: dict = field(default_factory=dict)
+
+    @property
+    def name(self) -> str:
+        """Case name."""
+        return self.case.name
+
+    @property
+    def period_s(self):
+        """Forcing period [s] or None."""
+        return self.system.period
+
+    def inputs(self) -> dict:
+        """The case's inputs as plain data (omega as given and in rad/s)."""
+        n = self.case.normal
+        return {
+            "name": self.case.name,
+            "description": self.case.description,
+            "normal": "constant" if n.kind == "constant" else "A sin(w t)",
+            "amplitude": n.amplitude if n.kind == "paper" else None,
+            "omega_input": n.omega,
+            "omega_unit_input": (n.omega_unit or "rad/s") if n.omega is not None else None,
+            "omega_rad_s": n.omega_rad_s,
+            "period_s": self.period_s,
+            "speed_m_s": self.case.operating_point.speed_m_s,
+            "q_s": self.case.friction.q_s,
+            "c0": self.case.friction.c0,
+            "x0": list(self.case.x0),
+            "t_end_s": self.case.t_end_s,
+            "unit_system": "paper (m = k = K_b = 1): x dimensionless, t in s",
+        }
+
+    def amplitudes(self) -> dict:
+        """Displacement measures of the reference run [-]."""
+        x = self.reference["x"]
+        n = x.size
+        tail = x[n // 2:]
+        return {
+            "x_ptp": float(np.ptp(x)),
+            "x_mean": float(np.mean(x)),
+            "x_ptp_second_half": float(np.ptp(tail)),
+            "xdot_ptp": float(np.ptp(self.reference["xdot"])),
+        }
+
+    def summary(self) -> dict:
+        """Plain-data summary (JSON-ready) of the inputs, results and evidence."""
+        reg = self.regime
+        fl = self.floquet
+        return to_jsonable({
+            "inputs": self.inputs(),
+            "status_reference": self.reference.status,
+            "status_ode45": self.ode45.status,
+            "message_reference": self.reference.message,
+            "state_end": self.comparison.get("state_end_reference") if self.reference.success else None,
+            "state_end_ode45": self.comparison.get("state_end_ode45") if self.ode45.success else None,
+            "t_end_s": self.case.t_end_s,
+            "t_last_s": float(self.reference.t[-1]) if self.reference.t.size else None,
+            "state_last": ([float(self.reference["x"][-1]), float(self.reference["xdot"][-1])]
+                           if self.reference.t.size else None),
+            "t_fail_s": self.reference.t_fail,
+            "t_end_reached_s": float(self.reference.t[-1]) if self.reference.t.size else None,
+            "ode45_vs_reference": self.comparison,
+            "floquet_multipliers": None if fl is None else fl.multipliers,
+            "floquet_moduli": None if fl is None else fl.moduli,
+            "rotation_number": None if fl is None else fl.rotation_number,
+            "linear": self.linear,
+            "lyapunov_1_s": self.lyapunov_1_s,
+            "lyapunov_method": self.linear.get("lyapunov_method"),
+            "k01": self.k01,
+            "regime": None if reg is None else reg.regime,
+            "regime_period": None if reg is None else reg.period,
+            "regime_reasons": [] if reg is None else reg.reasons,
+            "regime_evidence": None if reg is None else _slim_evidence(reg.evidence),
+            "regime_note": self.linear.get("regime_note"),
+            "poincare": {
+                "kind": self.poincare_kind,
+                "n_reference": int(self.poincare_reference.shape[0]),
+                "n_ode45": int(self.poincare_ode45.shape[0]),
+            },
+            "amplitudes": self.amplitudes(),
+            "spectral_peaks_hz": [[f, a] for f, a in self.peaks],
+            "sample_dt_s": self.dt_s,
+            "timings_s": self.timings_s,
+        })
+
+
+def _slim_evidence(ev: dict) -> dict:
+    """Regime evidence without the bulky per-window lists kept twice."""
+    out = dict(ev)
+    out.pop("thresholds", None)
+    return out
+
+
+def _state_at_end(system, res, t_end, method):
+    """State at exactly ``t_end`` [s]: the last uniform sample, continued with the run's own settings.
+
+    The uniform grid ``k dt`` usually stops short of ``t_end`` (by less than ``dt``); the last
+    sample is integrated on to ``t_end`` with the same preset (DOP853 rtol 1e-10 or ode45's
+    RK45 rtol 1e-3). None when the run did not reach its last sample.
+    """
+    if not res.success or res.t.size == 0:
+        return None
+    y = np.array([res["x"][-1], res["xdot"][-1]])
+    t_last = float(res.t[-1])
+    if t_end - t_last <= 1e-12 * max(1.0, t_end):
+        return y
+    opts = SolverSettings(t_end_s=t_end, method=method).resolved()
+    sol = solve_ivp(system.rhs_scalar(), (t_last, t_end), y, **opts)
+    return sol.y[:, -1] if sol.status == 0 else None
+
+
+def _comparison(a, b, ya=None, yb=None) -> dict:
+    """ode45 run ``a`` against reference ``b`` on their common uniform grid, end states at t_end."""
+    n = min(a.t.size, b.t.size)
+    if n == 0:
+        return {"max_abs_diff_x": None, "rel_error_end": None}
+    diff = np.abs(a["x"][:n] - b["x"][:n])
+    if ya is None or yb is None:
+        ya = np.array([a["x"][n - 1], a["xdot"][n - 1]])
+        yb = np.array([b["x"][n - 1], b["xdot"][n - 1]])
+        t_cmp = float(b.t[n - 1])
+    else:
+        t_cmp = float(b.settings.get("t_end_s", b.t[-1]))
+    ya, yb = np.asarray(ya, dtype=float), np.asarray(yb, dtype=float)
+    return {
+        "max_abs_diff_x": float(diff.max()),
+        "max_abs_x_reference": float(np.abs(b["x"][:n]).max()),
+        "max_abs_diff_x_relative": float(diff.max() / max(np.ptp(b["x"][:n]), 1e-300)),
+        "t_end_compared_s": t_cmp,
+        "state_end_ode45": ya.tolist(),
+        "state_end_reference": yb.tolist(),
+        "rel_error_end": float(np.linalg.norm(ya - yb) / max(np.linalg.norm(yb), 1e-300)),
+        "nfev_ode45": a.info.get("nfev"),
+        "nfev_reference": b.info.get("nfev"),
+        "wall_time_ode45_s": a.wall_time_s,
+        "wall_time_reference_s": b.wall_time_s,
+        "status_ode45": a.status,
+        "status_reference": b.status,
+    }
+
+
+def _state(res):
+    return np.column_stack([res["x"], res["xdot"]])
+
+
+def _linear_periodic(system, x0, P_ref):
+    """Floquet analysis, forced periodic orbit, invariant form and the Floquet check of the points."""
+    fl = floquet_analysis(system)
+    T = fl.period_s
+    lam = math.log(fl.largest_modulus) / T
+    lin = {
+        "kind": "periodic (Floquet)",
+        "period_s": T,
+        "det_monodromy": fl.det,
+        "det_liouville": fl.expected_det,
+        "largest_modulus": fl.largest_modulus,
+        "modulus_minus_one": [float(m - 1.0) for m in fl.moduli],
+        "rotation_number": fl.rotation_number,
+        "lyapunov_method": "exact for the linear model: ln(max |mu|) / T from the Floquet multipliers",
+    }
+    try:
+        po = forced_periodic_orbit(system)
+        y_star = np.asarray(po.y0, dtype=float)
+        lin["periodic_orbit_y0"] = y_star.tolist()
+    except ParameterError as exc:
+        y_star = None
+        lin["periodic_orbit_y0"] = None
+        lin["periodic_orbit_note"] = str(exc)
+    S = invariant_quadratic_form(fl.monodromy) if fl.largest_modulus < 1.0 + 1e-6 else None
+    if y_star is not None and P_ref.shape[0]:
+        # exact stroboscopic map of the linear model: z_{n+1} - y* = Phi (z_n - y*)
+        n = P_ref.shape[0]
+        z = np.empty((n, 2))
+        z[0] = np.asarray(x0, dtype=float)
+        phi = fl.monodromy
+        for i in range(1, n):
+            z[i] = y_star + phi @ (z[i - 1] - y_star)
+        scale = max(float(np.max(np.linalg.norm(P_ref - y_star, axis=1))), 1e-300)
+        lin["floquet_map_max_deviation"] = float(np.max(np.linalg.norm(P_ref - z, axis=1)))
+        lin["floquet_map_max_deviation_relative"] = lin["floquet_map_max_deviation"] / scale
+        if S is not None:
+            r = invariant_amplitude(P_ref, y_star, S)
+            lin["invariant_form"] = S.tolist()
+            lin["invariant_amplitude_median"] = float(np.median(r))
+            lin["invariant_spread_reference"] = relative_spread(r)
+    return fl, lam, lin, y_star, S
+
+
+def _linear_constant(system, x0, ref, P_ref):
+    """Eigenvalues, growth rate, equilibrium, closed-form check and section-return ratios."""
+    lam = _eigenvalues(system)
+    sigma = float(lam[0].real)
+    wd = float(abs(lam[0].imag))
+    x_star = system.static_equilibrium()
+    lin = {
+        "kind": "autonomous linear (constant coefficients)",
+        "eigenvalues": [[float(v.real), float(v.imag)] for v in lam],
+        "growth_rate_1_s": sigma,
+        "damped_angular_frequency_rad_s": wd,
+        "equilibrium_x": x_star,
+        "lyapunov_method": "exact for the linear model: max Re of the eigenvalues",
+        "floquet_note": ("constant normal force: no forcing period; the multipliers exp(lambda T_d) over the "
+                         "damped period T_d = 2 pi / w_d are given for the classifier"),
+    }
+    # multipliers exp(lambda T) over the damped period, or over an arbitrary 1 s without oscillation
+    t_d = 2.0 * math.pi / wd if wd > 0 else 1.0
+    lin["multiplier_period_s"] = t_d
+    lin["multipliers_over_damped_period"] = [[float(m.real), float(m.imag)] for m in np.exp(lam * t_d)]
+    if wd > 0:
+        lin["damped_period_s"] = t_d
+        lin["return_ratio_theory"] = math.exp(sigma * t_d)
+    else:
+        lin["floquet_note"] = ("constant normal force, real eigenvalues (no oscillation): the multipliers "
+                               "exp(lambda T) are given over an arbitrary T = 1 s")
+    if sigma > 0:
+        lin["e_folding_time_s"] = 1.0 / sigma
+    lin["growth_over_record_theory"] = math.exp(sigma * float(ref.t[-1])) - 1.0 if ref.t.size else None
+    if ref.t.size:
+        xc, xdc = constant_normal_solution(system, x0, ref.t)
+        lin["closed_form_max_abs_error_x"] = float(np.max(np.abs(ref["x"] - xc)))
+        lin["closed_form_max_abs_error_xdot"] = float(np.max(np.abs(ref["xdot"] - xdc)))
+    if P_ref.shape[0] >= 2:
+        amp = P_ref[:, 0] - x_star
+        lin["section_amplitudes_first_last"] = [float(amp[0]), float(amp[-1])]
+        lin["section_return_ratio_measured"] = float(np.exp(np.mean(np.diff(np.log(np.abs(amp))))))
+        lin["section_growth_first_to_last"] = float(amp[-1] / amp[0] - 1.0)
+    motion, kind = ("oscillation", "focus") if wd > 0 else ("motion", "node")
+    if sigma > 0:
+        note = (f"growing {motion} about x* = {x_star:.6g} (unstable {kind}): Re lambda = {sigma:.4g} 1/s, "
+                f"e-folding time {1.0 / sigma:.4g} s; a linear system has no limit cycle")
+    elif sigma < 0:
+        note = f"decaying {motion} about x* = {x_star:.6g} (stable {kind}): Re lambda = {sigma:.4g} 1/s"
+    else:
+        note = f"undamped oscillation about x* = {x_star:.6g} (centre)"
+    lin["regime_note"] = note
+    return sigma, lin
+
+
+def analyze_case(case: ReducedCase, settings: StudySettings | None = None) -> CaseAnalysis:
+    """Run and analyse one case (pure; a few seconds for the paper's cases).
+
+    Parameters
+    ----------
+    case : ReducedCase
+        Must use the linearised friction (eq 10 or its constant-``N`` variant).
+    settings : StudySettings or None
+
+    Returns
+    -------
+    CaseAnalysis
+
+    Raises
+    ------
+    ParameterError
+        Bad case, or more than :data:`MAX_SAMPLES` output samples.
+
+    Notes
+    -----
+    Both runs are sampled on the same uniform grid ``dt = T / k`` (a periodic force) or
+    ``max_sample_dt_s / 2`` (a constant one). Poincare points of the periodic case are every
+    ``k``-th sample (exactly ``t = n T``, from the solvers' dense output); of the constant case
+    the downward zero crossings of ``x'`` located on the samples by a cubic spline. The regime
+    is :func:`classify_regime` fed with the reference Poincare points, the reference ``x(t)``,
+    the multipliers, the exact exponent and the 0-1 K; for a constant force the multipliers over
+    the damped period stand in for Floquet multipliers.
+    """
+    st = StudySettings() if settings is None else settings
+    t_all = time.perf_counter()
+    timings = {}
+    system = build_case(case)
+    period = system.period
+    dt, k = st.sample_step(period)
+    n_samples = int(math.floor(case.t_end_s / dt + 1e-9)) + 1
+    if n_samples > MAX_SAMPLES:
+        raise ParameterError(
+            f"t_end_s = {case.t_end_s:g} s with a sample spacing of {dt:.3g} s needs {n_samples} samples "
+            f"> {MAX_SAMPLES}; shorten t_end or lower the forcing frequency"
+        )
+    runs = {}
+    for method in ("reference", "ode45"):
+        t0 = time.perf_counter()
+        runs[method] = simulate_reduced(system, case.x0, SolverSettings(t_end_s=case.t_end_s, method=method,
+                                                                        sample_dt=dt))
+        timings[f"simulate_{method}_s"] = time.perf_counter() - t0
+    ref, o45 = runs["reference"], runs["ode45"]
+    end_ref = _state_at_end(system, ref, case.t_end_s, "reference")
+    end_45 = _state_at_end(system, o45, case.t_end_s, "ode45")
+    comparison = _comparison(o45, ref, end_45, end_ref)
+
+    t0 = time.perf_counter()
+    if period is not None:
+        kind = f"stroboscopic at t = n T, T = 2 pi / w = {period:.6g} s (every {k}th sample)"
+        t_ref, P_ref = ref.t[::k], _state(ref)[::k]
+        t_45, P_45 = o45.t[::k], _state(o45)[::k]
+    else:
+        kind = "section x' = 0 downward (maxima of x), cubic-spline crossings on the samples"
+        t_ref, P_ref = _crossings(ref)
+        t_45, P_45 = _crossings(o45)
+    timings["poincare_s"] = time.perf_counter() - t0
+
+    t0 = time.perf_counter()
+    floquet, multipliers = None, None
+    if period is not None:
+        floquet, lyap, lin, _, S = _linear_periodic(system, case.x0, P_ref)
+        multipliers = floquet.multipliers
+        if S is not None and P_45.shape[0] and lin.get("periodic_orbit_y0") is not None:
+            lin["invariant_spread_ode45"] = relative_spread(
+                invariant_amplitude(P_45, lin["periodic_orbit_y0"], S))
+    else:
+        lyap, lin = _linear_constant(system, case.x0, ref, P_ref)
+        multipliers = np.array([complex(*m) for m in lin["multipliers_over_damped_period"]])
+    timings["linear_analysis_s"] = time.perf_counter() - t0
+
+    t0 = time.perf_counter()
+    k01 = None
+    if P_ref.shape[0] >= MIN_POINTS_01 and ref.success:
+        k01 = zero_one_test(P_ref[:, 0], n_c=st.n_c)
+    else:
+        lin["k01_note"] = f"0-1 test skipped: {P_ref.shape[0]} Poincare points (< {MIN_POINTS_01})"
+    timings["zero_one_s"] = time.perf_counter() - t0
+
+    t0 = time.perf_counter()
+    regime = _classify(ref, P_ref, t_ref, period, multipliers, lyap, k01, st, lin)
+    timings["classify_s"] = time.perf_counter() - t0
+
+    t0 = time.perf_counter()
+    spec_ref = _spectrum(ref)
+    spec_45 = _spectrum(o45)
+    peaks = []
+    if spec_ref[0].size > 3:
+        peaks = dominant_frequencies(*spec_ref, n=4, fmin=float(spec_ref[0][1]))
+        peaks = [p for p in peaks if p[1] > 1e-6 * peaks[0][1]]  # drop round-off ripples
+    timings["spectrum_s"] = time.perf_counter() - t0
+    timings["total_s"] = time.perf_counter() - t_all
+    return CaseAnalysis(
+        case=case, system=system, settings=st, reference=ref, ode45=o45, dt_s=dt, comparison=comparison,
+        poincare_kind=kind, poincare_t_reference=t_ref, poincare_reference=P_ref, poincare_t_ode45=t_45,
+        poincare_ode45=P_45, linear=lin, floquet=floquet, lyapunov_1_s=lyap, k01=k01, regime=regime,
+        spectrum_reference=spec_ref, spectrum_ode45=spec_45, peaks=peaks, timings_s=timings,
+    )
+
+
+def _crossings(res):
+    if res.t.size < 4:
+        return np.empty(0), np.empty((0, 2))
+    return section_crossings(res.t, _state(res), 1, 0.0, -1)
+
+
+def _spectrum(res):
+    if res.t.size < 16:
+        return np.empty(0), np.empty(0)
+    return amplitude_spectrum(res.t, res["x"], window="hann", detrend=True)
+
+
+def _classify(ref, P, t_pts, period, multipliers, lyap, k01, st, lin):
+    if ref.status == "divergent":
+        return RegimeResult("divergent", None, {"t_fail_s": ref.t_fail, "message": ref.message},
+                            [f"reference run diverged: {ref.message}"])
+    if not ref.success:
+        lin["regime_note"] = f"reference run failed: {ref.message}"
+        return None
+    thresholds = RegimeThresholds(max_period=st.max_period, rel_tol=st.rel_tol)
+    kw = {}
+    if period is None:
+        # autonomous linear system: the eigenvalues decide exactly; the classifier's rule 3
+        # ("multipliers inside: settles onto the forced response, period 1") would misname a decay
+        sigma = lin["growth_rate_1_s"]
+        if sigma < 0:
+            return RegimeResult("decaying", None, {"eigenvalues": lin["eigenvalues"], "growth_rate_1_s": sigma},
+                                [f"all eigenvalues have Re < 0 (max {sigma:.4g} 1/s): the motion decays to x*"])
+        if sigma == 0:
+            multipliers = None
+        kw["section_times"] = t_pts if t_pts.size >= 2 else None
+    try:
+        return classify_regime(P if P.shape[0] else None, ref.t, ref["x"], period=period,
+                               floquet_multipliers=multipliers, lyapunov=lyap, k01=k01,
+                               thresholds=thresholds, **kw)
+    except ParameterError as exc:
+        lin["regime_note"] = f"not classified: {exc}"
+        return None
+
+
+# --------------------------------------------------------------------------
+# the paper's integrator and how its Poincare points may have been taken
+# --------------------------------------------------------------------------
+
+def ode45_native_output(system, x0, t_end_s, refine=4):
+    """The output MATLAB's ``ode45(f, [0 t_end], x0)`` gives: step points plus ``refine - 1`` in between.
+
+    Parameters
+    ----------
+    system : ReducedSystem
+    x0 : (float, float)
+    t_end_s : float
+        End time [s].
+    refine : int
+        MATLAB's ``Refine`` option (default 4: three interpolated points inside every step).
+
+    Returns
+    -------
+    t_out : ndarray
+        Output times [s] (not uniform: they follow the step sizes).
+    Y_out : ndarray, shape (n, 2)
+        ``(x, x')`` there.
+    sol : OdeResult
+        The scipy run (RK45 at ode45's defaults rtol 1e-3, atol 1e-6, MaxStep ``t_end / 10``),
+        with dense output.
+    """
+    refine = check_int("refine", refine, lo=1, hi=100)
+    opts = SolverSettings(t_end_s=t_end_s, method="ode45").resolved()
+    sol = solve_ivp(system.rhs_scalar(), (0.0, t_end_s), np.asarray(x0, dtype=float), dense_output=True, **opts)
+    ts = sol.t
+    frac = np.arange(1, refine + 1) / refine
+    inner = (ts[:-1, None] + np.diff(ts)[:, None] * frac[None, :]).ravel()
+    t_out = np.concatenate([ts[:1], inner])
+    return t_out, sol.sol(t_out).T, sol
+
+
+def _set_metrics(P, centre=None, S=None, n_c=100):
+    st = poincare_structure(P, rel_tol=1e-3, max_period=128)
+    out = {
+        "n_points": int(P.shape[0]),
+        "n_clusters": st["n_clusters"],
+        "period": st["period"],
+        "closed_curve": st["closed_curve"],
+        "correlation_dimension": st["correlation_dimension"],
+        "curve_thickness": st["curve_thickness"],
+        "k01": zero_one_test(P[:, 0], n_c=n_c) if P.shape[0] >= MIN_POINTS_01 else None,
+    }
+    if S is not None and centre is not None:
+        out["invariant_spread"] = relative_spread(invariant_amplitude(P, centre, S))
+    return out
+
+
+def ode45_artefact_study(analysis: CaseAnalysis, refine=4) -> dict:
+    """How the paper's Poincare map could look "fractal": ode45 tolerance versus sampling.
+
+    Six point sets of the same case (a periodic normal force) are compared:
+
+    ``reference_t=nT`` / ``ode45_t=nT``
+        Stroboscopic at the forcing period ``T = 2 pi / w`` (the correct Poincare map), from
+        the reference and from the ode45 run.
+    ``ode45_nearest_output``
+        The ode45 output point (steps with ``refine``) nearest to each ``n T``: what picking
+        samples from ``[t, y] = ode45(...)`` gives.
+    ``ode45_every_output``
+        ``(x, x')`` at every ode45 output point: the phase trajectory drawn as dots.
+    ``reference_t=n/w`` / ``ode45_t=n/w``
+        Sampled every ``1 / w`` seconds (``w`` read as a frequency in Hz for the sampling while
+        the equation has ``sin(w t)``): not synchronous with the forcing.
+
+    Parameters
+    ----------
+    analysis : CaseAnalysis
+        From :func:`analyze_case` with a periodic normal force.
+    refine : int
+        MATLAB's ``Refine`` for the native output.
+
+    Returns
+    -------
+    dict
+        ``sets`` (name -> (n, 2) array), ``metrics`` (name -> dict: n_points, n_clusters, period,
+        closed_curve, correlation_dimension, curve_thickness, k01, invariant_spread -- the
+        relative spread of the invariant amplitude of the exact stroboscopic map, 0 on one
+        invariant ellipse), ``ode45_steps``, ``mean_output_spacing_s``, ``forcing_phase_per_output_rad``,
+        ``alt_period_s``, ``wall_time_s``.
+    """
+    if analysis.period_s is None:
+        raise ParameterError("ode45_artefact_study needs a periodic normal force")
+    t_start = time.perf_counter()
+    sysm, case = analysis.system, analysis.case
+    T = analysis.period_s
+    w = 2.0 * math.pi / T
+    t_end = float(analysis.reference.t[-1])
+    t_out, Y_out, sol = ode45_native_output(sysm, case.x0, t_end, refine)
+    n = int(math.floor(t_end / T + 1e-9)) + 1
+    tk = np.arange(n) * T
+    nearest = np.clip(np.searchsorted(t_out, tk), 1, t_out.size - 1)
+    nearest = np.where(np.abs(t_out[nearest - 1] - tk) <= np.abs(t_out[nearest] - tk), nearest - 1, nearest)
+    alt = 1.0 / w
+    n_alt = int(math.floor(t_end / alt + 1e-9)) + 1
+    t_alt = np.arange(n_alt) * alt
+    _, P_alt_ref = stroboscopic_sampled(analysis.reference.t, _state(analysis.reference), 0.0, alt)
+    sets = {
+        "reference_t=nT": analysis.poincare_reference,
+        "ode45_t=nT": analysis.poincare_ode45,
+        "ode45_nearest_output": Y_out[nearest],
+        "ode45_every_output": Y_out,
+        "reference_t=n/w": P_alt_ref,
+        "ode45_t=n/w": sol.sol(t_alt).T,
+    }
+    y_star = analysis.linear.get("periodic_orbit_y0")
+    S = analysis.linear.get("invariant_form")
+    S = None if S is None else np.asarray(S)
+    metrics = {name: _set_metrics(P, y_star, S, analysis.settings.n_c) for name, P in sets.items()}
+    spacing = float(np.mean(np.diff(t_out)))
+    return {
+        "case": case.name,
+        "sets": sets,
+        "metrics": metrics,
+        "ode45_steps": int(sol.t.size - 1),
+        "ode45_nfev": int(sol.nfev),
+        "refine": refine,
+        "mean_output_spacing_s": spacing,
+        "forcing_phase_per_output_rad": w * spacing,
+        "max_nearest_time_error_s": float(np.max(np.abs(t_out[nearest] - tk))),
+        "period_s": T,
+        "alt_period_s": alt,
+        "wall_time_s": time.perf_counter() - t_start,
+    }
