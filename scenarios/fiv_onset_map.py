@@ -104,7 +104,7 @@ def main(argv=None) -> int:
     }
     save_json(out / "fiv_onset.json", result)
     lines = ["# FIV onset map", "", f"Load case {base.load_case.name}, friction law {law.name}.", "",
-             f"![map](fiv_onset_map.png)", "",
+             "![map](fiv_onset_map.png)", "",
              f"FIV present in {result['fiv_present']} of {len(P)} cases; the linear-stability rule "
              f"(FIV iff c + N dmu/dv < 0 at the mean force of the most loaded segment) agrees in {agree} of "
              f"{len(P)}.", "", "| n [rpm] | critical zeta [-] | segment force [N] |", "|---|---|---|"]

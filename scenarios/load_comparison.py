@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from rotorbearing.campaign.load_comparison import LOAD_CASES, PRESETS, SPEEDS_RPM, campaign_params, campaign_records
+from rotorbearing.campaign.load_comparison import LOAD_CASES, SPEEDS_RPM, campaign_params, campaign_records
 from rotorbearing.campaign.load_comparison import load_comparison_case
 from rotorbearing.campaign.plot import (
     plot_band_peak_vs_speed,

@@ -24,7 +24,8 @@ from pathlib import Path
 
 from rotorbearing.io import atomic_write_text, save_figure, save_json, to_jsonable, versions
 from rotorbearing.reduced.params import OMEGA_UNITS, load_cases_toml
-from rotorbearing.reduced.study import analyze_case, ode45_artefact_study, with_omega_unit
+from rotorbearing.reduced.ode45_artefact import ode45_artefact_study
+from rotorbearing.reduced.study import analyze_case, with_omega_unit
 
 ROOT = Path(__file__).resolve().parents[1]
 CASES_TOML = ROOT / "models" / "paper_reduced.toml"
@@ -268,7 +269,7 @@ def _artefact_table(arts):
 
 
 def _omega_table(main, alt, unit, other):
-    lines = [f"| case | reading | w [rad/s] | rotation number | max abs(mu) - 1 | lambda [1/s] | K | regime | "
+    lines = ["| case | reading | w [rad/s] | rotation number | max abs(mu) - 1 | lambda [1/s] | K | regime | "
              "x peak-to-peak | ode45 end error |", "|---|---|---|---|---|---|---|---|---|---|"]
     for name in alt:
         for tag, ca in ((unit, main[name]), (other, alt[name])):
@@ -353,7 +354,6 @@ def render_report(main, verdicts, arts, alt, meta) -> str:
     # ode45 artefact
     L += ["## The ode45 artefact: where a 'fractal' Poincare map of Fig 9 can come from", ""]
     if arts:
-        a9 = arts.get("fig9")
         L.append("A linear equation cannot produce a chaotic (fractal) Poincare map, so the question is how the paper's "
                  "figure was made. Six point sets of each sine case are compared: the correct stroboscopic map "
                  "(t = nT, T = 2 pi / w) from the reference and from ode45's dense output; the ode45 output point "
@@ -386,7 +386,7 @@ def render_report(main, verdicts, arts, alt, meta) -> str:
               "the paper's.)")
         L.append("")
     # omega unit
-    L += [f"## The 'rad/s vs Hz' reading of w", "",
+    L += ["## The 'rad/s vs Hz' reading of w", "",
           f"The paper writes y_j = A sin(wt) with w = 10 and calls it '10 Hz' (and '100 Hz'). The main cases read w "
           f"in {unit}; the alternative reading ({other}) is run below.", "", _omega_table(main, alt, unit, other), ""]
     both = list(main.values())[1:] + list(alt.values())

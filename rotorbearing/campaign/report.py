@@ -5,7 +5,6 @@ from __future__ import annotations
 import csv
 import io
 
-import numpy as np
 
 __all__ = ["SUMMARY_COLUMNS", "summary_rows", "summary_csv", "fiv_speed_ranges", "report_markdown"]
 

@@ -182,7 +182,7 @@ _ARTEFACT_TITLES = {
 
 
 def plot_artefact(art, fig=None):
-    """2x3 panel of the point sets of :func:`~rotorbearing.reduced.study.ode45_artefact_study`."""
+    """2x3 panel of the point sets of :func:`~rotorbearing.reduced.ode45_artefact.ode45_artefact_study`."""
     if fig is None:
         fig = plt.figure(figsize=(12.0, 7.6))
     axes = fig.subplots(2, 3, sharex=True, sharey=True)
