@@ -5,23 +5,18 @@ form, and the FIV verdicts that it predicts for points far from the boundary (ze
 33 rpm is far below zeta_crit ~ 1.6; zeta = 1 at 141 rpm is far above zeta_crit ~ 0.06).
 """
 
-import importlib.util
 import json
 import math
-from pathlib import Path
 
 import pytest
 
-pytestmark = pytest.mark.exudyn
+from rotorbearing.commands.run import load_scenario
 
-SCENARIO = Path(__file__).resolve().parents[1] / "scenarios" / "fiv_onset_map.py"
+pytestmark = pytest.mark.exudyn
 
 
 def _scenario():
-    spec = importlib.util.spec_from_file_location("fiv_onset_map_scenario", SCENARIO)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return load_scenario("fiv-onset-map")
 
 
 def test_critical_damping_ratio_closed_form():

@@ -7,25 +7,24 @@ direct solution (a replayed signal must reproduce it).
 """
 
 import csv
-import importlib.util
 import json
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-from rotorbearing.campaign.load_comparison import LOAD_CASES, SPEEDS_RPM, campaign_params, replay_reduced
+from rotorbearing.campaign.load_comparison import (
+    LOAD_CASES,
+    SPEEDS_RPM,
+    campaign_params,
+    replay_reduced,
+)
+from rotorbearing.commands.run import load_scenario
 
 pytestmark = pytest.mark.exudyn
 
-SCENARIO = Path(__file__).resolve().parents[1] / "scenarios" / "load_comparison.py"
-
 
 def _scenario():
-    spec = importlib.util.spec_from_file_location("load_comparison_scenario", SCENARIO)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return load_scenario("load-comparison")
 
 
 @pytest.fixture(scope="module")

@@ -61,12 +61,14 @@ PRESETS = {
             "operating": {"ramp_s": 0.02, "settle_s": 0.02, "record_s": 0.05, "sample_rate_hz": 20000.0},
         },
         "replay_rtol": 1e-6,
+        "replay_lyapunov": False,
     },
     "default": {
         "params": {
             "operating": {"ramp_s": 0.05, "settle_s": 0.05, "record_s": 0.2, "sample_rate_hz": 20000.0},
         },
         "replay_rtol": 1e-6,
+        "replay_lyapunov": True,
     },
 }
 
@@ -119,33 +121,48 @@ def _constant_law(law, v_m_s):
     return Quadratic(c0=float(law.mu(v_m_s)), c1=0.0, c2=0.0, variable="m_s", name="constant_reference")
 
 
-def _peak_points(t, x, aux):
-    """Maxima of ``x`` (downward zero crossings of its derivative): times, (x, aux) points."""
+#: Poincare coincidence tolerance for sampled stave records: at 20 kHz a 0.4-1.3 kHz stick-slip
+#: cycle has 15-50 samples, and the section states are interpolated to about 1 % (a 2-D
+#: autonomous replay, which must be periodic, shows a spread of 1e-4 to 7e-3).
+STAVE_SECTION_REL_TOL = 3e-3
+
+
+def _section_points(t, x, v, aux):
+    """Upward crossings of ``x`` through its mean: times and (v, aux) there.
+
+    The crossing lies in the smooth slip phase of a stick-slip cycle, where interpolation
+    between samples is accurate (unlike the maxima, which sit at the sharp stick-slip corners).
+    """
     from rotorbearing.analysis.poincare import section_crossings
 
-    v = np.gradient(x, t)
-    tc, states = section_crossings(t, np.c_[v, x, aux], index=0, value=0.0, direction=-1)
+    tc, states = section_crossings(t, np.c_[x - np.mean(x), v, aux], index=0, value=0.0, direction=1)
     return np.asarray(tc), np.asarray(states)[:, 1:] if len(tc) else np.empty((0, 2))
 
 
-def stave_regime(t, x, aux):
-    """Regime of a stave displacement record (autonomous section: the displacement maxima).
+def stave_regime(t, x, v, aux):
+    """Regime of a stave record from its Poincare section, Lyapunov exponent and 0-1 test.
 
-    The section points are ``(x, aux)`` at each maximum of ``x`` (``aux`` is the
-    segment's normal force, so a normal-force modulation shows as a curve); the largest
-    Lyapunov exponent is Rosenstein's estimate from ``x`` and the 0-1 test runs on the
-    sequence of maxima.
+    The section points are ``(v, aux)`` at each upward crossing of ``x`` through its mean
+    (``aux`` is the segment's normal force, so a normal-force modulation shows as a curve),
+    each column relative to its mean magnitude; points coincide within
+    :data:`STAVE_SECTION_REL_TOL`. The 0-1 test runs on the section values of ``v``.
+    Rosenstein's exponent from ``x`` is reported but does not vote: on sampled stick-slip
+    records it came out at 0.4-1.1 per cycle for sine-modulated replays whose Benettin
+    exponent (from the equations) equals that of the constant-force replay, about 0.013 per
+    cycle over 0.2 s -- the finite-time value of an exponent that is exactly 0 for a 2-D
+    autonomous system. See :func:`replay_reduced` for the Benettin exponents.
 
     Returns
     -------
     dict
         ``regime``, ``period``, ``reasons`` and the evidence numbers.
     """
+    from rotorbearing.analysis.classify import RegimeThresholds
     from rotorbearing.analysis.lyapunov import largest_lyapunov_series
 
     t = np.asarray(t, dtype=float)
     x = np.asarray(x, dtype=float)
-    tc, pts = _peak_points(t, x, np.asarray(aux, dtype=float))
+    tc, pts = _section_points(t, x, np.asarray(v, dtype=float), np.asarray(aux, dtype=float))
     lam = None
     k01 = None
     if len(tc) >= 30:  # the 0-1 test needs at least 30 samples
@@ -154,16 +171,18 @@ def stave_regime(t, x, aux):
             lam = float(largest_lyapunov_series(x, float(t[1] - t[0]))[0])
         except Exception:  # noqa: BLE001 - too short or degenerate record: no exponent
             lam = None
-    # scale the aux column to the x column so the geometry tests see both
-    P = pts.copy()
-    if len(P):
-        for j in range(P.shape[1]):
-            span = np.ptp(P[:, j])
-            P[:, j] = (P[:, j] - P[:, j].mean()) / (span if span > 0 else 1.0)
-    res = classify_regime(points=P if len(P) else None, t=t, x=x, lyapunov=lam, k01=k01,
-                          section_times=tc if len(tc) >= 2 else None)
-    ev = {k: v for k, v in res.evidence.items() if k in ("lyapunov", "lyapunov_per_time_scale", "k01",
-                                                          "n_points", "time_scale_s")}
+    # each column relative to its mean magnitude (v in m/s and N in newtons are O(1) then), so
+    # the coincidence tolerance is a relative one in both
+    P = pts / np.maximum(np.mean(np.abs(pts), axis=0), 1e-300) if len(pts) else pts
+    res = classify_regime(points=P if len(P) else None, t=t, x=x, lyapunov=None, k01=k01,
+                          section_times=tc if len(tc) >= 2 else None,
+                          thresholds=RegimeThresholds(rel_tol=STAVE_SECTION_REL_TOL))
+    ev = {k: v for k, v in res.evidence.items() if k in ("k01", "n_points", "time_scale_s")}
+    if lam is not None and len(tc) >= 2:
+        ev["rosenstein_lyapunov_1_s"] = lam
+        ev["rosenstein_lyapunov_per_cycle"] = lam * float(np.mean(np.diff(tc)))
+    if len(pts):
+        ev["section_spread"] = float(np.ptp(pts[:, 0]) / max(np.mean(np.abs(pts[:, 0])), 1e-300))
     return {"regime": res.regime, "period": res.period, "reasons": list(res.reasons), **ev}
 
 
@@ -179,7 +198,8 @@ def _dominant_hz(t, x):
     return float(peaks[0][0]) if peaks else float("nan")
 
 
-def replay_reduced(t, normal_n, x0, params, law, *, rtol=1e-6, settings=None, reference_band_peak=None):
+def replay_reduced(t, normal_n, x0, params, law, *, rtol=1e-6, settings=None, reference_band_peak=None,
+                   lyapunov=False):
     """The reduced model driven three ways by a recorded normal force (issue 4, section 4).
 
     Parameters
@@ -197,6 +217,11 @@ def replay_reduced(t, normal_n, x0, params, law, *, rtol=1e-6, settings=None, re
         Relative tolerance of the (DOP853) replays.
     reference_band_peak : float or None
         Band peak of the multibody constant-friction reference, for the presence rule.
+    lyapunov : bool
+        Also compute the largest Lyapunov exponent of the ``"sine_fit"`` and ``"constant"``
+        replays from their equations (Benettin, renormalised every 1 ms over the window).
+        The constant-force replay is a 2-D autonomous system whose exponent is exactly 0,
+        so its finite-time value calibrates the other.
 
     Returns
     -------
@@ -239,10 +264,17 @@ def replay_reduced(t, normal_n, x0, params, law, *, rtol=1e-6, settings=None, re
                 dominant_hz=_dominant_hz(res.t, x),
                 band_peak=bm["band_peak"],
                 band_peak_hz=bm["band_peak_hz"],
-                regime=stave_regime(res.t, x, res["normal_force"])["regime"],
+                regime=stave_regime(res.t, x, xd, res["normal_force"])["regime"],
             )
             if reference_band_peak is not None:
                 entry["fiv_present"] = fiv_present(bm["band_peak"], reference_band_peak, fiv_settings)[0]
+            if lyapunov and name in ("sine_fit", "constant"):
+                from rotorbearing.analysis.lyapunov import largest_lyapunov_ode
+
+                lam, _ = largest_lyapunov_ode(system.rhs_scalar(), list(x0), t_transient=0.1 * float(tt[-1]),
+                                              t_total=float(tt[-1]), dt_renorm=1e-3, rtol=1e-7, atol=1e-12,
+                                              d0=1e-9)
+                entry["benettin_lyapunov_1_s"] = float(lam)
         out[name] = entry
     return out
 
@@ -255,12 +287,13 @@ def load_comparison_case(record, case_dir):
     """Run one case of the campaign (see the module docstring) and return its summary."""
     preset = record.get("preset", "default")
     params = campaign_params(record["load_case"], record["speed_rpm"], preset, record.get("overrides"))
-    summary = fiv_case(params, case_dir, replay=True, replay_rtol=PRESETS[preset]["replay_rtol"])
+    summary = fiv_case(params, case_dir, replay=True, replay_rtol=PRESETS[preset]["replay_rtol"],
+                       replay_lyapunov=PRESETS[preset]["replay_lyapunov"])
     summary.update(load_case=record["load_case"], preset=preset)
     return summary
 
 
-def fiv_case(params, case_dir, *, replay=True, replay_rtol=1e-6, settings=None):
+def fiv_case(params, case_dir, *, replay=True, replay_rtol=1e-6, replay_lyapunov=False, settings=None):
     """Multibody run + constant-friction reference + FIV metrics (+ reduced replays) of one parameter set.
 
     Shared by the load comparison and by multibody sweeps (``rotorbearing sweep``), so that
@@ -275,6 +308,8 @@ def fiv_case(params, case_dir, *, replay=True, replay_rtol=1e-6, settings=None):
         Also run the three reduced-model replays.
     replay_rtol : float
         Relative tolerance of the replays.
+    replay_lyapunov : bool
+        Benettin exponents of the sine-fit and constant-force replays (see :func:`replay_reduced`).
     settings : FIVSettings or None
 
     Returns
@@ -324,7 +359,7 @@ def fiv_case(params, case_dir, *, replay=True, replay_rtol=1e-6, settings=None):
     if replay:
         summary["reduced"] = replay_reduced(
             t, n_seg, (float(x_st[0]), float(res["stave_v"][0, stave_col])), params, law, rtol=replay_rtol,
-            settings=fiv_settings, reference_band_peak=bm_ref["band_peak"])
+            settings=fiv_settings, reference_band_peak=bm_ref["band_peak"], lyapunov=replay_lyapunov)
     slope = float(law.dmu_dv(v))
     summary.update(
         segment_index=j,
@@ -341,7 +376,7 @@ def fiv_case(params, case_dir, *, replay=True, replay_rtol=1e-6, settings=None):
         fiv_rule=rule,
         stave_amplitude_m=_amplitude(x_st),
         stave_dominant_hz=_dominant_hz(t, x_st),
-        regime=stave_regime(t, x_st, n_seg),
+        regime=stave_regime(t, x_st, res["stave_v"][:, stave_col], n_seg),
         normal_force_total=nf_total,
         normal_force_segment=nf_seg,
         normal_force_min_segment_n=float(np.min(res["normal_force"])),

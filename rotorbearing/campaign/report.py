@@ -16,7 +16,9 @@ SUMMARY_COLUMNS = (
     "segment_force_std_n", "segment_sine_fit_amplitude_n", "segment_sine_fit_hz", "segment_sine_fit_r2",
     "static_stern_bearing_force_n", "orbit_amplitude_y_um", "orbit_amplitude_z_um", "linear_damping_n_s_m",
     "reduced_recorded_amplitude_um", "reduced_sine_amplitude_um", "reduced_constant_amplitude_um",
-    "reduced_recorded_fiv", "reduced_sine_fiv", "reduced_constant_fiv", "seconds_per_simulated_second",
+    "reduced_recorded_fiv", "reduced_sine_fiv", "reduced_constant_fiv", "reduced_recorded_regime",
+    "reduced_sine_regime", "reduced_constant_regime", "benettin_sine_per_cycle", "benettin_constant_per_cycle",
+    "seconds_per_simulated_second",
 )
 
 
@@ -30,6 +32,13 @@ def _g(d, *keys, default=None):
 
 def _um(x):
     return None if x is None else 1e6 * float(x)
+
+
+def _per_cycle(s, kind):
+    """Benettin exponent of a replay times its dominant period (per stick-slip cycle) [-]."""
+    lam = _g(s, "reduced", kind, "benettin_lyapunov_1_s")
+    f = _g(s, "reduced", kind, "dominant_hz")
+    return None if lam is None or not f else float(lam) / float(f)
 
 
 def summary_rows(outcomes):
@@ -71,6 +80,11 @@ def summary_rows(outcomes):
             "reduced_recorded_fiv": _g(s, "reduced", "recorded", "fiv_present"),
             "reduced_sine_fiv": _g(s, "reduced", "sine_fit", "fiv_present"),
             "reduced_constant_fiv": _g(s, "reduced", "constant", "fiv_present"),
+            "reduced_recorded_regime": _g(s, "reduced", "recorded", "regime"),
+            "reduced_sine_regime": _g(s, "reduced", "sine_fit", "regime"),
+            "reduced_constant_regime": _g(s, "reduced", "constant", "regime"),
+            "benettin_sine_per_cycle": _per_cycle(s, "sine_fit"),
+            "benettin_constant_per_cycle": _per_cycle(s, "constant"),
             "seconds_per_simulated_second": s.get("seconds_per_simulated_second"),
         })
     rows.sort(key=lambda r: (str(r.get("load_case")), r.get("speed_rpm") or 0.0))
@@ -146,6 +160,15 @@ def _damping_note(rows):
     return text + "; here the load redistributes the segment forces, so the effect is mixed."
 
 
+def _subcritical_note(rows):
+    sub = [f"{r['load_case']} {r['speed_rpm']:g} rpm" for r in rows
+           if r.get("fiv_present") and (r.get("linear_damping_n_s_m") or -1.0) > 0.0]
+    if not sub:
+        return ""
+    return (" FIV with positive linearised damping (" + ", ".join(sub) + ") is subcritical: steady sliding is "
+            "stable to small disturbances, but the start-up puts the stave on a coexisting stick-slip cycle.")
+
+
 def _verdict_normal(diffs, n_same, max_rel, rows):
     """Verdict on 'normal vibration makes FIV quasi-periodic/chaotic and harder to sustain'."""
     rel_fluct = [r["segment_force_std_n"] / r["segment_force_mean_n"] for r in rows
@@ -155,6 +178,15 @@ def _verdict_normal(diffs, n_same, max_rel, rows):
     base = (f"{fl}Replaying each stave with its recorded normal force (a) and with that force's mean (c) gives "
             f"the same FIV verdict in {n_same} of {len(diffs)} cases, with stave amplitudes that differ by at most "
             f"{100 * max_rel:.3g} %.")
+    lam = [(r["benettin_sine_per_cycle"], r["benettin_constant_per_cycle"]) for r in rows
+           if r.get("benettin_sine_per_cycle") is not None and r.get("benettin_constant_per_cycle") is not None]
+    if lam:
+        base += (f" The paper's own assumption, a normal force mean + A sin(wt) fitted to the recording (b), gives a "
+                 f"largest Lyapunov exponent of {min(a for a, _ in lam):.3g} to {max(a for a, _ in lam):.3g} per "
+                 f"cycle, against {min(c for _, c in lam):.3g} to {max(c for _, c in lam):.3g} for the constant "
+                 "force (c), whose exact value is 0: " + (
+                     "no sign of chaos from the normal vibration." if max(a for a, _ in lam) < 0.05
+                     else "positive beyond the resolution in some cases."))
     if not diffs:
         return "Verdict: not decided (no successful replays)."
     if n_same == len(diffs) and max_rel < 0.2:
@@ -226,7 +258,7 @@ def report_markdown(rows, *, setup, figures, timing, preset):
                 "stave amplitude [um]", "stave dominant [Hz]", "c + N dmu/dv [N s/m]")),
         "",
         "`c + N dmu/dv` is the stave's linearised damping at the mean segment force: negative means steady "
-        "sliding is unstable (negative-slope friction outweighs the stave damping).",
+        "sliding is unstable (negative-slope friction outweighs the stave damping)." + _subcritical_note(ok),
         "",
         "## The emergent normal motion (what the paper prescribed as A sin(wt))",
         "",
@@ -247,6 +279,18 @@ def report_markdown(rows, *, setup, figures, timing, preset):
                     "reduced_recorded_fiv", "reduced_sine_fiv", "reduced_constant_fiv"),
                ("load", "n [rpm]", "multibody [um]", "(a) recorded N [um]", "(b) sine fit [um]",
                 "(c) constant N [um]", "FIV multibody", "FIV (a)", "FIV (b)", "FIV (c)")),
+        "",
+        "Regimes of the stave motion (Poincare section at the upward mean crossings of the stave "
+        "displacement, 0-1 test) and the largest Lyapunov exponent of the replays from their equations "
+        "(Benettin, per stick-slip cycle; the constant-force replay is a 2-D autonomous system whose exponent is "
+        "exactly 0, so its finite-time value is the resolution of the estimate). The labels from sampled records "
+        "rest on a few hundred section points and the 0-1 test; where they say 'chaotic' but the Benettin exponent "
+        "of the same replay is no larger than the constant-force value, the exponent is the better evidence:",
+        "",
+        _table(ok, ("load_case", "speed_rpm", "regime", "reduced_recorded_regime", "reduced_sine_regime",
+                    "reduced_constant_regime", "benettin_sine_per_cycle", "benettin_constant_per_cycle"),
+               ("load", "n [rpm]", "multibody", "(a) recorded N", "(b) sine fit", "(c) constant N",
+                "lambda T (b)", "lambda T (c)")),
         "",
         "## Verdicts on the paper's conclusions",
         "",
