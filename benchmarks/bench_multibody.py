@@ -5,8 +5,9 @@ Run as a script (not a test)::
     /work/venv/bin/python benchmarks/bench_multibody.py [--t-end 0.1] [--profile]
 
 For both load cases it times the dynamic solve of the contact + friction model
-(default parameters: best-fit friction law, v_reg = 1e-2 m/s, step 2e-5 s) and, in
-the same run, the lower bound: the same shaft with Exudyn's built-in linear springs
+(default parameters: best-fit friction law, v_reg = 1e-2 m/s, step 2e-5 s), monolithic
+(staves in Exudyn's Newton iteration) and partitioned (``stave_coupling="partitioned"``:
+staves sub-stepped between the shaft steps), and, in the same run, the lower bound: the same shaft with Exudyn's built-in linear springs
 at the segment centres instead of contact, friction and staves. It prints a table
 and writes ``benchmarks/results.json`` with the timings, Exudyn's timer split,
 Newton iterations, Jacobian updates, user-function calls and, with ``--profile``,
@@ -48,13 +49,13 @@ def _params(load, n_elements=None, **op):
     return p
 
 
-def time_contact(params, t_end, *, quiet=True):
+def time_contact(params, t_end, *, quiet=True, stave_coupling="monolithic"):
     """Dynamic wall time of the contact model from static equilibrium to t_end (ramp included)."""
     from rotorbearing.multibody.build import build_multibody
     from rotorbearing.multibody.simulate import run_dynamic
     from rotorbearing.multibody.static import equilibrate
 
-    built = build_multibody(params)
+    built = build_multibody(params, stave_coupling=stave_coupling)
     built.mbs.Assemble()
     equilibrate(built)
     out = io.StringIO()
@@ -69,6 +70,7 @@ def time_contact(params, t_end, *, quiet=True):
         "dofs": int(len(built.mbs.systemData.GetODE2Coordinates())),
         "force_calls_per_step": ev.calls / max(run["info"]["steps"], 1),
         "jacobian_calls_per_step": ev.jac_calls / max(run["info"]["steps"], 1),
+        "stave_coupling": stave_coupling,
         **run["info"],
     }
 
@@ -200,7 +202,8 @@ def main(argv=None) -> int:
     rows = {}
     for name, lc in CASES.items():
         p = _params(lc, args.n_elements, ramp_s=args.ramp)
-        rows[name] = {"contact": time_contact(p, args.t_end), "linear": time_linear(p, args.t_end)}
+        rows[name] = {"contact": time_contact(p, args.t_end), "linear": time_linear(p, args.t_end),
+                      "partitioned": time_contact(p, args.t_end, stave_coupling="partitioned")}
     profile = None
     if args.profile:
         p = _params(CASES["0.2mpa"], args.n_elements, ramp_s=args.ramp)
@@ -211,11 +214,18 @@ def main(argv=None) -> int:
         buf = io.StringIO()
         pstats.Stats(pr, stream=buf).sort_stats("tottime").print_stats(12)
         profile = buf.getvalue()
+        pr = cProfile.Profile()
+        pr.enable()
+        time_contact(p, min(args.t_end, 0.05), stave_coupling="partitioned")
+        pr.disable()
+        buf = io.StringIO()
+        pstats.Stats(pr, stream=buf).sort_stats("tottime").print_stats(14)
+        profile += "\n--- partitioned ---\n" + buf.getvalue()
     print(f"{'case':<10} {'model':<8} {'DOF':>4} {'steps':>6} {'Newton/step':>11} {'Jac/step':>8} "
           f"{'s per sim s':>11} {'ratio':>6}")
     for name, r in rows.items():
         lo = r["linear"]["s_per_s"]
-        for model in ("contact", "linear"):
+        for model in ("contact", "partitioned", "linear"):
             x = r[model]
             print(f"{name:<10} {model:<8} {x['dofs']:>4} {x['steps']:>6} "
                   f"{x['newton_iterations'] / max(x['steps'], 1):>11.2f} "

@@ -298,3 +298,124 @@ def test_speed_profile_scalar_fast_path_equals_array_path():
             fast = [f(t) for t in ts]
             assert all(type(x) is float for x in fast)
             assert np.allclose(fast, f(np.array(ts)), rtol=1e-12, atol=1e-12)
+
+
+# ----------------------------------------------------------------------------- partitioned staves
+def _partitioned_pair(seed, kreg=0.0):
+    """Monolithic evaluator and the partitioned one (shaft coordinates only) on the same state, the
+    partitioned friction coefficients set to the law at the monolithic sliding speeds."""
+    from rotorbearing.friction.base import signed_coefficient
+    from rotorbearing.multibody.bearing import _PartitionedBearingEvaluator
+
+    mono, _, q, qt = _evaluator_pair(seed, kreg)
+    part = _PartitionedBearingEvaluator("rxyz", 6, 3, 6, mono.node_ref, mono.seg_node, mono.seg_off, mono.seg_stave,
+                                        mono.bore, CP, mono.law, True)
+    part.k_reg_n_m = kreg
+    st = mono.state(q, qt)
+    part.mu_seg[:] = np.where(st.normal_force_n > 0.0, signed_coefficient(mono.law, st.sliding_speed_m_s, 1e-2),
+                              0.0).tolist()
+    part.stave_v[:] = qt[18:].tolist()
+    return mono, part, q, qt, st
+
+
+@pytest.mark.parametrize("kreg", [0.0, 1e7])
+def test_partitioned_force_equals_monolithic_shaft_force(kreg):
+    """Partitioned bearing force with the friction coefficients given (= the law at the current sliding
+    speeds) equals the shaft rows of the monolithic element force to 1e-12 of the largest entry, with a
+    segment out of contact and with/without the static regularising stiffness; its stave inputs are the
+    normal forces of contact_forces and the journal surface speeds v_s + v_stave (1e-12)."""
+    mono, part, q, qt, st = _partitioned_pair(9, kreg)
+    assert (st.normal_force_n == 0.0).any()
+    a = np.array(part.force_list(q[:18], qt[:18]))
+    b = mono.force(q, qt)[:18]
+    assert a.shape == (18,)
+    assert np.abs(a - b).max() <= 1e-12 * np.abs(b).max()
+    fn, w = part.stave_inputs(q[:18], qt[:18])
+    assert np.allclose(fn, st.normal_force_n, rtol=1e-12, atol=1e-9)
+    inc = st.normal_force_n > 0.0
+    assert np.allclose(np.array(w)[inc] - qt[18:][inc], st.sliding_speed_m_s[inc], rtol=1e-12, atol=1e-12)
+
+
+def test_partitioned_jacobian_matches_finite_differences():
+    """Partitioned Jacobian (friction coefficients fixed) vs central differences of its own force: below
+    1e-3 of the largest entry (as for the monolithic kernel: only the geometric terms are left out)."""
+    _, part, q, qt, _ = _partitioned_pair(10)
+    q, qt = q[:18], qt[:18]
+    for f_q, f_v, h in ((1.0, 0.0, 1e-10), (0.0, 1.0, 1e-7)):
+        J = part.jacobian(q, qt, f_q, f_v)
+        assert J.shape == (18, 18)
+        Jn = np.zeros_like(J)
+        for k in range(18):
+            dq = np.zeros(18)
+            dq[k] = h
+            if f_q:
+                Jn[:, k] = -(part.force(q + dq, qt) - part.force(q - dq, qt)) / (2 * h)
+            else:
+                Jn[:, k] = -(part.force(q, qt + dq) - part.force(q, qt - dq)) / (2 * h)
+        assert np.abs(J - Jn).max() < 1e-3 * np.abs(Jn).max()
+
+
+def test_scalar_friction_matches_signed_coefficient():
+    """staves.scalar_friction (closed-form Stribeck path and the generic path of any law) equals
+    signed_coefficient and its slope to 1e-12 relative, over stick, slip, both signs and v = 0."""
+    from rotorbearing.friction.base import signed_coefficient, signed_coefficient_slope
+    from rotorbearing.friction.fit import best_law
+    from rotorbearing.multibody.staves import scalar_friction
+
+    v = np.concatenate([[0.0, 1e-4, -1e-4, 5e-3, -5e-3], np.linspace(-3.0, 5.0, 81)])
+    for law in (best_law(), LAW):
+        f = scalar_friction(law, 1e-2)
+        mu, dmu = np.array([f(float(x)) for x in v]).T
+        assert np.allclose(mu, signed_coefficient(law, v, 1e-2), rtol=1e-12, atol=1e-15)
+        assert np.allclose(dmu, signed_coefficient_slope(law, v, 1e-2), rtol=1e-12, atol=1e-12)
+
+
+def _stave_reference(law, fn_fun, w_fun, m, k, c, t_end, v_reg):
+    """Radau solution (rtol 1e-10) of m x'' + c x' + k x = F_n(t) mu_s(w(t) - x')."""
+    from scipy.integrate import solve_ivp
+
+    from rotorbearing.friction.base import signed_coefficient
+
+    def rhs(t, y):
+        f = fn_fun(t) * float(signed_coefficient(law, w_fun(t) - y[1], v_reg))
+        return [y[1], (f - c * y[1] - k * y[0]) / m]
+
+    return solve_ivp(rhs, (0.0, t_end), [0.0, 0.0], method="Radau", rtol=1e-10, atol=1e-13, dense_output=True)
+
+
+def test_stave_substepper_matches_reference_through_stick_slip():
+    """One stave (0.25 kg, 1350 Hz, zeta 0.001) driven by the best-fit law at F_n = 3.8 kN with a surface
+    speed 0.84 m/s modulated by 0.2 m/s at 150 Hz, fed shaft inputs every 2e-5 s (linear in between): it
+    runs into stick-slip (sliding speed below v_reg in part of the cycles, checked). Against Radau at
+    rtol 1e-10 on the same piecewise-linear inputs over 10 ms (13.5 stave periods):
+    - default tol_v 1e-3 m/s: displacement error below 4 % of the amplitude (measured 2.7 %: the phase
+      error of the second-order rule at about 37 steps per period in slip, about 1.5 % a period, which
+      the stick phases reset), velocity error below 6 % (measured 4.4 %), and the error does not grow:
+      over the last 5 ms at most 1.5x that of the first 5 ms;
+    - tol_v 1e-5 m/s: below 1 % / 1.5 % (measured 0.55 % / 0.75 %): the scheme converges to the ODE."""
+    from rotorbearing.friction.fit import best_law
+    from rotorbearing.multibody.staves import StaveSubstepper
+
+    law = best_law()
+    m, f0, zeta = 0.25, 1350.0, 0.001
+    k = m * (2 * np.pi * f0) ** 2
+    c = 2 * zeta * np.sqrt(k * m)
+    H, T = 2e-5, 0.01
+    tg = np.arange(0.0, T + 0.5 * H, H)
+    wg = 0.84 + 0.2 * np.sin(2 * np.pi * 150.0 * tg)
+    ref = _stave_reference(law, lambda s: 3.8e3, lambda s: np.interp(s, tg, wg), m, k, c, T, 1e-2)
+    xr, vr = ref.sol(tg)
+    vs = wg - vr
+    assert (np.abs(vs[tg > 0.002]) < 1e-2).mean() > 0.01  # stick phases present
+    for tol, ex_max, ev_max in ((1e-3, 0.04, 0.06), (1e-5, 0.01, 0.015)):
+        st = StaveSubstepper([0], m, k, c, law, 1e-2, tol_v_m_s=tol)
+        st.start(0.0, [3.8e3], [wg[0]])
+        for i in range(1, len(tg)):
+            st.advance(tg[i], [3.8e3], [wg[i]])
+        t, x, v, a = st.history()
+        assert np.allclose(t, tg)
+        ex = np.abs(x[:, 0] - xr)
+        assert ex.max() < ex_max * np.abs(xr).max()
+        assert np.abs(v[:, 0] - vr).max() < ev_max * np.abs(vr).max()
+        assert ex[tg > 0.005].max() < 1.5 * ex[tg <= 0.005].max()
+        assert st.stats["substeps"] > len(tg)  # sub-steps at the transitions

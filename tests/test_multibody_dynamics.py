@@ -203,3 +203,126 @@ def test_failing_run_returns_result_not_exception():
     res = simulate_multibody(p, max_wall_s=0.0)
     assert res.status == "failed"
     assert res.t_fail is not None and res.t_fail < 0.01
+
+
+# ----------------------------------------------------------------------------- partitioned staves
+PARTITIONED = dict(stave_coupling="partitioned")
+
+
+def _fiv_metrics(res):
+    """Stave amplitude (half peak-to-peak), friction-band (1.1-1.6 kHz) peak of stave_a and its frequency,
+    dominant stave frequency (spectral peak of stave_x above 100 Hz), all as means over the staves; mean
+    stern-bearing force and mean friction torque."""
+    from rotorbearing.analysis.fiv import band_metrics
+
+    x, a, t = res["stave_x"], res["stave_a"], res.t
+    fs = 1.0 / (t[1] - t[0])
+    bm = [band_metrics(t, a[:, i]) for i in range(a.shape[1])]
+    f_dom = []
+    for i in range(x.shape[1]):
+        xs = x[:, i] - x[:, i].mean()
+        n = 16 * len(xs)
+        spec = np.abs(np.fft.rfft(xs * np.hanning(len(xs)), n))
+        f = np.fft.rfftfreq(n, 1.0 / fs)
+        f_dom.append(f[f > 100.0][np.argmax(spec[f > 100.0])])
+    return {
+        "amplitude": float(np.mean(0.5 * (x.max(axis=0) - x.min(axis=0)))),
+        "band_peak": float(np.mean([b["band_peak"] for b in bm])),
+        "band_peak_hz": float(np.mean([b["band_peak_hz"] for b in bm])),
+        "f_dominant": float(np.mean(f_dom)),
+        "mean_force": float(res["normal_force_total"].mean()),
+        "mean_torque": float(res["friction_torque"].mean()),
+    }
+
+
+@pytest.mark.parametrize("load", [ZERO, LOADED], ids=["zero-load", "0.2mpa"])
+def test_partitioned_staves_match_monolithic(load):
+    """87 rpm, best-fit law, ramp 0.02 + settle 0.02 s, 0.05 s recorded: the partitioned stave scheme
+    (staves sub-stepped between shaft steps, friction coefficient lagged one step) against the monolithic
+    model. Tolerances against what the monolithic model itself moves by (benchmarks/README.md: 2-6 %
+    between v_reg 5e-3 and 1e-2, about 1 % between steps 1e-5 and 2e-5, T_f by 0.8 %): stave amplitude
+    and friction-band peak within 3 %, band-peak and dominant stave frequencies within 2 %, mean stern
+    force within 1 %, mean friction torque within 2 %. Measured (2e-5 s): 0.2 MPa amplitude -0.04 %,
+    band peak -0.8 %, frequencies 0.0/-0.1 %, force 0.00 %, torque -0.1 %; zero-load +0.5 %, +0.8 %,
+    0.0/-0.04 %, +0.04 %, torque -1.6 % (+0.07 % at 1e-5 s: the one-step lag of the friction coefficient)."""
+    from rotorbearing.multibody.simulate import simulate_multibody
+
+    p = _params(load, ramp_s=0.02, settle_s=0.02, record_s=0.05)
+    mono = simulate_multibody(p)
+    part = simulate_multibody(p, build_options=PARTITIONED)
+    _check_run(mono)
+    _check_run(part)
+    assert part.settings["build"]["stave_coupling"] == "partitioned"
+    for name in ("stave_x", "stave_v", "stave_a", "normal_force", "friction_force"):
+        assert part[name].shape == mono[name].shape
+    assert part.units == mono.units
+    a, b = _fiv_metrics(mono), _fiv_metrics(part)
+    assert b["amplitude"] == pytest.approx(a["amplitude"], rel=0.03)
+    assert b["band_peak"] == pytest.approx(a["band_peak"], rel=0.03)
+    assert b["band_peak_hz"] == pytest.approx(a["band_peak_hz"], rel=0.02)
+    assert b["f_dominant"] == pytest.approx(a["f_dominant"], rel=0.02)
+    assert b["mean_force"] == pytest.approx(a["mean_force"], rel=0.01)
+    assert b["mean_torque"] == pytest.approx(a["mean_torque"], rel=0.02)
+    # the point of the scheme: no stick-slip in the shaft's Newton iteration
+    assert part.info["steps"] < 0.8 * mono.info["steps"]
+    assert part.info["newton_iterations"] < 0.7 * mono.info["newton_iterations"]
+
+
+def test_partitioned_macro_step_converges():
+    """Partitioned scheme, 0.2 MPa, 87 rpm (same window as above): halving the shaft step (2e-5 -> 1e-5 s)
+    changes the stave amplitude by less than 2 % and the friction-band peak by less than 3 % (the
+    monolithic model moves by 0.1 % / 1.1 % for the same halving, benchmarks/README.md)."""
+    from rotorbearing.multibody.simulate import simulate_multibody
+
+    out = []
+    for step in (2e-5, 1e-5):
+        p = _params(LOADED, ramp_s=0.02, settle_s=0.02, record_s=0.05)
+        p = dataclasses.replace(p, solver=dataclasses.replace(p.solver, step_s=step))
+        res = simulate_multibody(p, build_options=PARTITIONED)
+        _check_run(res)
+        out.append(_fiv_metrics(res))
+    assert out[1]["amplitude"] == pytest.approx(out[0]["amplitude"], rel=0.02)
+    assert out[1]["band_peak"] == pytest.approx(out[0]["band_peak"], rel=0.03)
+
+
+def test_partitioned_stave_vibration_decays_with_constant_mu():
+    """As test_stave_vibration_decays_with_constant_mu, with stave_coupling="partitioned": band RMS in
+    22-30 ms below 10 % of that in 2-10 ms, decay rate within 25 % of zeta omega_n = 170 1/s."""
+    from rotorbearing.multibody.simulate import simulate_multibody
+
+    p, law = _stave_params(ZERO, 0.02, LinearLaw(mu0=0.15), 0.03)
+    res = simulate_multibody(p, law=law, preload=False, build_options=PARTITIONED)
+    _check_run(res)
+    t = res.t
+    xb = _band(res["stave_x"][:, 0], p.operating.sample_rate_hz)
+    rms = lambda a, b: np.sqrt(np.mean(xb[(t >= a) & (t < b)] ** 2))  # noqa: E731
+    assert rms(0.022, 0.03) < 0.1 * rms(0.002, 0.01)
+    rate = np.log(rms(0.002, 0.006) / rms(0.014, 0.018)) / 0.012
+    assert rate == pytest.approx(0.02 * 2 * np.pi * 1350.0, rel=0.25)
+
+
+def test_partitioned_stave_vibration_grows_at_natural_frequency_with_negative_slope():
+    """As test_stave_vibration_grows_at_natural_frequency_with_negative_slope, with
+    stave_coupling="partitioned": growth rate within 20 % of the linear prediction
+    sigma = (F_n |dmu/dv| - c) / (2 m) = 143 1/s, spectral peak within 5 % of 1350 Hz."""
+    from rotorbearing.multibody.simulate import simulate_multibody
+
+    p, law = _stave_params(ZERO, 0.001, LinearLaw(mu0=0.3, slope=-0.02), 0.04)
+    res = simulate_multibody(p, law=law, build_options=PARTITIONED)
+    _check_run(res)
+    t = res.t
+    x = res["stave_x"][:, 0]
+    xb = _band(x, p.operating.sample_rate_hz)
+    rms = lambda a, b: np.sqrt(np.mean(xb[(t >= a) & (t < b)] ** 2))  # noqa: E731
+    fn0 = res.info["static"]["segment_forces_n"][0]
+    sigma = (fn0 * 0.02 - p.stave.damping_n_s_m) / (2.0 * p.stave.mass_kg)
+    rate = np.log(rms(0.034, 0.038) / rms(0.002, 0.006)) / 0.032
+    assert rate == pytest.approx(sigma, rel=0.2)
+    sel = t >= 0.02
+    xs = x[sel] - np.polyval(np.polyfit(t[sel], x[sel], 1), t[sel])
+    n = 16 * len(xs)
+    spec = np.abs(np.fft.rfft(xs * np.hanning(len(xs)), n))
+    f = np.fft.rfftfreq(n, 1.0 / p.operating.sample_rate_hz)
+    above = f > 500.0
+    f_peak = f[above][np.argmax(spec[above])]
+    assert f_peak == pytest.approx(p.stave.natural_frequency_hz, rel=0.05)

@@ -161,6 +161,10 @@ class SternBearingSystem:
         ``"q"``, ``"q_t"`` -> list of sensor numbers (coordinates, velocities per shaft node).
     user_function : object
         The force/Jacobian evaluator (counts its calls in ``.calls``).
+    stave_stepper : StaveSubstepper or None
+        ``stave_coupling="partitioned"``: the staves' sub-stepper
+        (:mod:`rotorbearing.multibody.staves`); the staves are then not Exudyn
+        coordinates (``stave_nodes`` and the stave sensors are empty).
     """
 
     object_number: int
@@ -179,6 +183,7 @@ class SternBearingSystem:
     stave_sensors: dict
     node_sensors: dict
     user_function: object
+    stave_stepper: object = None
 
     @property
     def n_segments(self) -> int:
@@ -186,6 +191,8 @@ class SternBearingSystem:
 
     @property
     def n_staves(self) -> int:
+        if self.stave_stepper is not None:
+            return self.stave_stepper.n_staves
         return len(self.stave_nodes)
 
 
@@ -473,7 +480,8 @@ class _BearingEvaluator:
                   [0.0] * 5 + [1.0]]
             Bs.append([[f_q * x + f_v * y for x, y in zip(rq, rv)] for rq, rv in zip(Bq, Bv)])
         blocks = np.asarray(Ws) @ np.asarray(Ds) @ np.asarray(Bs)  # (n_seg, 6, 6)
-        J = np.zeros((self.n, self.n))
+        n = self.n_shaft + self.n_staves
+        J = np.zeros((n, n))
         np.add.at(J, self._jidx, -blocks)
         return J
 
@@ -489,7 +497,7 @@ class _BearingEvaluator:
         segs = self._segments(q, q_t)
         mu, dmu = self._mu([s[15] for s in segs], True)
         R, kreg = self.cp.radius_m, self.k_reg_n_m
-        n = self.n
+        n = self.n_shaft + self.n_staves
         J = [[0.0] * n for _ in range(n)]
         for (j, ks, rx, ry, rz, ey, ez, edy, edz, em, ny, nz, fn, fdd, fdv, vs, nd, a), m, dm in zip(segs, mu, dmu):
             if fn == 0.0 and fdd == 0.0 and kreg == 0.0:
@@ -551,6 +559,135 @@ class _BearingEvaluator:
         return self.jacobian(q, q_t, fODE2, fODE2_t)
 
 
+class _PartitionedBearingEvaluator(_BearingEvaluator):
+    """Bearing element of ``stave_coupling="partitioned"``: shaft coordinates only.
+
+    The staves live in a :class:`rotorbearing.multibody.staves.StaveSubstepper`; the
+    segment friction coefficients ``mu_seg`` are given for the step (set by the
+    sub-stepper after each accepted step), so the friction force ``mu_i F_n,i(q)`` keeps
+    the normal force implicit and has no derivative with respect to the sliding speed.
+    ``stave_v`` holds the current stave velocities (post-processing of the static state).
+    """
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.n = self.n_shaft
+        self.mu_seg = [0.0] * len(self._seg)
+        self.stave_v = [0.0] * self.n_staves
+        groups = {}
+        for i, (j, a, by, bz, _ks) in enumerate(self._seg):
+            groups.setdefault(j, []).append((a, by, bz, i))
+        self._pgroups = [(j, self._ref[j], tuple(g)) for j, g in sorted(groups.items())]
+
+    def _mu(self, vs_list, slope):
+        if not self.friction or self.law is None:
+            z = [0.0] * len(vs_list)
+            return z, z
+        return list(self.mu_seg), [0.0] * len(vs_list)
+
+    def stave_inputs(self, q, q_t):
+        """Segment normal force F_n [N] and journal surface speed along t, Omega R + e_dot . t [m/s]."""
+        cp = self.cp
+        clr, k, p, cd, dl, R = cp.clearance_m, cp.stiffness_n_m, cp.exponent, cp.damping_n_s_m, cp.onset_m, cp.radius_m
+        lin = p == 1.0
+        ns = len(self._seg)
+        fns, ws = [0.0] * ns, [0.0] * ns
+        for j, ref, segs in self._pgroups:
+            b = 6 * j
+            y, z = ref[1] + q[b + 1], ref[2] + q[b + 2]
+            t0, t1, t2 = ref[3] + q[b + 3], ref[4] + q[b + 4], ref[5] + q[b + 5]
+            c0, s0, c1, s1, c2, s2 = cos(t0), sin(t0), cos(t1), sin(t1), cos(t2), sin(t2)
+            w0, w1, w2 = q_t[b + 3], q_t[b + 4], q_t[b + 5]
+            vy, vz = q_t[b + 1], q_t[b + 2]
+            ox, oy, oz = w0 + s1 * w2, c0 * w1 - c1 * s0 * w2, s0 * w1 + c0 * c1 * w2
+            ux, uy, uz = c1 * c2, s0 * s1 * c2 + c0 * s2, -c0 * s1 * c2 + s0 * s2
+            for a, by, bz, i in segs:
+                rx, ry, rz = a * ux, a * uy, a * uz
+                ey, ez = y + ry - by, z + rz - bz
+                em = sqrt(ey * ey + ez * ez)
+                ny, nz = (ey / em, ez / em) if em > 0.0 else (0.0, -1.0)
+                edy, edz = vy + oz * rx - ox * rz, vz + ox * ry - oy * rx
+                ws[i] = ox * R - edy * nz + edz * ny
+                d = em - clr
+                if d > 0.0:
+                    raw = (k * d if lin else k * d**p) + cd * (edy * ny + edz * nz)
+                    if raw > 0.0:
+                        if dl > 0.0 and d < dl:
+                            x = d / dl
+                            raw *= x * x * (3.0 - 2.0 * x)
+                        fns[i] = raw
+        return fns, ws
+
+    def force_list(self, q, q_t):
+        """Generalised force on the shaft coordinates (list): contact, given-mu friction, k_reg."""
+        cp = self.cp
+        clr, k, p, cd, dl, R = cp.clearance_m, cp.stiffness_n_m, cp.exponent, cp.damping_n_s_m, cp.onset_m, cp.radius_m
+        kreg = self.k_reg_n_m
+        lin = p == 1.0
+        fric = self.friction and self.law is not None
+        mus = self.mu_seg
+        Q = [0.0] * self.n
+        for j, ref, segs in self._pgroups:
+            b = 6 * j
+            y, z = ref[1] + q[b + 1], ref[2] + q[b + 2]
+            t0, t1, t2 = ref[3] + q[b + 3], ref[4] + q[b + 4], ref[5] + q[b + 5]
+            c0, s0, c1, s1, c2, s2 = cos(t0), sin(t0), cos(t1), sin(t1), cos(t2), sin(t2)
+            w0, w1, w2 = q_t[b + 3], q_t[b + 4], q_t[b + 5]
+            vy, vz = q_t[b + 1], q_t[b + 2]
+            ox, oy, oz = w0 + s1 * w2, c0 * w1 - c1 * s0 * w2, s0 * w1 + c0 * c1 * w2
+            ux, uy, uz = c1 * c2, s0 * s1 * c2 + c0 * s2, -c0 * s1 * c2 + s0 * s2
+            for a, by, bz, i in segs:
+                rx, ry, rz = a * ux, a * uy, a * uz
+                ey, ez = y + ry - by, z + rz - bz
+                em = sqrt(ey * ey + ez * ez)
+                d = em - clr
+                fy = fz = mxf = 0.0
+                if d > 0.0:
+                    ny, nz = ey / em, ez / em
+                    edy, edz = vy + oz * rx - ox * rz, vz + ox * ry - oy * rx
+                    raw = (k * d if lin else k * d**p) + cd * (edy * ny + edz * nz)
+                    if raw > 0.0:
+                        if dl > 0.0 and d < dl:
+                            x = d / dl
+                            raw *= x * x * (3.0 - 2.0 * x)
+                        ff = mus[i] * raw if fric else 0.0
+                        fy = -raw * ny + ff * nz
+                        fz = -raw * nz - ff * ny
+                        mxf = -ff * R
+                if kreg != 0.0:
+                    fy -= kreg * ey
+                    fz -= kreg * ez
+                if fy != 0.0 or fz != 0.0 or mxf != 0.0:
+                    mx = ry * fz - rz * fy + mxf
+                    my, mz = -rx * fz, rx * fy
+                    Q[b + 1] += fy
+                    Q[b + 2] += fz
+                    Q[b + 3] += mx
+                    Q[b + 4] += c0 * my + s0 * mz
+                    Q[b + 5] += s1 * mx - c1 * s0 * my + c0 * c1 * mz
+        return Q
+
+    def _extend(self, q, q_t):
+        return list(q) + [0.0] * self.n_staves, list(q_t) + list(self.stave_v)
+
+    def jacobian(self, q, q_t, f_q, f_v):
+        """LHS Jacobian over the shaft coordinates (mu given: no sliding-speed derivative)."""
+        qe, qte = self._extend(q, q_t)
+        ns = self.n_shaft
+        return super().jacobian(qe, qte, f_q, f_v)[:ns, :ns]
+
+    def jacobian_reference(self, q, q_t, f_q, f_v):
+        qe, qte = self._extend(q, q_t)
+        ns = self.n_shaft
+        return super().jacobian_reference(qe, qte, f_q, f_v)[:ns, :ns]
+
+
+#: ``"monolithic"``: staves are Exudyn coordinates of the bearing element (one implicit
+#: Newton iteration for shaft and staves); ``"partitioned"``: staves integrated by
+#: :class:`rotorbearing.multibody.staves.StaveSubstepper` between accepted shaft steps.
+STAVE_COUPLINGS = ("monolithic", "partitioned")
+
+
 def add_stern_bearing_at(
     mbs,
     params,
@@ -563,6 +700,8 @@ def add_stern_bearing_at(
     hold_staves=False,
     analytic_jacobian=True,
     ground_marker=None,
+    stave_coupling="monolithic",
+    stave_tol_v_m_s=None,
 ):
     """Add the stern-bearing element for given shaft nodes at the segment centres.
 
@@ -584,6 +723,15 @@ def add_stern_bearing_at(
     analytic_jacobian : bool
         Supply the segment-space Jacobian user function (else Exudyn differentiates
         the force user function numerically).
+    ground_marker : int, optional
+        Ground coordinate marker for held staves (default: a new ground node).
+    stave_coupling : {"monolithic", "partitioned"}
+        Staves as coordinates of the element, or integrated outside Exudyn's Newton
+        iteration (:mod:`rotorbearing.multibody.staves`; needs
+        :func:`rotorbearing.multibody.simulate.run_dynamic`, which installs the step hook).
+    stave_tol_v_m_s : float, optional
+        ``"partitioned"``: local velocity error tolerance of the stave sub-steps [m/s]
+        (default :data:`rotorbearing.multibody.staves.DEFAULT_TOL_V_M_S`).
 
     Returns
     -------
@@ -592,6 +740,10 @@ def add_stern_bearing_at(
     import exudyn as exu
     import exudyn.itemInterface as ei
 
+    from rotorbearing._validation import check_choice
+
+    check_choice("stave_coupling", stave_coupling, STAVE_COUPLINGS)
+    partitioned = stave_coupling == "partitioned"
     seg_nodes = [int(n) for n in segment_nodes]
     n_seg = len(seg_nodes)
     offs = np.asarray(segment_offsets_m, dtype=float).reshape(n_seg, 3)
@@ -609,48 +761,70 @@ def add_stern_bearing_at(
     stave_mass = st.mass_kg * (n_seg if st.lumped else 1)
     stave_k = stave_mass * (2.0 * np.pi * st.natural_frequency_hz) ** 2
     stave_c = 2.0 * st.damping_ratio * np.sqrt(stave_k * stave_mass)
-    stave_nodes = [
-        mbs.AddNode(ei.NodeGenericODE2(referenceCoordinates=[0.0], initialCoordinates=[0.0],
-                                       initialCoordinates_t=[0.0], numberOfODE2Coordinates=1))
-        for _ in range(n_staves)
-    ]
     cp = contact_law_params(params, onset_m=onset_m)
     bore = bore_centres_m(params)
-    ev = _BearingEvaluator(kind, nc, len(shaft_nodes), n_staves, node_ref, seg_node_index, offs, seg_stave, bore,
-                           cp, law, friction)
-    n = ev.n
-    M = np.zeros((n, n))
-    K = np.zeros((n, n))
-    D = np.zeros((n, n))
-    for i in range(n_staves):
-        k = ev.n_shaft + i
-        M[k, k], K[k, k], D[k, k] = stave_mass, stave_k, stave_c
-    kwargs = {}
-    if analytic_jacobian:
-        kwargs["jacobianUserFunction"] = ev.jacobian_uf
-    obj = mbs.AddObject(ei.ObjectGenericODE2(
-        nodeNumbers=list(shaft_nodes) + stave_nodes,
-        massMatrix=exu.MatrixContainer(M),
-        stiffnessMatrix=exu.MatrixContainer(K),
-        dampingMatrix=exu.MatrixContainer(D),
-        forceUserFunction=ev,
-        visualization={"show": False, "color": [-1.0, -1.0, -1.0, -1.0], "triangleMesh": [], "showNodes": False,
-                       "graphicsDataUserFunction": 0},
-        **kwargs,
-    ))
-    if hold_staves:
-        if ground_marker is None:
-            gnode = mbs.AddNode(ei.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
-            ground_marker = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=gnode, coordinate=0))
-        for sn in stave_nodes:
-            m = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=sn, coordinate=0))
-            mbs.AddObject(ei.ObjectConnectorCoordinate(markerNumbers=[ground_marker, m]))
     OVT = exu.OutputVariableType
-    stave_sensors = {
-        key: [mbs.AddSensor(ei.SensorNode(nodeNumber=sn, outputVariableType=ovt, storeInternal=True,
-                                          writeToFile=False)) for sn in stave_nodes]
-        for key, ovt in (("x", OVT.Coordinates), ("v", OVT.Coordinates_t), ("a", OVT.Coordinates_tt))
-    }
+    stepper = None
+    if partitioned:
+        from rotorbearing.multibody.staves import DEFAULT_TOL_V_M_S, StaveSubstepper
+
+        stave_nodes = []
+        ev = _PartitionedBearingEvaluator(kind, nc, len(shaft_nodes), n_staves, node_ref, seg_node_index, offs,
+                                          seg_stave, bore, cp, law, friction)
+        stepper = StaveSubstepper(seg_stave, stave_mass, stave_k, stave_c, law, cp.v_reg_m_s, friction=friction,
+                                  held=hold_staves,
+                                  tol_v_m_s=DEFAULT_TOL_V_M_S if stave_tol_v_m_s is None else stave_tol_v_m_s)
+        ev.mu_seg = stepper.mu_seg  # shared list: the sub-stepper updates it in place
+        ev.stave_v = stepper.v
+        kwargs = {"jacobianUserFunction": ev.jacobian_uf} if analytic_jacobian else {}
+        obj = mbs.AddObject(ei.ObjectGenericODE2(
+            nodeNumbers=list(shaft_nodes),
+            forceUserFunction=ev,
+            visualization={"show": False, "color": [-1.0, -1.0, -1.0, -1.0], "triangleMesh": [],
+                           "showNodes": False, "graphicsDataUserFunction": 0},
+            **kwargs,
+        ))
+        stave_sensors = {"x": [], "v": [], "a": []}
+    else:
+        stave_nodes = [
+            mbs.AddNode(ei.NodeGenericODE2(referenceCoordinates=[0.0], initialCoordinates=[0.0],
+                                           initialCoordinates_t=[0.0], numberOfODE2Coordinates=1))
+            for _ in range(n_staves)
+        ]
+        ev = _BearingEvaluator(kind, nc, len(shaft_nodes), n_staves, node_ref, seg_node_index, offs, seg_stave,
+                               bore, cp, law, friction)
+        n = ev.n
+        M = np.zeros((n, n))
+        K = np.zeros((n, n))
+        D = np.zeros((n, n))
+        for i in range(n_staves):
+            k = ev.n_shaft + i
+            M[k, k], K[k, k], D[k, k] = stave_mass, stave_k, stave_c
+        kwargs = {}
+        if analytic_jacobian:
+            kwargs["jacobianUserFunction"] = ev.jacobian_uf
+        obj = mbs.AddObject(ei.ObjectGenericODE2(
+            nodeNumbers=list(shaft_nodes) + stave_nodes,
+            massMatrix=exu.MatrixContainer(M),
+            stiffnessMatrix=exu.MatrixContainer(K),
+            dampingMatrix=exu.MatrixContainer(D),
+            forceUserFunction=ev,
+            visualization={"show": False, "color": [-1.0, -1.0, -1.0, -1.0], "triangleMesh": [],
+                           "showNodes": False, "graphicsDataUserFunction": 0},
+            **kwargs,
+        ))
+        if hold_staves:
+            if ground_marker is None:
+                gnode = mbs.AddNode(ei.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
+                ground_marker = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=gnode, coordinate=0))
+            for sn in stave_nodes:
+                m = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=sn, coordinate=0))
+                mbs.AddObject(ei.ObjectConnectorCoordinate(markerNumbers=[ground_marker, m]))
+        stave_sensors = {
+            key: [mbs.AddSensor(ei.SensorNode(nodeNumber=sn, outputVariableType=ovt, storeInternal=True,
+                                              writeToFile=False)) for sn in stave_nodes]
+            for key, ovt in (("x", OVT.Coordinates), ("v", OVT.Coordinates_t), ("a", OVT.Coordinates_tt))
+        }
     node_sensors = {
         key: [mbs.AddSensor(ei.SensorNode(nodeNumber=nn, outputVariableType=ovt, storeInternal=True,
                                           writeToFile=False)) for nn in shaft_nodes]
@@ -673,6 +847,7 @@ def add_stern_bearing_at(
         stave_sensors=stave_sensors,
         node_sensors=node_sensors,
         user_function=ev,
+        stave_stepper=stepper,
     )
 
 
@@ -711,6 +886,9 @@ def evaluate_bearing(bearing: SternBearingSystem, q_nodes, q_t_nodes, stave_v):
     """
     ev = bearing.user_function
     n_t = np.shape(q_nodes)[0]
+    if bearing.stave_stepper is not None and np.size(stave_v) == 0:
+        # partitioned staves have no Exudyn nodes: the current sub-stepper velocities
+        stave_v = np.tile(np.asarray(bearing.stave_stepper.v, dtype=float), (n_t, 1))
     q = np.concatenate([np.reshape(q_nodes, (n_t, -1)), np.zeros((n_t, ev.n_staves))], axis=1)
     q_t = np.concatenate([np.reshape(q_t_nodes, (n_t, -1)), np.reshape(stave_v, (n_t, ev.n_staves))], axis=1)
     return ev.state(q, q_t)

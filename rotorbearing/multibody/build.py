@@ -76,6 +76,8 @@ def build_multibody(
     supports="service",
     speed_profile=None,
     shaft_options=None,
+    stave_coupling="monolithic",
+    stave_tol_v_m_s=None,
 ) -> BuiltModel:
     """Build the multibody model of ``params`` in a fresh SystemContainer (not assembled).
 
@@ -103,6 +105,14 @@ def build_multibody(
         Passed to :func:`rotorbearing.multibody.shaft.add_shaft_system`.
     shaft_options : dict, optional
         Further keyword arguments of ``add_shaft_system`` (e.g. ``shaft_damping_s``).
+    stave_coupling : {"monolithic", "partitioned"}
+        ``"monolithic"``: the staves are Exudyn coordinates, solved with the shaft in one
+        implicit Newton iteration. ``"partitioned"``: the staves are integrated between
+        accepted shaft steps by an adaptive sub-stepper (:mod:`rotorbearing.multibody.staves`)
+        and act on the shaft through segment friction coefficients held for the next step;
+        run it with :func:`rotorbearing.multibody.simulate.run_dynamic`.
+    stave_tol_v_m_s : float, optional
+        ``"partitioned"``: local velocity tolerance of the stave sub-steps [m/s].
 
     Returns
     -------
@@ -130,12 +140,18 @@ def build_multibody(
         supports=supports,
         friction_law=getattr(law, "name", None),
         shaft_options=dict(shaft_options or {}),
+        stave_coupling=str(stave_coupling),
     )
+    check_choice("stave_coupling", stave_coupling, ("monolithic", "partitioned"))
+    if stave_coupling == "partitioned":
+        from rotorbearing.multibody.staves import DEFAULT_TOL_V_M_S
+
+        options["stave_tol_v_m_s"] = float(DEFAULT_TOL_V_M_S if stave_tol_v_m_s is None else stave_tol_v_m_s)
     built = BuiltModel(SC=SC, mbs=mbs, params=params, shaft=shaft, law=law, options=options)
     if bearing_model == "contact":
         built.bearing = add_stern_bearing(
             mbs, shaft, params, law, onset_m=onset_m, friction=friction, hold_staves=hold_staves,
-            analytic_jacobian=analytic_jacobian,
+            analytic_jacobian=analytic_jacobian, stave_coupling=stave_coupling, stave_tol_v_m_s=stave_tol_v_m_s,
         )
     else:
         k = params.stern_bearing.liner_stiffness_n_m2 * params.segment_length_m

@@ -88,16 +88,26 @@ def collect_signals(built, t_samples=None):
     from rotorbearing.multibody.bearing import evaluate_bearing
 
     mbs, br, sh = built.mbs, built.bearing, built.shaft
-    ref = _stored(mbs, br.stave_sensors["x"][0])
+    stepper = br.stave_stepper
+    ref = _stored(mbs, br.node_sensors["q"][0] if stepper is not None else br.stave_sensors["x"][0])
     t = ref[:, 0]
     # the solver may store the last step twice; keep strictly increasing times
     keep = np.concatenate([[True], np.diff(t) > 0.0])
     t = t[keep]
     q = np.stack([_stored(mbs, s)[keep, 1:] for s in br.node_sensors["q"]], axis=1)
     qt = np.stack([_stored(mbs, s)[keep, 1:] for s in br.node_sensors["q_t"]], axis=1)
-    sx = np.stack([_stored(mbs, s)[keep, 1] for s in br.stave_sensors["x"]], axis=1)
-    sv = np.stack([_stored(mbs, s)[keep, 1] for s in br.stave_sensors["v"]], axis=1)
-    sa = np.stack([_stored(mbs, s)[keep, 1] for s in br.stave_sensors["a"]], axis=1)
+    if stepper is not None:
+        # partitioned staves: recorded by the sub-stepper at every accepted step (a superset
+        # of the sensor times), taken at the sensor times
+        tr, xr, vr, ar = stepper.history()
+        keep_r = np.concatenate([[True], np.diff(tr) > 0.0]) if len(tr) else np.zeros(0, dtype=bool)
+        tr = tr[keep_r]
+        sx, sv, sa = (np.stack([np.interp(t, tr, arr[keep_r, j]) for j in range(arr.shape[1])], axis=1)
+                      for arr in (xr, vr, ar))
+    else:
+        sx = np.stack([_stored(mbs, s)[keep, 1] for s in br.stave_sensors["x"]], axis=1)
+        sv = np.stack([_stored(mbs, s)[keep, 1] for s in br.stave_sensors["v"]], axis=1)
+        sa = np.stack([_stored(mbs, s)[keep, 1] for s in br.stave_sensors["a"]], axis=1)
     st = evaluate_bearing(br, q, qt, sv)
     mid = _stored(mbs, built.extra_sensors["mid_displacement"])[keep, 1:]
     fwd = -_stored(mbs, sh.sensors["forward_bearing_force"])[keep, 2:4]
@@ -179,6 +189,9 @@ def preload_staves(built, omega_rad_s):
     st = built.params.stave
     mass = st.mass_kg * (br.n_segments if st.lumped else 1)
     x0 = ff / (mass * (2.0 * np.pi * st.natural_frequency_hz) ** 2)
+    if br.stave_stepper is not None:
+        br.stave_stepper.x[:] = [float(v) for v in x0]
+        return x0
     cfg = exu.ConfigurationType.Initial
     q = np.array(mbs.systemData.GetODE2Coordinates(configuration=cfg))
     ltg = mbs.systemData.GetObjectLTGODE2(br.object_number)
@@ -256,6 +269,24 @@ def run_dynamic(built, t_end_s, *, t_start_s=0.0, max_wall_s=None, divergence_fa
         return True
 
     mbs.SetPreStepUserFunction(pre_step)
+    stepper = br.stave_stepper
+    if stepper is not None:
+        # partitioned staves: advance them over every accepted step (post-step hook, the
+        # state is the converged one at t) and hand the segment friction coefficients to
+        # the shaft's next step
+        sd, ev = mbs.systemData, br.user_function
+        ltg = list(sd.GetObjectLTGODE2(br.object_number))
+        sl = slice(ltg[0], ltg[0] + len(ltg)) if ltg == list(range(ltg[0], ltg[0] + len(ltg))) else ltg
+        cfg = exu.ConfigurationType.Initial
+        q0 = np.asarray(sd.GetODE2Coordinates(configuration=cfg))[sl]
+        qt0 = np.asarray(sd.GetODE2Coordinates_t(configuration=cfg))[sl]
+        stepper.start(t_start_s, *ev.stave_inputs(q0, qt0))
+
+        def post_step(mbs_, t):
+            stepper.advance(t, *ev.stave_inputs(sd.GetODE2Coordinates()[sl], sd.GetODE2Coordinates_t()[sl]))
+            return True
+
+        mbs.SetPostStepUserFunction(post_step)
     ok = False
     try:
         ok = bool(mbs.SolveDynamic(ss, solverType=exu.DynamicSolverType.GeneralizedAlpha))
@@ -266,6 +297,8 @@ def run_dynamic(built, t_end_s, *, t_start_s=0.0, max_wall_s=None, divergence_fa
         if bar is not None:
             bar.close()
         mbs.SetPreStepUserFunction(0)
+        if stepper is not None:
+            mbs.SetPostStepUserFunction(0)
     wall = time.perf_counter() - t_wall0
     info = {}
     solver = mbs.sys.get("dynamicSolver") if hasattr(mbs, "sys") else None
@@ -290,6 +323,8 @@ def run_dynamic(built, t_end_s, *, t_start_s=0.0, max_wall_s=None, divergence_fa
         user_function_calls=int(br.user_function.calls),
         jacobian_user_function_calls=int(br.user_function.jac_calls),
     )
+    if stepper is not None:
+        info["stave_substeps"] = dict(stepper.stats)
     return {"status": state["status"], "message": state["message"] or "completed", "t_fail": t_fail,
             "wall_s": wall, "info": info}
 
@@ -312,7 +347,7 @@ def simulate_multibody(params, *, t_end=None, progress=False, law=None, max_wall
         Wall-clock limit [s]; the run stops with status "failed" beyond it.
     build_options : dict, optional
         Extra keyword arguments of :func:`rotorbearing.multibody.build.build_multibody`
-        (e.g. ``hold_staves``, ``onset_m``, ``n_elements``).
+        (e.g. ``hold_staves``, ``onset_m``, ``n_elements``, ``stave_coupling="partitioned"``).
     preload : bool
         For a run that starts at speed (``ramp_s = 0``): start the staves at their static
         friction deflection (:func:`preload_staves`); False starts them at rest, so the
