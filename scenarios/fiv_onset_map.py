@@ -43,15 +43,21 @@ def parse_args(argv):
     return p.parse_args(argv)
 
 
-def critical_damping_ratio(segment_force_n, speed_rpm, law, stave, diameter_m):
-    """zeta at which c + N dmu/dv = 0 for the stave: ``-N mu'(v) / (2 sqrt(k m))`` [-]."""
-    v = float(rpm_to_surface_speed(speed_rpm, diameter_m))
-    return -segment_force_n * float(law.dmu_dv(v)) / (2.0 * math.sqrt(stave.stiffness_n_m * stave.mass_kg))
+def critical_damping_ratio(segment_force_n, speed_rpm, law, params):
+    """zeta at which c + N dmu/dv = 0 for one segment's stave: ``-N mu'(v) / (2 sqrt(k m))`` [-].
+
+    ``k`` and ``m`` are the segment's stave (:meth:`MultibodyParams.stave_modal`), ``N`` its
+    normal force [N], ``v`` the journal surface speed at ``speed_rpm``.
+    """
+    m, k, _ = params.stave_modal()
+    v = float(rpm_to_surface_speed(speed_rpm, params.shaft.diameter_m))
+    return -segment_force_n * float(law.dmu_dv(v)) / (2.0 * math.sqrt(k * m))
 
 
 def main(argv=None) -> int:
     from rotorbearing.multibody.build import resolve_friction_law
-    from rotorbearing.multibody.params import load_multibody_params
+    from rotorbearing.multibody.params import load_multibody_params, multibody_params_from_dict
+    from rotorbearing.sweep.cases import unflatten
 
     args = parse_args(argv)
     data = read_toml(args.spec)
@@ -63,6 +69,7 @@ def main(argv=None) -> int:
     spec, outcomes, summary = run_sweep(spec, out, executor=args.executor, workers=args.workers,
                                         scheduler=args.scheduler, progress=not args.no_progress)
     base = load_multibody_params(*[args.spec.parent / f for f in data.get("base_files", [])])
+    case_params = multibody_params_from_dict(unflatten(dict(data.get("base", {}))), where=str(args.spec), base=base)
     law = resolve_friction_law(base.friction_law)
     pts = []
     for o, rec in zip(outcomes, spec.records):
@@ -78,7 +85,7 @@ def main(argv=None) -> int:
     P = np.array(pts, dtype=float)
     speeds = np.unique(P[:, 0])
     n_seg = {n: float(np.mean(P[P[:, 0] == n, 4])) for n in speeds}
-    zc = {n: critical_damping_ratio(n_seg[n], n, law, base.stave, base.shaft.diameter_m) for n in speeds}
+    zc = {n: critical_damping_ratio(n_seg[n], n, law, case_params) for n in speeds}
     # agreement with linear stability: FIV present iff c + N dmu/dv < 0
     predicted = P[:, 5] < 0.0
     agree = int(np.sum(predicted == P[:, 3].astype(bool)))

@@ -133,3 +133,17 @@ def test_cli_unknown_study(capsys):
 
     assert main(["run", "no-such-study"]) == 2
     assert "paper-reduced" in capsys.readouterr().err
+
+
+def test_stave_scales_with_segment_length():
+    """The stave mass, stiffness and damping are per bearing length: 12 segments carry half the
+    6-segment stave each (same frequency and damping ratio), a lumped stave carries all of it."""
+    from rotorbearing.multibody.params import StaveParams
+
+    m6, k6, c6 = MultibodyParams().stave_modal()
+    assert (m6, k6) == pytest.approx((0.25, 0.25 * (2 * math.pi * 1350.0) ** 2), rel=1e-12)
+    m12, k12, c12 = MultibodyParams(stern_bearing=SternBearingParams(n_segments=12)).stave_modal()
+    assert (m12, k12, c12) == pytest.approx((m6 / 2, k6 / 2, c6 / 2), rel=1e-12)
+    assert math.sqrt(k12 / m12) / (2 * math.pi) == pytest.approx(1350.0, rel=1e-12)
+    ml, _, _ = MultibodyParams(stave=StaveParams(lumped=True)).stave_modal()
+    assert ml == pytest.approx(6 * 0.25, rel=1e-12)

@@ -20,16 +20,21 @@ def _scenario():
 
 
 def test_critical_damping_ratio_closed_form():
-    """zeta_crit for N = 1e4 N at 87 rpm equals -N mu'(v)/(2 sqrt(k m)) computed by hand."""
+    """zeta_crit for N = 1e4 N at 87 rpm equals -N mu'(v)/(2 sqrt(k m)) computed by hand, with the
+    segment's stave scaled by its length."""
     from rotorbearing.friction import law_by_name
-    from rotorbearing.multibody.params import StaveParams
+    from rotorbearing.multibody.params import MultibodyParams, SternBearingParams
 
     mod = _scenario()
     law = law_by_name("stribeck_viscous")
-    st = StaveParams()
     v = math.pi * 0.185 * 87 / 60
-    expected = -1e4 * law.dmu_dv(v) / (2 * math.sqrt(st.stiffness_n_m * st.mass_kg))
-    assert mod.critical_damping_ratio(1e4, 87.0, law, st, 0.185) == pytest.approx(expected, rel=1e-12)
+    m = 0.25  # default stave: 0.25 kg over one of six segments, 1350 Hz
+    k = m * (2 * math.pi * 1350.0) ** 2
+    expected = -1e4 * law.dmu_dv(v) / (2 * math.sqrt(k * m))
+    assert mod.critical_damping_ratio(1e4, 87.0, law, MultibodyParams()) == pytest.approx(expected, rel=1e-12)
+    # four segments: each stave is 1.5x longer, so the same segment force needs 1/1.5 the damping ratio
+    p4 = MultibodyParams(stern_bearing=SternBearingParams(n_segments=4))
+    assert mod.critical_damping_ratio(1e4, 87.0, law, p4) == pytest.approx(expected / 1.5, rel=1e-12)
 
 
 def test_quick_map_agrees_with_linear_stability_far_from_the_boundary(tmp_path):

@@ -12,6 +12,8 @@ from rotorbearing.multibody.shaft import GRAVITY_M_S2
 
 pytestmark = pytest.mark.exudyn
 
+#: The staves inside Exudyn's Newton iteration (the reference the partitioned default is checked against).
+MONOLITHIC = dict(stave_coupling="monolithic")
 ZERO = LoadCase(name="zero-load", bearing_pressure_pa=0.0)
 LOADED = LoadCase(name="0.2mpa", bearing_pressure_pa=0.2e6)
 
@@ -84,7 +86,7 @@ def test_steady_sliding_friction_torque_with_held_staves():
 
     p = _params(LOADED, ramp_s=0.02, settle_s=0.08, record_s=0.04)
     law = LinearLaw(mu0=0.15)
-    res = simulate_multibody(p, law=law, build_options=dict(hold_staves=True,
+    res = simulate_multibody(p, law=law, build_options=dict(hold_staves=True, stave_coupling="monolithic",
                                                             shaft_options=dict(shaft_damping_s=1e-3)))
     _check_run(res)
     assert np.abs(res["stave_x"]).max() < 1e-12
@@ -116,7 +118,7 @@ def test_stave_vibration_decays_with_constant_mu():
     from rotorbearing.multibody.simulate import simulate_multibody
 
     p, law = _stave_params(ZERO, 0.02, LinearLaw(mu0=0.15), 0.03)
-    res = simulate_multibody(p, law=law, preload=False)
+    res = simulate_multibody(p, law=law, preload=False, build_options=MONOLITHIC)
     _check_run(res)
     t = res.t
     xb = _band(res["stave_x"][:, 0], p.operating.sample_rate_hz)
@@ -136,7 +138,7 @@ def test_stave_vibration_grows_at_natural_frequency_with_negative_slope():
     from rotorbearing.multibody.simulate import simulate_multibody
 
     p, law = _stave_params(ZERO, 0.001, LinearLaw(mu0=0.3, slope=-0.02), 0.04)
-    res = simulate_multibody(p, law=law)
+    res = simulate_multibody(p, law=law, build_options=MONOLITHIC)
     _check_run(res)
     t = res.t
     x = res["stave_x"][:, 0]
@@ -157,7 +159,7 @@ def test_stave_vibration_grows_at_natural_frequency_with_negative_slope():
 
 
 def test_step_size_convergence_of_mean_stern_force():
-    """Default model (best-fit law, stick-slip at 87 rpm, zero load): the mean stern-bearing force over
+    """Monolithic model (best-fit law, stick-slip at 87 rpm, zero load): the mean stern-bearing force over
     the recorded window changes by less than 0.5 % between steps of 2e-5 and 1e-5 s (it is dominated
     by the static share of the weight, 5.46 kN; the dynamic part is resolved to a few percent)."""
     from rotorbearing.multibody.simulate import simulate_multibody
@@ -166,7 +168,7 @@ def test_step_size_convergence_of_mean_stern_force():
     for step in (2e-5, 1e-5):
         p = _params(ZERO, ramp_s=0.01, settle_s=0.005, record_s=0.01)
         p = dataclasses.replace(p, solver=dataclasses.replace(p.solver, step_s=step))
-        res = simulate_multibody(p)
+        res = simulate_multibody(p, build_options=MONOLITHIC)
         _check_run(res)
         means.append(res["normal_force_total"].mean())
     assert means[1] == pytest.approx(means[0], rel=5e-3)
@@ -248,7 +250,7 @@ def test_partitioned_staves_match_monolithic(load):
     from rotorbearing.multibody.simulate import simulate_multibody
 
     p = _params(load, ramp_s=0.02, settle_s=0.02, record_s=0.05)
-    mono = simulate_multibody(p)
+    mono = simulate_multibody(p, build_options=MONOLITHIC)
     part = simulate_multibody(p, build_options=PARTITIONED)
     _check_run(mono)
     _check_run(part)
@@ -326,3 +328,38 @@ def test_partitioned_stave_vibration_grows_at_natural_frequency_with_negative_sl
     above = f > 500.0
     f_peak = f[above][np.argmax(spec[above])]
     assert f_peak == pytest.approx(p.stave.natural_frequency_hz, rel=0.05)
+
+
+def _load_weighted_amplitude(res):
+    """Stave amplitude (half peak-to-peak) averaged over the segments with their mean normal force as
+    weight [m]: a measure that does not depend on how many segments the bearing is cut into."""
+    x = res["stave_x"]
+    amp = 0.5 * (x.max(axis=0) - x.min(axis=0))
+    w = res["normal_force"].mean(axis=0)
+    return float((amp * w).sum() / w.sum())
+
+
+@pytest.mark.parametrize(
+    "coarse, fine",
+    [({"stern_bearing": {"n_segments": 6}}, {"stern_bearing": {"n_segments": 12}}),
+     ({"shaft": {"n_elements": 10}}, {"shaft": {"n_elements": 40}})],
+    ids=["segments-6-12", "elements-10-40"],
+)
+def test_mesh_convergence_of_bearing_force_and_stave_amplitude(coarse, fine):
+    """0.2 MPa, 87 rpm, stick-slip: refining the contact segments (6 -> 12; the stave is defined per
+    bearing length, so only the contact discretisation changes) or the shaft (10 -> 40 elements) moves
+    the mean stern-bearing force by < 0.5 % (a lever balance of a distributed load, discretisation error
+    O(h^2): measured 0.07 % and 0.01 %) and the load-weighted stave amplitude by < 2 % (the model's
+    numerical floor: v_reg 5e-3 vs 1e-2 moves it by 2 %; measured 0.05 % and 0.1 %)."""
+    from rotorbearing.multibody.params import multibody_params_from_dict
+    from rotorbearing.multibody.simulate import simulate_multibody
+
+    base = _params(LOADED, ramp_s=0.02, settle_s=0.02, record_s=0.05)
+    runs = []
+    for table in (coarse, fine):
+        res = simulate_multibody(multibody_params_from_dict(table, base=base))
+        _check_run(res)
+        runs.append(res)
+    a, b = runs
+    assert b["normal_force_total"].mean() == pytest.approx(a["normal_force_total"].mean(), rel=5e-3)
+    assert _load_weighted_amplitude(b) == pytest.approx(_load_weighted_amplitude(a), rel=0.02)

@@ -236,8 +236,8 @@ def replay_reduced(t, normal_n, x0, params, law, *, rtol=1e-6, settings=None, re
     from rotorbearing.reduced.solve import simulate_reduced
 
     fiv_settings = FIVSettings() if settings is None else settings
-    st = params.stave
-    osc = OscillatorParams(mass_kg=st.mass_kg, stiffness_n_m=st.stiffness_n_m, damping_n_s_m=st.damping_n_s_m)
+    m, k, c = params.stave_modal()
+    osc = OscillatorParams(mass_kg=m, stiffness_n_m=k, damping_n_s_m=c)
     v = float(rpm_to_rad_s(params.operating.speed_rpm)) * params.shaft.radius_m
     tt = np.asarray(t, dtype=float) - float(t[0])
     nf = normal_force_metrics(tt, normal_n)
@@ -364,8 +364,8 @@ def fiv_case(params, case_dir, *, replay=True, replay_rtol=1e-6, replay_lyapunov
     summary.update(
         segment_index=j,
         friction_slope_s_m=slope,
-        stave_damping_n_s_m=params.stave.damping_n_s_m,
-        linear_damping_n_s_m=params.stave.damping_n_s_m + nf_seg["mean_n"] * slope,
+        stave_damping_n_s_m=params.stave_modal()[2],
+        linear_damping_n_s_m=params.stave_modal()[2] + nf_seg["mean_n"] * slope,
         band_peak=bm["band_peak"],
         band_peak_hz=bm["band_peak_hz"],
         band_rms=bm["band_rms"],

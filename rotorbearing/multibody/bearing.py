@@ -758,9 +758,7 @@ def add_stern_bearing_at(
     st = params.stave
     n_staves = 1 if st.lumped else n_seg
     seg_stave = np.zeros(n_seg, dtype=int) if st.lumped else np.arange(n_seg)
-    stave_mass = st.mass_kg * (n_seg if st.lumped else 1)
-    stave_k = stave_mass * (2.0 * np.pi * st.natural_frequency_hz) ** 2
-    stave_c = 2.0 * st.damping_ratio * np.sqrt(stave_k * stave_mass)
+    stave_mass, stave_k, stave_c = params.stave_modal()
     cp = contact_law_params(params, onset_m=onset_m)
     bore = bore_centres_m(params)
     OVT = exu.OutputVariableType

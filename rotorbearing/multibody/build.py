@@ -76,7 +76,7 @@ def build_multibody(
     supports="service",
     speed_profile=None,
     shaft_options=None,
-    stave_coupling="monolithic",
+    stave_coupling=None,
     stave_tol_v_m_s=None,
 ) -> BuiltModel:
     """Build the multibody model of ``params`` in a fresh SystemContainer (not assembled).
@@ -105,8 +105,8 @@ def build_multibody(
         Passed to :func:`rotorbearing.multibody.shaft.add_shaft_system`.
     shaft_options : dict, optional
         Further keyword arguments of ``add_shaft_system`` (e.g. ``shaft_damping_s``).
-    stave_coupling : {"monolithic", "partitioned"}
-        ``"monolithic"``: the staves are Exudyn coordinates, solved with the shaft in one
+    stave_coupling : {"monolithic", "partitioned"} or None
+        None: ``params.solver.stave_coupling``. ``"monolithic"``: the staves are Exudyn coordinates, solved with the shaft in one
         implicit Newton iteration. ``"partitioned"``: the staves are integrated between
         accepted shaft steps by an adaptive sub-stepper (:mod:`rotorbearing.multibody.staves`)
         and act on the shaft through segment friction coefficients held for the next step;
@@ -124,6 +124,7 @@ def build_multibody(
     from rotorbearing.multibody.shaft import add_linear_bearing, add_shaft_system
 
     check_choice("bearing_model", bearing_model, BEARING_MODELS)
+    stave_coupling = params.solver.stave_coupling if stave_coupling is None else stave_coupling
     if law is None and friction and bearing_model == "contact":
         law = resolve_friction_law(params.friction_law)
     SC = exu.SystemContainer()

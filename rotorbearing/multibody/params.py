@@ -193,9 +193,15 @@ class StaveParams:
     Parameters
     ----------
     mass_kg : float
-        Modal mass of one segment's stave [kg]; 0.25 kg: a bottom stave about
-        48 mm wide (pi D / 12), 20 mm polymer (1300 kg/m^3) on a 3 mm steel
-        backing strip, over one of six 101 mm segments.
+        Modal mass of the stave over ``reference_length_m`` of bearing [kg]; 0.25 kg:
+        a bottom stave about 48 mm wide (pi D / 12), 20 mm polymer (1300 kg/m^3) on a
+        3 mm steel backing strip, over one of six 101 mm segments. A segment of another
+        length carries ``mass_kg * segment_length / reference_length_m``, so that
+        refining the contact segments does not change the stave per unit length
+        (stiffness and damping scale alike; the natural frequency and damping ratio
+        stay).
+    reference_length_m : float
+        Bearing length that ``mass_kg`` refers to [m]; 0.608 / 6 m.
     natural_frequency_hz : float
         Natural frequency [Hz]; 1350 Hz, the centre of the 1.1-1.6 kHz band in
         which the paper measured friction vibration (section 3.1, Fig. 3). The
@@ -208,12 +214,14 @@ class StaveParams:
     """
 
     mass_kg: float = 0.25
+    reference_length_m: float = 0.608 / 6.0
     natural_frequency_hz: float = 1350.0
     damping_ratio: float = 0.02
     lumped: bool = False
 
     def __post_init__(self):
         check_real("stave.mass_kg", self.mass_kg, 0.0, 1e4, lo_open=True)
+        check_real("stave.reference_length_m", self.reference_length_m, 0.0, 100.0, lo_open=True)
         check_real("stave.natural_frequency_hz", self.natural_frequency_hz, 0.0, 1e5, lo_open=True)
         check_real("stave.damping_ratio", self.damping_ratio, 0.0, 10.0)
         if not isinstance(self.lumped, bool):
@@ -221,13 +229,18 @@ class StaveParams:
 
     @property
     def stiffness_n_m(self) -> float:
-        """k = m (2 pi f)^2 [N/m]."""
+        """k = m (2 pi f)^2 over the reference length [N/m]."""
         return self.mass_kg * (2.0 * math.pi * self.natural_frequency_hz) ** 2
 
     @property
     def damping_n_s_m(self) -> float:
-        """c = 2 zeta sqrt(k m) [N s/m]."""
+        """c = 2 zeta sqrt(k m) over the reference length [N s/m]."""
         return 2.0 * self.damping_ratio * math.sqrt(self.stiffness_n_m * self.mass_kg)
+
+    def modal(self, length_m):
+        """(m [kg], k [N/m], c [N s/m]) of the stave over ``length_m`` of bearing."""
+        scale = float(length_m) / self.reference_length_m
+        return self.mass_kg * scale, self.stiffness_n_m * scale, self.damping_n_s_m * scale
 
 
 @dataclass(frozen=True)
@@ -310,19 +323,28 @@ class MultibodySolverSettings:
     spectral_radius : float
         Generalized-alpha spectral radius at infinity (numerical damping of high modes).
     friction_v_reg_m_s : float
-        Regularisation speed of the friction sign [m/s].
+        Regularisation speed of the friction sign [m/s]; 1e-2. Between 5e-3 and 1e-2 the
+        stave amplitude moves by 2 % and the band peak by 6 % (benchmarks/README.md).
+    stave_coupling : {"partitioned", "monolithic"}
+        ``"partitioned"`` (default): the staves are sub-stepped after each accepted shaft
+        step and act through friction coefficients held for the next step; validated
+        against ``"monolithic"`` (staves inside Exudyn's Newton iteration) to within 1 % on
+        amplitude, band peak and mean forces at 87 rpm (friction torque 1.6 % at zero load)
+        and about 4x faster (benchmarks/README.md).
     """
 
     step_s: float = 2e-5
     newton_rel_tol: float = 1e-6
     spectral_radius: float = 0.8
     friction_v_reg_m_s: float = 1e-2
+    stave_coupling: str = "partitioned"
 
     def __post_init__(self):
         check_real("solver.step_s", self.step_s, 0.0, 1e-2, lo_open=True)
         check_real("solver.newton_rel_tol", self.newton_rel_tol, 0.0, 1e-2, lo_open=True)
         check_real("solver.spectral_radius", self.spectral_radius, 0.0, 1.0)
         check_real("solver.friction_v_reg_m_s", self.friction_v_reg_m_s, 0.0, 1.0, lo_open=True)
+        check_choice("solver.stave_coupling", self.stave_coupling, ("partitioned", "monolithic"))
 
 
 @dataclass(frozen=True)
@@ -380,6 +402,12 @@ class MultibodyParams:
     def segment_length_m(self) -> float:
         """Axial length of one contact segment [m]."""
         return self.stern_bearing.length_m / self.stern_bearing.n_segments
+
+    def stave_modal(self):
+        """(m [kg], k [N/m], c [N s/m]) of one modelled stave: one segment's, or the whole
+        bearing's when ``stave.lumped``."""
+        length = self.stern_bearing.length_m if self.stave.lumped else self.segment_length_m
+        return self.stave.modal(length)
 
     @property
     def extra_load_n(self) -> float:

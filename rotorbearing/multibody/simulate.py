@@ -186,9 +186,7 @@ def preload_staves(built, omega_rad_s):
 
     mu = signed_coefficient(br.law, np.full(fn.shape, omega_rad_s * br.contact.radius_m), br.contact.v_reg_m_s)
     ff = np.bincount(br.segment_stave_index, weights=mu * fn, minlength=br.n_staves)
-    st = built.params.stave
-    mass = st.mass_kg * (br.n_segments if st.lumped else 1)
-    x0 = ff / (mass * (2.0 * np.pi * st.natural_frequency_hz) ** 2)
+    x0 = ff / built.params.stave_modal()[1]
     if br.stave_stepper is not None:
         br.stave_stepper.x[:] = [float(v) for v in x0]
         return x0
