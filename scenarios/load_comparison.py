@@ -126,11 +126,11 @@ def main(argv=None) -> int:
     save_figure(plot_reduced_comparison(ok_rows), out / figures["reduced"])
     figures.update(_case_figures(out, outcomes, params_by_case))
     timing = {
-        "cases wall time [s]": f"{t_cases:.1f}",
+        "wall time of this run [s]": f"{t_cases:.1f}",
         "cases run now / found from earlier runs": f"{sum(o.status == 'done' for o in outcomes)} / "
                                                    f"{sum(o.status == 'cached' for o in outcomes)}",
         "failed cases": str(sum(not o.ok for o in outcomes)),
-        "sum of case wall times [s]": f"{sum(o.wall_time_s for o in outcomes):.1f}",
+        "sum of case wall times, including cases from earlier runs [s]": f"{sum(o.wall_time_s for o in outcomes):.1f}",
     }
     text = report_markdown(rows, setup=_setup_table(next(iter(params_by_case.values()))), figures=figures,
                            timing=timing, preset=preset)

@@ -170,31 +170,57 @@ def _subcritical_note(rows):
 
 
 def _verdict_normal(diffs, n_same, max_rel, rows):
-    """Verdict on 'normal vibration makes FIV quasi-periodic/chaotic and harder to sustain'."""
-    rel_fluct = [r["segment_force_std_n"] / r["segment_force_mean_n"] for r in rows
-                 if r.get("segment_force_std_n") is not None and r.get("segment_force_mean_n")]
-    fl = (f"The emergent normal-force fluctuation of the most loaded segment is {100 * min(rel_fluct):.3g}-"
-          f"{100 * max(rel_fluct):.3g} % (RMS) of its mean. ") if rel_fluct else ""
-    base = (f"{fl}Replaying each stave with its recorded normal force (a) and with that force's mean (c) gives "
-            f"the same FIV verdict in {n_same} of {len(diffs)} cases, with stave amplitudes that differ by at most "
-            f"{100 * max_rel:.3g} %.")
-    lam = [(r["benettin_sine_per_cycle"], r["benettin_constant_per_cycle"]) for r in rows
-           if r.get("benettin_sine_per_cycle") is not None and r.get("benettin_constant_per_cycle") is not None]
-    if lam:
-        base += (f" The paper's own assumption, a normal force mean + A sin(wt) fitted to the recording (b), gives a "
-                 f"largest Lyapunov exponent of {min(a for a, _ in lam):.3g} to {max(a for a, _ in lam):.3g} per "
-                 f"cycle, against {min(c for _, c in lam):.3g} to {max(c for _, c in lam):.3g} for the constant "
-                 "force (c), whose exact value is 0: " + (
-                     "no sign of chaos from the normal vibration." if max(a for a, _ in lam) < 0.05
-                     else "positive beyond the resolution in some cases."))
+    """Verdict on 'normal vibration makes FIV quasi-periodic/chaotic and harder to sustain'.
+
+    Three parts, each decided from the replays of the same stave: (i) regime -- the
+    constant-force replay (c) against the recorded-force replay (a); (ii) chaos -- the
+    Benettin exponent of the sine-fit replay (b) against that of (c), whose exact value is 0;
+    (iii) "harder to sustain" -- the FIV verdict and the amplitude of (a) against (c).
+    """
     if not diffs:
         return "Verdict: not decided (no successful replays)."
-    if n_same == len(diffs) and max_rel < 0.2:
-        return ("Verdict: does not hold in this model. " + base + " The whirl-induced normal vibration that the "
-                "model produces modulates the friction vibration but neither suppresses it nor decides its regime.")
-    changed = [f"{d[0]} {d[1]:g} rpm" for d in diffs if d[3] != d[4]]
-    return ("Verdict: partly. " + base + (f" The fluctuating force changes the verdict at {', '.join(changed)}."
-                                          if changed else ""))
+    rel_fluct = [r["segment_force_std_n"] / r["segment_force_mean_n"] for r in rows
+                 if r.get("segment_force_std_n") is not None and r.get("segment_force_mean_n")]
+    parts = []
+    if rel_fluct:
+        parts.append(f"The emergent normal-force fluctuation of the most loaded segment is "
+                     f"{100 * min(rel_fluct):.3g}-{100 * max(rel_fluct):.3g} % (RMS) of its mean.")
+    # (i) regime
+    pairs = [(r, r.get("reduced_constant_regime"), r.get("reduced_recorded_regime")) for r in rows
+             if r.get("reduced_constant_regime") and r.get("reduced_recorded_regime")]
+    turned = [r for r, c, a in pairs if c == "periodic" and a in ("quasi-periodic", "chaotic")]
+    regime_holds = bool(pairs) and len(turned) > len(pairs) / 2
+    if pairs:
+        parts.append(f"(i) Regime: with a constant normal force the stave's stick-slip is periodic in "
+                     f"{sum(c == 'periodic' for _, c, _ in pairs)} of {len(pairs)} cases; the recorded, fluctuating "
+                     f"force makes it quasi-periodic or irregular in {len(turned)} of them.")
+    # (ii) chaos
+    lam = [(r, r["benettin_sine_per_cycle"], r["benettin_constant_per_cycle"]) for r in rows
+           if r.get("benettin_sine_per_cycle") is not None and r.get("benettin_constant_per_cycle") is not None]
+    above = [r for r, b, c in lam if b > 2.0 * c]
+    if lam:
+        parts.append(
+            f"(ii) Chaos: the paper's own assumption, a normal force mean + A sin(wt) fitted to the recording (b), "
+            f"gives a largest Lyapunov exponent of {min(b for _, b, _ in lam):.3g}-{max(b for _, b, _ in lam):.3g} "
+            f"per cycle, against {min(c for _, _, c in lam):.3g}-{max(c for _, _, c in lam):.3g} for the constant "
+            "force (c), whose exact value is 0 (the resolution of a 0.2 s estimate); (b) exceeds twice (c) in "
+            f"{len(above)} of {len(lam)} cases" + (": " + ", ".join(f"{r['load_case']} {r['speed_rpm']:g} rpm"
+                                                           for r in above) if above else "") + ".")
+    # (iii) harder to sustain
+    higher = [d for d in diffs if d[2] > 0.0]
+    parts.append(f"(iii) Sustaining FIV: replays with the recorded force (a) and with its mean (c) give the same FIV "
+                 f"verdict in {n_same} of {len(diffs)} cases; the fluctuating force raises the stave amplitude in "
+                 f"{len(higher)} of {len(diffs)} cases (by up to {100 * max_rel:.3g} %) instead of suppressing it.")
+    sustain_holds = n_same < len(diffs)
+    if regime_holds and not sustain_holds:
+        verdict = ("Verdict: partly. The normal vibration that the model produces does make the stick-slip "
+                   "quasi-periodic, as the paper says, but it neither suppresses FIV nor makes it harder to sustain"
+                   + ("; chaos is not established" if len(above) <= len(lam) / 2 else "") + ".")
+    elif not regime_holds and not sustain_holds:
+        verdict = "Verdict: does not hold in this model."
+    else:
+        verdict = "Verdict: partly."
+    return verdict + " " + " ".join(parts)
 
 
 def report_markdown(rows, *, setup, figures, timing, preset):

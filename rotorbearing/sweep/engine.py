@@ -50,7 +50,7 @@ class CaseOutcome:
     error : str or None
         The error message and traceback on error.
     wall_time_s : float
-        Wall time of the case [s] (0 for cached cases).
+        Wall time of the case [s] (for a cached case, the time it took when it ran).
     """
 
     case_id: str
@@ -157,7 +157,8 @@ def run_cases(
     for cid, rec in zip(ids, records):
         summary_path = cases_dir / f"{cid}.json"
         if summary_path.exists():
-            outcomes[cid] = CaseOutcome(cid, "cached", load_json(summary_path)["summary"])
+            saved = load_json(summary_path)
+            outcomes[cid] = CaseOutcome(cid, "cached", saved["summary"], None, float(saved.get("wall_time_s", 0.0)))
         else:
             todo.append((cid, rec))
 
