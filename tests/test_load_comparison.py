@@ -95,8 +95,8 @@ def test_replay_of_synthetic_signal_matches_direct_run():
     mean, amp, w = 3000.0, 150.0, 2 * np.pi * 25.0
     n = mean + amp * np.sin(w * t)
     rep = replay_reduced(t, n, (0.0, 0.0), params, law, rtol=1e-8)
-    st = params.stave
-    osc = OscillatorParams(mass_kg=st.mass_kg, stiffness_n_m=st.stiffness_n_m, damping_n_s_m=st.damping_n_s_m)
+    m, k, c = params.stave_modal()  # the quick preset's segment stave
+    osc = OscillatorParams(mass_kg=m, stiffness_n_m=k, damping_n_s_m=c)
     v = float(rpm_to_rad_s(87.0)) * params.shaft.radius_m
     direct = simulate_reduced(
         build_reduced(osc, law, SineNormal(mean, amp, w), v, v_reg_m_s=params.solver.friction_v_reg_m_s),
