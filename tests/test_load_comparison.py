@@ -105,6 +105,6 @@ def test_replay_of_synthetic_signal_matches_direct_run():
     assert rep["recorded"]["status"] == "success"
     assert rep["recorded"]["amplitude_m"] == pytest.approx(amp_direct, rel=1e-4)
     # the sine fit of a pure sine is the sine itself
-    assert rep["sine_fit"]["amplitude"] == pytest.approx(amp, rel=1e-6)
-    assert rep["sine_fit"]["frequency_hz"] == pytest.approx(25.0, rel=1e-6)
+    assert rep["fitted_normal_force"]["amplitude"] == pytest.approx(amp, rel=1e-6)
+    assert rep["fitted_normal_force"]["frequency_hz"] == pytest.approx(25.0, rel=1e-6)
     assert rep["sine_fit"]["amplitude_m"] == pytest.approx(amp_direct, rel=1e-4)

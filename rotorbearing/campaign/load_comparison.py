@@ -227,8 +227,8 @@ def replay_reduced(t, normal_n, x0, params, law, *, rtol=1e-6, settings=None, re
     -------
     dict
         For each of ``"recorded"``, ``"sine_fit"``, ``"constant"``: stave amplitude [m],
-        dominant frequency [Hz], band peak [m/s^2], FIV presence, regime, status; and the
-        sine fit used.
+        dominant frequency [Hz], band peak [m/s^2], FIV presence, regime, status; and
+        ``"fitted_normal_force"``, the sine fit used.
     """
     from rotorbearing.reduced.model import build_reduced
     from rotorbearing.reduced.normal_force import ConstantNormal, SampledNormal, SineNormal
@@ -248,7 +248,7 @@ def replay_reduced(t, normal_n, x0, params, law, *, rtol=1e-6, settings=None, re
                                unilateral=True),
         "constant": ConstantNormal(max(nf["mean_n"], 0.0)),
     }
-    out = {"sine_fit": fit, "speed_m_s": v}
+    out = {"fitted_normal_force": fit, "speed_m_s": v}
     for name, normal in drives.items():
         system = build_reduced(osc, law, normal, v, v_reg_m_s=params.solver.friction_v_reg_m_s)
         ss = SolverSettings(t_end_s=float(tt[-1]), method="reference", rtol=rtol, atol=1e-12,
