@@ -116,6 +116,17 @@ def main(argv=None) -> int:
              f"(FIV iff c + N dmu/dv < 0 at the mean force of the most loaded segment) agrees in {agree} of "
              f"{len(P)}.", "", "| n [rpm] | critical zeta [-] | segment force [N] |", "|---|---|---|"]
     lines += [f"| {n:g} | {zc[n]:.4g} | {n_seg[n]:.4g} |" for n in speeds]
+    sub = [f"{p[0]:g} rpm, zeta {p[1]:g}" for p, pr in zip(P, predicted) if p[3] and not pr]
+    quiet = [f"{p[0]:g} rpm, zeta {p[1]:g}" for p, pr in zip(P, predicted) if pr and not p[3]]
+    if sub:
+        lines += ["", "FIV although steady sliding is linearly stable (subcritical: a stick-slip cycle coexists "
+                  "with stable sliding and the start-up reaches it): " + "; ".join(sub) + "."]
+    if quiet:
+        lines += ["", "No FIV although steady sliding is linearly unstable (growth too slow for the record, or "
+                  "saturating below the presence floor): " + "; ".join(quiet) + "."]
+    result["subcritical_cases"] = sub
+    result["unstable_without_fiv"] = quiet
+    save_json(out / "fiv_onset.json", result)
     atomic_write_text(out / "report.md", "\n".join(lines) + "\n")
     print(f"fiv-onset-map: {len(P)} cases, FIV in {result['fiv_present']}, linear stability agrees in {agree}; "
           f"{out / 'fiv_onset_map.png'}")
