@@ -109,8 +109,9 @@ def _band(x, fs, lo=1000.0, hi=1700.0):
     return sosfiltfilt(butter(4, [lo, hi], btype="band", fs=fs, output="sos"), x)
 
 
-def test_stave_vibration_decays_with_constant_mu():
-    """Constant mu (zero slope) and stave damping ratio 0.02: the stave oscillation excited when the
+@pytest.mark.parametrize("coupling", ["monolithic", "partitioned"])
+def test_stave_vibration_decays_with_constant_mu(coupling):
+    """Both stave couplings. Constant mu (zero slope) and stave damping ratio 0.02: the stave oscillation excited when the
     friction force steps onto the unloaded staves at t = 0 decays like exp(-zeta omega_n t)
     (omega_n = 2 pi 1350 Hz: 170 1/s, a factor 0.03 over 20 ms). Checked on the 1.0-1.7 kHz band:
     the RMS in 22-30 ms is below 10 % of that in 2-10 ms, and the fitted decay rate is within
@@ -118,7 +119,7 @@ def test_stave_vibration_decays_with_constant_mu():
     from rotorbearing.multibody.simulate import simulate_multibody
 
     p, law = _stave_params(ZERO, 0.02, LinearLaw(mu0=0.15), 0.03)
-    res = simulate_multibody(p, law=law, preload=False, build_options=MONOLITHIC)
+    res = simulate_multibody(p, law=law, preload=False, build_options=dict(stave_coupling=coupling))
     _check_run(res)
     t = res.t
     xb = _band(res["stave_x"][:, 0], p.operating.sample_rate_hz)
@@ -128,8 +129,9 @@ def test_stave_vibration_decays_with_constant_mu():
     assert rate == pytest.approx(0.02 * 2 * np.pi * 1350.0, rel=0.25)
 
 
-def test_stave_vibration_grows_at_natural_frequency_with_negative_slope():
-    """mu = 0.3 - 0.02 v [v in m/s], stave damping ratio 0.001, zero load (segment 0 carries
+@pytest.mark.parametrize("coupling", ["monolithic", "partitioned"])
+def test_stave_vibration_grows_at_natural_frequency_with_negative_slope(coupling):
+    """Both stave couplings. mu = 0.3 - 0.02 v [v in m/s], stave damping ratio 0.001, zero load (segment 0 carries
     F_n = 3.78 kN): the linearised stave damping c - F_n |dmu/dv| = 4.2 - 75.6 N s/m is negative,
     so the stave vibration grows at sigma = 71.3 / (2 * 0.25 kg) = 143 1/s (measured on the
     1.0-1.7 kHz band between 2-6 ms and 34-38 ms; within 20 %: F_n varies by +-10 % with the
@@ -138,14 +140,15 @@ def test_stave_vibration_grows_at_natural_frequency_with_negative_slope():
     from rotorbearing.multibody.simulate import simulate_multibody
 
     p, law = _stave_params(ZERO, 0.001, LinearLaw(mu0=0.3, slope=-0.02), 0.04)
-    res = simulate_multibody(p, law=law, build_options=MONOLITHIC)
+    res = simulate_multibody(p, law=law, build_options=dict(stave_coupling=coupling))
     _check_run(res)
     t = res.t
     x = res["stave_x"][:, 0]
     xb = _band(x, p.operating.sample_rate_hz)
     rms = lambda a, b: np.sqrt(np.mean(xb[(t >= a) & (t < b)] ** 2))  # noqa: E731
     fn0 = res.info["static"]["segment_forces_n"][0]
-    sigma = (fn0 * 0.02 - p.stave.damping_n_s_m) / (2.0 * p.stave.mass_kg)
+    m, _, c = p.stave_modal()
+    sigma = (fn0 * 0.02 - c) / (2.0 * m)
     rate = np.log(rms(0.034, 0.038) / rms(0.002, 0.006)) / 0.032
     assert rate == pytest.approx(sigma, rel=0.2)
     sel = t >= 0.02
@@ -285,49 +288,6 @@ def test_partitioned_macro_step_converges():
         out.append(_fiv_metrics(res))
     assert out[1]["amplitude"] == pytest.approx(out[0]["amplitude"], rel=0.02)
     assert out[1]["band_peak"] == pytest.approx(out[0]["band_peak"], rel=0.03)
-
-
-def test_partitioned_stave_vibration_decays_with_constant_mu():
-    """As test_stave_vibration_decays_with_constant_mu, with stave_coupling="partitioned": band RMS in
-    22-30 ms below 10 % of that in 2-10 ms, decay rate within 25 % of zeta omega_n = 170 1/s."""
-    from rotorbearing.multibody.simulate import simulate_multibody
-
-    p, law = _stave_params(ZERO, 0.02, LinearLaw(mu0=0.15), 0.03)
-    res = simulate_multibody(p, law=law, preload=False, build_options=PARTITIONED)
-    _check_run(res)
-    t = res.t
-    xb = _band(res["stave_x"][:, 0], p.operating.sample_rate_hz)
-    rms = lambda a, b: np.sqrt(np.mean(xb[(t >= a) & (t < b)] ** 2))  # noqa: E731
-    assert rms(0.022, 0.03) < 0.1 * rms(0.002, 0.01)
-    rate = np.log(rms(0.002, 0.006) / rms(0.014, 0.018)) / 0.012
-    assert rate == pytest.approx(0.02 * 2 * np.pi * 1350.0, rel=0.25)
-
-
-def test_partitioned_stave_vibration_grows_at_natural_frequency_with_negative_slope():
-    """As test_stave_vibration_grows_at_natural_frequency_with_negative_slope, with
-    stave_coupling="partitioned": growth rate within 20 % of the linear prediction
-    sigma = (F_n |dmu/dv| - c) / (2 m) = 143 1/s, spectral peak within 5 % of 1350 Hz."""
-    from rotorbearing.multibody.simulate import simulate_multibody
-
-    p, law = _stave_params(ZERO, 0.001, LinearLaw(mu0=0.3, slope=-0.02), 0.04)
-    res = simulate_multibody(p, law=law, build_options=PARTITIONED)
-    _check_run(res)
-    t = res.t
-    x = res["stave_x"][:, 0]
-    xb = _band(x, p.operating.sample_rate_hz)
-    rms = lambda a, b: np.sqrt(np.mean(xb[(t >= a) & (t < b)] ** 2))  # noqa: E731
-    fn0 = res.info["static"]["segment_forces_n"][0]
-    sigma = (fn0 * 0.02 - p.stave.damping_n_s_m) / (2.0 * p.stave.mass_kg)
-    rate = np.log(rms(0.034, 0.038) / rms(0.002, 0.006)) / 0.032
-    assert rate == pytest.approx(sigma, rel=0.2)
-    sel = t >= 0.02
-    xs = x[sel] - np.polyval(np.polyfit(t[sel], x[sel], 1), t[sel])
-    n = 16 * len(xs)
-    spec = np.abs(np.fft.rfft(xs * np.hanning(len(xs)), n))
-    f = np.fft.rfftfreq(n, 1.0 / p.operating.sample_rate_hz)
-    above = f > 500.0
-    f_peak = f[above][np.argmax(spec[above])]
-    assert f_peak == pytest.approx(p.stave.natural_frequency_hz, rel=0.05)
 
 
 def _load_weighted_amplitude(res):
