@@ -160,3 +160,23 @@ def test_plot_campbell_axes():
     import matplotlib.pyplot as plt
 
     plt.close(fig)
+
+
+@pytest.mark.exudyn
+def test_service_modes_linearised_about_static_contact():
+    """`modes --supports service` linearises the stern bearing about its static contact: at zero load
+    only the two forward segments touch (static solution), so only they get the liner stiffness
+    k = 5e8 N/m^2 * 0.1013 m; removing springs cannot raise any frequency (Rayleigh), so every
+    bending frequency is at most the all-segments-in-contact value, and the first is lower."""
+    from rotorbearing.commands.modes import modes_summary, service_segment_stiffness
+    from rotorbearing.multibody.params import MultibodyParams
+
+    p = MultibodyParams()
+    k = service_segment_stiffness(p)
+    k_seg = 5e8 * 0.608 / 6
+    assert k[:2] == pytest.approx([k_seg, k_seg], rel=1e-12)
+    assert k[2:] == [0.0, 0.0, 0.0, 0.0]
+    lin = modes_summary(p, "service", 3, None, k)["bending_frequencies_hz"]
+    full = modes_summary(p, "service", 3)["bending_frequencies_hz"]
+    assert all(a <= b * (1 + 1e-9) for a, b in zip(lin, full))
+    assert lin[0] < 0.95 * full[0]

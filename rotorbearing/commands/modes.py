@@ -34,14 +34,24 @@ def add_parser(sub):
     p.add_argument("--params", type=Path, action="append", default=None, help="parameter TOML file(s) (repeatable)")
     p.add_argument("--n-elements", type=int, default=None, help="number of shaft segments (default from params)")
     p.add_argument("--n-modes", type=int, default=4, help="number of bending frequencies (default 4)")
+    p.add_argument("--load-case", default="zero-load",
+                   help="service: load case whose static contact linearises the stern bearing (default zero-load)")
     p.set_defaults(func=run)
 
 
-def modes_summary(params, supports, n_modes=4, n_elements=None) -> dict:
+def service_segment_stiffness(params):
+    """Segment stiffnesses of the stern bearing linearised about its static contact [N/m]."""
+    from rotorbearing.multibody.static import contact_stiffness_n_m, solve_static
+
+    return contact_stiffness_n_m(solve_static(params), params)
+
+
+def modes_summary(params, supports, n_modes=4, n_elements=None, segment_stiffness_n_m=None) -> dict:
     """Frequencies of the model and the closed-form values with relative errors (JSON-ready)."""
     from rotorbearing.multibody.modes import closed_form_reference, compute_modes
 
-    res = compute_modes(params, supports, 0.0, n_modes, n_elements=n_elements)
+    res = compute_modes(params, supports, 0.0, n_modes, n_elements=n_elements,
+                        segment_stiffness_n_m=segment_stiffness_n_m)
     ref = closed_form_reference(params, supports, n_modes)
     out = {
         "supports": supports,
@@ -101,7 +111,16 @@ def run(args) -> int:
     n_modes = check_int("n_modes", args.n_modes, 1, 50)
     n_el = None if args.n_elements is None else check_int("n_elements", args.n_elements, 2, 400)
     params = load_multibody_params(*args.params) if args.params else MultibodyParams()
-    summary = modes_summary(params, supports, n_modes, n_el)
+    k_seg = None
+    if supports == "service":
+        from rotorbearing.commands.static import load_case_path
+
+        params = load_multibody_params(load_case_path(args.load_case), base=params)
+        k_seg = service_segment_stiffness(params)
+    summary = modes_summary(params, supports, n_modes, n_el, k_seg)
+    if k_seg is not None:
+        summary["load_case"] = params.load_case.name
+        summary["segment_stiffness_n_m"] = k_seg
     if args.json:
         json.dump(summary, sys.stdout, indent=2)
         sys.stdout.write("\n")
@@ -111,7 +130,8 @@ def run(args) -> int:
         from rotorbearing.multibody.modes import campbell
         from rotorbearing.multibody.modes_plot import plot_campbell
 
-        camp = campbell(params, CAMPBELL_SPEEDS_RPM, supports=supports, n_modes=min(n_modes, 4), n_elements=n_el)
+        camp = campbell(params, CAMPBELL_SPEEDS_RPM, supports=supports, n_modes=min(n_modes, 4), n_elements=n_el,
+                        segment_stiffness_n_m=k_seg)
         summary["campbell"] = {
             "speeds_rpm": camp.speeds_rpm,
             "forward_hz": camp.forward_hz,
@@ -125,4 +145,4 @@ def run(args) -> int:
     return 0
 
 
-__all__ = ["add_parser", "run", "modes_summary", "CAMPBELL_SPEEDS_RPM"]
+__all__ = ["add_parser", "run", "modes_summary", "service_segment_stiffness", "CAMPBELL_SPEEDS_RPM"]

@@ -213,3 +213,22 @@ def solve_static(params, **build_kwargs) -> StaticResult:
     built = build_multibody(params, friction=False, **build_kwargs)
     built.mbs.Assemble()
     return equilibrate(built)
+
+
+def contact_stiffness_n_m(result, params):
+    """Tangent radial stiffness of each segment's liner at a static equilibrium [N/m].
+
+    ``dF/dd = p k d**(p-1)`` for a segment in contact (penetration ``d = e - c > 0``), 0 for
+    one that has lifted off: the stern bearing linearised about its static contact.
+
+    Parameters
+    ----------
+    result : StaticResult
+    params : MultibodyParams
+    """
+    sb = params.stern_bearing
+    k = sb.liner_stiffness_n_m2 * params.segment_length_m
+    d = np.asarray(result.eccentricity_m, dtype=float) - sb.clearance_m
+    p = sb.liner_exponent
+    return [float(p * k * di ** (p - 1.0)) if di > 0.0 else 0.0 for di in d]
+
