@@ -280,8 +280,12 @@ def run_dynamic(built, t_end_s, *, t_start_s=0.0, max_wall_s=None, divergence_fa
         qt0 = np.asarray(sd.GetODE2Coordinates_t(configuration=cfg))[sl]
         stepper.start(t_start_s, *ev.stave_inputs(q0, qt0))
 
+        get_q, get_qt, stave_inputs, advance = sd.GetODE2Coordinates, sd.GetODE2Coordinates_t, ev.stave_inputs, \
+            stepper.advance
+
         def post_step(mbs_, t):
-            stepper.advance(t, *ev.stave_inputs(sd.GetODE2Coordinates()[sl], sd.GetODE2Coordinates_t()[sl]))
+            # plain lists: the evaluator's scalar arithmetic is faster on floats than on numpy scalars
+            advance(t, *stave_inputs(get_q()[sl].tolist(), get_qt()[sl].tolist()))
             return True
 
         mbs.SetPostStepUserFunction(post_step)

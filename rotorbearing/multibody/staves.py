@@ -42,6 +42,18 @@ __all__ = ["DEFAULT_TOL_V_M_S", "scalar_friction", "StaveSubstepper"]
 DEFAULT_TOL_V_M_S = 1e-3
 
 
+_INF = float("inf")
+
+
+def _stribeck_constants(law, v_reg_m_s):
+    """(mu1, mu0 - mu1, a, b, 1 / v_reg) of the closed-form Stribeck law, or None for any other law."""
+    from rotorbearing.friction.laws import Stribeck
+
+    if type(law) is Stribeck and law.outside == "extrapolate":
+        return float(law.mu1), float(law.mu0 - law.mu1), float(law.a), float(law.b), 1.0 / float(v_reg_m_s)
+    return None
+
+
 def scalar_friction(law, v_reg_m_s):
     """``f(v) -> (mu_s, dmu_s/dv)`` of the signed regularised coefficient for one float.
 
@@ -125,6 +137,7 @@ class StaveSubstepper:
         self.tol_v = float(tol_v_m_s)
         self.min_dt = float(min_substep_s)
         self._mu = scalar_friction(law if self.friction else None, v_reg_m_s)
+        self._strib = _stribeck_constants(law, v_reg_m_s) if self.friction else None
         n = self.n_staves
         self.x, self.v, self.a = [0.0] * n, [0.0] * n, [0.0] * n
         self._a_prev = [None] * n
@@ -137,29 +150,32 @@ class StaveSubstepper:
         self.stats = {"substeps": 0, "rejected": 0, "newton_evaluations": 0, "intervals": 0}
 
     # ------------------------------------------------------------------------------------------
-    def _force(self, k, fns, ws, v):
-        f = 0.0
-        for i in self.stave_segments[k]:
-            if fns[i] != 0.0:
-                f += fns[i] * self._mu(ws[i] - v)[0]
-        return f
-
     def _update_outputs(self, t, fn, w):
         self.t, self._fn, self._w = t, fn, w
         m, c, kk = self.m, self.c, self.k
-        for k in range(self.n_staves):
-            if self.held:
-                self.x[k] = self.v[k] = self.a[k] = 0.0
-            else:
-                self.a[k] = (self._force(k, fn, w, self.v[k]) - c * self.v[k] - kk * self.x[k]) / m
-        vk = self.v
-        for i, k in enumerate(self.segment_stave):
-            self.mu_seg[i] = self._mu(w[i] - vk[k])[0] if fn[i] != 0.0 else 0.0
+        xs, vs, acc, mus = self.x, self.v, self.a, self.mu_seg
+        mu = self._mu
+        if self.held:
+            for k in range(self.n_staves):
+                xs[k] = vs[k] = acc[k] = 0.0
+        for k, segs in enumerate(self.stave_segments):
+            vk = vs[k]
+            f = 0.0
+            for i in segs:
+                fi = fn[i]
+                if fi != 0.0:
+                    mi = mu(w[i] - vk)[0]
+                    mus[i] = mi
+                    f += fi * mi
+                else:
+                    mus[i] = 0.0
+            if not self.held:
+                acc[k] = (f - c * vk - kk * xs[k]) / m
         rt, rx, rv, ra = self._rec
         rt.append(t)
-        rx.append(list(self.x))
-        rv.append(list(self.v))
-        ra.append(list(self.a))
+        rx.extend(xs)
+        rv.extend(vs)
+        ra.extend(acc)
 
     def start(self, t, fn, w):
         """Set the shaft inputs at the start time and record the initial stave state.
@@ -186,75 +202,123 @@ class StaveSubstepper:
         fn1, w1 = list(fn1), list(w1)
         H = t1 - self.t
         if H > 0.0 and not self.held:
-            self.stats["intervals"] += 1
-            for k in range(self.n_staves):
-                x, v, a, ap, dtp, dt = self._integrate(
-                    k, H, self._fn, self._w, fn1, w1,
-                    (self.x[k], self.v[k], self.a[k], self._a_prev[k], self._dt_prev[k], self._dt[k]))
-                self.x[k], self.v[k], self.a[k] = x, v, a
-                self._a_prev[k], self._dt_prev[k], self._dt[k] = ap, dtp, dt
+            st = self.stats
+            st["intervals"] += 1
+            fn0, w0 = self._fn, self._w
+            xs, vs, acc, aps, dtps, dts = self.x, self.v, self.a, self._a_prev, self._dt_prev, self._dt
+            integrate = self._integrate
+            n_sub = n_rej = n_ev = 0
+            for k, segs in enumerate(self.stave_segments):
+                x, v, a, ap, dtp, dt, ns, nr, ne = integrate(
+                    H, [(fn0[i], fn1[i] - fn0[i], w0[i], w1[i] - w0[i]) for i in segs],
+                    xs[k], vs[k], acc[k], aps[k], dtps[k], dts[k])
+                xs[k], vs[k], acc[k] = x, v, a
+                aps[k], dtps[k], dts[k] = ap, dtp, dt
+                n_sub += ns
+                n_rej += nr
+                n_ev += ne
+            st["substeps"] += n_sub
+            st["rejected"] += n_rej
+            st["newton_evaluations"] += n_ev
         self._update_outputs(t1, fn1, w1)
 
-    def _trapezoidal(self, k, x, v, f0, dt, fns, ws):
-        """One trapezoidal step: (x1, v1, f1, converged) with f1 the consistent end force."""
-        m, c, kk = self.m, self.c, self.k
-        h = 0.5 * dt
-        A = m + h * (c + h * kk)
-        b = m * v + h * (f0 - c * v - 2.0 * kk * x - kk * h * v)
-        segs = [i for i in self.stave_segments[k] if fns[i] != 0.0]
-        mu = self._mu
-        v1 = v + dt * (f0 - c * v - kk * x) / m
-        lo, hi = -np.inf, np.inf
-        tol = 1e-4 * self.tol_v
-        st = self.stats
-        for _ in range(30):
-            st["newton_evaluations"] += 1
-            f, df = 0.0, 0.0
-            for i in segs:
-                mm, dmm = mu(ws[i] - v1)
-                f += fns[i] * mm
-                df += fns[i] * dmm  # dF/dv1 = -df
-            r = A * v1 - h * f - b
-            if r > 0.0:
-                hi = v1
-            elif r < 0.0:
-                lo = v1
-            else:
-                return x + h * (v + v1), v1, f, True
-            step = -r / (A + h * df)
-            vn = v1 + step
-            if not lo < vn < hi:
-                if lo > -np.inf and hi < np.inf:
-                    vn = 0.5 * (lo + hi)
-                    step = vn - v1
-            v1 = vn
-            if abs(step) < tol or (hi - lo) < tol:
-                f1 = (A * v1 - b) / h
-                return x + h * (v + v1), v1, f1, True
-        return x, v, f0, False
+    def _integrate(self, H, seg_in, x, v, a, a_prev, dt_prev, dt):
+        """Advance one stave over H.
 
-    def _integrate(self, k, H, fn0, w0, fn1, w1, state):
-        """Advance stave k over H from ``state`` = (x, v, a, a_prev, dt_prev, dt); returns the new state."""
+        ``seg_in`` = [(F_n0, F_n1 - F_n0, w0, w1 - w0)] of its segments (linear inputs over the
+        interval). Returns (x, v, a, a_prev, dt_prev, dt, substeps, rejected, newton evaluations).
+
+        Each sub-step is one implicit-trapezoidal step, the implicit equation in the end velocity
+        ``v1`` solved by a bracketed Newton iteration (friction law inlined for the closed-form
+        Stribeck law), then the error check of the module docstring.
+        """
         m, c, kk = self.m, self.c, self.k
-        segs = self.stave_segments[k]
-        x, v, a, a_prev, dt_prev, dt = state
         f0 = m * a + c * v + kk * x
         dt = H if dt is None else min(dt, H)
         tau = 0.0
-        st = self.stats
-        fns = list(fn1)
-        ws = list(w1)
         tol = self.tol_v
-        while H - tau > 1e-12 * H:
+        ntol = 1e-4 * tol
+        min_dt = self.min_dt
+        strib = self._strib
+        if strib is not None:
+            mu1, dm, sa, sb, inv = strib
+        mu = self._mu
+        single = strib is not None and len(seg_in) == 1
+        if single:
+            ((fa, fd, wa, wd),) = seg_in
+        inf = _INF
+        n_sub = n_rej = n_ev = 0
+        eps = 1e-12 * H
+        while H - tau > eps:
             rem = H - tau
             prop = dt
             if dt >= rem or rem - dt < 0.05 * dt:
                 dt = rem
             s1 = (tau + dt) / H
-            for i in segs:
-                fns[i] = fn0[i] + s1 * (fn1[i] - fn0[i])
-                ws[i] = w0[i] + s1 * (w1[i] - w0[i])
-            x1, v1, f1, ok = self._trapezoidal(k, x, v, f0, dt, fns, ws)
+            if single:  # one segment on the stave (the usual case): scalar inputs
+                fi = fa + s1 * fd
+                wi = wa + s1 * wd
+                one = fi != 0.0
+            else:
+                act = []
+                for fa_, fd_, wa_, wd_ in seg_in:
+                    fi_ = fa_ + s1 * fd_
+                    if fi_ != 0.0:
+                        act.append((fi_, wa_ + s1 * wd_))
+            # one trapezoidal step: scalar implicit equation A v1 - h F(v1) - b = 0
+            h = 0.5 * dt
+            A = m + h * (c + h * kk)
+            b = m * v + h * (f0 - c * v - 2.0 * kk * x - kk * h * v)
+            v1 = v + dt * (f0 - c * v - kk * x) / m
+            lo, hi = -inf, inf
+            ok = False
+            for _ in range(30):
+                n_ev += 1
+                f = df = 0.0
+                if single:
+                    if one:
+                        vv = wi - v1
+                        av = vv if vv >= 0.0 else -vv
+                        ex = dm * exp(-sa * av)
+                        mm = mu1 + ex + sb * av
+                        th = tanh(vv * inv)
+                        sg = 1.0 if vv > 0.0 else (-1.0 if vv < 0.0 else 0.0)
+                        f += fi * (mm * th)
+                        df += fi * ((sb - sa * ex) * sg * th + mm * (1.0 - th * th) * inv)
+                elif strib is not None:
+                    for fi, wi in act:
+                        vv = wi - v1
+                        av = vv if vv >= 0.0 else -vv
+                        ex = dm * exp(-sa * av)
+                        mm = mu1 + ex + sb * av
+                        th = tanh(vv * inv)
+                        sg = 1.0 if vv > 0.0 else (-1.0 if vv < 0.0 else 0.0)
+                        f += fi * (mm * th)
+                        df += fi * ((sb - sa * ex) * sg * th + mm * (1.0 - th * th) * inv)  # dF/dv1 = -df
+                else:
+                    for fi, wi in act:
+                        mm, dmm = mu(wi - v1)
+                        f += fi * mm
+                        df += fi * dmm
+                r = A * v1 - h * f - b
+                if r > 0.0:
+                    hi = v1
+                elif r < 0.0:
+                    lo = v1
+                else:
+                    x1, f1, ok = x + h * (v + v1), f, True
+                    break
+                step = -r / (A + h * df)
+                vn = v1 + step
+                if not lo < vn < hi:
+                    if lo > -inf and hi < inf:
+                        vn = 0.5 * (lo + hi)
+                        step = vn - v1
+                v1 = vn
+                if abs(step) < ntol or (hi - lo) < ntol:
+                    f1 = (A * v1 - b) / h
+                    x1, ok = x + h * (v + v1), True
+                    break
             if ok:
                 a1 = (f1 - c * v1 - kk * x1) / m
                 if a_prev is None:  # first sub-step: no history, a first difference (conservative)
@@ -262,8 +326,8 @@ class StaveSubstepper:
                 else:
                     d2 = 2.0 * ((a1 - a) / dt - (a - a_prev) / dt_prev) / (dt + dt_prev)
                     err = dt * dt * dt / 12.0 * abs(d2) / tol
-                if err <= 1.0 or dt <= self.min_dt:
-                    st["substeps"] += 1
+                if err <= 1.0 or dt <= min_dt:
+                    n_sub += 1
                     a_prev, dt_prev = a, dt
                     x, v, a, f0 = x1, v1, a1, f1
                     tau += dt
@@ -273,9 +337,9 @@ class StaveSubstepper:
                 fac = max(0.2, 0.9 * err ** (-1.0 / 3.0))
             else:
                 fac = 0.5
-            st["rejected"] += 1
-            dt = max(dt * fac, self.min_dt)
-        return x, v, a, a_prev, dt_prev, dt
+            n_rej += 1
+            dt = max(dt * fac, min_dt)
+        return x, v, a, a_prev, dt_prev, dt, n_sub, n_rej, n_ev
 
     def history(self):
         """Recorded times [s] and stave x [m], v [m/s], a [m/s^2] (arrays (n_t,), (n_t, n_staves))."""
