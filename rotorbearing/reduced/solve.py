@@ -25,7 +25,7 @@ from rotorbearing.io import to_jsonable
 from rotorbearing.reduced.params import SolverSettings
 from rotorbearing.results import STATUS_DIVERGENT, STATUS_FAILED, STATUS_SUCCESS, SimulationResult
 
-__all__ = ["simulate_reduced", "compare_ode45_reference"]
+__all__ = ["simulate_reduced", "compare_ode45_reference", "compare_runs"]
 
 
 class _WallTimeExceeded(RuntimeError):
@@ -191,22 +191,58 @@ def compare_ode45_reference(system, x0, t_end, *, sample_dt=None) -> dict:
             system, x0, SolverSettings(t_end_s=t_end, method=method, n_samples=n_samples)
         )
     a, b = runs["ode45"], runs["reference"]
+    if a.t.size == 0 or b.t.size == 0:
+        return compare_runs(a, b)
+    return compare_runs(a, b, [a["x"][-1], a["xdot"][-1]], [b["x"][-1], b["xdot"][-1]])
+
+
+def compare_runs(a, b, ya=None, yb=None) -> dict:
+    """Run ``a`` (ode45) against run ``b`` (reference) on their common uniform grid.
+
+    Parameters
+    ----------
+    a, b : SimulationResult
+        Runs of the same system on the same uniform sample grid.
+    ya, yb : array_like or None
+        End states ``[x, x']`` to compare; default the last common sample of each.
+
+    Returns
+    -------
+    dict
+        ``max_abs_diff_x``, ``max_abs_x_reference``, ``max_abs_diff_x_relative`` (to the
+        reference peak-to-peak), ``t_end_compared_s``, ``state_end_ode45``,
+        ``state_end_reference``, ``rel_error_end`` (``|ya - yb| / |yb|``), ``nfev_*``,
+        ``wall_time_*_s`` and the two statuses; the differences are None when a run
+        has no samples.
+    """
     n = min(a.t.size, b.t.size)
-    diff = np.abs(a["x"][:n] - b["x"][:n])
-    ya = np.array([a["x"][-1], a["xdot"][-1]])
-    yb = np.array([b["x"][-1], b["xdot"][-1]])
-    return {
-        "max_abs_diff_x": float(diff.max()) if n else float("nan"),
-        "max_abs_x_reference": float(np.abs(b["x"]).max()),
-        "state_end_ode45": ya.tolist(),
-        "state_end_reference": yb.tolist(),
-        "t_end_ode45": float(a.t[-1]),
-        "t_end_reference": float(b.t[-1]),
-        "rel_error_end": float(np.linalg.norm(ya - yb) / np.linalg.norm(yb)),
+    common = {
         "nfev_ode45": a.info.get("nfev"),
         "nfev_reference": b.info.get("nfev"),
         "wall_time_ode45_s": a.wall_time_s,
         "wall_time_reference_s": b.wall_time_s,
         "status_ode45": a.status,
         "status_reference": b.status,
+    }
+    if n == 0:
+        return {"max_abs_diff_x": None, "rel_error_end": None, **common}
+    diff = np.abs(a["x"][:n] - b["x"][:n])
+    if ya is None or yb is None:
+        ya = [a["x"][n - 1], a["xdot"][n - 1]]
+        yb = [b["x"][n - 1], b["xdot"][n - 1]]
+        t_cmp = float(b.t[n - 1])
+    else:
+        t_cmp = float(b.settings.get("t_end_s", b.t[-1]))
+    ya, yb = np.asarray(ya, dtype=float), np.asarray(yb, dtype=float)
+    return {
+        "max_abs_diff_x": float(diff.max()),
+        "max_abs_x_reference": float(np.abs(b["x"][:n]).max()),
+        "max_abs_diff_x_relative": float(diff.max() / max(np.ptp(b["x"][:n]), 1e-300)),
+        "t_end_compared_s": t_cmp,
+        "state_end_ode45": ya.tolist(),
+        "state_end_reference": yb.tolist(),
+        "t_end_ode45": float(a.t[-1]),
+        "t_end_reference": float(b.t[-1]),
+        "rel_error_end": float(np.linalg.norm(ya - yb) / max(np.linalg.norm(yb), 1e-300)),
+        **common,
     }

@@ -52,7 +52,7 @@ from rotorbearing.reduced.params import (
     ReducedCase,
     SolverSettings,
 )
-from rotorbearing.reduced.solve import simulate_reduced
+from rotorbearing.reduced.solve import compare_runs, simulate_reduced
 
 __all__ = [
     "StudySettings",
@@ -431,36 +431,6 @@ def _state_at_end(system, res, t_end, method):
     return sol.y[:, -1] if sol.status == 0 else None
 
 
-def _comparison(a, b, ya=None, yb=None) -> dict:
-    """ode45 run ``a`` against reference ``b`` on their common uniform grid, end states at t_end."""
-    n = min(a.t.size, b.t.size)
-    if n == 0:
-        return {"max_abs_diff_x": None, "rel_error_end": None}
-    diff = np.abs(a["x"][:n] - b["x"][:n])
-    if ya is None or yb is None:
-        ya = np.array([a["x"][n - 1], a["xdot"][n - 1]])
-        yb = np.array([b["x"][n - 1], b["xdot"][n - 1]])
-        t_cmp = float(b.t[n - 1])
-    else:
-        t_cmp = float(b.settings.get("t_end_s", b.t[-1]))
-    ya, yb = np.asarray(ya, dtype=float), np.asarray(yb, dtype=float)
-    return {
-        "max_abs_diff_x": float(diff.max()),
-        "max_abs_x_reference": float(np.abs(b["x"][:n]).max()),
-        "max_abs_diff_x_relative": float(diff.max() / max(np.ptp(b["x"][:n]), 1e-300)),
-        "t_end_compared_s": t_cmp,
-        "state_end_ode45": ya.tolist(),
-        "state_end_reference": yb.tolist(),
-        "rel_error_end": float(np.linalg.norm(ya - yb) / max(np.linalg.norm(yb), 1e-300)),
-        "nfev_ode45": a.info.get("nfev"),
-        "nfev_reference": b.info.get("nfev"),
-        "wall_time_ode45_s": a.wall_time_s,
-        "wall_time_reference_s": b.wall_time_s,
-        "status_ode45": a.status,
-        "status_reference": b.status,
-    }
-
-
 def _state(res):
     return np.column_stack([res["x"], res["xdot"]])
 
@@ -607,7 +577,7 @@ def analyze_case(case: ReducedCase, settings: StudySettings | None = None) -> Ca
     ref, o45 = runs["reference"], runs["ode45"]
     end_ref = _state_at_end(system, ref, case.t_end_s, "reference")
     end_45 = _state_at_end(system, o45, case.t_end_s, "ode45")
-    comparison = _comparison(o45, ref, end_45, end_ref)
+    comparison = compare_runs(o45, ref, end_45, end_ref)
 
     t0 = time.perf_counter()
     if period is not None:
