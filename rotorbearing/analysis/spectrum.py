@@ -22,6 +22,7 @@ __all__ = [
     "check_uniform_sampling",
     "amplitude_spectrum",
     "dominant_frequencies",
+    "dominant_frequency",
     "band_peak",
     "band_rms",
     "equivalent_noise_bandwidth_bins",
@@ -208,6 +209,21 @@ def dominant_frequencies(f, a, n=3, fmin=None, fmax=None, min_separation_hz=None
     idx, _ = _signal.find_peaks(ab, distance=distance)
     idx = idx[np.argsort(ab[idx])[::-1]][:n]
     return [(float(fb[i]), float(ab[i])) for i in idx]
+
+
+def dominant_frequency(t, x, *, detrend=True):
+    """Frequency [Hz] of the largest spectral peak of a sampled signal above DC, or None.
+
+    Parameters
+    ----------
+    t, x : array_like
+        Uniform sample times [s] and signal.
+    detrend : bool or {"linear", "constant"}
+        As in :func:`amplitude_spectrum`.
+    """
+    f, a = amplitude_spectrum(t, x, detrend=detrend)
+    peaks = dominant_frequencies(f, a, n=1, fmin=f[1])
+    return float(peaks[0][0]) if peaks else None
 
 
 def band_peak(f, a, f_lo, f_hi):

@@ -30,7 +30,7 @@ from rotorbearing._validation import ParameterError, check_choice
 from rotorbearing.analysis.chaos01 import zero_one_test
 from rotorbearing.analysis.classify import classify_regime
 from rotorbearing.analysis.fiv import FIVSettings, band_metrics, fiv_present, normal_force_metrics
-from rotorbearing.analysis.spectrum import amplitude_spectrum, dominant_frequencies
+from rotorbearing.analysis.spectrum import dominant_frequency
 from rotorbearing.io import save_npz
 from rotorbearing.units import rpm_to_rad_s
 
@@ -193,9 +193,8 @@ def _amplitude(x):
 
 
 def _dominant_hz(t, x):
-    f, a = amplitude_spectrum(t, x, detrend="constant")
-    peaks = dominant_frequencies(f, a, n=1, fmin=f[1])
-    return float(peaks[0][0]) if peaks else float("nan")
+    f = dominant_frequency(t, x, detrend="constant")
+    return float("nan") if f is None else f
 
 
 def replay_reduced(t, normal_n, x0, params, law, *, rtol=1e-6, settings=None, reference_band_peak=None,

@@ -307,7 +307,7 @@ def reduced_case(record, case_dir):
         When the simulation fails (solver failure, wall-clock budget): the engine records
         the case as an error and a later run retries it.
     """
-    from rotorbearing.analysis.spectrum import amplitude_spectrum, dominant_frequencies
+    from rotorbearing.analysis.spectrum import dominant_frequency
     from rotorbearing.reduced.floquet import floquet_analysis
     from rotorbearing.reduced.regime_map import REGIMES, classify_multipliers
     from rotorbearing.reduced.solve import simulate_reduced
@@ -343,12 +343,7 @@ def reduced_case(record, case_dir):
                    floquet_max_modulus=None, rotation_number=None)
     if res.status == "divergent":
         out["regime"], out["regime_period"] = "divergent", None
-    out["dominant_frequency_hz"] = None
-    if np.count_nonzero(half) >= 16:
-        f, a = amplitude_spectrum(t[half], x[half])
-        peaks = dominant_frequencies(f, a, n=1, fmin=f[1])
-        if peaks:
-            out["dominant_frequency_hz"] = peaks[0][0]
+    out["dominant_frequency_hz"] = dominant_frequency(t[half], x[half]) if np.count_nonzero(half) >= 16 else None
     if record.get("options", {}).get("save_signals"):
         res.save(Path(case_dir))
     return out
