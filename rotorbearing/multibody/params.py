@@ -21,6 +21,7 @@ __all__ = [
     "SupportParams",
     "SternBearingParams",
     "StaveParams",
+    "HousingParams",
     "LoadCase",
     "OperatingParams",
     "DriveParams",
@@ -312,6 +313,70 @@ class StaveParams:
 
 
 @dataclass(frozen=True)
+class HousingParams:
+    """Bearing housing: a rigid mass carrying the bore, on springs and dampers to ground in y and z.
+
+    With ``enabled`` the bore centre moves with the housing's lateral displacement; the
+    segments' normal forces and the staves' reactions act on it
+    (:mod:`rotorbearing.multibody.housing`), and its horizontal acceleration is what the
+    rig's accelerometers measured (paper section 2.3, Fig. 2). The paper gives no figure
+    for the housing; the defaults are estimates, varied in the load-mechanisms study.
+
+    Parameters
+    ----------
+    enabled : bool
+        False (default): the bore is fixed to ground (the model without housing).
+    mass_kg : float
+        Housing mass [kg], > 0; 300 kg: a steel sleeve of 0.36 m outer diameter around the
+        bearing's 0.21 m bush over its 0.608 m length is about 320 kg (7850 kg/m^3); the
+        staves (about 1.5 kg in all) are part of it in the normal direction.
+    stiffness_y_n_m, stiffness_z_n_m : float
+        Stiffness of the housing's mount to ground, horizontal and vertical [N/m], > 0;
+        5e8 N/m each: shaft-line bearing pedestals and stern-tube supports are commonly
+        modelled with 1e8-1e9 N/m (order of magnitude quoted from memory, see
+        models/README.md), which puts the housing's own mode at about 205 Hz, between the
+        shaft's first bending modes and the 1.1-1.6 kHz friction band.
+    damping_ratio : float
+        Modal damping ratio of the housing on its mount [-], in [0, 2]; 0.05, the few
+        per cent of a bolted steel structure (quoted from memory). The damping is
+        ``c = 2 zeta sqrt(k m)`` in each direction.
+
+    A housing needs ``solver.stave_coupling = "partitioned"`` and distributed staves
+    (``stave.lumped = false``); a stiff housing (``stiffness * 1e4``) reduces to the model
+    without one (tested).
+    """
+
+    enabled: bool = False
+    mass_kg: float = 300.0
+    stiffness_y_n_m: float = 5e8
+    stiffness_z_n_m: float = 5e8
+    damping_ratio: float = 0.05
+
+    def __post_init__(self):
+        if not isinstance(self.enabled, bool):
+            raise ParameterError(f"housing.enabled must be true or false, got {self.enabled!r}")
+        check_real("housing.mass_kg", self.mass_kg, 0.0, 1e5, lo_open=True)
+        check_real("housing.stiffness_y_n_m", self.stiffness_y_n_m, 0.0, 1e14, lo_open=True)
+        check_real("housing.stiffness_z_n_m", self.stiffness_z_n_m, 0.0, 1e14, lo_open=True)
+        check_real("housing.damping_ratio", self.damping_ratio, 0.0, 2.0)
+
+    @property
+    def stiffness_yz_n_m(self):
+        """(k_y, k_z) [N/m]."""
+        return (float(self.stiffness_y_n_m), float(self.stiffness_z_n_m))
+
+    @property
+    def damping_yz_n_s_m(self):
+        """(c_y, c_z) = 2 zeta sqrt(k m) [N s/m]."""
+        return tuple(2.0 * self.damping_ratio * math.sqrt(k * self.mass_kg) for k in self.stiffness_yz_n_m)
+
+    @property
+    def natural_frequency_yz_hz(self):
+        """Undamped natural frequencies sqrt(k / m) / 2 pi of the housing on its mount [Hz]."""
+        return tuple(math.sqrt(k / self.mass_kg) / (2.0 * math.pi) for k in self.stiffness_yz_n_m)
+
+
+@dataclass(frozen=True)
 class LoadCase:
     """Static and rotating loads.
 
@@ -354,6 +419,7 @@ class MultibodyParams:
     forward_support: SupportParams = field(default_factory=SupportParams)
     stern_bearing: SternBearingParams = field(default_factory=SternBearingParams)
     stave: StaveParams = field(default_factory=StaveParams)
+    housing: HousingParams = field(default_factory=HousingParams)
     load_case: LoadCase = field(default_factory=LoadCase)
     operating: OperatingParams = field(default_factory=OperatingParams)
     drive: DriveParams = field(default_factory=DriveParams)
@@ -378,6 +444,18 @@ class MultibodyParams:
                 f"(the monolithic coupling has constant stave stiffness and damping matrices); "
                 f"got solver.stave_coupling = {self.solver.stave_coupling!r}"
             )
+        if self.housing.enabled:
+            if self.solver.stave_coupling != "partitioned":
+                raise ParameterError(
+                    "housing.enabled = true needs solver.stave_coupling = \"partitioned\" (the staves' reactions on "
+                    f"the housing come from the stave sub-stepper); got solver.stave_coupling = "
+                    f"{self.solver.stave_coupling!r}")
+            if self.stave.lumped:
+                raise ParameterError("housing.enabled = true needs stave.lumped = false (each stave's reaction acts "
+                                     "on the housing along its own segment's sliding direction)")
+            if self.stern_bearing.model != "contact":
+                raise ParameterError(f"housing.enabled = true needs stern_bearing.model = \"contact\", got "
+                                     f"{self.stern_bearing.model!r}")
         fwd = self.forward_support.position_m
         if not 0.0 <= fwd < aft - sb.length_m:
             raise ParameterError(
@@ -450,6 +528,7 @@ _SECTIONS = {
     "forward_support": SupportParams,
     "stern_bearing": SternBearingParams,
     "stave": StaveParams,
+    "housing": HousingParams,
     "load_case": LoadCase,
     "operating": OperatingParams,
     "drive": DriveParams,
