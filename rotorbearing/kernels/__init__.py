@@ -80,15 +80,15 @@ def warm_up():
     seg_geo = np.zeros((1, 3))
     q = np.zeros(6)
     mu = np.zeros(1)
-    for mono, n in ((True, 7), (False, 6)):
-        if mono:
-            seg_idx[0, 1] = 6
+    for mono, n, hb in ((True, 7, -1), (False, 6, -1), (False, 8, 6)):
+        seg_idx[0, 1] = 6 if mono else 0
         qq = np.zeros(n)
-        bearing.bearing_force(qq, qq, ref, seg_idx, seg_geo, cpar, code, coef, mu, mono, n)
-        bearing.bearing_jacobian(qq, qq, 1.0, 0.0, ref, seg_idx, seg_geo, cpar, code, coef, mu, mono, n)
+        bearing.bearing_force(qq, qq, ref, seg_idx, seg_geo, cpar, code, coef, mu, mono, n, hb, mu, hb >= 0)
+        bearing.bearing_jacobian(qq, qq, 1.0, 0.0, ref, seg_idx, seg_geo, cpar, code, coef, mu, mono, n, hb, mu,
+                                 hb >= 0)
     seg_idx[0, 1] = 0
-    bearing.stave_inputs(q, q, ref, seg_idx, seg_geo, cpar, np.zeros(1), np.zeros(1))
-    bearing.segment_series(q[None], q[None], ref, seg_idx, seg_geo)
+    bearing.stave_inputs(q, q, ref, seg_idx, seg_geo, cpar, np.zeros(1), np.zeros(1), -1)
+    bearing.segment_series(q[None], q[None], ref, seg_idx, seg_geo, np.zeros((1, 2)), np.zeros((1, 2)))
     ptr, idx = np.array([0, 1], dtype=np.int64), np.zeros(1, dtype=np.int64)
     x, v, a, ap, dtp, dtn = (np.zeros(1) for _ in range(6))
     ap[:] = dtn[:] = np.nan

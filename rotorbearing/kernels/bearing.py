@@ -23,6 +23,17 @@ derivatives of the segment law; the kinematics are linearised about the current 
 (the lever-arm rotation times the force and the derivative of G are left out: they
 change Newton's convergence rate, not the solution). With a pressure-dependent law the
 friction force ``F_n mu(v, F_n / area)`` has ``d/dF_n = mu + F_n (dmu/dp) / area``.
+
+Housing (``hb >= 0``): the bore is carried by a housing whose lateral displacement and
+velocity are the element coordinates ``hb, hb + 1`` (y, z); the eccentricity and its rate
+are then relative to the moving bore (``e = p - bore - h``, ``e_dot = v - h_dot``). The
+housing receives the reactions of the segments: ``F_n n + g t`` with ``g`` the force the
+stave transmits along the sliding direction, the friction force ``mu F_n`` itself for
+held staves (``react_on = False``), else the stave's spring and damper force
+``react[k] = k_k x_k + c_k v_k`` (given, from the stave sub-stepper, held over the step like
+the friction coefficients), plus the static regularising force ``k_reg e``. The Jacobian
+has the housing rows and columns of the same segment law (the ``g`` of a given stave
+reaction is constant over the step).
 """
 
 from __future__ import annotations
@@ -34,6 +45,15 @@ from rotorbearing.kernels.contact import contact_point, node_frame, segment_poin
 from rotorbearing.kernels.friction import signed_mu
 
 __all__ = ["bearing_force", "bearing_jacobian", "stave_inputs", "segment_series"]
+
+
+@njit(cache=True)
+def _segment(fr, geo, q, qt, hb):
+    """:func:`segment_point` of one segment, relative to the housing at coordinates ``hb`` (none if < 0)."""
+    if hb < 0:
+        return segment_point(fr, geo[0], geo[1], geo[2])
+    rx, ry, rz, ey, ez, edy, edz = segment_point(fr, geo[0], geo[1] + q[hb], geo[2] + q[hb + 1])
+    return rx, ry, rz, ey, ez, edy - qt[hb], edz - qt[hb + 1]
 
 
 @njit(cache=True)
@@ -49,7 +69,8 @@ def _add_generalised(Q, b, fr, rx, ry, rz, fy, fz, mxf):
 
 
 @njit(cache=True)
-def bearing_force(q, qt, ref, seg_idx, seg_geo, cpar, code, coef, mu_given, monolithic, n_out):
+def bearing_force(q, qt, ref, seg_idx, seg_geo, cpar, code, coef, mu_given, monolithic, n_out, hb, react,
+                  react_on):
     """Generalised force vector of the bearing element (contact, friction, regularisation).
 
     Parameters
@@ -69,15 +90,21 @@ def bearing_force(q, qt, ref, seg_idx, seg_geo, cpar, code, coef, mu_given, mono
     monolithic : bool
     n_out : int
         Length of the element's coordinate vector.
+    hb : int
+        First of the housing's two coordinates (y, z) in the element; -1: the bore is fixed.
+    react : ndarray (n_staves,)
+        Stave reactions along the sliding direction [N] (used when ``react_on``).
+    react_on : bool
+        True: the housing receives ``react``; False: the friction force (held staves).
     """
     Q = np.zeros(n_out)
     R, inv, kreg, area = cpar[5], cpar[6], cpar[7], cpar[8]
     for i in range(seg_idx.shape[0]):
         j, ks = seg_idx[i, 0], seg_idx[i, 1]
         fr = node_frame(ref, q, qt, j)
-        rx, ry, rz, ey, ez, edy, edz = segment_point(fr, seg_geo[i, 0], seg_geo[i, 1], seg_geo[i, 2])
+        rx, ry, rz, ey, ez, edy, edz = _segment(fr, seg_geo[i], q, qt, hb)
         em, ny, nz, d, fn, _, _, et = contact_point(ey, ez, edy, edz, cpar)
-        fy = fz = mxf = 0.0
+        fy = fz = mxf = ff = 0.0
         if fn > 0.0:
             if monolithic:
                 m = signed_mu(code, coef, fr[10] * R + et - qt[ks], fn / area, inv)[0]
@@ -92,13 +119,18 @@ def bearing_force(q, qt, ref, seg_idx, seg_geo, cpar, code, coef, mu_given, mono
         if kreg != 0.0:
             fy -= kreg * ey
             fz -= kreg * ez
+        if hb >= 0:  # the segment's reaction on the housing: F_n n + g t + k_reg e
+            g = react[ks] if react_on else ff
+            Q[hb] += fn * ny - g * nz + kreg * ey
+            Q[hb + 1] += fn * nz + g * ny + kreg * ez
         if fy != 0.0 or fz != 0.0 or mxf != 0.0:
             _add_generalised(Q, 6 * j, fr, rx, ry, rz, fy, fz, mxf)
     return Q
 
 
 @njit(cache=True)
-def bearing_jacobian(q, qt, f_q, f_v, ref, seg_idx, seg_geo, cpar, code, coef, mu_given, monolithic, n_out):
+def bearing_jacobian(q, qt, f_q, f_v, ref, seg_idx, seg_geo, cpar, code, coef, mu_given, monolithic, n_out, hb,
+                     react, react_on):
     """LHS Jacobian ``-(f_q dQ/dq + f_v dQ/dq_t)`` of :func:`bearing_force` (n_out x n_out).
 
     Partitioned coupling: the friction coefficients are given, so there is no sliding-speed
@@ -110,7 +142,7 @@ def bearing_jacobian(q, qt, f_q, f_v, ref, seg_idx, seg_geo, cpar, code, coef, m
         j, ks = seg_idx[i, 0], seg_idx[i, 1]
         a = seg_geo[i, 0]
         fr = node_frame(ref, q, qt, j)
-        rx, ry, rz, ey, ez, edy, edz = segment_point(fr, a, seg_geo[i, 1], seg_geo[i, 2])
+        rx, ry, rz, ey, ez, edy, edz = _segment(fr, seg_geo[i], q, qt, hb)
         em, ny, nz, d, fn, fdd, fdv, et = contact_point(ey, ez, edy, edz, cpar)
         if fn == 0.0 and fdd == 0.0 and kreg == 0.0:
             continue
@@ -153,20 +185,58 @@ def bearing_jacobian(q, qt, f_q, f_v, ref, seg_idx, seg_geo, cpar, code, coef, m
             B[2, c] = -ox * fa * duz[c] + f_v * (g2[c] * rx - g0[c] * rz)
             B[3, c] = ox * fa * duy[c] + f_v * (g0[c] * ry - g1[c] * rx)
             B[4, c] = f_v * g0[c]
-        rows = np.empty((3, 6))  # d(fy, fz, ff) over (y, z, th0, th1, th2, stave); tx = -R ff
-        for r in range(3):
-            D = dfy if r == 0 else (dfz if r == 1 else dff)
+        # housing: its force F_n n + g t + k_reg e over the inputs (g = ff, or a given stave reaction)
+        n_rows = 3
+        if hb >= 0:
+            n_rows = 5
+            g = react[ks] if react_on else ff
+            dhy = np.empty(6)
+            dhz = np.empty(6)
+            for c in range(6):
+                dg = 0.0 if react_on else dff[c]
+                dhy[c] = dfn[c] * ny - dg * nz
+                dhz[c] = dfn[c] * nz + dg * ny
+            dhy[0] += fn * dny0 - g * dnz0 + kreg
+            dhy[1] += fn * dny1 - g * dnz1
+            dhz[0] += fn * dnz0 + g * dny0
+            dhz[1] += fn * dnz1 + g * dny1 + kreg
+        # d(fy, fz, ff[, hy, hz]) over (y, z, th0, th1, th2, stave, housing y, housing z); tx = -R ff
+        rows = np.empty((n_rows, 8))
+        for r in range(n_rows):
+            if r == 0:
+                D = dfy
+            elif r == 1:
+                D = dfz
+            elif r == 2:
+                D = dff
+            elif r == 3:
+                D = dhy
+            else:
+                D = dhz
             rows[r, 0] = D[0] * f_q + D[2] * f_v
             rows[r, 1] = D[1] * f_q + D[3] * f_v
             for c in range(3):
                 rows[r, 2 + c] = D[0] * B[0, c] + D[1] * B[1, c] + D[2] * B[2, c] + D[3] * B[3, c] + D[4] * B[4, c]
             rows[r, 5] = D[5] * f_v
+            rows[r, 6] = -rows[r, 0]  # e = p - bore - h: the housing enters with the opposite sign
+            rows[r, 7] = -rows[r, 1]
         b = 6 * j
         w40, w41 = s0 * rx, -c0 * rx
         w50, w51 = -s1 * rz + c0 * c1 * rx, s1 * ry + c1 * s0 * rx
-        ncol = 6 if monolithic else 5
-        for c in range(ncol):
-            col = b + 1 + c if c < 5 else ks
+        for c in range(8):
+            if c < 5:
+                col = b + 1 + c
+            elif c == 5:
+                if not monolithic:
+                    continue
+                col = ks
+            else:
+                if hb < 0:
+                    break
+                col = hb + c - 6
+            if hb >= 0:
+                J[hb, col] -= rows[3, c]
+                J[hb + 1, col] -= rows[4, c]
             y_, z_, f_ = rows[0, c], rows[1, c], rows[2, c]
             t_ = -R * f_
             J[b + 1, col] -= y_
@@ -180,28 +250,30 @@ def bearing_jacobian(q, qt, f_q, f_v, ref, seg_idx, seg_geo, cpar, code, coef, m
 
 
 @njit(cache=True)
-def stave_inputs(q, qt, ref, seg_idx, seg_geo, cpar, fn_out, w_out):
+def stave_inputs(q, qt, ref, seg_idx, seg_geo, cpar, fn_out, w_out, hb):
     """Segment normal force F_n [N] and journal surface speed along t, ``Omega R + e_dot . t`` [m/s].
 
-    Written into ``fn_out`` and ``w_out`` (n_seg,).
+    Written into ``fn_out`` and ``w_out`` (n_seg,); ``e_dot`` relative to the housing at ``hb`` (if >= 0).
     """
     R = cpar[5]
     for i in range(seg_idx.shape[0]):
         fr = node_frame(ref, q, qt, seg_idx[i, 0])
-        rx, ry, rz, ey, ez, edy, edz = segment_point(fr, seg_geo[i, 0], seg_geo[i, 1], seg_geo[i, 2])
+        rx, ry, rz, ey, ez, edy, edz = _segment(fr, seg_geo[i], q, qt, hb)
         em, ny, nz, d, fn, _, _, et = contact_point(ey, ez, edy, edz, cpar)
         fn_out[i] = fn
         w_out[i] = fr[10] * R + et
 
 
 @njit(cache=True)
-def segment_series(qs, qts, ref, seg_idx, seg_geo):
+def segment_series(qs, qts, ref, seg_idx, seg_geo, hq, hqt):
     """Segment inputs over recorded states: (n_t, n_seg) arrays ey, ez, edy, edz, spin rate.
 
     Parameters
     ----------
     qs, qts : ndarray (n_t, 6 n_nodes)
         Recorded displacement coordinates and velocities of the element's shaft nodes.
+    hq, hqt : ndarray (n_t, 2)
+        Housing displacement [m] and velocity [m/s] (y, z); zeros for a fixed bore.
     """
     n_t, n_seg = qs.shape[0], seg_idx.shape[0]
     out = np.empty((5, n_t, n_seg))
@@ -209,6 +281,9 @@ def segment_series(qs, qts, ref, seg_idx, seg_geo):
         q, qt = qs[k], qts[k]
         for i in range(n_seg):
             fr = node_frame(ref, q, qt, seg_idx[i, 0])
-            rx, ry, rz, ey, ez, edy, edz = segment_point(fr, seg_geo[i, 0], seg_geo[i, 1], seg_geo[i, 2])
+            rx, ry, rz, ey, ez, edy, edz = segment_point(fr, seg_geo[i, 0], seg_geo[i, 1] + hq[k, 0],
+                                                         seg_geo[i, 2] + hq[k, 1])
+            edy -= hqt[k, 0]
+            edz -= hqt[k, 1]
             out[0, k, i], out[1, k, i], out[2, k, i], out[3, k, i], out[4, k, i] = ey, ez, edy, edz, fr[10]
     return out

@@ -96,6 +96,8 @@ class SternBearingSystem:
         ``"q"``, ``"q_t"`` -> list of sensor numbers (coordinates, velocities per shaft node).
     user_function : object
         The force/Jacobian evaluator (counts its calls in ``.calls``).
+    housing_node : int or None
+        The housing's node, the element's last (None: the bore is fixed).
     stave_stepper : StaveSubstepper or None
         ``stave_coupling="partitioned"``: the staves' sub-stepper
         (:mod:`rotorbearing.multibody.staves`); the staves are then not Exudyn
@@ -119,6 +121,7 @@ class SternBearingSystem:
     node_sensors: dict
     user_function: object
     stave_stepper: object = None
+    housing_node: int | None = None
 
     @property
     def n_segments(self) -> int:
@@ -137,7 +140,8 @@ class SternBearingSystem:
 STAVE_COUPLINGS = ("monolithic", "partitioned")
 
 
-def add_stern_bearing_at(mbs, params, segment_nodes, segment_offsets_m, law, *, friction=True, ground_marker=None):
+def add_stern_bearing_at(mbs, params, segment_nodes, segment_offsets_m, law, *, friction=True, ground_marker=None,
+                         housing_node=None):
     """Add the stern-bearing element for given shaft nodes at the segment centres.
 
     Everything that changes a result comes from ``params``: the contact law
@@ -161,6 +165,10 @@ def add_stern_bearing_at(mbs, params, segment_nodes, segment_offsets_m, law, *, 
         False: frictionless contact (static equilibrium).
     ground_marker : int, optional
         Ground coordinate marker for held staves (default: a new ground node).
+    housing_node : int, optional
+        The housing's node (:mod:`rotorbearing.multibody.housing`): the bore moves with it
+        and the segment and stave reactions act on it (partitioned coupling only). None:
+        the bore is fixed to ground.
 
     Returns
     -------
@@ -198,21 +206,25 @@ def add_stern_bearing_at(mbs, params, segment_nodes, segment_offsets_m, law, *, 
     bore = bore_centres_m(params)
     OVT = exu.OutputVariableType
     stepper = None
+    if housing_node is not None and (not partitioned or st.lumped):
+        raise ValueError("a bearing housing needs the partitioned stave coupling and distributed staves")
     if partitioned:
         from rotorbearing.multibody.staves import StaveSubstepper
 
         stave_nodes = []
         ev = BearingKernel(len(shaft_nodes), n_staves, node_ref, seg_node_index, offs, seg_stave, bore, cp, law,
-                           friction, monolithic=False, segment_area_m2=area)
+                           friction, monolithic=False, segment_area_m2=area, housing=housing_node is not None,
+                           held_staves=hold_staves)
         stepper = StaveSubstepper(seg_stave, stave_mass, stave_k, stave_c, law, cp.v_reg_m_s, friction=friction,
                                   held=hold_staves, segment_area_m2=area, tol_v_m_s=params.solver.stave_tol_v_m_s,
                                   stiffness_pressure_exponent=st.stiffness_pressure_exponent,
                                   reference_pressure_pa=st.reference_pressure_pa)
-        ev.mu_seg = stepper.mu_seg  # shared array: the sub-stepper updates it in place
+        ev.mu_seg = stepper.mu_seg  # shared arrays: the sub-stepper updates them in place
         ev.stave_v = stepper.v
+        ev.stave_reaction = stepper.reaction
         kwargs = {"jacobianUserFunction": ev.jacobian_uf} if analytic_jacobian else {}
         obj = mbs.AddObject(ei.ObjectGenericODE2(
-            nodeNumbers=list(shaft_nodes),
+            nodeNumbers=list(shaft_nodes) + ([int(housing_node)] if housing_node is not None else []),
             forceUserFunction=ev,
             visualization={"show": False, "color": [-1.0, -1.0, -1.0, -1.0], "triangleMesh": [],
                            "showNodes": False, "graphicsDataUserFunction": 0},
@@ -282,6 +294,7 @@ def add_stern_bearing_at(mbs, params, segment_nodes, segment_offsets_m, law, *, 
         node_sensors=node_sensors,
         user_function=ev,
         stave_stepper=stepper,
+        housing_node=None if housing_node is None else int(housing_node),
     )
 
 
@@ -302,7 +315,7 @@ def add_stern_bearing(mbs, system, params, law, **kwargs):
     return add_stern_bearing_at(mbs, params, nodes, offs, law, **kwargs)
 
 
-def evaluate_bearing(bearing: SternBearingSystem, q_nodes, q_t_nodes, stave_v):
+def evaluate_bearing(bearing: SternBearingSystem, q_nodes, q_t_nodes, stave_v, housing=None):
     """Contact state from recorded node coordinates (vectorised over time).
 
     Parameters
@@ -312,6 +325,8 @@ def evaluate_bearing(bearing: SternBearingSystem, q_nodes, q_t_nodes, stave_v):
         Displacement coordinates (without reference) and velocities of the shaft nodes.
     stave_v : ndarray (n_t, n_staves)
         Stave velocities [m/s].
+    housing : (ndarray (n_t, 2), ndarray (n_t, 2)) or None
+        Housing displacement [m] and velocity [m/s] (None: fixed bore).
 
     Returns
     -------
@@ -325,7 +340,7 @@ def evaluate_bearing(bearing: SternBearingSystem, q_nodes, q_t_nodes, stave_v):
         stave_v = np.tile(np.asarray(bearing.stave_stepper.v, dtype=float), (n_t, 1))
     q = np.concatenate([np.reshape(q_nodes, (n_t, -1)), np.zeros((n_t, ev.n_staves))], axis=1)
     q_t = np.concatenate([np.reshape(q_t_nodes, (n_t, -1)), np.reshape(stave_v, (n_t, ev.n_staves))], axis=1)
-    return ev.state(q, q_t)
+    return ev.state(q, q_t, housing)
 
 
 def bearing_state_now(built, configuration="Current"):
@@ -338,7 +353,11 @@ def bearing_state_now(built, configuration="Current"):
     q = np.array([mbs.GetNodeOutput(n, OVT.Coordinates, configuration=cfg) for n in br.shaft_nodes])
     qt = np.array([mbs.GetNodeOutput(n, OVT.Coordinates_t, configuration=cfg) for n in br.shaft_nodes])
     sv = np.array([np.ravel(mbs.GetNodeOutput(n, OVT.Coordinates_t, configuration=cfg))[0] for n in br.stave_nodes])
-    return evaluate_bearing(br, q[None], qt[None], sv[None])
+    housing = None
+    if br.housing_node is not None:
+        housing = tuple(np.asarray(mbs.GetNodeOutput(br.housing_node, ovt, configuration=cfg), dtype=float)[None]
+                        for ovt in (OVT.Coordinates, OVT.Coordinates_t))
+    return evaluate_bearing(br, q[None], qt[None], sv[None], housing)
 
 
 #: Regularising stiffness sequence of the static solve, as fractions of the segment liner stiffness.
@@ -388,7 +407,9 @@ class SternBearing(Component):
         self.params, self.law, self.friction = params, law, bool(friction)
 
     def add(self, mbs, built):
-        return add_stern_bearing(mbs, built.handles["shaft"], self.params, self.law, friction=self.friction)
+        housing = built.handles.get("housing")
+        return add_stern_bearing(mbs, built.handles["shaft"], self.params, self.law, friction=self.friction,
+                                 housing_node=None if housing is None else housing.node)
 
     # -- static problem ------------------------------------------------------------------------
     def static_mode(self, built):
@@ -542,7 +563,11 @@ class SternBearing(Component):
         q = np.stack([stored(mbs, s, keep)[:, 1:] for s in br.node_sensors["q"]], axis=1)
         qt = np.stack([stored(mbs, s, keep)[:, 1:] for s in br.node_sensors["q_t"]], axis=1)
         v_steps, (sx, sv, sa) = self._staves(built, t, keep, ts)
-        st = evaluate_bearing(br, q, qt, v_steps)
+        housing = None
+        if br.housing_node is not None:
+            hs = built.handles["housing"].sensors
+            housing = tuple(stored(mbs, hs[k], keep)[:, 1:3] for k in ("q", "q_t"))
+        st = evaluate_bearing(br, q, qt, v_steps, housing)
         e = st.normal * st.eccentricity_m[..., None]
         at_steps = {
             "journal_y": e[..., 0], "journal_z": e[..., 1], "eccentricity": st.eccentricity_m,

@@ -45,6 +45,13 @@ class BearingKernel:
         friction coefficients ``mu_seg`` are given (set by the stave sub-stepper).
     segment_area_m2 : float
         Projected segment area [m^2] (contact pressure ``F_n / area`` for the friction law).
+    housing : bool
+        True: the bore moves with a housing whose (y, z) displacement are the element's
+        last two coordinates (:mod:`rotorbearing.multibody.housing`); the housing receives
+        the segments' normal forces and the staves' reactions (``stave_reaction``, or the
+        friction forces when ``held_staves``).
+    held_staves : bool
+        The staves are held (their reaction is the friction force itself).
 
     Attributes
     ----------
@@ -54,15 +61,22 @@ class BearingKernel:
         Partitioned coupling: the friction coefficients held over the step.
     stave_v : ndarray (n_staves,)
         Partitioned coupling: current stave velocities (post-processing of the static state).
+    stave_reaction : ndarray (n_staves,)
+        With a housing: each stave's spring and damper force on it along the sliding
+        direction [N], held over the step (set by the stave sub-stepper).
     """
 
     def __init__(self, n_nodes, n_staves, node_ref, seg_node, seg_off, seg_stave, bore, cp, law, friction, *,
-                 monolithic=True, segment_area_m2=1.0):
+                 monolithic=True, segment_area_m2=1.0, housing=False, held_staves=False):
         self.nc = 6
         self.n_nodes, self.n_staves = int(n_nodes), int(n_staves)
         self.n_shaft = 6 * self.n_nodes
         self.monolithic = bool(monolithic)
-        self.n = self.n_shaft + (self.n_staves if self.monolithic else 0)
+        self.housing = bool(housing)
+        self.n = self.n_shaft + (self.n_staves if self.monolithic else 0) + (2 if self.housing else 0)
+        self.hb = self.n - 2 if self.housing else -1
+        self.stave_reaction = np.zeros(self.n_staves)
+        self._react_on = self.housing and not bool(held_staves)
         self.node_ref = np.ascontiguousarray(node_ref, dtype=float).reshape(self.n_nodes, 6)
         self.seg_node = np.asarray(seg_node, dtype=np.int64)
         self.seg_off = np.asarray(seg_off, dtype=float)
@@ -111,7 +125,7 @@ class BearingKernel:
         code, coef = self._spec
         return bearing_force(np.asarray(q, dtype=float), np.asarray(q_t, dtype=float), self.node_ref,
                              self._seg_idx, self._seg_geo, self._cpar(), code, coef, self.mu_seg,
-                             self.monolithic, self.n)
+                             self.monolithic, self.n, self.hb, self.stave_reaction, self._react_on)
 
     def __call__(self, mbs, t, itemNumber, q, q_t):
         self.calls += 1
@@ -122,7 +136,7 @@ class BearingKernel:
         code, coef = self._spec
         return bearing_jacobian(np.asarray(q, dtype=float), np.asarray(q_t, dtype=float), float(f_q), float(f_v),
                                 self.node_ref, self._seg_idx, self._seg_geo, self._cpar(), code, coef, self.mu_seg,
-                                self.monolithic, self.n)
+                                self.monolithic, self.n, self.hb, self.stave_reaction, self._react_on)
 
     def jacobian_uf(self, mbs, t, itemNumber, q, q_t, fODE2, fODE2_t):
         self.jac_calls += 1
@@ -131,23 +145,29 @@ class BearingKernel:
     def stave_inputs(self, q, q_t):
         """Segment normal force F_n [N] and journal surface speed along t, Omega R + e_dot . t [m/s]."""
         stave_inputs(np.asarray(q, dtype=float), np.asarray(q_t, dtype=float), self.node_ref, self._seg_idx,
-                     self._seg_geo, self._cpar(), self._fn, self._w)
+                     self._seg_geo, self._cpar(), self._fn, self._w, self.hb)
         return self._fn, self._w
 
     # -- recorded states (post-processing) -----------------------------------------------------
-    def segment_inputs(self, q, q_t):
+    def segment_inputs(self, q, q_t, housing=None):
         """Segment eccentricity (..., n_seg, 2), its rate, spin rate and stave velocity (any leading dims).
 
         ``q``, ``q_t``: element coordinates (..., n_shaft [+ n_staves]); for the partitioned
         coupling the stave velocities are taken from the trailing ``n_staves`` entries of
-        ``q_t`` when present, else from ``stave_v``.
+        ``q_t`` when present, else from ``stave_v``. ``housing``: (displacement, velocity)
+        of the housing, arrays (..., 2) [m], [m/s] (None: fixed bore).
         """
         qs = np.asarray(q, dtype=float)
         qts = np.asarray(q_t, dtype=float)
         lead = qs.shape[:-1]
         Q = np.ascontiguousarray(qs[..., : self.n_shaft].reshape(-1, self.n_shaft))
         QT = np.ascontiguousarray(qts[..., : self.n_shaft].reshape(-1, self.n_shaft))
-        ey, ez, edy, edz, om = segment_series(Q, QT, self.node_ref, self._seg_idx, self._seg_geo)
+        if housing is None:
+            hq = hqt = np.zeros((Q.shape[0], 2))
+        else:
+            hq, hqt = (np.ascontiguousarray(np.broadcast_to(h, lead + (2,)), dtype=float).reshape(-1, 2)
+                       for h in housing)
+        ey, ez, edy, edz, om = segment_series(Q, QT, self.node_ref, self._seg_idx, self._seg_geo, hq, hqt)
         if qts.shape[-1] > self.n_shaft:
             vst = qts[..., self.n_shaft:].reshape(-1, self.n_staves)[:, self.seg_stave]
         else:
@@ -156,9 +176,10 @@ class BearingKernel:
         return (np.stack([ey, ez], axis=-1).reshape(shp + (2,)), np.stack([edy, edz], axis=-1).reshape(shp + (2,)),
                 om.reshape(shp), np.asarray(vst).reshape(shp))
 
-    def state(self, q, q_t):
-        """ContactState for element coordinates q, q_t (any leading dims)."""
-        e, ed, om, vst = self.segment_inputs(q, q_t)
+    def state(self, q, q_t, housing=None):
+        """ContactState for element coordinates q, q_t (any leading dims); ``housing`` as in
+        :meth:`segment_inputs`."""
+        e, ed, om, vst = self.segment_inputs(q, q_t, housing)
         from rotorbearing.multibody.contact import contact_state
 
         return contact_state(e, ed, om, vst, self._spec, self.cp, area_m2=self.area)

@@ -55,6 +55,10 @@ class BuiltModel:
 def default_components(params, law, *, friction=True, speed_profile=None):
     """The components of the model of ``params``: shaft chain, supports, drive, loads, stern bearing.
 
+    With ``housing.enabled`` the bearing housing
+    (:class:`~rotorbearing.multibody.housing.BearingHousing`) comes before the stern bearing,
+    whose bore it carries.
+
     The drive is the imposed speed or, for ``drive.model = "train"``, the drive train
     (:func:`rotorbearing.multibody.drive_train.drive_component`).
     The stern bearing is :class:`~rotorbearing.multibody.bearing.SternBearing` (contact,
@@ -70,8 +74,13 @@ def default_components(params, law, *, friction=True, speed_profile=None):
 
     drive = drive_component(params, speed_profile)
     bearing = SternBearing(params, law, friction) if params.stern_bearing.model == "contact" else LinearBearing(params)
+    housing = ()
+    if params.housing.enabled:
+        from rotorbearing.multibody.housing import BearingHousing
+
+        housing = (BearingHousing(params),)
     return (ShaftChain(params, omega0_rad_s=float(drive.speed.omega(0.0))), Supports(params), drive, Loads(params),
-            bearing)
+            *housing, bearing)
 
 
 def resolve_friction_law(name, table=""):
@@ -139,6 +148,7 @@ def build_multibody(params, *, law=None, friction=True, speed_profile=None, extr
         n_elements=int(params.shaft.n_elements),
         supports=params.forward_support.arrangement,
         drive=params.drive.model,
+        housing=bool(params.housing.enabled),
         stave_coupling=params.solver.stave_coupling,
         components=[type(c).__name__ for c in parts],
         parameters={k: dataclasses.asdict(getattr(params, k)) for k in ("solver", "stave")},

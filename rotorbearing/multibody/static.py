@@ -56,6 +56,9 @@ class StaticResult:
         All continuation stages converged.
     stages : list of dict
         Per stage: k_reg fraction, success.
+    extra : dict
+        The other components' static summaries (e.g. the housing's
+        ``housing_deflection_yz_m``), as plain data.
     """
 
     stern_bearing_force_n: float
@@ -70,6 +73,7 @@ class StaticResult:
     relative_residual: float
     converged: bool
     stages: list = field(default_factory=list)
+    extra: dict = field(default_factory=dict)
 
     def to_dict(self) -> dict:
         """Plain data for JSON output."""
@@ -87,6 +91,7 @@ class StaticResult:
             "relative_residual": float(self.relative_residual),
             "converged": bool(self.converged),
             "stages": self.stages,
+            **self.extra,
         }
 
 
@@ -162,7 +167,13 @@ def equilibrate(built):
         relative_residual=float(np.linalg.norm(residual) / max(applied, 1e-300)),
         converged=ok_all,
         stages=stages,
+        extra={k: np.asarray(v).tolist() for k, v in summary.items() if k not in _KNOWN_SUMMARY},
     )
+
+
+#: Summary keys that are StaticResult fields (the rest go to ``extra``).
+_KNOWN_SUMMARY = ("stern_bearing_force_n", "stern_bearing_force_yz_n", "forward_bearing_force_n", "segment_forces_n",
+                  "segment_x_m", "eccentricity_m", "eccentricity_yz_m", "applied_load_n")
 
 
 def solve_static(params) -> StaticResult:

@@ -45,7 +45,7 @@ import numpy as np
 
 from rotorbearing._validation import check_real
 from rotorbearing.kernels.friction import NO_FRICTION
-from rotorbearing.kernels.staves import advance_staves, update_outputs
+from rotorbearing.kernels.staves import advance_staves, stiffness_factor, update_outputs
 
 __all__ = ["DEFAULT_TOL_V_M_S", "StaveSubstepper"]
 
@@ -125,6 +125,9 @@ class StaveSubstepper:
         n = self.n_staves
         self.x, self.v, self.a = np.zeros(n), np.zeros(n), np.zeros(n)
         self.mu_seg = np.zeros(self.n_segments)
+        self.reaction = np.zeros(n)
+        self._h_last = 0.0
+        self._n_on = np.maximum(np.bincount(seg, minlength=n), 1)
         self.t = None
         self._fn = self._w = None
         self._stats = np.zeros(3, dtype=np.int64)
@@ -153,6 +156,17 @@ class StaveSubstepper:
         self.t, self._fn, self._w = t, fn, w
         update_outputs(fn, w, self._ptr, self._idx, self.x, self.v, self.a, self.mu_seg, self.m, self.c, self.k,
                        self._code, self._coef, self._inv, self._area, self.held, self.beta, self.p_ref)
+        # the staves' spring and damper forces on the bearing housing, k(p) x + c(p) v [N] (in place), at the
+        # end of the coming shaft step (first-order prediction over the last step length H: held at its
+        # start value, the force would lag the stave by one step, 0.17 rad at 1350 Hz and 2e-5 s)
+        H = self._h_last
+        if self.beta == 0.0:
+            np.multiply(self.k, self.x + H * self.v, out=self.reaction)
+            self.reaction += self.c * (self.v + H * self.a)
+        else:
+            p = np.bincount(self.segment_stave, weights=fn, minlength=self.n_staves) / (self._n_on * self._area)
+            r = np.array([stiffness_factor(pk, self.beta, self.p_ref) for pk in p])
+            self.reaction[:] = self.k * r * (self.x + H * self.v) + self.c * np.sqrt(r) * (self.v + H * self.a)
 
     def start(self, t, fn, w):
         """Set the shaft inputs at the start time; record the state if a sample falls there.
@@ -184,6 +198,8 @@ class StaveSubstepper:
         t1 = float(t1)
         fn1, w1 = np.asarray(fn1, dtype=float), np.asarray(w1, dtype=float)
         H = t1 - self.t
+        if H > 0.0:
+            self._h_last = H
         if H > 0.0 and not self.held:
             self._intervals += 1
             advance_staves(self.t, H, self._fn, fn1, self._w, w1, self._ptr, self._idx, self.x, self.v, self.a,
