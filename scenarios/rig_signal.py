@@ -1,0 +1,176 @@
+"""The signal the rig measured: horizontal bearing-housing acceleration at 87 rpm, both loads (issue 9, section 3).
+
+Run with ``rotorbearing run rig-signal [--quick] [--out DIR] [--speed RPM]``.
+
+For each load case the multibody model with the bearing housing (``housing.enabled``;
+load-independent friction otherwise, hypothesis H3 of the load-mechanisms study) runs at the
+speed, and again with the constant friction coefficient of its surface speed (the FIV
+reference: the same loads, no negative slope, so no friction vibration). The housing's
+horizontal acceleration ``housing_a_y`` goes through the sensor model
+(:mod:`rotorbearing.analysis.sensor`: accelerometer noise, anti-alias filter, 10 kHz
+sampling) and the detection rule (:mod:`rotorbearing.analysis.detection`); the paper's
+statements about Figs. 3 and 10 are judged by :mod:`rotorbearing.analysis.rig_spectrum`.
+
+Writes into ``--out`` (default ``results/rig_signal``): ``summary.json`` (per run: the
+detection, the spectral numbers; the statements S1-S3 with their verdicts), ``report.md``,
+``fig3_analog.png`` (spectrum of the measured zero-load record with the friction band, the
+reference's beside it: a detected and a not-detected case) and ``fig10_analog.png`` (zero
+load against 0.2 MPa, the lateral region below 800 Hz marked).
+
+``--quick``: the campaign's quick preset with a 0.1 s record (tests).
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+from rotorbearing.argparsing import ArgumentParser, check_out_dir
+
+ROOT = Path(__file__).resolve().parents[1]
+DEFAULT_OUT = ROOT / "results" / "rig_signal"
+LOADS = ("zero-load", "0.2mpa")
+
+
+def parse_args(argv):
+    p = ArgumentParser(prog="rotorbearing run rig-signal", description=__doc__.splitlines()[0])
+    p.add_argument("--quick", action="store_true", help="quick preset, 0.1 s record (tests)")
+    p.add_argument("--out", type=Path, default=None)
+    p.add_argument("--speed", type=float, default=87.0, help="shaft speed [rpm], 22-141 (default 87, Figs. 3, 10)")
+    return p.parse_args(argv)
+
+
+def _params(load, speed, quick):
+    from rotorbearing.campaign.load_comparison import campaign_params
+
+    over = {"housing": {"enabled": True}}
+    if quick:
+        over["operating"] = {"ramp_s": 0.02, "settle_s": 0.02, "record_s": 0.1}
+    return campaign_params(load, speed, "quick" if quick else "default", overrides=over)
+
+
+def run_case(params):
+    """Model run and constant-friction reference of ``params``; the measured housing records.
+
+    Returns dict: ``t``, ``model`` / ``reference`` -> (t_daq [s], measured a_y [m/s^2]), statuses.
+    """
+    import dataclasses
+
+    from rotorbearing.analysis.sensor import measure
+    from rotorbearing.fiv.case import REFERENCE_STEP_S, constant_law
+    from rotorbearing.multibody.build import resolve_friction_law
+    from rotorbearing.multibody.simulate import simulate_multibody
+    from rotorbearing.units import rpm_to_rad_s
+
+    law = resolve_friction_law(params.friction_law, params.friction_table)
+    v = float(rpm_to_rad_s(params.operating.speed_rpm)) * params.shaft.radius_m
+    res = simulate_multibody(params, law=law)
+    ref_params = dataclasses.replace(
+        params, solver=dataclasses.replace(params.solver, step_s=max(params.solver.step_s, REFERENCE_STEP_S)))
+    ref = simulate_multibody(ref_params, law=constant_law(law, v))
+    out = {"status": res.status, "reference_status": ref.status}
+    for key, r in (("model", res), ("reference", ref)):
+        if r.success:
+            out[key] = measure(r.t, r["housing_a_y"])
+            out[key + "_stave_amplitude_m"] = float(0.5 * (r["stave_x"].max(axis=0) - r["stave_x"].min(axis=0)).max())
+    return out
+
+
+def _figures(out, runs, settings):
+    import rotorbearing.plotting  # noqa: F401  (Agg)
+    import matplotlib.pyplot as plt
+
+    from rotorbearing.analysis.rig_spectrum import welch_psd
+    from rotorbearing.io import save_figure
+
+    def panel(ax, load, title):
+        for key, style, label in (("model", "-", "model (Table 1 friction)"),
+                                  ("reference", "--", "reference (constant friction)")):
+            if key in runs[load]:
+                f, p = welch_psd(*runs[load][key], settings.segment_s)
+                ax.semilogy(f, p, style, lw=1.0, label=label)
+        ax.axvspan(1100, 1600, color="tab:orange", alpha=0.15, label="friction band 1.1-1.6 kHz")
+        ax.axvspan(0, settings.lateral_hi_hz, color="tab:blue", alpha=0.07, label="lateral region < 800 Hz")
+        ax.set_xlim(0, 2000)
+        ax.set_xlabel("frequency [Hz]")
+        ax.set_ylabel("PSD of horizontal housing acceleration [(m/s$^2$)$^2$/Hz]")
+        ax.set_title(title)
+        ax.legend(fontsize=7)
+
+    fig, ax = plt.subplots(figsize=(7, 4))
+    panel(ax, "zero-load", "Fig. 3 analog: measured horizontal housing acceleration, zero load")
+    save_figure(fig, out / "fig3_analog.png")
+    plt.close(fig)
+    fig, axs = plt.subplots(1, 2, figsize=(12, 4), sharey=True)
+    panel(axs[0], "zero-load", "Fig. 10(a) analog: zero load")
+    panel(axs[1], "0.2mpa", "Fig. 10(b) analog: 0.2 MPa")
+    save_figure(fig, out / "fig10_analog.png")
+    plt.close(fig)
+
+
+def _report(speed, summary):
+    lines = [f"# The signal the rig measured: horizontal housing acceleration at {speed:g} rpm", "",
+             "Model: default multibody model with the bearing housing (300 kg on 5e8 N/m, zeta 0.05; "
+             "rotorbearing.multibody.housing), load-independent Table 1 friction. Sensor: accelerometer noise "
+             "1.5e-5 m/s^2/sqrt(Hz), 4th-order anti-alias filter at 4 kHz, 10 kHz sampling. Detection: band peak "
+             "of the Welch PSD in 1.1-1.6 kHz at least 10 dB over the median of its 400 Hz flanks. The reference "
+             "run has a constant friction coefficient (no negative slope): the not-detected case.", "",
+             "![Fig 3 analog](fig3_analog.png)", "", "![Fig 10 analog](fig10_analog.png)", "",
+             "| load | run | detected | prominence [dB] | band peak [Hz] | RMS < 800 Hz [m/s^2] | "
+             "centroid < 800 Hz [Hz] | stave amplitude [um] |", "|---|---|---|---|---|---|---|---|"]
+    for load, entry in summary["runs"].items():
+        for key in ("model", "reference"):
+            d = entry.get(key)
+            if d is None:
+                lines.append(f"| {load} | {key} | run failed | | | | | |")
+                continue
+            lines.append(f"| {load} | {key} | {'yes' if d['detected'] else 'no'} | {d['prominence_db']:.1f} | "
+                         f"{d['band_peak_hz']:.0f} | {d['lateral_rms_m_s2']:.3g} | {d['lateral_centroid_hz']:.0f} | "
+                         f"{1e6 * d['stave_amplitude_m']:.1f} |")
+    lines += ["", "## The paper's statements, judged on the model's measured records", "",
+              "| id | the paper says | measured | holds |", "|---|---|---|---|"]
+    for s in summary["statements"]:
+        lines.append(f"| {s['id']} | {s['paper']} | {s['measure']} | {'yes' if s['holds'] else 'no'} |")
+    lines += ["", "S1 and S2 are judged on each load's model run; S3 compares the two. The records last "
+              f"{summary['record_s']:g} s, so the spectral resolution cannot separate harmonics of the shaft "
+              "speed; the peaks below 800 Hz are the model's own lateral modes (shaft bending, the housing on its "
+              "mount at about 205 Hz) excited by the stick-slip. Computed in "
+              f"{summary['wall_time_s']:.0f} s.", ""]
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    from rotorbearing.analysis.rig_spectrum import SpectrumSettings, judge_statements
+    from rotorbearing.io import atomic_write_text, save_json, versions
+    args = parse_args(argv)
+    params_of = {load: _params(load, args.speed, args.quick) for load in LOADS}  # bad --speed: exit 2 here
+    out = check_out_dir(args.out or DEFAULT_OUT)
+    settings = SpectrumSettings()
+    t0 = time.perf_counter()
+    runs, per_run = {}, {}
+    for load in LOADS:
+        print(f"rig-signal: {load}, {args.speed:g} rpm (model and reference)", flush=True)
+        runs[load] = run_case(params_of[load])
+    record_s = params_of[LOADS[0]].operating.record_s
+    for load in LOADS:
+        per_run[load] = {"status": runs[load]["status"], "reference_status": runs[load]["reference_status"]}
+        for key in ("model", "reference"):
+            if key in runs[load]:
+                j = judge_statements({load: runs[load][key]}, settings=settings)["per_load"][load]
+                j["stave_amplitude_m"] = runs[load][key + "_stave_amplitude_m"]
+                per_run[load][key] = j
+    have = {load: runs[load]["model"] for load in LOADS if "model" in runs[load]}
+    statements = judge_statements(have, settings=settings)["statements"]
+    summary = {"speed_rpm": args.speed, "preset": "quick" if args.quick else "default", "record_s": record_s,
+               "runs": per_run, "statements": statements, "wall_time_s": time.perf_counter() - t0,
+               "versions": versions()}
+    _figures(out, runs, settings)
+    save_json(out / "summary.json", summary)
+    atomic_write_text(out / "report.md", _report(args.speed, summary))
+    print(f"rig-signal: wrote {out} in {summary['wall_time_s']:.0f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
