@@ -13,6 +13,7 @@ statements about Figs. 3 and 10 are judged by :mod:`rotorbearing.analysis.rig_sp
 
 Writes into ``--out`` (default ``results/rig_signal``): ``summary.json`` (per run: the
 detection, the spectral numbers; the statements S1-S3 with their verdicts), ``report.md``,
+a housing sensitivity table (mass, mount stiffness and damping varied, not in ``--quick``),
 ``fig3_analog.png`` (spectrum of the measured zero-load record with the friction band, the
 reference's beside it: a detected and a not-detected case) and ``fig10_analog.png`` (zero
 load against 0.2 MPa, the lateral region below 800 Hz marked).
@@ -41,17 +42,28 @@ def parse_args(argv):
     return p.parse_args(argv)
 
 
-def _params(load, speed, quick):
+#: Housing sensitivity (not in --quick): name -> housing overrides on top of the defaults.
+SENSITIVITY = {
+    "mass x 0.5": {"mass_kg": 150.0},
+    "mass x 2": {"mass_kg": 600.0},
+    "stiffness x 0.2": {"stiffness_y_n_m": 1e8, "stiffness_z_n_m": 1e8},
+    "stiffness x 5": {"stiffness_y_n_m": 2.5e9, "stiffness_z_n_m": 2.5e9},
+    "damping ratio 0.01": {"damping_ratio": 0.01},
+    "damping ratio 0.2": {"damping_ratio": 0.2},
+}
+
+
+def _params(load, speed, quick, housing=None):
     from rotorbearing.campaign.load_comparison import campaign_params
 
-    over = {"housing": {"enabled": True}}
+    over = {"housing": {"enabled": True, **(housing or {})}}
     if quick:
         over["operating"] = {"ramp_s": 0.02, "settle_s": 0.02, "record_s": 0.1}
     return campaign_params(load, speed, "quick" if quick else "default", overrides=over)
 
 
-def run_case(params):
-    """Model run and constant-friction reference of ``params``; the measured housing records.
+def run_case(params, reference=True):
+    """Model run and (if ``reference``) constant-friction reference of ``params``; the measured housing records.
 
     Returns dict: ``t``, ``model`` / ``reference`` -> (t_daq [s], measured a_y [m/s^2]), statuses.
     """
@@ -63,14 +75,23 @@ def run_case(params):
     from rotorbearing.multibody.simulate import simulate_multibody
     from rotorbearing.units import rpm_to_rad_s
 
+    from rotorbearing.sweep.console import capture_console, warning_lines
+
     law = resolve_friction_law(params.friction_law, params.friction_table)
     v = float(rpm_to_rad_s(params.operating.speed_rpm)) * params.shaft.radius_m
-    res = simulate_multibody(params, law=law)
-    ref_params = dataclasses.replace(
-        params, solver=dataclasses.replace(params.solver, step_s=max(params.solver.step_s, REFERENCE_STEP_S)))
-    ref = simulate_multibody(ref_params, law=constant_law(law, v))
-    out = {"status": res.status, "reference_status": ref.status}
-    for key, r in (("model", res), ("reference", ref)):
+    with capture_console() as console:  # Exudyn's C++ output goes to the study's console.log
+        res = simulate_multibody(params, law=law)
+        pairs = [("model", res)]
+        out = {"status": res.status, "reference_status": None}
+        if reference:
+            ref_params = dataclasses.replace(
+                params, solver=dataclasses.replace(params.solver, step_s=max(params.solver.step_s, REFERENCE_STEP_S)))
+            ref = simulate_multibody(ref_params, law=constant_law(law, v))
+            out["reference_status"] = ref.status
+            pairs.append(("reference", ref))
+    out["console"] = console.text or ""
+    out["warnings"] = warning_lines(console.text)
+    for key, r in pairs:
         if r.success:
             out[key] = measure(r.t, r["housing_a_y"])
             out[key + "_stave_amplitude_m"] = float(0.5 * (r["stave_x"].max(axis=0) - r["stave_x"].min(axis=0)).max())
@@ -132,6 +153,15 @@ def _report(speed, summary):
               "| id | the paper says | measured | holds |", "|---|---|---|---|"]
     for s in summary["statements"]:
         lines.append(f"| {s['id']} | {s['paper']} | {s['measure']} | {'yes' if s['holds'] else 'no'} |")
+    if summary.get("sensitivity"):
+        lines += ["", "## Sensitivity to the housing parameters (model runs; the paper gives none)", "",
+                  "| housing | zero load: detected, prominence [dB] | 0.2 MPa: detected, prominence [dB] | "
+                  "RMS < 800 Hz, 0.2 MPa / zero load | S3 holds |", "|---|---|---|---|---|"]
+        for name, row in summary["sensitivity"].items():
+            z, l = row["zero-load"], row["0.2mpa"]
+            lines.append(f"| {name} | {'yes' if z['detected'] else 'no'}, {z['prominence_db']:.1f} | "
+                         f"{'yes' if l['detected'] else 'no'}, {l['prominence_db']:.1f} | "
+                         f"{l['lateral_rms_m_s2'] / z['lateral_rms_m_s2']:.2f} | {'yes' if row['S3'] else 'no'} |")
     lines += ["", "S1 and S2 are judged on each load's model run; S3 compares the two. The records last "
               f"{summary['record_s']:g} s, so the spectral resolution cannot separate harmonics of the shaft "
               "speed; the peaks below 800 Hz are the model's own lateral modes (shaft bending, the housing on its "
@@ -162,9 +192,26 @@ def main(argv=None) -> int:
                 per_run[load][key] = j
     have = {load: runs[load]["model"] for load in LOADS if "model" in runs[load]}
     statements = judge_statements(have, settings=settings)["statements"]
-    summary = {"speed_rpm": args.speed, "preset": "quick" if args.quick else "default", "record_s": record_s,
+    sensitivity = {}
+    if not args.quick:
+        for name, over in {"default": {}, **SENSITIVITY}.items():
+            print(f"rig-signal: housing sensitivity, {name}", flush=True)
+            rec = {load: (runs[load].get("model") if not over else run_case(
+                _params(load, args.speed, False, over), reference=False).get("model")) for load in LOADS}
+            if all(r is not None for r in rec.values()):
+                j = judge_statements(rec, settings=settings)
+                sensitivity[name] = {**j["per_load"], "S3": [s for s in j["statements"] if s["id"] == "S3"][0]["holds"],
+                                     "housing": over}
+    summary = {"speed_rpm": args.speed, "sensitivity": sensitivity, "preset": "quick" if args.quick else "default", "record_s": record_s,
                "runs": per_run, "statements": statements, "wall_time_s": time.perf_counter() - t0,
                "versions": versions()}
+    from rotorbearing.sweep.console import warning_summary
+
+    logs = {f"{load}": runs[load]["console"] for load in LOADS}
+    atomic_write_text(out / "console.log", "\n".join(f"--- {k}\n{v}" for k, v in logs.items()))
+    line = warning_summary({load: runs[load]["warnings"] for load in LOADS})
+    if line:
+        print(f"rig-signal: {line}; full console output in {out / 'console.log'}")
     _figures(out, runs, settings)
     save_json(out / "summary.json", summary)
     atomic_write_text(out / "report.md", _report(args.speed, summary))
