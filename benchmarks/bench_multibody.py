@@ -11,7 +11,8 @@ included) of
 - ``model``: the default model (contact, friction, partitioned staves);
 - ``monolithic``: the staves inside Exudyn's Newton iteration (``solver.stave_coupling``);
 - ``lower_bound``: the same shaft with Exudyn's built-in linear springs at the segment
-  centres instead of contact, friction and staves (``stern_bearing.model = "linear"``),
+  centres instead of contact, friction and staves (``stern_bearing.model = "linear"``);
+- ``housing``: the default model with the bearing housing (``housing.enabled``, at 2e-5 s),
 
 each through :func:`rotorbearing.multibody.simulate.simulate_multibody`, at the default
 shaft step, at 2e-5 s and at ``--extra-steps`` (the monolithic model only at 2e-5 s, where
@@ -45,6 +46,8 @@ def _params(load_case, variant, step_s, t_end):
         over["solver"]["stave_coupling"] = "monolithic"
     if variant == "lower_bound":
         over["stern_bearing"] = {"model": "linear"}
+    if variant == "housing":
+        over["housing"] = {"enabled": True}
     return campaign_params(load_case, 87.0, "default", over)
 
 
@@ -78,7 +81,7 @@ def main(argv=None) -> int:
     default_step = MultibodySolverSettings().step_s
     steps = sorted({default_step, REFERENCE_STEP_S, *args.extra_steps}, reverse=True)
     configs = [(lc, v, s) for lc in CASES for s in steps for v in ("model", "lower_bound")]
-    configs += [(lc, "monolithic", REFERENCE_STEP_S) for lc in CASES]
+    configs += [(lc, v, REFERENCE_STEP_S) for lc in CASES for v in ("monolithic", "housing")]
     best = {}
     for _ in range(args.repeat):
         for lc, v, s in configs:
@@ -94,7 +97,10 @@ def main(argv=None) -> int:
             m, lb = best[(lc, "model", s)], best[(lc, "lower_bound", s)]
             rows[f"{s:g}"] = {"model": m, "lower_bound": lb, "ratio": m["s_per_s"] / lb["s_per_s"]}
         mono = best[(lc, "monolithic", REFERENCE_STEP_S)]
+        m2 = best[(lc, "model", REFERENCE_STEP_S)]
         rows[f"{REFERENCE_STEP_S:g}"]["monolithic"] = mono
+        hous = best[(lc, "housing", REFERENCE_STEP_S)]
+        rows[f"{REFERENCE_STEP_S:g}"]["housing"] = {**hous, "ratio_to_model": hous["s_per_s"] / m2["s_per_s"]}
         out["cases"][lc] = rows
     save_json(args.out, to_jsonable(out))
     if args.json:
@@ -106,6 +112,8 @@ def main(argv=None) -> int:
                 print(f"{lc:<10} {s:>8} {r['model']['s_per_s']:>9.2f} {r['lower_bound']['s_per_s']:>11.2f} "
                       f"{r['ratio']:>6.2f} {r['model']['newton_per_step']:>11.2f}")
             print(f"{lc:<10} {'2e-05':>8} monolithic {rows['2e-05']['monolithic']['s_per_s']:.2f} s/s")
+            h = rows["2e-05"]["housing"]
+            print(f"{lc:<10} {'2e-05':>8} housing {h['s_per_s']:.2f} s/s ({h['ratio_to_model']:.2f}x the model)")
     return 0
 
 
