@@ -29,7 +29,11 @@ SPEEDS_RPM = (22.0, 27.0, 33.0, 43.0, 54.0, 87.0, 141.0)
 #: Load cases: name -> specific bearing pressure [Pa] (models/load_cases/).
 LOAD_CASES = {"zero-load": 0.0, "0.2mpa": 0.2e6}
 
-#: Presets: parameter overrides (nested tables of MultibodyParams) and replay settings.
+#: Presets: parameter overrides (nested tables of MultibodyParams), replay settings and, where the
+#: record is shorter than the default detection rule needs, detection settings
+#: (:class:`rotorbearing.analysis.detection.DetectionSettings` fields). The quick preset's 0.05 s
+#: record holds one 0.05 s Welch segment, not the two the rule needs; 0.025 s segments (40 Hz
+#: resolution, three half-overlapping averages) still resolve the 1.1-1.6 kHz band and its 400 Hz flanks.
 PRESETS = {
     "quick": {
         "params": {
@@ -39,6 +43,7 @@ PRESETS = {
         },
         "replay_rtol": REPLAY_RTOL,
         "replay_lyapunov": False,
+        "detection": {"segment_s": 0.025},
     },
     "default": {
         "params": {
@@ -114,10 +119,12 @@ def load_comparison_case(record, case_dir):
         :meth:`FIVCaseSummary.to_dict <rotorbearing.fiv.summary.FIVCaseSummary.to_dict>` of the
         case, with its preset (what the sweep engine saves as the case file).
     """
+    from rotorbearing.analysis.detection import DetectionSettings
     from rotorbearing.fiv.case import fiv_case
 
     preset = record.get("preset", "default")
     params = campaign_params(record["load_case"], record["speed_rpm"], preset, record.get("overrides"))
     summary = fiv_case(params, case_dir, replay=True, replay_rtol=PRESETS[preset]["replay_rtol"],
-                       replay_lyapunov=PRESETS[preset]["replay_lyapunov"])
+                       replay_lyapunov=PRESETS[preset]["replay_lyapunov"],
+                       detection_settings=DetectionSettings(**PRESETS[preset].get("detection", {})))
     return dataclasses.replace(summary, load_case=record["load_case"], preset=preset).to_dict()

@@ -15,8 +15,16 @@ and multibody sweeps (``rotorbearing sweep``), so that both judge FIV by the sam
    at mid-bearing);
 3. replays the reduced model with the same stave and friction law
    (:func:`rotorbearing.fiv.replay.replay_reduced`);
-4. saves the few signals the figures need into ``case_dir/signals.npz`` and returns a
+4. builds the *measured* signal -- the housing's horizontal acceleration ``housing_a_y``
+   when ``params.housing.enabled``, else the analysed stave's acceleration -- passes it
+   through the rig's accelerometer and acquisition (:func:`rotorbearing.analysis.sensor.measure`)
+   and applies the detection rule (:func:`rotorbearing.analysis.detection.detect`), for the
+   run and for its reference (see :func:`measured_detection`);
+5. saves the few signals the figures need into ``case_dir/signals.npz`` and returns a
    :class:`~rotorbearing.fiv.summary.FIVCaseSummary`.
+
+``fiv_present`` is the stave-level verdict (band peak of the stave against the reference);
+``detected`` is what the experimenter would see in the measured record.
 """
 
 from __future__ import annotations
@@ -26,13 +34,17 @@ import math
 
 import numpy as np
 
+from rotorbearing._validation import ParameterError
+from rotorbearing.analysis.detection import DetectionSettings, detect
 from rotorbearing.analysis.fiv import FIVSettings, band_metrics, fiv_present, normal_force_metrics
+from rotorbearing.analysis.sensor import measure
 from rotorbearing.fiv.replay import amplitude, dominant_hz, replay_reduced, stave_regime
 from rotorbearing.fiv.summary import FIVCaseSummary, NormalForceStats
 from rotorbearing.io import save_npz
 from rotorbearing.units import rpm_to_rad_s
 
-__all__ = ["REFERENCE_STEP_S", "fiv_case", "constant_law"]
+__all__ = ["REFERENCE_STEP_S", "fiv_case", "constant_law", "measured_signal", "measured_detection",
+           "MeasuredDetection"]
 
 
 def _mu_and_slope(law, v_m_s, p_pa):
@@ -75,8 +87,88 @@ def _most_loaded(result):
     return int(np.argmax(np.mean(result["normal_force"], axis=0)))
 
 
+@dataclasses.dataclass(frozen=True)
+class MeasuredDetection:
+    """A signal as the rig records it, and the detection rule applied to it.
+
+    Attributes
+    ----------
+    t_s, acceleration_m_s2 : ndarray or None
+        The acquisition's samples [s] and the recorded acceleration [m/s^2] (None when the
+        record could not be measured).
+    detection : Detection or None
+        :func:`rotorbearing.analysis.detection.detect` of the record.
+    band_peak_m_s2 : float or None
+        Friction-band peak of the record's amplitude spectrum [m/s^2]
+        (:func:`rotorbearing.analysis.fiv.band_metrics`), the Fig 11 quantity of a measured signal.
+    message : str
+        Why the detection was not evaluated ("" when it was).
+    """
+
+    t_s: np.ndarray | None = None
+    acceleration_m_s2: np.ndarray | None = None
+    detection: object | None = None
+    band_peak_m_s2: float | None = None
+    message: str = ""
+
+
+def measured_detection(t_s, acceleration_m_s2, *, sensor_settings=None, detection_settings=None,
+                       fiv_settings=None) -> MeasuredDetection:
+    """Measure ``acceleration_m_s2`` (sensor noise, anti-alias filter, sampling) and apply the detection rule.
+
+    Parameters
+    ----------
+    t_s : array_like
+        Uniform sample times of the simulated signal [s].
+    acceleration_m_s2 : array_like
+        Simulated acceleration [m/s^2].
+    sensor_settings : SensorSettings or None
+    detection_settings : DetectionSettings or None
+    fiv_settings : FIVSettings or None
+        The friction band of the record's band peak.
+
+    Returns
+    -------
+    MeasuredDetection
+        With ``detection`` None and the reason in ``message`` when the record cannot be
+        measured or judged (too short for two Welch segments, a simulation rate that is not a
+        multiple of the acquisition rate): the case is still a valid FIV case.
+
+    Examples
+    --------
+    >>> t = np.arange(4000) / 20000.0
+    >>> m = measured_detection(t, 100.0 * np.sin(2 * np.pi * 1350.0 * t))
+    >>> bool(m.detection.detected), round(m.detection.peak_hz)
+    (True, 1340)
+    """
+    try:
+        t_daq, a_daq = measure(t_s, acceleration_m_s2, sensor_settings)
+        det = detect(t_daq, a_daq, detection_settings)
+        bp = band_metrics(t_daq, a_daq, fiv_settings)["band_peak"]
+    except ParameterError as exc:
+        return MeasuredDetection(message=f"detection not evaluated: {exc}")
+    return MeasuredDetection(t_s=t_daq, acceleration_m_s2=a_daq, detection=det, band_peak_m_s2=float(bp))
+
+
+def measured_signal(params, result, stave_column):
+    """The signal the rig's accelerometer sees: (name, acceleration [m/s^2], note).
+
+    ``"housing_a_y"`` (the housing's horizontal acceleration) when ``params.housing.enabled``
+    and the run recorded it, else ``"stave_a"`` of ``stave_column`` (the analysed stave).
+    ``note`` says when the housing was enabled but the run has no ``housing_a_y`` (a model
+    without the housing component), so that the stave was judged instead.
+    """
+    stave = result["stave_a"][:, stave_column] if result["stave_a"].shape[1] > 1 else result["stave_a"][:, 0]
+    housing = getattr(params, "housing", None)
+    if housing is not None and housing.enabled:
+        if "housing_a_y" in result.signals:
+            return "housing_a_y", np.asarray(result["housing_a_y"], dtype=float).reshape(-1), ""
+        return "stave_a", stave, "housing.enabled but the run recorded no housing_a_y: the stave acceleration is judged"
+    return "stave_a", stave, ""
+
+
 def fiv_case(params, case_dir, *, replay=True, replay_rtol=None, replay_lyapunov=False,
-             settings=None) -> FIVCaseSummary:
+             settings=None, sensor_settings=None, detection_settings=None) -> FIVCaseSummary:
     """Multibody run + constant-friction reference + FIV metrics (+ reduced replays) of one parameter set.
 
     Parameters
@@ -93,11 +185,18 @@ def fiv_case(params, case_dir, *, replay=True, replay_rtol=None, replay_lyapunov
         Benettin exponents of the sine-fit and constant-force replays (see
         :func:`~rotorbearing.fiv.replay.replay_reduced`).
     settings : FIVSettings or None
+    sensor_settings : SensorSettings or None
+        Accelerometer and acquisition of the measured signal (default
+        :class:`~rotorbearing.analysis.sensor.SensorSettings`).
+    detection_settings : DetectionSettings or None
+        The detection rule (default :class:`~rotorbearing.analysis.detection.DetectionSettings`).
 
     Returns
     -------
     FIVCaseSummary
         ``fiv_present`` is None when a run did not succeed (and the metrics are then None).
+        ``detected`` and the other detection fields are None when a run did not succeed or
+        the record could not be judged (``detection_rule`` says why).
     """
     from rotorbearing.multibody.build import resolve_friction_law
     from rotorbearing.multibody.simulate import simulate_multibody
@@ -137,6 +236,11 @@ def fiv_case(params, case_dir, *, replay=True, replay_rtol=None, replay_lyapunov
     bm_ref = band_metrics(ref.t, sig_ref, fiv_settings)
     present, rule = fiv_present(bm["band_peak"], bm_ref["band_peak"], fiv_settings)
     stave_col = j if res["stave_x"].shape[1] > 1 else 0
+    det_name, det_sig, det_note = measured_signal(params, res, j)
+    det_ref_name, det_ref_sig, _ = measured_signal(params, ref, j)
+    kw = dict(sensor_settings=sensor_settings, detection_settings=detection_settings, fiv_settings=fiv_settings)
+    meas = measured_detection(t, det_sig, **kw)
+    meas_ref = measured_detection(ref.t, det_ref_sig, **kw)
     x_st = res["stave_x"][:, stave_col]
     n_seg = res["normal_force"][:, j]
     nf_total = NormalForceStats.from_metrics(normal_force_metrics(t, res["normal_force_total"]))
@@ -159,6 +263,7 @@ def fiv_case(params, case_dir, *, replay=True, replay_rtol=None, replay_lyapunov
         normal_force_total=res["normal_force_total"],
         journal_y_mid=orbit_y,
         journal_z_mid=orbit_z,
+        **_measured_arrays(meas, meas_ref),
     )
     return FIVCaseSummary(
         **head,
@@ -186,4 +291,37 @@ def fiv_case(params, case_dir, *, replay=True, replay_rtol=None, replay_lyapunov
         friction_torque_mean_n_m=float(np.mean(res["friction_torque"])),
         drive_torque_mean_n_m=float(np.mean(res["drive_torque"])),
         reduced=reduced,
+        **_detection_fields(det_name, det_note, meas, meas_ref,
+                            (detection_settings or DetectionSettings()).margin_db),
+    )
+
+
+def _measured_arrays(meas, meas_ref):
+    """signals.npz entries of the measured records (none when a record was not measured)."""
+    out = {}
+    for prefix, m in (("", meas), ("reference_", meas_ref)):
+        if m.t_s is not None:
+            out[f"{prefix}measured_t"] = m.t_s
+            out[f"{prefix}measured_acceleration"] = m.acceleration_m_s2
+    return out
+
+
+def _detection_fields(name, note, meas, meas_ref, margin_db):
+    """The detection fields of :class:`FIVCaseSummary` from the run's and the reference's records."""
+    det, det_ref = meas.detection, meas_ref.detection
+    if det is None:
+        return dict(detection_signal=name, detection_rule=meas.message)
+    rule = (f"{name} measured: band prominence {det.prominence_db:.3g} dB at {det.peak_hz:.4g} Hz "
+            f"({'>=' if det.detected else '<'} {margin_db:g} dB: {'detected' if det.detected else 'not detected'}; "
+            "reference "
+            + (f"{det_ref.prominence_db:.3g} dB)" if det_ref is not None else "not judged)"))
+    return dict(
+        detection_signal=name,
+        detected=bool(det.detected),
+        detection_prominence_db=float(det.prominence_db),
+        detection_peak_hz=float(det.peak_hz),
+        measured_band_peak_m_s2=meas.band_peak_m_s2,
+        reference_detected=None if det_ref is None else bool(det_ref.detected),
+        reference_detection_prominence_db=None if det_ref is None else float(det_ref.prominence_db),
+        detection_rule=rule + (f"; {note}" if note else ""),
     )

@@ -36,6 +36,9 @@ SUMMARY_COLUMNS = (
     "reduced_recorded_fiv", "reduced_sine_fiv", "reduced_constant_fiv", "reduced_recorded_regime",
     "reduced_sine_regime", "reduced_constant_regime", "benettin_sine_per_cycle", "benettin_constant_per_cycle",
     "seconds_per_simulated_second",
+    # the detection rule on the measured signal (trailing, so that older tables keep their columns)
+    "detection_signal", "detected", "detection_prominence_db", "detection_peak_hz", "measured_band_peak_m_s2",
+    "reference_detection_prominence_db",
 )
 
 #: The three normal-force drives of the replays (:func:`rotorbearing.fiv.replay.replay_reduced`).
@@ -330,6 +333,23 @@ class FIVCaseSummary(_Record):
         [N m].
     reduced : ReducedReplays or None
         The replays (when run).
+    detection_signal : str or None
+        The measured signal: ``"housing_a_y"`` (housing horizontal acceleration, with
+        ``housing.enabled``) or ``"stave_a"`` (the analysed stave's acceleration).
+    detected : bool or None
+        The detection rule (:func:`rotorbearing.analysis.detection.detect`) on that signal as
+        measured (:func:`rotorbearing.analysis.sensor.measure`); None when not evaluated.
+    detection_prominence_db : float or None
+        Prominence of the friction band over its flanks in the measured record [dB].
+    detection_peak_hz : float or None
+        Frequency of the band's largest spectral density [Hz].
+    measured_band_peak_m_s2 : float or None
+        Friction-band peak of the measured record's amplitude spectrum [m/s^2].
+    reference_detected : bool or None
+    reference_detection_prominence_db : float or None
+        The same rule on the constant-friction reference's measured record [-], [dB].
+    detection_rule : str or None
+        The detection with its numbers, or why it was not evaluated.
     """
 
     load_case: str = ""
@@ -370,6 +390,14 @@ class FIVCaseSummary(_Record):
     friction_torque_mean_n_m: float | None = None
     drive_torque_mean_n_m: float | None = None
     reduced: ReducedReplays | None = None
+    detection_signal: str | None = None
+    detected: bool | None = None
+    detection_prominence_db: float | None = None
+    detection_peak_hz: float | None = None
+    measured_band_peak_m_s2: float | None = None
+    reference_detected: bool | None = None
+    reference_detection_prominence_db: float | None = None
+    detection_rule: str | None = None
 
     _KEYS = {"band_peak_m_s2": "band_peak", "band_rms_m_s2": "band_rms", "lateral_rms_m_s2": "lateral_rms",
              "reference_band_peak_m_s2": "reference_band_peak"}
@@ -383,7 +411,8 @@ class FIVCaseSummary(_Record):
         "reference_band_peak_m_s2", "fiv_rule", "stave_amplitude_m", "stave_dominant_hz", "regime",
         "normal_force_total", "normal_force_segment", "normal_force_min_segment_n", "orbit_amplitude_y_m",
         "orbit_amplitude_z_m", "orbit_mean_eccentricity_m", "friction_torque_mean_n_m", "drive_torque_mean_n_m",
-        "reduced"))
+        "reduced", "detection_signal", "detected", "detection_prominence_db", "detection_peak_hz",
+        "measured_band_peak_m_s2", "reference_detected", "reference_detection_prominence_db", "detection_rule"))
 
     @property
     def completed(self) -> bool:
@@ -434,4 +463,10 @@ class FIVCaseSummary(_Record):
             "benettin_sine_per_cycle": sin.benettin_per_cycle,
             "benettin_constant_per_cycle": con.benettin_per_cycle,
             "seconds_per_simulated_second": self.seconds_per_simulated_second,
+            "detection_signal": self.detection_signal,
+            "detected": self.detected,
+            "detection_prominence_db": self.detection_prominence_db,
+            "detection_peak_hz": self.detection_peak_hz,
+            "measured_band_peak_m_s2": self.measured_band_peak_m_s2,
+            "reference_detection_prominence_db": self.reference_detection_prominence_db,
         }
