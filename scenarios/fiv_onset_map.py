@@ -1,7 +1,9 @@
 """Where FIV appears in the multibody model, over speed and stave damping, against linear stability.
 
-Run with ``rotorbearing run fiv-onset-map [--quick] [--out DIR] [--spec TOML] [--workers N]
-[--executor processes|serial|dask] [--scheduler ADDR]``. The cases go through the sweep
+Run with ``rotorbearing run fiv-onset-map [--quick] [--out DIR] [--spec TOML] [--load-case NAME]
+[--workers N] [--executor processes|serial|dask] [--scheduler ADDR]``. ``--load-case`` replaces the
+spec's load-case file (models/load_cases/NAME.toml; default: the spec's, 0.2 MPa) and appends
+``_NAME`` to the study name. The cases go through the sweep
 engine (``rotorbearing sweep``), each judged by the same FIV rule as the load comparison;
 the figure overlays the linear-stability boundary of steady sliding,
 ``c + N dmu/dv = 0``, i.e. the critical damping ratio
@@ -34,6 +36,8 @@ QUICK_BASE = {"operating.ramp_s": 0.015, "operating.settle_s": 0.015, "operating
 def parse_args(argv):
     p = ArgumentParser(prog="rotorbearing run fiv-onset-map", description=__doc__.splitlines()[0])
     p.add_argument("--spec", type=Path, default=DEFAULT_SPEC)
+    p.add_argument("--load-case", default=None,
+                   help="load case (models/load_cases/NAME.toml) instead of the spec's: zero-load or 0.2mpa")
     p.add_argument("--quick", action="store_true", help="2 x 2 grid with short windows (tests)")
     p.add_argument("--out", type=Path, default=None)
     p.add_argument("--workers", type=int, default=None)
@@ -54,6 +58,27 @@ def critical_damping_ratio(segment_force_n, speed_rpm, law, params):
     return -segment_force_n * float(law.dmu_dv(v)) / (2.0 * math.sqrt(k * m))
 
 
+LOAD_CASE_DIR = ROOT / "models" / "load_cases"
+
+
+def with_load_case(data, load_case):
+    """The spec table ``data`` with its load-case base file replaced by ``models/load_cases/<load_case>.toml``
+    and ``_<load_case>`` appended to its name (pure).
+
+    Raises
+    ------
+    ParameterError
+        ``load_case`` is not one of the files in models/load_cases/.
+    """
+    from rotorbearing._validation import check_choice
+
+    names = sorted(f.stem for f in LOAD_CASE_DIR.glob("*.toml"))
+    check_choice("--load-case", load_case, tuple(names))
+    files = [f for f in data.get("base_files", []) if Path(f).parent.name != "load_cases"]
+    return {**data, "base_files": files + [str(LOAD_CASE_DIR / f"{load_case}.toml")],
+            "name": f"{data.get('name', 'fiv_onset')}_{load_case}"}
+
+
 def main(argv=None) -> int:
     from rotorbearing.multibody.build import resolve_friction_law
     from rotorbearing.multibody.params import load_multibody_params, multibody_params_from_dict
@@ -62,6 +87,8 @@ def main(argv=None) -> int:
     args = parse_args(argv)
     workers = check_count("--workers", args.workers)
     data = read_toml(args.spec)
+    if args.load_case is not None:
+        data = with_load_case(data, args.load_case)
     if args.quick:
         data = {**data, "name": data.get("name", "fiv_onset") + "_quick", "grid": QUICK_GRID,
                 "base": {**data.get("base", {}), **QUICK_BASE}}

@@ -19,6 +19,7 @@ STUDIES = {
     "regime-map": "regime_map.py",
     "fiv-onset-map": "fiv_onset_map.py",
     "load-modulation-map": "load_modulation_map.py",
+    "load-mechanisms": "load_mechanisms.py",
 }
 
 SCENARIO_DIR = Path(__file__).resolve().parents[2] / "scenarios"
@@ -43,7 +44,8 @@ def load_scenario(name: str):
 def add_parser(sub):
     p = sub.add_parser(
         "run",
-        help="run a named study (paper-reduced, load-comparison, regime-map, fiv-onset-map, load-modulation-map)",
+        help="run a named study (paper-reduced, load-comparison, regime-map, fiv-onset-map, load-modulation-map, "
+             "load-mechanisms)",
         description="Run a named study; options after the name go to the study (try NAME --help).",
     )
     p.add_argument("study", help=f"one of {', '.join(STUDIES)}")

@@ -1,0 +1,269 @@
+"""Which mechanism could make the 0.2 MPa load compress the FIV speed range? The hypotheses (issue 9, section 6).
+
+The paper (conclusion on the load) reports that under 0.2 MPa friction-induced vibration is no
+longer detected at <= 43 rpm while it still is at zero load. The default multibody model does
+not reproduce this (results/load_comparison/report.md): with a load-independent mu(v) the
+stave's linearised damping is ``c + N dmu/dv``, so a larger normal force N only deepens the
+negative damping and widens the unstable range. Each hypothesis below is a named, documented
+set of parameter overrides on top of the default model (nested tables of
+:class:`~rotorbearing.multibody.params.MultibodyParams`, as
+:func:`~rotorbearing.campaign.load_comparison.campaign_params` takes them), evaluated
+identically: the load comparison's 14 cases (both loads x 7 speeds) through
+:func:`rotorbearing.fiv.case.fiv_case`.
+
+Two verdicts per case: ``fiv_present`` (stave level: the band peak of the stave's acceleration
+against the constant-friction reference) and ``detected`` (the detection rule on the measured
+signal: the housing's acceleration with ``housing.enabled``, else the stave's). A hypothesis
+that includes the housing (H3) is judged by what the sensor sees, the others at stave level
+(:attr:`Hypothesis.judged_by`), and :func:`compresses_range` compares the two loads' judged sets.
+
+Everything here is pure (no I/O); the study is ``scenarios/load_mechanisms.py``.
+"""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass, field
+
+from rotorbearing._validation import ParameterError
+
+__all__ = [
+    "Hypothesis",
+    "HYPOTHESES",
+    "QUICK_HYPOTHESES",
+    "HERTZ_MINDLIN_BETA",
+    "ROUGH_CONTACT_BETA",
+    "check_hypotheses",
+    "compresses_range",
+    "loses_low_speeds",
+    "mechanism_records",
+    "speed_sets",
+    "judged_speeds",
+    "PAPER_LOW_SPEED_LIMIT_RPM",
+]
+
+#: beta of H2. The stave-journal contact is a nominally conformal contact of a rough polymer
+#: surface under a small nominal pressure (0.05-0.2 MPa), not a single smooth sphere: for that
+#: geometry the sources collected in StaveParams.stiffness_pressure_exponent give a tangential
+#: stiffness proportional to the load -- Greenwood-Williamson asperities with Mindlin contacts
+#: (exponentially distributed heights), Persson's theory for randomly rough elastomers at small
+#: loads, and the simulations and ultrasonic measurements quoted there -- so beta = 1 is the
+#: value they support best. It is also the upper end of the allowed range, i.e. the strongest
+#: load-stiffening the literature admits, which is what a test of the mechanism needs.
+ROUGH_CONTACT_BETA = 1.0
+
+#: The lower bracket: one Hertz-Mindlin sphere, k_t ~ N^(1/3) (Mindlin 1949), hypothesis H2-mindlin.
+HERTZ_MINDLIN_BETA = 1.0 / 3.0
+
+#: The paper's statement: at 0.2 MPa FIV is not detected at and below this speed [rpm].
+PAPER_LOW_SPEED_LIMIT_RPM = 43.0
+
+
+@dataclass(frozen=True)
+class Hypothesis:
+    """A candidate mechanism: parameter overrides on top of the default model.
+
+    Attributes
+    ----------
+    name : str
+        Short name (``"H0"``, ``"H1"``, ...), also the prefix of its case ids.
+    title : str
+        One line.
+    description : str
+        What it changes and why it could compress the range.
+    overrides : dict
+        Nested parameter tables (``{"stave": {"stiffness_pressure_exponent": 1.0}}``); ``{}`` is
+        the default model.
+    """
+
+    name: str
+    title: str
+    description: str
+    overrides: dict = field(default_factory=dict)
+
+    @property
+    def uses_housing(self) -> bool:
+        """True when the housing (and so the housing-mounted sensor) is part of the model."""
+        return bool(self.overrides.get("housing", {}).get("enabled", False))
+
+    @property
+    def judged_by(self) -> str:
+        """``"detected_speeds_rpm"`` (measured signal) with the housing, else ``"fiv_speeds_rpm"`` (stave level)."""
+        return "detected_speeds_rpm" if self.uses_housing else "fiv_speeds_rpm"
+
+    def overrides_copy(self) -> dict:
+        """A deep copy of the overrides (records must not share mutable tables)."""
+        return copy.deepcopy(self.overrides)
+
+
+def _merge(*tables):
+    out = {}
+    for t in tables:
+        for k, v in t.items():
+            if isinstance(v, dict):
+                out.setdefault(k, {}).update(v)
+            else:
+                out[k] = v
+    return out
+
+
+_H1 = {"friction_law": "best_hersey"}
+_H2 = {"stave": {"stiffness_pressure_exponent": ROUGH_CONTACT_BETA}}
+_H3 = {"housing": {"enabled": True}}
+_H4 = {"drive": {"model": "train"}}
+
+_LIST = (
+    Hypothesis("H0", "load-independent friction (the default model)",
+               "mu(v) from Table 1, the same at every contact pressure; staves of constant stiffness, no "
+               "housing, imposed spin. The reference every other hypothesis is compared with.", {}),
+    Hypothesis("H1", "Hersey-scaled friction",
+               "friction_law = best_hersey: Table 1 taken at 0.2 MPa and scaled by the Hersey number "
+               "eta v / p, mu(v, p) = mu_0.2MPa(v p_ref / p): the lightly loaded contact sits at a larger "
+               "Hersey number, further along the Stribeck curve, with slope mu_0.2MPa'(v p_ref / p) p_ref / p. "
+               "Makes the load change the friction slope itself, the one way the load enters c + N dmu/dv "
+               "other than through N.", _H1),
+    Hypothesis("H2", f"load-stiffened staves, beta = {ROUGH_CONTACT_BETA:g}",
+               f"stave.stiffness_pressure_exponent = {ROUGH_CONTACT_BETA:g}: k(p) = k_ref (p / 0.2 MPa)^beta "
+               "(rough conformal polymer contact: tangential stiffness proportional to the load; see "
+               "ROUGH_CONTACT_BETA). A stiffer stave under load has a higher critical damping "
+               "2 sqrt(k m) and a natural frequency that moves with the load; at zero load the staves "
+               "soften and their frequency falls (half of 1350 Hz at a quarter of p_ref).", _H2),
+    Hypothesis("H2-mindlin", f"load-stiffened staves, beta = 1/3",
+               "stave.stiffness_pressure_exponent = 1/3: one Hertz-Mindlin sphere, the weakest "
+               "load-stiffening of the range the literature gives (lower bracket of H2).",
+               {"stave": {"stiffness_pressure_exponent": HERTZ_MINDLIN_BETA}}),
+    Hypothesis("H3", "housing and housing-mounted sensor",
+               "housing.enabled = true with H0 physics: the bore sits in a 300 kg housing on its mount, and "
+               "FIV is judged as the experimenter did, by the detection rule on the housing's horizontal "
+               "acceleration through the accelerometer and acquisition model. Could compress the *detected* "
+               "range if the transfer path from stave to housing hid the low-speed squeal under load.", _H3),
+    Hypothesis("H4", "drive train",
+               "drive.model = train: motor, gear, flexible coupling and PI speed controller instead of the "
+               "imposed spin. Could matter if the torsional dynamics under the larger friction torque "
+               "changed the sliding speed seen by the staves.", _H4),
+    Hypothesis("H1+H2+H3", "Hersey friction, load-stiffened staves, housing and sensor",
+               "H1, H2 and H3 together: the pressure-dependent contact mechanisms judged through the sensor.",
+               _merge(_H1, _H2, _H3)),
+    Hypothesis("all", "every mechanism", "H1, H2, H3 and H4 together.", _merge(_H1, _H2, _H3, _H4)),
+)
+
+#: Name -> hypothesis, in the order of the report.
+HYPOTHESES = {h.name: h for h in _LIST}
+
+#: The hypotheses of ``--quick``: the required combinations and the single mechanisms they contain,
+#: without the H2 bracket and H4 (part of "all"), so that the quick study stays within 3 minutes on
+#: 2 cores (7 hypotheses took 3.0 min on a shared 2-core machine).
+QUICK_HYPOTHESES = ("H0", "H1", "H2", "H3", "H1+H2+H3", "all")
+
+
+def check_hypotheses(names) -> tuple:
+    """The names, validated: each one of :data:`HYPOTHESES`, none twice, at least one.
+
+    Raises
+    ------
+    ParameterError
+        Naming the parameter ``hypotheses``, the bad value and the allowed names.
+    """
+    names = tuple(names)
+    if not names:
+        raise ParameterError(f"hypotheses: give at least one of {list(HYPOTHESES)}")
+    bad = [n for n in names if n not in HYPOTHESES]
+    if bad:
+        raise ParameterError(f"hypotheses = {bad[0]!r} is not one of {list(HYPOTHESES)}")
+    dup = sorted({n for n in names if names.count(n) > 1})
+    if dup:
+        raise ParameterError(f"hypotheses: {dup} given more than once")
+    return names
+
+
+def compresses_range(zero_load_speeds_rpm, loaded_speeds_rpm) -> bool:
+    """True iff the loaded FIV speed set is a strict subset of the zero-load one.
+
+    The paper's statement that the load "compresses the speed range" in set form: every speed
+    with FIV under 0.2 MPa also has FIV at zero load, and at least one zero-load FIV speed has
+    none under load. Equal sets, a wider loaded set, or sets that overlap without containment
+    are not a compression. Two empty sets are equal, hence False.
+
+    Parameters
+    ----------
+    zero_load_speeds_rpm, loaded_speeds_rpm : iterable of float
+        Speeds [rpm] at which FIV is present (or detected) per load case.
+
+    Examples
+    --------
+    >>> compresses_range([22, 27, 33, 43, 54, 87, 141], [54, 87, 141])
+    True
+    >>> compresses_range([54, 87], [54, 87])
+    False
+    """
+    z = {float(v) for v in zero_load_speeds_rpm}
+    p = {float(v) for v in loaded_speeds_rpm}
+    return p < z
+
+
+def loses_low_speeds(zero_load_speeds_rpm, loaded_speeds_rpm, limit_rpm=PAPER_LOW_SPEED_LIMIT_RPM) -> bool:
+    """The paper's pattern: :func:`compresses_range`, and no loaded FIV speed at or below ``limit_rpm`` [rpm]
+    while the zero-load set has at least one there.
+
+    Examples
+    --------
+    >>> loses_low_speeds([22, 43, 87], [87])
+    True
+    >>> loses_low_speeds([22, 43, 87], [22, 43])   # compressed, but at the high end
+    False
+    """
+    z = {float(v) for v in zero_load_speeds_rpm}
+    p = {float(v) for v in loaded_speeds_rpm}
+    return compresses_range(z, p) and any(v <= limit_rpm for v in z) and not any(v <= limit_rpm for v in p)
+
+
+def speed_sets(summaries, load_cases=("zero-load", "0.2mpa")) -> dict:
+    """Load case -> {"fiv_speeds_rpm": [...], "detected_speeds_rpm": [...]} from case summaries.
+
+    Parameters
+    ----------
+    summaries : iterable of FIVCaseSummary
+        One hypothesis's cases; a case counts where its verdict is True (None -- a failed run or
+        an unjudged record -- counts as not present).
+    load_cases : tuple of str
+        Keys always present in the result (empty lists when a load had no case).
+    """
+    out = {lc: {"fiv_speeds_rpm": [], "detected_speeds_rpm": []} for lc in load_cases}
+    for s in summaries:
+        d = out.setdefault(s.load_case, {"fiv_speeds_rpm": [], "detected_speeds_rpm": []})
+        if s.fiv_present:
+            d["fiv_speeds_rpm"].append(float(s.speed_rpm))
+        if s.detected:
+            d["detected_speeds_rpm"].append(float(s.speed_rpm))
+    return {lc: {k: sorted(v) for k, v in d.items()} for lc, d in out.items()}
+
+
+def judged_speeds(hypothesis, sets) -> dict:
+    """Load case -> the speeds the hypothesis is judged by (:attr:`Hypothesis.judged_by`) [rpm]."""
+    return {lc: d[hypothesis.judged_by] for lc, d in sets.items()}
+
+
+def mechanism_records(names, preset="default", speeds_rpm=None, load_cases=None):
+    """Campaign records of the hypotheses, each case id prefixed by its hypothesis (validated before anything runs).
+
+    Each record is a load-comparison record
+    (:func:`~rotorbearing.campaign.load_comparison.campaign_records`) with the hypothesis's
+    overrides and a ``hypothesis`` entry, so that the load comparison's case function runs it and
+    the sweep engine's fingerprint sees the overrides.
+
+    Returns
+    -------
+    list of dict
+    """
+    from rotorbearing.campaign.load_comparison import LOAD_CASES, SPEEDS_RPM, campaign_records
+
+    records = []
+    for name in check_hypotheses(names):
+        h = HYPOTHESES[name]
+        for rec in campaign_records(preset, SPEEDS_RPM if speeds_rpm is None else speeds_rpm,
+                                    tuple(LOAD_CASES) if load_cases is None else load_cases,
+                                    overrides=h.overrides_copy() or None):
+            rec["case_id"] = f"{name}_{rec['case_id']}"
+            rec["hypothesis"] = name
+            records.append(rec)
+    return records

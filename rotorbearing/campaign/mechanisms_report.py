@@ -1,0 +1,237 @@
+"""The load-mechanisms study's results and report (pure: case summaries in, dicts and markdown out)."""
+
+from __future__ import annotations
+
+from rotorbearing.campaign.mechanisms import (
+    HYPOTHESES,
+    PAPER_LOW_SPEED_LIMIT_RPM,
+    compresses_range,
+    judged_speeds,
+    loses_low_speeds,
+    speed_sets,
+)
+
+__all__ = ["hypothesis_result", "report_markdown", "RANGE_DEFINITION"]
+
+#: The definition of "the FIV speed range" used by compresses_range (written into the report).
+RANGE_DEFINITION = (
+    "The *FIV speed range* of a load case is the set of campaign speeds (22, 27, 33, 43, 54, 87, 141 rpm) at "
+    "which FIV is judged present: for a hypothesis with the housing (H3 and the combinations containing it) "
+    "the speeds where the detection rule fires on the measured housing signal (`detected`), for the others "
+    "the speeds with stave-level FIV (`fiv_present`: the stave's 1.1-1.6 kHz band peak at least 10x that of "
+    "the constant-friction reference and at least 1 m/s^2). A case that failed or could not be judged counts "
+    "as not present. `compresses_range` is true iff the 0.2 MPa set is a strict subset of the zero-load set "
+    "(every loaded FIV speed also has FIV at zero load, and at least one zero-load FIV speed has none under "
+    "load). The paper's own observation is the stronger pattern `loses_low_speeds`: compressed, with no FIV "
+    f"under load at or below {PAPER_LOW_SPEED_LIMIT_RPM:g} rpm while the zero-load set has some there.")
+
+
+def hypothesis_result(hypothesis, summaries) -> dict:
+    """The summary.json entry of one hypothesis from its case summaries (FIVCaseSummary list)."""
+    sets = speed_sets(summaries)
+    judged = judged_speeds(hypothesis, sets)
+    signals = sorted({s.detection_signal for s in summaries if s.detection_signal})
+    fallback = sum(1 for s in summaries if s.detection_rule and "no housing_a_y" in s.detection_rule)
+    return {
+        **sets,
+        "compresses_range": compresses_range(judged["zero-load"], judged["0.2mpa"]),
+        "loses_low_speeds": loses_low_speeds(judged["zero-load"], judged["0.2mpa"]),
+        "judged_by": hypothesis.judged_by,
+        "judged_speeds_rpm": judged,
+        "title": hypothesis.title,
+        "description": hypothesis.description,
+        "overrides": hypothesis.overrides_copy(),
+        "detection_signals": signals,
+        "cases_without_recorded_housing": fallback,
+        "cases": len(summaries),
+        "failed_cases": sum(1 for s in summaries if s.fiv_present is None),
+    }
+
+
+def _speeds(v):
+    return ", ".join(f"{x:g}" for x in v) if v else "none"
+
+
+def _yes(b):
+    return "**yes**" if b else "no"
+
+
+def _damping_by_speed(summaries):
+    """speed -> {load: c + N dmu/dv [N s/m]}."""
+    out = {}
+    for s in summaries:
+        if s.linear_damping_n_s_m is not None:
+            out.setdefault(s.speed_rpm, {})[s.load_case] = s.linear_damping_n_s_m
+    return dict(sorted(out.items()))
+
+
+def _linear_theory(h0_summaries):
+    pairs = [(n, d["zero-load"], d["0.2mpa"]) for n, d in _damping_by_speed(h0_summaries).items()
+             if {"zero-load", "0.2mpa"} <= set(d)]
+    lines = [
+        "## Linear theory",
+        "",
+        "With a load-independent mu(v) (H0) the friction force on a stave is N mu(v_rel), and linearised about "
+        "steady sliding its velocity derivative adds N dmu/dv to the stave's damping: the linear damping is "
+        "c + N dmu/dv. Over 22-141 rpm the Table 1 slope dmu/dv is negative, so a larger normal force N lowers "
+        "the damping at every speed, and the set of speeds where c + N dmu/dv < 0 (steady sliding unstable) "
+        "under 0.2 MPa contains the zero-load one. In linear theory a load-independent mu(v) can only widen the "
+        "unstable range with load, never compress it.",
+    ]
+    if pairs:
+        lower = sum(1 for _, z, p in pairs if p < z)
+        lines += ["", f"In the H0 cases c + N dmu/dv (mean force of the most loaded segment) is lower under load "
+                  f"at {lower} of {len(pairs)} speeds:", "",
+                  "| n [rpm] | zero load [N s/m] | 0.2 MPa [N s/m] |", "|---|---|---|"]
+        lines += [f"| {n:g} | {z:.4g} | {p:.4g} |" for n, z, p in pairs]
+    lines += [
+        "",
+        "The other mechanisms, in the same linear picture (expectations, to be read against the table above): "
+        "H1 makes the slope itself depend on the pressure, dmu/dv = mu_0.2MPa'(v p_ref/p) p_ref/p, so that "
+        "N dmu/dv is about p_ref l D mu_0.2MPa'(v p_ref/p): the explicit factor N cancels and what is left is "
+        "the slope at the Hersey-scaled speed, which at zero load (p below p_ref) lies further along the "
+        "decaying Stribeck curve, i.e. less negative: the zero-load stave is the *more* stable one. "
+        "H2 raises the stave damping with the load only as c ~ sqrt(k(p)) ~ p^(beta/2) (damping ratio held), "
+        "slower than N ~ p for every beta <= 1, so it cannot reverse the trend either; it also moves the "
+        "stave frequency, (p/0.2 MPa)^(beta/2) x 1350 Hz: at a quarter of p_ref, half of it for beta = 1. H3 and H4 do not "
+        "change the stave's linear damping at all: the housing changes what is measured, the drive train the "
+        "spin the staves see. Any compression must therefore come from the nonlinear (stick-slip, subcritical) "
+        "response or from the measurement.",
+        "",
+        "Note: the `linear_damping_n_s_m` of a case uses the stave damping at k_ref; under H2 the actual "
+        "c(p) differs by (p/p_ref)^(beta/2).",
+    ]
+    return lines
+
+
+def _reasoning(name, res, summaries):
+    h = HYPOTHESES[name]
+    j = res["judged_speeds_rpm"]
+    z, p = set(j["zero-load"]), set(j["0.2mpa"])
+    what = "detected (measured signal)" if h.uses_housing else "stave-level FIV"
+    if p == z:
+        rel = f"the same speeds under both loads ({_speeds(sorted(z))} rpm)"
+    elif p < z:
+        rel = (f"a compressed range under load: {_speeds(sorted(p))} rpm against {_speeds(sorted(z))} rpm at "
+               "zero load")
+    elif z < p:
+        rel = f"a wider range under load: {_speeds(sorted(p))} rpm against {_speeds(sorted(z))} rpm at zero load"
+    else:
+        rel = f"ranges that differ without containment: zero load {_speeds(sorted(z))}, 0.2 MPa {_speeds(sorted(p))}"
+    text = f"**{name}** ({h.title}): {what} gives {rel}."
+    if res["compresses_range"]:
+        text += (" The paper's low-speed pattern " + ("holds." if res["loses_low_speeds"] else
+                                                      "does not hold (the loss is not at <= 43 rpm)."))
+    # stave level against detection, when they disagree
+    for lc in ("zero-load", "0.2mpa"):
+        f, d = set(res[lc]["fiv_speeds_rpm"]), set(res[lc]["detected_speeds_rpm"])
+        if f != d:
+            text += (f" At {lc}, stave-level FIV at {_speeds(sorted(f))} rpm, detected at {_speeds(sorted(d))} rpm.")
+    ref_det = sorted({(s.load_case, s.speed_rpm) for s in summaries if s.reference_detected})
+    if ref_det:
+        text += (f" The detection rule also fires on the constant-friction reference in {len(ref_det)} of "
+                 f"{len(summaries)} cases (see the caveat below).")
+    if h.uses_housing and res["cases_without_recorded_housing"]:
+        text += (f" In {res['cases_without_recorded_housing']} of {res['cases']} cases the run recorded no housing "
+                 "acceleration (this build has no housing component): the stave acceleration was judged instead, "
+                 "so this row is H0 physics through the sensor, not a test of the housing.")
+    if res["failed_cases"]:
+        text += f" {res['failed_cases']} case(s) failed or were not judged."
+    return text
+
+
+def report_markdown(results, summaries_by_hypothesis, *, preset, figures, onset, timing):
+    """The study report.
+
+    Parameters
+    ----------
+    results : dict
+        Name -> :func:`hypothesis_result`.
+    summaries_by_hypothesis : dict
+        Name -> list of FIVCaseSummary.
+    preset : str
+    figures : dict
+        Key -> path relative to the report.
+    onset : dict
+        Load case -> the onset map's fiv_onset.json content (may be empty).
+    timing : dict
+        Label -> text.
+    """
+    lines = [
+        "# Which mechanism could make the load compress the FIV speed range?",
+        "",
+        f"Preset `{preset}`. Generated by `rotorbearing run load-mechanisms`; every number below comes from "
+        "`summary.json` and the case files in `cases/`. The paper reports that under 0.2 MPa friction-induced "
+        "vibration is no longer detected at <= 43 rpm while it still is at zero load (its conclusion on the "
+        "load); the default model does not show this (results/load_comparison/report.md). Each hypothesis "
+        "below is a parameter-override set on the default model, run over the same 14 cases (both loads x "
+        "7 speeds) through the same FIV case function.",
+        "",
+        "## Definitions",
+        "",
+        RANGE_DEFINITION,
+        "",
+        "Two verdicts are kept for every case. *Stave level* (`fiv_present`) compares the friction-band peak of "
+        "the stave under the most loaded segment with the constant-friction reference. *Detected* "
+        "(`detected`) applies the experimenter's rule to a measured record: the signal passes the accelerometer "
+        "and acquisition model (noise 1.5e-5 m/s^2/sqrt(Hz), 4 kHz anti-alias filter, 10 kHz sampling) and is "
+        "detected when the 1.1-1.6 kHz band stands at least 10 dB above the median of its 400 Hz flanks. "
+        "**For the hypotheses without the housing the measured signal is the stave's own acceleration** "
+        "(there is no housing to carry a sensor); only the housing hypotheses measure `housing_a_y`.",
+        "",
+        "## Verdicts",
+        "",
+        "| hypothesis | judged by | FIV zero load [rpm] | FIV 0.2 MPa [rpm] | detected zero load [rpm] | "
+        "detected 0.2 MPa [rpm] | compresses_range | paper's low-speed pattern |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for name, r in results.items():
+        lines.append(f"| {name} | {'detected' if r['judged_by'] == 'detected_speeds_rpm' else 'stave level'} | "
+                     f"{_speeds(r['zero-load']['fiv_speeds_rpm'])} | {_speeds(r['0.2mpa']['fiv_speeds_rpm'])} | "
+                     f"{_speeds(r['zero-load']['detected_speeds_rpm'])} | "
+                     f"{_speeds(r['0.2mpa']['detected_speeds_rpm'])} | {_yes(r['compresses_range'])} | "
+                     f"{_yes(r['loses_low_speeds'])} |")
+    n_comp = [n for n, r in results.items() if r["compresses_range"]]
+    lines += ["", ("Hypotheses that compress the range: " + ", ".join(n_comp) + ".") if n_comp else
+              "No hypothesis compresses the range.", "", "## Reasoning, hypothesis by hypothesis", ""]
+    for name, r in results.items():
+        lines += [_reasoning(name, r, summaries_by_hypothesis.get(name, [])), ""]
+    lines += [
+        "Caveat on the detection rule: it measures how far the band stands out of its flanks, not how strong "
+        "the vibration is. A stick-slip stave is broadband (its cycle at a few hundred Hz puts harmonics into "
+        "the flanks), so its band may not stand out; a quiet stave ringing at its natural frequency in a "
+        "noiseless model (the constant-friction reference, excited by the start-up and the whirl) stands out "
+        "clearly although its level is tiny compared with any squeal. A rig's background vibration would "
+        "bury the latter; the model has only the accelerometer noise.",
+        "",
+        "## Hypotheses and their overrides",
+        "",
+        "| hypothesis | overrides | description |", "|---|---|---|",
+    ]
+    for name, r in results.items():
+        lines.append(f"| {name} | `{r['overrides']}` | {r['description']} |")
+    lines += ["", "## The paper's Fig 11, per hypothesis", "",
+              "Band peak of the measured signal (the judged one) against speed, log scale, both loads; filled "
+              "markers detected, open not detected, `+` FIV at stave level.", "",
+              f"![Fig 11 per hypothesis]({figures['fig11_grid']})", ""]
+    lines += _linear_theory(summaries_by_hypothesis.get("H0", []))
+    lines += ["", "## Onset maps (H0): speed x stave damping ratio, both loads", ""]
+    if not onset:
+        lines += ["Not run (`--no-onset-maps`).", ""]
+    for lc, o in onset.items():
+        if not o:
+            lines += [f"{lc}: no result.", ""]
+            continue
+        lines += [f"**{lc}** ({o.get('cases')} cases): FIV in {o.get('fiv_present')}, the linear-stability rule "
+                  f"(FIV iff c + N dmu/dv < 0) agrees in {o.get('agree_with_linear_stability')}. Critical damping "
+                  "ratio zeta_crit = -N dmu/dv / (2 sqrt(k m)) by speed: "
+                  + ", ".join(f"{n} rpm {z:.3g}" for n, z in o.get("critical_damping_ratio", {}).items()) + ".",
+                  "", f"![onset map {lc}]({figures.get('onset_' + lc, '')})", ""]
+    if len(onset) == 2 and all(onset.values()):
+        zc = {lc: o["critical_damping_ratio"] for lc, o in onset.items()}
+        common = [n for n in zc["zero-load"] if n in zc["0.2mpa"]]
+        higher = [n for n in common if zc["0.2mpa"][n] > zc["zero-load"][n]]
+        lines += [f"The critical damping ratio is higher under 0.2 MPa at {len(higher)} of {len(common)} speeds: "
+                  "the load enlarges the unstable region of the map, as linear theory says.", ""]
+    lines += ["## Timing", "", *[f"- {k}: {v}" for k, v in timing.items()], ""]
+    return "\n".join(lines)

@@ -1,0 +1,136 @@
+"""Which mechanism could make the 0.2 MPa load compress the FIV speed range: the hypotheses, case by case.
+
+Run with ``rotorbearing run load-mechanisms [--quick] [--out DIR] [--workers N]
+[--hypotheses NAME ...] [--speeds RPM ...] [--executor processes|serial] [--no-onset-maps]
+[--no-progress]``. Every hypothesis of
+:mod:`rotorbearing.campaign.mechanisms` (a parameter-override set on the default model) is
+run over the load comparison's 14 cases through the same case function
+(:func:`rotorbearing.campaign.load_comparison.load_comparison_case`) and the sweep engine,
+so cases are atomic, cached and resumable (``cases/<hypothesis>_<load>_<n>rpm.json``). Then
+both loads' onset maps (H0, speed x stave damping ratio, with the linear-stability boundary)
+run through the fiv-onset-map study into ``onset_<load>/``. Outputs: summary.json,
+report.md, figures/ (default folder results/load_mechanisms, or results/load_mechanisms_quick
+with --quick).
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+from rotorbearing.argparsing import ArgumentParser, check_count, check_out_dir
+from rotorbearing.campaign.load_comparison import LOAD_CASES, SPEEDS_RPM, load_comparison_case
+from rotorbearing.campaign.mechanisms import HYPOTHESES, QUICK_HYPOTHESES, check_hypotheses, mechanism_records
+from rotorbearing.campaign.mechanisms_plot import plot_fig11_analog, plot_fig11_grid
+from rotorbearing.campaign.mechanisms_report import RANGE_DEFINITION, hypothesis_result, report_markdown
+from rotorbearing.fiv.summary import FIVCaseSummary
+from rotorbearing.io import atomic_write_text, load_json, save_figure, save_json, versions
+from rotorbearing.sweep import run_cases
+from rotorbearing.sweep.lock import out_dir_lock
+
+ROOT = Path(__file__).resolve().parents[1]
+DEFAULT_OUT = ROOT / "results" / "load_mechanisms"
+
+
+def parse_args(argv):
+    p = ArgumentParser(prog="rotorbearing run load-mechanisms", description=__doc__.splitlines()[0])
+    p.add_argument("--quick", action="store_true",
+                   help=f"the campaign's quick preset, hypotheses {', '.join(QUICK_HYPOTHESES)}, 2 x 2 onset maps")
+    p.add_argument("--out", type=Path, default=None, help=f"output folder (default {DEFAULT_OUT})")
+    p.add_argument("--workers", type=int, default=None, help="worker processes (>= 1; default: all cores)")
+    p.add_argument("--hypotheses", nargs="+", default=None,
+                   help=f"hypotheses to run (default: all, or the quick set with --quick): {', '.join(HYPOTHESES)}")
+    p.add_argument("--speeds", type=float, nargs="+", default=list(SPEEDS_RPM),
+                   help="shaft speeds [rpm] (default: the campaign's seven)")
+    p.add_argument("--executor", choices=("processes", "serial"), default="processes")
+    p.add_argument("--no-onset-maps", action="store_true", help="skip the two onset maps")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    return p.parse_args(argv)
+
+
+def main(argv=None) -> int:
+    args = parse_args(argv)
+    preset = "quick" if args.quick else "default"
+    names = check_hypotheses(args.hypotheses if args.hypotheses is not None else
+                             (QUICK_HYPOTHESES if args.quick else tuple(HYPOTHESES)))
+    workers = check_count("--workers", args.workers)
+    records = mechanism_records(names, preset, args.speeds)  # every case validated before anything is written
+    out = check_out_dir(args.out or (DEFAULT_OUT.parent / "load_mechanisms_quick" if args.quick else DEFAULT_OUT))
+    with out_dir_lock(out):
+        return _run(args, preset, names, out, workers, records)
+
+
+def _onset_maps(args, out, workers):
+    """Both loads' onset maps through the fiv-onset-map study; load case -> its fiv_onset.json (or {})."""
+    from rotorbearing.commands.run import load_scenario
+
+    onset_study = load_scenario("fiv-onset-map")
+    result = {}
+    for lc in LOAD_CASES:
+        sub = out / f"onset_{lc}"
+        argv = ["--load-case", lc, "--out", str(sub)] + (["--quick"] if args.quick else [])
+        argv += (["--workers", str(workers)] if workers else []) + (["--no-progress"] if args.no_progress else [])
+        print(f"load-mechanisms: onset map, {lc}", flush=True)
+        rc = onset_study.main(argv)
+        path = sub / "fiv_onset.json"
+        result[lc] = load_json(path) if rc == 0 and path.exists() else {}
+    return result
+
+
+def _run(args, preset, names, out, workers, records):
+    t0 = time.perf_counter()
+    print(f"load-mechanisms ({preset}): {len(names)} hypotheses x {len(records) // len(names)} cases", flush=True)
+    outcomes = run_cases(load_comparison_case, records, out, executor=args.executor, workers=workers,
+                         progress=not args.no_progress, desc="load mechanisms")
+    t_cases = time.perf_counter() - t0
+    by_h = {n: [] for n in names}
+    for rec, o in zip(records, outcomes):
+        if o.summary:
+            by_h[rec["hypothesis"]].append(FIVCaseSummary.from_dict(o.summary))
+    results = {n: hypothesis_result(HYPOTHESES[n], by_h[n]) for n in names}
+    figures = {"fig11_grid": "figures/fig11_per_hypothesis.png"}
+    save_figure(plot_fig11_grid({n: (HYPOTHESES[n].title, by_h[n]) for n in names}), out / figures["fig11_grid"])
+    for n in names:
+        key = f"fig11_{n}"
+        figures[key] = f"figures/fig11_{n}.png"
+        save_figure(plot_fig11_analog(by_h[n], title=f"{n}: {HYPOTHESES[n].title}"), out / figures[key])
+    t1 = time.perf_counter()
+    onset = {} if args.no_onset_maps else _onset_maps(args, out, workers)
+    t_onset = time.perf_counter() - t1
+    for lc in onset:
+        figures[f"onset_{lc}"] = f"onset_{lc}/fiv_onset_map.png"
+    failed = [o for o in outcomes if not o.ok]
+    timing = {
+        "hypotheses x cases": f"{len(names)} x {len(records) // len(names)}",
+        "wall time of the cases in this run [s]": f"{t_cases:.1f}",
+        "cases run now / found from earlier runs": f"{sum(o.status == 'done' for o in outcomes)} / "
+                                                   f"{sum(o.status == 'cached' for o in outcomes)}",
+        "failed cases": str(len(failed)),
+        "wall time of the onset maps [s]": f"{t_onset:.1f}",
+        "workers": str(workers or "all cores"),
+    }
+    save_json(out / "summary.json", {
+        "hypotheses": results,
+        "preset": preset,
+        "speeds_rpm": [float(n) for n in args.speeds],
+        "load_cases": list(LOAD_CASES),
+        "range_definition": RANGE_DEFINITION,
+        "onset_maps": onset,
+        "errors": {o.case_id: o.error for o in failed},
+        "timing": timing,
+        "versions": versions(),
+    })
+    atomic_write_text(out / "report.md", report_markdown(results, by_h, preset=preset, figures=figures,
+                                                         onset=onset, timing=timing))
+    for o in failed:
+        print(f"case {o.case_id} failed: {str(o.error).splitlines()[0]}", file=sys.stderr)
+    comp = [n for n, r in results.items() if r["compresses_range"]]
+    print(f"load-mechanisms ({preset}): {len(outcomes) - len(failed)} of {len(outcomes)} cases in {t_cases:.1f} s, "
+          f"onset maps {t_onset:.1f} s; compresses the range: {', '.join(comp) or 'none'}; "
+          f"report: {out / 'report.md'}")
+    return 0 if not failed else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

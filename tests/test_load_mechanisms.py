@@ -1,0 +1,194 @@
+"""The load-mechanisms study (issue 9, section 6): hypotheses, the compression rule, summary.json, the CLI.
+
+Expected values: hand-made speed sets whose subset relations are known by construction (the
+paper's pattern -- FIV at every speed at zero load, none at <= 43 rpm under 0.2 MPa -- is a strict
+subset; equal, wider and crossing sets are not); synthetic case summaries whose verdicts are set
+by hand, so that the judged sets, and hence compresses_range, follow from the definition in
+rotorbearing.campaign.mechanisms_report.RANGE_DEFINITION. One tiny real run (quick preset, one
+speed, two hypotheses) checks that the override sets build valid models and that each case gets
+the verdicts of its own hypothesis.
+"""
+
+import json
+
+import pytest
+
+from rotorbearing._validation import ParameterError
+from rotorbearing.campaign.mechanisms import (
+    HYPOTHESES,
+    QUICK_HYPOTHESES,
+    check_hypotheses,
+    compresses_range,
+    loses_low_speeds,
+    mechanism_records,
+    speed_sets,
+)
+from rotorbearing.campaign.mechanisms_report import hypothesis_result
+from rotorbearing.cli import main as cli_main
+from rotorbearing.commands.run import load_scenario
+from rotorbearing.fiv.summary import FIVCaseSummary
+
+ALL = [22.0, 27.0, 33.0, 43.0, 54.0, 87.0, 141.0]
+
+
+@pytest.mark.parametrize("zero,loaded,expected", [
+    (ALL, [54.0, 87.0, 141.0], True),           # the paper: lost at <= 43 rpm under load
+    (ALL, [22.0, 27.0], True),                  # compressed at the other end
+    (ALL, [], True),                            # none under load, some at zero load
+    (ALL, ALL, False),                          # equal
+    ([54.0, 87.0], ALL, False),                 # wider under load
+    ([22.0, 27.0], [27.0, 33.0], False),        # crossing
+    ([], [], False),                            # nothing anywhere: equal
+    ([22, 43], [22.0], True),                   # int and float speeds are the same speeds
+])
+def test_compresses_range_is_the_strict_subset(zero, loaded, expected):
+    """compresses_range(z, p) is p a strict subset of z, on sets built by hand."""
+    assert compresses_range(zero, loaded) is expected
+
+
+def test_loses_low_speeds_is_the_papers_pattern():
+    """Compressed with no loaded FIV at <= 43 rpm (and zero-load FIV there): true only for the low-end loss."""
+    assert loses_low_speeds(ALL, [54.0, 87.0, 141.0]) is True
+    assert loses_low_speeds(ALL, [43.0, 54.0]) is False          # 43 rpm is still present under load
+    assert loses_low_speeds(ALL, [22.0, 27.0]) is False          # the high end lost
+    assert loses_low_speeds([54.0, 87.0], [87.0]) is False       # nothing at <= 43 rpm to lose
+
+
+def test_hypotheses_are_documented_override_sets():
+    """Every hypothesis builds a valid model at one campaign point; H3 and the combinations with it are
+    judged by detection; the combinations hold their parts' overrides; the quick set is a subset."""
+    from rotorbearing.campaign.load_comparison import campaign_params
+
+    for name, h in HYPOTHESES.items():
+        assert h.description and h.title, name
+        p = campaign_params("0.2mpa", 33.0, "quick", h.overrides_copy() or None)
+        assert p.housing.enabled is h.uses_housing
+    assert HYPOTHESES["H0"].overrides == {}
+    assert [n for n, h in HYPOTHESES.items() if h.judged_by == "detected_speeds_rpm"] == ["H3", "H1+H2+H3", "all"]
+    combo = HYPOTHESES["all"].overrides
+    assert combo["friction_law"] == "best_hersey" and combo["drive"]["model"] == "train"
+    assert combo["stave"]["stiffness_pressure_exponent"] == 1.0 and combo["housing"]["enabled"] is True
+    assert set(QUICK_HYPOTHESES) <= set(HYPOTHESES)
+
+
+def test_records_are_prefixed_and_validated():
+    """Two hypotheses x 2 loads x 1 speed: 4 records with distinct ids carrying their overrides."""
+    recs = mechanism_records(["H0", "H2"], "quick", [33.0])
+    assert [r["case_id"] for r in recs] == ["H0_zero-load_33rpm", "H0_0.2mpa_33rpm", "H2_zero-load_33rpm",
+                                            "H2_0.2mpa_33rpm"]
+    assert "overrides" not in recs[0]
+    assert recs[2]["overrides"] == {"stave": {"stiffness_pressure_exponent": 1.0}}
+    assert recs[2]["params"]["stave"]["stiffness_pressure_exponent"] == 1.0
+    with pytest.raises(ParameterError, match="hypotheses = 'H9'"):
+        check_hypotheses(["H0", "H9"])
+    with pytest.raises(ParameterError, match="more than once"):
+        check_hypotheses(["H0", "H0"])
+
+
+def _summary(load, n, fiv, detected, signal="stave_a"):
+    return FIVCaseSummary(load_case=load, speed_rpm=n, status="success", reference_status="success",
+                          fiv_present=fiv, band_peak_m_s2=1.0, detection_signal=signal, detected=detected,
+                          measured_band_peak_m_s2=10.0 if detected else 1.0, detection_prominence_db=20.0)
+
+
+def _paper_like():
+    """FIV everywhere at stave level; detected everywhere at zero load but only above 43 rpm under load."""
+    out = [_summary("zero-load", n, True, True, "housing_a_y") for n in ALL]
+    out += [_summary("0.2mpa", n, True, n > 43.0, "housing_a_y") for n in ALL]
+    return out
+
+
+def test_hypothesis_result_judges_by_the_hypothesis():
+    """On the same cases H0 (stave level: equal sets) does not compress, H3 (detected: the paper's
+    pattern) does, with the low-speed pattern."""
+    cases = _paper_like()
+    r0 = hypothesis_result(HYPOTHESES["H0"], cases)
+    r3 = hypothesis_result(HYPOTHESES["H3"], cases)
+    assert r0["zero-load"]["fiv_speeds_rpm"] == ALL and r0["0.2mpa"]["fiv_speeds_rpm"] == ALL
+    assert r0["compresses_range"] is False
+    assert r3["0.2mpa"]["detected_speeds_rpm"] == [54.0, 87.0, 141.0]
+    assert r3["compresses_range"] is True and r3["loses_low_speeds"] is True
+    assert r3["detection_signals"] == ["housing_a_y"]
+    # a failed case (verdicts None) counts as not present
+    sets = speed_sets(cases + [FIVCaseSummary(load_case="0.2mpa", speed_rpm=200.0, status="failed")])
+    assert 200.0 not in sets["0.2mpa"]["fiv_speeds_rpm"]
+
+
+def fake_case(record, case_dir):
+    """Stand-in for load_comparison_case: the paper-like verdicts for every hypothesis."""
+    n, lc = record["speed_rpm"], record["load_case"]
+    housing = bool((record.get("overrides") or {}).get("housing", {}).get("enabled"))
+    s = _summary(lc, n, True, lc == "zero-load" or n > 43.0, "housing_a_y" if housing else "stave_a")
+    return s.to_dict()
+
+
+def test_summary_json_structure_and_report(tmp_path, monkeypatch):
+    """The scenario on synthetic cases (serial executor, no onset maps): summary.json has exactly the
+    required per-hypothesis keys, compresses_range true only where the hypothesis is judged by detection,
+    and the report holds the verdict table."""
+    mod = load_scenario("load-mechanisms")
+    monkeypatch.setattr(mod, "load_comparison_case", fake_case)
+    rc = mod.main(["--quick", "--out", str(tmp_path), "--executor", "serial", "--no-onset-maps", "--no-progress",
+                   "--hypotheses", "H0", "H3", "H1+H2+H3"])
+    assert rc == 0
+    data = json.loads((tmp_path / "summary.json").read_text())
+    assert list(data["hypotheses"]) == ["H0", "H3", "H1+H2+H3"]
+    for name, h in data["hypotheses"].items():
+        assert {"zero-load", "0.2mpa", "compresses_range", "description", "overrides"} <= set(h), name
+        for lc in ("zero-load", "0.2mpa"):
+            assert set(h[lc]) == {"fiv_speeds_rpm", "detected_speeds_rpm"}
+        assert h["zero-load"]["fiv_speeds_rpm"] == ALL
+    assert {n: h["compresses_range"] for n, h in data["hypotheses"].items()} == {
+        "H0": False, "H3": True, "H1+H2+H3": True}
+    assert data["hypotheses"]["H3"]["overrides"] == {"housing": {"enabled": True}}
+    report = (tmp_path / "report.md").read_text()
+    assert "| H3 | detected | 22, 27, 33, 43, 54, 87, 141 | 22, 27, 33, 43, 54, 87, 141 | " \
+           "22, 27, 33, 43, 54, 87, 141 | 54, 87, 141 | **yes** | **yes** |" in report
+    assert "the measured signal is the stave's own acceleration" in report
+    assert (tmp_path / "figures" / "fig11_per_hypothesis.png").stat().st_size > 0
+
+
+@pytest.mark.parametrize("argv,needle", [
+    (["--hypotheses", "H9"], "hypotheses = 'H9'"),
+    (["--workers", "0"], "--workers = 0"),
+    (["--speeds", "-10"], "operating.speed_rpm"),
+])
+def test_bad_input_is_exit_2_naming_the_parameter(tmp_path, capsys, argv, needle):
+    """An unknown hypothesis, a zero worker count or a negative speed: exit 2, the parameter named,
+    no traceback, nothing written."""
+    out = tmp_path / "out"
+    assert cli_main(["run", "load-mechanisms", "--quick", "--out", str(out)] + argv) == 2
+    err = capsys.readouterr().err
+    assert needle in err and "Traceback" not in err
+    assert not out.exists()
+
+
+def test_onset_map_load_case_is_a_parameter():
+    """with_load_case swaps the spec's load-case file and suffixes the name; an unknown load case is refused."""
+    onset = load_scenario("fiv-onset-map")
+    data = {"name": "fiv_onset", "base_files": ["../load_cases/0.2mpa.toml", "other.toml"]}
+    got = onset.with_load_case(data, "zero-load")
+    assert got["name"] == "fiv_onset_zero-load"
+    assert got["base_files"][0] == "other.toml" and got["base_files"][1].endswith("load_cases/zero-load.toml")
+    with pytest.raises(ParameterError, match="--load-case"):
+        onset.with_load_case(data, "1mpa")
+
+
+@pytest.mark.exudyn
+def test_tiny_real_run(tmp_path):
+    """Quick preset, 33 rpm, H0 and H2 (4 real cases, about 10 s on 2 cores): every case succeeds and is
+    judged, the stave signal is measured (no housing), and each hypothesis's stave carries its own beta
+    (its FIV verdict at stave level agrees with the load comparison's at 33 rpm for H0: present under
+    both loads, results/load_comparison/report.md)."""
+    mod = load_scenario("load-mechanisms")
+    rc = mod.main(["--quick", "--out", str(tmp_path), "--no-onset-maps", "--no-progress", "--workers", "2",
+                   "--hypotheses", "H0", "H2", "--speeds", "33"])
+    assert rc == 0
+    data = json.loads((tmp_path / "summary.json").read_text())
+    h0 = data["hypotheses"]["H0"]
+    assert h0["zero-load"]["fiv_speeds_rpm"] == [33.0] and h0["0.2mpa"]["fiv_speeds_rpm"] == [33.0]
+    assert h0["compresses_range"] is False
+    for cid in ("H0_zero-load_33rpm", "H2_0.2mpa_33rpm"):
+        case = json.loads((tmp_path / "cases" / f"{cid}.json").read_text())
+        assert case["detection_signal"] == "stave_a" and isinstance(case["detection_prominence_db"], float)
+        assert 1100.0 <= case["detection_peak_hz"] <= 1600.0
