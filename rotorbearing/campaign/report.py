@@ -9,6 +9,12 @@ from rotorbearing.fiv.summary import SUMMARY_COLUMNS, FIVCaseSummary
 
 __all__ = ["SUMMARY_COLUMNS", "summary_rows", "summary_csv", "fiv_speed_ranges", "report_markdown"]
 
+#: Where the load-comparison verdict on the load's effect points for the candidate mechanisms.
+MECHANISMS_POINTER = ("Which mechanisms could make the load compress the range (pressure-dependent friction, "
+                      "load-stiffened staves, the housing and sensor, the drive train) is tested, hypothesis by "
+                      "hypothesis, in [results/load_mechanisms/report.md](../load_mechanisms/report.md).")
+
+
 def summary_rows(outcomes):
     """Flatten case summaries (CaseOutcome list) into rows with :data:`SUMMARY_COLUMNS`.
 
@@ -256,7 +262,8 @@ def report_markdown(rows, *, setup, figures, timing, preset):
         "## Verdicts on the paper's conclusions",
         "",
         "**1. \"The increase of load compresses the speed range where the friction-induced vibration occurs.\"**",
-        f"Verdict: {v_load}. In the model, {why_load}. " + _damping_note(ok),
+        f"Verdict: {v_load}. In the model, {why_load}. " + _damping_note(ok)
+        + " " + MECHANISMS_POINTER,
         "",
         "**2. \"The normal vibration makes the friction-induced vibration quasi-periodic or chaotic and harder to "
         "sustain.\"**",
