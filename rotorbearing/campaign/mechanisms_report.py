@@ -65,8 +65,9 @@ def _damping_by_speed(summaries):
     return dict(sorted(out.items()))
 
 
-def _linear_theory(h0_summaries):
-    pairs = [(n, d["zero-load"], d["0.2mpa"]) for n, d in _damping_by_speed(h0_summaries).items()
+def _linear_theory(summaries_by_hypothesis):
+    h0 = summaries_by_hypothesis.get("H0", [])
+    pairs = [(n, d["zero-load"], d["0.2mpa"]) for n, d in _damping_by_speed(h0).items()
              if {"zero-load", "0.2mpa"} <= set(d)]
     lines = [
         "## Linear theory",
@@ -81,22 +82,34 @@ def _linear_theory(h0_summaries):
     if pairs:
         lower = sum(1 for _, z, p in pairs if p < z)
         lines += ["", f"In the H0 cases c + N dmu/dv (mean force of the most loaded segment) is lower under load "
-                  f"at {lower} of {len(pairs)} speeds:", "",
-                  "| n [rpm] | zero load [N s/m] | 0.2 MPa [N s/m] |", "|---|---|---|"]
-        lines += [f"| {n:g} | {z:.4g} | {p:.4g} |" for n, z, p in pairs]
+                  f"at {lower} of {len(pairs)} speeds."]
+    tables = {n: _damping_by_speed(summaries_by_hypothesis.get(n, [])) for n in ("H0", "H1")}
+    speeds = sorted(set(tables["H0"]) | set(tables["H1"]))
+    if speeds:
+        lines += ["", "c + N dmu/dv [N s/m] at the mean force of the most loaded segment (negative: steady sliding "
+                  "linearly unstable):", "",
+                  "| n [rpm] | H0 zero load | H0 0.2 MPa | H1 zero load | H1 0.2 MPa |", "|---|---|---|---|---|"]
+        for n in speeds:
+            vals = [tables[h].get(n, {}).get(lc) for h in ("H0", "H1") for lc in ("zero-load", "0.2mpa")]
+            lines.append(f"| {n:g} | " + " | ".join("-" if v is None else f"{v:.4g}" for v in vals) + " |")
+    h1_stable = [n for n, d in tables["H1"].items() if (d.get("zero-load") or -1.0) > 0.0]
     lines += [
         "",
-        "The other mechanisms, in the same linear picture (expectations, to be read against the table above): "
-        "H1 makes the slope itself depend on the pressure, dmu/dv = mu_0.2MPa'(v p_ref/p) p_ref/p, so that "
-        "N dmu/dv is about p_ref l D mu_0.2MPa'(v p_ref/p): the explicit factor N cancels and what is left is "
-        "the slope at the Hersey-scaled speed, which at zero load (p below p_ref) lies further along the "
-        "decaying Stribeck curve, i.e. less negative: the zero-load stave is the *more* stable one. "
+        "The other mechanisms in the same linear picture. H1 makes the slope itself depend on the pressure, "
+        "dmu/dv = mu_0.2MPa'(v p_ref/p) p_ref/p, so that N dmu/dv is about p_ref l D mu_0.2MPa'(v p_ref/p): the "
+        "explicit factor N cancels, and what is left is the slope at the Hersey-scaled speed, which at zero load "
+        "(p below p_ref) lies further along the decaying Stribeck curve, i.e. less negative: the zero-load stave "
+        "is the *more* stable one"
+        + (f" (in the table, steady sliding at zero load is linearly stable at {_speeds(sorted(h1_stable))} rpm "
+           "under H1, and stays unstable at every speed under 0.2 MPa)" if h1_stable else "")
+        + ". If linear stability decided, H1 would compress the *zero-load* range at its high-speed end -- the "
+        "opposite of the paper. "
         "H2 raises the stave damping with the load only as c ~ sqrt(k(p)) ~ p^(beta/2) (damping ratio held), "
         "slower than N ~ p for every beta <= 1, so it cannot reverse the trend either; it also moves the "
-        "stave frequency, (p/0.2 MPa)^(beta/2) x 1350 Hz: at a quarter of p_ref, half of it for beta = 1. H3 and H4 do not "
-        "change the stave's linear damping at all: the housing changes what is measured, the drive train the "
-        "spin the staves see. Any compression must therefore come from the nonlinear (stick-slip, subcritical) "
-        "response or from the measurement.",
+        "stave frequency, (p/0.2 MPa)^(beta/2) x 1350 Hz: at a quarter of p_ref, half of it for beta = 1. H3 and "
+        "H4 do not change the stave's linear damping at all: the housing changes what is measured, the drive "
+        "train the spin the staves see. Any compression must therefore come from the nonlinear (stick-slip, "
+        "subcritical) response or from the measurement.",
         "",
         "Note: the `linear_damping_n_s_m` of a case uses the stave damping at k_ref; under H2 the actual "
         "c(p) differs by (p/p_ref)^(beta/2).",
@@ -118,7 +131,7 @@ def _reasoning(name, res, summaries):
         rel = f"a wider range under load: {_speeds(sorted(p))} rpm against {_speeds(sorted(z))} rpm at zero load"
     else:
         rel = f"ranges that differ without containment: zero load {_speeds(sorted(z))}, 0.2 MPa {_speeds(sorted(p))}"
-    text = f"**{name}** ({h.title}): {what} gives {rel}."
+    text = f"**{name}** ({h.title}), judged by {what}: {rel}."
     if res["compresses_range"]:
         text += (" The paper's low-speed pattern " + ("holds." if res["loses_low_speeds"] else
                                                       "does not hold (the loss is not at <= 43 rpm)."))
@@ -131,6 +144,11 @@ def _reasoning(name, res, summaries):
     if ref_det:
         text += (f" The detection rule also fires on the constant-friction reference in {len(ref_det)} of "
                  f"{len(summaries)} cases (see the caveat below).")
+    sub = [f"{s.load_case} {s.speed_rpm:g} rpm" for s in sorted(summaries, key=lambda s: (s.load_case, s.speed_rpm))
+           if s.fiv_present and s.linear_damping_n_s_m is not None and s.linear_damping_n_s_m > 0.0]
+    if sub:
+        text += (" Stave-level FIV although steady sliding is linearly stable (interpretation: subcritical, the "
+                 "start-up reaches a coexisting stick-slip cycle): " + ", ".join(sub) + ".")
     if h.uses_housing and res["cases_without_recorded_housing"]:
         text += (f" In {res['cases_without_recorded_housing']} of {res['cases']} cases the run recorded no housing "
                  "acceleration (this build has no housing component): the stave acceleration was judged instead, "
@@ -138,6 +156,26 @@ def _reasoning(name, res, summaries):
     if res["failed_cases"]:
         text += f" {res['failed_cases']} case(s) failed or were not judged."
     return text
+
+
+def _prominence_table(summaries_by_hypothesis):
+    """Band prominence of the measured record [dB], run (reference) per hypothesis, load and speed."""
+    speeds = sorted({s.speed_rpm for ss in summaries_by_hypothesis.values() for s in ss})
+    lines = ["| hypothesis | load | " + " | ".join(f"{n:g} rpm" for n in speeds) + " |",
+             "|---|---|" + "---|" * len(speeds)]
+
+    def cell(s):
+        if s is None or s.detection_prominence_db is None:
+            return "-"
+        ref = s.reference_detection_prominence_db
+        mark = "**" if s.detected else ""
+        return f"{mark}{s.detection_prominence_db:.0f}{mark} ({'-' if ref is None else f'{ref:.0f}'})"
+
+    for name, ss in summaries_by_hypothesis.items():
+        for lc in ("zero-load", "0.2mpa"):
+            by_n = {s.speed_rpm: s for s in ss if s.load_case == lc}
+            lines.append(f"| {name} | {lc} | " + " | ".join(cell(by_n.get(n)) for n in speeds) + " |")
+    return lines
 
 
 def report_markdown(results, summaries_by_hypothesis, *, preset, figures, onset, timing):
@@ -192,8 +230,23 @@ def report_markdown(results, summaries_by_hypothesis, *, preset, figures, onset,
                      f"{_speeds(r['0.2mpa']['detected_speeds_rpm'])} | {_yes(r['compresses_range'])} | "
                      f"{_yes(r['loses_low_speeds'])} |")
     n_comp = [n for n, r in results.items() if r["compresses_range"]]
+    same = [n for n, r in results.items() if r["zero-load"]["fiv_speeds_rpm"] == r["0.2mpa"]["fiv_speeds_rpm"]]
+    every = [s for ss in summaries_by_hypothesis.values() for s in ss if s.reference_detected is not None]
+    ref_hits = sum(1 for s in every if s.reference_detected)
+    no_housing = [n for n, r in results.items() if HYPOTHESES[n].uses_housing and r["cases_without_recorded_housing"]]
     lines += ["", ("Hypotheses that compress the range: " + ", ".join(n_comp) + ".") if n_comp else
-              "No hypothesis compresses the range.", "", "## Reasoning, hypothesis by hypothesis", ""]
+              "No hypothesis compresses the range.",
+              "", f"At stave level FIV appears at the same speeds under both loads in {len(same)} of {len(results)} "
+              "hypotheses" + (f" ({', '.join(same)})" if same and len(same) < len(results) else "") + ". The "
+              f"detection rule fires on the constant-friction reference in {ref_hits} of {len(every)} cases, so "
+              "in this model a detected/not-detected difference says more about the spectral shape of the "
+              "measured signal than about the presence of FIV (caveat below)."]
+    if no_housing:
+        lines += ["", f"**{', '.join(no_housing)}: no housing physics in this build.** The runs recorded no "
+                  "`housing_a_y` (the housing component is not part of this version), so these rows judge the "
+                  "stave's acceleration through the sensor with the other mechanisms' physics; they are not yet "
+                  "a test of the housing (rerun after the housing component is available)."]
+    lines += ["", "## Reasoning, hypothesis by hypothesis", ""]
     for name, r in results.items():
         lines += [_reasoning(name, r, summaries_by_hypothesis.get(name, [])), ""]
     lines += [
@@ -202,7 +255,11 @@ def report_markdown(results, summaries_by_hypothesis, *, preset, figures, onset,
         "the flanks), so its band may not stand out; a quiet stave ringing at its natural frequency in a "
         "noiseless model (the constant-friction reference, excited by the start-up and the whirl) stands out "
         "clearly although its level is tiny compared with any squeal. A rig's background vibration would "
-        "bury the latter; the model has only the accelerometer noise.",
+        "bury the latter; the model has only the accelerometer noise. The numbers: band prominence of the "
+        "measured record over its flanks [dB], the run and, in brackets, its constant-friction reference; bold "
+        "where the run is detected (>= 10 dB):",
+        "",
+        *_prominence_table(summaries_by_hypothesis),
         "",
         "## Hypotheses and their overrides",
         "",
@@ -214,7 +271,7 @@ def report_markdown(results, summaries_by_hypothesis, *, preset, figures, onset,
               "Band peak of the measured signal (the judged one) against speed, log scale, both loads; filled "
               "markers detected, open not detected, `+` FIV at stave level.", "",
               f"![Fig 11 per hypothesis]({figures['fig11_grid']})", ""]
-    lines += _linear_theory(summaries_by_hypothesis.get("H0", []))
+    lines += _linear_theory(summaries_by_hypothesis)
     lines += ["", "## Onset maps (H0): speed x stave damping ratio, both loads", ""]
     if not onset:
         lines += ["Not run (`--no-onset-maps`).", ""]
