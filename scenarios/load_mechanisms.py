@@ -22,7 +22,7 @@ from pathlib import Path
 from rotorbearing.argparsing import ArgumentParser, check_count, check_out_dir
 from rotorbearing.campaign.load_comparison import LOAD_CASES, SPEEDS_RPM, load_comparison_case
 from rotorbearing.campaign.mechanisms import HYPOTHESES, QUICK_HYPOTHESES, check_hypotheses, mechanism_records
-from rotorbearing.campaign.mechanisms_plot import plot_fig11_analog, plot_fig11_grid
+from rotorbearing.campaign.mechanisms_plot import plot_fig11_grid
 from rotorbearing.campaign.mechanisms_report import RANGE_DEFINITION, hypothesis_result, report_markdown
 from rotorbearing.fiv.summary import FIVCaseSummary
 from rotorbearing.io import atomic_write_text, load_json, save_figure, save_json, versions
@@ -91,10 +91,6 @@ def _run(args, preset, names, out, workers, records):
     results = {n: hypothesis_result(HYPOTHESES[n], by_h[n]) for n in names}
     figures = {"fig11_grid": "figures/fig11_per_hypothesis.png"}
     save_figure(plot_fig11_grid({n: (HYPOTHESES[n].title, by_h[n]) for n in names}), out / figures["fig11_grid"])
-    for n in names:
-        key = f"fig11_{n}"
-        figures[key] = f"figures/fig11_{n}.png"
-        save_figure(plot_fig11_analog(by_h[n], title=f"{n}: {HYPOTHESES[n].title}"), out / figures[key])
     t1 = time.perf_counter()
     onset = {} if args.no_onset_maps else _onset_maps(args, out, workers)
     t_onset = time.perf_counter() - t1

@@ -43,6 +43,7 @@ WRITERS = {
     "regime-map": ["run", "regime-map", "--quick", "--no-benchmark"],
     "fiv-onset-map": ["run", "fiv-onset-map", "--quick", "--no-progress"],
     "load-modulation-map": ["run", "load-modulation-map", "--quick"],
+    "load-mechanisms": ["run", "load-mechanisms", "--quick", "--no-progress"],
 }
 
 
