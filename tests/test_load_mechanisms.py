@@ -189,6 +189,6 @@ def test_tiny_real_run(tmp_path):
     assert h0["zero-load"]["fiv_speeds_rpm"] == [33.0] and h0["0.2mpa"]["fiv_speeds_rpm"] == [33.0]
     assert h0["compresses_range"] is False
     for cid in ("H0_zero-load_33rpm", "H2_0.2mpa_33rpm"):
-        case = json.loads((tmp_path / "cases" / f"{cid}.json").read_text())
+        case = json.loads((tmp_path / "cases" / f"{cid}.json").read_text())["summary"]
         assert case["detection_signal"] == "stave_a" and isinstance(case["detection_prominence_db"], float)
         assert 1100.0 <= case["detection_peak_hz"] <= 1600.0
