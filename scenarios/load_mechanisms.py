@@ -15,6 +15,7 @@ with --quick).
 
 from __future__ import annotations
 
+import os
 import sys
 import time
 from pathlib import Path
@@ -84,6 +85,7 @@ def _run(args, preset, names, out, workers, records):
     outcomes = run_cases(load_comparison_case, records, out, executor=args.executor, workers=workers,
                          progress=not args.no_progress, desc="load mechanisms")
     t_cases = time.perf_counter() - t0
+    load_avg = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     by_h = {n: [] for n in names}
     for rec, o in zip(records, outcomes):
         if o.summary:
@@ -105,6 +107,8 @@ def _run(args, preset, names, out, workers, records):
         "failed cases": str(len(failed)),
         "wall time of the onset maps [s]": f"{t_onset:.1f}",
         "workers": str(workers or "all cores"),
+        "machine load average (1 min) after the cases": f"{load_avg:.2f} on {os.cpu_count()} cores (above the "
+                                                        "worker count: other processes shared the machine)",
     }
     save_json(out / "summary.json", {
         "hypotheses": results,
