@@ -107,8 +107,9 @@ def _run(args, preset, names, out, workers, records):
         "failed cases": str(len(failed)),
         "wall time of the onset maps [s]": f"{t_onset:.1f}",
         "workers": str(workers or "all cores"),
-        "machine load average (1 min) after the cases": f"{load_avg:.2f} on {os.cpu_count()} cores (above the "
-                                                        "worker count: other processes shared the machine)",
+        "machine load average (1 min) after the cases": f"{load_avg:.2f} on {os.cpu_count()} cores"
+        + (" (above the worker count: other processes shared the machine)"
+           if load_avg > (workers or os.cpu_count() or 1) + 0.5 else ""),
     }
     save_json(out / "summary.json", {
         "hypotheses": results,
