@@ -128,7 +128,7 @@ _LIST = (
                "ROUGH_CONTACT_BETA). A stiffer stave under load has a higher critical damping "
                "2 sqrt(k m) and a natural frequency that moves with the load; at zero load the staves "
                "soften and their frequency falls (half of 1350 Hz at a quarter of p_ref).", _H2),
-    Hypothesis("H2-mindlin", f"load-stiffened staves, beta = 1/3",
+    Hypothesis("H2-mindlin", "load-stiffened staves, beta = 1/3",
                "stave.stiffness_pressure_exponent = 1/3: one Hertz-Mindlin sphere, the weakest "
                "load-stiffening of the range the literature gives (lower bracket of H2).",
                {"stave": {"stiffness_pressure_exponent": HERTZ_MINDLIN_BETA}}),

@@ -237,7 +237,7 @@ def fiv_case(params, case_dir, *, replay=True, replay_rtol=None, replay_lyapunov
     present, rule = fiv_present(bm["band_peak"], bm_ref["band_peak"], fiv_settings)
     stave_col = j if res["stave_x"].shape[1] > 1 else 0
     det_name, det_sig, det_note = measured_signal(params, res, j)
-    det_ref_name, det_ref_sig, _ = measured_signal(params, ref, j)
+    _, det_ref_sig, _ = measured_signal(params, ref, j)
     kw = dict(sensor_settings=sensor_settings, detection_settings=detection_settings, fiv_settings=fiv_settings)
     meas = measured_detection(t, det_sig, **kw)
     meas_ref = measured_detection(ref.t, det_ref_sig, **kw)
