@@ -105,6 +105,7 @@ def _run(args, preset, names, out, workers, records):
         "cases run now / found from earlier runs": f"{sum(o.status == 'done' for o in outcomes)} / "
                                                    f"{sum(o.status == 'cached' for o in outcomes)}",
         "failed cases": str(len(failed)),
+        "sum of case wall times, including cases from earlier runs [s]": f"{sum(o.wall_time_s for o in outcomes):.1f}",
         "wall time of the onset maps [s]": f"{t_onset:.1f}",
         "workers": str(workers or "all cores"),
         "machine load average (1 min) after the cases": f"{load_avg:.2f} on {os.cpu_count()} cores"

@@ -102,8 +102,8 @@ def _linear_theory(summaries_by_hypothesis):
         "is the *more* stable one"
         + (f" (in the table, steady sliding at zero load is linearly stable at {_speeds(sorted(h1_stable))} rpm "
            "under H1, and stays unstable at every speed under 0.2 MPa)" if h1_stable else "")
-        + ". If linear stability decided, H1 would compress the *zero-load* range at its high-speed end -- the "
-        "opposite of the paper. "
+        + ". If linear stability decided, H1 would narrow the *zero-load* range at its high-speed end, leaving "
+        "FIV under load at more speeds than without -- the opposite of the paper. "
         "H2 raises the stave damping with the load only as c ~ sqrt(k(p)) ~ p^(beta/2) (damping ratio held), "
         "slower than N ~ p for every beta <= 1, so it cannot reverse the trend either; it also moves the "
         "stave frequency, (p/0.2 MPa)^(beta/2) x 1350 Hz: at a quarter of p_ref, half of it for beta = 1. H3 and "
@@ -178,6 +178,16 @@ def _prominence_table(summaries_by_hypothesis):
     return lines
 
 
+def _ref_detected(summaries_by_hypothesis):
+    """(load, speed) -> in how many hypotheses the constant-friction reference was detected."""
+    out = {}
+    for ss in summaries_by_hypothesis.values():
+        for s in ss:
+            if s.reference_detected:
+                out[(s.load_case, s.speed_rpm)] = out.get((s.load_case, s.speed_rpm), 0) + 1
+    return out
+
+
 def report_markdown(results, summaries_by_hypothesis, *, preset, figures, onset, timing):
     """The study report.
 
@@ -241,6 +251,15 @@ def report_markdown(results, summaries_by_hypothesis, *, preset, figures, onset,
               f"detection rule fires on the constant-friction reference in {ref_hits} of {len(every)} cases, so "
               "in this model a detected/not-detected difference says more about the spectral shape of the "
               "measured signal than about the presence of FIV (caveat below)."]
+    never = {lc: sorted(set.intersection(*[
+        {s.speed_rpm for s in ss if s.load_case == lc and s.detected is False}
+        for ss in summaries_by_hypothesis.values()])) for lc in ("zero-load", "0.2mpa")} \
+        if summaries_by_hypothesis else {}
+    if never:
+        lines += ["", "Speeds not detected in any hypothesis: zero load "
+                  f"{_speeds(never['zero-load'])} rpm, 0.2 MPa {_speeds(never['0.2mpa'])} rpm. A detected set "
+                  "with the low-speed end missing under load is what the paper reports; here the zero-load set "
+                  "misses speeds too, which is why the detected sets cross instead of nesting."]
     if no_housing:
         lines += ["", f"**{', '.join(no_housing)}: no housing physics in this build.** The runs recorded no "
                   "`housing_a_y` (the housing component is not part of this version), so these rows judge the "
@@ -255,7 +274,9 @@ def report_markdown(results, summaries_by_hypothesis, *, preset, figures, onset,
         "the flanks), so its band may not stand out; a quiet stave ringing at its natural frequency in a "
         "noiseless model (the constant-friction reference, excited by the start-up and the whirl) stands out "
         "clearly although its level is tiny compared with any squeal. A rig's background vibration would "
-        "bury the latter; the model has only the accelerometer noise. The numbers: band prominence of the "
+        "bury the latter; the model has only the accelerometer noise. References detected here: "
+        + (", ".join(f"{lc} {n:g} rpm ({k}x)" for (lc, n), k in sorted(_ref_detected(summaries_by_hypothesis).items()))
+           or "none") + ". The numbers: band prominence of the "
         "measured record over its flanks [dB], the run and, in brackets, its constant-friction reference; bold "
         "where the run is detected (>= 10 dB):",
         "",
