@@ -150,10 +150,10 @@ _LIST = (
 #: Name -> hypothesis, in the order of the report.
 HYPOTHESES = {h.name: h for h in _LIST}
 
-#: The hypotheses of ``--quick``: the required combinations and the single mechanisms they contain,
-#: without the H2 bracket and H4 (part of "all"), so that the quick study stays within 3 minutes on
-#: 2 cores (7 hypotheses took 3.0 min on a shared 2-core machine).
-QUICK_HYPOTHESES = ("H0", "H1", "H2", "H3", "H1+H2+H3", "all")
+#: The hypotheses of ``--quick``: every single mechanism and the required combinations, without the
+#: H2 bracket (H2-mindlin). Measured on an idle 2-core machine: 7 hypotheses x 14 quick cases plus
+#: the 2 x 2 onset maps in about 80 s (3.0 min while another job shared the machine).
+QUICK_HYPOTHESES = ("H0", "H1", "H2", "H3", "H4", "H1+H2+H3", "all")
 
 
 def check_hypotheses(names) -> tuple:
