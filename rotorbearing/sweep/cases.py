@@ -390,7 +390,7 @@ _MULTIBODY_RESULTS = {
     "band_peak": "m/s^2", "band_peak_hz": "Hz", "reference_band_peak": "m/s^2",
     "stave_amplitude_m": "m", "stave_dominant_hz": "Hz", "linear_damping_n_s_m": "N s/m",
     "normal_force_total_mean": "N", "segment_force_mean": "N", "orbit_amplitude_y_m": "m",
-    "orbit_amplitude_z_m": "m",
+    "orbit_amplitude_z_m": "m", "detected": "-", "detection_prominence_db": "dB", "detection_signal": "-",
 }
 
 
@@ -549,6 +549,9 @@ def multibody_case(record, case_dir):
         "normal_force_total_mean": s.normal_force_total.mean_n if s.normal_force_total else None,
         "segment_force_mean": s.normal_force_segment.mean_n if s.normal_force_segment else None,
         "orbit_amplitude_y_m": s.orbit_amplitude_y_m, "orbit_amplitude_z_m": s.orbit_amplitude_z_m,
+        # the experimenter's verdict: the detection rule on the measured signal (housing or stave)
+        "detected": s.detected, "detection_prominence_db": s.detection_prominence_db,
+        "detection_signal": s.detection_signal,
     }
     # the metrics of a run that did not succeed are absent (not null), as in earlier case files
     always = ("status", "message", "fiv_present", "regime", "normal_force_total_mean", "segment_force_mean")
