@@ -192,3 +192,27 @@ def test_tiny_real_run(tmp_path):
         case = json.loads((tmp_path / "cases" / f"{cid}.json").read_text())["summary"]
         assert case["detection_signal"] == "stave_a" and isinstance(case["detection_prominence_db"], float)
         assert 1100.0 <= case["detection_peak_hz"] <= 1600.0
+
+
+def test_margin_sensitivity_recomputes_the_detected_sets_from_prominences():
+    """margin_sensitivity on hand-made prominences: zero load 30 dB at every speed, 0.2 MPa 5 dB at <= 43 rpm
+    and 20 dB above; references at 12 dB at one case. Margins 6-20 dB: the loaded set is the three speeds
+    above 43 rpm, a strict subset with the low-speed pattern; <= 5 dB: equal sets (no compression); 21-30 dB:
+    the loaded set is empty, a strict subset but with no loaded FIV left, which still 'compresses' and loses
+    the low speeds by the definitions; above 30 dB: both empty (no). The reference count at a margin is the
+    number of references at or above it (the 12 dB one up to 12 dB, the 2 dB ones never in 3-32 dB)."""
+    from rotorbearing.campaign.mechanisms_report import margin_sensitivity
+
+    cases = []
+    for n in ALL:
+        cases.append(FIVCaseSummary(load_case="zero-load", speed_rpm=n, status="success", detection_prominence_db=30.0,
+                                    reference_detection_prominence_db=12.0 if n == 22.0 else 2.0))
+        cases.append(FIVCaseSummary(load_case="0.2mpa", speed_rpm=n, status="success",
+                                    detection_prominence_db=5.0 if n <= 43.0 else 20.0,
+                                    reference_detection_prominence_db=2.0))
+    cases.append(FIVCaseSummary(load_case="0.2mpa", speed_rpm=200.0, status="failed"))  # never detected
+    ms = margin_sensitivity(cases, margins_db=[float(m) for m in range(3, 33)])
+    assert ms["compresses_range_at_db"] == [float(m) for m in range(6, 31)]
+    assert ms["loses_low_speeds_at_db"] == [float(m) for m in range(6, 31)]
+    assert ms["reference_detected_at_db"]["12"] == 1 and ms["reference_detected_at_db"]["13"] == 0
+    assert ms["reference_detected_at_db"]["3"] == 1

@@ -11,7 +11,10 @@ from rotorbearing.campaign.mechanisms import (
     speed_sets,
 )
 
-__all__ = ["hypothesis_result", "report_markdown", "RANGE_DEFINITION"]
+__all__ = ["hypothesis_result", "report_markdown", "margin_sensitivity", "RANGE_DEFINITION", "MARGINS_DB"]
+
+#: Detection margins [dB] of the margin study (the rule's own margin, fixed before the study, is 10 dB).
+MARGINS_DB = tuple(float(m) for m in range(3, 31))
 
 #: The definition of "the FIV speed range" used by compresses_range (written into the report).
 RANGE_DEFINITION = (
@@ -46,6 +49,62 @@ def hypothesis_result(hypothesis, summaries) -> dict:
         "cases": len(summaries),
         "failed_cases": sum(1 for s in summaries if s.fiv_present is None),
     }
+
+
+def margin_sensitivity(summaries, margins_db=MARGINS_DB) -> dict:
+    """The detected speed sets' verdicts if the detection margin were another value (pure, no reruns).
+
+    A case counts as detected at margin m when its recorded band prominence is >= m [dB] (a failed
+    or unjudged case never). Returns ``compresses_range_at_db`` and ``loses_low_speeds_at_db``:
+    the margins at which the two loads' detected sets compress the range / show the paper's
+    low-speed pattern, and ``reference_detected_at_db``: margin -> how many constant-friction
+    references the rule would fire on there.
+    """
+    out = {"compresses_range_at_db": [], "loses_low_speeds_at_db": [], "reference_detected_at_db": {}}
+    for m in margins_db:
+        sets = {lc: sorted(s.speed_rpm for s in summaries if s.load_case == lc
+                           and s.detection_prominence_db is not None and s.detection_prominence_db >= m)
+                for lc in ("zero-load", "0.2mpa")}
+        if compresses_range(sets["zero-load"], sets["0.2mpa"]):
+            out["compresses_range_at_db"].append(float(m))
+        if loses_low_speeds(sets["zero-load"], sets["0.2mpa"]):
+            out["loses_low_speeds_at_db"].append(float(m))
+        out["reference_detected_at_db"][f"{m:g}"] = sum(
+            1 for s in summaries
+            if s.reference_detection_prominence_db is not None and s.reference_detection_prominence_db >= m)
+    return out
+
+
+def _margin_lines(summaries_by_hypothesis):
+    """The report's section on the detection margin."""
+    lines = ["## Sensitivity to the detection margin", "",
+             "The rule's margin, 10 dB, was fixed before this study (`rotorbearing/analysis/detection.py`) and is "
+             "not tuned here. The band prominences of the table above say what another margin would have "
+             f"decided: the margins ({MARGINS_DB[0]:g}-{MARGINS_DB[-1]:g} dB, 1 dB steps) at which the two loads' "
+             "*detected* sets would compress the range or show the paper's low-speed pattern, for every "
+             "hypothesis (for those judged at stave level this is the stave signal through the sensor).", "",
+             "| hypothesis | compresses at [dB] | paper's low-speed pattern at [dB] | references detected at 10 dB |",
+             "|---|---|---|---|"]
+    for name, ss in summaries_by_hypothesis.items():
+        ms = margin_sensitivity(ss)
+        lines.append(f"| {name} | {_margins(ms['compresses_range_at_db'])} | "
+                     f"{_margins(ms['loses_low_speeds_at_db'])} | {ms['reference_detected_at_db'].get('10', 0)} |")
+    return lines + [""]
+
+
+def _margins(v):
+    """Compact list of margins: runs of consecutive values as ranges."""
+    if not v:
+        return "none"
+    runs, start, prev = [], v[0], v[0]
+    for m in list(v[1:]) + [None]:
+        if m is not None and m == prev + 1.0:
+            prev = m
+            continue
+        runs.append(f"{start:g}" if start == prev else f"{start:g}-{prev:g}")
+        if m is not None:
+            start = prev = m
+    return ", ".join(runs)
 
 
 def _speeds(v):
@@ -244,8 +303,20 @@ def report_markdown(results, summaries_by_hypothesis, *, preset, figures, onset,
     every = [s for ss in summaries_by_hypothesis.values() for s in ss if s.reference_detected is not None]
     ref_hits = sum(1 for s in every if s.reference_detected)
     no_housing = [n for n, r in results.items() if HYPOTHESES[n].uses_housing and r["cases_without_recorded_housing"]]
+    fragile = []
+    for name, ss in summaries_by_hypothesis.items():
+        if results[name]["judged_by"] != "detected_speeds_rpm":
+            continue
+        ms = margin_sensitivity(ss)
+        if ms["compresses_range_at_db"]:
+            fragile.append(f"{name} compresses at margins {_margins(ms['compresses_range_at_db'])} dB"
+                           + (f" and shows the paper's low-speed pattern at {_margins(ms['loses_low_speeds_at_db'])} dB"
+                              if ms["loses_low_speeds_at_db"] else ""))
     lines += ["", ("Hypotheses that compress the range: " + ", ".join(n_comp) + ".") if n_comp else
               "No hypothesis compresses the range.",
+              *(["", "That is at the rule's 10 dB margin, fixed before the study. The verdicts of the hypotheses judged by "
+                 "detection depend on that margin (section *Sensitivity to the detection margin*): "
+                 + "; ".join(fragile) + "."] if fragile else []),
               "", f"At stave level FIV appears at the same speeds under both loads in {len(same)} of {len(results)} "
               "hypotheses" + (f" ({', '.join(same)})" if same and len(same) < len(results) else "") + ". The "
               f"detection rule fires on the constant-friction reference in {ref_hits} of {len(every)} cases, so "
@@ -256,10 +327,14 @@ def report_markdown(results, summaries_by_hypothesis, *, preset, figures, onset,
         for ss in summaries_by_hypothesis.values()])) for lc in ("zero-load", "0.2mpa")} \
         if summaries_by_hypothesis else {}
     if never:
-        lines += ["", "Speeds not detected in any hypothesis: zero load "
-                  f"{_speeds(never['zero-load'])} rpm, 0.2 MPa {_speeds(never['0.2mpa'])} rpm. A detected set "
-                  "with the low-speed end missing under load is what the paper reports; here the zero-load set "
-                  "misses speeds too, which is why the detected sets cross instead of nesting."]
+        def _or_none(v):
+            return f"{_speeds(v)} rpm" if v else "none"
+
+        lines += ["", f"Speeds detected in no hypothesis: zero load {_or_none(never['zero-load'])}, 0.2 MPa "
+                  f"{_or_none(never['0.2mpa'])}. A detected set with the low-speed end missing under load is what "
+                  "the paper reports; whether the load compresses the detected range is judged within each "
+                  "hypothesis (the table above)" + ("." if n_comp else ", where the zero-load set misses speeds "
+                                                    "of its own, so the sets do not nest.")]
     if no_housing:
         lines += ["", f"**{', '.join(no_housing)}: no housing physics in this build.** The runs recorded no "
                   "`housing_a_y` (the housing component is not part of this version), so these rows judge the "
@@ -282,6 +357,7 @@ def report_markdown(results, summaries_by_hypothesis, *, preset, figures, onset,
         "",
         *_prominence_table(summaries_by_hypothesis),
         "",
+        *_margin_lines(summaries_by_hypothesis),
         "## Hypotheses and their overrides",
         "",
         "| hypothesis | overrides | description |", "|---|---|---|",
