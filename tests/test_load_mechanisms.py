@@ -64,7 +64,8 @@ def test_hypotheses_are_documented_override_sets():
         p = campaign_params("0.2mpa", 33.0, "quick", h.overrides_copy() or None)
         assert p.housing.enabled is h.uses_housing
     assert HYPOTHESES["H0"].overrides == {}
-    assert [n for n, h in HYPOTHESES.items() if h.judged_by == "detected_speeds_rpm"] == ["H3", "H1+H2+H3", "all"]
+    assert [n for n, h in HYPOTHESES.items() if h.judged_by == "detected_speeds_rpm"] == [
+        "H3", "H3-soft-mount", "H3-stiff-mount", "H1+H2+H3", "all"]
     combo = HYPOTHESES["all"].overrides
     assert combo["friction_law"] == "best_hersey" and combo["drive"]["model"] == "train"
     assert combo["stave"]["stiffness_pressure_exponent"] == 1.0 and combo["housing"]["enabled"] is True

@@ -137,6 +137,15 @@ _LIST = (
                "FIV is judged as the experimenter did, by the detection rule on the housing's horizontal "
                "acceleration through the accelerometer and acquisition model. Could compress the *detected* "
                "range if the transfer path from stave to housing hid the low-speed squeal under load.", _H3),
+    Hypothesis("H3-soft-mount", "housing and sensor, mount stiffness x 0.2",
+               "H3 with the housing mount at 1e8 N/m (housing mode 92 Hz instead of 205 Hz), the lower end of "
+               "the 1e8-1e9 N/m range of the default's reasoning: the sensitivity of H3's detected sets to the "
+               "transfer path the paper does not describe.",
+               {"housing": {"enabled": True, "stiffness_y_n_m": 1e8, "stiffness_z_n_m": 1e8}}),
+    Hypothesis("H3-stiff-mount", "housing and sensor, mount stiffness x 5",
+               "H3 with the housing mount at 2.5e9 N/m (housing mode 460 Hz), above the upper end of that "
+               "range: the other side of the same sensitivity.",
+               {"housing": {"enabled": True, "stiffness_y_n_m": 2.5e9, "stiffness_z_n_m": 2.5e9}}),
     Hypothesis("H4", "drive train",
                "drive.model = train: motor, gear, flexible coupling and PI speed controller instead of the "
                "imposed spin. Could matter if the torsional dynamics under the larger friction torque "
