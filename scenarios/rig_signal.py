@@ -67,26 +67,19 @@ def run_case(params, reference=True):
 
     Returns dict: ``t``, ``model`` / ``reference`` -> (t_daq [s], measured a_y [m/s^2]), statuses.
     """
-    import dataclasses
-
     from rotorbearing.analysis.sensor import measure
-    from rotorbearing.fiv.case import REFERENCE_STEP_S, constant_law
+    from rotorbearing.fiv.case import reference_run
     from rotorbearing.multibody.build import resolve_friction_law
     from rotorbearing.multibody.simulate import simulate_multibody
-    from rotorbearing.units import rpm_to_rad_s
-
     from rotorbearing.sweep.console import capture_console, warning_lines
 
     law = resolve_friction_law(params.friction_law, params.friction_table)
-    v = float(rpm_to_rad_s(params.operating.speed_rpm)) * params.shaft.radius_m
     with capture_console() as console:  # Exudyn's C++ output goes to the study's console.log
         res = simulate_multibody(params, law=law)
         pairs = [("model", res)]
         out = {"status": res.status, "reference_status": None}
         if reference:
-            ref_params = dataclasses.replace(
-                params, solver=dataclasses.replace(params.solver, step_s=max(params.solver.step_s, REFERENCE_STEP_S)))
-            ref = simulate_multibody(ref_params, law=constant_law(law, v))
+            ref = reference_run(params, law, res)  # the FIV cases' constant-friction reference
             out["reference_status"] = ref.status
             pairs.append(("reference", ref))
     out["console"] = console.text or ""
@@ -183,25 +176,31 @@ def main(argv=None) -> int:
         print(f"rig-signal: {load}, {args.speed:g} rpm (model and reference)", flush=True)
         runs[load] = run_case(params_of[load])
     record_s = params_of[LOADS[0]].operating.record_s
+    # the model runs of both loads, judged once: per-load numbers and the statements S1-S3
+    judged = judge_statements({load: runs[load]["model"] for load in LOADS if "model" in runs[load]},
+                              settings=settings)
+    statements = judged["statements"]
     for load in LOADS:
         per_run[load] = {"status": runs[load]["status"], "reference_status": runs[load]["reference_status"]}
-        for key in ("model", "reference"):
+        for key, numbers in (("model", judged["per_load"].get(load)), ("reference", None)):
             if key in runs[load]:
-                j = judge_statements({load: runs[load][key]}, settings=settings)["per_load"][load]
-                j["stave_amplitude_m"] = runs[load][key + "_stave_amplitude_m"]
-                per_run[load][key] = j
-    have = {load: runs[load]["model"] for load in LOADS if "model" in runs[load]}
-    statements = judge_statements(have, settings=settings)["statements"]
+                if numbers is None:
+                    numbers = judge_statements({load: runs[load][key]}, settings=settings)["per_load"][load]
+                per_run[load][key] = {**numbers, "stave_amplitude_m": runs[load][key + "_stave_amplitude_m"]}
+
+    def sensitivity_row(j, over):
+        return {**j["per_load"], "S3": [s for s in j["statements"] if s["id"] == "S3"][0]["holds"], "housing": over}
+
     sensitivity = {}
     if not args.quick:
-        for name, over in {"default": {}, **SENSITIVITY}.items():
+        if len(judged["per_load"]) == len(LOADS):
+            sensitivity["default"] = sensitivity_row(judged, {})
+        for name, over in SENSITIVITY.items():
             print(f"rig-signal: housing sensitivity, {name}", flush=True)
-            rec = {load: (runs[load].get("model") if not over else run_case(
-                _params(load, args.speed, False, over), reference=False).get("model")) for load in LOADS}
+            rec = {load: run_case(_params(load, args.speed, False, over), reference=False).get("model")
+                   for load in LOADS}
             if all(r is not None for r in rec.values()):
-                j = judge_statements(rec, settings=settings)
-                sensitivity[name] = {**j["per_load"], "S3": [s for s in j["statements"] if s["id"] == "S3"][0]["holds"],
-                                     "housing": over}
+                sensitivity[name] = sensitivity_row(judge_statements(rec, settings=settings), over)
     summary = {"speed_rpm": args.speed, "sensitivity": sensitivity, "preset": "quick" if args.quick else "default", "record_s": record_s,
                "runs": per_run, "statements": statements, "wall_time_s": time.perf_counter() - t0,
                "versions": versions()}

@@ -43,7 +43,7 @@ from rotorbearing.fiv.summary import FIVCaseSummary, NormalForceStats
 from rotorbearing.io import save_npz
 from rotorbearing.units import rpm_to_rad_s
 
-__all__ = ["REFERENCE_STEP_S", "fiv_case", "constant_law", "measured_signal", "measured_detection",
+__all__ = ["REFERENCE_STEP_S", "fiv_case", "constant_law", "reference_run", "measured_signal", "measured_detection",
            "MeasuredDetection"]
 
 
@@ -81,6 +81,31 @@ def _mean_pressure(params, res):
 #: its band peak at noise level (below 0.09 m/s^2, against the presence floor of 1 m/s^2) at
 #: 22, 87 and 141 rpm under both loads, at a quarter of the cost (benchmarks/README.md).
 REFERENCE_STEP_S = 1e-4
+
+
+def _surface_speed_m_s(params):
+    """Journal surface speed Omega R at the operating speed [m/s]."""
+    return float(rpm_to_rad_s(params.operating.speed_rpm)) * params.shaft.radius_m
+
+
+def _law_pressure(params, law, result):
+    """The pressure at which a pressure-dependent law is read for the reference [Pa]; None for the others."""
+    return _mean_pressure(params, result) if getattr(law, "pressure_dependent", False) else None
+
+
+def reference_run(params, law, result):
+    """The constant-friction reference of the run ``result`` of ``params`` with ``law``.
+
+    The same model with the friction coefficient fixed at ``mu(Omega R)`` (a pressure-dependent
+    law at the run's mean contact pressure), at the shaft step :data:`REFERENCE_STEP_S` or the
+    run's own, if coarser. Returns the reference's SimulationResult.
+    """
+    from rotorbearing.multibody.simulate import simulate_multibody
+
+    ref_params = dataclasses.replace(
+        params, solver=dataclasses.replace(params.solver, step_s=max(params.solver.step_s, REFERENCE_STEP_S)))
+    return simulate_multibody(ref_params, law=constant_law(law, _surface_speed_m_s(params),
+                                                           _law_pressure(params, law, result)))
 
 
 def _most_loaded(result):
@@ -154,11 +179,12 @@ def measured_signal(params, result, stave_column):
     """The signal the rig's accelerometer sees: (name, acceleration [m/s^2], note).
 
     ``"housing_a_y"`` (the housing's horizontal acceleration) when ``params.housing.enabled``
-    and the run recorded it, else ``"stave_a"`` of ``stave_column`` (the analysed stave).
+    and the run recorded it, else ``"stave_a"`` of ``stave_column`` (the analysed stave's column
+    of ``stave_a``).
     ``note`` says when the housing was enabled but the run has no ``housing_a_y`` (a model
     without the housing component), so that the stave was judged instead.
     """
-    stave = result["stave_a"][:, stave_column] if result["stave_a"].shape[1] > 1 else result["stave_a"][:, 0]
+    stave = result["stave_a"][:, stave_column]
     housing = getattr(params, "housing", None)
     if housing is not None and housing.enabled:
         if "housing_a_y" in result.signals:
@@ -203,12 +229,10 @@ def fiv_case(params, case_dir, *, replay=True, replay_rtol=None, replay_lyapunov
 
     fiv_settings = FIVSettings() if settings is None else settings
     law = resolve_friction_law(params.friction_law, params.friction_table)
-    v = float(rpm_to_rad_s(params.operating.speed_rpm)) * params.shaft.radius_m
+    v = _surface_speed_m_s(params)
     res = simulate_multibody(params, law=law)
-    ref_params = dataclasses.replace(
-        params, solver=dataclasses.replace(params.solver, step_s=max(params.solver.step_s, REFERENCE_STEP_S)))
-    p_mean = _mean_pressure(params, res) if getattr(law, "pressure_dependent", False) else None
-    ref = simulate_multibody(ref_params, law=constant_law(law, v, p_mean))
+    p_mean = _law_pressure(params, law, res)
+    ref = reference_run(params, law, res)
     static = res.info.get("static", {})
     seg_static = static.get("segment_forces_n")
     head = dict(
@@ -230,14 +254,14 @@ def fiv_case(params, case_dir, *, replay=True, replay_rtol=None, replay_lyapunov
         return FIVCaseSummary(**head, fiv_present=None)
     t = res.t
     j = _most_loaded(res)
-    sig = res["stave_a"][:, j] if res["stave_a"].shape[1] > 1 else res["stave_a"][:, 0]
-    sig_ref = ref["stave_a"][:, j] if ref["stave_a"].shape[1] > 1 else ref["stave_a"][:, 0]
+    stave_col = j if res["stave_x"].shape[1] > 1 else 0  # one column: a lumped stave
+    sig = res["stave_a"][:, stave_col]
+    sig_ref = ref["stave_a"][:, stave_col]
     bm = band_metrics(t, sig, fiv_settings)
     bm_ref = band_metrics(ref.t, sig_ref, fiv_settings)
     present, rule = fiv_present(bm["band_peak"], bm_ref["band_peak"], fiv_settings)
-    stave_col = j if res["stave_x"].shape[1] > 1 else 0
-    det_name, det_sig, det_note = measured_signal(params, res, j)
-    _, det_ref_sig, _ = measured_signal(params, ref, j)
+    det_name, det_sig, det_note = measured_signal(params, res, stave_col)
+    _, det_ref_sig, _ = measured_signal(params, ref, stave_col)
     kw = dict(sensor_settings=sensor_settings, detection_settings=detection_settings, fiv_settings=fiv_settings)
     meas = measured_detection(t, det_sig, **kw)
     meas_ref = measured_detection(ref.t, det_ref_sig, **kw)

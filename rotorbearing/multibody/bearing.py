@@ -222,6 +222,7 @@ def add_stern_bearing_at(mbs, params, segment_nodes, segment_offsets_m, law, *, 
         ev.mu_seg = stepper.mu_seg  # shared arrays: the sub-stepper updates them in place
         ev.stave_v = stepper.v
         ev.stave_reaction = stepper.reaction
+        stepper.track_reaction = housing_node is not None and not hold_staves
         kwargs = {"jacobianUserFunction": ev.jacobian_uf} if analytic_jacobian else {}
         obj = mbs.AddObject(ei.ObjectGenericODE2(
             nodeNumbers=list(shaft_nodes) + ([int(housing_node)] if housing_node is not None else []),
@@ -478,13 +479,8 @@ class SternBearing(Component):
             return np.zeros(br.n_staves)
         mu = signed_coefficient(br.law, np.full(fn.shape, omega_rad_s * br.contact.radius_m), br.contact.v_reg_m_s)
         x0 = np.bincount(br.segment_stave_index, weights=mu * fn, minlength=br.n_staves) / self.params.stave_modal()[1]
-        st = self.params.stave
-        if st.stiffness_pressure_exponent != 0.0:  # k(p) at each stave's static pressure
-            area = self.params.segment_length_m * self.params.shaft.diameter_m
-            n_on = np.bincount(br.segment_stave_index, minlength=br.n_staves)
-            p_st = np.bincount(br.segment_stave_index, weights=fn, minlength=br.n_staves) / (n_on * area)
-            x0 = x0 / np.array([st.stiffness_factor(p) for p in p_st])
-        if br.stave_stepper is not None:
+        if br.stave_stepper is not None:  # k(p) at each stave's static pressure (ones for beta = 0; the
+            x0 = x0 / br.stave_stepper.stiffness_factors(fn)  # monolithic coupling refuses beta != 0)
             br.stave_stepper.x[:] = x0
             return x0
         cfg = exu.ConfigurationType.Initial

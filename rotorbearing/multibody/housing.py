@@ -49,17 +49,13 @@ class HousingSystem:
         Its ObjectGenericODE2 (mass, stiffness and damping matrices).
     sensors : dict
         ``"q"``, ``"q_t"``, ``"q_tt"`` -> sensor number.
-    mass_kg : float
-    stiffness_n_m, damping_n_s_m : tuple of float
-        (y, z).
+
+    The mass, stiffness and damping are those of ``params.housing`` (HousingParams).
     """
 
     node: int
     object_number: int
     sensors: dict
-    mass_kg: float
-    stiffness_n_m: tuple
-    damping_n_s_m: tuple
 
 
 def add_housing(mbs, housing_params):
@@ -83,8 +79,7 @@ def add_housing(mbs, housing_params):
     sensors = {key: mbs.AddSensor(ei.SensorNode(nodeNumber=node, outputVariableType=ovt, storeInternal=True,
                                                 writeToFile=False))
                for key, ovt in (("q", OVT.Coordinates), ("q_t", OVT.Coordinates_t), ("q_tt", OVT.Coordinates_tt))}
-    return HousingSystem(node=int(node), object_number=int(obj), sensors=sensors, mass_kg=float(hp.mass_kg),
-                         stiffness_n_m=tuple(k), damping_n_s_m=tuple(c))
+    return HousingSystem(node=int(node), object_number=int(obj), sensors=sensors)
 
 
 def housing_frf(frequency_hz, housing_params):
@@ -132,17 +127,11 @@ class BearingHousing(Component):
     def add(self, mbs, built):
         return add_housing(mbs, self.params.housing)
 
-    def _now(self, built):
+    def static_summary(self, built):
         import exudyn as exu
 
         node = built.handles[self.name].node
-        OVT = exu.OutputVariableType
-        q = np.asarray(built.mbs.GetNodeOutput(node, OVT.Coordinates), dtype=float)
-        qt = np.asarray(built.mbs.GetNodeOutput(node, OVT.Coordinates_t), dtype=float)
-        return q, qt
-
-    def static_summary(self, built):
-        q, _ = self._now(built)
+        q = np.asarray(built.mbs.GetNodeOutput(node, exu.OutputVariableType.Coordinates), dtype=float)
         return {"housing_deflection_yz_m": q}
 
     def signals(self, built, t, keep, ts):

@@ -126,6 +126,8 @@ class StaveSubstepper:
         self.x, self.v, self.a = np.zeros(n), np.zeros(n), np.zeros(n)
         self.mu_seg = np.zeros(self.n_segments)
         self.reaction = np.zeros(n)
+        #: Keep ``reaction`` current after every step (set when a bearing housing reads it).
+        self.track_reaction = False
         self._h_last = 0.0
         self._n_on = np.maximum(np.bincount(seg, minlength=n), 1)
         self.t = None
@@ -156,16 +158,28 @@ class StaveSubstepper:
         self.t, self._fn, self._w = t, fn, w
         update_outputs(fn, w, self._ptr, self._idx, self.x, self.v, self.a, self.mu_seg, self.m, self.c, self.k,
                        self._code, self._coef, self._inv, self._area, self.held, self.beta, self.p_ref)
-        # the staves' spring and damper forces on the bearing housing, k(p) x + c(p) v [N] (in place), at the
-        # end of the coming shaft step (first-order prediction over the last step length H: held at its
-        # start value, the force would lag the stave by one step, 0.17 rad at 1350 Hz and 2e-5 s)
+        if self.track_reaction:
+            self._update_reaction(fn)
+
+    def stiffness_factors(self, fn):
+        """k(p) / k_ref of every stave at the segment normal forces ``fn`` [N]: its pressure
+        sum_i F_n,i / (n_k area) through :func:`rotorbearing.kernels.staves.stiffness_factor`
+        (ones when beta = 0)."""
+        if self.beta == 0.0:
+            return np.ones(self.n_staves)
+        p = np.bincount(self.segment_stave, weights=fn, minlength=self.n_staves) / (self._n_on * self._area)
+        return np.array([stiffness_factor(pk, self.beta, self.p_ref) for pk in p])
+
+    def _update_reaction(self, fn):
+        """The staves' spring and damper forces on the bearing housing, k(p) x + c(p) v [N] (in place), at
+        the end of the coming shaft step: a first-order prediction over the last step length H (held at
+        its start value the force would lag the stave by one step, 0.17 rad at 1350 Hz and 2e-5 s)."""
         H = self._h_last
         if self.beta == 0.0:
             np.multiply(self.k, self.x + H * self.v, out=self.reaction)
             self.reaction += self.c * (self.v + H * self.a)
         else:
-            p = np.bincount(self.segment_stave, weights=fn, minlength=self.n_staves) / (self._n_on * self._area)
-            r = np.array([stiffness_factor(pk, self.beta, self.p_ref) for pk in p])
+            r = self.stiffness_factors(fn)
             self.reaction[:] = self.k * r * (self.x + H * self.v) + self.c * np.sqrt(r) * (self.v + H * self.a)
 
     def start(self, t, fn, w):
