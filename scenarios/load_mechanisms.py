@@ -24,8 +24,7 @@ from rotorbearing.argparsing import ArgumentParser, check_count, check_out_dir
 from rotorbearing.campaign.load_comparison import LOAD_CASES, SPEEDS_RPM, load_comparison_case
 from rotorbearing.campaign.mechanisms import HYPOTHESES, QUICK_HYPOTHESES, check_hypotheses, mechanism_records
 from rotorbearing.campaign.mechanisms_plot import plot_fig11_grid
-from rotorbearing.campaign.mechanisms_report import (RANGE_DEFINITION, hypothesis_result, margin_sensitivity,
-                                                    report_markdown)
+from rotorbearing.campaign.mechanisms_report import RANGE_DEFINITION, hypothesis_result, report_markdown
 from rotorbearing.fiv.summary import FIVCaseSummary
 from rotorbearing.io import atomic_write_text, load_json, save_figure, save_json, versions
 from rotorbearing.sweep import run_cases
@@ -91,8 +90,7 @@ def _run(args, preset, names, out, workers, records):
     for rec, o in zip(records, outcomes):
         if o.summary:
             by_h[rec["hypothesis"]].append(FIVCaseSummary.from_dict(o.summary))
-    results = {n: {**hypothesis_result(HYPOTHESES[n], by_h[n]), "margin_sensitivity": margin_sensitivity(by_h[n])}
-               for n in names}
+    results = {n: hypothesis_result(HYPOTHESES[n], by_h[n]) for n in names}
     figures = {"fig11_grid": "figures/fig11_per_hypothesis.png"}
     save_figure(plot_fig11_grid({n: (HYPOTHESES[n].title, by_h[n]) for n in names}), out / figures["fig11_grid"])
     t1 = time.perf_counter()

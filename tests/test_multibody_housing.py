@@ -82,24 +82,16 @@ def test_housing_closed_form_frf_limits():
 # ----------------------------------------------------------------------------- kernel with a housing
 def _kernel_state(held, seed=3):
     """A partitioned element on three Rxyz nodes with six segments and a housing (the last two of 20
-    coordinates), a state with the journal in contact, given friction coefficients and stave reactions."""
-    from tests.test_multibody_contact import _SEG_NODE, CP, LAW, _geometry
+    coordinates): the shaft state of the contact tests' element (all segments in contact), the housing
+    displaced and moving, given friction coefficients and stave reactions."""
+    from tests.test_multibody_contact import _SEG_NODE, CP, LAW, _evaluator
 
-    ref, offs, bore = _geometry()
-    ev = BearingKernel(3, 6, ref, _SEG_NODE, offs, np.arange(6), bore, CP, LAW, True, monolithic=False,
-                       housing=True, held_staves=held)
-    rng = np.random.default_rng(seed)
-    q, qt = np.zeros(20), np.zeros(20)
-    for j in range(3):
-        q[6 * j + 1] = 2e-5 * rng.standard_normal()
-        q[6 * j + 2] = -3.4e-4 + 2e-5 * j
-        q[6 * j + 3] = 1.3 + 0.01 * j
-        q[6 * j + 4: 6 * j + 6] = 1e-4 * rng.standard_normal(2)
-        qt[6 * j + 1: 6 * j + 3] = 1e-3 * rng.standard_normal(2)
-        qt[6 * j + 3] = 9.1
-        qt[6 * j + 4: 6 * j + 6] = 1e-3 * rng.standard_normal(2)
-    q[18:] = (3e-6, 3e-5)
-    qt[18:] = (2e-3, -1e-3)
+    base, q0, qt0 = _evaluator(seed)
+    ev = BearingKernel(3, 6, base.node_ref, _SEG_NODE, base.seg_off, np.arange(6), base.bore, CP, LAW, True,
+                       monolithic=False, housing=True, held_staves=held)
+    q = np.concatenate([q0[:18], (3e-6, 3e-5)])
+    qt = np.concatenate([qt0[:18], (2e-3, -1e-3)])
+    rng = np.random.default_rng(seed + 100)
     ev.mu_seg[:] = 0.1 + 0.02 * rng.standard_normal(6)
     ev.stave_reaction[:] = 300.0 * rng.standard_normal(6)
     return ev, q, qt

@@ -35,7 +35,7 @@ import numpy as np
 
 from rotorbearing._validation import ParameterError, check_real
 
-__all__ = ["DetectionSettings", "Detection", "detect", "expected_tone_prominence_db"]
+__all__ = ["DetectionSettings", "Detection", "detect", "expected_tone_prominence_db", "welch_psd"]
 
 
 @dataclass(frozen=True)
@@ -110,6 +110,21 @@ def expected_tone_prominence_db(amplitude, noise_density, segment_s):
     return 10.0 * math.log10(amplitude**2 * segment_s / (3.0 * noise_density**2))
 
 
+def welch_psd(t_s, x, segment_s):
+    """The rule's spectral estimate (step 1 of the module docstring): one-sided Welch PSD, Hann window,
+    segments of ``segment_s`` [s] (at most the record), half overlap, mean removed.
+
+    Returns frequencies [Hz] and the PSD [unit^2/Hz].
+    """
+    from scipy.signal import welch
+
+    t = np.asarray(t_s, dtype=float)
+    fs = 1.0 / float(t[1] - t[0])
+    nseg = min(int(round(segment_s * fs)), len(t))
+    return welch(np.asarray(x, dtype=float), fs=fs, window="hann", nperseg=nseg, noverlap=nseg // 2,
+                 detrend="constant", scaling="density")
+
+
 def detect(t_s, signal, settings=None) -> Detection:
     """Apply the detection rule to a uniformly sampled record.
 
@@ -131,8 +146,6 @@ def detect(t_s, signal, settings=None) -> Detection:
         Record shorter than two segments, or a sampling rate whose Nyquist frequency lies
         below the upper flank.
     """
-    from scipy.signal import welch
-
     s = DetectionSettings() if settings is None else settings
     t = np.asarray(t_s, dtype=float)
     x = np.asarray(signal, dtype=float)
@@ -146,8 +159,7 @@ def detect(t_s, signal, settings=None) -> Detection:
     if fs / 2.0 < s.band_hi_hz + s.flank_hz:
         raise ParameterError(f"sampling rate {fs:g} Hz too low: its Nyquist frequency must exceed "
                              f"{s.band_hi_hz + s.flank_hz:g} Hz (band and upper flank)")
-    f, p = welch(x, fs=fs, window="hann", nperseg=nseg, noverlap=nseg // 2, detrend="constant",
-                 scaling="density")
+    f, p = welch_psd(t, x, s.segment_s)
     band = (f >= s.band_lo_hz) & (f <= s.band_hi_hz)
     flank = ((f >= s.band_lo_hz - s.flank_hz) & (f < s.band_lo_hz)) | \
             ((f > s.band_hi_hz) & (f <= s.band_hi_hz + s.flank_hz))

@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rotorbearing._validation import check_real
+from rotorbearing.analysis.detection import welch_psd
 
 __all__ = ["SpectrumSettings", "welch_psd", "prominent_peaks", "band_rms", "spectral_centroid_hz",
            "judge_statements"]
@@ -53,17 +54,6 @@ class SpectrumSettings:
         check_real("spectrum.segment_s", self.segment_s, 0.0, 100.0, lo_open=True)
         check_real("spectrum.lateral_hi_hz", self.lateral_hi_hz, 0.0, 1e6, lo_open=True)
         check_real("spectrum.peak_margin_db", self.peak_margin_db, 0.0, 100.0)
-
-
-def welch_psd(t_s, x, segment_s):
-    """One-sided Welch PSD (Hann, half overlap, mean removed): frequencies [Hz], PSD [unit^2/Hz]."""
-    from scipy.signal import welch
-
-    t = np.asarray(t_s, dtype=float)
-    fs = 1.0 / float(t[1] - t[0])
-    nseg = min(int(round(segment_s * fs)), len(t))
-    return welch(np.asarray(x, dtype=float), fs=fs, window="hann", nperseg=nseg, noverlap=nseg // 2,
-                 detrend="constant", scaling="density")
 
 
 def prominent_peaks(f, p, lo_hz, hi_hz, margin_db):

@@ -48,6 +48,7 @@ def hypothesis_result(hypothesis, summaries) -> dict:
         "cases_without_recorded_housing": fallback,
         "cases": len(summaries),
         "failed_cases": sum(1 for s in summaries if s.fiv_present is None),
+        "margin_sensitivity": margin_sensitivity(summaries),
     }
 
 
@@ -75,7 +76,7 @@ def margin_sensitivity(summaries, margins_db=MARGINS_DB) -> dict:
     return out
 
 
-def _margin_lines(summaries_by_hypothesis):
+def _margin_lines(results):
     """The report's section on the detection margin."""
     lines = ["## Sensitivity to the detection margin", "",
              "The rule's margin, 10 dB, was fixed before this study (`rotorbearing/analysis/detection.py`) and is "
@@ -85,8 +86,8 @@ def _margin_lines(summaries_by_hypothesis):
              "hypothesis (for those judged at stave level this is the stave signal through the sensor).", "",
              "| hypothesis | compresses at [dB] | paper's low-speed pattern at [dB] | references detected at 10 dB |",
              "|---|---|---|---|"]
-    for name, ss in summaries_by_hypothesis.items():
-        ms = margin_sensitivity(ss)
+    for name, r in results.items():
+        ms = r["margin_sensitivity"]
         lines.append(f"| {name} | {_margins(ms['compresses_range_at_db'])} | "
                      f"{_margins(ms['loses_low_speeds_at_db'])} | {ms['reference_detected_at_db'].get('10', 0)} |")
     return lines + [""]
@@ -304,11 +305,9 @@ def report_markdown(results, summaries_by_hypothesis, *, preset, figures, onset,
     ref_hits = sum(1 for s in every if s.reference_detected)
     no_housing = [n for n, r in results.items() if HYPOTHESES[n].uses_housing and r["cases_without_recorded_housing"]]
     fragile = []
-    for name, ss in summaries_by_hypothesis.items():
-        if results[name]["judged_by"] != "detected_speeds_rpm":
-            continue
-        ms = margin_sensitivity(ss)
-        if ms["compresses_range_at_db"]:
+    for name, r in results.items():
+        ms = r["margin_sensitivity"]
+        if r["judged_by"] == "detected_speeds_rpm" and ms["compresses_range_at_db"]:
             fragile.append(f"{name} compresses at margins {_margins(ms['compresses_range_at_db'])} dB"
                            + (f" and shows the paper's low-speed pattern at {_margins(ms['loses_low_speeds_at_db'])} dB"
                               if ms["loses_low_speeds_at_db"] else ""))
@@ -357,7 +356,7 @@ def report_markdown(results, summaries_by_hypothesis, *, preset, figures, onset,
         "",
         *_prominence_table(summaries_by_hypothesis),
         "",
-        *_margin_lines(summaries_by_hypothesis),
+        *_margin_lines(results),
         "## Hypotheses and their overrides",
         "",
         "| hypothesis | overrides | description |", "|---|---|---|",
