@@ -33,7 +33,7 @@ Public API (numpydoc docstrings on each; a tutorial in ``docs/tutorial/``):
 =============================  ==========================================================
 """
 
-__version__ = "0.3.0"
+from rotorbearing._version import __version__  # noqa: F401
 
 from rotorbearing._validation import ParameterError  # noqa: F401
 from rotorbearing.api import (  # noqa: F401

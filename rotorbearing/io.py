@@ -161,10 +161,10 @@ def versions() -> dict:
     """Versions of the packages that determine a result, for provenance."""
     import scipy
 
-    import rotorbearing
+    from rotorbearing._version import __version__
 
     out = {
-        "rotorbearing": rotorbearing.__version__,
+        "rotorbearing": __version__,
         "python": platform.python_version(),
         "numpy": np.__version__,
         "scipy": scipy.__version__,

@@ -20,13 +20,13 @@ import os
 import time
 from pathlib import Path
 
-import rotorbearing
+from rotorbearing._version import __version__
 from rotorbearing.io import to_jsonable
 
 __all__ = ["CaseFileError", "fingerprint", "read_case_file", "set_aside", "record_difference", "CODE_VERSION"]
 
 #: Code version that enters every fingerprint (the package version).
-CODE_VERSION = rotorbearing.__version__
+CODE_VERSION = __version__
 
 
 class CaseFileError(Exception):
