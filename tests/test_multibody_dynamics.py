@@ -7,7 +7,7 @@ import pytest
 
 from rotorbearing.friction.laws import Quadratic
 from rotorbearing.multibody.params import LoadCase, MultibodyParams, OperatingParams, StaveParams
-from rotorbearing.multibody.shaft import GRAVITY_M_S2
+from rotorbearing.multibody.loads import GRAVITY_M_S2
 
 pytestmark = pytest.mark.exudyn
 

@@ -124,7 +124,9 @@ def test_node_lookup_and_bearing_load_distribution():
     extra load shares sum to p D L and put the resultant at the bearing centre (uniform load)."""
     import exudyn as exu
 
-    from rotorbearing.multibody.shaft import add_shaft_system, bearing_load_distribution, shaft_node_at
+    from rotorbearing.multibody.loads import bearing_load_distribution
+    from rotorbearing.multibody.shaft import shaft_node_at
+    from rotorbearing.multibody.shaft_system import add_shaft_system
 
     p = MultibodyParams(load_case=LoadCase(name="0.2mpa", bearing_pressure_pa=0.2e6))
     mbs = exu.SystemContainer().AddSystem()
@@ -144,7 +146,7 @@ def test_bad_supports_name():
     """Only service, pinned-pinned and free-free exist; the error names 'supports' and the choices."""
     import exudyn as exu
 
-    from rotorbearing.multibody.shaft import add_shaft_system
+    from rotorbearing.multibody.shaft_system import add_shaft_system
 
     mbs = exu.SystemContainer().AddSystem()
     with pytest.raises(ParameterError, match=r"supports.*'service', 'pinned-pinned', 'free-free'"):
@@ -180,7 +182,8 @@ def test_pinned_pinned_static_sag():
     import exudyn as exu
     import exudyn.itemInterface as eii
 
-    from rotorbearing.multibody.shaft import SpeedProfile, add_shaft_system
+    from rotorbearing.multibody.shaft import SpeedProfile
+    from rotorbearing.multibody.shaft_system import add_shaft_system
 
     p = MultibodyParams()
     mbs = exu.SystemContainer().AddSystem()
@@ -212,7 +215,9 @@ def test_spin_up_reaches_imposed_speed():
     """
     import exudyn as exu
 
-    from rotorbearing.multibody.shaft import add_linear_bearing, add_shaft_system, drive_torque_n_m
+    from rotorbearing.multibody.drive import drive_torque_n_m
+    from rotorbearing.multibody.linear_bearing import add_linear_bearing
+    from rotorbearing.multibody.shaft_system import add_shaft_system
 
     p = MultibodyParams(operating=OperatingParams(speed_rpm=87.0, ramp_s=0.05))
     mbs = exu.SystemContainer().AddSystem()
@@ -239,7 +244,7 @@ def test_unbalance_force_rotates_with_the_shaft():
     import exudyn as exu
     import exudyn.itemInterface as eii
 
-    from rotorbearing.multibody.shaft import add_shaft_system
+    from rotorbearing.multibody.shaft_system import add_shaft_system
 
     p = MultibodyParams(
         operating=OperatingParams(speed_rpm=87.0, ramp_s=0.0),

@@ -300,7 +300,7 @@ def add_stern_bearing_at(mbs, params, segment_nodes, segment_offsets_m, law, *, 
 
 
 def add_stern_bearing(mbs, system, params, law, **kwargs):
-    """Add the stern bearing to a shaft built by :func:`rotorbearing.multibody.shaft.add_shaft_system`.
+    """Add the stern bearing to a shaft built by :func:`rotorbearing.multibody.shaft_system.add_shaft_system`.
 
     The segment centres come from ``params.segment_centres_m()``; the carrying nodes and
     offsets from :func:`rotorbearing.multibody.shaft.shaft_node_at`. Keyword arguments go

@@ -1,7 +1,7 @@
 """Natural frequencies, mode classification and Campbell diagram of the Exudyn shaft model.
 
 The linear model is taken from Exudyn itself: the shaft system of
-:func:`rotorbearing.multibody.shaft.add_shaft_system` (no loads) is assembled and
+:func:`rotorbearing.multibody.shaft_system.add_shaft_system` (no loads) is assembled and
 ``mbs.ComputeLinearizedSystem(projectIntoConstraintNullspace=True)`` gives the mass
 and stiffness matrices projected into the null space N of the constraints (pins,
 drive): ``M_r = N M N^T``, ``q = N^T q_r``. The undamped modes solve
@@ -95,7 +95,9 @@ import scipy.linalg as sla
 
 from rotorbearing._validation import ParameterError, check_int, check_real
 from rotorbearing.multibody import closed_form as cf
-from rotorbearing.multibody.shaft import add_linear_bearing, add_shaft_system, check_supports
+from rotorbearing.multibody.linear_bearing import add_linear_bearing
+from rotorbearing.multibody.shaft import check_supports
+from rotorbearing.multibody.shaft_system import add_shaft_system
 
 __all__ = [
     "LinearShaftModel",

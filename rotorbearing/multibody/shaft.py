@@ -33,14 +33,14 @@ the supports (:mod:`~rotorbearing.multibody.supports`), the drive
 (:mod:`~rotorbearing.multibody.drive`), the loads (:mod:`~rotorbearing.multibody.loads`) and
 the stern bearing (:mod:`~rotorbearing.multibody.bearing`,
 :mod:`~rotorbearing.multibody.linear_bearing`). :class:`ShaftChain` is the chain above;
-:func:`add_shaft_system` adds the chain with its supports, drive and loads for the studies of
+:func:`~rotorbearing.multibody.shaft_system.add_shaft_system` adds the chain with its supports, drive and loads for the studies of
 the shaft alone (modes, validation) and returns one :class:`ShaftSystem` handle.
 
 Sensors of the chain (all ``storeInternal=True``, no file), in ``ShaftSystem.sensors``:
 ``"aft_angular_velocity"`` (angular velocity of the aft segment, global [rad/s]),
 ``"aft_end_displacement"`` and ``"forward_end_displacement"`` (the shaft axis at x = L and
 x = 0 [m]) and ``"mid_bearing_displacement"`` (the shaft axis at the stern bearing's
-mid-length [m]); with :func:`add_shaft_system` also those of the supports and the drive.
+mid-length [m]); with :func:`~rotorbearing.multibody.shaft_system.add_shaft_system` also those of the supports and the drive.
 
 Solver notes (measured, Exudyn 1.13.6, 20 segments, service supports with six
 linear stern springs, 87 rpm constant, step 2e-5 s, EigenSparse):
@@ -62,7 +62,6 @@ Interface used by the other components: :class:`ShaftSystem`, :func:`shaft_marke
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -70,13 +69,9 @@ import numpy as np
 
 from rotorbearing._validation import ParameterError, check_real
 from rotorbearing.multibody.component import Component, interp_columns, stored
-from rotorbearing.multibody.drive import drive_torque_n_m
-from rotorbearing.multibody.linear_bearing import add_linear_bearing
-from rotorbearing.multibody.loads import GRAVITY_M_S2, bearing_load_distribution
 
 __all__ = [
     "SUPPORTS",
-    "GRAVITY_M_S2",
     "SpeedProfile",
     "ShaftSystem",
     "ShaftChain",
@@ -84,13 +79,9 @@ __all__ = [
     "speed_profile",
     "section_stiffness",
     "segment_inertia",
-    "add_shaft_system",
-    "add_linear_bearing",
     "body_index_at",
     "shaft_node_at",
     "shaft_marker_at",
-    "bearing_load_distribution",
-    "drive_torque_n_m",
     "check_supports",
 ]
 
@@ -211,7 +202,7 @@ def speed_profile(operating) -> SpeedProfile:
 
 @dataclass(frozen=True)
 class ShaftSystem:
-    """Handles into an Exudyn MainSystem for the shaft (returned by :func:`add_shaft_system`).
+    """Handles into an Exudyn MainSystem for the shaft (returned by :func:`~rotorbearing.multibody.shaft_system.add_shaft_system`).
 
     Attributes
     ----------
@@ -430,60 +421,3 @@ class ShaftChain(Component):
         return {"journal_y_mid": (mid[:, 1] - sb.bore_offset_y_m, "m"),
                 "journal_z_mid": (mid[:, 2] - sb.bore_offset_z_m, "m"),
                 "spin_rate": (spin, "rad/s")}
-
-
-class _Handles:
-    """The ``built`` argument of the components when they are added outside build_multibody."""
-
-    def __init__(self):
-        self.handles = {}
-
-
-def add_shaft_system(mbs, params, *, supports=None, speed_profile=None, drive=True, n_elements=None, loads=True):
-    """Add the flexible shaft with its supports, loads and drive to ``mbs`` (shaft-only studies).
-
-    Parameters
-    ----------
-    mbs : exudyn.MainSystem
-        System to add to (not assembled here).
-    params : MultibodyParams
-    supports : {"service", "pinned-pinned", "free-free"} or None
-        Support set (:mod:`rotorbearing.multibody.supports`); None:
-        ``params.forward_support.arrangement``.
-    speed_profile : SpeedProfile or None
-        Imposed drive speed; None: ``speed_profile(params.operating)``.
-    drive : bool
-        Add the drive of ``params.drive.model`` (False: the shaft is torsionally free and
-        starts at rest; modal analysis).
-    n_elements : int or None
-        Number of segments; None: ``params.shaft.n_elements``.
-    loads : bool
-        Add gravity, extra load and unbalance as given by ``params.load_case``.
-
-    Returns
-    -------
-    ShaftSystem
-        The chain's handle with the supports' and the drive's handles merged in.
-    """
-    from rotorbearing.multibody.drive_train import drive_component
-    from rotorbearing.multibody.loads import Loads
-    from rotorbearing.multibody.supports import Supports
-
-    sup = Supports(params, supports)
-    drv = drive_component(params, speed_profile) if drive else None
-    parts = [ShaftChain(params, n_elements, float(drv.speed.omega(0.0)) if drv else 0.0), sup]
-    parts += [drv] if drv else []
-    parts += [Loads(params)] if loads else []
-    ctx = _Handles()
-    for c in parts:
-        ctx.handles[c.name] = c.add(mbs, ctx)
-    h = ctx.handles
-    sensors = {**h["shaft"].sensors, **h["supports"].sensors}
-    fields = {"supports": h["supports"].arrangement, "support_objects": h["supports"].objects,
-              "loads": h.get("loads", {})}
-    if drv is not None:
-        d = h["drive"]
-        sensors.update(d.sensors)
-        fields.update(drive_object=d.drive_object, coupling_object=d.coupling_object, hub_node=d.hub_node,
-                      speed=d.speed)
-    return dataclasses.replace(h["shaft"], sensors=sensors, **fields)
