@@ -13,11 +13,9 @@ import dataclasses
 from pathlib import Path
 
 from rotorbearing._validation import ParameterError
+from rotorbearing.presets import MODELS_DIR  # the package's models/ folder (see its README.md)
 
 __all__ = ["MODELS_DIR", "LOAD_CASE_NAMES", "load_params", "load_case", "override", "load_comparison_params"]
-
-#: The repository's ``models/`` folder (parameter files with their sources; see models/README.md).
-MODELS_DIR = Path(__file__).resolve().parents[2] / "models"
 
 #: Load cases shipped in ``models/load_cases/``.
 LOAD_CASE_NAMES = ("zero-load", "0.2mpa")

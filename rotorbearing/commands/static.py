@@ -17,9 +17,7 @@ import json
 from pathlib import Path
 
 from rotorbearing._validation import ParameterError
-
-#: Folder of the load-case files.
-LOAD_CASE_DIR = Path(__file__).resolve().parents[2] / "models" / "load_cases"
+from rotorbearing.presets import LOAD_CASE_DIR  # noqa: F401  (folder of the load-case files)
 
 
 def load_case_names():

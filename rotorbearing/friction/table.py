@@ -35,8 +35,10 @@ VELOCITY_ROUNDING_M_S = 0.005
 
 
 def default_table1_path() -> Path:
-    """Path of the repository's ``models/table1_friction.csv``."""
-    return Path(__file__).resolve().parents[2] / "models" / "table1_friction.csv"
+    """Path of the package's ``models/table1_friction.csv`` (:mod:`rotorbearing.presets`)."""
+    from rotorbearing.presets import model_path
+
+    return model_path("table1_friction.csv")
 
 
 def _readonly(arr):
