@@ -18,49 +18,21 @@ from __future__ import annotations
 
 import numpy as np
 
-from rotorbearing.analysis.chaos01 import zero_one_test
-from rotorbearing.analysis.classify import classify_regime
 from rotorbearing.analysis.fiv import FIVSettings, band_metrics, fiv_present, normal_force_metrics
 from rotorbearing.analysis.spectrum import dominant_frequency
+from rotorbearing.analysis.stave_regime import STAVE_SECTION_REL_TOL, stave_regime_record
 from rotorbearing.fiv.summary import ReducedReplays, ReplaySummary, SineFit, StaveRegime
 from rotorbearing.units import rpm_to_rad_s
 
 __all__ = ["STAVE_SECTION_REL_TOL", "BENETTIN_DT_RENORM_S", "stave_regime", "replay_reduced", "amplitude",
            "dominant_hz"]
 
-#: Poincare coincidence tolerance for sampled stave records: at 20 kHz a 0.4-1.3 kHz stick-slip
-#: cycle has 15-50 samples, and the section states are interpolated to about 1 % (a 2-D
-#: autonomous replay, which must be periodic, shows a spread of 1e-4 to 7e-3).
-STAVE_SECTION_REL_TOL = 3e-3
-
 #: Renormalisation interval of the replays' Benettin exponents [s].
 BENETTIN_DT_RENORM_S = 1e-3
 
 
-def _section_points(t, x, v, aux):
-    """Upward crossings of ``x`` through its mean: times and (v, aux) there.
-
-    The crossing lies in the smooth slip phase of a stick-slip cycle, where interpolation
-    between samples is accurate (unlike the maxima, which sit at the sharp stick-slip corners).
-    """
-    from rotorbearing.analysis.poincare import section_crossings
-
-    tc, states = section_crossings(t, np.c_[x - np.mean(x), v, aux], index=0, value=0.0, direction=1)
-    return np.asarray(tc), np.asarray(states)[:, 1:] if len(tc) else np.empty((0, 2))
-
-
 def stave_regime(t, x, v, aux, *, rosenstein=True) -> StaveRegime:
-    """Regime of a stave record from its Poincare section, Lyapunov exponent and 0-1 test.
-
-    The section points are ``(v, aux)`` at each upward crossing of ``x`` through its mean
-    (``aux`` is the segment's normal force, so a normal-force modulation shows as a curve),
-    each column relative to its mean magnitude; points coincide within
-    :data:`STAVE_SECTION_REL_TOL`. The 0-1 test runs on the section values of ``v``.
-    Rosenstein's exponent from ``x`` is reported but does not vote: on sampled stick-slip
-    records it came out at 0.4-1.1 per cycle for sine-modulated replays whose Benettin
-    exponent (from the equations) equals that of the constant-force replay, about 0.013 per
-    cycle over 0.2 s -- the finite-time value of an exponent that is exactly 0 for a 2-D
-    autonomous system. See :func:`replay_reduced` for the Benettin exponents.
+    """Regime of a stave record (:func:`rotorbearing.analysis.stave_regime.stave_regime_record`, typed).
 
     Parameters
     ----------
@@ -71,40 +43,13 @@ def stave_regime(t, x, v, aux, *, rosenstein=True) -> StaveRegime:
     aux : ndarray
         Normal force of the segment [N].
     rosenstein : bool
-        Also estimate Rosenstein's exponent (reported only; the regime does not depend on
-        it). The replays leave it out: only their regime label is kept.
+        Also estimate Rosenstein's exponent (reported only; the regime does not depend on it).
 
     Returns
     -------
     StaveRegime
     """
-    from rotorbearing.analysis.classify import RegimeThresholds
-    from rotorbearing.analysis.lyapunov import largest_lyapunov_series
-
-    t = np.asarray(t, dtype=float)
-    x = np.asarray(x, dtype=float)
-    tc, pts = _section_points(t, x, np.asarray(v, dtype=float), np.asarray(aux, dtype=float))
-    lam = None
-    k01 = None
-    if len(tc) >= 30:  # the 0-1 test needs at least 30 samples
-        k01 = float(zero_one_test(pts[:, 0]))
-        try:
-            lam = float(largest_lyapunov_series(x, float(t[1] - t[0]))[0]) if rosenstein else None
-        except Exception:  # noqa: BLE001 - too short or degenerate record: no exponent
-            lam = None
-    # each column relative to its mean magnitude (v in m/s and N in newtons are O(1) then), so
-    # the coincidence tolerance is a relative one in both
-    P = pts / np.maximum(np.mean(np.abs(pts), axis=0), 1e-300) if len(pts) else pts
-    res = classify_regime(points=P if len(P) else None, t=t, x=x, lyapunov=None, k01=k01,
-                          section_times=tc if len(tc) >= 2 else None,
-                          thresholds=RegimeThresholds(rel_tol=STAVE_SECTION_REL_TOL))
-    ev = {k: v for k, v in res.evidence.items() if k in ("k01", "n_points", "time_scale_s")}
-    if lam is not None and len(tc) >= 2:
-        ev["rosenstein_lyapunov_1_s"] = lam
-        ev["rosenstein_lyapunov_per_cycle"] = lam * float(np.mean(np.diff(tc)))
-    if len(pts):
-        ev["section_spread"] = float(np.ptp(pts[:, 0]) / max(np.mean(np.abs(pts[:, 0])), 1e-300))
-    return StaveRegime.from_dict({"regime": res.regime, "period": res.period, "reasons": list(res.reasons), **ev})
+    return StaveRegime.from_dict(stave_regime_record(t, x, v, aux, rosenstein=rosenstein))
 
 
 def amplitude(x):

@@ -77,7 +77,7 @@ perturbation ``perturbation_m_s``, runs ``transient_s`` and is judged over the f
 * **amplitude**: half the peak-to-peak of ``x`` over the record (as the campaign's replays,
   but over the whole record after the transient);
 * **stick fraction**: the fraction of samples with ``|v - x'| < v_reg``;
-* **regime**: :func:`rotorbearing.fiv.replay.stave_regime` on the record (Poincare section at
+* **regime**: :func:`rotorbearing.analysis.stave_regime.stave_regime_record` on the record (Poincare section at
   the upward crossings of ``x`` through its mean, with ``(x', N)``; 0-1 test), the classifier
   of the campaign's replays; and a contact label: ``"stick-slip"`` if the stick fraction is
   positive, ``"slip oscillation"`` if there is no stick but the stave oscillates (the
@@ -137,7 +137,8 @@ class ModulationMapSettings:
     Parameters
     ----------
     load_cases : tuple of str
-        Campaign load cases (``"zero-load"``, ``"0.2mpa"``).
+        Load cases, each a file of ``models/load_cases/`` (:func:`rotorbearing.presets.load_case_names`:
+        ``"zero-load"``, ``"0.2mpa"``).
     speeds_rpm : tuple of float
         Shaft speeds [rpm], in [1, 1000].
     eps_values : tuple of float
@@ -167,11 +168,11 @@ class ModulationMapSettings:
     rtol: float = MAP_RTOL
 
     def __post_init__(self):
-        from rotorbearing.campaign.load_comparison import LOAD_CASES
+        from rotorbearing.presets import load_case_names
 
-        lc = tuple(self.load_cases)
-        if not lc or any(c not in LOAD_CASES for c in lc):
-            raise ParameterError(f"load_cases = {lc!r}: each must be one of {sorted(LOAD_CASES)}")
+        lc, names = tuple(self.load_cases), load_case_names()
+        if not lc or any(c not in names for c in lc):
+            raise ParameterError(f"load_cases = {lc!r}: each must be one of {sorted(names)}")
         object.__setattr__(self, "load_cases", lc)
         object.__setattr__(self, "speeds_rpm", _check_tuple("speeds_rpm", self.speeds_rpm, 1.0, 1000.0))
         object.__setattr__(self, "eps_values", _check_tuple("eps_values", self.eps_values, 0.0, 1.0))
@@ -248,7 +249,7 @@ def map_point(params, law, n0_n, eps, ratio, settings=None):
     """
     from rotorbearing.analysis.detection import detect
     from rotorbearing.analysis.fiv import FIVSettings, band_metrics, fiv_present
-    from rotorbearing.fiv.replay import stave_regime
+    from rotorbearing.analysis.stave_regime import stave_regime_record
     from rotorbearing.reduced.compiled import integrate_compiled
     from rotorbearing.reduced.params import LinearizedFriction
 
@@ -282,9 +283,9 @@ def map_point(params, law, n0_n, eps, ratio, settings=None):
     present = bool(fiv_present(peak, ref_peak, fs)[0])
     stick = float(np.mean(np.abs(v - vr) < system.v_reg_m_s))
     det = detect(tr, ar)
-    reg = stave_regime(tr, xr, vr, nr)
+    reg = stave_regime_record(tr, xr, vr, nr)
     contact = "stick-slip" if stick > 0.0 else ("slip oscillation" if present else "steady sliding")
-    out.update(amplitude_m=0.5 * float(np.ptp(xr)), stick_fraction=stick, regime=reg.regime, contact=contact,
+    out.update(amplitude_m=0.5 * float(np.ptp(xr)), stick_fraction=stick, regime=reg["regime"], contact=contact,
                detected=bool(det.detected), prominence_db=float(det.prominence_db), band_peak_m_s2=peak,
                reference_band_peak_m_s2=ref_peak, fiv_present=present, wall_time_s=time.perf_counter() - t0)
     return out
