@@ -24,7 +24,7 @@ Public API (numpydoc docstrings on each; a tutorial in ``docs/tutorial/``):
 ``reduced_cases``              the paper's reduced-model cases (Figs 6-9)
 ``run_reduced``                integrate one reduced case -> ``SimulationResult``
 ``run_sweep``                  a parameter sweep from a spec file or dict -> ``SweepResult``
-``run_study``                  a named study of ``scenarios/`` (``rotorbearing run``)
+``run_study``                  a named study of ``rotorbearing.studies`` (``rotorbearing run``)
 ``SimulationResult``           signals + provenance; ``plot()``, ``to_frame()``, ``save()``
 ``view_model``                 Exudyn's renderer on a built model (needs a display)
 ``view_solution``              replay a stored solution in Exudyn's solution viewer

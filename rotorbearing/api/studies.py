@@ -1,4 +1,4 @@
-"""Public API: parameter sweeps and the named studies of ``scenarios/``.
+"""Public API: parameter sweeps and the named studies (:mod:`rotorbearing.studies`).
 
 A sweep is described by a spec (a TOML file or the same content as a dict; see
 ``docs/sweeps.md``), validated completely before anything runs, and executed by
@@ -165,11 +165,14 @@ def run_sweep(spec, out_dir, *, executor="serial", workers=None, progress=False)
 
 
 def run_study(name, out_dir=None, *, quick=False, args=()):
-    """Run a named study of ``scenarios/`` (what ``rotorbearing run NAME`` does).
+    """Run a named study of :mod:`rotorbearing.studies` (what ``rotorbearing run NAME`` does).
 
     Parameters
     ----------
-    name : {"paper-reduced", "load-comparison", "regime-map", "fiv-onset-map", "load-modulation-map"}
+    name : str
+        One of :data:`rotorbearing.studies.STUDIES` (``"paper-reduced"``, ``"load-comparison"``,
+        ``"regime-map"``, ``"fiv-onset-map"``, ``"load-modulation-map"``, ``"rig-signal"``,
+        ``"load-mechanisms"``).
     out_dir : path-like, optional
         Output folder (the study's ``--out``); default the study's own under ``results/``.
     quick : bool
@@ -182,8 +185,8 @@ def run_study(name, out_dir=None, *, quick=False, args=()):
     int
         The study's exit status (0 = success).
     """
-    from rotorbearing.commands.run import load_scenario
+    from rotorbearing.studies import load_study
 
-    module = load_scenario(name)
+    module = load_study(name)
     argv = (["--quick"] if quick else []) + ([] if out_dir is None else ["--out", str(out_dir)]) + list(args)
     return int(module.main(argv) or 0)

@@ -17,7 +17,7 @@ signal: the housing's acceleration with ``housing.enabled``, else the stave's). 
 that includes the housing (H3) is judged by what the sensor sees, the others at stave level
 (:attr:`Hypothesis.judged_by`), and :func:`compresses_range` compares the two loads' judged sets.
 
-Everything here is pure (no I/O); the study is ``scenarios/load_mechanisms.py``.
+Everything here is pure (no I/O); the study is :mod:`rotorbearing.studies.load_mechanisms`.
 """
 
 from __future__ import annotations

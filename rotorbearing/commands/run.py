@@ -1,45 +1,18 @@
-"""``rotorbearing run NAME``: run a named study from ``scenarios/``.
+"""``rotorbearing run NAME``: run a named study of :mod:`rotorbearing.studies`.
 
-Each study is a script ``scenarios/<name>.py`` with ``main(argv=None) -> int``;
-the remaining command-line arguments are passed on to it.
+Each study is a module of the package with ``main(argv=None) -> int``; the remaining
+command-line arguments are passed on to it. It works the same from an editable and a
+regular install (the studies and their parameter files are inside the package).
 """
 
 from __future__ import annotations
 
 import argparse
-import importlib.util
-from pathlib import Path
 
-from rotorbearing._validation import ParameterError
+from rotorbearing.studies import STUDIES, load_study
 
-#: Study name -> script in scenarios/.
-STUDIES = {
-    "paper-reduced": "paper_reduced_cases.py",
-    "load-comparison": "load_comparison.py",
-    "regime-map": "regime_map.py",
-    "fiv-onset-map": "fiv_onset_map.py",
-    "load-modulation-map": "load_modulation_map.py",
-    "rig-signal": "rig_signal.py",
-    "load-mechanisms": "load_mechanisms.py",
-}
-
-SCENARIO_DIR = Path(__file__).resolve().parents[2] / "scenarios"
-
-
-def load_scenario(name: str):
-    """Import and return the scenario module for study ``name``."""
-    if name not in STUDIES:
-        raise ParameterError(f"study = {name!r} is not one of {sorted(STUDIES)}")
-    path = SCENARIO_DIR / STUDIES[name]
-    if not path.exists():
-        raise ParameterError(
-            f"study {name!r}: script {path} not found (install the package from a clone "
-            "with `pip install -e .` so that scenarios/ sits beside it)"
-        )
-    spec = importlib.util.spec_from_file_location(f"rotorbearing_scenario_{path.stem}", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+#: The module of a study by name (kept under its old name for the tests and scripts that use it).
+load_scenario = load_study
 
 
 def add_parser(sub):
@@ -55,5 +28,5 @@ def add_parser(sub):
 
 
 def run(args) -> int:
-    module = load_scenario(args.study)
+    module = load_study(args.study)
     return int(module.main(args.study_args) or 0)

@@ -23,7 +23,7 @@ rtol 1e-10), and collects what the paper's figures show and what decides the reg
 Everything here is a pure function of its inputs (no I/O, no plotting);
 :mod:`rotorbearing.reduced.plot` draws the figures. The investigation of the paper's
 integrator's Poincare sampling is :func:`rotorbearing.reduced.ode45_artefact.ode45_artefact_study`; the paper-specific verdicts
-are written by ``scenarios/paper_reduced_cases.py`` from these numbers.
+are written by :mod:`rotorbearing.studies.paper_reduced` from these numbers.
 """
 
 from __future__ import annotations

@@ -22,13 +22,14 @@ import numpy as np
 import rotorbearing.plotting  # noqa: F401  (Agg)
 import matplotlib.pyplot as plt  # noqa: E402
 from rotorbearing.argparsing import ArgumentParser, check_count, check_out_dir  # noqa: E402
-from rotorbearing.commands.sweep import run_sweep  # noqa: E402
+from rotorbearing.sweep.run import run_sweep  # noqa: E402
 from rotorbearing.io import atomic_write_text, read_toml, save_figure, save_json  # noqa: E402
+from rotorbearing.presets import LOAD_CASE_DIR, model_path  # noqa: E402
+from rotorbearing.studies import RESULTS_DIR  # noqa: E402
 from rotorbearing.sweep.spec import parse_spec  # noqa: E402
 from rotorbearing.units import rpm_to_surface_speed  # noqa: E402
 
-ROOT = Path(__file__).resolve().parents[1]
-DEFAULT_SPEC = ROOT / "models" / "sweeps" / "fiv_onset.toml"
+DEFAULT_SPEC = model_path("sweeps", "fiv_onset.toml")
 QUICK_GRID = {"operating.speed_rpm": [33.0, 141.0], "stave.damping_ratio": [0.02, 1.0]}
 QUICK_BASE = {"operating.ramp_s": 0.015, "operating.settle_s": 0.015, "operating.record_s": 0.03}
 
@@ -56,9 +57,6 @@ def critical_damping_ratio(segment_force_n, speed_rpm, law, params):
     m, k, _ = params.stave_modal()
     v = float(rpm_to_surface_speed(speed_rpm, params.shaft.diameter_m))
     return -segment_force_n * float(law.dmu_dv(v)) / (2.0 * math.sqrt(k * m))
-
-
-LOAD_CASE_DIR = ROOT / "models" / "load_cases"
 
 
 def with_load_case(data, load_case):
@@ -93,7 +91,7 @@ def main(argv=None) -> int:
         data = {**data, "name": data.get("name", "fiv_onset") + "_quick", "grid": QUICK_GRID,
                 "base": {**data.get("base", {}), **QUICK_BASE}}
     spec = parse_spec(data, where=str(args.spec), root_dir=args.spec.parent, text=args.spec.read_text())
-    out = args.out or ROOT / "results" / spec.name
+    out = args.out or RESULTS_DIR / spec.name
     spec, outcomes, summary = run_sweep(spec, out, executor=args.executor, workers=workers,
                                         scheduler=args.scheduler, progress=not args.no_progress)
     base = load_multibody_params(*[args.spec.parent / f for f in data.get("base_files", [])])

@@ -31,7 +31,9 @@ from rotorbearing.sweep import run_cases
 from rotorbearing.sweep.lock import out_dir_lock
 from rotorbearing.sweep.scheduler import check_scheduler_address
 
-DEFAULT_OUT = Path(__file__).resolve().parents[1] / "results" / "load_comparison"
+from rotorbearing.studies import RESULTS_DIR  # noqa: E402
+
+DEFAULT_OUT = RESULTS_DIR / "load_comparison"
 #: Cases whose per-case figures are shown in the report (and committed).
 KEY_SPEED_RPM = 87.0
 

@@ -28,10 +28,10 @@ from rotorbearing.campaign.mechanisms_report import RANGE_DEFINITION, hypothesis
 from rotorbearing.fiv.summary import FIVCaseSummary
 from rotorbearing.io import atomic_write_text, load_json, save_figure, save_json, versions
 from rotorbearing.sweep import run_cases
+from rotorbearing.studies import RESULTS_DIR
 from rotorbearing.sweep.lock import out_dir_lock
 
-ROOT = Path(__file__).resolve().parents[1]
-DEFAULT_OUT = ROOT / "results" / "load_mechanisms"
+DEFAULT_OUT = RESULTS_DIR / "load_mechanisms"
 
 
 def parse_args(argv):
@@ -64,9 +64,8 @@ def main(argv=None) -> int:
 
 def _onset_maps(args, out, workers):
     """Both loads' onset maps through the fiv-onset-map study; load case -> its fiv_onset.json (or {})."""
-    from rotorbearing.commands.run import load_scenario
+    from rotorbearing.studies import fiv_onset_map as onset_study
 
-    onset_study = load_scenario("fiv-onset-map")
     result = {}
     for lc in LOAD_CASES:
         sub = out / f"onset_{lc}"

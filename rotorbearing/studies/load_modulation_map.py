@@ -29,10 +29,11 @@ from pathlib import Path
 import numpy as np
 
 from rotorbearing.argparsing import ArgumentParser, check_out_dir
+from rotorbearing.studies import RESULTS_DIR
 
-ROOT = Path(__file__).resolve().parents[1]
-DEFAULT_OUT = ROOT / "results" / "load_modulation"
-DEFAULT_CAMPAIGN = ROOT / "results" / "load_comparison" / "summary.csv"
+DEFAULT_OUT = RESULTS_DIR / "load_modulation"
+#: What ``rotorbearing run load-comparison`` writes (committed in the repository's results/).
+DEFAULT_CAMPAIGN = RESULTS_DIR / "load_comparison" / "summary.csv"
 #: Fast-modulation points of the comparison with averaging: w / w_stave and eps.
 FAST_RATIOS = (4.0, 10.0)
 FAST_EPS = (0.1, 0.3, 0.5)

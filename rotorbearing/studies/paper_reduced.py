@@ -23,12 +23,14 @@ from pathlib import Path
 
 from rotorbearing.argparsing import ArgumentParser, check_out_dir
 from rotorbearing.io import atomic_write_text, save_figure, save_json, to_jsonable, versions
+from rotorbearing.presets import MODELS_DIR, model_path
 from rotorbearing.reduced.params import OMEGA_UNITS, load_cases_toml
 from rotorbearing.reduced.ode45_artefact import ode45_artefact_study
-from rotorbearing.reduced.study import analyze_case, with_omega_unit
+from rotorbearing.reduced import study as reduced_study
+from rotorbearing.reduced.study import with_omega_unit
+from rotorbearing.studies import RESULTS_DIR
 
-ROOT = Path(__file__).resolve().parents[1]
-CASES_TOML = ROOT / "models" / "paper_reduced.toml"
+CASES_TOML = model_path("paper_reduced.toml")
 QUICK_T_END_S = 20.0
 PLOT_KINDS = ("time", "phase", "poincare", "spectrum")
 FIG = {"fig6": 6, "fig7": 7, "fig8": 8, "fig9": 9}
@@ -63,7 +65,7 @@ def _log(msg):
 
 def parse_args(argv):
     p = ArgumentParser(prog="rotorbearing run paper-reduced", description=__doc__.split("\n\n")[0])
-    p.add_argument("--out", type=Path, default=ROOT / "results" / "paper_reduced", help="output folder")
+    p.add_argument("--out", type=Path, default=RESULTS_DIR / "paper_reduced", help="output folder")
     p.add_argument("--quick", action="store_true", help=f"t_end = {QUICK_T_END_S:g} s instead of 100 s (tests)")
     p.add_argument("--omega-unit", choices=OMEGA_UNITS, default="rad/s",
                    help="unit of the quoted w = 10, 100 for the main run (default rad/s: w is the argument of "
@@ -491,7 +493,7 @@ def main(argv=None) -> int:
     main_an = {}
     for name, case in cases.items():
         _log(f"{name}: {case.description} -- simulating (reference + ode45) and analysing")
-        main_an[name] = ca = analyze_case(case)
+        main_an[name] = ca = reduced_study.analyze_case(case)
         _log(f"{name}: regime {_regime(ca)}; {ca.timings_s['total_s']:.1f} s; writing figures")
         _save_case_figures(ca, out)
     arts = {}
@@ -503,7 +505,7 @@ def main(argv=None) -> int:
     for name in ("fig7", "fig8", "fig9"):
         suffix = "hz" if other == "Hz" else "rad_s"
         _log(f"{name}: alternative reading w in {other}")
-        alt[name] = analyze_case(with_omega_unit(cases[name], other, name=f"{name}_{suffix}"))
+        alt[name] = reduced_study.analyze_case(with_omega_unit(cases[name], other, name=f"{name}_{suffix}"))
     save_figure(rplot.plot_poincare_panel(list(alt.values())), out / "omega_unit_check.png")
     a9 = alt["fig9"]
     _log(f"{a9.name}: ode45 native output and Poincare sampling variants")
@@ -521,7 +523,7 @@ def main(argv=None) -> int:
             "resonance": _resonance_check()}
     summary = {
         "study": "paper-reduced: the paper's Figs 6-9 (eq 10)",
-        "cases_file": str(CASES_TOML.relative_to(ROOT)),
+        "cases_file": str(CASES_TOML.relative_to(MODELS_DIR.parent)),
         "settings": meta,
         "units": "paper units m = k = K_b = 1: x dimensionless, t in s",
         "cases": {n: {**_case_record(ca, ver), "verdict": verdicts[n][0], "verdict_evidence": verdicts[n][1]}

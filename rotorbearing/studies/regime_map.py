@@ -18,29 +18,17 @@ Writes into ``--out`` (default ``results/regime_map``):
 * ``regime_map.png`` -- largest multiplier with the stability boundary, and the regimes;
 * ``summary.json`` -- grid, regime fractions, tongues, the first-tongue check against
   averaging, timings, and the benchmark against a per-point solve_ivp loop
-  (benchmarks/bench_regime_map.py) on a subset of ``--subset`` points.
+  (:mod:`rotorbearing.studies.regime_map_benchmark`) on a subset of ``--subset`` points.
 
 ``--quick``: 60 x 60 grid and a 40-point benchmark subset (a few seconds).
 """
 
 from __future__ import annotations
 
-import importlib.util
 import sys
 import time
-from pathlib import Path
 
 from rotorbearing.argparsing import ArgumentParser, check_count, check_out_dir
-
-BENCH_PATH = Path(__file__).resolve().parents[1] / "benchmarks" / "bench_regime_map.py"
-
-
-def _load_benchmark():
-    spec = importlib.util.spec_from_file_location("rotorbearing_bench_regime_map", BENCH_PATH)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
 
 def build_parser():
     from rotorbearing.reduced.regime_map import MAP_ETA, RegimeMapParams
@@ -89,10 +77,11 @@ def main(argv=None) -> int:
     summary["positive_real_unstable_points"] = int(np.count_nonzero(
         (~rmap.stable) & rmap.real_multipliers & (rmap.multipliers[..., 0].real > 0)))
     if not args.no_benchmark:
-        bench = _load_benchmark()
+        from rotorbearing.studies.regime_map_benchmark import run_benchmark
+
         n_sub = subset if subset is not None else (40 if args.quick else 400)
         t1 = time.perf_counter()
-        summary["benchmark"] = bench.run_benchmark(params, n_subset=n_sub, repeat=1 if args.quick else 3)
+        summary["benchmark"] = run_benchmark(params, n_subset=n_sub, repeat=1 if args.quick else 3)
         summary["timings_s"]["benchmark"] = time.perf_counter() - t1
     summary["versions"] = versions()
     save_npz(out / "regime_map.npz", **rmap.arrays())

@@ -28,9 +28,9 @@ import time
 from pathlib import Path
 
 from rotorbearing.argparsing import ArgumentParser, check_out_dir
+from rotorbearing.studies import RESULTS_DIR
 
-ROOT = Path(__file__).resolve().parents[1]
-DEFAULT_OUT = ROOT / "results" / "rig_signal"
+DEFAULT_OUT = RESULTS_DIR / "rig_signal"
 LOADS = ("zero-load", "0.2mpa")
 
 
