@@ -13,12 +13,14 @@
 from __future__ import annotations
 
 import argparse
+import errno
 import os
 import re
 import tempfile
 from pathlib import Path
 
 from rotorbearing._validation import ParameterError, check_int
+from rotorbearing.faults import resource_error
 
 __all__ = ["ArgumentParser", "check_count", "check_out_dir", "NEGATIVE_NUMBER"]
 
@@ -63,6 +65,9 @@ def check_out_dir(path, option: str = "--out") -> Path:
     ParameterError
         When ``path`` is a file, lies under a file, cannot be created, or a probe file
         cannot be written into it. Folders created by the check are removed again on failure.
+    ResourceError
+        When the folder cannot be created for want of space or quota (an environment failure,
+        not bad input; a read-only file system stays a ParameterError: the folder was chosen).
     """
     out = Path(path)
     if out.exists() and not out.is_dir():
@@ -89,6 +94,8 @@ def check_out_dir(path, option: str = "--out") -> Path:
                 d.rmdir()
             except OSError:
                 pass
+        if exc.errno in (errno.ENOSPC, getattr(errno, "EDQUOT", errno.ENOSPC)):  # the machine, not the input
+            raise resource_error(exc, out / ".write-probe", f"{option} folder {out}") from None
         reason = exc.strerror or str(exc)
         raise ParameterError(f"{option} {out} cannot be created or written ({reason})") from None
     return out

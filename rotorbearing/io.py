@@ -2,7 +2,11 @@
 
 Every file the package writes goes through :func:`atomic_write_bytes`: the data
 is written to a temporary file in the destination folder and renamed over the
-target, so an interrupted run never leaves a half-written file.
+target, so an interrupted run never leaves a half-written file. A write that fails
+because of the machine (disk full, quota, read-only file system) removes its temporary
+file, leaves the target as it was and raises :class:`rotorbearing.faults.ResourceError`
+naming the file and the folder; :func:`remove_temporaries` clears the temporary files a
+killed process could not remove.
 """
 
 from __future__ import annotations
@@ -19,10 +23,12 @@ from pathlib import Path
 import numpy as np
 
 from rotorbearing._validation import ParameterError
+from rotorbearing.faults import is_resource_error, resource_error
 
 __all__ = [
     "atomic_write_bytes",
     "atomic_write_text",
+    "remove_temporaries",
     "save_json",
     "load_json",
     "save_npz",
@@ -38,30 +44,77 @@ _UMASK = os.umask(0)
 os.umask(_UMASK)
 
 
-def atomic_write_bytes(path, data: bytes) -> Path:
-    """Write ``data`` to ``path`` atomically (temporary file + rename)."""
+def _write_all(fh, data: bytes, path=None) -> None:
+    """Write, flush and fsync ``data`` to ``fh`` (the file ``path``): the one place bytes reach a file
+    (tests wrap it to emulate a full disk)."""
+    fh.write(data)
+    fh.flush()
+    os.fsync(fh.fileno())
+
+
+def atomic_write_bytes(path, data: bytes, *, what: str | None = None) -> Path:
+    """Write ``data`` to ``path`` atomically (temporary file + rename).
+
+    Parameters
+    ----------
+    path : path-like
+        Target file; its folder is created if missing.
+    data : bytes
+    what : str, optional
+        What the file is, for the message of a :class:`~rotorbearing.faults.ResourceError`.
+
+    Raises
+    ------
+    ResourceError
+        When the disk is full, a quota is exhausted or the file system is read-only; the
+        temporary file is removed and ``path`` is left as it was.
+    """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    tmp = None
     try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=TMP_SUFFIX)
         os.chmod(tmp, 0o666 & ~_UMASK)  # mkstemp creates 0600; give the usual permissions
         with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
+            _write_all(fh, data, tmp)
         os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
+    except BaseException as exc:
+        if tmp is not None:
+            try:
+                os.unlink(tmp)
+            except FileNotFoundError:
+                pass
+        if is_resource_error(exc) and isinstance(exc, OSError):
+            raise resource_error(exc, path, what) from None
         raise
     return path
 
 
-def atomic_write_text(path, text: str) -> Path:
-    """Write UTF-8 ``text`` to ``path`` atomically."""
-    return atomic_write_bytes(path, text.encode("utf-8"))
+#: Suffix of the temporary files of :func:`atomic_write_bytes` (``.<name>.<random>.tmp``).
+TMP_SUFFIX = ".tmp"
+
+
+def remove_temporaries(folder) -> list:
+    """Remove the temporary files :func:`atomic_write_bytes` left under ``folder`` (a killed writer).
+
+    Only files named ``.<name>.<random>.tmp`` are removed; call it only while holding the
+    folder's lock (:mod:`rotorbearing.sweep.lock`), so that no other run is writing there.
+    Returns the removed paths.
+    """
+    removed = []
+    for tmp in Path(folder).rglob(f".*{TMP_SUFFIX}"):
+        if tmp.is_file() and tmp.name.count(".") >= 3:
+            try:
+                tmp.unlink()
+                removed.append(tmp)
+            except OSError:
+                pass
+    return removed
+
+
+def atomic_write_text(path, text: str, *, what: str | None = None) -> Path:
+    """Write UTF-8 ``text`` to ``path`` atomically (see :func:`atomic_write_bytes`)."""
+    return atomic_write_bytes(path, text.encode("utf-8"), what=what)
 
 
 def to_jsonable(obj):
@@ -88,9 +141,9 @@ def to_jsonable(obj):
     return obj
 
 
-def save_json(path, obj, *, indent=2) -> Path:
+def save_json(path, obj, *, indent=2, what: str | None = None) -> Path:
     """Save ``obj`` as JSON (numpy types converted, NaN/inf written as null), atomically."""
-    return atomic_write_text(path, json.dumps(to_jsonable(obj), indent=indent) + "\n")
+    return atomic_write_text(path, json.dumps(to_jsonable(obj), indent=indent) + "\n", what=what)
 
 
 def load_json(path):
@@ -112,9 +165,11 @@ def save_figure(fig, path, *, dpi=120) -> Path:
 
     path = Path(path)
     buf = io.BytesIO()
-    fig.savefig(buf, format=path.suffix.lstrip(".") or "png", dpi=dpi, bbox_inches="tight")
-    plt.close(fig)
-    return atomic_write_bytes(path, buf.getvalue())
+    try:
+        fig.savefig(buf, format=path.suffix.lstrip(".") or "png", dpi=dpi, bbox_inches="tight")
+    finally:
+        plt.close(fig)
+    return atomic_write_bytes(path, buf.getvalue(), what=f"figure {path.name}")
 
 
 def read_toml(path) -> dict:
