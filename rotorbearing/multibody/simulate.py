@@ -29,7 +29,9 @@ the torsional vibration enters it), not the imposed speed profile.
 A failing solve (Exudyn exception, Newton failure below the minimum step size), a
 state that is not finite or whose eccentricity exceeds ``divergence_factor`` times
 the clearance, or a run that exceeds ``max_wall_s`` returns a result with status
-``"failed"`` or ``"divergent"`` and ``t_fail``; no files are written.
+``"failed"`` or ``"divergent"`` and ``t_fail``; no files are written. A Ctrl-C is not a
+failed solve: it raises ``KeyboardInterrupt`` (:mod:`rotorbearing.interrupt`), although Exudyn
+reports it as one.
 """
 
 from __future__ import annotations
@@ -40,6 +42,7 @@ import time
 
 import numpy as np
 
+from rotorbearing.interrupt import interrupt_guard, interrupt_requested
 from rotorbearing.io import to_jsonable
 from rotorbearing.multibody.bearing import SIGNAL_UNITS as _BEARING_UNITS
 from rotorbearing.multibody.component import stored
@@ -169,6 +172,8 @@ def run_dynamic(built, t_end_s, *, t_start_s=0.0, max_wall_s=None, divergence_fa
     try:
         ok = bool(mbs.SolveDynamic(ss, solverType=exu.DynamicSolverType.GeneralizedAlpha))
     except Exception as exc:  # noqa: BLE001 - any solver failure becomes a failed result
+        if interrupt_requested():  # Exudyn turned a Ctrl-C in a user function into a solver error
+            raise KeyboardInterrupt from None
         if state["status"] == STATUS_SUCCESS:
             state.update(status=STATUS_FAILED, message=f"Exudyn solver error: {exc}")
     finally:
@@ -203,6 +208,7 @@ def run_dynamic(built, t_end_s, *, t_start_s=0.0, max_wall_s=None, divergence_fa
             "wall_s": wall, "info": info}
 
 
+@interrupt_guard()
 def simulate_multibody(params, *, t_end=None, progress=False, law=None, max_wall_s=None, preload=True,
                        extra_components=()):
     """Simulate the shaft in its stern bearing and return the sampled signals.
