@@ -26,6 +26,7 @@ from rotorbearing.campaign.plot import (
     plot_reduced_comparison,
 )
 from rotorbearing.campaign.report import fiv_speed_ranges, report_markdown, summary_csv, summary_rows
+from rotorbearing.faults import IGNORE_FREE_SPACE_OPTION
 from rotorbearing.io import atomic_write_text, save_figure, save_json, versions
 from rotorbearing.sweep import run_cases
 from rotorbearing.sweep.lock import out_dir_lock
@@ -46,6 +47,8 @@ def parse_args(argv):
     p.add_argument("--speeds", type=float, nargs="+", default=list(SPEEDS_RPM), help="shaft speeds [rpm]")
     p.add_argument("--load-cases", nargs="+", default=list(LOAD_CASES), choices=list(LOAD_CASES))
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument(IGNORE_FREE_SPACE_OPTION, action="store_true",
+                   help="start even when the estimated output exceeds the free space of --out")
     return p.parse_args(argv)
 
 
@@ -104,6 +107,13 @@ def _case_figures(out, outcomes, params_by_case):
     return figs
 
 
+def _figure_bytes(records) -> float:
+    """Estimated size of the figures and the report [bytes], for the free-space check."""
+    from rotorbearing.campaign.load_comparison import FIGURE_BYTES_FIXED, FIGURE_BYTES_PER_CASE
+
+    return FIGURE_BYTES_FIXED + FIGURE_BYTES_PER_CASE * len(records)
+
+
 def main(argv=None) -> int:
     args = parse_args(argv)
     preset = "quick" if args.quick else "default"
@@ -120,7 +130,8 @@ def main(argv=None) -> int:
 def _run(args, preset, out, workers, records):
     t0 = time.perf_counter()
     outcomes = run_cases(load_comparison_case, records, out, executor=args.executor, workers=workers,
-                         scheduler=args.scheduler, progress=not args.no_progress, desc="load comparison")
+                         scheduler=args.scheduler, progress=not args.no_progress, desc="load comparison",
+                         check_space=not args.ignore_free_space, extra_output_bytes=_figure_bytes(records))
     t_cases = time.perf_counter() - t0
     rows = summary_rows(outcomes)
     params_by_case = {r["case_id"]: campaign_params(r["load_case"], r["speed_rpm"], preset) for r in records}

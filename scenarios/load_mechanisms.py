@@ -26,6 +26,7 @@ from rotorbearing.campaign.mechanisms import HYPOTHESES, QUICK_HYPOTHESES, check
 from rotorbearing.campaign.mechanisms_plot import plot_fig11_grid
 from rotorbearing.campaign.mechanisms_report import RANGE_DEFINITION, hypothesis_result, report_markdown
 from rotorbearing.fiv.summary import FIVCaseSummary
+from rotorbearing.faults import IGNORE_FREE_SPACE_OPTION
 from rotorbearing.io import atomic_write_text, load_json, save_figure, save_json, versions
 from rotorbearing.sweep import run_cases
 from rotorbearing.sweep.lock import out_dir_lock
@@ -47,6 +48,8 @@ def parse_args(argv):
     p.add_argument("--executor", choices=("processes", "serial"), default="processes")
     p.add_argument("--no-onset-maps", action="store_true", help="skip the two onset maps")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument(IGNORE_FREE_SPACE_OPTION, action="store_true",
+                   help="start even when the estimated output exceeds the free space of --out")
     return p.parse_args(argv)
 
 
@@ -79,11 +82,20 @@ def _onset_maps(args, out, workers):
     return result
 
 
+def _figure_bytes(records) -> float:
+    """Estimated size of the figures and the report [bytes], for the free-space check (the onset maps
+    check their own)."""
+    from rotorbearing.campaign.load_comparison import FIGURE_BYTES_FIXED
+
+    return FIGURE_BYTES_FIXED
+
+
 def _run(args, preset, names, out, workers, records):
     t0 = time.perf_counter()
     print(f"load-mechanisms ({preset}): {len(names)} hypotheses x {len(records) // len(names)} cases", flush=True)
     outcomes = run_cases(load_comparison_case, records, out, executor=args.executor, workers=workers,
-                         progress=not args.no_progress, desc="load mechanisms")
+                         progress=not args.no_progress, desc="load mechanisms",
+                         check_space=not args.ignore_free_space, extra_output_bytes=_figure_bytes(records))
     t_cases = time.perf_counter() - t0
     load_avg = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     by_h = {n: [] for n in names}

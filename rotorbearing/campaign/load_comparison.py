@@ -128,3 +128,18 @@ def load_comparison_case(record, case_dir):
                        replay_lyapunov=PRESETS[preset]["replay_lyapunov"],
                        detection_settings=DetectionSettings(**PRESETS[preset].get("detection", {})))
     return dataclasses.replace(summary, load_case=record["load_case"], preset=preset).to_dict()
+
+
+def _case_output_bytes(record) -> float:
+    """Estimated output of one case [bytes] (the sweep engine's free-space check)."""
+    from rotorbearing.fiv.case import case_output_bytes
+
+    op = record["params"]["operating"]
+    return case_output_bytes(op["record_s"], op["sample_rate_hz"])
+
+
+load_comparison_case.output_bytes = _case_output_bytes
+
+#: Bytes of the figures a campaign writes per case (spectrum, time history, orbit: ~60 kB each
+#: measured) and once (the summary figures and the report).
+FIGURE_BYTES_PER_CASE, FIGURE_BYTES_FIXED = 200_000.0, 300_000.0

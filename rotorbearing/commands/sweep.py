@@ -1,14 +1,16 @@
 """``rotorbearing sweep SPEC.toml``: run a parameter sweep of a base model.
 
 ``rotorbearing sweep SPEC.toml [--executor serial|processes|dask] [--scheduler ADDR]
-[--workers N] [--out DIR] [--no-progress] [--dry-run] [--yes]``
+[--workers N] [--out DIR] [--no-progress] [--dry-run] [--yes] [--ignore-free-space]``
 
 The spec (:mod:`rotorbearing.sweep.spec`, ``docs/sweeps.md``) is validated completely --
 every record -- before anything runs or is written; a bad spec exits with status 2.
 Cases run through :func:`rotorbearing.sweep.engine.run_cases` (resumable, fault-isolating);
 ``--out`` (default ``results/sweeps/<spec name>``) receives ``spec.toml`` (a copy),
 ``cases/``, ``summary.csv``, ``summary.json`` and ``timings.json``. Exit status 0 when every
-case succeeded, 1 when some failed (they are listed, and retried by the next run).
+case succeeded, 1 when some failed (they are listed, and retried by the next run), 2 for bad
+input, 74 when the disk is full or read-only (before the start, from the estimated output,
+or during the run: finished cases are kept), 130 on Ctrl-C (:mod:`rotorbearing.faults`).
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ import time
 from pathlib import Path
 
 from rotorbearing._validation import ParameterError
+from rotorbearing.faults import IGNORE_FREE_SPACE_OPTION
 from rotorbearing.sweep.engine import EXECUTORS
 
 __all__ = ["add_parser", "run", "run_sweep"]
@@ -44,6 +47,8 @@ def add_parser(sub):
                    help="validate the spec, list the cases (the first 50) and the CPU-time estimate, run nothing")
     p.add_argument("--yes", action="store_true",
                    help=f"run more than {CONFIRM_ABOVE_CASES} multibody cases (the estimate is shown without it)")
+    p.add_argument(IGNORE_FREE_SPACE_OPTION, action="store_true",
+                   help="start even when the estimated output exceeds the free space of --out")
     p.set_defaults(func=run)
 
 
@@ -100,7 +105,8 @@ def _check_size(spec, yes):
     )
 
 
-def run_sweep(spec, out_dir=None, *, executor=None, workers=None, scheduler=None, progress=True, yes=False):
+def run_sweep(spec, out_dir=None, *, executor=None, workers=None, scheduler=None, progress=True, yes=False,
+              check_space=True):
     """Validate ``spec``, run its cases and write the summary files.
 
     Parameters
@@ -114,6 +120,8 @@ def run_sweep(spec, out_dir=None, *, executor=None, workers=None, scheduler=None
         ``"processes"``, or ``"dask"`` when a scheduler is given.
     yes : bool
         Run more than :data:`CONFIRM_ABOVE_CASES` multibody cases.
+    check_space : bool
+        Refuse to start when the estimated output exceeds the free space (ResourceError).
 
     Returns
     -------
@@ -150,7 +158,8 @@ def run_sweep(spec, out_dir=None, *, executor=None, workers=None, scheduler=None
                                           "fixed": spec.fixed, "grid": spec.grid, "list": spec.zipped})
         t0 = time.perf_counter()
         outcomes = run_cases(spec.model.case_fn, spec.records, out, executor=executor, workers=workers,
-                             scheduler=scheduler, progress=progress, desc=f"sweep {spec.name}")
+                             scheduler=scheduler, progress=progress, desc=f"sweep {spec.name}",
+                             check_space=check_space)
         wall = time.perf_counter() - t0
         timings = timings_record(outcomes, executor=executor, workers=workers, scheduler=scheduler,
                                  wall_time_s=wall)
@@ -182,7 +191,8 @@ def run(args) -> int:
             print(f"estimated {_duration(cpu)}{need}")
         return 0
     spec, outcomes, summary = run_sweep(spec, args.out, executor=executor, workers=workers,
-                                        scheduler=args.scheduler, progress=not args.no_progress, yes=args.yes)
+                                        scheduler=args.scheduler, progress=not args.no_progress, yes=args.yes,
+                                        check_space=not args.ignore_free_space)
     out = Path(args.out) if args.out else Path("results") / "sweeps" / spec.name
     n_cached = sum(1 for o in outcomes if o.status == "cached")
     print(f"sweep {spec.name}: {summary['n_ok']}/{summary['n_cases']} ok ({n_cached} from earlier runs), "

@@ -43,8 +43,23 @@ from rotorbearing.fiv.summary import FIVCaseSummary, NormalForceStats
 from rotorbearing.io import save_npz
 from rotorbearing.units import rpm_to_rad_s
 
-__all__ = ["REFERENCE_STEP_S", "fiv_case", "constant_law", "reference_run", "measured_signal", "measured_detection",
+__all__ = ["REFERENCE_STEP_S", "fiv_case", "case_output_bytes", "constant_law", "reference_run", "measured_signal", "measured_detection",
            "MeasuredDetection"]
+
+
+#: Bytes per recorded sample that a case writes (signals.npz compressed, measured on the quick
+#: preset: 72 kB for 1001 samples; 80 leaves room for the housing's channels), and the fixed part
+#: (the case file and its console log).
+_BYTES_PER_SAMPLE, _BYTES_FIXED = 80.0, 24_000.0
+
+
+def case_output_bytes(record_s: float, sample_rate_hz: float) -> float:
+    """Estimated output of one :func:`fiv_case` [bytes] for its record window [s] and sample rate [Hz].
+
+    For the free-space check of campaigns and sweeps (:mod:`rotorbearing.faults`); a rough
+    upper estimate, not a promise.
+    """
+    return _BYTES_FIXED + _BYTES_PER_SAMPLE * (float(record_s) * float(sample_rate_hz) + 1.0)
 
 
 def _mu_and_slope(law, v_m_s, p_pa):

@@ -558,6 +558,17 @@ def multibody_case(record, case_dir):
     return {k: v for k, v in out.items() if v is not None or k in always}
 
 
+def _multibody_output_bytes(record) -> float:
+    """Estimated output of one multibody case [bytes] (the sweep engine's free-space check)."""
+    from rotorbearing.fiv.case import case_output_bytes
+
+    p = record["params"]
+    return case_output_bytes(p.get("operating.record_s", 0.2), p.get("operating.sample_rate_hz", 20000.0))
+
+
+multibody_case.output_bytes = _multibody_output_bytes
+
+
 register_base_model(BaseModel(
     name="multibody", case_fn=multibody_case, validate=_multibody_validate, parameter_names=_multibody_names,
     make_context=_multibody_context, unit=multibody_unit, result_units=dict(_MULTIBODY_RESULTS),

@@ -18,7 +18,8 @@ def damped_oscillator_case(record, case_dir):
     ``crash`` (bool, kill the worker process on purpose),
     ``console`` (bool, print a banner and a warning straight to file descriptors 1 and 2,
     as Exudyn's C++ code does), ``sleep_s`` (float, wait first, to keep a case in flight),
-    ``write_raw`` (bool). Returns ``{"zeta", "peak_amplification", "resonance_ratio"}``:
+    ``write_raw`` (bool), ``disk_full`` (bool, fail as a write to a full disk does:
+    ``OSError(ENOSPC)``). Returns ``{"zeta", "peak_amplification", "resonance_ratio"}``:
     ``1 / (2 zeta sqrt(1 - zeta^2))`` at ``r = sqrt(1 - 2 zeta^2)``.
     """
     if record.get("sleep_s"):
@@ -34,6 +35,10 @@ def damped_oscillator_case(record, case_dir):
 
         os.write(1, b"+++ solver banner: STARTED +++\n")
         os.write(2, b"WARNING: memory allocations in the solver loop\n")
+    if record.get("disk_full"):
+        import errno
+
+        raise OSError(errno.ENOSPC, "No space left on device", str(case_dir / "raw.json"))
     if record.get("fail"):
         raise RuntimeError(f"case with zeta={record['zeta']} fails on purpose")
     z = float(record["zeta"])

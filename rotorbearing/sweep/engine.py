@@ -21,7 +21,16 @@ parameter record: it returns a JSON-able summary and may write raw data into
   one at a time, and the queue goes on,
 - captures what each case prints to file descriptors 1 and 2 (Exudyn's C++ output) into
   ``cases/<id>.log`` and shows a one-line summary of the warnings at the end,
-- shows a tqdm progress bar over the cases run now, with the cached ones counted apart.
+- shows a tqdm progress bar over the cases run now, with the cached ones counted apart,
+- tells a failure of the machine from a failure of the model: a case or the engine meeting a
+  full disk, a quota or a read-only file system (:mod:`rotorbearing.faults`) records no case
+  as failed; the run stops (workers too), temporary files are removed, the finished cases
+  stay, and :class:`~rotorbearing.faults.ResourceError` names the file. Before it starts, the
+  estimated output (``case_fn.output_bytes(record)`` per case, default
+  :data:`DEFAULT_CASE_BYTES`) is compared with the free space,
+- stops on Ctrl-C (SIGINT to the process or its group) within about a second: the workers
+  ignore SIGINT and are terminated by the engine, temporary files are removed, the lock is
+  released, and :class:`~rotorbearing.faults.Interrupted` says what was kept and how to resume.
 
 The same records give identical summaries on every executor because each case
 is a pure function of its record (seeds, if any, belong in the record).
@@ -36,13 +45,16 @@ import sys
 import time
 import traceback
 from collections import Counter, deque
+from contextlib import contextmanager
 from concurrent.futures import ALL_COMPLETED, FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from pathlib import Path
 
 from rotorbearing._validation import ParameterError, check_choice
-from rotorbearing.io import atomic_write_text, save_json, to_jsonable
+from rotorbearing.faults import Interrupted, ResourceError, check_free_space, is_resource_error
+from rotorbearing.interrupt import ignore_in_worker
+from rotorbearing.io import atomic_write_text, remove_temporaries, save_json, to_jsonable
 from rotorbearing.sweep.casefile import (
     CODE_VERSION,
     CaseFileError,
@@ -61,6 +73,16 @@ EXECUTORS = ("serial", "processes", "dask")
 
 #: At most this many notes about set-aside case files are printed one by one.
 MAX_NOTES = 10
+
+#: Output of one case [bytes] when its case function has no ``output_bytes(record)`` estimate.
+DEFAULT_CASE_BYTES = 16_000
+
+#: Fixed headroom of the free-space check [bytes] (summaries, logs, the lock).
+SPACE_MARGIN_BYTES = 200_000
+
+#: Seconds the workers get to end after SIGTERM before they are killed (a Ctrl-C stops the run
+#: within about this time).
+STOP_GRACE_S = 1.0
 
 
 @dataclass(frozen=True)
@@ -117,6 +139,7 @@ def check_unique_ids(ids) -> None:
 def _execute(case_fn, record, case_dir):
     """Run one case with its console captured, catching every exception (runs inside the worker)."""
     t0 = time.perf_counter()
+    fault = None
     with capture_console() as console:
         try:
             summary = to_jsonable(case_fn(record, Path(case_dir)))
@@ -125,7 +148,12 @@ def _execute(case_fn, record, case_dir):
             if isinstance(exc, KeyboardInterrupt):
                 raise
             summary, error = None, f"{type(exc).__name__}: {exc}\n{traceback.format_exc()}"
-    return {"summary": summary, "error": error, "wall_time_s": time.perf_counter() - t0, "console": console.text}
+            if is_resource_error(exc):  # the machine, not the model: no failed case
+                error, fault = None, (str(exc) if isinstance(exc, ResourceError) else
+                                      f"cannot write {getattr(exc, 'filename', None) or 'a file'} of case "
+                                      f"{Path(case_dir).name}: {exc.strerror or exc}")
+    return {"summary": summary, "error": error, "fault": fault, "wall_time_s": time.perf_counter() - t0,
+            "console": console.text}
 
 
 def _worker_error(exc, detail=""):
@@ -186,6 +214,8 @@ def run_cases(
     scheduler: str | None = None,
     progress: bool = True,
     desc: str = "cases",
+    check_space: bool = True,
+    extra_output_bytes: float = 0.0,
 ):
     """Run ``case_fn`` over ``records``, saving each summary atomically; resume finished ones.
 
@@ -210,6 +240,13 @@ def run_cases(
         anything is written.
     progress : bool
         Show a progress bar with an ETA.
+    desc : str
+        Name of the run in messages and the progress bar.
+    check_space : bool
+        Refuse to start when the estimated output of the cases to run (plus
+        ``extra_output_bytes``) exceeds the free space of ``out_dir``'s file system.
+    extra_output_bytes : float
+        Output the caller writes besides the cases (figures, reports) [bytes].
 
     Returns
     -------
@@ -221,6 +258,11 @@ def run_cases(
     ParameterError
         Bad arguments, duplicate ids, an unreachable scheduler, or the output folder in
         use by another run (:class:`~rotorbearing.sweep.lock.OutDirBusy`).
+    ResourceError
+        Not enough free space for the estimated output, or a file that could not be written
+        (disk full, quota, read-only): the run stops, finished cases are kept.
+    Interrupted
+        Ctrl-C: the run stops, finished cases are kept.
     """
     check_choice("executor", executor, EXECUTORS)
     if scheduler is not None and executor != "dask":
@@ -235,32 +277,46 @@ def run_cases(
 
     with out_dir_lock(out_dir):
         cases_dir = Path(out_dir) / "cases"
-        cases_dir.mkdir(parents=True, exist_ok=True)
+        try:
+            cases_dir.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            if is_resource_error(exc):
+                from rotorbearing.faults import resource_error
+
+                raise resource_error(exc, cases_dir, "the cases folder") from None
+            raise
         outcomes, todo = _find_cached(ids, records, cases_dir, desc)
+        if check_space and todo:
+            estimate = getattr(case_fn, "output_bytes", None)
+            need = sum(estimate(rec) if estimate else DEFAULT_CASE_BYTES for _, rec, _ in todo)
+            check_free_space(out_dir, need + extra_output_bytes + SPACE_MARGIN_BYTES,
+                             f"{len(todo)} case(s) of {desc}" + (" and its figures" if extra_output_bytes else ""))
         n_cached = len(outcomes)
         console_warnings = {}
 
         def finish(cid, rec, fp, res):
+            if res.get("fault"):
+                raise ResourceError(res["fault"])
             text = res.get("console") or ""
-            log_path = cases_dir / f"{cid}.log"
-            if text:
-                atomic_write_text(log_path, text)
-            elif log_path.exists():
-                log_path.unlink()
             warn = tuple(warning_lines(text))
             if warn:
                 console_warnings[cid] = warn
             entry = {"case_id": cid, "record": rec, "fingerprint": fp, "code_version": CODE_VERSION,
                      "summary": res["summary"], "error": res["error"], "wall_time_s": res["wall_time_s"]}
-            if res["error"] is None:
-                save_json(cases_dir / f"{cid}.json", entry)
+            if res["error"] is None:  # the result first: a log that does not fit loses no case
+                save_json(cases_dir / f"{cid}.json", entry, what=f"the result of case {cid}")
                 err_path = cases_dir / f"{cid}.error.json"
                 if err_path.exists():
                     err_path.unlink()
                 outcomes[cid] = CaseOutcome(cid, "done", res["summary"], None, res["wall_time_s"], warn)
             else:
-                save_json(cases_dir / f"{cid}.error.json", entry)
+                save_json(cases_dir / f"{cid}.error.json", entry, what=f"the error record of case {cid}")
                 outcomes[cid] = CaseOutcome(cid, "error", None, res["error"], res["wall_time_s"], warn)
+            log_path = cases_dir / f"{cid}.log"
+            if text:
+                atomic_write_text(log_path, text, what=f"the console log of case {cid}")
+            elif log_path.exists():
+                log_path.unlink()
             bar.update()
 
         label = f"{desc} ({n_cached} cached)" if n_cached else desc
@@ -273,12 +329,54 @@ def run_cases(
                 _run_processes(case_fn, todo, cases_dir, workers or os.cpu_count() or 1, finish, bar)
             else:
                 _run_dask(case_fn, todo, cases_dir, workers, scheduler, finish)
+        except (KeyboardInterrupt, ResourceError) as exc:
+            bar.close()
+            remove_temporaries(out_dir)
+            n_new = sum(1 for o in outcomes.values() if o.status == "done")
+            kept = (f"{n_new} case(s) finished in this run and {n_cached} from earlier runs are kept in {cases_dir}; "
+                    f"the other {len(ids) - n_new - n_cached} run when the same command is given again (it resumes)")
+            if isinstance(exc, KeyboardInterrupt):
+                raise Interrupted(f"{desc}: interrupted (Ctrl-C); {kept}") from None
+            raise ResourceError(f"{desc}: {exc} ({kept})", path=exc.path, errno=exc.errno) from None
         finally:
             bar.close()
         line = warning_summary(console_warnings)
         if line:
             _note(f"{desc}: {line}")
     return [outcomes[cid] for cid in ids]
+
+
+def _new_pool(n_workers):
+    return ProcessPoolExecutor(max_workers=n_workers, initializer=ignore_in_worker)
+
+
+def _stop_pool(pool):
+    """End a pool now: terminate its workers (SIGTERM, then SIGKILL after STOP_GRACE_S), cancel the rest."""
+    procs = list((getattr(pool, "_processes", None) or {}).values())  # pid -> Process; no public accessor
+    for proc in procs:
+        try:
+            proc.terminate()
+        except (OSError, ValueError, AttributeError):  # pragma: no cover - already gone
+            pass
+    deadline = time.monotonic() + STOP_GRACE_S
+    for proc in procs:
+        proc.join(max(0.0, deadline - time.monotonic()))
+        if proc.is_alive():  # pragma: no cover - a worker stuck in compiled code without signal checks
+            proc.kill()
+            proc.join(1.0)
+    pool.shutdown(wait=True, cancel_futures=True)
+
+
+@contextmanager
+def _pool(n_workers):
+    """A worker pool that is shut down normally, or stopped at once when the block raises."""
+    pool = _new_pool(n_workers)
+    try:
+        yield pool
+    except BaseException:
+        _stop_pool(pool)
+        raise
+    pool.shutdown(wait=True)
 
 
 def _run_processes(case_fn, todo, cases_dir, n_workers, finish, bar):
@@ -288,12 +386,14 @@ def _run_processes(case_fn, todo, cases_dir, n_workers, finish, bar):
     the pool breaks (a worker died), the cases that completed are kept, the pool is shut
     down, and each case that was in flight is rerun alone in a fresh one-worker pool: if
     it kills that worker too, it is the one that fails. Then a new pool takes the queue.
+    The workers ignore SIGINT; a Ctrl-C (or an environment failure) in the parent stops
+    them (:func:`_stop_pool`).
     """
     queue = deque(todo)
     while queue:
         suspects = []
         n_queued = len(queue)
-        with ProcessPoolExecutor(max_workers=min(n_workers, len(queue))) as pool:
+        with _pool(min(n_workers, len(queue))) as pool:
             inflight = {}
             broken = False
             while queue or inflight:
@@ -328,7 +428,7 @@ def _run_processes(case_fn, todo, cases_dir, n_workers, finish, bar):
         else:
             for item in suspects:
                 bar.set_postfix_str(f"rerunning {item[0]} alone after a worker died", refresh=True)
-                with ProcessPoolExecutor(max_workers=1) as solo:
+                with _pool(1) as solo:
                     fut = solo.submit(_execute, case_fn, item[1], cases_dir / item[0])
                     exc = fut.exception()
                     if exc is None:
