@@ -5,8 +5,8 @@ tmpfs of that size (``mount -t tmpfs -o size=...``), and :meth:`SmallDisk.resize
 (what "freeing space" is for a test). Elsewhere the package's two low-level writers
 (``rotorbearing.io._write_all`` and ``rotorbearing.sweep.lock._write_owner``) are wrapped
 so that a write under ``root`` raises ``OSError(ENOSPC)`` when the bytes already under
-``root`` plus the new ones exceed the capacity; the test then runs and asserts the same
-things. The wrapper counts the files on disk, so worker processes forked after it was
+``root`` plus the new ones exceed the capacity, and ``shutil.disk_usage`` reports that
+capacity; the test then runs and asserts the same things. The wrapper counts the files on disk, so worker processes forked after it was
 installed see the same "disk" as the parent. ``ROTORBEARING_TEST_NO_TMPFS=1`` forces the wrapper
 (to check that path on a machine that could mount).
 """
@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import errno
 import os
+import shutil
 import subprocess
 from pathlib import Path
 
@@ -79,6 +80,17 @@ class SmallDisk:
                 raise OSError(errno.ENOSPC, "No space left on device", path)
             write_owner(fd, data)
 
+        real_disk_usage = shutil.disk_usage
+
+        def disk_usage(path):
+            try:
+                Path(path).resolve().relative_to(disk.root.resolve())
+            except ValueError:
+                return real_disk_usage(path)
+            used = _used_bytes(disk.root)
+            return type(real_disk_usage(path))(disk.size, used, max(0, disk.size - used))
+
+        monkeypatch.setattr(shutil, "disk_usage", disk_usage)
         monkeypatch.setattr(rio, "_write_all", limited_write_all)
         monkeypatch.setattr(rlock, "_write_owner", limited_write_owner)
 

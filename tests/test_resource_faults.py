@@ -279,3 +279,106 @@ def test_unwritable_numba_cache_falls_back_to_a_private_temporary_cache(tmp_path
     assert cache.parent == private and (private.stat().st_mode & 0o777) == 0o700
     assert list(cache.rglob("*.nbi"))
     assert re.search(r"^result \S+$", res.stdout, re.MULTILINE)
+
+
+# ---------------------------------------------------------------- through the command line, on a small disk
+def _case_files(out):
+    return {p.name: p.read_bytes() for p in Path(out).glob("cases/*.json")}
+
+
+def _assert_clean_stop(out, err):
+    """One environment-error message naming the folder, no traceback, nothing half-done left behind."""
+    lines = [line for line in err.splitlines() if "environment error (exit 74)" in line]
+    assert len(lines) == 1 and str(out) in lines[0], err
+    assert "Traceback" not in err
+    assert not list(Path(out).glob("cases/*.error.json"))  # a full disk is not a model failure
+    assert _temporaries(out) == []
+    assert not (Path(out) / LOCK_NAME).exists()
+    for text in _case_files(out).values():  # what was written is intact
+        assert json.loads(text)["error"] is None
+
+
+def test_campaign_on_a_disk_that_fills_up(tmp_path, monkeypatch, capsys):
+    """`run load-comparison --quick` (2 cases, 2 workers) on a small disk.
+
+    600 kB: the estimated output (~1.1 MB with the figures) does not fit, refused before any case
+    runs (exit 74, names --ignore-free-space). 120 kB with --ignore-free-space: the disk fills
+    during the cases (one signals.npz is ~72 kB): exit 74, no case recorded as failed. 400 kB:
+    the rerun computes the missing cases, then the figures do not fit: exit 74 naming a figure,
+    both cases kept. 16 MB: the rerun reuses both case files unchanged and writes the report."""
+    from rotorbearing.cli import main as cli_main
+
+    with SmallDisk(tmp_path / "disk", 600_000, monkeypatch) as disk:
+        out = disk.root / "out"
+        argv = ["run", "load-comparison", "--quick", "--speeds", "87", "141", "--load-cases", "zero-load",
+                "--workers", "2", "--no-progress", "--out", str(out)]
+        assert cli_main(argv) == EXIT_ENVIRONMENT, disk.kind
+        err = capsys.readouterr().err
+        assert "not enough free space in" in err and "--ignore-free-space" in err
+        _assert_clean_stop(out, err)
+        assert not list(out.glob("cases/*"))
+
+        disk.resize(120_000)
+        assert cli_main(argv + ["--ignore-free-space"]) == EXIT_ENVIRONMENT, disk.kind
+        err = capsys.readouterr().err
+        assert "no space left on the device" in err and "kept in" in err
+        _assert_clean_stop(out, err)
+        assert len(_case_files(out)) < 2
+
+        disk.resize(400_000)
+        assert cli_main(argv + ["--ignore-free-space"]) == EXIT_ENVIRONMENT, disk.kind
+        err = capsys.readouterr().err
+        assert "cannot write figure" in err
+        _assert_clean_stop(out, err)
+        kept = _case_files(out)
+        assert sorted(kept) == ["zero-load_141rpm.json", "zero-load_87rpm.json"]
+
+        disk.resize(16_000_000)
+        assert cli_main(argv) == 0, disk.kind
+        assert _case_files(out) == kept  # reused, not recomputed
+        assert "- cases run now / found from earlier runs: 0 / 2" in (out / "report.md").read_text()
+        assert not (out / LOCK_NAME).exists() and _temporaries(out) == []
+
+
+SWEEP = """
+base_model = "reduced"
+name = "disk"
+save_signals = true
+[base]
+t_end_s = 12.0
+[grid]
+amplitude = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]
+"""
+
+
+def test_sweep_on_a_disk_that_fills_up(tmp_path, monkeypatch, capsys):
+    """`rotorbearing sweep` of 6 reduced cases with saved signals (~26 kB each) on 2 workers.
+
+    200 kB: the estimate (6 x 16 kB + 200 kB headroom) does not fit: refused, exit 74. 100 kB with
+    --ignore-free-space: the disk fills after two or three cases: exit 74, nothing recorded as
+    failed. 2 MB: the rerun reuses the kept case files unchanged and runs the rest: 6/6, exit 0."""
+    from rotorbearing.cli import main as cli_main
+
+    spec = tmp_path / "disk.toml"
+    spec.write_text(SWEEP)
+    with SmallDisk(tmp_path / "disk", 200_000, monkeypatch) as disk:
+        out = disk.root / "out"
+        argv = ["sweep", str(spec), "--workers", "2", "--no-progress", "--out", str(out)]
+        assert cli_main(argv) == EXIT_ENVIRONMENT, disk.kind
+        err = capsys.readouterr().err
+        assert "not enough free space in" in err and "6 case(s) of sweep disk" in err
+        _assert_clean_stop(out, err)
+
+        disk.resize(100_000)
+        assert cli_main(argv + ["--ignore-free-space"]) == EXIT_ENVIRONMENT, disk.kind
+        err = capsys.readouterr().err
+        _assert_clean_stop(out, err)
+        kept = _case_files(out)
+        assert 1 <= len(kept) < 6, disk.kind
+
+        disk.resize(2_000_000)
+        assert cli_main(argv) == 0, disk.kind
+        printed = capsys.readouterr().out
+        assert f"6/6 ok ({len(kept)} from earlier runs)" in printed
+        assert {k: v for k, v in _case_files(out).items() if k in kept} == kept
+        assert not (out / LOCK_NAME).exists() and _temporaries(out) == []
