@@ -71,7 +71,7 @@ def run_case(params, reference=True):
     from rotorbearing.fiv.case import reference_run
     from rotorbearing.multibody.build import resolve_friction_law
     from rotorbearing.multibody.simulate import simulate_multibody
-    from rotorbearing.sweep.console import capture_console, warning_lines
+    from rotorbearing.console import capture_console, warning_lines
 
     law = resolve_friction_law(params.friction_law, params.friction_table)
     with capture_console() as console:  # Exudyn's C++ output goes to the study's console.log
@@ -204,13 +204,13 @@ def main(argv=None) -> int:
     summary = {"speed_rpm": args.speed, "sensitivity": sensitivity, "preset": "quick" if args.quick else "default", "record_s": record_s,
                "runs": per_run, "statements": statements, "wall_time_s": time.perf_counter() - t0,
                "versions": versions()}
-    from rotorbearing.sweep.console import warning_summary
+    from rotorbearing.console import warning_summary
 
     logs = {f"{load}": runs[load]["console"] for load in LOADS}
     atomic_write_text(out / "console.log", "\n".join(f"--- {k}\n{v}" for k, v in logs.items()))
-    line = warning_summary({load: runs[load]["warnings"] for load in LOADS})
+    line = warning_summary({load: runs[load]["warnings"] for load in LOADS}, where=str(out / "console.log"))
     if line:
-        print(f"rig-signal: {line}; full console output in {out / 'console.log'}")
+        print(f"rig-signal: {line}")
     _figures(out, runs, settings)
     save_json(out / "summary.json", summary)
     atomic_write_text(out / "report.md", _report(args.speed, summary))

@@ -77,12 +77,26 @@ def simulate(params, *, t_end=None, progress=False, max_wall_s=None):
         normal/friction forces per bearing segment, stave motion, torques, spin rate.
         ``result.to_frame()``, ``result.plot(["stave_a", "normal_force"])``,
         ``result.save(folder)``. A failed or divergent run is a result with
-        ``status != "success"`` and ``t_fail``, not an exception.
+        ``status != "success"`` and ``t_fail``, not an exception. What Exudyn printed is
+        in ``result.info["console"]`` (not on the screen); when it holds warnings, one line
+        on stderr says how many.
+
+    Raises
+    ------
+    KeyboardInterrupt
+        On Ctrl-C, even when it arrives inside Exudyn (which reports it as a solver failure).
     """
+    import sys
+
+    from rotorbearing.console import warning_lines, warning_summary
     from rotorbearing.multibody.simulate import simulate_multibody
 
     _check_params(params, "simulate")
-    return simulate_multibody(params, t_end=t_end, progress=progress, max_wall_s=max_wall_s)
+    res = simulate_multibody(params, t_end=t_end, progress=progress, max_wall_s=max_wall_s)
+    line = warning_summary({"run": warning_lines(res.info.get("console", ""))}, where='result.info["console"]')
+    if line:
+        print(f"simulate: {line}", file=sys.stderr)
+    return res
 
 
 def fiv_case(params, out_dir, *, replay=False):

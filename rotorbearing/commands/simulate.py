@@ -6,8 +6,9 @@
 Prints the status and a few numbers of the run; with ``--out DIR`` writes ``DIR/case.json``
 (summary, parameters, settings). The solution the viewer needs (``DIR/solution/``: the
 recorded signals and the parameters, a few MB) is written only with ``--store-solution``;
-replay it with ``rotorbearing view DIR``. Exit status 0 when the run succeeded, 1 when it
-failed or diverged (the summary says why), 2 for a bad option.
+replay it with ``rotorbearing view DIR``; what Exudyn printed goes to ``DIR/console.log``. Exit
+status 0 when the run succeeded, 1 when it failed or diverged (the summary says why), 2 for a
+bad option, 74 when DIR cannot be written (disk full), 130 on Ctrl-C.
 """
 
 from __future__ import annotations
@@ -122,6 +123,10 @@ def run(args) -> int:
     res = simulate(params, progress=not args.no_progress)
     summary = case_summary(params, res)
     if args.out is not None:
+        if res.info.get("console"):
+            from rotorbearing.io import atomic_write_text
+
+            atomic_write_text(args.out / "console.log", res.info["console"], what="Exudyn's console log")
         save_json(args.out / "case.json", {"summary": summary, "params": res.params, "settings": res.settings,
                                            "versions": res.versions})
         if args.store_solution:

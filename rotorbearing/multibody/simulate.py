@@ -42,6 +42,7 @@ import time
 
 import numpy as np
 
+from rotorbearing.console import capture_console
 from rotorbearing.interrupt import interrupt_guard, interrupt_requested
 from rotorbearing.io import to_jsonable
 from rotorbearing.multibody.bearing import SIGNAL_UNITS as _BEARING_UNITS
@@ -236,8 +237,19 @@ def simulate_multibody(params, *, t_end=None, progress=False, law=None, max_wall
     -------
     SimulationResult
         Signals listed in :data:`SIGNAL_UNITS`; ``info`` holds the static state,
-        solver statistics and ``seconds_per_simulated_second``.
+        solver statistics, ``seconds_per_simulated_second`` and, when Exudyn printed
+        anything, ``console`` (its output, captured from file descriptor 1 so that it does not
+        mix with a progress bar or a notebook's output; :mod:`rotorbearing.console`).
     """
+    with capture_console(fds=(1,)) as console:  # Exudyn prints to fd 1 from C++
+        res = _simulate(params, t_end=t_end, progress=progress, law=law, max_wall_s=max_wall_s, preload=preload,
+                        extra_components=extra_components)
+    if console.text:
+        res.info["console"] = console.text
+    return res
+
+
+def _simulate(params, *, t_end, progress, law, max_wall_s, preload, extra_components):
     from rotorbearing.multibody.build import build_multibody
     from rotorbearing.multibody.static import equilibrate
 

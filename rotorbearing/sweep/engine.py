@@ -63,7 +63,7 @@ from rotorbearing.sweep.casefile import (
     record_difference,
     set_aside,
 )
-from rotorbearing.sweep.console import capture_console, warning_lines, warning_summary
+from rotorbearing.console import capture_console, warning_lines, warning_summary
 from rotorbearing.sweep.lock import out_dir_lock
 from rotorbearing.sweep.scheduler import check_scheduler_address, connect_timeout_s
 
