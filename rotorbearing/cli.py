@@ -66,8 +66,8 @@ def main(argv=None) -> int:
               "(or choose another --out) and rerun the same command", file=sys.stderr)
         return EXIT_ENVIRONMENT
     except KeyboardInterrupt as exc:
-        text = str(exc) or ("interrupted (Ctrl-C); every file is written atomically, so none is left half-written; "
-                            "give the same command again to run it")
+        text = str(exc) or ("interrupted (Ctrl-C); files are written atomically, so none is left half-written; "
+                            "give the same command again (a campaign or sweep resumes from its finished cases)")
         print(f"{prog}: {text}", file=sys.stderr)
         return EXIT_INTERRUPTED
 
