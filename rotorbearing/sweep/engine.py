@@ -52,7 +52,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from rotorbearing._validation import ParameterError, check_choice
-from rotorbearing.faults import Interrupted, ResourceError, check_free_space, is_resource_error
+from rotorbearing.faults import Interrupted, ResourceError, check_free_space, is_resource_error, resource_error
 from rotorbearing.interrupt import ignore_in_worker
 from rotorbearing.io import atomic_write_text, remove_temporaries, save_json, to_jsonable
 from rotorbearing.sweep.casefile import (
@@ -281,8 +281,6 @@ def run_cases(
             cases_dir.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
             if is_resource_error(exc):
-                from rotorbearing.faults import resource_error
-
                 raise resource_error(exc, cases_dir, "the cases folder") from None
             raise
         outcomes, todo = _find_cached(ids, records, cases_dir, desc)
