@@ -23,8 +23,8 @@ pytest.importorskip("importlinter", reason="import-linter is in the [test] extra
 
 #: The layers, top to bottom, as docs/layers.md states them.
 LAYERS = ["cli", "commands", "api", "studies", "campaign | sweep", "fiv | viewer", "multibody | reduced",
-          "friction | analysis", "results", "io | plotting | presets | argparsing | ranges | units",
-          "_validation | _version", "kernels"]
+          "friction | analysis", "results", "io | plotting | presets | argparsing | ranges | units | console | interrupt",
+          "_validation | _version | faults", "kernels"]
 
 
 def _layers_of(cfg: configparser.ConfigParser) -> list[str]:

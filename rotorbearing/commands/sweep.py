@@ -1,14 +1,16 @@
 """``rotorbearing sweep SPEC.toml``: run a parameter sweep of a base model.
 
 ``rotorbearing sweep SPEC.toml [--executor serial|processes|dask] [--scheduler ADDR]
-[--workers N] [--out DIR] [--no-progress] [--dry-run] [--yes]``
+[--workers N] [--out DIR] [--no-progress] [--dry-run] [--yes] [--ignore-free-space]``
 
 The spec (:mod:`rotorbearing.sweep.spec`, ``docs/sweeps.md``) is validated completely --
 every record -- before anything runs or is written; a bad spec exits with status 2.
 Cases run through :func:`rotorbearing.sweep.engine.run_cases` (resumable, fault-isolating);
 ``--out`` (default ``results/sweeps/<spec name>``) receives ``spec.toml`` (a copy),
 ``cases/``, ``summary.csv``, ``summary.json`` and ``timings.json``. Exit status 0 when every
-case succeeded, 1 when some failed (they are listed, and retried by the next run).
+case succeeded, 1 when some failed (they are listed, and retried by the next run), 2 for bad
+input, 74 when the disk is full or read-only (before the start, from the estimated output,
+or during the run: finished cases are kept), 130 on Ctrl-C (:mod:`rotorbearing.faults`).
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from rotorbearing.faults import IGNORE_FREE_SPACE_OPTION
 from rotorbearing.sweep.engine import EXECUTORS
 from rotorbearing.sweep.run import CONFIRM_ABOVE_CASES, _duration, _resolve_executor, estimated_cpu_time_s, run_sweep
 
@@ -43,6 +46,8 @@ def add_parser(sub):
                    help="validate the spec, list the cases (the first 50) and the CPU-time estimate, run nothing")
     p.add_argument("--yes", action="store_true",
                    help=f"run more than {CONFIRM_ABOVE_CASES} multibody cases (the estimate is shown without it)")
+    p.add_argument(IGNORE_FREE_SPACE_OPTION, action="store_true",
+                   help="start even when the estimated output exceeds the free space of --out")
     p.set_defaults(func=run)
 
 
@@ -70,7 +75,8 @@ def run(args) -> int:
             print(f"estimated {_duration(cpu)}{need}")
         return 0
     spec, outcomes, summary = run_sweep(spec, args.out, executor=executor, workers=workers,
-                                        scheduler=args.scheduler, progress=not args.no_progress, yes=args.yes)
+                                        scheduler=args.scheduler, progress=not args.no_progress, yes=args.yes,
+                                        check_space=not args.ignore_free_space)
     out = Path(args.out) if args.out else Path("results") / "sweeps" / spec.name
     n_cached = sum(1 for o in outcomes if o.status == "cached")
     print(f"sweep {spec.name}: {summary['n_ok']}/{summary['n_cases']} ok ({n_cached} from earlier runs), "

@@ -29,7 +29,9 @@ the torsional vibration enters it), not the imposed speed profile.
 A failing solve (Exudyn exception, Newton failure below the minimum step size), a
 state that is not finite or whose eccentricity exceeds ``divergence_factor`` times
 the clearance, or a run that exceeds ``max_wall_s`` returns a result with status
-``"failed"`` or ``"divergent"`` and ``t_fail``; no files are written.
+``"failed"`` or ``"divergent"`` and ``t_fail``; no files are written. A Ctrl-C is not a
+failed solve: it raises ``KeyboardInterrupt`` (:mod:`rotorbearing.interrupt`), although Exudyn
+reports it as one.
 """
 
 from __future__ import annotations
@@ -40,6 +42,8 @@ import time
 
 import numpy as np
 
+from rotorbearing.console import capture_console
+from rotorbearing.interrupt import interrupt_guard, interrupt_requested
 from rotorbearing.io import to_jsonable
 from rotorbearing.multibody.bearing import SIGNAL_UNITS as _BEARING_UNITS
 from rotorbearing.multibody.component import stored
@@ -169,6 +173,8 @@ def run_dynamic(built, t_end_s, *, t_start_s=0.0, max_wall_s=None, divergence_fa
     try:
         ok = bool(mbs.SolveDynamic(ss, solverType=exu.DynamicSolverType.GeneralizedAlpha))
     except Exception as exc:  # noqa: BLE001 - any solver failure becomes a failed result
+        if interrupt_requested():  # Exudyn turned a Ctrl-C in a user function into a solver error
+            raise KeyboardInterrupt from None
         if state["status"] == STATUS_SUCCESS:
             state.update(status=STATUS_FAILED, message=f"Exudyn solver error: {exc}")
     finally:
@@ -203,6 +209,7 @@ def run_dynamic(built, t_end_s, *, t_start_s=0.0, max_wall_s=None, divergence_fa
             "wall_s": wall, "info": info}
 
 
+@interrupt_guard()
 def simulate_multibody(params, *, t_end=None, progress=False, law=None, max_wall_s=None, preload=True,
                        extra_components=()):
     """Simulate the shaft in its stern bearing and return the sampled signals.
@@ -230,8 +237,19 @@ def simulate_multibody(params, *, t_end=None, progress=False, law=None, max_wall
     -------
     SimulationResult
         Signals listed in :data:`SIGNAL_UNITS`; ``info`` holds the static state,
-        solver statistics and ``seconds_per_simulated_second``.
+        solver statistics, ``seconds_per_simulated_second`` and, when Exudyn printed
+        anything, ``console`` (its output, captured from file descriptor 1 so that it does not
+        mix with a progress bar or a notebook's output; :mod:`rotorbearing.console`).
     """
+    with capture_console(fds=(1,)) as console:  # Exudyn prints to fd 1 from C++
+        res = _simulate(params, t_end=t_end, progress=progress, law=law, max_wall_s=max_wall_s, preload=preload,
+                        extra_components=extra_components)
+    if console.text:
+        res.info["console"] = console.text
+    return res
+
+
+def _simulate(params, *, t_end, progress, law, max_wall_s, preload, extra_components):
     from rotorbearing.multibody.build import build_multibody
     from rotorbearing.multibody.static import equilibrate
 

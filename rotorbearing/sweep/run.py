@@ -70,7 +70,8 @@ def _check_size(spec, yes):
     )
 
 
-def run_sweep(spec, out_dir=None, *, executor=None, workers=None, scheduler=None, progress=True, yes=False):
+def run_sweep(spec, out_dir=None, *, executor=None, workers=None, scheduler=None, progress=True, yes=False,
+              check_space=True):
     """Validate ``spec``, run its cases and write the summary files.
 
     Parameters
@@ -84,6 +85,8 @@ def run_sweep(spec, out_dir=None, *, executor=None, workers=None, scheduler=None
         ``"processes"``, or ``"dask"`` when a scheduler is given.
     yes : bool
         Run more than :data:`CONFIRM_ABOVE_CASES` multibody cases.
+    check_space : bool
+        Refuse to start when the estimated output exceeds the free space (ResourceError).
 
     Returns
     -------
@@ -120,7 +123,8 @@ def run_sweep(spec, out_dir=None, *, executor=None, workers=None, scheduler=None
                                           "fixed": spec.fixed, "grid": spec.grid, "list": spec.zipped})
         t0 = time.perf_counter()
         outcomes = run_cases(spec.model.case_fn, spec.records, out, executor=executor, workers=workers,
-                             scheduler=scheduler, progress=progress, desc=f"sweep {spec.name}")
+                             scheduler=scheduler, progress=progress, desc=f"sweep {spec.name}",
+                             check_space=check_space)
         wall = time.perf_counter() - t0
         timings = timings_record(outcomes, executor=executor, workers=workers, scheduler=scheduler,
                                  wall_time_s=wall)
