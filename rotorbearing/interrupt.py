@@ -15,6 +15,7 @@ and the parent, not each worker, decides how the run stops.
 
 from __future__ import annotations
 
+import _thread
 import signal
 import threading
 from contextlib import contextmanager
@@ -22,6 +23,18 @@ from contextlib import contextmanager
 __all__ = ["interrupt_guard", "interrupt_requested", "enable_ctrl_c", "ignore_in_worker"]
 
 _state = {"depth": 0, "requested": False}
+
+#: Delay before a SIGINT that arrived inside a finalizer is delivered again [s].
+FINALIZER_RETRY_S = 0.05
+
+
+def _in_finalizer(frame) -> bool:
+    """True when ``frame`` runs inside an object's ``__del__`` (where an exception would be ignored)."""
+    while frame is not None:
+        if frame.f_code.co_name == "__del__":
+            return True
+        frame = frame.f_back
+    return False
 
 
 def interrupt_requested() -> bool:
@@ -66,6 +79,11 @@ def interrupt_guard():
 
     def on_sigint(signum, frame):
         _state["requested"] = True
+        if _in_finalizer(frame):
+            # an exception raised inside a finalizer (a garbage-collected numba/llvmlite object, say)
+            # is printed as "Exception ignored" and lost: deliver the signal again once it has returned
+            threading.Timer(FINALIZER_RETRY_S, _thread.interrupt_main).start()
+            return
         previous(signum, frame)
 
     _state["depth"], _state["requested"] = 1, False

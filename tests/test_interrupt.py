@@ -156,3 +156,31 @@ def test_ctrl_c_stops_a_sweep(tmp_path):
     latency = run.interrupt("group")
     _assert_stopped_clean(run, out, latency)
     assert "sweep ctrl_c: interrupted (Ctrl-C)" in run.err
+
+
+def test_ctrl_c_arriving_inside_a_finalizer_is_delivered_again(capfd):
+    """A SIGINT handled while a ``__del__`` runs (a garbage-collected llvmlite object, as seen once in
+    `simulate`) raised KeyboardInterrupt inside the finalizer: Python printed "Exception ignored ...
+    Traceback" and dropped it, and the run went on. The guard notes it and delivers it again once the
+    finalizer has returned (rotorbearing.interrupt.FINALIZER_RETRY_S later), so it raises in the code
+    that runs next and nothing is printed."""
+    from rotorbearing.interrupt import FINALIZER_RETRY_S, interrupt_guard
+
+    class SignalsInFinalizer:
+        def __del__(self):
+            os.kill(os.getpid(), signal.SIGINT)
+            for _ in range(1000):  # give the handler the chance to run inside the finalizer
+                sum(range(100))
+
+    reached_end = False
+    with pytest.raises(KeyboardInterrupt):
+        with interrupt_guard():
+            obj = SignalsInFinalizer()
+            del obj
+            t0 = time.perf_counter()
+            while time.perf_counter() - t0 < 50 * FINALIZER_RETRY_S:
+                time.sleep(0.001)
+            reached_end = True
+    assert not reached_end, "the SIGINT was lost inside the finalizer"
+    err = capfd.readouterr().err
+    assert "Exception ignored" not in err and "Traceback" not in err, err
