@@ -4,12 +4,48 @@ The library evaluates the bearing with the compiled kernels of rotorbearing.kern
 are the same equations written independently (the segment table, the per-segment W D B
 Jacobian products and the rotation-matrix kinematics of the earlier numpy implementation),
 so that a test can check that the compiled kernels equal the formulas to round-off.
+
+The friction law is written out here too (:func:`reference_signed_coefficient`, from the
+formulas of rotorbearing.friction.laws: the law object supplies only its coefficients), not
+taken from rotorbearing.friction.base.signed_coefficient, which runs the compiled friction
+kernel under test: a sign error in a kernel's slope would otherwise be in both sides.
 """
 
 import numpy as np
 from math import cos, sin, sqrt
 
-from rotorbearing.friction.base import signed_coefficient, signed_coefficient_slope
+from rotorbearing.friction.laws import Quadratic, Stribeck
+
+
+def reference_mu(law, v):
+    """(mu, dmu/dv) of a Quadratic or Stribeck law at speed magnitudes ``v`` [m/s], written out in numpy.
+
+    Quadratic: ``mu = c0 + c1 x + c2 x^2``, ``x = k v`` (k = 60 / (pi D) for "rpm", 1 for "m_s");
+    Stribeck: ``mu = mu1 + (mu0 - mu1) exp(-a v) + b v`` (rotorbearing.friction.laws). Only the
+    "extrapolate" policy (the laws used by the tests that call this).
+    """
+    v = np.asarray(v, dtype=float)
+    if getattr(law, "outside", "extrapolate") != "extrapolate":
+        raise NotImplementedError("reference_mu writes out the extrapolating laws only")
+    if isinstance(law, Quadratic):
+        k = 60.0 / (np.pi * law.diameter_m) if law.variable == "rpm" else 1.0
+        x = k * v
+        return law.c0 + law.c1 * x + law.c2 * x * x, k * (law.c1 + 2.0 * law.c2 * x)
+    if isinstance(law, Stribeck):
+        ex = np.exp(-law.a * v)
+        return law.mu1 + (law.mu0 - law.mu1) * ex + law.b * v, -law.a * (law.mu0 - law.mu1) * ex + law.b
+    raise NotImplementedError(f"no reference formula for {type(law).__name__}")
+
+
+def reference_signed_coefficient(law, v_slide, v_reg):
+    """Signed regularised coefficient ``mu(|v|) tanh(v / v_reg)`` and its derivative in v [s/m] (numpy)::
+
+        d/dv [mu(|v|) tanh(v / v_reg)] = mu'(|v|) sign(v) tanh(v / v_reg) + mu(|v|) (1 - tanh^2) / v_reg
+    """
+    v = np.asarray(v_slide, dtype=float)
+    mu, dmu = reference_mu(law, np.abs(v))
+    th = np.tanh(v / v_reg)
+    return mu * th, dmu * np.sign(v) * th + mu * (1.0 - th * th) / v_reg
 
 
 def node_kinematics(kind, qn, qn_t):
@@ -153,8 +189,7 @@ class ReferenceBearing:
 
     def _mu(self, vs_list, slope):
         v = np.array(vs_list)
-        return (np.asarray(signed_coefficient(self.law, v, self.cp.v_reg_m_s)),
-                np.asarray(signed_coefficient_slope(self.law, v, self.cp.v_reg_m_s)))
+        return reference_signed_coefficient(self.law, v, self.cp.v_reg_m_s)
 
     def force(self, q, q_t, mu_given=None):
         """Generalised force from the segment table (friction coefficients of the law, or given)."""

@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from reference_bearing import ReferenceBearing, node_kinematics
+from reference_bearing import ReferenceBearing, node_kinematics, reference_signed_coefficient
 
 from rotorbearing._validation import ParameterError
 from rotorbearing.friction.laws import Quadratic
@@ -283,12 +283,9 @@ def test_out_of_contact_segment_with_pressure_dependent_law_gives_no_nan():
 
 # ----------------------------------------------------------------------------- compiled = reference
 def _stribeck_reference(law, v, v_reg):
-    """Signed Stribeck law written out: (mu1 + (mu0 - mu1) e^(-a|v|) + b|v|) tanh(v / v_reg) and its slope."""
-    a = np.abs(v)
-    m = law.mu1 + (law.mu0 - law.mu1) * np.exp(-law.a * a) + law.b * a
-    dm = -law.a * (law.mu0 - law.mu1) * np.exp(-law.a * a) + law.b
-    th = np.tanh(v / v_reg)
-    return m * th, dm * np.sign(v) * th + m * (1.0 - th**2) / v_reg
+    """Signed Stribeck law written out: (mu1 + (mu0 - mu1) e^(-a|v|) + b|v|) tanh(v / v_reg) and its slope
+    (reference_bearing.reference_signed_coefficient)."""
+    return reference_signed_coefficient(law, v, v_reg)
 
 
 def test_friction_kernels_equal_reference_formulas():
@@ -382,6 +379,48 @@ def test_compiled_jacobian_equals_reference_products(kreg):
         assert np.abs(A - B).max() <= 1e-12 * np.abs(B).max()
 
 
+#: A liner law with exponent 1.5 (the documented range of the exponent is [1, 3]); the stiffness [N/m^1.5]
+#: chosen so that k d^1.5 equals the linear law's k d at d = 1e-4 m, the penetrations of these states.
+CP15 = CP.replace(exponent=1.5, stiffness_n_m=K / np.sqrt(1e-4))
+
+
+def test_nonlinear_liner_force_is_k_d_to_the_p():
+    """Liner exponent p = 1.5 (and 3, the upper end of its range): beyond the onset the normal force is
+    k d^p + c d_dot (exact formula, 1e-12), inside the onset s(d / delta) k d^p, zero in the clearance."""
+    for p in (1.5, 3.0):
+        cp = CP.replace(exponent=p, stiffness_n_m=K / 1e-4 ** (p - 1.0))
+        d = np.array([-1e-9, 0.0, 0.5e-6, 2e-6, 5e-5, 2e-4])
+        f = normal_force(d, 0.0, cp)
+        assert f[0] == 0.0 and f[1] == 0.0
+        assert f[2] == pytest.approx(0.5 * cp.stiffness_n_m * 0.5e-6**p, rel=1e-12)  # s(1/2) = 1/2
+        assert np.allclose(f[3:], cp.stiffness_n_m * d[3:] ** p, rtol=1e-12, atol=0.0)
+        assert normal_force(5e-5, 0.01, cp) == pytest.approx(cp.stiffness_n_m * 5e-5**p + cp.damping_n_s_m * 0.01,
+                                                             rel=1e-12)
+
+
+def test_nonlinear_liner_kernel_equals_reference_and_finite_differences():
+    """Liner exponent 1.5 through the compiled element: force = the numpy reference segment table (1e-12,
+    one segment lifted out), analytic Jacobian = the reference W D B products (1e-12) and = central
+    differences of the kernel force below 1e-3 of the largest entry (as for p = 1)."""
+    from rotorbearing.friction.fit import best_law
+
+    law = best_law()
+    ref_n, offs, bore = _geometry()
+    ev = BearingKernel(3, 6, ref_n, _SEG_NODE, offs, np.arange(6), bore, CP15, law, True)
+    _, q, qt = _evaluator(11, law)
+    ref = ReferenceBearing(3, 6, ev.node_ref, _SEG_NODE, ev.seg_off, np.arange(6), ev.bore, CP15, law)
+    d = ev.state(q, qt).penetration_m
+    assert d.min() > CP.onset_m  # all six in contact, beyond the onset: the k d^p branch
+    assert np.abs(ev.force(q, qt) - ref.force(q, qt)).max() <= 1e-12 * np.abs(ref.force(q, qt)).max()
+    for f_q, f_v, h in ((1.0, 0.0, 1e-10), (0.0, 1.0, 1e-7)):
+        J = ev.jacobian(q, qt, f_q, f_v)
+        assert np.abs(J - ref.jacobian_reference(q, qt, f_q, f_v)).max() <= 1e-12 * np.abs(J).max()
+        Jn = _numerical_jacobian(ev, q, qt, f_q, h)
+        assert np.abs(J - Jn).max() < 1e-3 * np.abs(Jn).max()
+    q[6 * 2 + 2] = -1e-4  # one segment in the clearance
+    assert np.abs(ev.force(q, qt) - ref.force(q, qt)).max() <= 1e-12 * np.abs(ref.force(q, qt)).max()
+
+
 def test_speed_profile_scalar_fast_path_equals_array_path():
     """SpeedProfile.omega/angle/alpha for Python floats (plain-math path used by the Exudyn drive
     user functions) equal the numpy path to 1e-12, before, during and after the ramp, and for T = 0."""
@@ -401,14 +440,13 @@ def test_speed_profile_scalar_fast_path_equals_array_path():
 def _partitioned_pair(seed, kreg=0.0):
     """Monolithic element and the partitioned one (shaft coordinates only) on the same state, the
     partitioned friction coefficients set to the law at the monolithic sliding speeds."""
-    from rotorbearing.friction.base import signed_coefficient
-
     mono, _, q, qt = _evaluator_pair(seed, kreg)
     part = BearingKernel(3, 6, mono.node_ref, _SEG_NODE, mono.seg_off, np.arange(6), mono.bore, CP, mono.law, True,
                          monolithic=False)
     part.k_reg_n_m = kreg
     st = mono.state(q, qt)
-    part.mu_seg[:] = np.where(st.normal_force_n > 0.0, signed_coefficient(mono.law, st.sliding_speed_m_s, 1e-2), 0.0)
+    part.mu_seg[:] = np.where(st.normal_force_n > 0.0,
+                              reference_signed_coefficient(mono.law, st.sliding_speed_m_s, 1e-2)[0], 0.0)
     part.stave_v[:] = qt[18:]
     return mono, part, q, qt, st
 
@@ -447,10 +485,8 @@ def _stave_reference(law, fn_fun, w_fun, m, k, c, t_end, v_reg):
     """Radau solution (rtol 1e-10) of m x'' + c x' + k x = F_n(t) mu_s(w(t) - x')."""
     from scipy.integrate import solve_ivp
 
-    from rotorbearing.friction.base import signed_coefficient
-
-    def rhs(t, y):
-        f = fn_fun(t) * float(signed_coefficient(law, w_fun(t) - y[1], v_reg))
+    def rhs(t, y):  # the friction law written out in numpy (reference_bearing), not the kernel under test
+        f = fn_fun(t) * float(reference_signed_coefficient(law, w_fun(t) - y[1], v_reg)[0])
         return [y[1], (f - c * y[1] - k * y[0]) / m]
 
     return solve_ivp(rhs, (0.0, t_end), [0.0, 0.0], method="Radau", rtol=1e-10, atol=1e-13, dense_output=True)

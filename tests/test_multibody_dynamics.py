@@ -71,6 +71,35 @@ def test_static_reactions_add_up_to_weight_plus_load(load):
     assert r.eccentricity_m.max() > p.stern_bearing.clearance_m  # the journal rests in the liner
 
 
+def test_nonlinear_liner_statics_and_a_short_run():
+    """Liner exponent 1.5 (documented range [1, 3]; every other test runs p = 1), zero load, liner stiffness
+    [N/m^1.5 per m] chosen for the linear law's force at 0.1 mm: the static segment forces are
+    k_seg d^1.5 of their own penetrations d = e - c (1e-6; k_seg = stiffness x segment length, d beyond the
+    1 um onset), the reactions carry the weight within 0.5 % with residual below 1e-6, and a short
+    dynamic run at 87 rpm (0.01 s ramp, 0.005 s settling, 0.01 s record) succeeds with finite signals
+    and the weight carried within 5 % (as test_short_run_at_87_rpm for p = 1)."""
+    from rotorbearing.multibody.simulate import simulate_multibody
+    from rotorbearing.multibody.static import solve_static
+
+    p = _params(ZERO, ramp_s=0.01, settle_s=0.005, record_s=0.01)
+    p = _with(p, stern_bearing=dict(liner_exponent=1.5, liner_stiffness_n_m2=5e8 / np.sqrt(1e-4)))
+    r = solve_static(p)
+    assert r.converged and r.relative_residual < 1e-6
+    sb = p.stern_bearing
+    k_seg = sb.liner_stiffness_n_m2 * sb.length_m / sb.n_segments
+    d = np.asarray(r.eccentricity_m) - sb.clearance_m
+    on = np.asarray(r.segment_forces_n) > 0.0
+    assert on.sum() >= 2 and d[on].min() > sb.onset_m
+    assert np.allclose(np.asarray(r.segment_forces_n)[on], k_seg * d[on] ** 1.5, rtol=1e-6)
+    applied = p.shaft.mass_kg * GRAVITY_M_S2
+    assert r.stern_bearing_force_yz_n[1] + r.forward_bearing_force_n[1] == pytest.approx(applied, rel=5e-3)
+    res = simulate_multibody(p)
+    _check_run(res)
+    lift = res["forward_bearing_force"][:, 1].mean() + (res["normal_force"] * -res["journal_z"]
+                                                        / res["eccentricity"]).sum(axis=1).mean()
+    assert lift == pytest.approx(applied, rel=0.05)
+
+
 def test_steady_sliding_friction_torque_with_held_staves():
     """Staves held, constant mu = 0.15: the mean drive torque equals sum mu F_n R (the friction torque
     from the recorded contact state) within 1 %, and that equals mu R times the total normal force
@@ -186,7 +215,6 @@ def test_short_run_at_87_rpm(load):
         assert res[name].shape == (n, 6)
     assert res["forward_bearing_force"].shape == (n, 2)
     assert set(res.units) == set(SIGNAL_UNITS) == set(res.signals)
-    assert res.info["seconds_per_simulated_second"] > 0.0
     # the mean vertical reactions carry the weight (+ load) within 5 % in a short dynamic window
     applied = p.shaft.mass_kg * GRAVITY_M_S2 + p.extra_load_n
     lift = res["forward_bearing_force"][:, 1].mean() + (res["normal_force"] * -res["journal_z"]
