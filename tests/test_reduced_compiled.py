@@ -81,10 +81,15 @@ def test_compiled_rhs_equals_numpy_rhs(name):
         a, n, mu, dmu = ko.stave_acceleration(*k, float(t), y[0], y[1])
         assert a == pytest.approx(float(ref[1]), rel=1e-12, abs=1e-12 * max(abs(float(ref[1])), 1.0))
         assert n == pytest.approx(float(system.normal(float(t))), rel=1e-12, abs=1e-9)
-        # the variational slope equals the Jacobian's d x'' / d x'
-        jac = system.jacobian(float(t), y)
+        # the variational slope (what Benettin and Floquet integrate) equals d x'' / d x' by central
+        # differences of the compiled acceleration itself (not the model's Jacobian, which reads the same
+        # kernel slope): h = 1e-7 of the speed scale, truncation (h^2 / 6 times the third derivative) and
+        # round-off (eps |x''| / h) both below 1e-6 of the slope here, also inside the v_reg band
         a22 = -(system.oscillator.damping_n_s_m + n * dmu) / system.oscillator.mass_kg
-        assert a22 == pytest.approx(jac[1, 1], rel=1e-12, abs=1e-12)
+        h = 1e-7 * max(abs(system.speed_m_s), 1.0)
+        fd = (ko.stave_acceleration(*k, float(t), y[0], y[1] + h)[0]
+              - ko.stave_acceleration(*k, float(t), y[0], y[1] - h)[0]) / (2.0 * h)
+        assert a22 == pytest.approx(fd, rel=1e-6, abs=1e-6 * max(abs(a), 1.0))
 
 
 def test_sampled_cubic_scalar_equals_scipy_spline():
@@ -151,14 +156,28 @@ def test_benettin_exponent_of_linear_oscillator():
     assert lam == pytest.approx(-0.1, abs=2e-3)
 
 
+def _fd_jacobian(f, h=1e-2):
+    """Central-difference Jacobian of ``f(t, y)`` (exact to round-off for a right-hand side affine in y)."""
+    def jac(t, y):
+        y = np.asarray(y, dtype=float)
+        return np.column_stack([(np.asarray(f(t, y + h * e)) - np.asarray(f(t, y - h * e))) / (2 * h)
+                                for e in np.eye(y.size)])
+    return jac
+
+
 def test_benettin_equals_scipy_benettin():
-    """The compiled variational Benettin equals analysis.lyapunov.largest_lyapunov_ode (scipy, variational with
-    the model's Jacobian, the same seed and renormalisation times) on the forced paper system to 1e-6 relative."""
+    """The compiled variational Benettin equals analysis.lyapunov.largest_lyapunov_ode (scipy, variational,
+    the same seed and renormalisation times) on the forced paper system to 1e-6 relative. scipy's
+    variational equation uses a central-difference Jacobian of the numpy right-hand side, not the model's
+    Jacobian (which reads the same friction slope as the compiled run): eq. (10) is affine in y, so the
+    differences are exact apart from round-off (eps / h = 1e-14 at h = 1e-2)."""
     from rotorbearing.analysis.lyapunov import largest_lyapunov_ode
 
     s = paper_system(10.0, 10.0)
+    assert s.is_linear  # linearised friction: eq. (10) is affine in y
+    f = s.rhs_scalar()
     lam_c, _ = benettin_compiled(s, [0.1, 0.1], t_transient=2.0, t_total=20.0, dt_renorm=0.5, rtol=1e-11, atol=1e-14)
-    lam_s, _ = largest_lyapunov_ode(s.rhs_scalar(), [0.1, 0.1], 2.0, 20.0, 0.5, jac=s.jacobian, rtol=1e-11, atol=1e-14)
+    lam_s, _ = largest_lyapunov_ode(f, [0.1, 0.1], 2.0, 20.0, 0.5, jac=_fd_jacobian(f), rtol=1e-11, atol=1e-14)
     assert lam_c == pytest.approx(lam_s, rel=1e-6)
 
 
