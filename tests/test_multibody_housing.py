@@ -1,4 +1,9 @@
-"""The bearing housing (issue 9, section 3): its dynamics, the reactions it receives, and its limits."""
+"""The bearing housing (issue 9, section 3): its dynamics, the reactions it receives, and its limits.
+
+References: the damping ratio, damped frequency and receptance of a mass on a spring and damper from
+the housing's inputs (mass, stiffness, damping ratio) written out here, measured on the simulated
+response (free decay, forced steady state); HousingParams' derived properties are not the reference.
+"""
 
 from __future__ import annotations
 
@@ -48,6 +53,56 @@ def _harmonic_response(hp, freqs_hz, force_n, t_end_s, fit_s, step_s=2e-5):
     return np.array(out)
 
 
+def _free_decay(hp, y0_m, t_end_s, step_s=2e-5):
+    """Housing alone in Exudyn released from rest at (y0, 2 y0): times [s] and (y, z) [m]."""
+    import exudyn as exu
+
+    from rotorbearing.multibody.build import solver_settings
+    from rotorbearing.multibody.housing import add_housing
+
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    hs = add_housing(mbs, hp)
+    mbs.SetNodeParameter(hs.node, "initialCoordinates", [y0_m, 2.0 * y0_m])
+    mbs.Assemble()
+    params = MultibodyParams()
+    params = dataclasses.replace(params, solver=dataclasses.replace(params.solver, step_s=step_s))
+    mbs.SolveDynamic(solver_settings(params, t_end_s), solverType=exu.DynamicSolverType.GeneralizedAlpha)
+    data = np.asarray(mbs.GetSensorStoredData(hs.sensors["q"]), dtype=float)
+    return data[:, 0], data[:, 1:3]
+
+
+def _decay_rate_and_frequency(t, x):
+    """sigma [1/s] and damped frequency w_d [rad/s] of a free decay from its maxima (parabolic refinement
+    of the three samples around each; sigma from a least-squares line through ln(peak) over time)."""
+    i = np.flatnonzero((x[1:-1] > x[:-2]) & (x[1:-1] >= x[2:]) & (x[1:-1] > 0.0)) + 1
+    y0, y1, y2 = x[i - 1], x[i], x[i + 1]
+    dt = t[1] - t[0]
+    off = 0.5 * (y0 - y2) / (y0 - 2.0 * y1 + y2)
+    tp, xp = t[i] + off * dt, y1 - 0.25 * (y0 - y2) * off
+    slope = np.polyfit(tp, np.log(xp), 1)[0]
+    return -slope, 2.0 * np.pi / np.mean(np.diff(tp))
+
+
+def test_housing_free_decay_has_the_damping_ratio_it_was_given():
+    """The damping ratio of the simulated housing, from its own response: released from rest, each axis
+    decays with sigma / sqrt(sigma^2 + w_d^2) = zeta (the logarithmic decrement 2 pi zeta / sqrt(1 -
+    zeta^2)) and rings at w_d = w_n sqrt(1 - zeta^2), w_n = sqrt(k / m), computed here from the inputs
+    (mass, stiffness, damping_ratio), not from HousingParams' damping property. zeta = 0.05 and 0.2,
+    k_y != k_z; within 1 % (zeta) and 0.1 % (w_d): generalized-alpha at 120+ steps per period adds
+    algorithmic damping of order (w h)^3 and the peaks are refined by parabolas (measured: zeta within 0.03 %,
+    w_d within 0.015 %). A damping written zeta sqrt(k m) instead of 2 zeta sqrt(k m) measures half the ratio."""
+    for zeta in (0.05, 0.2):
+        hp = HousingParams(enabled=True, mass_kg=300.0, stiffness_y_n_m=5e8, stiffness_z_n_m=1.2e9,
+                           damping_ratio=zeta)
+        t, q = _free_decay(hp, 1e-6, 0.06 if zeta == 0.05 else 0.02)
+        for j, k in enumerate((5e8, 1.2e9)):
+            wn = np.sqrt(k / 300.0)
+            sigma, wd = _decay_rate_and_frequency(t, q[:, j])
+            assert sigma / np.hypot(sigma, wd) == pytest.approx(zeta, rel=0.01), (zeta, j)
+            assert wd == pytest.approx(wn * np.sqrt(1.0 - zeta**2), rel=1e-3), (zeta, j)
+
+
 @pytest.mark.parametrize("freqs", [(205.0, 1300.0), (60.0, 600.0)])
 def test_housing_harmonic_response_matches_closed_form_frf(freqs):
     """Housing on its mount, forced harmonically, steady state: the complex amplitude equals the
@@ -63,6 +118,12 @@ def test_housing_harmonic_response_matches_closed_form_frf(freqs):
     # x = Im(X e^{iwt}) for a force Im(F e^{iwt}): X = H F
     err = np.abs(X - ref) / np.abs(ref)
     assert err.max() < 0.01, (X, ref, err)
+    # and the receptance written from the inputs alone (300 kg, 5e8 N/m, zeta 0.05, c = 2 zeta sqrt(k m)),
+    # so that a damping formula shared by the simulation and housing_frf is checked too
+    m, k, zeta = 300.0, 5e8, 0.05
+    w = 2 * np.pi * np.asarray(freqs)
+    own = 1000.0 / (k - m * w**2 + 2j * zeta * np.sqrt(k * m) * w)
+    assert (np.abs(X - own) / np.abs(own)).max() < 0.01, (X, own)
 
 
 def test_housing_closed_form_frf_limits():
@@ -73,8 +134,11 @@ def test_housing_closed_form_frf_limits():
     hp = HousingParams(enabled=True, stiffness_y_n_m=4e8, stiffness_z_n_m=9e8)
     assert np.allclose(housing_frf(0.0, hp).real, [1 / 4e8, 1 / 9e8], rtol=1e-12)
     fy, fz = hp.natural_frequency_yz_hz
-    cy, cz = hp.damping_yz_n_s_m
+    assert fy == pytest.approx(np.sqrt(4e8 / 300.0) / (2 * np.pi), rel=1e-12)
+    # at w_n: 1 / (i c w_n) with c = 2 zeta sqrt(k m) from the inputs: |H| = 1 / (2 zeta k), the peak
+    cy = 2 * 0.05 * np.sqrt(4e8 * 300.0)
     assert housing_frf(fy, hp)[0] == pytest.approx(1.0 / (1j * cy * 2 * np.pi * fy), rel=1e-12)
+    assert abs(housing_frf(fy, hp)[0]) == pytest.approx(1.0 / (2 * 0.05 * 4e8), rel=1e-12)
     w = 2 * np.pi * 20 * fz
     assert housing_frf(20 * fz, hp)[1] == pytest.approx(-1.0 / (hp.mass_kg * w**2), rel=0.01)
 
