@@ -249,17 +249,22 @@ def test_stiff_housing_reduces_to_the_fixed_bore():
     assert np.abs(b["housing_z"]).max() < 1e-8
 
 
-def test_housing_signals_and_force_balance_in_a_run():
+@pytest.mark.parametrize("beta", [0.0, 1.0], ids=["constant-stave", "load-stiffened-stave"])
+def test_housing_signals_and_force_balance_in_a_run(beta):
     """A run with the default housing at 87 rpm, 0.2 MPa (stick-slip): the housing signals exist with
     units, and its equation of motion m h'' + c h' + k h = sum_i (F_n,i n_i + g_i t_i), g_i = k_s x_i +
     c_s x_i' (the stave reactions), closes on the recorded signals: residual RMS below 3 % of the RMS
     of the force in y and z (measured 1 %: the reactions enter each shaft step as a first-order
     prediction from its start, and the signals are interpolated from the solver steps), means within
     0.2 % of the mean vertical force. The horizontal acceleration is far above the sensor noise (RMS
-    above 1 m/s^2)."""
+    above 1 m/s^2). With load-stiffened staves (beta = 1, as in the load-mechanisms hypotheses H1+H2+H3
+    and "all") the reactions are k(p) x + c(p) x', k(p) = k_s max(p, 0.01 p_ref) / p_ref, c(p) = c_s
+    sqrt(k(p) / k_s), p = F_n / segment area (one stave per segment), written out here."""
     from rotorbearing.multibody.simulate import simulate_multibody
 
     p = _quick(enabled=True)
+    if beta:
+        p = dataclasses.replace(p, stave=dataclasses.replace(p.stave, stiffness_pressure_exponent=beta))
     r = simulate_multibody(p)
     assert r.success
     for name, unit in (("housing_y", "m"), ("housing_v_y", "m/s"), ("housing_a_y", "m/s^2")):
@@ -267,7 +272,12 @@ def test_housing_signals_and_force_balance_in_a_run():
     _, ks, cs = p.stave_modal()
     e = np.maximum(r["eccentricity"], 1e-12)
     ny, nz = r["journal_y"] / e, r["journal_z"] / e
-    g = ks * r["stave_x"] + cs * r["stave_v"]
+    area = p.segment_length_m * p.shaft.diameter_m
+    p_ref = p.stave.reference_pressure_pa
+    ratio = (np.maximum(r["normal_force"] / area, 0.01 * p_ref) / p_ref) ** beta
+    if beta:
+        assert ratio.max() > 1.5 and ratio.min() < 0.8  # segments at 0.5-2 p_ref: k(p) differs from k_s
+    g = ks * ratio * r["stave_x"] + cs * np.sqrt(ratio) * r["stave_v"]
     force = ((r["normal_force"] * ny - g * nz).sum(axis=1), (r["normal_force"] * nz + g * ny).sum(axis=1))
     hp = p.housing
     for j, ax in enumerate("yz"):

@@ -136,6 +136,33 @@ def _identified_stave_frequencies(beta, load_pa):
 
 
 @pytest.mark.exudyn
+@pytest.mark.parametrize("beta", [0.0, 0.5, 1.0])
+def test_housing_reaction_uses_the_load_stiffened_stave(beta):
+    """The staves' force on the bearing housing (StaveSubstepper.reaction, read when a housing is on) is
+    k(p) (x + H v) + c(p) (v + H a) with k(p) = k_ref (max(p, 0.01 p_ref) / p_ref)^beta and c(p) = c_ref
+    sqrt(k(p) / k_ref) (damping ratio held), p = the stave's segment forces over their area, H the last
+    shaft step: written out here from StaveParams' documented law, to 1e-12, for three staves at about
+    0.5, 1 and 2 p_ref and one out of contact (below the floor), after steps that set them moving."""
+    from rotorbearing.multibody.staves import StaveSubstepper
+
+    m, k, c, p_ref, H = 0.25, 1.8e7, 85.0, 0.2e6, 2e-5
+    seg = [0, 0, 1, 2, 3]
+    st = StaveSubstepper(seg, m, k, c, CONSTANT_MU, 1e-2, segment_area_m2=AREA, stiffness_pressure_exponent=beta,
+                         reference_pressure_pa=p_ref)
+    st.track_reaction = True
+    fn = np.array([0.5, 0.5, 1.0, 2.0, 0.0]) * p_ref * AREA
+    w = np.full(5, 0.84)
+    st.start(0.0, fn, w)
+    for i in range(1, 40):
+        st.advance(i * H, fn * (1.0 + 0.1 * np.sin(i)), w)
+    fn_end = fn * (1.0 + 0.1 * np.sin(39))
+    p = np.array([fn_end[:2].sum() / 2, fn_end[2], fn_end[3], fn_end[4]]) / AREA
+    r = (np.maximum(p, 0.01 * p_ref) / p_ref) ** beta
+    assert np.abs(st.v[:3]).min() > 1e-3  # the loaded staves move: both terms count
+    expect = k * r * (st.x + H * st.v) + c * np.sqrt(r) * (st.v + H * st.a)
+    np.testing.assert_allclose(st.reaction, expect, rtol=1e-12, atol=1e-12 * np.abs(expect).max())
+
+
 def test_exudyn_run_stave_frequency_follows_pressure():
     """beta = 0.5 (and beta = 0 as the control of the identification), 0.2 MPa and zero load, quick window.
     The runs complete with finite signals; the frequency identified from each loaded stave's recorded
