@@ -66,6 +66,41 @@ def test_detected_above_the_margin_not_below():
     assert not noise.detected and noise.prominence_db < 8.0
 
 
+#: The verdict thresholds pinned below, with their source: rotorbearing.analysis.detection (module
+#: docstring "Defaults and why" and DetectionSettings): 10 dB margin, 1100-1600 Hz friction band (paper
+#: section 3.1), 400 Hz flanks, 0.05 s segments. Changing one of these changes the committed campaign's
+#: verdicts (zero load at 22 rpm is detected at 10.36 dB: tests/golden/load_comparison_verdicts.json).
+PINNED_MARGIN_DB = 10.0
+PINNED_BAND_HZ = (1100.0, 1600.0)
+
+
+@pytest.mark.parametrize("seed", range(10, 20))
+def test_margin_is_pinned_by_tones_two_db_either_side(seed):
+    """The verdict flips at the 10 dB margin: a tone at an expected prominence of margin - 2 dB is not
+    detected and one at margin + 2 dB is, for ten noise seeds. Measured over these seeds: 7.96-9.60 dB
+    and 11.79-12.99 dB (the noise in the tone's bin adds +0.5 dB at 8 dB, the median background a few
+    tenths), so any margin outside (9.6, 11.8) dB fails one of them."""
+    n0 = 1e-3
+    below = detect(T, _tone_in_noise(_amplitude_for(PINNED_MARGIN_DB - 2.0, n0), n0, seed))
+    above = detect(T, _tone_in_noise(_amplitude_for(PINNED_MARGIN_DB + 2.0, n0), n0, seed))
+    assert not below.detected and below.prominence_db == pytest.approx(PINNED_MARGIN_DB - 2.0 + 0.6, abs=1.2)
+    assert above.detected and above.prominence_db == pytest.approx(PINNED_MARGIN_DB + 2.0 + 0.4, abs=0.8)
+
+
+def test_band_edges_are_pinned():
+    """A 20 dB tone on the band's edge bins (1100, 1600 Hz) is detected near 20 dB; the same tone three bins
+    (60 Hz) outside either edge (1040, 1660 Hz: in the flanks, where the median ignores it, and 31 dB down
+    in the band through the Hann sidelobes) is not, and the peak found is the band's noise."""
+    n0 = 1e-3
+    a = _amplitude_for(20.0, n0)
+    for f in PINNED_BAND_HZ:
+        d = detect(T, _tone_in_noise(a, n0, 21, f_hz=f))
+        assert d.detected and d.peak_hz == pytest.approx(f) and d.prominence_db == pytest.approx(20.0, abs=1.0)
+    for f in (PINNED_BAND_HZ[0] - 60.0, PINNED_BAND_HZ[1] + 60.0):
+        d = detect(T, _tone_in_noise(a, n0, 22, f_hz=f))
+        assert not d.detected and d.prominence_db < 8.0, f
+
+
 def test_sensor_noise_floor_and_passband():
     """measure() of a zero signal has the stated noise density in the band (Welch median within 10 % of
     n0^2 = 2.25e-10 (m/s^2)^2/Hz), and a 1350 Hz tone passes the 4 kHz anti-alias filter with the

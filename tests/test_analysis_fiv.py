@@ -61,5 +61,26 @@ def test_presence_rule():
     assert fiv_present(50.0, 1.0, s)[0]
     assert not fiv_present(5.0, 1.0, s)[0]
     assert not fiv_present(0.5, 1e-6, s)[0]
+
+
+def test_presence_thresholds_are_pinned():
+    """The FIV verdict's thresholds, pinned 10 % either side (source: FIVSettings' docstring and the load
+    comparison report's rule: band peak at least 10x (20 dB) the constant-friction reference and at least
+    1 m/s^2): ratio 11 present, 9 not (peak far above the floor); peak 1.1 present, 0.9 not (ratio 1e6)."""
+    s = FIVSettings()
+    assert fiv_present(110.0, 10.0, s)[0] and not fiv_present(90.0, 10.0, s)[0]
+    assert fiv_present(1.1, 1.1e-6, s)[0] and not fiv_present(0.9, 0.9e-6, s)[0]
+
+
+def test_friction_band_edges_are_pinned():
+    """The friction band of the FIV metrics is 1100-1600 Hz (paper section 3.1; FIVSettings): with tones of
+    amplitude 3 just outside (1080, 1620 Hz: 4 bins of 5 Hz away) and of 1 just inside (1110, 1590 Hz),
+    the band peak is the inside tone (within 2 %: the rectangular window's leakage of the outside
+    tones); lateral region below 800 Hz: a 790 Hz tone counts in the lateral RMS, an 810 Hz one does not."""
+    for out_f, in_f in ((1080.0, 1110.0), (1620.0, 1590.0)):
+        m = band_metrics(T, 3.0 * np.sin(2 * np.pi * out_f * T) + np.sin(2 * np.pi * in_f * T))
+        assert m["band_peak_hz"] == pytest.approx(in_f) and m["band_peak"] == pytest.approx(1.0, rel=0.02)
+    assert band_metrics(T, np.sin(2 * np.pi * 790.0 * T))["lateral_rms"] == pytest.approx(1 / np.sqrt(2), rel=0.01)
+    assert band_metrics(T, np.sin(2 * np.pi * 810.0 * T))["lateral_rms"] < 0.01
     with pytest.raises(ParameterError, match="band_hi_hz"):
         FIVSettings(band_lo_hz=1600.0, band_hi_hz=1100.0)
