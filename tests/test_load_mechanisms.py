@@ -191,8 +191,12 @@ def test_tiny_real_run(tmp_path):
     assert h0["compresses_range"] is False
     for cid in ("H0_zero-load_33rpm", "H2_0.2mpa_33rpm"):
         case = json.loads((tmp_path / "cases" / f"{cid}.json").read_text())["summary"]
-        assert case["detection_signal"] == "stave_a" and isinstance(case["detection_prominence_db"], float)
-        assert 1100.0 <= case["detection_peak_hz"] <= 1600.0
+        assert case["detection_signal"] == "stave_a"
+        # the verdict is the documented rule at its 10 dB margin (rotorbearing.analysis.detection), for the
+        # case and its constant-friction reference (was: a type check and a peak inside the band detect()
+        # searches, which could not fail)
+        assert case["detected"] == (case["detection_prominence_db"] >= 10.0)
+        assert case["reference_detected"] == (case["reference_detection_prominence_db"] >= 10.0)
 
 
 def test_margin_sensitivity_recomputes_the_detected_sets_from_prominences():

@@ -80,7 +80,10 @@ def test_rig_signal_quick_run_detects_model_not_reference(tmp_path):
     """`rotorbearing run rig-signal --quick` (housing on, 87 rpm, both loads, 0.1 s records): every model
     run is detected (stick-slip: the band stands > 20 dB over its flanks) and every constant-friction
     reference is not (< 10 dB: no negative slope, no friction vibration) -- a detected and a not-detected
-    case from the same rule; the outputs exist and the statements carry verdicts."""
+    case from the same rule; the outputs exist, and the paper's statements S1-S3 all hold, as in the
+    committed results/rig_signal/summary.json (default preset). Measured on the quick run: S1 at 77 / 30
+    dB against the 10 dB margin, S2 with 4 / 3 lateral peaks (2 needed), S3 with the lateral RMS ratio
+    20 (> 1 needed) and centroids 112 vs 87 Hz, so the verdicts are far from their thresholds."""
     from rotorbearing.commands.run import load_scenario
 
     assert load_scenario("rig-signal").main(["--quick", "--out", str(tmp_path)]) == 0
@@ -90,7 +93,9 @@ def test_rig_signal_quick_run_detects_model_not_reference(tmp_path):
         assert s["runs"][load]["model"]["prominence_db"] > 20.0
         assert s["runs"][load]["reference"]["detected"] is False
         assert s["runs"][load]["reference"]["prominence_db"] < 10.0
-    assert {st["id"] for st in s["statements"]} == {"S1 zero-load", "S2 zero-load", "S1 0.2mpa", "S2 0.2mpa", "S3"}
+    verdicts = {st["id"]: st["holds"] for st in s["statements"]}
+    assert verdicts == {"S1 zero-load": True, "S2 zero-load": True, "S1 0.2mpa": True, "S2 0.2mpa": True,
+                        "S3": True}
     for name in ("report.md", "fig3_analog.png", "fig10_analog.png"):
         assert (tmp_path / name).stat().st_size > 0
 
