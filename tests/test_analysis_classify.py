@@ -135,11 +135,30 @@ def test_duffing_chaotic():
     assert res.evidence["structure"]["period"] is None
 
 
+def _stroboscopic_period(rhs, y0, t_transient, n_max=8, rtol=1e-11):
+    """Smallest k <= n_max with |P^k(y) - y| < 1e-6 |y| for the stroboscopic map P over the forcing period,
+    after the transient (scipy DOP853 at rtol 1e-11, independent of rotorbearing); None if none."""
+    from scipy.integrate import solve_ivp
+
+    n0 = int(round(t_transient / T_DUF))
+    ts = T_DUF * np.arange(n0, n0 + n_max + 1)
+    sol = solve_ivp(rhs, (0.0, ts[-1]), y0, method="DOP853", rtol=rtol, atol=1e-13, t_eval=ts)
+    y = sol.y.T
+    for k in range(1, n_max + 1):
+        if np.linalg.norm(y[k] - y[0]) < 1e-6 * np.linalg.norm(y[0]):
+            return k
+    return None
+
+
 @pytest.mark.parametrize("gamma, k", [(0.25, 1), (0.28, 2)])
 def test_duffing_periodic(gamma, k):
-    """Duffing from (0.5, 0): g = 0.25 gives a period-1 orbit and g = 0.28 a period-2 orbit (found by
-    trying; both have lambda ~ -0.15 = -delta/2, complex multipliers), checked by exact recurrence."""
+    """Duffing from (0.5, 0): g = 0.25 gives a period-1 orbit and g = 0.28 a period-2 orbit; both have
+    lambda = -delta/2 = -0.15 (complex multipliers: the two exponents sum to -delta), checked by exact
+    recurrence. The period is not taken from the classifier: the stroboscopic map of scipy's DOP853
+    solution (rtol 1e-11, after the same 300 s) returns to its start after k forcing periods and not
+    fewer (1e-6 relative)."""
     rhs, jac = duffing(gamma)
+    assert _stroboscopic_period(rhs, [0.5, 0.0], 300.0) == k
     res = classify_ode(rhs, [0.5, 0.0], period=T_DUF, t_transient=300.0, n_periods=100, jac=jac)
     assert res.regime == "periodic" and res.period == k
     assert res.evidence["lyapunov"] == pytest.approx(-0.15, abs=0.01)

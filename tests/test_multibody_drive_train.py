@@ -78,6 +78,8 @@ def test_drive_train_torsion_vs_closed_form():
     f = np.array(r.torsional_frequencies_hz[:3])
     np.testing.assert_allclose(f[:2], ref[:2], rtol=1e-4)
     np.testing.assert_allclose(f[2], ref[2], rtol=5e-3)
+    # the docstring's values of the frequency equation, to their printed digits
+    assert np.all(np.abs(np.asarray(ref[:3]) - [8.831, 36.808, 321.64]) <= [5e-4, 5e-4, 5e-3]), ref
 
 
 @pytest.mark.validation

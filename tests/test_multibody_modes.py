@@ -105,6 +105,15 @@ def test_gyroscopic_split_vs_spinning_rayleigh_shaft():
     bw, fw = rayleigh_spinning_pinned_pinned_hz(P.shaft, 2000.0 * np.pi / 30.0, 2)
     split = np.array(r.forward_whirl_hz) - np.array(r.backward_whirl_hz)
     assert split == pytest.approx(fw - bw, rel=0.02)
+    # the formula written out from the shaft's inputs (7850 kg/m^3, 185 mm, 5 m; k = n pi / L), and the
+    # docstring's values: 0.0563 / 0.2244 Hz
+    rho, d, length, om = 7850.0, 0.185, 5.0, 2000.0 * np.pi / 30.0
+    area, inertia = np.pi * d**2 / 4, np.pi * d**4 / 64
+    kn = np.array([1.0, 2.0]) * np.pi / length
+    own = 2 * rho * inertia * om * kn**2 / (rho * area + rho * inertia * kn**2) / (2 * np.pi)
+    assert fw - bw == pytest.approx(own, rel=1e-9)
+    assert own == pytest.approx([0.0563, 0.2244], abs=5e-5)
+    assert split == pytest.approx(own, rel=0.02)
     assert np.all(split > 0)
 
 
