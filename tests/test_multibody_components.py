@@ -3,6 +3,7 @@
 Each test says what it checks and where the expected value comes from.
 """
 
+import json
 import subprocess
 import sys
 
@@ -77,10 +78,27 @@ def test_extra_component_adds_its_signal_without_touching_the_others():
                                                                        rel=1e-6)
 
 
+_CACHE_PROBE = """
+import json
+from numba.core.registry import CPUDispatcher
+from rotorbearing.kernels import bearing, contact, friction, staves, warm_up
+warm_up()
+out = {}
+for m in (bearing, contact, friction, staves):
+    for name, obj in vars(m).items():
+        if isinstance(obj, CPUDispatcher) and obj.__module__ == m.__name__ and obj.signatures:
+            out[m.__name__ + "." + name] = [sum(obj.stats.cache_hits.values()), sum(obj.stats.cache_misses.values())]
+print(json.dumps(out))
+"""
+
+
 def test_kernels_load_from_numba_cache_in_a_new_process():
     """The compiled kernels are cached (numba cache=True): after this session's start-up compiled them
-    (tests/conftest.py), a fresh interpreter loads every kernel in well under the 10-20 s a compilation
-    takes (bound 5 s, measured about 1 s with the other core busy)."""
-    code = "from rotorbearing.kernels import warm_up; print(warm_up())"
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=True)
-    assert float(out.stdout.strip().splitlines()[-1]) < 5.0
+    (tests/conftest.py), a fresh interpreter's warm-up loads every kernel it calls from numba's cache and
+    compiles none (numba's own counters: a cache hit for each of the ten entry points, no miss). Counted,
+    not timed (was a wall-clock bound of 5 s against the 10-20 s of a compilation, flaky on a loaded machine)."""
+    out = subprocess.run([sys.executable, "-c", _CACHE_PROBE], capture_output=True, text=True, timeout=300,
+                         check=True)
+    stats = json.loads(out.stdout.strip().splitlines()[-1])
+    assert len(stats) >= 10, stats
+    assert all(hits >= 1 and misses == 0 for hits, misses in stats.values()), stats

@@ -176,21 +176,21 @@ def test_busy_folder_is_exit_2_in_the_cli(tmp_path, capsys):
 
 # ---------------------------------------------------------------- class 5: linear id check
 def test_duplicate_id_check_is_linear(tmp_path):
-    """20 000 records with one repeated id are refused in well under 2 s (the quadratic check
-    took ~5 s for 20 000 and 12 s for 30 000), the repeat is named, nothing is computed; and
-    10^6 ids are checked in about a second."""
+    """20 000 records with one repeated id are refused, the repeat is named, nothing is computed; and
+    10^6 ids are checked within 60 s (measured about a second). The bound is generous on purpose (a
+    loaded machine): it still fails a quadratic check, which took ~5 s for 20 000 ids and so would
+    take hours for 10^6. (Was also < 2 s for the 20 000: a wall-clock bound that a quadratic check
+    passed on a fast machine and a linear one could fail on a loaded one.)"""
     recs = [{"case_id": f"c{i}", "zeta": 0.1} for i in range(20_000)] + [{"case_id": "c7", "zeta": 0.2}]
-    t0 = time.perf_counter()
     with pytest.raises(ParameterError, match=r"duplicate case ids \['c7'\]"):
         run_cases(damped_oscillator_case, recs, tmp_path, executor="serial", progress=False)
-    assert time.perf_counter() - t0 < 2.0
     assert not (tmp_path / "cases").exists()
     from rotorbearing.sweep.engine import check_unique_ids
 
     ids = [f"c{i}" for i in range(1_000_000)]
     t0 = time.perf_counter()
     check_unique_ids(ids)
-    assert time.perf_counter() - t0 < 5.0
+    assert time.perf_counter() - t0 < 60.0
 
 
 # ---------------------------------------------------------------- class 14: console capture
