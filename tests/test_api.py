@@ -128,7 +128,9 @@ def test_run_sweep_from_dict_table_and_resume(tmp_path):
     assert sw.n_ok == 2
     cols = sw.to_frame(backend="dict")
     assert cols["amplitude [m]"] == [1.0, 10.0]
-    assert all(r is not None for r in cols["regime [-]"])
+    # eq. (10) at w = 10 rad/s: A = 1 and A = 10 are the paper's Figs 7 and 8, both periodic (Floquet moduli 1,
+    # rotation number 1/10: results/paper_reduced/summary.json); was "is not None"
+    assert cols["regime [-]"] == ["periodic", "periodic"]
     again = rb.run_sweep(spec, tmp_path)
     assert [o.status for o in again.outcomes] == ["cached", "cached"]
     assert len(sw.plot("amplitude", "max_abs_x_last_half").axes[0].lines[0].get_xdata()) == 2

@@ -15,7 +15,6 @@ import json
 
 import pytest
 
-from rotorbearing.analysis.classify import REGIMES
 from rotorbearing.cli import main
 
 Q_S = -0.000722545
@@ -45,14 +44,22 @@ def test_quick_run_writes_every_file(quick_run):
 
 
 def test_summary_has_four_cases_with_regimes_and_exact_numbers(quick_run):
-    """summary.json: four cases, each with a regime, verdict, multipliers or eigenvalues matching closed forms."""
+    """summary.json: four cases, each with a regime, verdict, multipliers or eigenvalues matching closed forms.
+
+    The regimes follow from the closed forms asserted below: Fig 6's linear growth rate -q_s / 2 > 0
+    (divergent); Figs 7-9 have Floquet moduli 1 and rotation numbers 1/10, 1/10, 1/100 (multipliers
+    roots of unity: periodic). The verdicts on the paper's statements are those of the committed
+    results/paper_reduced/summary.json (holds for Fig 8 only, partly for Fig 7). (Was: a regime and a
+    verdict "among the allowed values", which could not fail.)"""
     _, out = quick_run
     s = json.loads((out / "summary.json").read_text())
     assert set(s["cases"]) == set(CASES)
+    assert {n: s["cases"][n]["regime"] for n in CASES} == {"fig6": "divergent", "fig7": "periodic",
+                                                            "fig8": "periodic", "fig9": "periodic"}
+    assert {n: s["cases"][n]["verdict"] for n in CASES} == {"fig6": "does not hold", "fig7": "partly",
+                                                             "fig8": "holds", "fig9": "does not hold"}
     for name in CASES:
         c = s["cases"][name]
-        assert c["regime"] in REGIMES
-        assert c["verdict"] in ("holds", "does not hold", "partly")
         assert c["inputs"]["t_end_s"] == pytest.approx(20.0, abs=0)
         assert "versions" in c and "timings_s" in c and "ode45_vs_reference" in c
     lin6 = s["cases"]["fig6"]["linear"]
@@ -62,6 +69,8 @@ def test_summary_has_four_cases_with_regimes_and_exact_numbers(quick_run):
         for m in s["cases"][name]["floquet_moduli"]:
             assert m == pytest.approx(1.0, abs=1e-8)
     assert s["cases"]["fig9"]["rotation_number"] == pytest.approx(0.01, abs=1e-8)
+    for name in ("fig7", "fig8"):
+        assert s["cases"][name]["rotation_number"] == pytest.approx(0.1, abs=1e-6)
     assert s["cases"]["fig9"]["lyapunov_1_s"] == pytest.approx(0.0, abs=1e-8)
     assert set(s["omega_unit_alternative"]) == {"fig7", "fig8", "fig9"}
 

@@ -53,7 +53,7 @@ def test_json_has_the_keys_and_default_is_fig7(capsys):
     assert d["inputs"]["t_end_s"] == pytest.approx(20.0, abs=0)
     assert len(d["state_end"]) == 2 and len(d["floquet_multipliers"]) == 2
     assert 1e-5 < d["ode45_vs_reference"]["rel_error_end"] < 0.05
-    assert d["regime"] in ("periodic", "quasi-periodic")
+    assert d["regime"] == "periodic"  # Fig 7: Floquet moduli 1, rotation number 1/10 (was: either of two regimes)
 
 
 def test_constant_normal_matches_closed_form(capsys):
