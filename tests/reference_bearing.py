@@ -21,20 +21,28 @@ def reference_mu(law, v):
     """(mu, dmu/dv) of a Quadratic or Stribeck law at speed magnitudes ``v`` [m/s], written out in numpy.
 
     Quadratic: ``mu = c0 + c1 x + c2 x^2``, ``x = k v`` (k = 60 / (pi D) for "rpm", 1 for "m_s");
-    Stribeck: ``mu = mu1 + (mu0 - mu1) exp(-a v) + b v`` (rotorbearing.friction.laws). Only the
-    "extrapolate" policy (the laws used by the tests that call this).
+    Stribeck: ``mu = mu1 + (mu0 - mu1) exp(-a v) + b v`` (rotorbearing.friction.laws). Policies
+    "extrapolate" (the formula everywhere) and "clip" (``mu(clip(v, lo, hi))``, slope 0 outside).
     """
     v = np.asarray(v, dtype=float)
-    if getattr(law, "outside", "extrapolate") != "extrapolate":
-        raise NotImplementedError("reference_mu writes out the extrapolating laws only")
+    outside = getattr(law, "outside", "extrapolate")
+    if outside not in ("extrapolate", "clip"):
+        raise NotImplementedError(f"reference_mu has no policy {outside!r}")
+    inside = np.ones(v.shape, dtype=bool)
+    if outside == "clip":
+        lo, hi = law.valid_range_m_s
+        inside = (v >= lo) & (v <= hi)
+        v = np.clip(v, lo, hi)
     if isinstance(law, Quadratic):
         k = 60.0 / (np.pi * law.diameter_m) if law.variable == "rpm" else 1.0
         x = k * v
-        return law.c0 + law.c1 * x + law.c2 * x * x, k * (law.c1 + 2.0 * law.c2 * x)
-    if isinstance(law, Stribeck):
+        mu, dmu = law.c0 + law.c1 * x + law.c2 * x * x, k * (law.c1 + 2.0 * law.c2 * x)
+    elif isinstance(law, Stribeck):
         ex = np.exp(-law.a * v)
-        return law.mu1 + (law.mu0 - law.mu1) * ex + law.b * v, -law.a * (law.mu0 - law.mu1) * ex + law.b
-    raise NotImplementedError(f"no reference formula for {type(law).__name__}")
+        mu, dmu = law.mu1 + (law.mu0 - law.mu1) * ex + law.b * v, -law.a * (law.mu0 - law.mu1) * ex + law.b
+    else:
+        raise NotImplementedError(f"no reference formula for {type(law).__name__}")
+    return mu, np.where(inside, dmu, 0.0)
 
 
 def reference_signed_coefficient(law, v_slide, v_reg):

@@ -421,6 +421,42 @@ def test_nonlinear_liner_kernel_equals_reference_and_finite_differences():
     assert np.abs(ev.force(q, qt) - ref.force(q, qt)).max() <= 1e-12 * np.abs(ref.force(q, qt)).max()
 
 
+@pytest.mark.parametrize("option", ["onset 0 (plain law)", "exponent 3", "clipped law outside its range"])
+def test_kernel_options_at_the_ends_of_their_ranges(option):
+    """Options of the bearing kernel at the ends of their documented ranges, each through its force (= the
+    numpy reference, 1e-12) and its Jacobian (= the reference W D B products, 1e-12; = central differences
+    below 1e-3 of the largest entry): contact onset delta = 0 (the plain law, its documented lower end),
+    liner exponent 3 (upper end of [1, 3]), and the best-fit law with outside = "clip" at sliding speeds
+    beyond its Table 1 range (0.21-4.7 m/s: mu held at the edge value, slope 0)."""
+    import dataclasses
+
+    from rotorbearing.friction.fit import best_law
+
+    law, cp = best_law(), CP
+    if option.startswith("onset"):
+        cp = CP.replace(onset_m=0.0)
+    elif option.startswith("exponent"):
+        cp = CP.replace(exponent=3.0, stiffness_n_m=K / 1e-4**2)
+    else:
+        law = dataclasses.replace(law, outside="clip")
+    ref_n, offs, bore = _geometry()
+    ev = BearingKernel(3, 6, ref_n, _SEG_NODE, offs, np.arange(6), bore, cp, law, True)
+    _, q, qt = _evaluator(12, law)
+    if option.startswith("clipped"):
+        qt[18:21] = [0.75, 0.8, 0.9]  # stave speeds near Omega R = 0.84 m/s: sliding below the range's 0.21 m/s
+        qt[21:24] = [-4.0, -5.0, -6.0]  # ... and above its 4.7 m/s
+    ref = ReferenceBearing(3, 6, ev.node_ref, _SEG_NODE, ev.seg_off, np.arange(6), ev.bore, cp, law)
+    vs = np.abs(ev.state(q, qt).sliding_speed_m_s)
+    if option.startswith("clipped"):
+        assert (vs < law.valid_range_m_s[0]).any() and (vs > law.valid_range_m_s[1]).any()
+    assert np.abs(ev.force(q, qt) - ref.force(q, qt)).max() <= 1e-12 * np.abs(ref.force(q, qt)).max()
+    for f_q, f_v, h in ((1.0, 0.0, 1e-10), (0.0, 1.0, 1e-7)):
+        J = ev.jacobian(q, qt, f_q, f_v)
+        assert np.abs(J - ref.jacobian_reference(q, qt, f_q, f_v)).max() <= 1e-12 * np.abs(J).max()
+        Jn = _numerical_jacobian(ev, q, qt, f_q, h)
+        assert np.abs(J - Jn).max() < 1e-3 * np.abs(Jn).max()
+
+
 def test_speed_profile_scalar_fast_path_equals_array_path():
     """SpeedProfile.omega/angle/alpha for Python floats (plain-math path used by the Exudyn drive
     user functions) equal the numpy path to 1e-12, before, during and after the ramp, and for T = 0."""
