@@ -66,6 +66,31 @@ def test_statements_hold_and_fail_as_constructed():
     assert [s["holds"] for s in swapped["statements"] if s["id"] == "S3"] == [False]
 
 
+@pytest.mark.parametrize("seed", range(30, 36))
+def test_lateral_peak_thresholds_are_pinned(seed):
+    """S2's thresholds with their source (rotorbearing.analysis.rig_spectrum: SpectrumSettings'
+    peak_margin_db = 10 dB over the median PSD below lateral_hi_hz = 800 Hz, and at least two peaks):
+    two lateral tones (200, 400 Hz) at an expected margin + 2 dB hold S2, at margin - 2 dB they do not
+    (measured over these seeds, 4 s records: 11.9-12.4 and 8.2-8.9 dB: a margin below 8.2 or above
+    11.9 dB fails); one tone 20 dB over the margin does not (one peak); two tones 12 dB over it
+    at 700 and 780 Hz do, at 820 and 900 Hz (above the 800 Hz limit; on bins, so the Hann window leaks
+    nothing into the 800 Hz bin) they do not."""
+    n0, margin = 1e-3, 10.0
+
+    def amp(db):
+        return np.sqrt(3 * n0**2 * 10 ** (db / 10) / 0.05)
+
+    def s2(tones):
+        j = judge_statements({"zero-load": _record(tones, noise=n0, t_end=4.0, seed=seed)})
+        return {st["id"]: st["holds"] for st in j["statements"]}["S2 zero-load"]
+
+    assert s2([(200.0, amp(margin + 2.0)), (400.0, amp(margin + 2.0))]) is True
+    assert s2([(200.0, amp(margin - 2.0)), (400.0, amp(margin - 2.0))]) is False
+    assert s2([(200.0, amp(margin + 20.0))]) is False
+    assert s2([(700.0, amp(margin + 12.0)), (780.0, amp(margin + 12.0))]) is True
+    assert s2([(820.0, amp(margin + 12.0)), (900.0, amp(margin + 12.0))]) is False
+
+
 def test_spectrum_settings_refuse_bad_values():
     """A non-positive segment or lateral limit: ParameterError naming the field."""
     from rotorbearing._validation import ParameterError
