@@ -81,12 +81,15 @@ def test_committed_verdicts_follow_the_current_rules():
     from rotorbearing.analysis.fiv import FIVSettings, fiv_present
 
     margin = DetectionSettings().margin_db
-    for cid, c in _committed()["cases"].items():
+    cases = _committed()["cases"]
+    for cid, c in cases.items():
         assert fiv_present(c["band_peak"], c["reference_band_peak"], FIVSettings())[0] == c["fiv_present"], cid
         assert (c["detection_prominence_db"] >= margin) == c["detected"], (cid, c["detection_prominence_db"], margin)
-    closest = min(abs(p - GOLDEN["detection_margin_db"]) for d in GOLDEN["detection_prominence_db"].values()
-                  for p in d.values())
-    assert closest == pytest.approx(0.36, abs=0.006)
+    # the closest call, with the margin of the code now against the golden file's
+    closest = min(cases.values(), key=lambda c: abs(c["detection_prominence_db"] - margin))
+    assert (closest["load_case"], closest["speed_rpm"]) == ("zero-load", 22.0)
+    assert closest["detection_prominence_db"] - margin == pytest.approx(
+        GOLDEN["detection_prominence_db"]["zero-load"]["22"] - GOLDEN["detection_margin_db"], abs=0.006)
 
 
 @pytest.mark.exudyn
