@@ -13,12 +13,12 @@ import dataclasses
 from pathlib import Path
 
 from rotorbearing._validation import ParameterError
-from rotorbearing.presets import MODELS_DIR  # the package's models/ folder (see its README.md)
+from rotorbearing.presets import MODELS_DIR, load_cases_by_load  # the package's models/ folder (see its README.md)
 
 __all__ = ["MODELS_DIR", "LOAD_CASE_NAMES", "load_params", "load_case", "override", "load_comparison_params"]
 
-#: Load cases shipped in ``models/load_cases/``.
-LOAD_CASE_NAMES = ("zero-load", "0.2mpa")
+#: Load cases shipped in ``models/load_cases/``, lightest first (read from the files).
+LOAD_CASE_NAMES = load_cases_by_load()
 
 
 def _nested(changes: dict) -> dict:
@@ -99,21 +99,17 @@ def load_case(name):
         ``bearing_pressure_pa`` [Pa]: 0 for ``"zero-load"`` (self weight only), 0.2e6 for
         ``"0.2mpa"`` (22.5 kN on the 185 mm x 608 mm bearing).
     """
-    from rotorbearing.io import read_toml
-    from rotorbearing.multibody.params import LoadCase, MultibodyParams, multibody_params_from_dict
+    from rotorbearing.multibody.params import LoadCase, read_load_case
+    from rotorbearing.presets import load_case_path
 
     if isinstance(name, LoadCase):
         return name
     if isinstance(name, str) and name in LOAD_CASE_NAMES:
-        path = MODELS_DIR / "load_cases" / f"{name}.toml"
-    else:
-        path = Path(name)
-        if not path.suffix:
-            raise ParameterError(f"load_case = {name!r} is not one of {list(LOAD_CASE_NAMES)} nor a .toml file")
-    data = read_toml(path)
-    if set(data) != {"load_case"}:
-        raise ParameterError(f"{path}: a load-case file holds exactly one [load_case] table, got {sorted(data)}")
-    return multibody_params_from_dict(data, where=str(path), base=MultibodyParams()).load_case
+        return read_load_case(load_case_path(name))
+    path = Path(name)
+    if not path.suffix:
+        raise ParameterError(f"load_case = {name!r} is not one of {list(LOAD_CASE_NAMES)} nor a .toml file")
+    return read_load_case(path)
 
 
 _read_load_case = load_case  # load_params' argument of the same name shadows it

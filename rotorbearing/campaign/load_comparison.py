@@ -1,4 +1,4 @@
-"""The load comparison campaign: its records, presets and one case (issue 4).
+"""The load comparison campaign: its records and one case (issue 4); presets are ``models/presets/*.toml``.
 
 A case is a pure function of its record ``{"case_id", "load_case", "speed_rpm",
 "preset"}`` (see :func:`campaign_records`): :func:`load_comparison_case` builds the
@@ -10,14 +10,17 @@ JSON dict (:meth:`rotorbearing.fiv.summary.FIVCaseSummary.to_dict`).
 from __future__ import annotations
 
 import dataclasses
+import functools
+import json
 
 from rotorbearing._validation import ParameterError, check_choice
+from rotorbearing.presets import load_case_path, load_cases_by_load, preset_names, preset_path, read_preset
 from rotorbearing.reduced.compiled import REPLAY_RTOL
 
 __all__ = [
     "SPEEDS_RPM",
     "LOAD_CASES",
-    "PRESETS",
+    "campaign_preset",
     "campaign_params",
     "campaign_records",
     "load_comparison_case",
@@ -26,33 +29,37 @@ __all__ = [
 #: The paper's negative-slope speed points (Table 1, section 2.3) [rpm].
 SPEEDS_RPM = (22.0, 27.0, 33.0, 43.0, 54.0, 87.0, 141.0)
 
-#: Load cases: name -> specific bearing pressure [Pa] (models/load_cases/).
-LOAD_CASES = {"zero-load": 0.0, "0.2mpa": 0.2e6}
+#: Load cases: the files of ``models/load_cases/``, lightest first (:func:`rotorbearing.presets.load_cases_by_load`).
+LOAD_CASES = load_cases_by_load()
 
-#: Presets: parameter overrides (nested tables of MultibodyParams), replay settings and, where the
-#: record is shorter than the default detection rule needs, detection settings
-#: (:class:`rotorbearing.analysis.detection.DetectionSettings` fields). The quick preset's 0.05 s
-#: record holds one 0.05 s Welch segment, not the two the rule needs; 0.025 s segments (40 Hz
-#: resolution, three half-overlapping averages) still resolve the 1.1-1.6 kHz band and its 400 Hz flanks.
-PRESETS = {
-    "quick": {
-        "params": {
-            "shaft": {"n_elements": 10},
-            "stern_bearing": {"n_segments": 4},
-            "operating": {"ramp_s": 0.02, "settle_s": 0.02, "record_s": 0.05, "sample_rate_hz": 20000.0},
-        },
-        "replay_rtol": REPLAY_RTOL,
-        "replay_lyapunov": False,
-        "detection": {"segment_s": 0.025},
-    },
-    "default": {
-        "params": {
-            "operating": {"ramp_s": 0.05, "settle_s": 0.05, "record_s": 0.2, "sample_rate_hz": 20000.0},
-        },
-        "replay_rtol": REPLAY_RTOL,
-        "replay_lyapunov": True,
-    },
-}
+
+@functools.lru_cache(maxsize=None)
+def _campaign_preset(name):
+    from rotorbearing.analysis.detection import DetectionSettings
+    from rotorbearing.io import dataclass_from_dict
+    from rotorbearing.multibody.params import multibody_params_from_dict
+
+    data = read_preset(name)  # raises on an unknown preset, table or replay key, naming the file
+    path = preset_path(name)
+    multibody_params_from_dict(data.get("params", {}), where=f"{path} [params]")  # unknown keys, bad values
+    replay = data.get("replay", {})
+    out = {"params": data.get("params", {}),
+           "replay_rtol": float(replay.get("rtol", REPLAY_RTOL)),
+           "replay_lyapunov": bool(replay.get("lyapunov", False))}
+    if "detection" in data:
+        dataclass_from_dict(DetectionSettings, data["detection"], where=f"{path} [detection]")
+        out["detection"] = data["detection"]
+    return json.dumps(out)
+
+
+def campaign_preset(name) -> dict:
+    """Preset ``name`` (``models/presets/<name>.toml``) in the campaign's layout, validated.
+
+    ``params``: parameter overrides (nested tables of MultibodyParams); ``replay_rtol``,
+    ``replay_lyapunov``: the replays; ``detection`` (where the preset sets it): fields of
+    :class:`rotorbearing.analysis.detection.DetectionSettings`. A fresh copy on every call.
+    """
+    return json.loads(_campaign_preset(name))
 
 
 def campaign_params(load_case, speed_rpm, preset="default", overrides=None):
@@ -67,12 +74,12 @@ def campaign_params(load_case, speed_rpm, preset="default", overrides=None):
     overrides : dict or None
         Further nested parameter tables (e.g. ``{"stave": {"damping_ratio": 0.05}}``).
     """
-    from rotorbearing.multibody.params import LoadCase, MultibodyParams, multibody_params_from_dict
+    from rotorbearing.multibody.params import MultibodyParams, multibody_params_from_dict, read_load_case
 
     check_choice("load_case", load_case, tuple(LOAD_CASES))
-    check_choice("preset", preset, tuple(PRESETS))
-    base = MultibodyParams(load_case=LoadCase(name=load_case, bearing_pressure_pa=LOAD_CASES[load_case]))
-    table = {k: dict(v) for k, v in PRESETS[preset]["params"].items()}
+    check_choice("preset", preset, preset_names())
+    base = MultibodyParams(load_case=read_load_case(load_case_path(load_case)))
+    table = {k: dict(v) for k, v in campaign_preset(preset)["params"].items()}
     table.setdefault("operating", {})["speed_rpm"] = float(speed_rpm)
     for name, sub in (overrides or {}).items():
         if isinstance(sub, dict):
@@ -101,7 +108,7 @@ def campaign_records(preset="default", speeds_rpm=SPEEDS_RPM, load_cases=tuple(L
             params = campaign_params(lc, n, preset, overrides)  # raises on bad input, naming the entry
             rec = {"case_id": f"{lc}_{n:g}rpm", "load_case": lc, "speed_rpm": float(n), "preset": preset,
                    "params": to_jsonable(dataclasses.asdict(params)),
-                   "replay": {k: v for k, v in PRESETS[preset].items() if k != "params"}}
+                   "replay": {k: v for k, v in campaign_preset(preset).items() if k != "params"}}
             if overrides:
                 rec["overrides"] = overrides
             records.append(rec)
@@ -124,9 +131,10 @@ def load_comparison_case(record, case_dir):
 
     preset = record.get("preset", "default")
     params = campaign_params(record["load_case"], record["speed_rpm"], preset, record.get("overrides"))
-    summary = fiv_case(params, case_dir, replay=True, replay_rtol=PRESETS[preset]["replay_rtol"],
-                       replay_lyapunov=PRESETS[preset]["replay_lyapunov"],
-                       detection_settings=DetectionSettings(**PRESETS[preset].get("detection", {})))
+    settings = campaign_preset(preset)
+    summary = fiv_case(params, case_dir, replay=True, replay_rtol=settings["replay_rtol"],
+                       replay_lyapunov=settings["replay_lyapunov"],
+                       detection_settings=DetectionSettings(**settings.get("detection", {})))
     return dataclasses.replace(summary, load_case=record["load_case"], preset=preset).to_dict()
 
 

@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from rotorbearing._validation import ParameterError
+from rotorbearing.presets import preset_names
 
 __all__ = ["add_parser", "run", "params_from_args", "params_options_given", "parse_set", "case_summary"]
 
@@ -45,7 +46,7 @@ def add_params_arguments(p):
     """The options that select a parameter set (shared with ``rotorbearing view``)."""
     p.add_argument("--load-case", default=None, help="zero-load (default), 0.2mpa, or a [load_case] TOML file")
     p.add_argument("--speed", type=float, default=None, metavar="RPM", help="shaft speed [rpm] (default 87)")
-    p.add_argument("--preset", choices=("quick", "default"), default=None,
+    p.add_argument("--preset", choices=preset_names(), default=None,
                    help="the load comparison's settings: quick (0.09 s, coarse) or default (0.3 s); "
                         "default when no --params is given: quick")
     p.add_argument("--params", type=Path, nargs="+", default=None, metavar="FILE",

@@ -29,6 +29,7 @@ __all__ = [
     "MultibodyParams",
     "multibody_params_from_dict",
     "load_multibody_params",
+    "read_load_case",
 ]
 
 
@@ -579,3 +580,14 @@ def load_multibody_params(*paths, base=None):
     for path in paths:
         params = multibody_params_from_dict(read_toml(path), where=str(path), base=params)
     return params
+
+
+def read_load_case(path):
+    """The :class:`LoadCase` of a load-case file: exactly one ``[load_case]`` table (e.g.
+    ``rotorbearing.presets.load_case_path("0.2mpa")``); unknown keys raise ParameterError naming the file."""
+    from rotorbearing.io import read_toml
+
+    data = read_toml(path)
+    if set(data) != {"load_case"}:
+        raise ParameterError(f"{path}: a load-case file holds exactly one [load_case] table, got {sorted(data)}")
+    return multibody_params_from_dict(data, where=str(path), base=MultibodyParams()).load_case

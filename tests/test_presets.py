@@ -1,0 +1,93 @@
+"""The presets are data (models/presets/*.toml), read by one loader, and equal the dicts they replaced.
+
+The expected values below are the ``PRESETS`` dict that rotorbearing/campaign/load_comparison.py
+held before the presets became files (and its ``LOAD_CASES`` dict), copied here literally so that
+a changed file fails: the physics of a preset cannot move unnoticed.
+"""
+
+import pytest
+
+from rotorbearing import ParameterError
+from rotorbearing import presets as presets_mod
+from rotorbearing.campaign import load_comparison as lc_mod
+
+#: The dicts as they were in the code (REPLAY_RTOL = 1e-8 written out).
+OLD_PRESETS = {
+    "quick": {
+        "params": {
+            "shaft": {"n_elements": 10},
+            "stern_bearing": {"n_segments": 4},
+            "operating": {"ramp_s": 0.02, "settle_s": 0.02, "record_s": 0.05, "sample_rate_hz": 20000.0},
+        },
+        "replay_rtol": 1e-8,
+        "replay_lyapunov": False,
+        "detection": {"segment_s": 0.025},
+    },
+    "default": {
+        "params": {
+            "operating": {"ramp_s": 0.05, "settle_s": 0.05, "record_s": 0.2, "sample_rate_hz": 20000.0},
+        },
+        "replay_rtol": 1e-8,
+        "replay_lyapunov": True,
+    },
+}
+OLD_LOAD_CASES = {"zero-load": 0.0, "0.2mpa": 0.2e6}
+
+
+def _same(a, b, where=""):
+    """Equal value by value, types included (an int 10 is not a float 10.0 here)."""
+    assert type(a) is type(b), f"{where}: {type(a).__name__} != {type(b).__name__}"
+    if isinstance(a, dict):
+        assert set(a) == set(b), f"{where}: keys {sorted(a)} != {sorted(b)}"
+        for k in a:
+            _same(a[k], b[k], f"{where}.{k}")
+    else:
+        assert a == b, f"{where}: {a!r} != {b!r}"
+
+
+def test_preset_files_are_the_old_dicts_value_by_value():
+    assert presets_mod.preset_names() == ("default", "quick")
+    for name, old in OLD_PRESETS.items():
+        _same(lc_mod.campaign_preset(name), old, name)
+
+
+def test_replay_rtol_of_the_files_is_the_compiled_default():
+    from rotorbearing.reduced.compiled import REPLAY_RTOL
+
+    assert all(lc_mod.campaign_preset(n)["replay_rtol"] == REPLAY_RTOL for n in presets_mod.preset_names())
+
+
+def test_load_cases_come_from_their_files_lightest_first():
+    import rotorbearing as rb
+
+    assert lc_mod.LOAD_CASES == tuple(OLD_LOAD_CASES) == rb.LOAD_CASE_NAMES
+    for name, p_pa in OLD_LOAD_CASES.items():
+        got = lc_mod.campaign_params(name, 87.0, "quick").load_case
+        assert (got.name, got.bearing_pressure_pa, got.gravity) == (name, p_pa, True)
+
+
+@pytest.fixture
+def preset_dir(tmp_path, monkeypatch):
+    monkeypatch.setattr(presets_mod, "PRESET_DIR", tmp_path)
+    lc_mod._campaign_preset.cache_clear()
+    yield tmp_path
+    lc_mod._campaign_preset.cache_clear()
+
+
+@pytest.mark.parametrize("text, key", [
+    ("bogus = 1\n", "bogus"),
+    ("[replay]\nrtol = 1e-8\nlyapnuov = true\n", "lyapnuov"),
+    ("[params.operating]\nrecord_z = 0.1\n", "record_z"),
+    ("[params.shaftt]\nn_elements = 4\n", "shaftt"),
+    ("[detection]\nsegment = 0.1\n", "segment"),
+])
+def test_unknown_key_is_an_error_naming_key_and_file(preset_dir, text, key):
+    (preset_dir / "mine.toml").write_text(text)
+    with pytest.raises(ParameterError, match=key) as info:
+        lc_mod.campaign_preset("mine")
+    assert "mine.toml" in str(info.value)
+
+
+def test_unknown_preset_names_the_choices(preset_dir):
+    with pytest.raises(ParameterError, match="not one of"):
+        presets_mod.read_preset("nope")
