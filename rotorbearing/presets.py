@@ -13,8 +13,8 @@ Example
 ('0.2mpa', 'zero-load')
 >>> preset_names()
 ('default', 'quick')
->>> read_preset("quick")["detection"]
-{'segment_s': 0.025}
+>>> read_preset("quick")["analysis"]
+{'detection': {'segment_s': 0.025}}
 """
 
 from __future__ import annotations
@@ -37,13 +37,13 @@ LOAD_CASE_DIR = MODELS_DIR / "load_cases"
 PRESET_DIR = MODELS_DIR / "presets"
 
 #: The tables of a preset file and the keys each may hold (None: checked by the record it builds,
-#: with the file named in the error: ``params`` by ``multibody_params_from_dict``, ``detection`` by
-#: :class:`~rotorbearing.analysis.detection.DetectionSettings`).
+#: with the file named in the error: ``params`` by ``multibody_params_from_dict``, ``analysis`` by
+#: :meth:`AnalysisSettings.from_dict <rotorbearing.analysis.settings.AnalysisSettings.from_dict>`).
 PRESET_KEYS = {
     "description": (),
     "params": None,
     "replay": ("rtol", "lyapunov"),
-    "detection": None,
+    "analysis": None,
 }
 
 
@@ -109,7 +109,7 @@ def read_preset(name: str) -> dict:
     """The tables of preset ``name`` as read from its file (the one loader of presets).
 
     Checks the file's layout: only the tables of :data:`PRESET_KEYS`, ``description`` a string,
-    the others tables, ``replay`` only its keys. The values of ``params`` and ``detection`` are
+    the others tables, ``replay`` only its keys. The values of ``params`` and ``analysis`` are
     checked by the records built from them (which name the file, see :func:`preset_path`).
 
     Raises

@@ -46,15 +46,23 @@ def _same(a, b, where=""):
 
 
 def test_preset_files_are_the_old_dicts_value_by_value():
+    from rotorbearing.analysis.detection import DetectionSettings
+    from rotorbearing.analysis.settings import AnalysisSettings
+
     assert presets_mod.preset_names() == ("default", "quick")
     for name, old in OLD_PRESETS.items():
-        _same(lc_mod.campaign_preset(name), old, name)
+        got = lc_mod.campaign_preset(name)
+        _same(got["params"], old["params"], f"{name}.params")
+        _same(got["replay"], {"rtol": old["replay_rtol"], "lyapunov": old["replay_lyapunov"]}, f"{name}.replay")
+        # the analysis settings: the old code's DetectionSettings(**preset.get("detection", {})) and
+        # default FIV and sensor settings, compared field by field
+        assert got["analysis"] == AnalysisSettings(detection=DetectionSettings(**old.get("detection", {})))
 
 
 def test_replay_rtol_of_the_files_is_the_compiled_default():
     from rotorbearing.reduced.compiled import REPLAY_RTOL
 
-    assert all(lc_mod.campaign_preset(n)["replay_rtol"] == REPLAY_RTOL for n in presets_mod.preset_names())
+    assert all(lc_mod.campaign_preset(n)["replay"]["rtol"] == REPLAY_RTOL for n in presets_mod.preset_names())
 
 
 def test_load_cases_come_from_their_files_lightest_first():
@@ -79,7 +87,10 @@ def preset_dir(tmp_path, monkeypatch):
     ("[replay]\nrtol = 1e-8\nlyapnuov = true\n", "lyapnuov"),
     ("[params.operating]\nrecord_z = 0.1\n", "record_z"),
     ("[params.shaftt]\nn_elements = 4\n", "shaftt"),
-    ("[detection]\nsegment = 0.1\n", "segment"),
+    ("[analysis.detection]\nsegment = 0.1\n", "segment"),
+    ("[analysis]\nband = [1000.0, 1500.0]\n", "band"),
+    ("[analysis.fiv]\nband_lo_hz = 1000.0\n", "band_lo_hz"),
+    ("[analysis.sensr]\nseed = 1\n", "sensr"),
 ])
 def test_unknown_key_is_an_error_naming_key_and_file(preset_dir, text, key):
     (preset_dir / "mine.toml").write_text(text)
@@ -91,3 +102,23 @@ def test_unknown_key_is_an_error_naming_key_and_file(preset_dir, text, key):
 def test_unknown_preset_names_the_choices(preset_dir):
     with pytest.raises(ParameterError, match="not one of"):
         presets_mod.read_preset("nope")
+
+
+def test_analysis_settings_round_trip_and_one_band():
+    from rotorbearing.analysis.bands import FRICTION_BAND_HZ
+    from rotorbearing.analysis.detection import DetectionSettings
+    from rotorbearing.analysis.settings import AnalysisSettings
+
+    s = AnalysisSettings.from_dict({"band_hz": [1000.0, 1500.0], "detection": {"margin_db": 6.0}})
+    assert s.fiv.band_lo_hz == s.detection.band_lo_hz == 1000.0 and s.detection.margin_db == 6.0
+    assert AnalysisSettings.from_dict(s.to_dict()) == s
+    assert AnalysisSettings().band_hz == FRICTION_BAND_HZ
+    with pytest.raises(ParameterError, match="friction band is one setting"):
+        AnalysisSettings(detection=DetectionSettings(band_lo_hz=1000.0))
+
+
+def test_campaign_records_carry_the_analysis_settings():
+    rec = lc_mod.campaign_records("quick", (87.0,), ("zero-load",))[0]
+    assert rec["analysis"]["detection"]["segment_s"] == 0.025
+    assert rec["analysis"]["band_hz"] == [1100.0, 1600.0]
+    assert rec["replay"] == {"rtol": 1e-8, "lyapunov": False}

@@ -34,6 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rotorbearing._validation import ParameterError, check_real
+from rotorbearing.analysis.bands import FRICTION_BAND_HZ
 
 __all__ = ["DetectionSettings", "Detection", "detect", "expected_tone_prominence_db", "welch_psd"]
 
@@ -45,7 +46,7 @@ class DetectionSettings:
     Parameters
     ----------
     band_lo_hz, band_hi_hz : float
-        Friction band [Hz]; 1100-1600 (paper, section 3.1).
+        Friction band [Hz]; :data:`~rotorbearing.analysis.bands.FRICTION_BAND_HZ`, 1100-1600 (paper, section 3.1).
     flank_hz : float
         Width of the background windows on each side of the band [Hz]; 400.
     segment_s : float
@@ -54,8 +55,8 @@ class DetectionSettings:
         Prominence needed for "detected" [dB]; 10.
     """
 
-    band_lo_hz: float = 1100.0
-    band_hi_hz: float = 1600.0
+    band_lo_hz: float = FRICTION_BAND_HZ[0]
+    band_hi_hz: float = FRICTION_BAND_HZ[1]
     flank_hz: float = 400.0
     segment_s: float = 0.05
     margin_db: float = 10.0

@@ -23,6 +23,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from rotorbearing._validation import ParameterError, check_real
+from rotorbearing.analysis.bands import FRICTION_BAND_HZ, LATERAL_MAX_HZ
 from rotorbearing.analysis.spectrum import amplitude_spectrum, band_peak, band_rms, dominant_frequencies
 
 __all__ = ["FIVSettings", "band_metrics", "fit_sine", "normal_force_metrics", "fiv_present"]
@@ -35,9 +36,9 @@ class FIVSettings:
     Parameters
     ----------
     band_lo_hz, band_hi_hz : float
-        Friction band [Hz]; 1.1-1.6 kHz (paper, section 3.1).
+        Friction band [Hz]; :data:`~rotorbearing.analysis.bands.FRICTION_BAND_HZ`, 1.1-1.6 kHz (paper, section 3.1).
     lateral_max_hz : float
-        Upper edge of the lateral-vibration region [Hz]; 800 Hz (paper, section 3.1).
+        Upper edge of the lateral-vibration region [Hz]; :data:`~rotorbearing.analysis.bands.LATERAL_MAX_HZ`, 800 Hz (paper, section 3.1).
     presence_ratio : float
         FIV is present when the friction-band peak exceeds this multiple of the peak of
         the same case run with a speed-independent friction coefficient (no negative
@@ -47,9 +48,9 @@ class FIVSettings:
         acceleration], so that numerical noise on two quiet runs does not count.
     """
 
-    band_lo_hz: float = 1100.0
-    band_hi_hz: float = 1600.0
-    lateral_max_hz: float = 800.0
+    band_lo_hz: float = FRICTION_BAND_HZ[0]
+    band_hi_hz: float = FRICTION_BAND_HZ[1]
+    lateral_max_hz: float = LATERAL_MAX_HZ
     presence_ratio: float = 10.0
     presence_floor: float = 1.0
 

@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rotorbearing._validation import check_real
+from rotorbearing.analysis.bands import LATERAL_MAX_HZ
 from rotorbearing.analysis.detection import welch_psd
 
 __all__ = ["SpectrumSettings", "welch_psd", "prominent_peaks", "band_rms", "spectral_centroid_hz",
@@ -47,7 +48,7 @@ class SpectrumSettings:
     """
 
     segment_s: float = 0.05
-    lateral_hi_hz: float = 800.0
+    lateral_hi_hz: float = LATERAL_MAX_HZ
     peak_margin_db: float = 10.0
 
     def __post_init__(self):

@@ -35,31 +35,30 @@ LOAD_CASES = load_cases_by_load()
 
 @functools.lru_cache(maxsize=None)
 def _campaign_preset(name):
-    from rotorbearing.analysis.detection import DetectionSettings
-    from rotorbearing.io import dataclass_from_dict
+    from rotorbearing.analysis.settings import AnalysisSettings
     from rotorbearing.multibody.params import multibody_params_from_dict
 
     data = read_preset(name)  # raises on an unknown preset, table or replay key, naming the file
     path = preset_path(name)
     multibody_params_from_dict(data.get("params", {}), where=f"{path} [params]")  # unknown keys, bad values
     replay = data.get("replay", {})
-    out = {"params": data.get("params", {}),
-           "replay_rtol": float(replay.get("rtol", REPLAY_RTOL)),
-           "replay_lyapunov": bool(replay.get("lyapunov", False))}
-    if "detection" in data:
-        dataclass_from_dict(DetectionSettings, data["detection"], where=f"{path} [detection]")
-        out["detection"] = data["detection"]
-    return json.dumps(out)
+    analysis = AnalysisSettings.from_dict(data.get("analysis", {}), where=str(path))
+    return json.dumps(data.get("params", {})), float(replay.get("rtol", REPLAY_RTOL)), \
+        bool(replay.get("lyapunov", False)), analysis
 
 
 def campaign_preset(name) -> dict:
-    """Preset ``name`` (``models/presets/<name>.toml``) in the campaign's layout, validated.
+    """Preset ``name`` (``models/presets/<name>.toml``), validated.
 
-    ``params``: parameter overrides (nested tables of MultibodyParams); ``replay_rtol``,
-    ``replay_lyapunov``: the replays; ``detection`` (where the preset sets it): fields of
-    :class:`rotorbearing.analysis.detection.DetectionSettings`. A fresh copy on every call.
+    Returns
+    -------
+    dict
+        ``params``: parameter overrides (nested tables of MultibodyParams, a fresh copy);
+        ``replay``: ``{"rtol", "lyapunov"}`` of the reduced replays; ``analysis``: the
+        :class:`~rotorbearing.analysis.settings.AnalysisSettings`.
     """
-    return json.loads(_campaign_preset(name))
+    params, rtol, lyapunov, analysis = _campaign_preset(name)
+    return {"params": json.loads(params), "replay": {"rtol": rtol, "lyapunov": lyapunov}, "analysis": analysis}
 
 
 def campaign_params(load_case, speed_rpm, preset="default", overrides=None):
@@ -93,22 +92,27 @@ def campaign_records(preset="default", speeds_rpm=SPEEDS_RPM, load_cases=tuple(L
     """Parameter records of the campaign, validated before anything runs.
 
     Each record holds what the case function reads (``load_case``, ``speed_rpm``,
-    ``preset``, ``overrides``) and, for the engine's fingerprint, everything that changes
-    the result: every resolved parameter (``params``, nested tables of MultibodyParams) and
-    the preset's replay settings (``replay``). A cached case is therefore reused only for the
-    same preset, overrides and parameters (:mod:`rotorbearing.sweep.casefile`).
+    ``preset``, ``overrides``, ``replay``, ``analysis``) and, for the engine's fingerprint,
+    everything that changes the result: every resolved parameter (``params``, nested tables of
+    MultibodyParams), the preset's replay settings (``replay``) and its analysis settings
+    (``analysis``, :meth:`AnalysisSettings.to_dict
+    <rotorbearing.analysis.settings.AnalysisSettings.to_dict>`, every value written out). A cached
+    case is therefore reused only for the same preset, overrides, parameters and settings
+    (:mod:`rotorbearing.sweep.casefile`); the case file stores the record, so every result
+    carries the settings that made it.
     """
     import dataclasses
 
     from rotorbearing.io import to_jsonable
 
+    preset_data = campaign_preset(preset)
     records = []
     for lc in load_cases:
         for n in speeds_rpm:
             params = campaign_params(lc, n, preset, overrides)  # raises on bad input, naming the entry
             rec = {"case_id": f"{lc}_{n:g}rpm", "load_case": lc, "speed_rpm": float(n), "preset": preset,
                    "params": to_jsonable(dataclasses.asdict(params)),
-                   "replay": {k: v for k, v in campaign_preset(preset).items() if k != "params"}}
+                   "replay": preset_data["replay"], "analysis": preset_data["analysis"].to_dict()}
             if overrides:
                 rec["overrides"] = overrides
             records.append(rec)
@@ -126,15 +130,17 @@ def load_comparison_case(record, case_dir):
         :meth:`FIVCaseSummary.to_dict <rotorbearing.fiv.summary.FIVCaseSummary.to_dict>` of the
         case, with its preset (what the sweep engine saves as the case file).
     """
-    from rotorbearing.analysis.detection import DetectionSettings
+    from rotorbearing.analysis.settings import AnalysisSettings
     from rotorbearing.fiv.case import fiv_case
 
     preset = record.get("preset", "default")
     params = campaign_params(record["load_case"], record["speed_rpm"], preset, record.get("overrides"))
-    settings = campaign_preset(preset)
-    summary = fiv_case(params, case_dir, replay=True, replay_rtol=settings["replay_rtol"],
-                       replay_lyapunov=settings["replay_lyapunov"],
-                       detection_settings=DetectionSettings(**settings.get("detection", {})))
+    defaults = campaign_preset(preset)
+    replay = record.get("replay", defaults["replay"])
+    analysis = (AnalysisSettings.from_dict(record["analysis"], where=f"case {record.get('case_id')}")
+                if "analysis" in record else defaults["analysis"])
+    summary = fiv_case(params, case_dir, replay=True, replay_rtol=replay["rtol"], replay_lyapunov=replay["lyapunov"],
+                       settings=analysis.fiv, sensor_settings=analysis.sensor, detection_settings=analysis.detection)
     return dataclasses.replace(summary, load_case=record["load_case"], preset=preset).to_dict()
 
 

@@ -9,6 +9,7 @@ import numpy as np
 
 import rotorbearing.plotting  # noqa: F401  (selects Agg before pyplot is imported)
 import matplotlib.pyplot as plt  # noqa: E402
+from rotorbearing.analysis.bands import FRICTION_BAND_HZ, LATERAL_MAX_HZ
 from rotorbearing.analysis.plot import plot_spectrum
 from rotorbearing.analysis.spectrum import amplitude_spectrum
 from rotorbearing.plotting import new_axes
@@ -64,7 +65,7 @@ def plot_band_peak_vs_speed(rows, ax=None):
     return fig
 
 
-def plot_case_spectrum(data, title, band_hz=(1100.0, 1600.0), stave_hz=None, lateral_max_hz=800.0):
+def plot_case_spectrum(data, title, band_hz=FRICTION_BAND_HZ, stave_hz=None, lateral_max_hz=LATERAL_MAX_HZ):
     """Horizontal bearing-acceleration spectrum of one case (paper Figs 3 and 10)."""
     f, a = amplitude_spectrum(data["t"], data["bearing_acceleration"])
     fr, ar = amplitude_spectrum(data["t"], data["reference_bearing_acceleration"])

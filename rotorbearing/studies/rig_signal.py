@@ -95,6 +95,7 @@ def _figures(out, runs, settings):
     import rotorbearing.plotting  # noqa: F401  (Agg)
     import matplotlib.pyplot as plt
 
+    from rotorbearing.analysis.bands import FRICTION_BAND_HZ
     from rotorbearing.analysis.rig_spectrum import welch_psd
     from rotorbearing.io import save_figure
 
@@ -104,8 +105,10 @@ def _figures(out, runs, settings):
             if key in runs[load]:
                 f, p = welch_psd(*runs[load][key], settings.segment_s)
                 ax.semilogy(f, p, style, lw=1.0, label=label)
-        ax.axvspan(1100, 1600, color="tab:orange", alpha=0.15, label="friction band 1.1-1.6 kHz")
-        ax.axvspan(0, settings.lateral_hi_hz, color="tab:blue", alpha=0.07, label="lateral region < 800 Hz")
+        ax.axvspan(*FRICTION_BAND_HZ, color="tab:orange", alpha=0.15,
+                   label=f"friction band {FRICTION_BAND_HZ[0] / 1e3:g}-{FRICTION_BAND_HZ[1] / 1e3:g} kHz")
+        ax.axvspan(0, settings.lateral_hi_hz, color="tab:blue", alpha=0.07,
+                   label=f"lateral region < {settings.lateral_hi_hz:g} Hz")
         ax.set_xlim(0, 2000)
         ax.set_xlabel("frequency [Hz]")
         ax.set_ylabel("PSD of horizontal housing acceleration [(m/s$^2$)$^2$/Hz]")
