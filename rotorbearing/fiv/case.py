@@ -43,7 +43,7 @@ from rotorbearing.fiv.summary import FIVCaseSummary, NormalForceStats
 from rotorbearing.io import save_npz
 from rotorbearing.units import rpm_to_rad_s
 
-__all__ = ["REFERENCE_STEP_S", "fiv_case", "case_output_bytes", "constant_law", "reference_run", "measured_signal", "measured_detection",
+__all__ = ["REFERENCE_STEP_S", "fiv_case", "evaluate_fiv_case", "case_output_bytes", "constant_law", "reference_run", "measured_signal", "measured_detection",
            "MeasuredDetection"]
 
 
@@ -210,13 +210,37 @@ def measured_signal(params, result, stave_column):
 
 def fiv_case(params, case_dir, *, replay=True, replay_rtol=None, replay_lyapunov=False,
              settings=None, sensor_settings=None, detection_settings=None) -> FIVCaseSummary:
-    """Multibody run + constant-friction reference + FIV metrics (+ reduced replays) of one parameter set.
+    """:func:`evaluate_fiv_case`, with its signals written to ``case_dir/signals.npz`` (when the runs succeeded).
 
     Parameters
     ----------
     params : MultibodyParams
     case_dir : Path
         Folder for ``signals.npz`` (the signals the figures need).
+    replay, replay_rtol, replay_lyapunov, settings, sensor_settings, detection_settings
+        See :func:`evaluate_fiv_case`.
+
+    Returns
+    -------
+    FIVCaseSummary
+    """
+    summary, signals = evaluate_fiv_case(params, replay=replay, replay_rtol=replay_rtol,
+                                         replay_lyapunov=replay_lyapunov, settings=settings,
+                                         sensor_settings=sensor_settings, detection_settings=detection_settings)
+    if signals is not None:
+        save_npz(case_dir / "signals.npz", **signals)
+    return summary
+
+
+def evaluate_fiv_case(params, *, replay=True, replay_rtol=None, replay_lyapunov=False,
+                      settings=None, sensor_settings=None, detection_settings=None):
+    """Multibody run + constant-friction reference + FIV metrics (+ reduced replays) of one parameter set.
+
+    Writes no file (:func:`fiv_case` and the callers of ``rotorbearing.case.run_case`` do).
+
+    Parameters
+    ----------
+    params : MultibodyParams
     replay : bool
         Also run the three reduced-model replays.
     replay_rtol : float or None
@@ -234,10 +258,13 @@ def fiv_case(params, case_dir, *, replay=True, replay_rtol=None, replay_lyapunov
 
     Returns
     -------
-    FIVCaseSummary
+    summary : FIVCaseSummary
         ``fiv_present`` is None when a run did not succeed (and the metrics are then None).
         ``detected`` and the other detection fields are None when a run did not succeed or
         the record could not be judged (``detection_rule`` says why).
+    signals : dict of str -> ndarray, or None
+        The signals the figures need (the entries of ``signals.npz``: ``t`` [s],
+        ``bearing_acceleration`` [m/s^2], ...); None when a run did not succeed.
     """
     from rotorbearing.multibody.build import resolve_friction_law
     from rotorbearing.multibody.simulate import simulate_multibody
@@ -266,7 +293,7 @@ def fiv_case(params, case_dir, *, replay=True, replay_rtol=None, replay_lyapunov
         band_hz=(fiv_settings.band_lo_hz, fiv_settings.band_hi_hz),
     )
     if not (res.success and ref.success and res.t.size > 16 and ref.t.size > 16):
-        return FIVCaseSummary(**head, fiv_present=None)
+        return FIVCaseSummary(**head, fiv_present=None), None
     t = res.t
     j = _most_loaded(res)
     stave_col = j if res["stave_x"].shape[1] > 1 else 0  # one column: a lumped stave
@@ -292,8 +319,7 @@ def fiv_case(params, case_dir, *, replay=True, replay_rtol=None, replay_lyapunov
             settings=fiv_settings, reference_band_peak=bm_ref["band_peak"], lyapunov=replay_lyapunov)
     slope = _mu_and_slope(law, v, p_mean)[1]
     c_stave = params.stave_modal()[2]
-    save_npz(
-        case_dir / "signals.npz",
+    signals = dict(
         t=t,
         bearing_acceleration=sig,
         reference_bearing_acceleration=sig_ref,
@@ -332,7 +358,7 @@ def fiv_case(params, case_dir, *, replay=True, replay_rtol=None, replay_lyapunov
         reduced=reduced,
         **_detection_fields(det_name, det_note, meas, meas_ref,
                             (detection_settings or DetectionSettings()).margin_db),
-    )
+    ), signals
 
 
 def _measured_arrays(meas, meas_ref):

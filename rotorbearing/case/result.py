@@ -1,0 +1,129 @@
+"""The typed result of one case: its FIV summary, the spec that made it, and its signals.
+
+In the style of python-control's ``TimeResponseData``: named fields with units in their names
+(those of :class:`~rotorbearing.fiv.summary.FIVCaseSummary`, read through the result:
+``result.detected``, ``result.band_peak_m_s2``), ``to_frame()`` for a table, ``to_dict()`` /
+``from_dict()`` for JSON and ``save()`` / ``load()`` for a folder. The spec travels with the result
+(``to_dict()["spec"]``), so a stored result says which parameters and settings produced it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from rotorbearing.case.spec import CaseSpec
+from rotorbearing.fiv.summary import FIVCaseSummary
+
+__all__ = ["CaseResult", "RESULT_FILE", "SIGNALS_FILE"]
+
+#: File names of :meth:`CaseResult.save`.
+RESULT_FILE, SIGNALS_FILE = "case.json", "signals.npz"
+
+
+@dataclass(frozen=True)
+class CaseResult:
+    """Outcome of :func:`rotorbearing.case.run_case`.
+
+    Attributes
+    ----------
+    spec : CaseSpec
+        What was run.
+    summary : FIVCaseSummary
+        The verdicts and metrics, units in the field names (``fiv_present``, ``detected``,
+        ``band_peak_m_s2``, ``detection_prominence_db``, ...); each is also an attribute of the
+        result itself (``result.detected``).
+    signals : dict of str -> ndarray, or None
+        The signals the figures need (``t`` [s], ``bearing_acceleration`` [m/s^2],
+        ``normal_force_segment`` [N], ``measured_t``, ``measured_acceleration``, ...); None when a
+        run did not succeed or the result was loaded without them. Not part of equality.
+    """
+
+    spec: CaseSpec
+    summary: FIVCaseSummary
+    signals: dict | None = field(default=None, repr=False, compare=False)
+
+    def __getattr__(self, name):
+        # only called for names that are not attributes of the result: the summary's fields
+        summary = self.__dict__.get("summary")
+        if summary is None or name.startswith("_") or not hasattr(summary, name):
+            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+        return getattr(summary, name)
+
+    @property
+    def success(self) -> bool:
+        """Both runs (the model and its constant-friction reference) succeeded and the case was judged."""
+        return self.summary.status == "success" and self.summary.reference_status == "success" \
+            and self.summary.fiv_present is not None
+
+    def verdicts(self) -> dict:
+        """The case's verdicts: ``fiv_present`` (stave band peak against the reference), ``detected``
+        (the detection rule on the measured record), ``reference_detected``."""
+        s = self.summary
+        return {"fiv_present": s.fiv_present, "detected": s.detected, "reference_detected": s.reference_detected}
+
+    def to_dict(self) -> dict:
+        """The case file's layout (:meth:`FIVCaseSummary.to_dict`) with the spec under ``"spec"``."""
+        return {**self.summary.to_dict(), "spec": self.spec.to_dict()}
+
+    @classmethod
+    def from_dict(cls, data, *, where: str = "case result") -> CaseResult:
+        """Inverse of :meth:`to_dict` (without signals)."""
+        return cls(spec=CaseSpec.from_dict(data["spec"], where=f"{where} [spec]"),
+                   summary=FIVCaseSummary.from_dict(data))
+
+    def to_frame(self, backend="auto"):
+        """The case as a one-row table: the columns of ``summary.csv`` (units in the names).
+
+        Parameters
+        ----------
+        backend : {"auto", "pandas", "numpy"}
+            As :meth:`rotorbearing.results.SimulationResult.to_frame`: a pandas DataFrame
+            (pandas is optional) or a numpy structured array of one row.
+        """
+        import numpy as np
+
+        from rotorbearing._validation import check_choice
+        from rotorbearing.results import pandas_frame
+
+        check_choice("backend", backend, ("auto", "pandas", "numpy"))
+        row = self.summary.to_row()
+        frame = pandas_frame({k: [v] for k, v in row.items()}, backend)
+        if frame is not None:
+            return frame
+        return np.array([tuple(row.values())], dtype=[(k, object) for k in row])
+
+    def save(self, folder) -> Path:
+        """Write ``case.json`` (:meth:`to_dict`) and, when there are signals, ``signals.npz`` into ``folder``
+        (atomically, each file). Not called by :func:`run_case`: the caller decides what is written."""
+        from rotorbearing.io import save_json, save_npz
+
+        folder = Path(folder)
+        if self.signals is not None:
+            save_npz(folder / SIGNALS_FILE, **self.signals)
+        save_json(folder / RESULT_FILE, self.to_dict())
+        return folder
+
+    def save_signals(self, folder) -> Path | None:
+        """Write only ``signals.npz`` into ``folder`` (the layout of the campaign's and sweeps' case folders)."""
+        from rotorbearing.io import save_npz
+
+        if self.signals is None:
+            return None
+        return save_npz(Path(folder) / SIGNALS_FILE, **self.signals)
+
+    @classmethod
+    def load(cls, folder) -> CaseResult:
+        """Read a result written by :meth:`save` (with its signals, if saved)."""
+        import numpy as np
+
+        from rotorbearing.io import load_json
+
+        folder = Path(folder)
+        result = cls.from_dict(load_json(folder / RESULT_FILE), where=str(folder / RESULT_FILE))
+        npz = folder / SIGNALS_FILE
+        if npz.exists():
+            with np.load(npz) as data:
+                signals = {k: data[k] for k in data.files}
+            result = cls(spec=result.spec, summary=result.summary, signals=signals)
+        return result

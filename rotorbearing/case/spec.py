@@ -1,0 +1,208 @@
+"""The case specification: model parameters + analysis settings + replays + preset name.
+
+A :class:`CaseSpec` is everything a case's result depends on, frozen and validated; its
+:meth:`~CaseSpec.to_dict` is what a result stores and what a cache fingerprints. Presets
+(``models/presets/<name>.toml``, read by :func:`rotorbearing.presets.read_preset`) are turned
+into specs here: :func:`read_case_preset` validates a preset file (parameter overrides, replays,
+analysis settings), :func:`preset_params` builds the parameters of a load case and speed under it,
+:meth:`CaseSpec.from_preset` both.
+
+Example
+-------
+>>> spec = CaseSpec.from_preset("quick", "0.2mpa", 87.0)
+>>> spec.params.operating.record_s, spec.analysis.detection.segment_s, spec.replay.lyapunov
+(0.05, 0.025, False)
+>>> CaseSpec.from_dict(spec.to_dict()) == spec
+True
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import json
+from dataclasses import dataclass, field
+
+from rotorbearing._validation import ParameterError, check_choice, check_real
+from rotorbearing.analysis.settings import AnalysisSettings
+from rotorbearing.presets import load_case_path, load_cases_by_load, preset_names, preset_path, read_preset
+from rotorbearing.reduced.compiled import REPLAY_RTOL
+
+__all__ = ["ReplaySettings", "CasePreset", "CaseSpec", "read_case_preset", "preset_params"]
+
+
+@dataclass(frozen=True)
+class ReplaySettings:
+    """The reduced-model replays of a case (:func:`rotorbearing.fiv.replay.replay_reduced`).
+
+    Parameters
+    ----------
+    enabled : bool
+        Run the three replays (recorded, sine-fit and constant normal force).
+    rtol : float
+        Their relative tolerance, in [1e-13, 1e-2]; :data:`rotorbearing.reduced.compiled.REPLAY_RTOL`.
+    lyapunov : bool
+        Benettin exponents of the sine-fit and constant-force replays.
+    """
+
+    enabled: bool = True
+    rtol: float = REPLAY_RTOL
+    lyapunov: bool = False
+
+    def __post_init__(self):
+        for name in ("enabled", "lyapunov"):
+            if not isinstance(getattr(self, name), bool):
+                raise ParameterError(f"replay.{name} must be true or false, got {getattr(self, name)!r}")
+        check_real("replay.rtol", self.rtol, 1e-13, 1e-2)
+
+
+@dataclass(frozen=True)
+class CasePreset:
+    """A validated preset file (:func:`read_case_preset`).
+
+    Attributes
+    ----------
+    name : str
+    path : str
+        Its file.
+    description : str
+    params_json : str
+        The parameter overrides (nested tables of MultibodyParams) as JSON; :meth:`params_table` gives a copy.
+    replay : ReplaySettings
+    analysis : AnalysisSettings
+    """
+
+    name: str
+    path: str
+    description: str
+    params_json: str
+    replay: ReplaySettings
+    analysis: AnalysisSettings
+
+    def params_table(self) -> dict:
+        """The parameter overrides (a fresh copy)."""
+        return json.loads(self.params_json)
+
+
+@functools.lru_cache(maxsize=None)
+def read_case_preset(name: str) -> CasePreset:
+    """Preset ``name`` (``models/presets/<name>.toml``), every table validated.
+
+    Raises
+    ------
+    ParameterError
+        Unknown preset; an unknown table or key, or a bad value, in the file (the message names
+        the key and the file).
+    """
+    from rotorbearing.io import dataclass_from_dict
+    from rotorbearing.multibody.params import multibody_params_from_dict
+
+    data = read_preset(name)  # unknown preset, tables, replay keys
+    path = preset_path(name)
+    params = data.get("params", {})
+    multibody_params_from_dict(params, where=f"{path} [params]")  # unknown sections and keys, bad values
+    replay = dataclass_from_dict(ReplaySettings, {"rtol": REPLAY_RTOL, **data.get("replay", {})},
+                                 where=f"{path} [replay]")
+    analysis = AnalysisSettings.from_dict(data.get("analysis", {}), where=str(path))
+    return CasePreset(name=name, path=str(path), description=data.get("description", ""),
+                      params_json=json.dumps(params), replay=replay, analysis=analysis)
+
+
+def preset_params(load_case, speed_rpm, preset="default", overrides=None):
+    """MultibodyParams of load case ``load_case`` at ``speed_rpm`` [rpm] under ``preset`` (pure).
+
+    The model's defaults, the load case of ``models/load_cases/<load_case>.toml``, the preset's
+    parameter overrides, the speed, then ``overrides`` (further nested tables, e.g.
+    ``{"stave": {"damping_ratio": 0.05}}``).
+    """
+    from rotorbearing.multibody.params import MultibodyParams, multibody_params_from_dict, read_load_case
+
+    check_choice("load_case", load_case, load_cases_by_load())
+    check_choice("preset", preset, preset_names())
+    base = MultibodyParams(load_case=read_load_case(load_case_path(load_case)))
+    table = {k: dict(v) for k, v in read_case_preset(preset).params_table().items()}
+    table.setdefault("operating", {})["speed_rpm"] = float(speed_rpm)
+    for name, sub in (overrides or {}).items():
+        if isinstance(sub, dict):
+            table.setdefault(name, {}).update(sub)
+        else:
+            table[name] = sub
+    return multibody_params_from_dict(table, where=f"case {load_case} {speed_rpm} rpm (preset {preset})", base=base)
+
+
+@dataclass(frozen=True)
+class CaseSpec:
+    """One case: what :func:`rotorbearing.case.run_case` runs, and what its result stores.
+
+    Parameters
+    ----------
+    params : MultibodyParams
+        The model (load case, speed and record window included).
+    analysis : AnalysisSettings
+        Presence rule, sensor chain, detection rule, spectrum settings.
+    replay : ReplaySettings
+    preset : str or None
+        The preset the spec was made from (provenance; None for a spec made by hand).
+    """
+
+    params: object
+    analysis: AnalysisSettings = field(default_factory=AnalysisSettings)
+    replay: ReplaySettings = field(default_factory=ReplaySettings)
+    preset: str | None = None
+
+    def __post_init__(self):
+        from rotorbearing.multibody.params import MultibodyParams
+
+        if not isinstance(self.params, MultibodyParams):
+            raise ParameterError(f"CaseSpec.params must be a MultibodyParams, got {type(self.params).__name__}")
+        if not isinstance(self.analysis, AnalysisSettings):
+            raise ParameterError(f"CaseSpec.analysis must be an AnalysisSettings, got {type(self.analysis).__name__}")
+        if not isinstance(self.replay, ReplaySettings):
+            raise ParameterError(f"CaseSpec.replay must be a ReplaySettings, got {type(self.replay).__name__}")
+        if self.preset is not None and not isinstance(self.preset, str):
+            raise ParameterError(f"CaseSpec.preset must be a name or None, got {self.preset!r}")
+
+    @classmethod
+    def from_preset(cls, preset, load_case, speed_rpm, overrides=None) -> CaseSpec:
+        """The spec of ``load_case`` at ``speed_rpm`` [rpm] under ``preset``: its parameters
+        (:func:`preset_params`), analysis settings and replays."""
+        p = read_case_preset(preset)
+        return cls(params=preset_params(load_case, speed_rpm, preset, overrides), analysis=p.analysis,
+                   replay=p.replay, preset=preset)
+
+    @property
+    def load_case(self) -> str:
+        """Name of the load case."""
+        return self.params.load_case.name
+
+    @property
+    def speed_rpm(self) -> float:
+        """Shaft speed [rpm]."""
+        return float(self.params.operating.speed_rpm)
+
+    def replace(self, **changes) -> CaseSpec:
+        """A copy with fields replaced (validated again)."""
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict:
+        """JSON-able: ``preset``, ``params`` (every parameter, nested tables), ``analysis``, ``replay``."""
+        from rotorbearing.io import to_jsonable
+
+        return {"preset": self.preset, "params": to_jsonable(dataclasses.asdict(self.params)),
+                "analysis": self.analysis.to_dict(), "replay": dataclasses.asdict(self.replay)}
+
+    @classmethod
+    def from_dict(cls, data, *, where: str = "case spec") -> CaseSpec:
+        """Inverse of :meth:`to_dict`; unknown keys raise ParameterError naming them and ``where``."""
+        from rotorbearing.io import dataclass_from_dict
+        from rotorbearing.multibody.params import multibody_params_from_dict
+
+        if not isinstance(data, dict):
+            raise ParameterError(f"{where}: expected a table, got {type(data).__name__}")
+        unknown = sorted(set(data) - {"preset", "params", "analysis", "replay"})
+        if unknown:
+            raise ParameterError(f"{where}: unknown key(s) {unknown}; allowed: ['analysis', 'params', 'preset', 'replay']")
+        return cls(params=multibody_params_from_dict(data.get("params", {}), where=f"{where} [params]"),
+                   analysis=AnalysisSettings.from_dict(data.get("analysis", {}), where=where),
+                   replay=dataclass_from_dict(ReplaySettings, data.get("replay", {}), where=f"{where} [replay]"),
+                   preset=data.get("preset"))
