@@ -76,10 +76,12 @@ def test_load_cases_come_from_their_files_lightest_first():
 
 @pytest.fixture
 def preset_dir(tmp_path, monkeypatch):
+    from rotorbearing.case.spec import read_case_preset
+
     monkeypatch.setattr(presets_mod, "PRESET_DIR", tmp_path)
-    lc_mod._campaign_preset.cache_clear()
+    read_case_preset.cache_clear()
     yield tmp_path
-    lc_mod._campaign_preset.cache_clear()
+    read_case_preset.cache_clear()
 
 
 @pytest.mark.parametrize("text, key", [

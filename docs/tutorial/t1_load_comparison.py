@@ -88,7 +88,7 @@ assert rb.SimulationResult.load(out / "result_0.2mpa")["stave_x"].shape == res["
 # %%
 cmp = rb.compare_loads(SPEED_RPM, out / "compare", preset=preset)
 print(f"{'load case':>10} {'FIV':>5} {'band peak [m/s^2]':>18} {'reference':>10} {'stave amplitude [um]':>21}")
-for lc, s in cmp.items():  # typed summaries (rotorbearing.fiv.summary.FIVCaseSummary)
+for lc, s in cmp.items():  # typed results (rotorbearing.case.CaseResult: the FIVCaseSummary fields, the spec)
     print(f"{lc:>10} {str(s.fiv_present):>5} {s.band_peak_m_s2:18.4g} {s.reference_band_peak_m_s2:10.4g} "
           f"{1e6 * s.stave_amplitude_m:21.4g}")
 assert all(s.fiv_present is not None for s in cmp.values())

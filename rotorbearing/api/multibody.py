@@ -99,12 +99,15 @@ def simulate(params, *, t_end=None, progress=False, max_wall_s=None):
     return res
 
 
-def fiv_case(params, out_dir, *, replay=False):
+def fiv_case(params, out_dir, *, replay=False, analysis=None):
     """Is there friction-induced vibration? The load comparison's judgement of one parameter set.
 
     Runs the model twice -- with the negative-slope friction law and with a constant
     friction coefficient (the reference, no instability) -- and compares the stave
-    acceleration's peak in the 1.1-1.6 kHz band (docs/conventions.md).
+    acceleration's peak in the friction band; measures the signal as the rig would and applies
+    the detection rule (docs/conventions.md). The case is
+    ``rotorbearing.case.CaseSpec(params, analysis, ReplaySettings(enabled=replay))``, run by
+    :func:`rotorbearing.case.run_case` (as every other door does).
 
     Parameters
     ----------
@@ -113,26 +116,46 @@ def fiv_case(params, out_dir, *, replay=False):
         Folder for ``signals.npz`` (the signals of the figures).
     replay : bool
         Also replay the reduced model with the recorded normal force (adds seconds).
+    analysis : AnalysisSettings, optional
+        Bands, presence and detection rules, sensor chain (default
+        :class:`~rotorbearing.analysis.settings.AnalysisSettings`; a preset's are
+        ``rotorbearing.case.read_case_preset(name).analysis``).
 
     Returns
     -------
-    FIVCaseSummary
-        Typed summary (:class:`rotorbearing.fiv.summary.FIVCaseSummary`, units in the field
-        names): ``fiv_present`` (None when a run failed), ``band_peak_m_s2``,
-        ``band_peak_hz``, ``reference_band_peak_m_s2``, ``stave_amplitude_m``,
-        ``orbit_amplitude_y_m``, ``regime`` ...; ``to_row()`` gives the CSV row,
-        ``to_dict()`` plain data.
+    CaseResult
+        Typed result (:class:`rotorbearing.case.CaseResult`; units in the field names, read
+        through it from its :class:`~rotorbearing.fiv.summary.FIVCaseSummary`): ``fiv_present``
+        (None when a run failed), ``detected``, ``band_peak_m_s2``, ``band_peak_hz``,
+        ``reference_band_peak_m_s2``, ``stave_amplitude_m``, ``orbit_amplitude_y_m``, ``regime``
+        ...; ``to_frame()``, ``to_row()`` (the CSV row), ``to_dict()``, ``save(folder)``.
     """
-    from rotorbearing.fiv.case import fiv_case as _fiv_case
+    from rotorbearing.analysis.settings import AnalysisSettings
+    from rotorbearing.case import CaseSpec, ReplaySettings
 
     _check_params(params, "fiv_case")
-    out = Path(out_dir)
+    spec = CaseSpec(params=params, analysis=AnalysisSettings() if analysis is None else analysis,
+                    replay=ReplaySettings(enabled=bool(replay)))
+    return _run_and_save(spec, Path(out_dir))
+
+
+def _run_and_save(spec, out):
+    """``run_case(spec)``, its signals written to ``out/signals.npz`` (the API's files, outside the case)."""
+    from rotorbearing.case import run_case
+
+    result = run_case(spec)
     out.mkdir(parents=True, exist_ok=True)
-    return _fiv_case(params, out, replay=bool(replay))
+    result.save_signals(out)
+    return result
 
 
-def compare_loads(speed_rpm, out_dir, *, load_cases=("zero-load", "0.2mpa"), preset="quick", overrides=None):
+def compare_loads(speed_rpm, out_dir, *, load_cases=None, preset="quick", overrides=None):
     """Zero load against 0.2 MPa (or other load cases) at one speed, with the FIV judgement.
+
+    Each load case is the spec ``CaseSpec.from_preset(preset, load_case, speed_rpm, overrides)``
+    run by :func:`rotorbearing.case.run_case`: the same parameters, analysis settings and replays
+    as ``rotorbearing run load-comparison`` (``--quick`` for the quick preset) at that speed, so
+    the same verdicts.
 
     Parameters
     ----------
@@ -140,21 +163,25 @@ def compare_loads(speed_rpm, out_dir, *, load_cases=("zero-load", "0.2mpa"), pre
         Shaft speed [rpm] (the paper's negative-slope range is 22-141 rpm).
     out_dir : path-like
         One sub-folder per load case receives its ``signals.npz``.
-    load_cases : sequence of str
-        Names of :data:`rotorbearing.api.params.LOAD_CASE_NAMES`.
-    preset : {"quick", "default"}
-        See :func:`rotorbearing.load_comparison_params`.
+    load_cases : sequence of str, optional
+        Names of :data:`rotorbearing.api.params.LOAD_CASE_NAMES` (default: all, lightest first).
+    preset : str
+        A preset of ``models/presets/`` (``"quick"``, ``"default"``); see
+        :func:`rotorbearing.load_comparison_params`.
     overrides : dict, optional
         Parameter changes applied to every load case.
 
     Returns
     -------
-    dict of str -> dict
-        Load case -> the :func:`fiv_case` summary (FIVCaseSummary).
+    dict of str -> CaseResult
+        Load case -> its :class:`rotorbearing.case.CaseResult` (as :func:`fiv_case` returns).
     """
-    from rotorbearing.api.params import load_comparison_params
+    from rotorbearing.api.params import LOAD_CASE_NAMES, _nested
+    from rotorbearing.case import CaseSpec
 
+    load_cases = LOAD_CASE_NAMES if load_cases is None else load_cases
     if isinstance(load_cases, str) or not load_cases:
         raise ParameterError(f"load_cases = {load_cases!r} must be a non-empty sequence of load-case names")
-    params = {lc: load_comparison_params(lc, speed_rpm, preset, overrides) for lc in load_cases}  # validate all first
-    return {lc: fiv_case(p, Path(out_dir) / lc) for lc, p in params.items()}
+    nested = _nested(dict(overrides or {})) or None
+    specs = {lc: CaseSpec.from_preset(preset, lc, speed_rpm, nested) for lc in load_cases}  # validate all first
+    return {lc: _run_and_save(spec, Path(out_dir) / lc) for lc, spec in specs.items()}

@@ -2,20 +2,18 @@
 
 A case is a pure function of its record ``{"case_id", "load_case", "speed_rpm",
 "preset"}`` (see :func:`campaign_records`): :func:`load_comparison_case` builds the
-parameters of the record and runs :func:`rotorbearing.fiv.case.fiv_case` (multibody run,
-constant-friction reference, FIV metrics, reduced replays), returning the case file's
-JSON dict (:meth:`rotorbearing.fiv.summary.FIVCaseSummary.to_dict`).
+spec of the record (:func:`record_spec`) and runs it with :func:`rotorbearing.case.run_case`
+(multibody run, constant-friction reference, FIV metrics, measured detection, reduced
+replays), returning the case file's JSON dict (:meth:`rotorbearing.case.CaseResult.to_dict`).
 """
 
 from __future__ import annotations
 
-import dataclasses
-import functools
-import json
-
-from rotorbearing._validation import ParameterError, check_choice
-from rotorbearing.presets import load_case_path, load_cases_by_load, preset_names, preset_path, read_preset
-from rotorbearing.reduced.compiled import REPLAY_RTOL
+from rotorbearing._validation import ParameterError
+from rotorbearing.analysis.settings import AnalysisSettings
+from rotorbearing.case import CaseSpec, ReplaySettings, preset_params, read_case_preset, run_case
+from rotorbearing.io import dataclass_from_dict
+from rotorbearing.presets import load_cases_by_load
 
 __all__ = [
     "SPEEDS_RPM",
@@ -24,6 +22,7 @@ __all__ = [
     "campaign_params",
     "campaign_records",
     "load_comparison_case",
+    "record_spec",
 ]
 
 #: The paper's negative-slope speed points (Table 1, section 2.3) [rpm].
@@ -33,22 +32,8 @@ SPEEDS_RPM = (22.0, 27.0, 33.0, 43.0, 54.0, 87.0, 141.0)
 LOAD_CASES = load_cases_by_load()
 
 
-@functools.lru_cache(maxsize=None)
-def _campaign_preset(name):
-    from rotorbearing.analysis.settings import AnalysisSettings
-    from rotorbearing.multibody.params import multibody_params_from_dict
-
-    data = read_preset(name)  # raises on an unknown preset, table or replay key, naming the file
-    path = preset_path(name)
-    multibody_params_from_dict(data.get("params", {}), where=f"{path} [params]")  # unknown keys, bad values
-    replay = data.get("replay", {})
-    analysis = AnalysisSettings.from_dict(data.get("analysis", {}), where=str(path))
-    return json.dumps(data.get("params", {})), float(replay.get("rtol", REPLAY_RTOL)), \
-        bool(replay.get("lyapunov", False)), analysis
-
-
 def campaign_preset(name) -> dict:
-    """Preset ``name`` (``models/presets/<name>.toml``), validated.
+    """Preset ``name`` (``models/presets/<name>.toml``, :func:`rotorbearing.case.read_case_preset`), validated.
 
     Returns
     -------
@@ -57,35 +42,26 @@ def campaign_preset(name) -> dict:
         ``replay``: ``{"rtol", "lyapunov"}`` of the reduced replays; ``analysis``: the
         :class:`~rotorbearing.analysis.settings.AnalysisSettings`.
     """
-    params, rtol, lyapunov, analysis = _campaign_preset(name)
-    return {"params": json.loads(params), "replay": {"rtol": rtol, "lyapunov": lyapunov}, "analysis": analysis}
+    p = read_case_preset(name)
+    return {"params": p.params_table(), "replay": {"rtol": p.replay.rtol, "lyapunov": p.replay.lyapunov},
+            "analysis": p.analysis}
 
 
 def campaign_params(load_case, speed_rpm, preset="default", overrides=None):
-    """MultibodyParams of one case (pure).
+    """MultibodyParams of one case (pure): :func:`rotorbearing.case.preset_params`.
 
     Parameters
     ----------
-    load_case : {"zero-load", "0.2mpa"}
+    load_case : str
+        One of :data:`LOAD_CASES`.
     speed_rpm : float
         Shaft speed [rpm].
-    preset : {"quick", "default"}
+    preset : str
+        One of :func:`rotorbearing.presets.preset_names` (``"quick"``, ``"default"``).
     overrides : dict or None
         Further nested parameter tables (e.g. ``{"stave": {"damping_ratio": 0.05}}``).
     """
-    from rotorbearing.multibody.params import MultibodyParams, multibody_params_from_dict, read_load_case
-
-    check_choice("load_case", load_case, tuple(LOAD_CASES))
-    check_choice("preset", preset, preset_names())
-    base = MultibodyParams(load_case=read_load_case(load_case_path(load_case)))
-    table = {k: dict(v) for k, v in campaign_preset(preset)["params"].items()}
-    table.setdefault("operating", {})["speed_rpm"] = float(speed_rpm)
-    for name, sub in (overrides or {}).items():
-        if isinstance(sub, dict):
-            table.setdefault(name, {}).update(sub)
-        else:
-            table[name] = sub
-    return multibody_params_from_dict(table, where=f"campaign case {load_case} {speed_rpm} rpm", base=base)
+    return preset_params(load_case, speed_rpm, preset, overrides)
 
 
 def campaign_records(preset="default", speeds_rpm=SPEEDS_RPM, load_cases=tuple(LOAD_CASES), overrides=None):
@@ -122,26 +98,37 @@ def campaign_records(preset="default", speeds_rpm=SPEEDS_RPM, load_cases=tuple(L
 
 
 def load_comparison_case(record, case_dir):
-    """Run one case of the campaign (see the module docstring).
+    """Run one case of the campaign: the record's :class:`~rotorbearing.case.CaseSpec` through
+    :func:`rotorbearing.case.run_case`, its signals written to ``case_dir/signals.npz``.
+
+    The spec is the record's: the parameters of its load case, speed, preset and overrides, and the
+    replay and analysis settings it carries (those the fingerprint covers; a record without them
+    takes its preset's).
 
     Returns
     -------
     dict
-        :meth:`FIVCaseSummary.to_dict <rotorbearing.fiv.summary.FIVCaseSummary.to_dict>` of the
-        case, with its preset (what the sweep engine saves as the case file).
+        :meth:`CaseResult.to_dict <rotorbearing.case.CaseResult.to_dict>` of the case (the
+        :class:`~rotorbearing.fiv.summary.FIVCaseSummary` layout, its preset, and the spec under
+        ``"spec"``): what the sweep engine saves as the case file.
     """
-    from rotorbearing.analysis.settings import AnalysisSettings
-    from rotorbearing.fiv.case import fiv_case
+    spec = record_spec(record)
+    result = run_case(spec)
+    result.save_signals(case_dir)
+    return result.to_dict()
 
+
+def record_spec(record) -> CaseSpec:
+    """The :class:`~rotorbearing.case.CaseSpec` of a campaign record (:func:`campaign_records`)."""
     preset = record.get("preset", "default")
+    where = f"case {record.get('case_id')}"
+    defaults = read_case_preset(preset)
     params = campaign_params(record["load_case"], record["speed_rpm"], preset, record.get("overrides"))
-    defaults = campaign_preset(preset)
-    replay = record.get("replay", defaults["replay"])
-    analysis = (AnalysisSettings.from_dict(record["analysis"], where=f"case {record.get('case_id')}")
-                if "analysis" in record else defaults["analysis"])
-    summary = fiv_case(params, case_dir, replay=True, replay_rtol=replay["rtol"], replay_lyapunov=replay["lyapunov"],
-                       settings=analysis.fiv, sensor_settings=analysis.sensor, detection_settings=analysis.detection)
-    return dataclasses.replace(summary, load_case=record["load_case"], preset=preset).to_dict()
+    replay = defaults.replay if "replay" not in record else \
+        dataclass_from_dict(ReplaySettings, {"enabled": True, **record["replay"]}, where=f"{where} [replay]")
+    analysis = defaults.analysis if "analysis" not in record else \
+        AnalysisSettings.from_dict(record["analysis"], where=where)
+    return CaseSpec(params=params, analysis=analysis, replay=replay, preset=preset)
 
 
 def _case_output_bytes(record) -> float:

@@ -26,6 +26,7 @@ import copy
 from dataclasses import dataclass, field
 
 from rotorbearing._validation import ParameterError
+from rotorbearing.presets import load_cases_by_load
 
 __all__ = [
     "Hypothesis",
@@ -226,7 +227,7 @@ def loses_low_speeds(zero_load_speeds_rpm, loaded_speeds_rpm, limit_rpm=PAPER_LO
     return compresses_range(z, p) and any(v <= limit_rpm for v in z) and not any(v <= limit_rpm for v in p)
 
 
-def speed_sets(summaries, load_cases=("zero-load", "0.2mpa")) -> dict:
+def speed_sets(summaries, load_cases=None) -> dict:
     """Load case -> {"fiv_speeds_rpm": [...], "detected_speeds_rpm": [...]} from case summaries.
 
     Parameters
@@ -234,9 +235,12 @@ def speed_sets(summaries, load_cases=("zero-load", "0.2mpa")) -> dict:
     summaries : iterable of FIVCaseSummary
         One hypothesis's cases; a case counts where its verdict is True (None -- a failed run or
         an unjudged record -- counts as not present).
-    load_cases : tuple of str
-        Keys always present in the result (empty lists when a load had no case).
+    load_cases : tuple of str, optional
+        Keys always present in the result (empty lists when a load had no case); default the
+        load cases of ``models/load_cases/``, lightest first.
     """
+    if load_cases is None:
+        load_cases = load_cases_by_load()
     out = {lc: {"fiv_speeds_rpm": [], "detected_speeds_rpm": []} for lc in load_cases}
     for s in summaries:
         d = out.setdefault(s.load_case, {"fiv_speeds_rpm": [], "detected_speeds_rpm": []})

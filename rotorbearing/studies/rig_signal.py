@@ -28,10 +28,11 @@ import time
 from pathlib import Path
 
 from rotorbearing.argparsing import ArgumentParser, check_out_dir
+from rotorbearing.presets import load_cases_by_load
 from rotorbearing.studies import RESULTS_DIR
 
 DEFAULT_OUT = RESULTS_DIR / "rig_signal"
-LOADS = ("zero-load", "0.2mpa")
+LOADS = load_cases_by_load()  # the load cases of models/load_cases/, lightest first
 
 
 def parse_args(argv):

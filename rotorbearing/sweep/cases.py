@@ -43,6 +43,7 @@ __all__ = [
     "ReducedSweepParams",
     "reduced_case",
     "multibody_case",
+    "multibody_spec",
     "flatten",
     "unflatten",
     "multibody_unit",
@@ -517,26 +518,49 @@ def _default_multibody(cls):
     return _DEFAULT_MULTIBODY[0]
 
 
+def multibody_spec(record):
+    """The :class:`~rotorbearing.case.CaseSpec` of a multibody sweep record.
+
+    Its parameters are the record's; its analysis settings, replays and preset are those of the
+    spec's preset (``options.case``, written by :func:`rotorbearing.sweep.spec.parse_spec` when
+    the sweep names a ``preset``), else the defaults with the replays only when
+    ``options.replay`` is set.
+    """
+    from rotorbearing.analysis.settings import AnalysisSettings
+    from rotorbearing.case import CaseSpec, ReplaySettings
+    from rotorbearing.multibody.params import multibody_params_from_dict
+
+    where = f"case {record.get('case_id')}"
+    params = multibody_params_from_dict(unflatten(dict(record["params"])), where=where)
+    options = record.get("options", {})
+    case = options.get("case")
+    if case is None:
+        return CaseSpec(params=params, replay=ReplaySettings(enabled=bool(options.get("replay", False))))
+    return CaseSpec(params=params, analysis=AnalysisSettings.from_dict(case.get("analysis", {}), where=where),
+                    replay=dataclass_from_dict(ReplaySettings, case.get("replay", {}), where=f"{where} [replay]"),
+                    preset=case.get("preset"))
+
+
 def multibody_case(record, case_dir):
-    """Run one multibody case through :func:`rotorbearing.fiv.case.fiv_case`.
+    """Run one multibody case: its spec (:func:`multibody_spec`) through :func:`rotorbearing.case.run_case`.
 
     The same FIV judgement as the load comparison: the Exudyn run, its constant-friction
     reference, the friction-band peak of the stave under the most loaded segment and the
-    presence rule; the reduced replays only when ``options.replay`` is set. The simulator
-    is imported when the case runs, so that sweeps can be specified and validated without
-    it. Returns the flat scalars listed in ``_MULTIBODY_RESULTS``.
+    presence rule, the detection rule on the measured signal; the reduced replays as the spec
+    says. The simulator is imported when the case runs, so that sweeps can be specified and
+    validated without it. Writes ``case_dir/signals.npz``; returns the flat scalars listed in
+    ``_MULTIBODY_RESULTS``.
 
     Raises
     ------
     RuntimeError
         When the simulation status is "failed".
     """
-    from rotorbearing.fiv.case import fiv_case
-    from rotorbearing.multibody.params import multibody_params_from_dict
+    from rotorbearing.case import run_case
 
-    params = multibody_params_from_dict(unflatten(dict(record["params"])), where=f"case {record.get('case_id')}")
-    options = record.get("options", {})
-    s = fiv_case(params, Path(case_dir), replay=bool(options.get("replay", False)))
+    result = run_case(multibody_spec(record))
+    result.save_signals(Path(case_dir))
+    s = result.summary
     if s.status == "failed" or s.reference_status == "failed":
         raise RuntimeError(f"multibody simulation failed: {s.message}")
     out = {

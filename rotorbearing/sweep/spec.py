@@ -7,6 +7,8 @@ Format (see ``docs/sweeps.md`` and ``models/sweeps/reduced_example.toml``)::
     description = "..."               # optional
     base_files = ["../stern_shaft.toml"]   # optional, multibody only (relative to this file)
     save_signals = false              # optional: case functions save their raw signals
+    preset = "quick"                  # optional, multibody only: a preset of models/presets/ (its
+                                      # parameters under [base], its analysis settings and replays)
 
     [base]                            # fixed values (override the model defaults)
     t_end_s = 50.0
@@ -48,7 +50,8 @@ from rotorbearing.sweep.cases import BASE_MODELS
 
 __all__ = ["SweepSpec", "load_spec", "parse_spec", "TOP_LEVEL_KEYS"]
 
-TOP_LEVEL_KEYS = ("base_model", "name", "description", "base_files", "save_signals", "base", "grid", "list")
+TOP_LEVEL_KEYS = ("base_model", "name", "description", "base_files", "save_signals", "preset", "base", "grid",
+                  "list")
 
 
 def _fmt(v):
@@ -235,6 +238,7 @@ def parse_spec(data: dict, *, where: str = "<dict>", root_dir=None, text: str = 
     lengths = {k: len(v) for k, v in zipped.items()}
     if len(set(lengths.values())) > 1:
         raise ParameterError(f"{where}: [list] entries have unequal lengths {lengths}; zipped lists must match")
+    fixed, case_options = _with_preset(data, base_model, where, fixed, grid, zipped)
 
     # expand: product over grid axes (first slowest), zipped block as the last (fastest) axis
     axes = [[(name, i, v) for i, v in enumerate(values)] for name, values in grid.items()]
@@ -249,6 +253,8 @@ def parse_spec(data: dict, *, where: str = "<dict>", root_dir=None, text: str = 
         combos.append(entries)
 
     options = {"save_signals": save_signals}
+    if case_options is not None:
+        options["case"] = case_options
     width = max(4, len(str(len(combos) - 1)))
     records, seen = [], {}
     key_text = names = None
@@ -289,6 +295,36 @@ def parse_spec(data: dict, *, where: str = "<dict>", root_dir=None, text: str = 
     return SweepSpec(base_model=base_model, name=name, description=description, source=where, text=text,
                      fixed=fixed, grid=grid, zipped=zipped, base_files=resolved, save_signals=save_signals,
                      records=tuple(records))
+
+
+def _with_preset(data, base_model, where, fixed, grid, zipped):
+    """``(fixed values, options.case)`` of a spec that names a ``preset`` (else ``(fixed, None)``).
+
+    The preset's parameters (``models/presets/<name>.toml``) go under ``[base]``: the spec's own
+    ``[base]``, ``[grid]`` and ``[list]`` values win. ``options.case`` carries the preset's name,
+    analysis settings and replays into every record (so into the fingerprint and the case files),
+    where :func:`rotorbearing.sweep.cases.multibody_spec` reads them.
+    """
+    import dataclasses
+
+    from rotorbearing.case import read_case_preset
+    from rotorbearing.sweep.cases import flatten
+
+    if "preset" not in data:
+        return fixed, None
+    name = data["preset"]
+    if base_model != "multibody":
+        raise ParameterError(f"{where}: preset = {name!r}: presets are for base_model = 'multibody'")
+    if not isinstance(name, str):
+        raise ParameterError(f"{where}: preset must be a name, got {name!r}")
+    try:
+        preset = read_case_preset(name)
+    except ParameterError as exc:
+        raise ParameterError(f"{where}: {exc}") from None
+    swept = set(grid) | set(zipped)
+    merged = {k: v for k, v in flatten(preset.params_table()).items() if k not in swept}
+    merged.update(fixed)
+    return merged, {"preset": name, "analysis": preset.analysis.to_dict(), "replay": dataclasses.asdict(preset.replay)}
 
 
 def load_spec(path) -> SweepSpec:

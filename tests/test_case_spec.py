@@ -1,0 +1,120 @@
+"""One case specification, one function, one typed result (refactor issue, section 2).
+
+The API (``rb.compare_loads``), the CLI (``rotorbearing run load-comparison --quick``) and a
+multibody sweep naming the quick preset build the same :class:`~rotorbearing.case.CaseSpec` and
+run it through :func:`~rotorbearing.case.run_case`, so they must reach the same verdicts, bit
+for bit. Before, ``compare_loads`` judged the quick record with the default 0.05 s Welch segment
+(the whole record) and returned ``detected = None`` where the CLI judged it; the exudyn test
+below fails on that.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from rotorbearing import ParameterError
+from rotorbearing.analysis.settings import AnalysisSettings
+from rotorbearing.case import CaseResult, CaseSpec, ReplaySettings, run_case
+from rotorbearing.presets import load_case_path
+
+SPEED_RPM, LOAD_CASE = 87.0, "0.2mpa"
+
+
+def _sweep_spec_dict(speeds=(SPEED_RPM,)):
+    return {"base_model": "multibody", "name": "agreement", "preset": "quick",
+            "base_files": [str(load_case_path(LOAD_CASE))], "grid": {"operating.speed_rpm": list(speeds)}}
+
+
+def test_spec_round_trips_through_json():
+    spec = CaseSpec.from_preset("quick", LOAD_CASE, SPEED_RPM, {"stave": {"damping_ratio": 0.05}})
+    back = CaseSpec.from_dict(json.loads(json.dumps(spec.to_dict())))
+    assert back == spec and back.params.stave.damping_ratio == 0.05
+    with pytest.raises(ParameterError, match="unknown key"):
+        CaseSpec.from_dict({**spec.to_dict(), "detection": {}})
+
+
+def test_spec_is_validated():
+    with pytest.raises(ParameterError, match="MultibodyParams"):
+        CaseSpec(params={"shaft": {}})
+    with pytest.raises(ParameterError, match="replay.rtol"):
+        ReplaySettings(rtol=1.0)
+    with pytest.raises(ParameterError, match="preset"):
+        CaseSpec.from_preset("quik", LOAD_CASE, SPEED_RPM)
+
+
+def test_api_campaign_and_sweep_build_the_same_spec():
+    """The three doors' specs, compared before anything runs (the exudyn test below runs them)."""
+    from rotorbearing.campaign.load_comparison import campaign_records, record_spec
+    from rotorbearing.sweep.cases import multibody_spec
+    from rotorbearing.sweep.spec import parse_spec
+
+    api = CaseSpec.from_preset("quick", LOAD_CASE, SPEED_RPM)  # what compare_loads runs
+    (rec,) = campaign_records("quick", (SPEED_RPM,), (LOAD_CASE,))
+    campaign = record_spec(rec)
+    (srec,) = parse_spec(_sweep_spec_dict()).records
+    sweep = multibody_spec(srec)
+    assert api == campaign == sweep
+    assert api.analysis.detection.segment_s == 0.025  # the quick record's two-segment rule
+    # the settings are in the records, so in the fingerprints and the case files
+    assert rec["analysis"] == srec["options"]["case"]["analysis"] == api.analysis.to_dict()
+
+
+def test_sweep_preset_only_for_multibody_and_spec_values_win():
+    from rotorbearing.sweep.spec import parse_spec
+
+    with pytest.raises(ParameterError, match="presets are for base_model"):
+        parse_spec({"base_model": "reduced", "preset": "quick", "grid": {"amplitude": [1.0]}})
+    d = _sweep_spec_dict()
+    d["base"] = {"operating.record_s": 0.06}
+    (srec,) = parse_spec(d).records
+    assert srec["params"]["operating.record_s"] == 0.06 and srec["params"]["shaft.n_elements"] == 10
+
+
+def test_result_to_dict_frame_save_load(tmp_path):
+    from rotorbearing.fiv.summary import FIVCaseSummary
+
+    spec = CaseSpec.from_preset("quick", LOAD_CASE, SPEED_RPM)
+    summary = FIVCaseSummary(load_case=LOAD_CASE, speed_rpm=SPEED_RPM, status="success", fiv_present=True,
+                             detected=False, band_peak_m_s2=12.5, preset="quick")
+    res = CaseResult(spec=spec, summary=summary, signals={"t": np.arange(3.0)})
+    assert res.detected is False and res.band_peak_m_s2 == 12.5  # the summary's fields, units in the names
+    with pytest.raises(AttributeError):
+        res.no_such_field
+    assert res.to_dict()["spec"] == spec.to_dict()
+    frame = res.to_frame(backend="numpy")
+    assert frame["band_peak_m_s2"][0] == 12.5 and frame["fiv_present"][0] is True
+    back = CaseResult.load(res.save(tmp_path / "case"))
+    assert back == res and np.array_equal(back.signals["t"], res.signals["t"])
+
+
+def test_run_case_takes_only_a_spec():
+    with pytest.raises(ParameterError, match="CaseSpec"):
+        run_case({"preset": "quick"})
+
+
+@pytest.mark.exudyn
+def test_api_cli_and_sweep_give_the_same_verdicts(tmp_path):
+    """0.2 MPa at 87 rpm, quick preset, through the three doors: identical verdicts and numbers."""
+    import rotorbearing as rb
+    from rotorbearing.cli import main
+
+    api = rb.compare_loads(SPEED_RPM, tmp_path / "api", load_cases=(LOAD_CASE,))[LOAD_CASE]
+    assert isinstance(api, CaseResult) and api.success
+    assert api.detected is not None  # the measured bug: the quick record was not judged by compare_loads
+
+    out = tmp_path / "cli"
+    assert main(["run", "load-comparison", "--quick", "--speeds", f"{SPEED_RPM:g}", "--load-cases", LOAD_CASE,
+                 "--executor", "serial", "--no-progress", "--out", str(out)]) == 0
+    (cli,) = json.loads((out / "summary.json").read_text())["cases"].values()
+
+    sweep = rb.run_sweep(_sweep_spec_dict(), tmp_path / "sweep")
+    (sw,) = [o.summary for o in sweep.outcomes]
+
+    verdicts = {"fiv_present": api.fiv_present, "detected": api.detected,
+                "detection_prominence_db": api.detection_prominence_db, "band_peak": api.band_peak_m_s2}
+    assert {k: cli[k] for k in verdicts} == verdicts
+    assert {k: sw[k] for k in verdicts} == verdicts
+    assert cli["spec"] == api.spec.to_dict()
