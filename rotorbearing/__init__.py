@@ -16,11 +16,15 @@ Public API (numpydoc docstrings on each; a tutorial in ``docs/tutorial/``):
 ``load_params``                multibody parameters: defaults, TOML files, load case, speed
 ``load_case``                  a load case by name (``"zero-load"``, ``"0.2mpa"``) or file
 ``override``                   a validated copy with values changed (``"stave.damping_ratio"``)
-``load_comparison_params``     one case of the load comparison (``"quick"``/``"default"``)
+``load_comparison_params``     one case of the load comparison (presets ``models/presets/*.toml``)
 ``build``                      the Exudyn model of a parameter set (not solved)
 ``simulate``                   run the multibody model -> ``SimulationResult``
 ``fiv_case``                   FIV judgement: run + constant-friction reference + band peak
 ``compare_loads``              zero load vs 0.2 MPa at one speed, with the FIV judgement
+``CaseSpec``                   one case: parameters + analysis settings + replays (``from_preset``)
+``AnalysisSettings``           bands, presence and detection rules, sensor chain, spectrum settings
+``run_case``                   run a ``CaseSpec`` -> ``CaseResult`` (what every door calls)
+``CaseResult``                 verdicts and metrics, units in the names; ``to_frame()``, ``save()``
 ``reduced_cases``              the paper's reduced-model cases (Figs 6-9)
 ``run_reduced``                integrate one reduced case -> ``SimulationResult``
 ``run_sweep``                  a parameter sweep from a spec file or dict -> ``SweepResult``
@@ -39,6 +43,9 @@ from rotorbearing._validation import ParameterError  # noqa: F401
 from rotorbearing.api import (  # noqa: F401
     LOAD_CASE_NAMES,
     MODELS_DIR,
+    AnalysisSettings,
+    CaseResult,
+    CaseSpec,
     SweepResult,
     build,
     compare_loads,
@@ -48,6 +55,7 @@ from rotorbearing.api import (  # noqa: F401
     load_params,
     override,
     reduced_cases,
+    run_case,
     run_reduced,
     run_study,
     run_sweep,
@@ -71,6 +79,10 @@ __all__ = [
     "simulate",
     "fiv_case",
     "compare_loads",
+    "CaseSpec",
+    "AnalysisSettings",
+    "run_case",
+    "CaseResult",
     "reduced_cases",
     "run_reduced",
     "run_sweep",

@@ -9,11 +9,13 @@ One import gives everything a script or notebook needs::
 
 See ``docs/tutorial/`` for runnable scripts. Modules: :mod:`~rotorbearing.api.params`
 (parameters, load cases, overrides), :mod:`~rotorbearing.api.multibody` (build,
-simulate, FIV judgement, load comparison), :mod:`~rotorbearing.api.reduced` (the paper's
+simulate, FIV judgement, load comparison; both run :func:`rotorbearing.case.run_case`), :mod:`~rotorbearing.api.reduced` (the paper's
 reduced model), :mod:`~rotorbearing.api.studies` (sweeps, named studies).
 """
 
+from rotorbearing.analysis.settings import AnalysisSettings
 from rotorbearing.api.multibody import build, compare_loads, fiv_case, simulate
+from rotorbearing.case import CaseResult, CaseSpec, run_case
 from rotorbearing.api.params import LOAD_CASE_NAMES, MODELS_DIR, load_case, load_comparison_params, load_params, override
 from rotorbearing.api.reduced import reduced_cases, run_reduced
 from rotorbearing.api.studies import SweepResult, run_study, run_sweep
@@ -29,6 +31,10 @@ __all__ = [
     "simulate",
     "fiv_case",
     "compare_loads",
+    "CaseSpec",
+    "AnalysisSettings",
+    "run_case",
+    "CaseResult",
     "reduced_cases",
     "run_reduced",
     "run_sweep",
