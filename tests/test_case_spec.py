@@ -90,6 +90,20 @@ def test_result_to_dict_frame_save_load(tmp_path):
     assert back == res and np.array_equal(back.signals["t"], res.signals["t"])
 
 
+def test_result_plot_forwards_to_the_spectrum_plot():
+    import rotorbearing.plotting  # noqa: F401  (Agg)
+    from rotorbearing.fiv.summary import FIVCaseSummary
+
+    t = np.arange(2000) / 20000.0
+    res = CaseResult(spec=CaseSpec.from_preset("quick", LOAD_CASE, SPEED_RPM),
+                     summary=FIVCaseSummary(load_case=LOAD_CASE, speed_rpm=SPEED_RPM, status="success"),
+                     signals={"t": t, "bearing_acceleration": np.sin(2 * np.pi * 1350.0 * t)})
+    fig = res.plot()
+    assert fig.axes[0].get_ylabel() == "bearing_acceleration [m/s^2]"
+    with pytest.raises(ParameterError, match="no signal"):
+        res.plot("measured_acceleration")
+
+
 def test_run_case_takes_only_a_spec():
     with pytest.raises(ParameterError, match="CaseSpec"):
         run_case({"preset": "quick"})

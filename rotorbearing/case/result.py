@@ -62,6 +62,36 @@ class CaseResult:
         s = self.summary
         return {"fiv_present": s.fiv_present, "detected": s.detected, "reference_detected": s.reference_detected}
 
+    def plot(self, signal="bearing_acceleration", ax=None, **line_kw):
+        """Amplitude spectrum of one of the result's signals with the spec's friction band shaded.
+
+        Forwards to :func:`rotorbearing.analysis.plot.plot_spectrum` (no plotting here).
+
+        Parameters
+        ----------
+        signal : str
+            An acceleration of :attr:`signals` [m/s^2]: ``"bearing_acceleration"`` (the analysed
+            stave), ``"reference_bearing_acceleration"``, ``"measured_acceleration"`` (the
+            measured record, on ``measured_t``) or ``"reference_measured_acceleration"``.
+        ax : matplotlib Axes, optional
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        from rotorbearing._validation import ParameterError
+        from rotorbearing.analysis.plot import plot_spectrum
+        from rotorbearing.analysis.spectrum import amplitude_spectrum
+
+        if self.signals is None or signal not in self.signals:
+            have = sorted(self.signals or ())
+            raise ParameterError(f"CaseResult.plot: no signal {signal!r} in this result (it has {have})")
+        t_key = ("reference_measured_t" if signal.startswith("reference_") else "measured_t") \
+            if signal.endswith("measured_acceleration") else "t"
+        f, a = amplitude_spectrum(self.signals[t_key], self.signals[signal])
+        return plot_spectrum(f, a, ax=ax, band=self.spec.analysis.band_hz, ylabel=f"{signal} [m/s^2]",
+                             label=f"{self.summary.load_case}, {self.summary.speed_rpm:g} rpm", **line_kw)
+
     def to_dict(self) -> dict:
         """The case file's layout (:meth:`FIVCaseSummary.to_dict`) with the spec under ``"spec"``."""
         return {**self.summary.to_dict(), "spec": self.spec.to_dict()}
