@@ -1,107 +1,94 @@
-"""The load comparison campaign: its records, presets and one case (issue 4).
+"""The load comparison campaign: its records and one case (issue 4); presets are ``models/presets/*.toml``.
 
 A case is a pure function of its record ``{"case_id", "load_case", "speed_rpm",
 "preset"}`` (see :func:`campaign_records`): :func:`load_comparison_case` builds the
-parameters of the record and runs :func:`rotorbearing.fiv.case.fiv_case` (multibody run,
-constant-friction reference, FIV metrics, reduced replays), returning the case file's
-JSON dict (:meth:`rotorbearing.fiv.summary.FIVCaseSummary.to_dict`).
+spec of the record (:func:`record_spec`) and runs it with :func:`rotorbearing.case.run_case`
+(multibody run, constant-friction reference, FIV metrics, measured detection, reduced
+replays), returning the case file's JSON dict (:meth:`rotorbearing.case.CaseResult.to_dict`).
 """
 
 from __future__ import annotations
 
-import dataclasses
-
-from rotorbearing._validation import ParameterError, check_choice
-from rotorbearing.reduced.compiled import REPLAY_RTOL
+from rotorbearing._validation import ParameterError
+from rotorbearing.analysis.settings import AnalysisSettings
+from rotorbearing.case import CaseSpec, ReplaySettings, preset_params, read_case_preset, run_case
+from rotorbearing.io import dataclass_from_dict
+from rotorbearing.presets import load_cases_by_load
 
 __all__ = [
     "SPEEDS_RPM",
     "LOAD_CASES",
-    "PRESETS",
+    "campaign_preset",
     "campaign_params",
     "campaign_records",
     "load_comparison_case",
+    "record_spec",
 ]
 
 #: The paper's negative-slope speed points (Table 1, section 2.3) [rpm].
 SPEEDS_RPM = (22.0, 27.0, 33.0, 43.0, 54.0, 87.0, 141.0)
 
-#: Load cases: name -> specific bearing pressure [Pa] (models/load_cases/).
-LOAD_CASES = {"zero-load": 0.0, "0.2mpa": 0.2e6}
+#: Load cases: the files of ``models/load_cases/``, lightest first (:func:`rotorbearing.presets.load_cases_by_load`).
+LOAD_CASES = load_cases_by_load()
 
-#: Presets: parameter overrides (nested tables of MultibodyParams), replay settings and, where the
-#: record is shorter than the default detection rule needs, detection settings
-#: (:class:`rotorbearing.analysis.detection.DetectionSettings` fields). The quick preset's 0.05 s
-#: record holds one 0.05 s Welch segment, not the two the rule needs; 0.025 s segments (40 Hz
-#: resolution, three half-overlapping averages) still resolve the 1.1-1.6 kHz band and its 400 Hz flanks.
-PRESETS = {
-    "quick": {
-        "params": {
-            "shaft": {"n_elements": 10},
-            "stern_bearing": {"n_segments": 4},
-            "operating": {"ramp_s": 0.02, "settle_s": 0.02, "record_s": 0.05, "sample_rate_hz": 20000.0},
-        },
-        "replay_rtol": REPLAY_RTOL,
-        "replay_lyapunov": False,
-        "detection": {"segment_s": 0.025},
-    },
-    "default": {
-        "params": {
-            "operating": {"ramp_s": 0.05, "settle_s": 0.05, "record_s": 0.2, "sample_rate_hz": 20000.0},
-        },
-        "replay_rtol": REPLAY_RTOL,
-        "replay_lyapunov": True,
-    },
-}
+
+def campaign_preset(name) -> dict:
+    """Preset ``name`` (``models/presets/<name>.toml``, :func:`rotorbearing.case.read_case_preset`), validated.
+
+    Returns
+    -------
+    dict
+        ``params``: parameter overrides (nested tables of MultibodyParams, a fresh copy);
+        ``replay``: ``{"rtol", "lyapunov"}`` of the reduced replays; ``analysis``: the
+        :class:`~rotorbearing.analysis.settings.AnalysisSettings`.
+    """
+    p = read_case_preset(name)
+    return {"params": p.params_table(), "replay": {"rtol": p.replay.rtol, "lyapunov": p.replay.lyapunov},
+            "analysis": p.analysis}
 
 
 def campaign_params(load_case, speed_rpm, preset="default", overrides=None):
-    """MultibodyParams of one case (pure).
+    """MultibodyParams of one case (pure): :func:`rotorbearing.case.preset_params`.
 
     Parameters
     ----------
-    load_case : {"zero-load", "0.2mpa"}
+    load_case : str
+        One of :data:`LOAD_CASES`.
     speed_rpm : float
         Shaft speed [rpm].
-    preset : {"quick", "default"}
+    preset : str
+        One of :func:`rotorbearing.presets.preset_names` (``"quick"``, ``"default"``).
     overrides : dict or None
         Further nested parameter tables (e.g. ``{"stave": {"damping_ratio": 0.05}}``).
     """
-    from rotorbearing.multibody.params import LoadCase, MultibodyParams, multibody_params_from_dict
-
-    check_choice("load_case", load_case, tuple(LOAD_CASES))
-    check_choice("preset", preset, tuple(PRESETS))
-    base = MultibodyParams(load_case=LoadCase(name=load_case, bearing_pressure_pa=LOAD_CASES[load_case]))
-    table = {k: dict(v) for k, v in PRESETS[preset]["params"].items()}
-    table.setdefault("operating", {})["speed_rpm"] = float(speed_rpm)
-    for name, sub in (overrides or {}).items():
-        if isinstance(sub, dict):
-            table.setdefault(name, {}).update(sub)
-        else:
-            table[name] = sub
-    return multibody_params_from_dict(table, where=f"campaign case {load_case} {speed_rpm} rpm", base=base)
+    return preset_params(load_case, speed_rpm, preset, overrides)
 
 
 def campaign_records(preset="default", speeds_rpm=SPEEDS_RPM, load_cases=tuple(LOAD_CASES), overrides=None):
     """Parameter records of the campaign, validated before anything runs.
 
     Each record holds what the case function reads (``load_case``, ``speed_rpm``,
-    ``preset``, ``overrides``) and, for the engine's fingerprint, everything that changes
-    the result: every resolved parameter (``params``, nested tables of MultibodyParams) and
-    the preset's replay settings (``replay``). A cached case is therefore reused only for the
-    same preset, overrides and parameters (:mod:`rotorbearing.sweep.casefile`).
+    ``preset``, ``overrides``, ``replay``, ``analysis``) and, for the engine's fingerprint,
+    everything that changes the result: every resolved parameter (``params``, nested tables of
+    MultibodyParams), the preset's replay settings (``replay``) and its analysis settings
+    (``analysis``, :meth:`AnalysisSettings.to_dict
+    <rotorbearing.analysis.settings.AnalysisSettings.to_dict>`, every value written out). A cached
+    case is therefore reused only for the same preset, overrides, parameters and settings
+    (:mod:`rotorbearing.sweep.casefile`); the case file stores the record, so every result
+    carries the settings that made it.
     """
     import dataclasses
 
     from rotorbearing.io import to_jsonable
 
+    preset_data = campaign_preset(preset)
     records = []
     for lc in load_cases:
         for n in speeds_rpm:
             params = campaign_params(lc, n, preset, overrides)  # raises on bad input, naming the entry
             rec = {"case_id": f"{lc}_{n:g}rpm", "load_case": lc, "speed_rpm": float(n), "preset": preset,
                    "params": to_jsonable(dataclasses.asdict(params)),
-                   "replay": {k: v for k, v in PRESETS[preset].items() if k != "params"}}
+                   "replay": preset_data["replay"], "analysis": preset_data["analysis"].to_dict()}
             if overrides:
                 rec["overrides"] = overrides
             records.append(rec)
@@ -111,23 +98,37 @@ def campaign_records(preset="default", speeds_rpm=SPEEDS_RPM, load_cases=tuple(L
 
 
 def load_comparison_case(record, case_dir):
-    """Run one case of the campaign (see the module docstring).
+    """Run one case of the campaign: the record's :class:`~rotorbearing.case.CaseSpec` through
+    :func:`rotorbearing.case.run_case`, its signals written to ``case_dir/signals.npz``.
+
+    The spec is the record's: the parameters of its load case, speed, preset and overrides, and the
+    replay and analysis settings it carries (those the fingerprint covers; a record without them
+    takes its preset's).
 
     Returns
     -------
     dict
-        :meth:`FIVCaseSummary.to_dict <rotorbearing.fiv.summary.FIVCaseSummary.to_dict>` of the
-        case, with its preset (what the sweep engine saves as the case file).
+        :meth:`CaseResult.to_dict <rotorbearing.case.CaseResult.to_dict>` of the case (the
+        :class:`~rotorbearing.fiv.summary.FIVCaseSummary` layout, its preset, and the spec under
+        ``"spec"``): what the sweep engine saves as the case file.
     """
-    from rotorbearing.analysis.detection import DetectionSettings
-    from rotorbearing.fiv.case import fiv_case
+    spec = record_spec(record)
+    result = run_case(spec)
+    result.save_signals(case_dir)
+    return result.to_dict()
 
+
+def record_spec(record) -> CaseSpec:
+    """The :class:`~rotorbearing.case.CaseSpec` of a campaign record (:func:`campaign_records`)."""
     preset = record.get("preset", "default")
+    where = f"case {record.get('case_id')}"
+    defaults = read_case_preset(preset)
     params = campaign_params(record["load_case"], record["speed_rpm"], preset, record.get("overrides"))
-    summary = fiv_case(params, case_dir, replay=True, replay_rtol=PRESETS[preset]["replay_rtol"],
-                       replay_lyapunov=PRESETS[preset]["replay_lyapunov"],
-                       detection_settings=DetectionSettings(**PRESETS[preset].get("detection", {})))
-    return dataclasses.replace(summary, load_case=record["load_case"], preset=preset).to_dict()
+    replay = defaults.replay if "replay" not in record else \
+        dataclass_from_dict(ReplaySettings, {"enabled": True, **record["replay"]}, where=f"{where} [replay]")
+    analysis = defaults.analysis if "analysis" not in record else \
+        AnalysisSettings.from_dict(record["analysis"], where=where)
+    return CaseSpec(params=params, analysis=analysis, replay=replay, preset=preset)
 
 
 def _case_output_bytes(record) -> float:
