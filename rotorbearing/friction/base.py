@@ -105,10 +105,17 @@ def _signed(law, v_slide_m_s, v_reg_m_s, p_pa=None):
     """(coefficient, slope) of the signed law: the compiled kernel for laws that have one."""
     v = np.asarray(v_slide_m_s, dtype=float)
     check = getattr(law, "check_speeds", None)
-    if check is None:  # a Python-only law: its own mu and dmu_dv
+    if check is None:  # a Python-only law: its own mu and dmu_dv, the kernel's regularised sign
+        from rotorbearing.kernels.friction import regularised_sign_array
+
         a = np.abs(v)
-        th = np.tanh(v / v_reg_m_s)
-        return law.mu(a) * th, law.dmu_dv(a) * np.sign(v) * th + law.mu(a) * (1.0 - th**2) / v_reg_m_s
+        flat = np.ascontiguousarray(v.ravel())
+        m = np.ascontiguousarray(np.broadcast_to(law.mu(a), v.shape), dtype=float).ravel()
+        dm = np.ascontiguousarray(np.broadcast_to(law.dmu_dv(a), v.shape), dtype=float).ravel()
+        mu, dmu = regularised_sign_array(m, dm, flat, 1.0 / float(v_reg_m_s))
+        if v.ndim == 0:
+            return float(mu[0]), float(dmu[0])
+        return mu.reshape(v.shape), dmu.reshape(v.shape)
     from rotorbearing.kernels.friction import signed_mu_array
 
     check(np.abs(v))

@@ -67,6 +67,8 @@ __all__ = [
     "NO_FRICTION",
     "law_mu",
     "signed_mu",
+    "regularised_sign",
+    "regularised_sign_array",
     "law_mu_array",
     "signed_mu_array",
 ]
@@ -192,6 +194,41 @@ def law_mu(code, coef, v, p):
 
 
 @njit(cache=True)
+def regularised_sign(m, dm, dp, v, inv_v_reg):
+    """The regularised sign through zero applied to a magnitude law: ``m tanh(v / v_reg)`` and its slopes.
+
+    Parameters
+    ----------
+    m, dm, dp : float
+        ``mu(|v|, p)`` [-], ``dmu/dv`` [s/m] and ``dmu/dp`` [1/Pa] of the law at the speed magnitude.
+    v : float
+        Signed sliding velocity [m/s].
+    inv_v_reg : float
+        ``1 / v_reg`` [s/m].
+
+    Returns
+    -------
+    (mu_s, dmu_s_dv, dmu_s_dp) : tuple of float
+        ``m tanh(v / v_reg)``, ``dm sign(v) tanh(v / v_reg) + m (1 - tanh^2) / v_reg`` and
+        ``dp tanh(v / v_reg)``.
+    """
+    th = math.tanh(v * inv_v_reg)
+    sg = 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
+    return m * th, dm * sg * th + m * (1.0 - th * th) * inv_v_reg, dp * th
+
+
+@njit(cache=True)
+def regularised_sign_array(m, dm, v, inv_v_reg):
+    """:func:`regularised_sign` over 1-D arrays ``m``, ``dm``, ``v`` (same length, no pressure
+    slope): (mu_s, dmu_s_dv)."""
+    n = v.shape[0]
+    mu, dmu = np.empty(n), np.empty(n)
+    for i in range(n):
+        mu[i], dmu[i], _ = regularised_sign(m[i], dm[i], 0.0, v[i], inv_v_reg)
+    return mu, dmu
+
+
+@njit(cache=True)
 def signed_mu(code, coef, v, p, inv_v_reg):
     """Signed regularised coefficient ``mu(|v|, p) tanh(v / v_reg)`` and its derivatives.
 
@@ -212,9 +249,7 @@ def signed_mu(code, coef, v, p, inv_v_reg):
     """
     av = v if v >= 0.0 else -v
     m, dm, dp = law_mu(code, coef, av, p)
-    th = math.tanh(v * inv_v_reg)
-    sg = 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
-    return m * th, dm * sg * th + m * (1.0 - th * th) * inv_v_reg, dp * th
+    return regularised_sign(m, dm, dp, v, inv_v_reg)
 
 
 @njit(cache=True)
