@@ -17,6 +17,7 @@ from rotorbearing._validation import ParameterError, check_choice
 from rotorbearing.friction.base import FrictionLaw
 from rotorbearing.friction.laws import MonotoneInterpolation, PaperEq8, Quadratic, Stribeck
 from rotorbearing.friction.table import Table1, load_table1
+from rotorbearing.kernels.friction import stribeck_array
 from rotorbearing.units import rpm_to_surface_speed
 
 __all__ = [
@@ -220,9 +221,11 @@ def fit_stribeck(table: Table1, viscous=False, *, name=None) -> Stribeck:
         x0.append(1e-3)
         lower.append(0.0)
 
+    v = np.ascontiguousarray(v, dtype=float)
+
     def resid(p):
         b = p[3] if viscous else 0.0
-        return p[1] + (p[0] - p[1]) * np.exp(-p[2] * v) + b * v - mu
+        return stribeck_array(float(p[0]), float(p[1]), float(p[2]), float(b), v) - mu
 
     sol = least_squares(resid, x0, bounds=(lower, [np.inf] * len(x0)), x_scale="jac", xtol=1e-14, ftol=1e-14)
     if not sol.success:  # pragma: no cover - not observed on Table 1

@@ -67,6 +67,8 @@ __all__ = [
     "NO_FRICTION",
     "law_mu",
     "signed_mu",
+    "stribeck",
+    "stribeck_array",
     "regularised_sign",
     "regularised_sign_array",
     "law_mu_array",
@@ -120,6 +122,39 @@ def _piece(coef, o, v):
 
 
 @njit(cache=True)
+def stribeck(mu0, mu1, a, b, v):
+    """Stribeck law ``mu = mu1 + (mu0 - mu1) exp(-a v) + b v`` (eq. (5) of the paper plus ``b v``).
+
+    Parameters
+    ----------
+    mu0, mu1 : float
+        Limits at v -> 0 and the asymptotic dynamic coefficient [-].
+    a : float
+        Inverse velocity constant [s/m].
+    b : float
+        Viscous slope [s/m].
+    v : float
+        Sliding-speed magnitude [m/s].
+
+    Returns
+    -------
+    (mu, dmu_dv) : tuple of float
+        [-], [s/m].
+    """
+    ex = (mu0 - mu1) * math.exp(-a * v)
+    return mu1 + ex + b * v, b - a * ex
+
+
+@njit(cache=True)
+def stribeck_array(mu0, mu1, a, b, v):
+    """:func:`stribeck`'s mu over a 1-D array ``v`` [m/s] (the least-squares fit's model)."""
+    out = np.empty(v.shape[0])
+    for i in range(v.shape[0]):
+        out[i] = stribeck(mu0, mu1, a, b, v[i])[0]
+    return out
+
+
+@njit(cache=True)
 def _family_mu(code, coef, o, v):
     """(mu, dmu/dv) of a load-independent family whose vector (header first) starts at ``coef[o]``."""
     lo, hi = coef[o], coef[o + 1]
@@ -135,9 +170,7 @@ def _family_mu(code, coef, o, v):
         mu = coef[o + 3] + x * (coef[o + 4] + x * coef[o + 5])
         dmu = k * (coef[o + 4] + 2.0 * coef[o + 5] * x)
     elif code == FAMILY_STRIBECK:
-        ex = (coef[o + 3] - coef[o + 4]) * math.exp(-coef[o + 5] * v)
-        mu = coef[o + 4] + ex + coef[o + 6] * v
-        dmu = coef[o + 6] - coef[o + 5] * ex
+        mu, dmu = stribeck(coef[o + 3], coef[o + 4], coef[o + 5], coef[o + 6], v)
     else:
         mu, dmu = _piece(coef, o, v)
     if outside:
