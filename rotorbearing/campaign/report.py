@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import io
 
+from rotorbearing.campaign.mechanisms import compresses_range
 from rotorbearing.fiv.summary import SUMMARY_COLUMNS, FIVCaseSummary
 
 __all__ = ["SUMMARY_COLUMNS", "summary_rows", "summary_csv", "fiv_speed_ranges", "report_markdown"]
@@ -73,7 +74,7 @@ def _table(rows, cols, headers):
 def _verdict_load(ranges):
     z = set(ranges.get("zero-load", []))
     p = set(ranges.get("0.2mpa", []))
-    if p < z:
+    if compresses_range(z, p):
         return "holds", f"FIV at {sorted(z)} rpm without load but only at {sorted(p)} rpm under 0.2 MPa"
     if p == z:
         return "does not hold", f"FIV appears at the same speeds with and without load ({sorted(z)} rpm)"
