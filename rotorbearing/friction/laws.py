@@ -42,7 +42,7 @@ from scipy.interpolate import PchipInterpolator
 from rotorbearing._validation import ParameterError, check_array, check_choice, check_real
 from rotorbearing.friction.base import FrictionLaw
 from rotorbearing.kernels.friction import FAMILY_PIECEWISE_CUBIC, FAMILY_POLY2, FAMILY_STRIBECK
-from rotorbearing.units import SHAFT_DIAMETER_M, rpm_to_surface_speed
+from rotorbearing.units import SHAFT_DIAMETER_M, rpm_to_surface_speed, surface_speed_to_rpm
 
 __all__ = [
     "OUTSIDE_POLICIES",
@@ -182,7 +182,7 @@ class _RangePolicyMixin:
 def _poly_in_variable(variable, diameter_m):
     """Factor k such that the polynomial variable is x = k * v (v in m/s)."""
     if variable == "rpm":
-        return 60.0 / (math.pi * diameter_m)
+        return float(surface_speed_to_rpm(1.0, diameter_m))  # 60 / (pi D) [rpm per m/s]
     return 1.0
 
 

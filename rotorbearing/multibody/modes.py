@@ -98,6 +98,7 @@ from rotorbearing.multibody import closed_form as cf
 from rotorbearing.multibody.linear_bearing import add_linear_bearing
 from rotorbearing.multibody.shaft import check_supports
 from rotorbearing.multibody.shaft_system import add_shaft_system
+from rotorbearing.units import rpm_to_rad_s
 
 __all__ = [
     "LinearShaftModel",
@@ -385,7 +386,7 @@ def compute_modes(
     axial = [f[i] for i in range(len(f)) if kinds[i] == "axial"]
     fw = bw = tuple(bend[:n_modes])
     if speed_rpm > 0.0:
-        fs, sh, sense = _whirl_modes(model, speed_rpm * 2 * math.pi / 60.0, und, n_basis)
+        fs, sh, sense = _whirl_modes(model, float(rpm_to_rad_s(speed_rpm)), und, n_basis)
         lat = [i for i in range(len(fs)) if fs[i] >= rigid_tol_hz and int(np.argmax(sh[i])) == 1]
         fwl, bwl = [], []
         for j in range(0, min(2 * n_modes, len(lat) - len(lat) % 2), 2):

@@ -69,6 +69,7 @@ import numpy as np
 
 from rotorbearing._validation import ParameterError, check_real
 from rotorbearing.multibody.component import Component, interp_columns, stored
+from rotorbearing.units import rpm_to_rad_s
 
 __all__ = [
     "SUPPORTS",
@@ -194,7 +195,7 @@ def speed_profile(operating) -> SpeedProfile:
         With methods ``omega(t)`` [rad/s], ``angle(t)`` [rad], ``alpha(t)`` [rad/s^2];
         unpacks as ``omega, angle = speed_profile(op)``.
     """
-    return SpeedProfile(speed_rad_s=operating.speed_rpm * 2.0 * math.pi / 60.0, ramp_s=operating.ramp_s)
+    return SpeedProfile(speed_rad_s=float(rpm_to_rad_s(operating.speed_rpm)), ramp_s=operating.ramp_s)
 
 
 # --------------------------------------------------------------------------- system handle
