@@ -41,6 +41,7 @@ from rotorbearing.analysis.sensor import measure
 from rotorbearing.fiv.replay import amplitude, dominant_hz, replay_reduced, stave_regime
 from rotorbearing.fiv.summary import FIVCaseSummary, NormalForceStats
 from rotorbearing.io import save_npz
+from rotorbearing.kernels.oscillator import linearised_damping
 from rotorbearing.units import rpm_to_rad_s
 
 __all__ = ["REFERENCE_STEP_S", "fiv_case", "constant_law", "reference_run", "measured_signal", "measured_detection",
@@ -295,7 +296,7 @@ def fiv_case(params, case_dir, *, replay=True, replay_rtol=None, replay_lyapunov
         segment_index=j,
         friction_slope_s_m=slope,
         stave_damping_n_s_m=c_stave,
-        linear_damping_n_s_m=c_stave + nf_seg.mean_n * slope,
+        linear_damping_n_s_m=float(linearised_damping(float(c_stave), float(nf_seg.mean_n), float(slope))),
         band_peak_m_s2=bm["band_peak"],
         band_peak_hz=bm["band_peak_hz"],
         band_rms_m_s2=bm["band_rms"],

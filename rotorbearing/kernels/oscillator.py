@@ -58,6 +58,7 @@ __all__ = [
     "STATUS_DIVERGENT",
     "STATUS_MAX_STEPS",
     "STATUS_STEP_TOO_SMALL",
+    "linearised_damping",
     "normal_force",
     "normal_force_array",
     "stave_acceleration",
@@ -121,6 +122,29 @@ def normal_force_array(ncode, npar, tk, ck, t):
 
 
 @njit(cache=True)
+def linearised_damping(c, n, dmu_dv):
+    """Damping of the stave linearised about steady sliding: ``c + N dmu/dv`` [N s/m].
+
+    Parameters
+    ----------
+    c : float
+        Structural damping of the stave [N s/m].
+    n : float
+        Normal force [N].
+    dmu_dv : float
+        Slope of the friction coefficient with respect to the relative sliding speed [s/m]
+        (``q_s`` for the paper's linearised law).
+
+    Returns
+    -------
+    float
+        Negative: the negative friction slope outweighs the damping and steady sliding is
+        unstable (the onset criterion of the friction-induced vibration).
+    """
+    return c + n * dmu_dv
+
+
+@njit(cache=True)
 def stave_acceleration(sysp, fcode, fcoef, ncode, npar, tk, ck, t, x, xd):
     """``x''`` [m/s^2] of the reduced model, with ``N`` [N], ``mu_s`` [-] and ``d mu_s / d v_rel`` [s/m].
 
@@ -158,7 +182,7 @@ def _deriv(sysp, fcode, fcoef, ncode, npar, tk, ck, t, y, dy):
     if y.shape[0] == 4:
         # variational equation: d a / d x = -k / m, d a / d x' = -(c + N d mu_s / d v_rel) / m
         dy[2] = y[3]
-        dy[3] = (-sysp[2] * y[2] - (sysp[1] + n * dmu) * y[3]) / sysp[0]
+        dy[3] = (-sysp[2] * y[2] - linearised_damping(sysp[1], n, dmu) * y[3]) / sysp[0]
 
 
 # Dormand-Prince 5(4) tableau (Hairer, Norsett & Wanner, Table II.5.2) and the dense output of dopri5.

@@ -27,6 +27,7 @@ import numpy as np
 
 from rotorbearing._validation import ParameterError, check_choice, check_real
 from rotorbearing.friction.base import FrictionLaw, signed_coefficient, signed_coefficient_slope
+from rotorbearing.kernels.oscillator import linearised_damping
 from rotorbearing.reduced.normal_force import ConstantNormal, NormalForce, PaperNormal
 from rotorbearing.reduced.params import (
     UNIT_SYSTEMS,
@@ -37,6 +38,14 @@ from rotorbearing.reduced.params import (
 from rotorbearing.units import hz_to_rad_s
 
 __all__ = ["ReducedSystem", "build_reduced", "build_case", "paper_system"]
+
+
+def _linearised_damping(c, n, dmu_dv):
+    """:func:`rotorbearing.kernels.oscillator.linearised_damping` ``c + N dmu/dv`` [N s/m], element by
+    element where ``n`` or ``dmu_dv`` are arrays."""
+    if np.ndim(n) == 0 and np.ndim(dmu_dv) == 0:
+        return linearised_damping(float(c), float(n), float(dmu_dv))
+    return np.vectorize(linearised_damping, otypes=[float])(float(c), n, dmu_dv)
 
 #: Paper values (section 3.2 and Table 1): v [m/s], q_s [s/m], C0 [-].
 PAPER_SPEED_M_S = 0.83
@@ -239,7 +248,7 @@ class ReducedSystem:
         else:
             xd = float(np.asarray(y, dtype=float)[1])
         n = float(self.normal(float(t)))
-        a22 = -(o.damping_n_s_m + n * float(self.dmu(self.speed_m_s - xd, n))) / o.mass_kg
+        a22 = -linearised_damping(float(o.damping_n_s_m), n, float(self.dmu(self.speed_m_s - xd, n))) / o.mass_kg
         return np.array([[0.0, 1.0], [-o.stiffness_n_m / o.mass_kg, a22]])
 
     def damping_coefficient(self, t, y=None):
@@ -258,11 +267,11 @@ class ReducedSystem:
         o = self.oscillator
         n = self.normal(t)
         if self.is_linear:
-            return (o.damping_n_s_m + self.friction.q_s * n) / o.mass_kg
+            return _linearised_damping(o.damping_n_s_m, n, self.friction.q_s) / o.mass_kg
         if y is None:
             raise ParameterError("damping_coefficient of a nonlinear friction law needs the state y")
         xd = np.asarray(y, dtype=float)[1]
-        return (o.damping_n_s_m + n * self.dmu(self.speed_m_s - xd, n)) / o.mass_kg
+        return _linearised_damping(o.damping_n_s_m, n, self.dmu(self.speed_m_s - xd, n)) / o.mass_kg
 
     def forcing(self, t):
         """State-independent part ``N(t) (C0 + q_s v) / m`` of ``x''`` [m/s^2] (linear case)."""

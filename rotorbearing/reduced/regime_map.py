@@ -51,6 +51,7 @@ import numpy as np
 
 from rotorbearing._validation import ParameterError, check_int, check_real
 from rotorbearing.analysis.classify import REGIMES
+from rotorbearing.kernels.oscillator import linearised_damping
 from rotorbearing.reduced.floquet import batch_steps_required, multipliers_from_monodromy
 from rotorbearing.reduced.model import PAPER_C0, PAPER_Q_S, PAPER_SPEED_M_S
 
@@ -166,7 +167,7 @@ class RegimeMapParams:
     @property
     def c_mean(self) -> float:
         """Mean damping ``c + q_s K_b N0`` [N s/m] (negative: friction pumps energy in)."""
-        return self.damping_n_s_m + self.q_s * self.k_b * self.n0
+        return linearised_damping(self.damping_n_s_m, self.k_b * self.n0, self.q_s)  # at the mean N = K_b N0
 
     @property
     def natural_frequency_rad_s(self) -> float:
