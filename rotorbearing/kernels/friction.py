@@ -65,6 +65,7 @@ __all__ = [
     "LOAD_INDEPENDENT_FAMILIES",
     "HERSEY_P_FLOOR_FRACTION",
     "NO_FRICTION",
+    "interval_index",
     "law_mu",
     "signed_mu",
     "stribeck",
@@ -93,9 +94,12 @@ NO_FRICTION = (FAMILY_NONE, np.zeros(3))
 
 
 @njit(cache=True)
-def _interval(coef, start, n, x):
+def interval_index(coef, start, n, x):
     """Index of the last of the ``n`` increasing breakpoints ``coef[start:start + n]`` that is <= x,
-    within [0, n - 2] (so that the end intervals extend beyond the breakpoints)."""
+    within [0, n - 2] (so that the end intervals extend beyond the breakpoints): bisection.
+
+    The one piece search of the kernels: the friction laws' breakpoints and pressures here, the
+    recorded normal force's sample times in :func:`rotorbearing.kernels.oscillator.normal_force`."""
     lo, hi = 0, n - 1
     while hi - lo > 1:
         mid = (lo + hi) // 2
@@ -113,7 +117,7 @@ def _piece(coef, o, v):
     x0 = o + 4
     c0 = o + 4 + n
     npc = n - 1
-    i = _interval(coef, x0, n, v)
+    i = interval_index(coef, x0, n, v)
     s = v - coef[x0 + i]
     a3, a2, a1, a0 = coef[c0 + i], coef[c0 + npc + i], coef[c0 + 2 * npc + i], coef[c0 + 3 * npc + i]
     mu = ((a3 * s + a2) * s + a1) * s + a0
@@ -195,7 +199,7 @@ def _table_mu(coef, v, p):
     ext = coef[4] != 0.0
     p0 = 5
     off = 5 + n_p
-    lo = _interval(coef, p0, n_p, p)
+    lo = interval_index(coef, p0, n_p, p)
     pa, pb = coef[p0 + lo], coef[p0 + lo + 1]
     ma, da = _family_mu(FAMILY_PIECEWISE_CUBIC, coef, int(coef[off + lo]), v)
     mb, db = _family_mu(FAMILY_PIECEWISE_CUBIC, coef, int(coef[off + lo + 1]), v)

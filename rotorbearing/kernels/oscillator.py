@@ -46,7 +46,7 @@ import math
 import numpy as np
 from numba import njit
 
-from rotorbearing.kernels.friction import signed_mu
+from rotorbearing.kernels.friction import interval_index, signed_mu
 
 __all__ = [
     "FRICTION_LINEARIZED",
@@ -92,15 +92,7 @@ def normal_force(ncode, npar, tk, ck, t):
     else:
         nb = tk.shape[0]
         tc = min(max(t, tk[0]), tk[nb - 1])
-        # piece index: last sample time <= tc, within [0, nb - 2]
-        lo, hi = 0, nb - 1
-        while hi - lo > 1:
-            mid = (lo + hi) // 2
-            if tk[mid] <= tc:
-                lo = mid
-            else:
-                hi = mid
-        i = lo
+        i = interval_index(tk, 0, nb, tc)  # piece index: last sample time <= tc, within [0, nb - 2]
         if ncode == NORMAL_SAMPLED_LINEAR:
             t0, t1 = tk[i], tk[i + 1]
             n = ck[0, i] + (ck[0, i + 1] - ck[0, i]) * (tc - t0) / (t1 - t0)
