@@ -76,8 +76,10 @@ _NO_COEF = np.zeros((1, 2))
 class NormalForce:
     """Base of the normal-force histories (not instantiated directly).
 
-    Subclasses provide ``_raw(t)``, ``period`` and ``_raw_mean()``;
-    ``unilateral`` is a dataclass field of every subclass.
+    Subclasses provide :meth:`kernel` (the compiled form that evaluates N(t):
+    :func:`rotorbearing.kernels.oscillator.normal_force`, the one formula of each history),
+    ``period`` and ``mean()``; ``unilateral`` is a dataclass field of every subclass. A
+    history written elsewhere without a compiled form provides ``_raw(t)`` instead.
     """
 
     unilateral: bool = False
@@ -89,16 +91,43 @@ class NormalForce:
     def _raw(self, t):  # pragma: no cover - abstract
         raise NotImplementedError
 
+    def _compiled(self):
+        """:meth:`kernel`, built once per history (None for a history without a compiled form)."""
+        spec = self.__dict__.get("_compiled_spec")
+        if spec is None:
+            try:
+                spec = self.kernel()
+            except TypeError:
+                spec = ()
+            object.__setattr__(self, "_compiled_spec", spec)
+        return spec or None
+
+    def _check_times(self, t_min, t_max):
+        """Raise ParameterError if N is asked for outside the history (a record only)."""
+
     def __call__(self, t_s):
-        """Normal force [N] at time(s) ``t_s`` [s] (scalar or array)."""
-        n = self._raw(np.asarray(t_s, dtype=float))
-        if self.unilateral:
-            n = np.maximum(n, 0.0)
-        return n
+        """Normal force [N] at time(s) ``t_s`` [s] (scalar or array): the compiled kernel."""
+        t = np.asarray(t_s, dtype=float)
+        spec = self._compiled()
+        if spec is None:  # a history written elsewhere, in Python only
+            n = self._raw(t)
+            return np.maximum(n, 0.0) if self.unilateral else n
+        if t.size:
+            self._check_times(float(np.min(t)), float(np.max(t)))
+        from rotorbearing.kernels.oscillator import normal_force_array
+
+        return normal_force_array(*spec, np.ascontiguousarray(t.ravel())).reshape(t.shape)[()]
 
     def scalar(self, t_s: float) -> float:
-        """Normal force [N] at one time ``t_s`` [s] (fast path for the integrators)."""
-        return float(self(t_s))
+        """Normal force [N] at one time ``t_s`` [s] (fast path for the integrators): the compiled kernel."""
+        spec = self._compiled()
+        if spec is None:
+            return float(self(t_s))
+        t = float(t_s)
+        self._check_times(t, t)
+        from rotorbearing.kernels.oscillator import normal_force
+
+        return normal_force(*spec, t)
 
     def kernel(self):
         """Compiled form ``(ncode, npar, tk, ck)`` of :mod:`rotorbearing.kernels.oscillator`.
@@ -174,13 +203,6 @@ class ConstantNormal(NormalForce):
         object.__setattr__(self, "n0_n", check_real("n0_n", self.n0_n))
         object.__setattr__(self, "unilateral", _check_bool("unilateral", self.unilateral))
 
-    def _raw(self, t):
-        return np.full(np.shape(t), self.n0_n)
-
-    def scalar(self, t_s):
-        """Normal force [N] at one time [s]."""
-        return max(self.n0_n, 0.0) if self.unilateral else self.n0_n
-
     def kernel(self):
         """Compiled form (see :meth:`NormalForce.kernel`)."""
         from rotorbearing.kernels.oscillator import NORMAL_CONSTANT
@@ -226,14 +248,6 @@ class SineNormal(NormalForce):
         )
         object.__setattr__(self, "phase_rad", check_real("phase_rad", self.phase_rad))
         object.__setattr__(self, "unilateral", _check_bool("unilateral", self.unilateral))
-
-    def _raw(self, t):
-        return self.mean_n + self.amplitude_n * np.sin(self.omega_rad_s * t + self.phase_rad)
-
-    def scalar(self, t_s):
-        """Normal force [N] at one time [s]."""
-        n = self.mean_n + self.amplitude_n * math.sin(self.omega_rad_s * t_s + self.phase_rad)
-        return max(n, 0.0) if self.unilateral else n
 
     def kernel(self):
         """Compiled form (see :meth:`NormalForce.kernel`)."""
@@ -293,14 +307,6 @@ class PaperNormal(NormalForce):
         """Force amplitude ``K_b * A`` [N]."""
         return self.k_b * self.amplitude
 
-    def _raw(self, t):
-        return self.amplitude_n * np.sin(self.omega_rad_s * t)
-
-    def scalar(self, t_s):
-        """Normal force [N] at one time [s]."""
-        n = self.k_b * self.amplitude * math.sin(self.omega_rad_s * t_s)
-        return max(n, 0.0) if self.unilateral else n
-
     def kernel(self):
         """Compiled form (see :meth:`NormalForce.kernel`): a sine of mean 0 and amplitude ``K_b A``."""
         return self._sine_kernel(0.0, self.k_b * self.amplitude, self.omega_rad_s, 0.0)
@@ -328,7 +334,7 @@ class SampledNormal(NormalForce):
     n_n : array_like, shape (n,)
         Normal force [N] at ``t_s``.
     interpolation : {"linear", "cubic"}
-        ``"linear"``: piecewise linear (``numpy.interp``), error
+        ``"linear"``: piecewise linear, error
         ``<= h^2 max|N''| / 8`` for sample spacing ``h``. ``"cubic"``: not-a-knot cubic
         spline (``scipy.interpolate.CubicSpline``), error ``O(h^4 max|N''''|)``.
     unilateral : bool
@@ -388,32 +394,14 @@ class SampledNormal(NormalForce):
         """``(t_s[0], t_s[-1])`` [s]."""
         return (float(self.t_s[0]), float(self.t_s[-1]))
 
-    def _raw(self, t):
+    def _check_times(self, t_min, t_max):
         lo, hi = self.valid_time_range_s
         slack = 1e-12 * (hi - lo)
-        tmin, tmax = (float(np.min(t)), float(np.max(t))) if np.size(t) else (lo, hi)
-        if tmin < lo - slack or tmax > hi + slack:
+        if t_min < lo - slack or t_max > hi + slack:
             raise ParameterError(
-                f"SampledNormal evaluated at t in [{tmin:g}, {tmax:g}] s, outside the "
+                f"SampledNormal evaluated at t in [{t_min:g}, {t_max:g}] s, outside the "
                 f"recorded range [{lo:g}, {hi:g}] s"
             )
-        tc = np.clip(t, lo, hi)
-        if self._spline is None:
-            return np.interp(tc, self.t_s, self.n_n)
-        return self._spline(tc)
-
-    def scalar(self, t_s):
-        """Normal force [N] at one time [s]: the compiled evaluator (bisection for the piece).
-
-        The same values as ``__call__`` to round-off: the linear interpolant, or the cubic
-        spline's own piecewise-polynomial coefficients (no scipy call per evaluation).
-        """
-        lo, hi = self.valid_time_range_s
-        if t_s < lo - 1e-12 * (hi - lo) or t_s > hi + 1e-12 * (hi - lo):
-            return float(self(t_s))  # raises with the standard message
-        from rotorbearing.kernels.oscillator import normal_force
-
-        return normal_force(*self._kernel, float(t_s))
 
     def kernel(self):
         """Compiled form (see :meth:`NormalForce.kernel`): the samples and their interpolation coefficients."""
