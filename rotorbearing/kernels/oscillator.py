@@ -59,6 +59,7 @@ __all__ = [
     "STATUS_MAX_STEPS",
     "STATUS_STEP_TOO_SMALL",
     "linearised_damping",
+    "reduced_acceleration",
     "normal_force",
     "normal_force_array",
     "stave_acceleration",
@@ -137,6 +138,24 @@ def linearised_damping(c, n, dmu_dv):
 
 
 @njit(cache=True)
+def reduced_acceleration(m, c, k, n, mu, x, xd):
+    """Equation of motion of the reduced stave model: ``x'' = (N mu - c x' - k x) / m`` [m/s^2].
+
+    Parameters
+    ----------
+    m, c, k : float
+        Mass [kg], damping [N s/m], stiffness [N/m].
+    n : float
+        Normal force [N].
+    mu : float
+        Signed friction coefficient at the relative speed ``v - x'`` [-].
+    x, xd : float
+        Displacement [m] and velocity [m/s].
+    """
+    return (n * mu - c * xd - k * x) / m
+
+
+@njit(cache=True)
 def stave_acceleration(sysp, fcode, fcoef, ncode, npar, tk, ck, t, x, xd):
     """``x''`` [m/s^2] of the reduced model, with ``N`` [N], ``mu_s`` [-] and ``d mu_s / d v_rel`` [s/m].
 
@@ -151,7 +170,7 @@ def stave_acceleration(sysp, fcode, fcoef, ncode, npar, tk, ck, t, x, xd):
         dmu = fcoef[1]
     else:
         mu, dmu, _ = signed_mu(fcode, fcoef, vr, max(n, 0.0) * sysp[5], sysp[4])
-    a = (n * mu - sysp[1] * xd - sysp[2] * x) / sysp[0]
+    a = reduced_acceleration(sysp[0], sysp[1], sysp[2], n, mu, x, xd)
     return a, n, mu, dmu
 
 

@@ -29,6 +29,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from rotorbearing._validation import ParameterError, check_int, check_real
+from rotorbearing.kernels.oscillator import linearised_damping
 from rotorbearing.reduced.normal_force import SampledNormal
 
 __all__ = [
@@ -145,8 +146,8 @@ def _variational_rhs(system, with_forcing):
     normal = system.normal
 
     def rhs(t, z):
-        n = float(normal(t))
-        a22 = -(c + q * n) / m
+        n = float(normal.scalar(t))
+        a22 = -linearised_damping(c, n, q) / m
         out = np.empty_like(z)
         # z = [P00, P01, P10, P11, (yp0, yp1)]
         out[0], out[1] = z[2], z[3]

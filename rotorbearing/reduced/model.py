@@ -27,7 +27,7 @@ import numpy as np
 
 from rotorbearing._validation import ParameterError, check_choice, check_real
 from rotorbearing.friction.base import FrictionLaw, signed_coefficient, signed_coefficient_slope
-from rotorbearing.kernels.oscillator import linearised_damping
+from rotorbearing.kernels.oscillator import linearised_damping, reduced_acceleration, stave_acceleration, stave_signals
 from rotorbearing.reduced.normal_force import ConstantNormal, NormalForce, PaperNormal
 from rotorbearing.reduced.params import (
     UNIT_SYSTEMS,
@@ -164,8 +164,23 @@ class ReducedSystem:
         return signed_coefficient_slope(self.friction, v_rel_m_s, self.v_reg_m_s, p)
 
     # -- dynamics ----------------------------------------------------------
+    def _compiled(self):
+        """:meth:`kernel`, built once (None for a law or force without a compiled form)."""
+        spec = self.__dict__.get("_compiled_spec")
+        if spec is None:
+            try:
+                spec = self.kernel()
+            except TypeError:
+                spec = ()
+            object.__setattr__(self, "_compiled_spec", spec)
+        return spec or None
+
     def rhs(self, t, y):
         """``dy/dt`` for ``y = (x, x')``; ``y`` may be (2,) or (2, k) (solve_ivp vectorised).
+
+        The compiled equation of motion (:func:`rotorbearing.kernels.oscillator.stave_acceleration`);
+        a friction law or normal force without a compiled form is evaluated in Python and put
+        into the same compiled :func:`~rotorbearing.kernels.oscillator.reduced_acceleration`.
 
         Parameters
         ----------
@@ -176,38 +191,47 @@ class ReducedSystem:
         """
         y = np.asarray(y, dtype=float)
         x, xd = y[0], y[1]
-        o = self.oscillator
-        n = self.normal(t)
-        xdd = (n * self.mu(self.speed_m_s - xd, n) - o.damping_n_s_m * xd
-               - o.stiffness_n_m * x) / o.mass_kg
+        spec = self._compiled()
+        if spec is not None:
+            tt, xx, vv = np.broadcast_arrays(np.asarray(t, dtype=float), x, xd)
+            if tt.size:
+                self.normal._check_times(float(np.min(tt)), float(np.max(tt)))
+            flat = (np.ascontiguousarray(a.ravel()) for a in (tt, xx, vv))
+            xdd = stave_signals(*spec, *flat)[0].reshape(tt.shape)
+        else:
+            o = self.oscillator
+            n = self.normal(t)
+            xdd = np.vectorize(reduced_acceleration, otypes=[float])(
+                o.mass_kg, o.damping_n_s_m, o.stiffness_n_m, n, self.mu(self.speed_m_s - xd, n), x, xd)
         return np.stack([np.broadcast_to(xd, np.shape(xdd)), xdd])
 
     def rhs_scalar(self):
         """A fast ``f(t, y)`` for one time and a (2,) state (what ``solve_ivp`` calls).
 
-        Same values as :meth:`rhs`; avoids numpy broadcasting overhead for the
-        linearised friction with an analytic normal force.
+        Same values as :meth:`rhs`: the compiled equation of motion at one point.
         """
+        spec = self._compiled()
+        check = self.normal._check_times
+        if spec is not None:
+            def f_compiled(t, y):
+                t = float(t)
+                check(t, t)
+                xd = float(y[1])
+                return np.array([xd, stave_acceleration(*spec, t, float(y[0]), xd)[0]])
+
+            return f_compiled
         o = self.oscillator
         m, c, k = o.mass_kg, o.damping_n_s_m, o.stiffness_n_m
         v = self.speed_m_s
         ns = self.normal.scalar
-        if not self.is_linear:
-            mu = self.mu
+        mu = self.mu
 
-            def f_law(t, y):
-                x, xd = y[0], y[1]
-                n = ns(t)
-                return np.array([xd, (n * float(mu(v - xd, n)) - c * xd - k * x) / m])
+        def f_python(t, y):
+            x, xd = float(y[0]), float(y[1])
+            n = ns(t)
+            return np.array([xd, reduced_acceleration(m, c, k, n, float(mu(v - xd, n)), x, xd)])
 
-            return f_law
-        c0, q = self.friction.c0, self.friction.q_s
-
-        def f_lin(t, y):
-            x, xd = y[0], y[1]
-            return np.array([xd, (ns(t) * (c0 + q * (v - xd)) - c * xd - k * x) / m])
-
-        return f_lin
+        return f_python
 
     def kernel(self):
         """Compiled form ``(sysp, fcode, fcoef, ncode, npar, tk, ck)`` of :mod:`rotorbearing.kernels.oscillator`.
