@@ -73,7 +73,7 @@ def _mean_pressure(params, res):
     f = res.info.get("static", {}).get("stern_bearing_force_n")
     if f is None:
         return None
-    return float(f) / (params.stern_bearing.length_m * params.shaft.diameter_m)
+    return float(f) / params.bearing_area_m2
 
 
 #: Shaft step of the constant-friction reference run [s] (or the case's own step, if coarser).

@@ -194,7 +194,7 @@ def add_stern_bearing_at(mbs, params, segment_nodes, segment_offsets_m, law, *, 
     kind, nc = _NODE_KINDS[next(iter(kinds))]
     if kind != "rxyz":
         raise ValueError(f"the stern bearing kernels need RigidBodyRxyz shaft nodes, got {kind!r}")
-    area = params.segment_length_m * params.shaft.diameter_m
+    area = params.segment_area_m2
     node_ref = np.array([mbs.GetNodeParameter(n, "referenceCoordinates") for n in shaft_nodes], dtype=float)
     seg_node_index = np.array([shaft_nodes.index(n) for n in seg_nodes])
 

@@ -417,7 +417,7 @@ def reference_support_sag(params, x_eval_m, *, segment_stiffness_n_m=None, g_m_s
     sb = params.stern_bearing
     x_c = params.segment_centres_m()
     ks = (
-        [sb.liner_stiffness_n_m2 * params.segment_length_m] * len(x_c)
+        [params.segment_stiffness_n_m] * len(x_c)
         if segment_stiffness_n_m is None
         else list(segment_stiffness_n_m)
     )

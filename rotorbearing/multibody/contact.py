@@ -133,7 +133,7 @@ def contact_law_params(params) -> ContactLawParams:
     onset depth ``stern_bearing.onset_m``.
     """
     sb = params.stern_bearing
-    k = sb.liner_stiffness_n_m2 * params.segment_length_m
+    k = params.segment_stiffness_n_m
     return ContactLawParams(
         clearance_m=sb.clearance_m,
         stiffness_n_m=k,

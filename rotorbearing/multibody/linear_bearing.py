@@ -72,7 +72,7 @@ class LinearBearing(Component):
         import exudyn.itemInterface as eii
 
         p = self.params
-        k = p.stern_bearing.liner_stiffness_n_m2 * p.segment_length_m
+        k = p.segment_stiffness_n_m
         c = p.stern_bearing.contact_damping_ratio_s * k
         objs = add_linear_bearing(mbs, built.handles["shaft"], p.segment_centres_m(), k, c)
         sensors = tuple(int(mbs.AddSensor(eii.SensorObject(objectNumber=o, outputVariableType=exu.OutputVariableType.Force,

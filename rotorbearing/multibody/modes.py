@@ -155,7 +155,7 @@ class LinearShaftModel:
 def _check_segment_stiffness(params, segment_stiffness_n_m):
     n = params.stern_bearing.n_segments
     if segment_stiffness_n_m is None:
-        return [params.stern_bearing.liner_stiffness_n_m2 * params.segment_length_m] * n
+        return [params.segment_stiffness_n_m] * n
     k = list(np.atleast_1d(np.asarray(segment_stiffness_n_m, dtype=float)))
     if len(k) != n:
         raise ParameterError(f"segment_stiffness_n_m needs {n} values (one per segment), got {len(k)}")

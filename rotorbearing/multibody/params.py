@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 
 from rotorbearing._validation import ParameterError, check_choice, check_int, check_real
 from rotorbearing.multibody.params_run import DriveParams, MultibodySolverSettings, OperatingParams
+from rotorbearing.units import projected_bearing_load_n
 
 __all__ = [
     "ShaftParams",
@@ -506,6 +507,25 @@ class MultibodyParams:
         """Axial length of one contact segment [m]."""
         return self.stern_bearing.length_m / self.stern_bearing.n_segments
 
+    @property
+    def segment_stiffness_n_m(self) -> float:
+        """Liner stiffness of one contact segment ``k = liner_stiffness_n_m2 * segment_length`` [N/m]
+        (the coefficient of the plain contact law ``F = k d^p``; the onset smoothing of
+        :mod:`rotorbearing.multibody.contact` is applied on top of it)."""
+        return self.stern_bearing.liner_stiffness_n_m2 * self.segment_length_m
+
+    @property
+    def segment_area_m2(self) -> float:
+        """Projected area of one contact segment ``segment_length * D`` [m^2]: its contact pressure is
+        ``F_n / segment_area_m2``."""
+        return self.segment_length_m * self.shaft.diameter_m
+
+    @property
+    def bearing_area_m2(self) -> float:
+        """Projected area of the stern bearing ``L D`` [m^2] (0.608 m * 0.185 m): the specific bearing
+        pressure is a load over it."""
+        return self.stern_bearing.length_m * self.shaft.diameter_m
+
     def stave_modal(self):
         """(m [kg], k [N/m], c [N s/m]) of one modelled stave: one segment's, or the whole
         bearing's when ``stave.lumped``."""
@@ -515,7 +535,8 @@ class MultibodyParams:
     @property
     def extra_load_n(self) -> float:
         """Extra radial load p D L [N] (22.5 kN at 0.2 MPa)."""
-        return self.load_case.bearing_pressure_pa * self.shaft.diameter_m * self.stern_bearing.length_m
+        return projected_bearing_load_n(self.load_case.bearing_pressure_pa, self.shaft.diameter_m,
+                                        self.stern_bearing.length_m)
 
 
 def check_load_case_name(name):

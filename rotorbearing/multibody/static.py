@@ -202,7 +202,7 @@ def contact_stiffness_n_m(result, params):
     params : MultibodyParams
     """
     sb = params.stern_bearing
-    k = sb.liner_stiffness_n_m2 * params.segment_length_m
+    k = params.segment_stiffness_n_m
     d = np.asarray(result.eccentricity_m, dtype=float) - sb.clearance_m
     p = sb.liner_exponent
     return [float(p * k * di ** (p - 1.0)) if di > 0.0 else 0.0 for di in d]

@@ -135,7 +135,7 @@ class ReducedSystem:
         return build_reduced(OscillatorParams(mass_kg=m, stiffness_n_m=k, damping_n_s_m=c), law, normal, v,
                              v_reg_m_s=params.solver.friction_v_reg_m_s,
                              notes={"source": "multibody stave", "speed_rpm": float(params.operating.speed_rpm)},
-                             contact_area_m2=params.segment_length_m * params.shaft.diameter_m)
+                             contact_area_m2=params.segment_area_m2)
 
     # -- friction ----------------------------------------------------------
     @property
