@@ -35,10 +35,11 @@ import math
 import numpy as np
 
 from rotorbearing._validation import ParameterError
+from rotorbearing.analysis.amplitude import half_peak_to_peak, settled_amplitude
 from rotorbearing.analysis.detection import DetectionSettings, detect
 from rotorbearing.analysis.fiv import FIVSettings, band_metrics, fiv_present, normal_force_metrics
 from rotorbearing.analysis.sensor import measure
-from rotorbearing.fiv.replay import amplitude, dominant_hz, replay_reduced, stave_regime
+from rotorbearing.fiv.replay import dominant_hz, replay_reduced, stave_regime
 from rotorbearing.fiv.summary import FIVCaseSummary, NormalForceStats
 from rotorbearing.io import save_npz
 from rotorbearing.kernels.oscillator import linearised_damping
@@ -304,14 +305,14 @@ def fiv_case(params, case_dir, *, replay=True, replay_rtol=None, replay_lyapunov
         lateral_peaks=tuple(tuple(p) for p in bm["lateral_peaks"]),
         reference_band_peak_m_s2=bm_ref["band_peak"],
         fiv_rule=rule,
-        stave_amplitude_m=amplitude(x_st),
+        stave_amplitude_m=settled_amplitude(x_st),
         stave_dominant_hz=dominant_hz(t, x_st),
         regime=stave_regime(t, x_st, res["stave_v"][:, stave_col], n_seg),
         normal_force_total=nf_total,
         normal_force_segment=nf_seg,
         normal_force_min_segment_n=float(np.min(res["normal_force"])),
-        orbit_amplitude_y_m=0.5 * float(np.ptp(orbit_y)),
-        orbit_amplitude_z_m=0.5 * float(np.ptp(orbit_z)),
+        orbit_amplitude_y_m=float(half_peak_to_peak(orbit_y)),
+        orbit_amplitude_z_m=float(half_peak_to_peak(orbit_z)),
         orbit_mean_eccentricity_m=float(np.mean(np.hypot(orbit_y, orbit_z))),
         friction_torque_mean_n_m=float(np.mean(res["friction_torque"])),
         drive_torque_mean_n_m=float(np.mean(res["drive_torque"])),

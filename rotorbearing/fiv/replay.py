@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from rotorbearing.analysis.amplitude import settled_amplitude
 from rotorbearing.analysis.fiv import FIVSettings, band_metrics, fiv_present, normal_force_metrics
 from rotorbearing.analysis.spectrum import dominant_frequency
 from rotorbearing.analysis.stave_regime import STAVE_SECTION_REL_TOL, stave_regime_record
@@ -52,10 +53,8 @@ def stave_regime(t, x, v, aux, *, rosenstein=True) -> StaveRegime:
     return StaveRegime.from_dict(stave_regime_record(t, x, v, aux, rosenstein=rosenstein))
 
 
-def amplitude(x):
-    """Half the peak-to-peak of the second half of a record [unit of x]."""
-    x = np.asarray(x, dtype=float)
-    return 0.5 * float(np.ptp(x[x.size // 2:])) if x.size else float("nan")
+#: Half the peak-to-peak of the second half of a record (:func:`rotorbearing.analysis.amplitude.settled_amplitude`).
+amplitude = settled_amplitude
 
 
 def dominant_hz(t, x):
@@ -130,7 +129,7 @@ def replay_reduced(t, normal_n, x0, params, law, *, rtol=None, settings=None, re
         if res.t.size > 8:
             bm = band_metrics(res.t, res.acceleration, fiv_settings)
             entry.update(
-                amplitude_m=amplitude(res.x),
+                amplitude_m=settled_amplitude(res.x),
                 dominant_hz=dominant_hz(res.t, res.x),
                 band_peak_m_s2=bm["band_peak"],
                 band_peak_hz=bm["band_peak_hz"],

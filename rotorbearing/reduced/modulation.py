@@ -100,6 +100,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rotorbearing._validation import ParameterError, check_real
+from rotorbearing.analysis.amplitude import half_peak_to_peak
 
 __all__ = [
     "ModulationMapSettings",
@@ -285,7 +286,7 @@ def map_point(params, law, n0_n, eps, ratio, settings=None):
     det = detect(tr, ar)
     reg = stave_regime_record(tr, xr, vr, nr)
     contact = "stick-slip" if stick > 0.0 else ("slip oscillation" if present else "steady sliding")
-    out.update(amplitude_m=0.5 * float(np.ptp(xr)), stick_fraction=stick, regime=reg["regime"], contact=contact,
+    out.update(amplitude_m=float(half_peak_to_peak(xr)), stick_fraction=stick, regime=reg["regime"], contact=contact,
                detected=bool(det.detected), prominence_db=float(det.prominence_db), band_peak_m_s2=peak,
                reference_band_peak_m_s2=ref_peak, fiv_present=present, wall_time_s=time.perf_counter() - t0)
     return out

@@ -27,6 +27,7 @@ import sys
 import time
 from pathlib import Path
 
+from rotorbearing.analysis.amplitude import largest_stave_amplitude
 from rotorbearing.argparsing import ArgumentParser, check_out_dir
 from rotorbearing.studies import RESULTS_DIR
 
@@ -87,7 +88,7 @@ def run_case(params, reference=True):
     for key, r in pairs:
         if r.success:
             out[key] = measure(r.t, r["housing_a_y"])
-            out[key + "_stave_amplitude_m"] = float(0.5 * (r["stave_x"].max(axis=0) - r["stave_x"].min(axis=0)).max())
+            out[key + "_stave_amplitude_m"] = largest_stave_amplitude(r["stave_x"])
     return out
 
 
