@@ -14,7 +14,7 @@ import math
 import numpy as np
 from numba import njit
 
-from rotorbearing.kernels.friction import signed_mu
+from rotorbearing.kernels.friction import contact_pressure, signed_mu
 
 __all__ = [
     "CPAR_FIELDS",
@@ -154,7 +154,7 @@ def contact_array(ey, ez, edy, edz, om, vst, cpar, code, coef):
         if math.isnan(vs):
             mu = math.nan
         else:
-            mu = signed_mu(code, coef, vs, fn / area, inv)[0]
+            mu = signed_mu(code, coef, vs, contact_pressure(fn, area), inv)[0]
         out[i, 0], out[i, 1], out[i, 2], out[i, 3] = em, ny, nz, d
         out[i, 4], out[i, 5], out[i, 6], out[i, 7] = fn, vs, mu, mu * fn
     return out

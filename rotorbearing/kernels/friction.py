@@ -66,6 +66,7 @@ __all__ = [
     "HERSEY_P_FLOOR_FRACTION",
     "NO_FRICTION",
     "interval_index",
+    "contact_pressure",
     "law_mu",
     "signed_mu",
     "stribeck",
@@ -209,6 +210,17 @@ def _table_mu(coef, v, p):
         return mb, db, 0.0
     w = (p - pa) / (pb - pa)
     return ma + w * (mb - ma), da + w * (db - da), (mb - ma) / (pb - pa)
+
+
+@njit(cache=True)
+def contact_pressure(fn, area):
+    """Contact pressure ``p = F_n / area`` [Pa] that a law's ``mu(v, p)`` is evaluated at.
+
+    The one place the pressure argument is formed: the bearing element, the contact arrays and
+    the stave sub-stepper pass a segment's normal force and projected area, the reduced model
+    ``max(N, 0)`` and its contact area (``inf`` when it has none: ``p = 0``).
+    """
+    return fn / area
 
 
 @njit(cache=True)

@@ -7,10 +7,11 @@ The reduced model (paper eq 7 generalised, :mod:`rotorbearing.reduced.model`)::
 is evaluated here from plain arrays so that numba can compile it (``cache=True``):
 
 ``sysp``
-    ``[m, c, k, v, 1 / v_reg, 1 / A]``: mass [kg], damping [N s/m], stiffness [N/m], journal
-    surface speed [m/s], inverse regularisation speed of the friction sign [s/m], inverse
-    contact area [1/m^2] (0: no area): the friction law gets the contact pressure
-    ``p = max(N, 0) / A`` [Pa] (it matters to the pressure-dependent laws only);
+    ``[m, c, k, v, 1 / v_reg, A]``: mass [kg], damping [N s/m], stiffness [N/m], journal
+    surface speed [m/s], inverse regularisation speed of the friction sign [s/m], contact
+    area [m^2] (inf: no area): the friction law gets the contact pressure
+    ``p = max(N, 0) / A`` [Pa] (:func:`~rotorbearing.kernels.friction.contact_pressure`; it
+    matters to the pressure-dependent laws only);
 ``fcode, fcoef``
     the friction law's kernel spec (:mod:`rotorbearing.kernels.friction`, through
     :func:`~rotorbearing.kernels.friction.signed_mu`), or ``fcode = FRICTION_LINEARIZED``
@@ -46,7 +47,7 @@ import math
 import numpy as np
 from numba import njit
 
-from rotorbearing.kernels.friction import interval_index, signed_mu
+from rotorbearing.kernels.friction import contact_pressure, interval_index, signed_mu
 
 __all__ = [
     "FRICTION_LINEARIZED",
@@ -169,7 +170,7 @@ def stave_acceleration(sysp, fcode, fcoef, ncode, npar, tk, ck, t, x, xd):
         mu = fcoef[0] + fcoef[1] * vr
         dmu = fcoef[1]
     else:
-        mu, dmu, _ = signed_mu(fcode, fcoef, vr, max(n, 0.0) * sysp[5], sysp[4])
+        mu, dmu, _ = signed_mu(fcode, fcoef, vr, contact_pressure(max(n, 0.0), sysp[5]), sysp[4])
     a = reduced_acceleration(sysp[0], sysp[1], sysp[2], n, mu, x, xd)
     return a, n, mu, dmu
 
@@ -485,7 +486,7 @@ def warm_up():
     from rotorbearing.kernels.friction import FAMILY_STRIBECK
 
     t0 = time.perf_counter()
-    sysp = np.array([1.0, 0.1, 1.0, 0.5, 100.0, 0.0])
+    sysp = np.array([1.0, 0.1, 1.0, 0.5, 100.0, math.inf])
     fcoef = np.array([0.0, 10.0, 0.0, 0.3, 0.1, 2.0, 0.0])
     npar = np.array([1.0, 1.0, 0.1, 1.0, 0.0])
     tk = np.linspace(0.0, 1.0, 5)

@@ -27,6 +27,7 @@ import numpy as np
 
 from rotorbearing._validation import ParameterError, check_choice, check_real
 from rotorbearing.friction.base import FrictionLaw, signed_coefficient, signed_coefficient_slope
+from rotorbearing.kernels.friction import contact_pressure
 from rotorbearing.kernels.oscillator import linearised_damping, reduced_acceleration, stave_acceleration, stave_signals
 from rotorbearing.reduced.normal_force import ConstantNormal, NormalForce, PaperNormal
 from rotorbearing.reduced.params import (
@@ -147,7 +148,7 @@ class ReducedSystem:
         """Contact pressure ``max(N, 0) / A`` [Pa] the law sees, or None (no area or a load-independent law)."""
         if self.contact_area_m2 is None or not getattr(self.friction, "pressure_dependent", False):
             return None
-        return np.maximum(np.asarray(normal_n, dtype=float), 0.0) / self.contact_area_m2
+        return contact_pressure(np.maximum(np.asarray(normal_n, dtype=float), 0.0), float(self.contact_area_m2))
 
     def mu(self, v_rel_m_s, normal_n=None):
         """Friction coefficient [-] at the signed relative speed ``v - x'`` [m/s] (and normal force [N])."""
@@ -247,9 +248,9 @@ class ReducedSystem:
         from rotorbearing.kernels.oscillator import FRICTION_LINEARIZED
 
         o = self.oscillator
-        inv_area = 0.0 if self.contact_area_m2 is None else 1.0 / self.contact_area_m2
+        area = math.inf if self.contact_area_m2 is None else float(self.contact_area_m2)
         sysp = np.array([o.mass_kg, o.damping_n_s_m, o.stiffness_n_m, self.speed_m_s, 1.0 / self.v_reg_m_s,
-                         inv_area])
+                         area])
         if self.is_linear:
             fcode, fcoef = FRICTION_LINEARIZED, np.array([self.friction.c0, self.friction.q_s])
         else:
