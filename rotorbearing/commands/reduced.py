@@ -26,7 +26,7 @@ from pathlib import Path
 from rotorbearing._validation import ParameterError, check_real
 from rotorbearing.io import save_figure, save_json, to_jsonable, versions
 from rotorbearing.ranges import REDUCED_OPTIONS, REDUCED_RANGES
-from rotorbearing.reduced.params import OMEGA_UNITS
+from rotorbearing.reduced.params import OMEGA_UNITS, PAPER_PARAMETERS
 
 __all__ = ["add_parser", "run", "case_from_args", "case_json", "LIMITS"]
 
@@ -34,8 +34,9 @@ __all__ = ["add_parser", "run", "case_from_args", "case_json", "LIMITS"]
 #: table (rotorbearing.ranges) bounds the reduced model's parameters in sweep specs.
 LIMITS = {option: REDUCED_RANGES[param] for option, param in REDUCED_OPTIONS.items()}
 
-DEFAULT_AMPLITUDE = 1.0
-DEFAULT_OMEGA = 10.0
+DEFAULT_AMPLITUDE = PAPER_PARAMETERS["amplitude"]
+DEFAULT_OMEGA = PAPER_PARAMETERS["omega_rad_s"]
+_P = PAPER_PARAMETERS
 
 
 def add_parser(sub):
@@ -55,16 +56,16 @@ def add_parser(sub):
                    help=f"angular frequency w of sin(w t) in --omega-unit (default {DEFAULT_OMEGA:g})")
     p.add_argument("--omega-unit", choices=OMEGA_UNITS, default="rad/s",
                    help="unit of --omega: rad/s (w is the argument of sin(w t), default) or Hz (w -> 2 pi w)")
-    p.add_argument("--speed", type=float, default=0.83, metavar="V",
-                   help="journal surface speed v [m/s] (default 0.83; range (0, 1e3])")
-    p.add_argument("--slope", type=float, default=-0.000722545, metavar="Q_S",
-                   help="friction slope q_s [s/m] (default -0.000722545; range [-10, 10])")
-    p.add_argument("--c0", type=float, default=0.409, metavar="C0",
-                   help="friction constant C0 [-] (default 0.409; range [-10, 10])")
-    p.add_argument("--x0", type=float, nargs=2, default=(0.1, 0.1), metavar=("X", "V"),
-                   help="initial state x(0), x'(0) (default 0.1 0.1)")
-    p.add_argument("--t-end", type=float, default=100.0, metavar="T",
-                   help="end time [s] (default 100; range (0, 1e4])")
+    p.add_argument("--speed", type=float, default=_P["speed_m_s"], metavar="V",
+                   help=f"journal surface speed v [m/s] (default {_P['speed_m_s']:g}; range (0, 1e3])")
+    p.add_argument("--slope", type=float, default=_P["q_s"], metavar="Q_S",
+                   help=f"friction slope q_s [s/m] (default {_P['q_s']!r}; range [-10, 10])")
+    p.add_argument("--c0", type=float, default=_P["c0"], metavar="C0",
+                   help=f"friction constant C0 [-] (default {_P['c0']!r}; range [-10, 10])")
+    p.add_argument("--x0", type=float, nargs=2, default=tuple(_P["x0"]), metavar=("X", "V"),
+                   help="initial state x(0), x'(0) (default {:g} {:g})".format(*_P["x0"]))
+    p.add_argument("--t-end", type=float, default=_P["t_end_s"], metavar="T",
+                   help=f"end time [s] (default {_P['t_end_s']:g}; range (0, 1e4])")
     p.add_argument("--constant-normal", action="store_true",
                    help="y_j = 1 (the paper's Fig 6); not with --amplitude/--omega")
     p.add_argument("--json", action="store_true", help="print a JSON object instead of the text summary")

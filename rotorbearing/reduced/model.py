@@ -31,6 +31,7 @@ from rotorbearing.kernels.friction import contact_pressure
 from rotorbearing.kernels.oscillator import linearised_damping, reduced_acceleration, stave_acceleration, stave_signals
 from rotorbearing.reduced.normal_force import ConstantNormal, NormalForce, PaperNormal
 from rotorbearing.reduced.params import (
+    PAPER_PARAMETERS,
     UNIT_SYSTEMS,
     LinearizedFriction,
     OperatingPoint,
@@ -48,10 +49,11 @@ def _linearised_damping(c, n, dmu_dv):
         return linearised_damping(float(c), float(n), float(dmu_dv))
     return np.vectorize(linearised_damping, otypes=[float])(float(c), n, dmu_dv)
 
-#: Paper values (section 3.2 and Table 1): v [m/s], q_s [s/m], C0 [-].
-PAPER_SPEED_M_S = 0.83
-PAPER_Q_S = -0.000722545
-PAPER_C0 = 0.409
+#: Paper values (section 3.2 and Table 1): v [m/s], q_s [s/m], C0 [-], from the one named set
+#: :data:`rotorbearing.reduced.params.PAPER_PARAMETERS`.
+PAPER_SPEED_M_S = PAPER_PARAMETERS["speed_m_s"]
+PAPER_Q_S = PAPER_PARAMETERS["q_s"]
+PAPER_C0 = PAPER_PARAMETERS["c0"]
 
 
 @dataclass(frozen=True, eq=False)

@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from types import MappingProxyType
 
 import numpy as np
 
@@ -39,7 +40,29 @@ __all__ = [
     "load_cases_toml",
     "UNIT_SYSTEMS",
     "OMEGA_UNITS",
+    "PAPER_PARAMETERS",
 ]
+
+#: The paper's parameter set of the reduced model, declared once (a named set as data, like pvlib's
+#: ``TEMPERATURE_MODEL_PARAMETERS``): eq (10) with m = k = K_b = 1, c = 0 (section 2.2), the
+#: linearised friction C0 + q_s v_rel with q_s = -0.000722545 s/m as quoted in section 3.2 (Table 1
+#: prints -0.0007225) and C0 = 0.409 (eq 8), v = 0.83 m/s, x(0) = (0.1, 0.1), 100 s, and the Fig 7
+#: modulation A = 1, w = 10. The defaults of :class:`FrictionSpec`, :func:`rotorbearing.reduced.model.paper_system`,
+#: :func:`rotorbearing.reduced.study.paper_case` and ``rotorbearing reduced`` read it;
+#: ``models/paper_reduced.toml`` writes the same numbers per case (tests/test_paper_parameters.py).
+PAPER_PARAMETERS = MappingProxyType({
+    "speed_m_s": 0.83,
+    "q_s": -0.000722545,
+    "c0": 0.409,
+    "mass_kg": 1.0,
+    "stiffness_n_m": 1.0,
+    "damping_n_s_m": 0.0,
+    "k_b": 1.0,
+    "x0": (0.1, 0.1),
+    "t_end_s": 100.0,
+    "amplitude": 1.0,
+    "omega_rad_s": 10.0,
+})
 
 #: ``"SI"``: x [m], N [N]; ``"paper"``: the paper's unit system m = k = K_b = 1, dimensionless.
 UNIT_SYSTEMS = ("SI", "paper")
@@ -251,8 +274,8 @@ class FrictionSpec:
     """
 
     kind: str = "linearized"
-    c0: float = 0.409
-    q_s: float = -0.000722545
+    c0: float = PAPER_PARAMETERS["c0"]
+    q_s: float = PAPER_PARAMETERS["q_s"]
 
     def __post_init__(self):
         check_choice("friction.kind", self.kind, ("linearized",))
