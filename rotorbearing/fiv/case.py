@@ -42,6 +42,7 @@ from rotorbearing.analysis.sensor import measure
 from rotorbearing.fiv.replay import dominant_hz, replay_reduced, stave_regime
 from rotorbearing.fiv.summary import FIVCaseSummary, NormalForceStats
 from rotorbearing.io import save_npz
+from rotorbearing.kernels.contact import surface_speed
 from rotorbearing.kernels.oscillator import linearised_damping
 from rotorbearing.units import rpm_to_rad_s
 
@@ -87,7 +88,7 @@ REFERENCE_STEP_S = 1e-4
 
 def _surface_speed_m_s(params):
     """Journal surface speed Omega R at the operating speed [m/s]."""
-    return float(rpm_to_rad_s(params.operating.speed_rpm)) * params.shaft.radius_m
+    return surface_speed(float(rpm_to_rad_s(params.operating.speed_rpm)), params.shaft.radius_m, 0.0)
 
 
 def _law_pressure(params, law, result):

@@ -23,6 +23,7 @@ from rotorbearing.analysis.fiv import FIVSettings, band_metrics, fiv_present, no
 from rotorbearing.analysis.spectrum import dominant_frequency
 from rotorbearing.analysis.stave_regime import STAVE_SECTION_REL_TOL, stave_regime_record
 from rotorbearing.fiv.summary import ReducedReplays, ReplaySummary, SineFit, StaveRegime
+from rotorbearing.kernels.contact import surface_speed
 from rotorbearing.units import rpm_to_rad_s
 
 __all__ = ["STAVE_SECTION_REL_TOL", "BENETTIN_DT_RENORM_S", "stave_regime", "replay_reduced", "amplitude",
@@ -104,7 +105,7 @@ def replay_reduced(t, normal_n, x0, params, law, *, rtol=None, settings=None, re
 
     rtol = REPLAY_RTOL if rtol is None else float(rtol)
     fiv_settings = FIVSettings() if settings is None else settings
-    v = float(rpm_to_rad_s(params.operating.speed_rpm)) * params.shaft.radius_m
+    v = surface_speed(float(rpm_to_rad_s(params.operating.speed_rpm)), params.shaft.radius_m, 0.0)
     tt = np.asarray(t, dtype=float) - float(t[0])
     nf = normal_force_metrics(tt, normal_n)
     fit = nf["sine_fit"]

@@ -41,8 +41,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from rotorbearing.kernels.contact import contact_point, node_frame, segment_point
-from rotorbearing.kernels.friction import contact_pressure, signed_mu
+from rotorbearing.kernels.contact import contact_point, node_frame, segment_point, surface_speed
+from rotorbearing.kernels.friction import contact_pressure, signed_mu, sliding_speed
 
 __all__ = ["bearing_force", "bearing_jacobian", "stave_inputs", "segment_series"]
 
@@ -107,7 +107,8 @@ def bearing_force(q, qt, ref, seg_idx, seg_geo, cpar, code, coef, mu_given, mono
         fy = fz = mxf = ff = 0.0
         if fn > 0.0:
             if monolithic:
-                m = signed_mu(code, coef, fr[10] * R + et - qt[ks], contact_pressure(fn, area), inv)[0]
+                m = signed_mu(code, coef, sliding_speed(surface_speed(fr[10], R, et), qt[ks]),
+                              contact_pressure(fn, area), inv)[0]
             else:
                 m = mu_given[i]
             ff = m * fn
@@ -148,7 +149,8 @@ def bearing_jacobian(q, qt, f_q, f_v, ref, seg_idx, seg_geo, cpar, code, coef, m
             continue
         c0, s0, c1, s1, c2, s2, ox = fr[4], fr[5], fr[6], fr[7], fr[8], fr[9], fr[10]
         if monolithic:
-            m, dm, dmp = signed_mu(code, coef, ox * R + et - qt[ks], contact_pressure(fn, area), inv)
+            m, dm, dmp = signed_mu(code, coef, sliding_speed(surface_speed(ox, R, et), qt[ks]),
+                                   contact_pressure(fn, area), inv)
         else:
             m, dm, dmp = mu_given[i], 0.0, 0.0
         einv = 1.0 / em if em > 0.0 else 0.0
@@ -261,7 +263,7 @@ def stave_inputs(q, qt, ref, seg_idx, seg_geo, cpar, fn_out, w_out, hb):
         rx, ry, rz, ey, ez, edy, edz = _segment(fr, seg_geo[i], q, qt, hb)
         em, ny, nz, d, fn, _, _, et = contact_point(ey, ez, edy, edz, cpar)
         fn_out[i] = fn
-        w_out[i] = fr[10] * R + et
+        w_out[i] = surface_speed(fr[10], R, et)
 
 
 @njit(cache=True)

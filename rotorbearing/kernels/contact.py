@@ -14,10 +14,11 @@ import math
 import numpy as np
 from numba import njit
 
-from rotorbearing.kernels.friction import contact_pressure, signed_mu
+from rotorbearing.kernels.friction import contact_pressure, signed_mu, sliding_speed
 
 __all__ = [
     "CPAR_FIELDS",
+    "surface_speed",
     "normal_law",
     "contact_point",
     "node_frame",
@@ -31,6 +32,15 @@ __all__ = [
 #: lateral stiffness [N/m] (static solves only), segment projected area [m^2].
 CPAR_FIELDS = ("clearance_m", "stiffness_n_m", "exponent", "damping_n_s_m", "onset_m", "radius_m",
                "inv_v_reg_s_m", "k_reg_n_m", "area_m2")
+
+
+@njit(cache=True)
+def surface_speed(omega, radius, et):
+    """Journal surface speed along the sliding direction t, ``Omega R + e_dot . t`` [m/s].
+
+    ``omega`` the spin rate [rad/s], ``radius`` the journal radius R [m], ``et`` the rate of the
+    eccentricity along t [m/s] (0 for a journal spinning about the bore axis)."""
+    return omega * radius + et
 
 
 @njit(cache=True)
@@ -150,7 +160,7 @@ def contact_array(ey, ez, edy, edz, om, vst, cpar, code, coef):
     R, inv, area = cpar[5], cpar[6], cpar[8]
     for i in range(n):
         em, ny, nz, d, fn, _, _, et = contact_point(ey[i], ez[i], edy[i], edz[i], cpar)
-        vs = om[i] * R + et - vst[i]
+        vs = sliding_speed(surface_speed(om[i], R, et), vst[i])
         if math.isnan(vs):
             mu = math.nan
         else:

@@ -67,6 +67,7 @@ __all__ = [
     "NO_FRICTION",
     "interval_index",
     "contact_pressure",
+    "sliding_speed",
     "law_mu",
     "signed_mu",
     "stribeck",
@@ -210,6 +211,14 @@ def _table_mu(coef, v, p):
         return mb, db, 0.0
     w = (p - pa) / (pb - pa)
     return ma + w * (mb - ma), da + w * (db - da), (mb - ma) / (pb - pa)
+
+
+@njit(cache=True)
+def sliding_speed(w, v_stave):
+    """Signed sliding velocity ``v_s = w - v_stave`` [m/s] that a law's ``mu(v_s, p)`` is evaluated at:
+    the journal's surface speed along the sliding direction ``w`` [m/s] (:func:`rotorbearing.kernels.contact.surface_speed`,
+    or the reduced model's belt speed ``v``) less the stave (slat) velocity [m/s]."""
+    return w - v_stave
 
 
 @njit(cache=True)

@@ -47,7 +47,7 @@ import math
 import numpy as np
 from numba import njit
 
-from rotorbearing.kernels.friction import contact_pressure, interval_index, signed_mu
+from rotorbearing.kernels.friction import contact_pressure, interval_index, signed_mu, sliding_speed
 
 __all__ = [
     "FRICTION_LINEARIZED",
@@ -165,7 +165,7 @@ def stave_acceleration(sysp, fcode, fcoef, ncode, npar, tk, ck, t, x, xd):
     (a, n, mu, dmu) : tuple of float
     """
     n = normal_force(ncode, npar, tk, ck, t)
-    vr = sysp[3] - xd
+    vr = sliding_speed(sysp[3], xd)
     if fcode == FRICTION_LINEARIZED:
         mu = fcoef[0] + fcoef[1] * vr
         dmu = fcoef[1]

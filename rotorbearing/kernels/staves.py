@@ -23,7 +23,7 @@ import math
 import numpy as np
 from numba import njit
 
-from rotorbearing.kernels.friction import contact_pressure, signed_mu
+from rotorbearing.kernels.friction import contact_pressure, signed_mu, sliding_speed
 
 __all__ = ["PRESSURE_FLOOR_FRACTION", "stiffness_factor", "stave_force", "advance_staves", "update_outputs"]
 
@@ -65,7 +65,7 @@ def stave_force(s, v1, k, ptr, idx, fn0, dfn, w0, dw, code, coef, inv, area):
         i = idx[jj]
         fi = fn0[i] + s * dfn[i]
         if fi != 0.0:
-            mm, dmm, _ = signed_mu(code, coef, w0[i] + s * dw[i] - v1, contact_pressure(fi, area), inv)
+            mm, dmm, _ = signed_mu(code, coef, sliding_speed(w0[i] + s * dw[i], v1), contact_pressure(fi, area), inv)
             f += fi * mm
             df += fi * dmm
     return f, df
@@ -212,7 +212,7 @@ def update_outputs(fn, w, ptr, idx, x, v, a, mu_seg, m, c, kk, code, coef, inv, 
             i = idx[jj]
             fi = fn[i]
             if fi != 0.0:
-                mi = signed_mu(code, coef, w[i] - vk, contact_pressure(fi, area), inv)[0]
+                mi = signed_mu(code, coef, sliding_speed(w[i], vk), contact_pressure(fi, area), inv)[0]
                 mu_seg[i] = mi
                 f += fi * mi
             else:

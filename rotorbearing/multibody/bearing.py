@@ -472,12 +472,14 @@ class SternBearing(Component):
         import exudyn as exu
 
         from rotorbearing.friction.base import signed_coefficient
+        from rotorbearing.kernels.contact import surface_speed
 
         mbs, br = built.mbs, built.handles[self.name]
         fn = bearing_state_now(built, configuration="Initial").normal_force_n[0]
         if not br.friction or br.law is None or omega_rad_s == 0.0:
             return np.zeros(br.n_staves)
-        mu = signed_coefficient(br.law, np.full(fn.shape, omega_rad_s * br.contact.radius_m), br.contact.v_reg_m_s)
+        w = surface_speed(float(omega_rad_s), br.contact.radius_m, 0.0)  # journal at rest in the bore, stave at rest
+        mu = signed_coefficient(br.law, np.full(fn.shape, w), br.contact.v_reg_m_s)
         x0 = np.bincount(br.segment_stave_index, weights=mu * fn, minlength=br.n_staves) / self.params.stave_modal()[1]
         if br.stave_stepper is not None:  # k(p) at each stave's static pressure (ones for beta = 0; the
             x0 = x0 / br.stave_stepper.stiffness_factors(fn)  # monolithic coupling refuses beta != 0)

@@ -27,7 +27,8 @@ import numpy as np
 
 from rotorbearing._validation import ParameterError, check_choice, check_real
 from rotorbearing.friction.base import FrictionLaw, signed_coefficient, signed_coefficient_slope
-from rotorbearing.kernels.friction import contact_pressure
+from rotorbearing.kernels.contact import surface_speed
+from rotorbearing.kernels.friction import contact_pressure, sliding_speed
 from rotorbearing.kernels.oscillator import linearised_damping, reduced_acceleration, stave_acceleration, stave_signals
 from rotorbearing.reduced.normal_force import ConstantNormal, NormalForce, PaperNormal
 from rotorbearing.reduced.params import (
@@ -134,7 +135,7 @@ class ReducedSystem:
         from rotorbearing.units import rpm_to_rad_s
 
         m, k, c = params.stave_modal()
-        v = float(rpm_to_rad_s(params.operating.speed_rpm)) * params.shaft.radius_m
+        v = surface_speed(float(rpm_to_rad_s(params.operating.speed_rpm)), params.shaft.radius_m, 0.0)
         return build_reduced(OscillatorParams(mass_kg=m, stiffness_n_m=k, damping_n_s_m=c), law, normal, v,
                              v_reg_m_s=params.solver.friction_v_reg_m_s,
                              notes={"source": "multibody stave", "speed_rpm": float(params.operating.speed_rpm)},
@@ -205,7 +206,7 @@ class ReducedSystem:
             o = self.oscillator
             n = self.normal(t)
             xdd = np.vectorize(reduced_acceleration, otypes=[float])(
-                o.mass_kg, o.damping_n_s_m, o.stiffness_n_m, n, self.mu(self.speed_m_s - xd, n), x, xd)
+                o.mass_kg, o.damping_n_s_m, o.stiffness_n_m, n, self.mu(sliding_speed(self.speed_m_s, xd), n), x, xd)
         return np.stack([np.broadcast_to(xd, np.shape(xdd)), xdd])
 
     def rhs_scalar(self):
@@ -232,7 +233,7 @@ class ReducedSystem:
         def f_python(t, y):
             x, xd = float(y[0]), float(y[1])
             n = ns(t)
-            return np.array([xd, reduced_acceleration(m, c, k, n, float(mu(v - xd, n)), x, xd)])
+            return np.array([xd, reduced_acceleration(m, c, k, n, float(mu(sliding_speed(v, xd), n)), x, xd)])
 
         return f_python
 
@@ -275,7 +276,7 @@ class ReducedSystem:
         else:
             xd = float(np.asarray(y, dtype=float)[1])
         n = float(self.normal(float(t)))
-        a22 = -linearised_damping(float(o.damping_n_s_m), n, float(self.dmu(self.speed_m_s - xd, n))) / o.mass_kg
+        a22 = -linearised_damping(float(o.damping_n_s_m), n, float(self.dmu(sliding_speed(self.speed_m_s, xd), n))) / o.mass_kg
         return np.array([[0.0, 1.0], [-o.stiffness_n_m / o.mass_kg, a22]])
 
     def damping_coefficient(self, t, y=None):
@@ -298,7 +299,7 @@ class ReducedSystem:
         if y is None:
             raise ParameterError("damping_coefficient of a nonlinear friction law needs the state y")
         xd = np.asarray(y, dtype=float)[1]
-        return _linearised_damping(o.damping_n_s_m, n, self.dmu(self.speed_m_s - xd, n)) / o.mass_kg
+        return _linearised_damping(o.damping_n_s_m, n, self.dmu(sliding_speed(self.speed_m_s, xd), n)) / o.mass_kg
 
     def forcing(self, t):
         """State-independent part ``N(t) (C0 + q_s v) / m`` of ``x''`` [m/s^2] (linear case)."""

@@ -22,6 +22,7 @@ from scipy.integrate import solve_ivp
 
 from rotorbearing._validation import ParameterError, check_array, check_real
 from rotorbearing.io import to_jsonable
+from rotorbearing.kernels.friction import sliding_speed
 from rotorbearing.reduced.params import SolverSettings
 from rotorbearing.results import STATUS_DIVERGENT, STATUS_FAILED, STATUS_SUCCESS, SimulationResult
 
@@ -149,7 +150,7 @@ def simulate_reduced(system, x0, settings=None) -> SimulationResult:
         "x": np.asarray(y_out[0], dtype=float),
         "xdot": np.asarray(xd, dtype=float),
         "normal_force": normal,
-        "mu": np.asarray(system.mu(system.speed_m_s - xd, normal), dtype=float),
+        "mu": np.asarray(system.mu(sliding_speed(system.speed_m_s, xd), normal), dtype=float),
     }
     info["wall_time_s"] = wall
     return SimulationResult(
