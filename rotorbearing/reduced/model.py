@@ -30,7 +30,7 @@ from rotorbearing.friction.base import FrictionLaw, signed_coefficient, signed_c
 from rotorbearing.kernels.contact import surface_speed
 from rotorbearing.kernels.friction import contact_pressure, sliding_speed
 from rotorbearing.kernels.oscillator import linearised_damping, reduced_acceleration, stave_acceleration, stave_signals
-from rotorbearing.reduced.normal_force import ConstantNormal, NormalForce, PaperNormal
+from rotorbearing.reduced.normal_force import ConstantNormal, NormalForce, PaperNormal, cached_kernel
 from rotorbearing.reduced.params import (
     PAPER_PARAMETERS,
     UNIT_SYSTEMS,
@@ -170,14 +170,7 @@ class ReducedSystem:
     # -- dynamics ----------------------------------------------------------
     def _compiled(self):
         """:meth:`kernel`, built once (None for a law or force without a compiled form)."""
-        spec = self.__dict__.get("_compiled_spec")
-        if spec is None:
-            try:
-                spec = self.kernel()
-            except TypeError:
-                spec = ()
-            object.__setattr__(self, "_compiled_spec", spec)
-        return spec or None
+        return cached_kernel(self)
 
     def rhs(self, t, y):
         """``dy/dt`` for ``y = (x, x')``; ``y`` may be (2,) or (2, k) (solve_ivp vectorised).

@@ -69,6 +69,19 @@ def clamped_sine_mean(mean, amplitude):
     return (m * (0.5 * math.pi + math.asin(r)) + a * math.sqrt(1.0 - r * r)) / math.pi
 
 
+def cached_kernel(obj):
+    """``obj.kernel()`` built once and kept on the (frozen) object; None when it has no compiled form
+    (``kernel()`` raises TypeError). Used by the normal-force histories and the reduced system."""
+    spec = obj.__dict__.get("_compiled_spec")
+    if spec is None:
+        try:
+            spec = obj.kernel()
+        except TypeError:
+            spec = ()
+        object.__setattr__(obj, "_compiled_spec", spec)
+    return spec or None
+
+
 _NO_SAMPLES = np.zeros(2)
 _NO_COEF = np.zeros((1, 2))
 
@@ -93,14 +106,7 @@ class NormalForce:
 
     def _compiled(self):
         """:meth:`kernel`, built once per history (None for a history without a compiled form)."""
-        spec = self.__dict__.get("_compiled_spec")
-        if spec is None:
-            try:
-                spec = self.kernel()
-            except TypeError:
-                spec = ()
-            object.__setattr__(self, "_compiled_spec", spec)
-        return spec or None
+        return cached_kernel(self)
 
     def _check_times(self, t_min, t_max):
         """Raise ParameterError if N is asked for outside the history (a record only)."""
