@@ -35,12 +35,15 @@ import math
 import numpy as np
 
 from rotorbearing._validation import ParameterError
+from rotorbearing.analysis.amplitude import half_peak_to_peak, settled_amplitude
 from rotorbearing.analysis.detection import DetectionSettings, detect
 from rotorbearing.analysis.fiv import FIVSettings, band_metrics, fiv_present, normal_force_metrics
 from rotorbearing.analysis.sensor import measure
-from rotorbearing.fiv.replay import amplitude, dominant_hz, replay_reduced, stave_regime
+from rotorbearing.fiv.replay import dominant_hz, replay_reduced, stave_regime
 from rotorbearing.fiv.summary import FIVCaseSummary, NormalForceStats
 from rotorbearing.io import save_npz
+from rotorbearing.kernels.contact import surface_speed
+from rotorbearing.kernels.oscillator import linearised_damping
 from rotorbearing.units import rpm_to_rad_s
 
 __all__ = ["REFERENCE_STEP_S", "fiv_case", "evaluate_fiv_case", "case_output_bytes", "constant_law", "reference_run", "measured_signal", "measured_detection",
@@ -87,7 +90,7 @@ def _mean_pressure(params, res):
     f = res.info.get("static", {}).get("stern_bearing_force_n")
     if f is None:
         return None
-    return float(f) / (params.stern_bearing.length_m * params.shaft.diameter_m)
+    return float(f) / params.bearing_area_m2
 
 
 #: Shaft step of the constant-friction reference run [s] (or the case's own step, if coarser).
@@ -100,7 +103,7 @@ REFERENCE_STEP_S = 1e-4
 
 def _surface_speed_m_s(params):
     """Journal surface speed Omega R at the operating speed [m/s]."""
-    return float(rpm_to_rad_s(params.operating.speed_rpm)) * params.shaft.radius_m
+    return surface_speed(float(rpm_to_rad_s(params.operating.speed_rpm)), params.shaft.radius_m, 0.0)
 
 
 def _law_pressure(params, law, result):
@@ -336,7 +339,7 @@ def evaluate_fiv_case(params, *, replay=True, replay_rtol=None, replay_lyapunov=
         segment_index=j,
         friction_slope_s_m=slope,
         stave_damping_n_s_m=c_stave,
-        linear_damping_n_s_m=c_stave + nf_seg.mean_n * slope,
+        linear_damping_n_s_m=float(linearised_damping(float(c_stave), float(nf_seg.mean_n), float(slope))),
         band_peak_m_s2=bm["band_peak"],
         band_peak_hz=bm["band_peak_hz"],
         band_rms_m_s2=bm["band_rms"],
@@ -344,14 +347,14 @@ def evaluate_fiv_case(params, *, replay=True, replay_rtol=None, replay_lyapunov=
         lateral_peaks=tuple(tuple(p) for p in bm["lateral_peaks"]),
         reference_band_peak_m_s2=bm_ref["band_peak"],
         fiv_rule=rule,
-        stave_amplitude_m=amplitude(x_st),
+        stave_amplitude_m=settled_amplitude(x_st),
         stave_dominant_hz=dominant_hz(t, x_st),
         regime=stave_regime(t, x_st, res["stave_v"][:, stave_col], n_seg),
         normal_force_total=nf_total,
         normal_force_segment=nf_seg,
         normal_force_min_segment_n=float(np.min(res["normal_force"])),
-        orbit_amplitude_y_m=0.5 * float(np.ptp(orbit_y)),
-        orbit_amplitude_z_m=0.5 * float(np.ptp(orbit_z)),
+        orbit_amplitude_y_m=float(half_peak_to_peak(orbit_y)),
+        orbit_amplitude_z_m=float(half_peak_to_peak(orbit_z)),
         orbit_mean_eccentricity_m=float(np.mean(np.hypot(orbit_y, orbit_z))),
         friction_torque_mean_n_m=float(np.mean(res["friction_torque"])),
         drive_torque_mean_n_m=float(np.mean(res["drive_torque"])),

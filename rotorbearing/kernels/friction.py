@@ -65,8 +65,15 @@ __all__ = [
     "LOAD_INDEPENDENT_FAMILIES",
     "HERSEY_P_FLOOR_FRACTION",
     "NO_FRICTION",
+    "interval_index",
+    "contact_pressure",
+    "sliding_speed",
     "law_mu",
     "signed_mu",
+    "stribeck",
+    "stribeck_array",
+    "regularised_sign",
+    "regularised_sign_array",
     "law_mu_array",
     "signed_mu_array",
 ]
@@ -89,9 +96,12 @@ NO_FRICTION = (FAMILY_NONE, np.zeros(3))
 
 
 @njit(cache=True)
-def _interval(coef, start, n, x):
+def interval_index(coef, start, n, x):
     """Index of the last of the ``n`` increasing breakpoints ``coef[start:start + n]`` that is <= x,
-    within [0, n - 2] (so that the end intervals extend beyond the breakpoints)."""
+    within [0, n - 2] (so that the end intervals extend beyond the breakpoints): bisection.
+
+    The one piece search of the kernels: the friction laws' breakpoints and pressures here, the
+    recorded normal force's sample times in :func:`rotorbearing.kernels.oscillator.normal_force`."""
     lo, hi = 0, n - 1
     while hi - lo > 1:
         mid = (lo + hi) // 2
@@ -109,12 +119,45 @@ def _piece(coef, o, v):
     x0 = o + 4
     c0 = o + 4 + n
     npc = n - 1
-    i = _interval(coef, x0, n, v)
+    i = interval_index(coef, x0, n, v)
     s = v - coef[x0 + i]
     a3, a2, a1, a0 = coef[c0 + i], coef[c0 + npc + i], coef[c0 + 2 * npc + i], coef[c0 + 3 * npc + i]
     mu = ((a3 * s + a2) * s + a1) * s + a0
     dmu = (3.0 * a3 * s + 2.0 * a2) * s + a1
     return mu, dmu
+
+
+@njit(cache=True)
+def stribeck(mu0, mu1, a, b, v):
+    """Stribeck law ``mu = mu1 + (mu0 - mu1) exp(-a v) + b v`` (eq. (5) of the paper plus ``b v``).
+
+    Parameters
+    ----------
+    mu0, mu1 : float
+        Limits at v -> 0 and the asymptotic dynamic coefficient [-].
+    a : float
+        Inverse velocity constant [s/m].
+    b : float
+        Viscous slope [s/m].
+    v : float
+        Sliding-speed magnitude [m/s].
+
+    Returns
+    -------
+    (mu, dmu_dv) : tuple of float
+        [-], [s/m].
+    """
+    ex = (mu0 - mu1) * math.exp(-a * v)
+    return mu1 + ex + b * v, b - a * ex
+
+
+@njit(cache=True)
+def stribeck_array(mu0, mu1, a, b, v):
+    """:func:`stribeck`'s mu over a 1-D array ``v`` [m/s] (the least-squares fit's model)."""
+    out = np.empty(v.shape[0])
+    for i in range(v.shape[0]):
+        out[i] = stribeck(mu0, mu1, a, b, v[i])[0]
+    return out
 
 
 @njit(cache=True)
@@ -133,9 +176,7 @@ def _family_mu(code, coef, o, v):
         mu = coef[o + 3] + x * (coef[o + 4] + x * coef[o + 5])
         dmu = k * (coef[o + 4] + 2.0 * coef[o + 5] * x)
     elif code == FAMILY_STRIBECK:
-        ex = (coef[o + 3] - coef[o + 4]) * math.exp(-coef[o + 5] * v)
-        mu = coef[o + 4] + ex + coef[o + 6] * v
-        dmu = coef[o + 6] - coef[o + 5] * ex
+        mu, dmu = stribeck(coef[o + 3], coef[o + 4], coef[o + 5], coef[o + 6], v)
     else:
         mu, dmu = _piece(coef, o, v)
     if outside:
@@ -160,7 +201,7 @@ def _table_mu(coef, v, p):
     ext = coef[4] != 0.0
     p0 = 5
     off = 5 + n_p
-    lo = _interval(coef, p0, n_p, p)
+    lo = interval_index(coef, p0, n_p, p)
     pa, pb = coef[p0 + lo], coef[p0 + lo + 1]
     ma, da = _family_mu(FAMILY_PIECEWISE_CUBIC, coef, int(coef[off + lo]), v)
     mb, db = _family_mu(FAMILY_PIECEWISE_CUBIC, coef, int(coef[off + lo + 1]), v)
@@ -170,6 +211,25 @@ def _table_mu(coef, v, p):
         return mb, db, 0.0
     w = (p - pa) / (pb - pa)
     return ma + w * (mb - ma), da + w * (db - da), (mb - ma) / (pb - pa)
+
+
+@njit(cache=True)
+def sliding_speed(w, v_stave):
+    """Signed sliding velocity ``v_s = w - v_stave`` [m/s] that a law's ``mu(v_s, p)`` is evaluated at:
+    the journal's surface speed along the sliding direction ``w`` [m/s] (:func:`rotorbearing.kernels.contact.surface_speed`,
+    or the reduced model's belt speed ``v``) less the stave (slat) velocity [m/s]."""
+    return w - v_stave
+
+
+@njit(cache=True)
+def contact_pressure(fn, area):
+    """Contact pressure ``p = F_n / area`` [Pa] that a law's ``mu(v, p)`` is evaluated at.
+
+    The one place the pressure argument is formed: the bearing element, the contact arrays and
+    the stave sub-stepper pass a segment's normal force and projected area, the reduced model
+    ``max(N, 0)`` and its contact area (``inf`` when it has none: ``p = 0``).
+    """
+    return fn / area
 
 
 @njit(cache=True)
@@ -189,6 +249,41 @@ def law_mu(code, coef, v, p):
         return _table_mu(coef, v, p)
     mu, dmu = _family_mu(code, coef, 0, v)
     return mu, dmu, 0.0
+
+
+@njit(cache=True)
+def regularised_sign(m, dm, dp, v, inv_v_reg):
+    """The regularised sign through zero applied to a magnitude law: ``m tanh(v / v_reg)`` and its slopes.
+
+    Parameters
+    ----------
+    m, dm, dp : float
+        ``mu(|v|, p)`` [-], ``dmu/dv`` [s/m] and ``dmu/dp`` [1/Pa] of the law at the speed magnitude.
+    v : float
+        Signed sliding velocity [m/s].
+    inv_v_reg : float
+        ``1 / v_reg`` [s/m].
+
+    Returns
+    -------
+    (mu_s, dmu_s_dv, dmu_s_dp) : tuple of float
+        ``m tanh(v / v_reg)``, ``dm sign(v) tanh(v / v_reg) + m (1 - tanh^2) / v_reg`` and
+        ``dp tanh(v / v_reg)``.
+    """
+    th = math.tanh(v * inv_v_reg)
+    sg = 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
+    return m * th, dm * sg * th + m * (1.0 - th * th) * inv_v_reg, dp * th
+
+
+@njit(cache=True)
+def regularised_sign_array(m, dm, v, inv_v_reg):
+    """:func:`regularised_sign` over 1-D arrays ``m``, ``dm``, ``v`` (same length, no pressure
+    slope): (mu_s, dmu_s_dv)."""
+    n = v.shape[0]
+    mu, dmu = np.empty(n), np.empty(n)
+    for i in range(n):
+        mu[i], dmu[i], _ = regularised_sign(m[i], dm[i], 0.0, v[i], inv_v_reg)
+    return mu, dmu
 
 
 @njit(cache=True)
@@ -212,9 +307,7 @@ def signed_mu(code, coef, v, p, inv_v_reg):
     """
     av = v if v >= 0.0 else -v
     m, dm, dp = law_mu(code, coef, av, p)
-    th = math.tanh(v * inv_v_reg)
-    sg = 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
-    return m * th, dm * sg * th + m * (1.0 - th * th) * inv_v_reg, dp * th
+    return regularised_sign(m, dm, dp, v, inv_v_reg)
 
 
 @njit(cache=True)

@@ -7,10 +7,11 @@ The reduced model (paper eq 7 generalised, :mod:`rotorbearing.reduced.model`)::
 is evaluated here from plain arrays so that numba can compile it (``cache=True``):
 
 ``sysp``
-    ``[m, c, k, v, 1 / v_reg, 1 / A]``: mass [kg], damping [N s/m], stiffness [N/m], journal
-    surface speed [m/s], inverse regularisation speed of the friction sign [s/m], inverse
-    contact area [1/m^2] (0: no area): the friction law gets the contact pressure
-    ``p = max(N, 0) / A`` [Pa] (it matters to the pressure-dependent laws only);
+    ``[m, c, k, v, 1 / v_reg, A]``: mass [kg], damping [N s/m], stiffness [N/m], journal
+    surface speed [m/s], inverse regularisation speed of the friction sign [s/m], contact
+    area [m^2] (inf: no area): the friction law gets the contact pressure
+    ``p = max(N, 0) / A`` [Pa] (:func:`~rotorbearing.kernels.friction.contact_pressure`; it
+    matters to the pressure-dependent laws only);
 ``fcode, fcoef``
     the friction law's kernel spec (:mod:`rotorbearing.kernels.friction`, through
     :func:`~rotorbearing.kernels.friction.signed_mu`), or ``fcode = FRICTION_LINEARIZED``
@@ -46,7 +47,7 @@ import math
 import numpy as np
 from numba import njit
 
-from rotorbearing.kernels.friction import signed_mu
+from rotorbearing.kernels.friction import contact_pressure, interval_index, signed_mu, sliding_speed
 
 __all__ = [
     "FRICTION_LINEARIZED",
@@ -58,6 +59,8 @@ __all__ = [
     "STATUS_DIVERGENT",
     "STATUS_MAX_STEPS",
     "STATUS_STEP_TOO_SMALL",
+    "linearised_damping",
+    "reduced_acceleration",
     "normal_force",
     "normal_force_array",
     "stave_acceleration",
@@ -91,15 +94,7 @@ def normal_force(ncode, npar, tk, ck, t):
     else:
         nb = tk.shape[0]
         tc = min(max(t, tk[0]), tk[nb - 1])
-        # piece index: last sample time <= tc, within [0, nb - 2]
-        lo, hi = 0, nb - 1
-        while hi - lo > 1:
-            mid = (lo + hi) // 2
-            if tk[mid] <= tc:
-                lo = mid
-            else:
-                hi = mid
-        i = lo
+        i = interval_index(tk, 0, nb, tc)  # piece index: last sample time <= tc, within [0, nb - 2]
         if ncode == NORMAL_SAMPLED_LINEAR:
             t0, t1 = tk[i], tk[i + 1]
             n = ck[0, i] + (ck[0, i + 1] - ck[0, i]) * (tc - t0) / (t1 - t0)
@@ -121,6 +116,47 @@ def normal_force_array(ncode, npar, tk, ck, t):
 
 
 @njit(cache=True)
+def linearised_damping(c, n, dmu_dv):
+    """Damping of the stave linearised about steady sliding: ``c + N dmu/dv`` [N s/m].
+
+    Parameters
+    ----------
+    c : float
+        Structural damping of the stave [N s/m].
+    n : float
+        Normal force [N].
+    dmu_dv : float
+        Slope of the friction coefficient with respect to the relative sliding speed [s/m]
+        (``q_s`` for the paper's linearised law).
+
+    Returns
+    -------
+    float
+        Negative: the negative friction slope outweighs the damping and steady sliding is
+        unstable (the onset criterion of the friction-induced vibration).
+    """
+    return c + n * dmu_dv
+
+
+@njit(cache=True)
+def reduced_acceleration(m, c, k, n, mu, x, xd):
+    """Equation of motion of the reduced stave model: ``x'' = (N mu - c x' - k x) / m`` [m/s^2].
+
+    Parameters
+    ----------
+    m, c, k : float
+        Mass [kg], damping [N s/m], stiffness [N/m].
+    n : float
+        Normal force [N].
+    mu : float
+        Signed friction coefficient at the relative speed ``v - x'`` [-].
+    x, xd : float
+        Displacement [m] and velocity [m/s].
+    """
+    return (n * mu - c * xd - k * x) / m
+
+
+@njit(cache=True)
 def stave_acceleration(sysp, fcode, fcoef, ncode, npar, tk, ck, t, x, xd):
     """``x''`` [m/s^2] of the reduced model, with ``N`` [N], ``mu_s`` [-] and ``d mu_s / d v_rel`` [s/m].
 
@@ -129,13 +165,13 @@ def stave_acceleration(sysp, fcode, fcoef, ncode, npar, tk, ck, t, x, xd):
     (a, n, mu, dmu) : tuple of float
     """
     n = normal_force(ncode, npar, tk, ck, t)
-    vr = sysp[3] - xd
+    vr = sliding_speed(sysp[3], xd)
     if fcode == FRICTION_LINEARIZED:
         mu = fcoef[0] + fcoef[1] * vr
         dmu = fcoef[1]
     else:
-        mu, dmu, _ = signed_mu(fcode, fcoef, vr, max(n, 0.0) * sysp[5], sysp[4])
-    a = (n * mu - sysp[1] * xd - sysp[2] * x) / sysp[0]
+        mu, dmu, _ = signed_mu(fcode, fcoef, vr, contact_pressure(max(n, 0.0), sysp[5]), sysp[4])
+    a = reduced_acceleration(sysp[0], sysp[1], sysp[2], n, mu, x, xd)
     return a, n, mu, dmu
 
 
@@ -158,7 +194,7 @@ def _deriv(sysp, fcode, fcoef, ncode, npar, tk, ck, t, y, dy):
     if y.shape[0] == 4:
         # variational equation: d a / d x = -k / m, d a / d x' = -(c + N d mu_s / d v_rel) / m
         dy[2] = y[3]
-        dy[3] = (-sysp[2] * y[2] - (sysp[1] + n * dmu) * y[3]) / sysp[0]
+        dy[3] = (-sysp[2] * y[2] - linearised_damping(sysp[1], n, dmu) * y[3]) / sysp[0]
 
 
 # Dormand-Prince 5(4) tableau (Hairer, Norsett & Wanner, Table II.5.2) and the dense output of dopri5.
@@ -450,7 +486,7 @@ def warm_up():
     from rotorbearing.kernels.friction import FAMILY_STRIBECK
 
     t0 = time.perf_counter()
-    sysp = np.array([1.0, 0.1, 1.0, 0.5, 100.0, 0.0])
+    sysp = np.array([1.0, 0.1, 1.0, 0.5, 100.0, math.inf])
     fcoef = np.array([0.0, 10.0, 0.0, 0.3, 0.1, 2.0, 0.0])
     npar = np.array([1.0, 1.0, 0.1, 1.0, 0.0])
     tk = np.linspace(0.0, 1.0, 5)

@@ -98,6 +98,7 @@ from rotorbearing.multibody import closed_form as cf
 from rotorbearing.multibody.linear_bearing import add_linear_bearing
 from rotorbearing.multibody.shaft import check_supports
 from rotorbearing.multibody.shaft_system import add_shaft_system
+from rotorbearing.units import rpm_to_rad_s
 
 __all__ = [
     "LinearShaftModel",
@@ -154,7 +155,7 @@ class LinearShaftModel:
 def _check_segment_stiffness(params, segment_stiffness_n_m):
     n = params.stern_bearing.n_segments
     if segment_stiffness_n_m is None:
-        return [params.stern_bearing.liner_stiffness_n_m2 * params.segment_length_m] * n
+        return [params.segment_stiffness_n_m] * n
     k = list(np.atleast_1d(np.asarray(segment_stiffness_n_m, dtype=float)))
     if len(k) != n:
         raise ParameterError(f"segment_stiffness_n_m needs {n} values (one per segment), got {len(k)}")
@@ -385,7 +386,7 @@ def compute_modes(
     axial = [f[i] for i in range(len(f)) if kinds[i] == "axial"]
     fw = bw = tuple(bend[:n_modes])
     if speed_rpm > 0.0:
-        fs, sh, sense = _whirl_modes(model, speed_rpm * 2 * math.pi / 60.0, und, n_basis)
+        fs, sh, sense = _whirl_modes(model, float(rpm_to_rad_s(speed_rpm)), und, n_basis)
         lat = [i for i in range(len(fs)) if fs[i] >= rigid_tol_hz and int(np.argmax(sh[i])) == 1]
         fwl, bwl = [], []
         for j in range(0, min(2 * n_modes, len(lat) - len(lat) % 2), 2):

@@ -27,8 +27,12 @@ import numpy as np
 
 from rotorbearing._validation import ParameterError, check_choice, check_real
 from rotorbearing.friction.base import FrictionLaw, signed_coefficient, signed_coefficient_slope
-from rotorbearing.reduced.normal_force import ConstantNormal, NormalForce, PaperNormal
+from rotorbearing.kernels.contact import surface_speed
+from rotorbearing.kernels.friction import contact_pressure, sliding_speed
+from rotorbearing.kernels.oscillator import linearised_damping, reduced_acceleration, stave_acceleration, stave_signals
+from rotorbearing.reduced.normal_force import ConstantNormal, NormalForce, PaperNormal, cached_kernel
 from rotorbearing.reduced.params import (
+    PAPER_PARAMETERS,
     UNIT_SYSTEMS,
     LinearizedFriction,
     OperatingPoint,
@@ -38,10 +42,19 @@ from rotorbearing.units import hz_to_rad_s
 
 __all__ = ["ReducedSystem", "build_reduced", "build_case", "paper_system"]
 
-#: Paper values (section 3.2 and Table 1): v [m/s], q_s [s/m], C0 [-].
-PAPER_SPEED_M_S = 0.83
-PAPER_Q_S = -0.000722545
-PAPER_C0 = 0.409
+
+def _linearised_damping(c, n, dmu_dv):
+    """:func:`rotorbearing.kernels.oscillator.linearised_damping` ``c + N dmu/dv`` [N s/m], element by
+    element where ``n`` or ``dmu_dv`` are arrays."""
+    if np.ndim(n) == 0 and np.ndim(dmu_dv) == 0:
+        return linearised_damping(float(c), float(n), float(dmu_dv))
+    return np.vectorize(linearised_damping, otypes=[float])(float(c), n, dmu_dv)
+
+#: Paper values (section 3.2 and Table 1): v [m/s], q_s [s/m], C0 [-], from the one named set
+#: :data:`rotorbearing.reduced.params.PAPER_PARAMETERS`.
+PAPER_SPEED_M_S = PAPER_PARAMETERS["speed_m_s"]
+PAPER_Q_S = PAPER_PARAMETERS["q_s"]
+PAPER_C0 = PAPER_PARAMETERS["c0"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -122,11 +135,11 @@ class ReducedSystem:
         from rotorbearing.units import rpm_to_rad_s
 
         m, k, c = params.stave_modal()
-        v = float(rpm_to_rad_s(params.operating.speed_rpm)) * params.shaft.radius_m
+        v = surface_speed(float(rpm_to_rad_s(params.operating.speed_rpm)), params.shaft.radius_m, 0.0)
         return build_reduced(OscillatorParams(mass_kg=m, stiffness_n_m=k, damping_n_s_m=c), law, normal, v,
                              v_reg_m_s=params.solver.friction_v_reg_m_s,
                              notes={"source": "multibody stave", "speed_rpm": float(params.operating.speed_rpm)},
-                             contact_area_m2=params.segment_length_m * params.shaft.diameter_m)
+                             contact_area_m2=params.segment_area_m2)
 
     # -- friction ----------------------------------------------------------
     @property
@@ -138,7 +151,7 @@ class ReducedSystem:
         """Contact pressure ``max(N, 0) / A`` [Pa] the law sees, or None (no area or a load-independent law)."""
         if self.contact_area_m2 is None or not getattr(self.friction, "pressure_dependent", False):
             return None
-        return np.maximum(np.asarray(normal_n, dtype=float), 0.0) / self.contact_area_m2
+        return contact_pressure(np.maximum(np.asarray(normal_n, dtype=float), 0.0), float(self.contact_area_m2))
 
     def mu(self, v_rel_m_s, normal_n=None):
         """Friction coefficient [-] at the signed relative speed ``v - x'`` [m/s] (and normal force [N])."""
@@ -155,8 +168,16 @@ class ReducedSystem:
         return signed_coefficient_slope(self.friction, v_rel_m_s, self.v_reg_m_s, p)
 
     # -- dynamics ----------------------------------------------------------
+    def _compiled(self):
+        """:meth:`kernel`, built once (None for a law or force without a compiled form)."""
+        return cached_kernel(self)
+
     def rhs(self, t, y):
         """``dy/dt`` for ``y = (x, x')``; ``y`` may be (2,) or (2, k) (solve_ivp vectorised).
+
+        The compiled equation of motion (:func:`rotorbearing.kernels.oscillator.stave_acceleration`);
+        a friction law or normal force without a compiled form is evaluated in Python and put
+        into the same compiled :func:`~rotorbearing.kernels.oscillator.reduced_acceleration`.
 
         Parameters
         ----------
@@ -167,38 +188,47 @@ class ReducedSystem:
         """
         y = np.asarray(y, dtype=float)
         x, xd = y[0], y[1]
-        o = self.oscillator
-        n = self.normal(t)
-        xdd = (n * self.mu(self.speed_m_s - xd, n) - o.damping_n_s_m * xd
-               - o.stiffness_n_m * x) / o.mass_kg
+        spec = self._compiled()
+        if spec is not None:
+            tt, xx, vv = np.broadcast_arrays(np.asarray(t, dtype=float), x, xd)
+            if tt.size:
+                self.normal._check_times(float(np.min(tt)), float(np.max(tt)))
+            flat = (np.ascontiguousarray(a.ravel()) for a in (tt, xx, vv))
+            xdd = stave_signals(*spec, *flat)[0].reshape(tt.shape)
+        else:
+            o = self.oscillator
+            n = self.normal(t)
+            xdd = np.vectorize(reduced_acceleration, otypes=[float])(
+                o.mass_kg, o.damping_n_s_m, o.stiffness_n_m, n, self.mu(sliding_speed(self.speed_m_s, xd), n), x, xd)
         return np.stack([np.broadcast_to(xd, np.shape(xdd)), xdd])
 
     def rhs_scalar(self):
         """A fast ``f(t, y)`` for one time and a (2,) state (what ``solve_ivp`` calls).
 
-        Same values as :meth:`rhs`; avoids numpy broadcasting overhead for the
-        linearised friction with an analytic normal force.
+        Same values as :meth:`rhs`: the compiled equation of motion at one point.
         """
+        spec = self._compiled()
+        check = self.normal._check_times
+        if spec is not None:
+            def f_compiled(t, y):
+                t = float(t)
+                check(t, t)
+                xd = float(y[1])
+                return np.array([xd, stave_acceleration(*spec, t, float(y[0]), xd)[0]])
+
+            return f_compiled
         o = self.oscillator
         m, c, k = o.mass_kg, o.damping_n_s_m, o.stiffness_n_m
         v = self.speed_m_s
         ns = self.normal.scalar
-        if not self.is_linear:
-            mu = self.mu
+        mu = self.mu
 
-            def f_law(t, y):
-                x, xd = y[0], y[1]
-                n = ns(t)
-                return np.array([xd, (n * float(mu(v - xd, n)) - c * xd - k * x) / m])
+        def f_python(t, y):
+            x, xd = float(y[0]), float(y[1])
+            n = ns(t)
+            return np.array([xd, reduced_acceleration(m, c, k, n, float(mu(sliding_speed(v, xd), n)), x, xd)])
 
-            return f_law
-        c0, q = self.friction.c0, self.friction.q_s
-
-        def f_lin(t, y):
-            x, xd = y[0], y[1]
-            return np.array([xd, (ns(t) * (c0 + q * (v - xd)) - c * xd - k * x) / m])
-
-        return f_lin
+        return f_python
 
     def kernel(self):
         """Compiled form ``(sysp, fcode, fcoef, ncode, npar, tk, ck)`` of :mod:`rotorbearing.kernels.oscillator`.
@@ -214,9 +244,9 @@ class ReducedSystem:
         from rotorbearing.kernels.oscillator import FRICTION_LINEARIZED
 
         o = self.oscillator
-        inv_area = 0.0 if self.contact_area_m2 is None else 1.0 / self.contact_area_m2
+        area = math.inf if self.contact_area_m2 is None else float(self.contact_area_m2)
         sysp = np.array([o.mass_kg, o.damping_n_s_m, o.stiffness_n_m, self.speed_m_s, 1.0 / self.v_reg_m_s,
-                         inv_area])
+                         area])
         if self.is_linear:
             fcode, fcoef = FRICTION_LINEARIZED, np.array([self.friction.c0, self.friction.q_s])
         else:
@@ -239,7 +269,7 @@ class ReducedSystem:
         else:
             xd = float(np.asarray(y, dtype=float)[1])
         n = float(self.normal(float(t)))
-        a22 = -(o.damping_n_s_m + n * float(self.dmu(self.speed_m_s - xd, n))) / o.mass_kg
+        a22 = -linearised_damping(float(o.damping_n_s_m), n, float(self.dmu(sliding_speed(self.speed_m_s, xd), n))) / o.mass_kg
         return np.array([[0.0, 1.0], [-o.stiffness_n_m / o.mass_kg, a22]])
 
     def damping_coefficient(self, t, y=None):
@@ -258,11 +288,11 @@ class ReducedSystem:
         o = self.oscillator
         n = self.normal(t)
         if self.is_linear:
-            return (o.damping_n_s_m + self.friction.q_s * n) / o.mass_kg
+            return _linearised_damping(o.damping_n_s_m, n, self.friction.q_s) / o.mass_kg
         if y is None:
             raise ParameterError("damping_coefficient of a nonlinear friction law needs the state y")
         xd = np.asarray(y, dtype=float)[1]
-        return (o.damping_n_s_m + n * self.dmu(self.speed_m_s - xd, n)) / o.mass_kg
+        return _linearised_damping(o.damping_n_s_m, n, self.dmu(sliding_speed(self.speed_m_s, xd), n)) / o.mass_kg
 
     def forcing(self, t):
         """State-independent part ``N(t) (C0 + q_s v) / m`` of ``x''`` [m/s^2] (linear case)."""
