@@ -1,0 +1,324 @@
+"""Mutation testing of the physics core with cosmic-ray (issue 18, item 1).
+
+```
+python benchmarks/mutation/run_mutation.py --modules kernels.friction friction.laws [--sample 120 --seed 18]
+                                           [--budget-min 30] [--rerun-survivors] [--list]
+```
+
+For each module of ``modules.toml``: ``cosmic-ray init`` enumerates the mutants (all of cosmic-ray's core
+operators), the optional line range keeps those of one class, and the mutants are run in a seeded random
+order (a prefix of a random permutation is a random sample) through cosmic-ray's own
+``mutate_and_test`` (mutate the file on disk, run the module's test command, restore the file), one at
+a time. The loop is this script's, not ``cosmic-ray exec``, so that a time budget or a sample size can
+stop it between two mutants, never with a mutated file left on disk. Results go to
+``report.json`` (merged with the modules run before) and ``report.md``; ``equivalents.toml`` gives the
+reason of each survivor found to be an equivalent mutant.
+
+``--rerun-survivors`` runs the survivors of the report again with the current tests (the new
+tests/test_mutants_*.py first) and records, for each, the test that now kills it.
+
+Run it at low priority on a shared machine: ``nice -n 10 python benchmarks/mutation/run_mutation.py ...``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import random
+import re
+import shlex
+import subprocess
+import sys
+import tempfile
+import time
+import tomllib
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parents[1]
+CONFIG = HERE / "modules.toml"
+EQUIVALENTS = HERE / "equivalents.toml"
+REPORT_JSON = HERE / "report.json"
+REPORT_MD = HERE / "report.md"
+
+
+def load_modules():
+    with open(CONFIG, "rb") as f:
+        return tomllib.load(f)["module"]
+
+
+def load_equivalents():
+    """{key: reason}; key = "path:line:col:operator:occurrence" (see :func:`mutant_key`)."""
+    if not EQUIVALENTS.exists():
+        return {}
+    with open(EQUIVALENTS, "rb") as f:
+        data = tomllib.load(f)
+    return {e["key"]: e["reason"] for e in data.get("equivalent", [])}
+
+
+def new_test_file(name):
+    return ROOT / "tests" / f"test_mutants_{name.replace('.', '_')}.py"
+
+
+def test_command(name, spec, new_first=False):
+    tests = list(spec["tests"])
+    extra = new_test_file(name)
+    if extra.exists():
+        rel = str(extra.relative_to(ROOT))
+        tests = [rel] + tests if new_first else tests + [rel]
+    cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *tests]
+    if spec.get("k"):
+        cmd += ["-k", spec["k"]]
+    return shlex.join(cmd)
+
+
+def set_jit(spec):
+    if spec.get("jit", True):
+        os.environ.pop("NUMBA_DISABLE_JIT", None)
+    else:
+        os.environ["NUMBA_DISABLE_JIT"] = "1"
+
+
+def mutant_key(m):
+    return f"{m['path']}:{m['line']}:{m['col']}:{m['operator']}:{m['occurrence']}"
+
+
+def enumerate_mutants(name, spec, workdir):
+    """cosmic-ray init on the module; returns the mutants (dicts) sorted by position."""
+    from cosmic_ray.work_db import WorkDB, use_db
+
+    cfg = workdir / f"{name}.toml"
+    db = workdir / f"{name}.sqlite"
+    cfg.write_text(
+        "[cosmic-ray]\n"
+        f'module-path = "{spec["path"]}"\n'
+        "timeout = 60.0\nexcluded-modules = []\n"
+        f"test-command = {json.dumps(test_command(name, spec))}\n"
+        '[cosmic-ray.distributor]\nname = "local"\n'
+    )
+    if db.exists():
+        db.unlink()
+    subprocess.run([sys.executable, "-m", "cosmic_ray.cli", "init", str(cfg), str(db)], cwd=ROOT, check=True)
+    out = []
+    with use_db(str(db), WorkDB.Mode.open) as wdb:
+        for item in wdb.work_items:
+            (mut,) = item.mutations
+            out.append({
+                "path": str(mut.module_path), "operator": mut.operator_name, "occurrence": mut.occurrence,
+                "line": mut.start_pos[0], "col": mut.start_pos[1],
+                "end_line": mut.end_pos[0], "end_col": mut.end_pos[1],
+            })
+    lines = spec.get("lines")
+    if lines:
+        out = [m for m in out if lines[0] <= m["line"] <= lines[1]]
+    out.sort(key=lambda m: (m["line"], m["col"], m["operator"], m["occurrence"]))
+    return out
+
+
+def run_one(m, command, timeout):
+    from cosmic_ray.mutating import mutate_and_test
+    from cosmic_ray.work_item import MutationSpec
+
+    spec = MutationSpec(module_path=Path(m["path"]), operator_name=m["operator"], occurrence=m["occurrence"],
+                        start_pos=(m["line"], m["col"]), end_pos=(m["end_line"], m["end_col"]))
+    t0 = time.perf_counter()
+    res = mutate_and_test([spec], command, timeout)
+    dt = time.perf_counter() - t0
+    out = res.output or ""
+    if res.worker_outcome.value != "normal":
+        status = "incompetent"
+    elif res.test_outcome.value == "killed":
+        status = "timeout" if out == "timeout" else "killed"
+    else:
+        status = res.test_outcome.value  # survived / incompetent
+    failed = re.findall(r"^(?:FAILED|ERROR) (\S+)", out, flags=re.M)
+    return {**m, "status": status, "seconds": round(dt, 2), "diff": res.diff or "",
+            "killed_by": failed[0] if failed else ("timeout" if status == "timeout" else None)}
+
+
+def baseline(command):
+    t0 = time.perf_counter()
+    proc = subprocess.run(shlex.split(command), cwd=ROOT, capture_output=True, text=True,
+                          env={**os.environ, "PYTHONDONTWRITEBYTECODE": "1"})
+    if proc.returncode != 0:
+        sys.exit(f"baseline failed (the unmutated tests must pass):\n{command}\n{proc.stdout[-3000:]}")
+    return time.perf_counter() - t0
+
+
+def git_clean(path):
+    return subprocess.run(["git", "diff", "--quiet", "--", path], cwd=ROOT).returncode == 0
+
+
+def wilson(k, n, z=1.96):
+    if n == 0:
+        return (0.0, 1.0)
+    p = k / n
+    d = 1 + z * z / n
+    c = (p + z * z / (2 * n)) / d
+    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
+    return (max(0.0, c - h), min(1.0, c + h))
+
+
+def summarise(entry):
+    res = entry["results"]
+    count = {s: sum(r["status"] == s for r in res) for s in ("killed", "survived", "timeout", "incompetent")}
+    # survivors killed by a test added afterwards (--rerun-survivors) or shown to be equivalent
+    after = {s: sum(r.get("rerun_status") == s for r in res) for s in ("killed", "timeout")}
+    equiv = sum(r["status"] == "survived" and r.get("rerun_status") != "killed" and bool(r.get("reason"))
+                and r["reason"].startswith("equivalent") for r in res)
+    detected = count["killed"] + count["timeout"]
+    n = detected + count["survived"]
+    detected_now = detected + after["killed"] + after["timeout"]
+    n_now = n - equiv
+    entry["summary"] = {
+        **count, "run": len(res), "enumerated": entry["enumerated"], "sample": len(res) < entry["enumerated"],
+        "score": detected / n if n else None, "wilson95": wilson(detected, n) if len(res) < entry["enumerated"] else None,
+        "killed_by_new_tests": after["killed"] + after["timeout"], "equivalent": equiv,
+        "score_now": detected_now / n_now if n_now else None,
+        "wilson95_now": wilson(detected_now, n_now) if len(res) < entry["enumerated"] else None,
+        "seconds": round(sum(r["seconds"] for r in res), 1),
+        "mean_seconds": round(sum(r["seconds"] for r in res) / len(res), 2) if res else None,
+    }
+
+
+def attach_reasons(entry, equivalents):
+    for r in entry["results"]:
+        if r["status"] != "survived":
+            continue
+        key = mutant_key(r)
+        if r.get("rerun_status") in ("killed", "timeout"):
+            r["reason"] = f"killed by new test {r['rerun_killed_by']}"
+        elif key in equivalents:
+            r["reason"] = "equivalent: " + equivalents[key]
+        else:
+            r["reason"] = "OPEN: no test kills it and no equivalence argument yet"
+
+
+def write_reports(report):
+    tmp = REPORT_JSON.with_suffix(".json.tmp")
+    tmp.write_text(json.dumps(report, indent=1) + "\n")
+    tmp.replace(REPORT_JSON)
+    REPORT_MD.write_text(markdown(report))
+
+
+def pct(x):
+    return "-" if x is None else f"{100 * x:.1f} %"
+
+
+def markdown(report):
+    L = ["# Mutation report (cosmic-ray " + report.get("tool_version", "?") + ")", "",
+         "Written by `benchmarks/mutation/run_mutation.py` (see README.md there). Score = (killed + timeout) /",
+         "(killed + timeout + survived); incompetent mutants (the mutation cannot run, e.g. a bit operator on",
+         "floats) are left out. `score now`: after the new tests/test_mutants_*.py, equivalent mutants left out",
+         "of the denominator. A sample is a seeded random prefix of the module's mutants; its interval is Wilson's 95 %.",
+         "",
+         "| module | JIT | mutants | run | killed | timeout | survived | incompetent | score | score now | 95 % (now, sample) | run time |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for name, e in report["modules"].items():
+        s = e["summary"]
+        ci = "-" if not s["wilson95_now"] else f"{100 * s['wilson95_now'][0]:.1f}-{100 * s['wilson95_now'][1]:.1f} %"
+        L.append(f"| {name} | {'on' if e['jit'] else 'off'} | {s['enumerated']} | {s['run']}{' (sample)' if s['sample'] else ''} "
+                 f"| {s['killed']} | {s['timeout']} | {s['survived']} | {s['incompetent']} | {pct(s['score'])} "
+                 f"| {pct(s['score_now'])} | {ci} | {s['seconds'] / 60:.1f} min |")
+    L += [""]
+    for name, e in report["modules"].items():
+        s = e["summary"]
+        L += [f"## {name}", "", f"- file: `{e['path']}`" + (f", lines {e['lines'][0]}-{e['lines'][1]}" if e.get("lines") else ""),
+              f"- test command: `{e['command']}`", f"- baseline (unmutated) run: {e['baseline_s']:.1f} s; "
+              f"mean per mutant {s['mean_seconds']} s; sample seed {e['seed']}; run on {e['date']}", ""]
+        surv = [r for r in e["results"] if r["status"] == "survived"]
+        if surv:
+            L += ["| where | operator | mutation | reason |", "|---|---|---|---|"]
+            for r in surv:
+                diff = " / ".join(x[1:].strip() for x in r["diff"].splitlines()
+                                  if x[:1] in "+-" and not x.startswith(("+++", "---")))
+                diff = diff.replace("|", "\\|")
+                L.append(f"| {r['path']}:{r['line']} | {r['operator'].replace('core/', '')} | `{diff}` | {r['reason']} |")
+            L.append("")
+    return "\n".join(L) + "\n"
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--modules", nargs="+", help="names in modules.toml (default: all)")
+    ap.add_argument("--sample", type=int, help="run at most this many mutants per module (seeded random sample)")
+    ap.add_argument("--seed", type=int, default=18)
+    ap.add_argument("--budget-min", type=float, help="stop a module after this many minutes (between mutants)")
+    ap.add_argument("--rerun-survivors", action="store_true", help="re-run the report's survivors with the current tests")
+    ap.add_argument("--list", action="store_true", help="only count the mutants")
+    ap.add_argument("--report-only", action="store_true", help="rewrite report.md from report.json and equivalents.toml")
+    args = ap.parse_args(argv)
+
+    import cosmic_ray  # noqa: F401  (fail early if the tool is missing)
+    from importlib.metadata import version
+
+    os.chdir(ROOT)
+    modules = load_modules()
+    names = args.modules or list(modules)
+    for n in names:
+        if n not in modules:
+            sys.exit(f"unknown module {n!r}; known: {', '.join(modules)}")
+    report = json.loads(REPORT_JSON.read_text()) if REPORT_JSON.exists() else {"modules": {}}
+    report["tool"] = "cosmic-ray"
+    report["tool_version"] = version("cosmic-ray")
+    equivalents = load_equivalents()
+
+    if args.report_only:
+        for e in report["modules"].values():
+            attach_reasons(e, equivalents)
+            summarise(e)
+        write_reports(report)
+        return 0
+
+    workdir = Path(tempfile.mkdtemp(prefix="rb-mutation-"))
+    for name in names:
+        spec = modules[name]
+        if not git_clean(spec["path"]):
+            sys.exit(f"{spec['path']} has uncommitted changes; mutation testing needs the committed file")
+        set_jit(spec)
+        if args.rerun_survivors:
+            entry = report["modules"][name]
+            command = test_command(name, spec, new_first=True)
+            base = baseline(command)
+            for r in entry["results"]:
+                if r["status"] != "survived":
+                    continue
+                rr = run_one(r, command, max(60.0, 4 * base))
+                r["rerun_status"], r["rerun_killed_by"], r["rerun_command"] = rr["status"], rr["killed_by"], command
+                print(f"[{name}] rerun {mutant_key(r)}: {rr['status']} {rr['killed_by'] or ''}", flush=True)
+                assert git_clean(spec["path"])
+        else:
+            mutants = enumerate_mutants(name, spec, workdir)
+            if args.list:
+                print(f"{name}: {len(mutants)} mutants")
+                continue
+            random.Random(args.seed).shuffle(mutants)
+            command = test_command(name, spec)
+            base = baseline(command)
+            timeout = max(60.0, 4 * base)
+            print(f"[{name}] {len(mutants)} mutants; baseline {base:.1f} s; timeout {timeout:.0f} s", flush=True)
+            entry = {"path": spec["path"], "lines": spec.get("lines"), "jit": spec.get("jit", True),
+                     "command": command, "baseline_s": round(base, 2), "seed": args.seed,
+                     "enumerated": len(mutants), "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
+                     "results": []}
+            t_start = time.perf_counter()
+            for i, m in enumerate(mutants[: args.sample or None]):
+                if args.budget_min and time.perf_counter() - t_start > 60 * args.budget_min:
+                    print(f"[{name}] time budget reached after {i} mutants", flush=True)
+                    break
+                r = run_one(m, command, timeout)
+                entry["results"].append(r)
+                print(f"[{name}] {i + 1} {r['status']:<11} {r['seconds']:5.1f} s  {mutant_key(r)}", flush=True)
+                if not git_clean(spec["path"]):
+                    sys.exit(f"{spec['path']} was left mutated; restore it with git checkout")
+            report["modules"][name] = entry
+        attach_reasons(report["modules"][name], equivalents)
+        summarise(report["modules"][name])
+        write_reports(report)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
