@@ -59,7 +59,7 @@ def load_equivalents():
 
 
 def new_test_file(name):
-    return ROOT / "tests" / f"test_mutants_{name.replace('.', '_')}.py"
+    return ROOT / "tests" / f"test_mutants_{name.replace('.', '_').lower()}.py"
 
 
 def test_command(name, spec, new_first=False):
@@ -285,7 +285,7 @@ def main(argv=None):
             for r in entry["results"]:
                 if r["status"] != "survived":
                     continue
-                rr = run_one(r, command, max(60.0, 4 * base))
+                rr = run_one(r, command, max(20.0, 3 * base))
                 r["rerun_status"], r["rerun_killed_by"], r["rerun_command"] = rr["status"], rr["killed_by"], command
                 print(f"[{name}] rerun {mutant_key(r)}: {rr['status']} {rr['killed_by'] or ''}", flush=True)
                 assert git_clean(spec["path"])
@@ -297,7 +297,7 @@ def main(argv=None):
             random.Random(args.seed).shuffle(mutants)
             command = test_command(name, spec)
             base = baseline(command)
-            timeout = max(60.0, 4 * base)
+            timeout = max(20.0, 3 * base)
             print(f"[{name}] {len(mutants)} mutants; baseline {base:.1f} s; timeout {timeout:.0f} s", flush=True)
             entry = {"path": spec["path"], "lines": spec.get("lines"), "jit": spec.get("jit", True),
                      "command": command, "baseline_s": round(base, 2), "seed": args.seed,
