@@ -76,8 +76,8 @@ def test_pchip_through_two_nodes_is_the_straight_line():
     for v in (0.5, 1.0, 2.0, 2.5):
         assert law.mu(v) == pytest.approx(0.3 - 0.2 * (v - 0.5) / 2.0, rel=1e-14)
         assert law.dmu_dv(v) == pytest.approx(-0.1, rel=1e-14)
-    with pytest.raises(ParameterError, match="mu_nodes|v_nodes_m_s"):
-        MonotoneInterpolation(v_nodes_m_s=(0.5,), mu_nodes=(0.3,))
+    with pytest.raises(ParameterError, match="v_nodes_m_s"):  # the speeds are checked first, and named
+        MonotoneInterpolation(v_nodes_m_s=(0.5,), mu_nodes=(0.3, 0.2))
 
 
 @pytest.mark.parametrize("rng", [(-0.1, 1.0), (1.0, 1.0), (2.0, 1.0)])
@@ -126,3 +126,29 @@ def test_laws_are_frozen(make):
     name = dataclasses.fields(law)[0].name
     with pytest.raises(dataclasses.FrozenInstanceError):
         setattr(law, name, 1.0)
+
+
+def test_kernel_spec_is_derived_not_an_argument():
+    """``_spec`` (the kernel coefficients) is computed from the law's parameters and is not a
+    constructor argument (field(init=False)), so it cannot be passed in disagreeing with them."""
+    import inspect
+
+    for cls in (Stribeck, MonotoneInterpolation):
+        assert "_spec" not in inspect.signature(cls).parameters
+
+
+@pytest.mark.parametrize("variable", ["m_s", "xyz"])
+def test_paper_eq8_refuses_any_variable_but_rpm(variable):
+    """Eq. (8) is a polynomial in rpm (PaperEq8 docstring): any other variable, valid for Quadratic
+    ("m_s") or not, is refused with the reason."""
+    from rotorbearing.friction import PaperEq8
+
+    with pytest.raises(ParameterError, match="rpm only"):
+        PaperEq8(variable=variable)
+
+
+def test_stribeck_coefficients_are_a_dict_with_units_in_the_keys():
+    """``coefficients`` is a property giving the parameters by name, the units in the keys
+    (``a_s_m``, ``b_s_m`` [s/m]), as the fit tables and the CLI print them."""
+    law = Stribeck(mu0=0.6, mu1=0.11, a=3.0, b=0.01)
+    assert law.coefficients == {"mu0": 0.6, "mu1": 0.11, "a_s_m": 3.0, "b_s_m": 0.01}
