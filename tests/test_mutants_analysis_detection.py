@@ -89,3 +89,16 @@ def test_background_is_the_median_over_both_flanks_of_a_coloured_spectrum():
     assert d.peak_hz == f[band][np.argmax(p[band])]
     lower, upper = np.median(p[(f >= 700.0) & (f < 1100.0)]), np.median(p[(f > 1600.0) & (f <= 2000.0)])
     assert upper > 2.0 * lower  # the test can tell one flank from both
+
+
+@pytest.mark.parametrize("peak, expected", [(1e-6, math.inf), (0.0, -math.inf)])
+def test_zero_background_gives_an_infinite_prominence(monkeypatch, peak, expected):
+    """A background of exactly 0 (silent flanks): a band peak > 0 is infinitely prominent (detected),
+    a silent band is -inf (not detected); no division by zero. The spectrum is given directly."""
+    import rotorbearing.analysis.detection as det
+
+    f = np.arange(0.0, 5001.0, 20.0)
+    p = np.where(f == 1360.0, peak, 0.0)
+    monkeypatch.setattr(det, "welch_psd", lambda t, x, seg: (f, p))
+    d = det.detect(T, np.zeros(T.size))
+    assert d.prominence_db == expected and d.detected == (expected > 0)
