@@ -69,21 +69,26 @@ def test_settings_range_ends_accepted():
     DetectionSettings(flank_hz=1100.0)
 
 
-def test_background_is_the_median_over_both_flanks_of_a_coloured_spectrum():
+@pytest.mark.parametrize("fs", [10000.0, 16005.0])
+def test_background_is_the_median_over_both_flanks_of_a_coloured_spectrum(fs):
     """Background = median of the Welch PSD over the lower flank [700, 1100) Hz and the upper flank
-    (1600, 2000] Hz, band = [1100, 1600] Hz (module docstring), recomputed here with scipy's welch
-    (Hann, 0.05 s segments, half overlap, mean removed) on differentiated white noise, whose PSD
-    rises as f^2 so that the two flanks differ by a factor 2-8 and each flank alone, or a shifted
-    edge bin, gives another median. Same estimate, same bins: 1e-12."""
+    (1600, 2000] Hz, band = [1100, 1600] Hz (module docstring; band from the paper, section 3.1),
+    recomputed here with scipy's welch (Hann, 0.05 s segments, half overlap, mean removed) on
+    differentiated white noise, whose PSD rises as f^2 so that the two flanks differ by a factor
+    2-8 and each flank alone, or a shifted edge bin, gives another median. At 10 kHz the bins
+    (20 Hz) fall on the edges; at 16005 Hz (20.006 Hz bins) one falls at 1600.5 Hz, just outside
+    the band. Same estimate, same bins: 1e-12."""
     from scipy.signal import welch
 
+    t = np.arange(int(fs)) / fs
     rng = np.random.default_rng(21)
-    x = np.diff(rng.standard_normal(T.size + 1)) * FS
-    f, p = welch(x, fs=FS, window="hann", nperseg=500, noverlap=250, detrend="constant", scaling="density")
+    x = np.diff(rng.standard_normal(t.size + 1)) * fs
+    nseg = int(round(0.05 * fs))
+    f, p = welch(x, fs=fs, window="hann", nperseg=nseg, noverlap=nseg // 2, detrend="constant", scaling="density")
     flank = ((f >= 700.0) & (f < 1100.0)) | ((f > 1600.0) & (f <= 2000.0))
     band = (f >= 1100.0) & (f <= 1600.0)
-    assert flank.sum() == 40 and band.sum() == 26
-    d = detect(T, x)
+    assert flank.sum() >= 39 and band.sum() >= 25
+    d = detect(t, x)
     assert d.background_psd == pytest.approx(float(np.median(p[flank])), rel=1e-12)
     assert d.band_psd == pytest.approx(float(p[band].max()), rel=1e-12)
     assert d.peak_hz == f[band][np.argmax(p[band])]
