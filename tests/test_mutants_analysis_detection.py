@@ -107,3 +107,10 @@ def test_zero_background_gives_an_infinite_prominence(monkeypatch, peak, expecte
     monkeypatch.setattr(det, "welch_psd", lambda t, x, seg: (f, p))
     d = det.detect(T, np.zeros(T.size))
     assert d.prominence_db == expected and d.detected == (expected > 0)
+
+
+@pytest.mark.parametrize("n", [1, 2, 3])
+def test_records_of_fewer_than_four_samples_are_refused_naming_the_inputs(n):
+    """Fewer than 4 samples: ParameterError about t_s and signal (not an IndexError from the time step)."""
+    with pytest.raises(ParameterError, match="t_s and signal"):
+        detect(T[:n], np.zeros(n))
