@@ -96,14 +96,17 @@ def test_background_is_the_median_over_both_flanks_of_a_coloured_spectrum(fs):
     assert upper > 2.0 * lower  # the test can tell one flank from both
 
 
-@pytest.mark.parametrize("peak, expected", [(1e-6, math.inf), (0.0, -math.inf)])
-def test_zero_background_gives_an_infinite_prominence(monkeypatch, peak, expected):
-    """A background of exactly 0 (silent flanks): a band peak > 0 is infinitely prominent (detected),
-    a silent band is -inf (not detected); no division by zero. The spectrum is given directly."""
+@pytest.mark.parametrize("peak, background, expected", [(1e-6, 0.0, math.inf), (0.0, 0.0, -math.inf),
+                                                       (0.0, 1e-6, -math.inf)])
+def test_silent_band_or_flanks_give_an_infinite_prominence(monkeypatch, peak, background, expected):
+    """Exact zeros: a band peak > 0 over silent flanks is infinitely prominent (detected); a silent
+    band is -inf (not detected), whatever the flanks; no log of 0, no division by zero. The spectrum
+    is given directly (a band value ``peak`` at 1360 Hz, ``background`` everywhere outside the band)."""
     import rotorbearing.analysis.detection as det
 
     f = np.arange(0.0, 5001.0, 20.0)
-    p = np.where(f == 1360.0, peak, 0.0)
+    in_band = (f >= 1100.0) & (f <= 1600.0)
+    p = np.where(f == 1360.0, peak, np.where(in_band, 0.0, background))
     monkeypatch.setattr(det, "welch_psd", lambda t, x, seg: (f, p))
     d = det.detect(T, np.zeros(T.size))
     assert d.prominence_db == expected and d.detected == (expected > 0)
