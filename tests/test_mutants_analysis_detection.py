@@ -117,3 +117,17 @@ def test_records_of_fewer_than_four_samples_are_refused_naming_the_inputs(n):
     """Fewer than 4 samples: ParameterError about t_s and signal (not an IndexError from the time step)."""
     with pytest.raises(ParameterError, match="t_s and signal"):
         detect(T[:n], np.zeros(n))
+
+
+def test_a_record_of_exactly_two_segments_is_enough():
+    """"At least two segments": 2 x 0.05 s at 10 kHz (1000 samples) is judged, 999 samples are refused."""
+    rng = np.random.default_rng(5)
+    x = rng.standard_normal(1000)
+    assert np.isfinite(detect(T[:1000], x).prominence_db)
+    with pytest.raises(ParameterError, match="two segments"):
+        detect(T[:999], x[:999])
+
+
+def test_small_positive_band_edge_accepted():
+    """band_lo in (0, 1e6] Hz: 0.5 Hz (with a flank below it) is a valid setting."""
+    DetectionSettings(band_lo_hz=0.5, band_hi_hz=1.0, flank_hz=0.4)
