@@ -54,3 +54,30 @@ def test_enabled_must_be_a_bool(value):
     """``enabled`` is true or false; 1, "true" or None are refused naming it (no truthiness guess)."""
     with pytest.raises(ParameterError, match=r"housing\.enabled"):
         HousingParams(enabled=value)
+
+
+def test_default_housing_is_lightly_damped_as_documented():
+    """The default mount damping is zeta = 0.05 ("the few per cent of a bolted steel structure",
+    HousingParams docstring): at resonance the closed-form receptance 1 / (k - m w^2 + i c w) is
+    amplified 1 / (2 zeta) = 10 times over the static 1 / k (1e-9)."""
+    from rotorbearing.multibody.housing import housing_frf
+
+    hp = HousingParams(enabled=True)
+    for j, (k, f_n) in enumerate(zip(hp.stiffness_yz_n_m, hp.natural_frequency_yz_hz)):
+        assert abs(housing_frf(f_n, hp)[j]) * k == pytest.approx(10.0, rel=1e-9)
+
+
+@pytest.mark.parametrize("field, end", [("mass_kg", 1e5), ("stiffness_y_n_m", 1e14), ("stiffness_z_n_m", 1e14),
+                                        ("damping_ratio", 2.0)])
+def test_first_value_above_a_closed_range_end_is_refused(field, end):
+    """The closed upper ends are exact: the next double above each is refused (the error message states
+    the range, e.g. (0, 100000] kg)."""
+    HousingParams(**{field: end})
+    with pytest.raises(ParameterError, match=rf"housing\.{field}"):
+        HousingParams(**{field: float(np.nextafter(end, np.inf))})
+
+
+@pytest.mark.parametrize("field", ["mass_kg", "stiffness_y_n_m", "stiffness_z_n_m"])
+def test_smallest_positive_values_accepted(field):
+    """Mass and stiffnesses are only required to be > 0: 0.5 (below any integer bound) is accepted."""
+    HousingParams(**{field: 0.5})

@@ -50,12 +50,17 @@ def load_modules():
 
 
 def load_equivalents():
-    """{key: reason}; key = "path:line:col:operator:occurrence" (see :func:`mutant_key`)."""
+    """{key: "equivalent: reason" or "survives: reason"}; key = "path:line:col:operator:occurrence"
+    (see :func:`mutant_key`). ``[[equivalent]]`` entries leave the score's denominator;
+    ``[[accepted]]`` ones (a real change that no test should pin, e.g. +-1 on an estimated default)
+    stay in it as survivors."""
     if not EQUIVALENTS.exists():
         return {}
     with open(EQUIVALENTS, "rb") as f:
         data = tomllib.load(f)
-    return {e["key"]: e["reason"] for e in data.get("equivalent", [])}
+    out = {e["key"]: "equivalent: " + e["reason"] for e in data.get("equivalent", [])}
+    out.update({e["key"]: "survives: " + e["reason"] for e in data.get("accepted", [])})
+    return out
 
 
 def new_test_file(name):
@@ -166,7 +171,7 @@ def summarise(entry):
     count = {s: sum(r["status"] == s for r in res) for s in ("killed", "survived", "timeout", "incompetent")}
     # survivors killed by a test added afterwards (--rerun-survivors) or shown to be equivalent
     after = {s: sum(r.get("rerun_status") == s for r in res) for s in ("killed", "timeout")}
-    equiv = sum(r["status"] == "survived" and r.get("rerun_status") != "killed" and bool(r.get("reason"))
+    equiv = sum(r["status"] == "survived" and r.get("rerun_status") not in ("killed", "timeout") and bool(r.get("reason"))
                 and r["reason"].startswith("equivalent") for r in res)
     detected = count["killed"] + count["timeout"]
     n = detected + count["survived"]
@@ -191,7 +196,7 @@ def attach_reasons(entry, equivalents):
         if r.get("rerun_status") in ("killed", "timeout"):
             r["reason"] = f"killed by new test {r['rerun_killed_by']}"
         elif key in equivalents:
-            r["reason"] = "equivalent: " + equivalents[key]
+            r["reason"] = equivalents[key]
         else:
             r["reason"] = "OPEN: no test kills it and no equivalence argument yet"
 
