@@ -97,3 +97,21 @@ def test_settings_range_ends_accepted():
     SensorSettings(filter_order=12)
     SensorSettings(seed=0)
     SensorSettings(seed=2**32 - 1)
+
+
+@pytest.mark.parametrize("rel", [5e-7, -5e-7])
+def test_input_rate_within_1e_6_of_an_integer_multiple_is_accepted(rel):
+    """fs_in = 4 fs_daq (1 +- 5e-7): within the relative tolerance 1e-6 of the ratio (2e-6 of 4),
+    from above and from below, so it is decimated by 4."""
+    fs_in = 40000.0 * (1.0 + rel)
+    t = np.arange(400) / fs_in
+    td, _ = measure(t, np.zeros(t.size), SensorSettings(noise_density=0.0))
+    assert td.size == 100
+
+
+@pytest.mark.parametrize("field, end, outward", [("sample_rate_hz", 1e7, np.inf), ("sample_rate_hz", 1.0, 0.0),
+                                                  ("noise_density", 10.0, np.inf)])
+def test_first_value_beyond_a_closed_range_end_is_refused(field, end, outward):
+    SensorSettings(**{field: end})
+    with pytest.raises(ParameterError, match=rf"sensor\.{field}"):
+        SensorSettings(**{field: float(np.nextafter(end, outward))})
