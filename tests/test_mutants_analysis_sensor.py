@@ -115,3 +115,10 @@ def test_first_value_beyond_a_closed_range_end_is_refused(field, end, outward):
     SensorSettings(**{field: end})
     with pytest.raises(ParameterError, match=rf"sensor\.{field}"):
         SensorSettings(**{field: float(np.nextafter(end, outward))})
+
+
+def test_inputs_of_different_lengths_refused():
+    """t_s and acceleration_m_s2 of different lengths: ParameterError naming them."""
+    t = np.arange(16) / 10000.0
+    with pytest.raises(ParameterError, match="t_s and acceleration_m_s2"):
+        measure(t, np.zeros(15))
