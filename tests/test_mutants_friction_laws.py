@@ -76,7 +76,7 @@ def test_pchip_through_two_nodes_is_the_straight_line():
     for v in (0.5, 1.0, 2.0, 2.5):
         assert law.mu(v) == pytest.approx(0.3 - 0.2 * (v - 0.5) / 2.0, rel=1e-14)
         assert law.dmu_dv(v) == pytest.approx(-0.1, rel=1e-14)
-    with pytest.raises(ParameterError, match="v_nodes_m_s"):  # the speeds are checked first, and named
+    with pytest.raises(ParameterError, match="v_nodes_m_s needs at least 2"):  # the speeds are checked first
         MonotoneInterpolation(v_nodes_m_s=(0.5,), mu_nodes=(0.3, 0.2))
 
 
