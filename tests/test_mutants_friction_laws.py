@@ -95,10 +95,13 @@ def test_out_of_range_warning_points_at_the_caller():
     from rotorbearing.friction import signed_coefficient
 
     law = Stribeck(mu0=0.6, mu1=0.11, a=3.0, valid_range_m_s=(0.2, 4.0), outside="warn")
-    for call in (lambda: law.mu(5.0), lambda: law.dmu_dv(5.0), lambda: signed_coefficient(law, 5.0, 1e-3)):
-        with pytest.warns(RuntimeWarning, match="outside its valid range") as rec:
-            call()
-        assert rec[0].filename == __file__
+    with pytest.warns(RuntimeWarning, match="outside its valid range") as rec:
+        law.mu(5.0)
+        law.dmu_dv(5.0)
+        signed_coefficient(law, 5.0, 1e-3)
+    assert len(rec) == 3
+    for w in rec:  # called directly from this function, so one frame further up is pytest's
+        assert w.filename == __file__, w.filename
 
 
 def test_load_independent_law_broadcasts_and_checks_a_given_pressure():
