@@ -252,6 +252,8 @@ def main(argv=None):
     ap.add_argument("--seed", type=int, default=18)
     ap.add_argument("--budget-min", type=float, help="stop a module after this many minutes (between mutants)")
     ap.add_argument("--rerun-survivors", action="store_true", help="re-run the report's survivors with the current tests")
+    ap.add_argument("--open-only", action="store_true",
+                    help="with --rerun-survivors: only those neither killed by a rerun nor classified")
     ap.add_argument("--list", action="store_true", help="only count the mutants")
     ap.add_argument("--report-only", action="store_true", help="rewrite report.md from report.json and equivalents.toml")
     args = ap.parse_args(argv)
@@ -289,6 +291,9 @@ def main(argv=None):
             base = baseline(command)
             for r in entry["results"]:
                 if r["status"] != "survived":
+                    continue
+                if args.open_only and (r.get("rerun_status") in ("killed", "timeout")
+                                       or r.get("reason", "").startswith(("equivalent", "survives"))):
                     continue
                 rr = run_one(r, command, max(20.0, 3 * base))
                 r["rerun_status"], r["rerun_killed_by"], r["rerun_command"] = rr["status"], rr["killed_by"], command
