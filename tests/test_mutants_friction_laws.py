@@ -136,8 +136,10 @@ def test_kernel_spec_is_derived_not_an_argument():
     constructor argument (field(init=False)), so it cannot be passed in disagreeing with them."""
     import inspect
 
-    for cls in (Stribeck, MonotoneInterpolation):
-        assert "_spec" not in inspect.signature(cls).parameters
+    from rotorbearing.friction import PaperEq8, Quadratic
+
+    for cls in (Quadratic, PaperEq8, Stribeck, MonotoneInterpolation, HerseyScaled):
+        assert "_spec" not in inspect.signature(cls).parameters, cls.__name__
 
 
 @pytest.mark.parametrize("variable", ["m_s", "xyz"])
