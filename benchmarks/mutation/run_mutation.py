@@ -201,9 +201,21 @@ def attach_reasons(entry, equivalents):
             r["reason"] = "OPEN: no test kills it and no equivalence argument yet"
 
 
+def _compact(report):
+    """Keep report.json small: the full diff for survivors only, the changed lines for the rest."""
+    for e in report["modules"].values():
+        e["command"] = e["command"].replace(sys.executable, "python")
+        for r in e["results"]:
+            if "diff" in r and r["status"] != "survived":
+                r["mutation"] = " / ".join(x[1:].strip() for x in r.pop("diff").splitlines()
+                                           if x[:1] in "+-" and not x.startswith(("+++", "---")))
+            r.pop("rerun_command", None)
+
+
 def write_reports(report):
+    _compact(report)
     tmp = REPORT_JSON.with_suffix(".json.tmp")
-    tmp.write_text(json.dumps(report, indent=1) + "\n")
+    tmp.write_text(json.dumps(report, indent=0) + "\n")
     tmp.replace(REPORT_JSON)
     REPORT_MD.write_text(markdown(report))
 
