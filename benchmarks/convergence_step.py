@@ -46,7 +46,7 @@ MEMBERS = {
 }
 METRICS = ("amplitude_m", "band_peak_m_s2", "band_rms_m_s2", "stave_dominant_hz", "normal_force_mean_n",
            "normal_force_rms_n", "normal_force_dominant_hz", "friction_torque_mean_n_m")
-#: metrics that must agree within 2 % (the issue's bound for amplitude and mean forces)
+#: metrics that must agree within 2 % (the accepted bound for amplitude and mean forces)
 STRICT = ("amplitude_m", "normal_force_mean_n", "friction_torque_mean_n_m")
 #: frequency metrics: read off an FFT of the 0.2 s window, so quantised to 1 / 0.2 s = 5 Hz; their
 #: bound is the ensemble scatter but at least one frequency bin

@@ -1,7 +1,7 @@
 """Allowed ranges of the reduced model's inputs, one table for the command line and for sweeps.
 
 ``rotorbearing reduced --slope`` and a sweep's ``q_s`` are the same quantity, so they obey
-the same range (issue 10, class 13): :data:`REDUCED_RANGES` maps the sweep parameter name
+the same range: :data:`REDUCED_RANGES` maps the sweep parameter name
 to ``(lo, hi, lo_open)`` (closed at ``hi``), and :data:`REDUCED_OPTIONS` maps each option of
 ``rotorbearing reduced`` to its parameter.
 """

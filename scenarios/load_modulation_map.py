@@ -1,4 +1,4 @@
-"""Normal-load modulation of the nonlinear stave: where it suppresses or promotes FIV (issue 9, section 5).
+"""Normal-load modulation of the nonlinear stave: where it suppresses or promotes FIV.
 
 The study is :mod:`rotorbearing.studies.load_modulation_map` (read it there); this script runs it, as
 ``rotorbearing run load-modulation-map`` does. Options: ``python scenarios/load_modulation_map.py --help``

@@ -1,4 +1,4 @@
-"""The signal the rig measured: horizontal bearing-housing acceleration at 87 rpm, both loads (issue 9, section 3).
+"""The signal the rig measured: horizontal bearing-housing acceleration at 87 rpm, both loads.
 
 The study is :mod:`rotorbearing.studies.rig_signal` (read it there); this script runs it, as
 ``rotorbearing run rig-signal`` does. Options: ``python scenarios/rig_signal.py --help``

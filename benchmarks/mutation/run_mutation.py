@@ -1,4 +1,4 @@
-"""Mutation testing of the physics core with cosmic-ray (issue 18, item 1).
+"""Mutation testing of the physics core with cosmic-ray.
 
 ```
 python benchmarks/mutation/run_mutation.py --modules kernels.friction friction.laws [--sample 120 --seed 18]

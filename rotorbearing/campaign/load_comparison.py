@@ -1,4 +1,4 @@
-"""The load comparison campaign: its records and one case (issue 4); presets are ``models/presets/*.toml``.
+"""The load comparison campaign: its records and one case (zero load against 0.2 MPa over speed); presets are ``models/presets/*.toml``.
 
 A case is a pure function of its record ``{"case_id", "load_case", "speed_rpm",
 "preset"}`` (see :func:`campaign_records`): :func:`load_comparison_case` builds the

@@ -1,4 +1,4 @@
-"""Which mechanism could make the 0.2 MPa load compress the FIV speed range? The hypotheses (issue 9, section 6).
+"""Which mechanism could make the 0.2 MPa load compress the FIV speed range? The hypotheses.
 
 The paper (conclusion on the load) reports that under 0.2 MPa friction-induced vibration is no
 longer detected at <= 43 rpm while it still is at zero load. The default multibody model does

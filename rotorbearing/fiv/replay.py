@@ -66,7 +66,7 @@ def dominant_hz(t, x):
 
 def replay_reduced(t, normal_n, x0, params, law, *, rtol=None, settings=None, reference_band_peak=None,
                    lyapunov=False) -> ReducedReplays:
-    """The reduced model driven three ways by a recorded normal force (issue 4, section 4).
+    """The reduced model driven three ways by a recorded normal force.
 
     Parameters
     ----------

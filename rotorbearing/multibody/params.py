@@ -243,7 +243,7 @@ class StaveParams:
         Modal damping ratio [-]; 0.02, typical of a polymer stave bonded in a
         metal shell (1-5 %); a sensitivity study varies it.
     lumped : bool
-        If True, a single stave carries all segments (option of the issue).
+        If True, a single stave carries all segments (an option; default False).
     held : bool
         If True, the staves are held at rest (validation of the contact without stave motion).
     stiffness_pressure_exponent : float

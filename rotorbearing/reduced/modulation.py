@@ -1,4 +1,4 @@
-"""Normal-load modulation of the nonlinear stave: the map, and the averaging prediction (issue 9, section 5).
+"""Normal-load modulation of the nonlinear stave: the map, and the averaging prediction.
 
 The stave of the multibody model (:meth:`ReducedSystem.from_multibody_stave`: one 101 mm
 segment, 0.25 kg, 1350 Hz, zeta 0.02) with the regularised Table 1 friction law and a

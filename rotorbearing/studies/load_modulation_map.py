@@ -1,4 +1,4 @@
-"""Normal-load modulation of the nonlinear stave: where it suppresses or promotes FIV (issue 9, section 5).
+"""Normal-load modulation of the nonlinear stave: where it suppresses or promotes FIV.
 
 Run with ``rotorbearing run load-modulation-map [--quick] [--out DIR] [--campaign CSV]``.
 

@@ -1,4 +1,4 @@
-"""The signal the rig measured: horizontal bearing-housing acceleration at 87 rpm, both loads (issue 9, section 3).
+"""The signal the rig measured: horizontal bearing-housing acceleration at 87 rpm, both loads.
 
 Run with ``rotorbearing run rig-signal [--quick] [--out DIR] [--speed RPM]``.
 
