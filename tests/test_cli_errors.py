@@ -1,5 +1,4 @@
-"""Bad command lines are messages, not tracebacks: exit 2, nothing computed or written first
-(issue 10, classes 7-11).
+"""Bad command lines are messages, not tracebacks: exit 2, nothing computed or written first.
 
 Tests run as root, who passes every permission check, so a place that cannot be written is
 simulated two ways: a path under a regular file (mkdir fails with ENOTDIR), and a path under

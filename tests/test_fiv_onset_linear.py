@@ -1,4 +1,4 @@
-"""Linear theory in the multibody model (issue 9, section 7): with load-independent friction (H0) the
+"""Linear theory in the multibody model: with load-independent friction (H0) the
 supercritical onset of stave oscillation is where steady sliding loses linear stability, c + N dmu/dv = 0."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The fiv-onset-map study through the sweep engine (issue 5, section 3), quick 2 x 2 grid.
+"""The fiv-onset-map study through the sweep engine, quick 2 x 2 grid.
 
 Expected values: the linear-stability boundary zeta_crit = -N mu'(v) / (2 sqrt(k m)) in closed
 form, and the FIV verdicts that it predicts for points far from the boundary (zeta = 0.02 at

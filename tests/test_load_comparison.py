@@ -1,4 +1,4 @@
-"""The load-comparison campaign (issue 4): files, consistency with statics, replay, resume.
+"""The load-comparison campaign: files, consistency with statics, replay, resume.
 
 The quick preset runs all 14 cases (7 speeds x 2 load cases) on a coarse model; the
 expected values are the static reactions of each load case (the time-mean normal force

@@ -1,4 +1,4 @@
-"""The load-mechanisms study (issue 9, section 6): hypotheses, the compression rule, summary.json, the CLI.
+"""The load-mechanisms study: hypotheses, the compression rule, summary.json, the CLI.
 
 Expected values: hand-made speed sets whose subset relations are known by construction (the
 paper's pattern -- FIV at every speed at zero load, none at <= 43 rpm under 0.2 MPa -- is a strict

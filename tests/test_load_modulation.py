@@ -1,4 +1,4 @@
-"""Normal-load modulation of the nonlinear stave (issue 9, section 5): rotorbearing.reduced.modulation.
+"""Normal-load modulation of the nonlinear stave: rotorbearing.reduced.modulation.
 
 Expected values come from the equations, not from earlier runs: with eps = 0 the sine normal
 force is the constant force term by term; the fast-modulation limit is compared with the

@@ -118,7 +118,7 @@ def loaded_train_run():
 def test_mean_speed_held_under_loaded_friction(loaded_train_run):
     """87 rpm, 0.2 MPa (friction torque about 370 N m), default window (ramp 0.05 s, settle
     0.05 s, record 0.2 s): the mean shaft spin rate over the record is within 0.5 % of the
-    reference (issue 9, section 4; measured -0.10 %), the motor turns at the gear ratio times
+    reference (measured -0.10 %), the motor turns at the gear ratio times
     the shaft, and the drive delivers a positive torque."""
     p, res = loaded_train_run
     assert res.status == "success"

@@ -1,4 +1,4 @@
-"""The bearing housing (issue 9, section 3): its dynamics, the reactions it receives, and its limits.
+"""The bearing housing: its dynamics, the reactions it receives, and its limits.
 
 References: the damping ratio, damped frequency and receptance of a mass on a spring and damper from
 the housing's inputs (mass, stiffness, damping ratio) written out here, measured on the simulated

@@ -1,4 +1,4 @@
-"""Tests of rotorbearing.analysis.detection written for mutants that the suite let survive (issue 18.1).
+"""Tests of rotorbearing.analysis.detection written for mutants that the suite let survive.
 
 Expected values: the rule as the module docstring states it (Welch PSD, band 1100-1600 Hz, flanks of
 400 Hz, "detected" when the prominence reaches the 10 dB margin), tones in seeded white noise with

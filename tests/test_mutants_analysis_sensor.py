@@ -1,4 +1,4 @@
-"""Tests of rotorbearing.analysis.sensor written for mutants that the suite let survive (issue 18.1).
+"""Tests of rotorbearing.analysis.sensor written for mutants that the suite let survive.
 
 Expected values: the sensor model as the module docstring states it (white noise of one-sided
 density n0, i.e. standard deviation ``n0 sqrt(fs_in / 2)`` per input sample; causal Butterworth

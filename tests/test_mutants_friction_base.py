@@ -1,4 +1,4 @@
-"""Tests of rotorbearing.friction.base written for mutants that the suite let survive (issue 18.1).
+"""Tests of rotorbearing.friction.base written for mutants that the suite let survive.
 
 The Python-only path of ``signed_coefficient`` (a law with ``mu`` and ``dmu_dv`` but no compiled
 kernel) is checked against the compiled path of the same law, an independent implementation of

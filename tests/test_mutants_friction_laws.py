@@ -1,4 +1,4 @@
-"""Tests of rotorbearing.friction.laws written for mutants that the suite let survive (issue 18.1).
+"""Tests of rotorbearing.friction.laws written for mutants that the suite let survive.
 
 Each test names the behaviour it pins; the expected values are closed forms written out here
 (the paper's eq. (5) for the Stribeck law), a scalar-by-scalar evaluation of the same law, or

@@ -1,4 +1,4 @@
-"""Tests of rotorbearing.kernels.contact written for mutants that the suite let survive (issue 18.1).
+"""Tests of rotorbearing.kernels.contact written for mutants that the suite let survive.
 
 Expected values: the normal law as its docstring writes it,
 ``F_n = max(0, s(d/delta) (k d^p + c_d d_dot))`` with ``s(x) = x^2 (3 - 2x)`` below the onset

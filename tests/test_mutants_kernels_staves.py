@@ -1,4 +1,4 @@
-"""Tests of rotorbearing.kernels.staves written for mutants that the suite let survive (issue 18.1).
+"""Tests of rotorbearing.kernels.staves written for mutants that the suite let survive.
 
 The suite checks the sub-stepper's states on the shaft-step grid; these tests sample it between
 the shaft steps (4 samples a step), where the recorded values come from the cubic Hermite

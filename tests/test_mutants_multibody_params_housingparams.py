@@ -1,4 +1,4 @@
-"""Tests of HousingParams' derived quantities and checks, written for mutants the suite let survive (issue 18.1).
+"""Tests of HousingParams' derived quantities and checks, written for mutants the suite let survive.
 
 The existing housing tests compare Exudyn with ``housing_frf``, and both read ``damping_yz_n_s_m``
 and ``natural_frequency_yz_hz`` from the record, so a wrong formula there cancels out. Here the

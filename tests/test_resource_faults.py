@@ -1,4 +1,4 @@
-"""Faults of the machine (issue 17): a full disk, a damaged or unwritable compile cache, a damaged lock.
+"""Faults of the machine: a full disk, a damaged or unwritable compile cache, a damaged lock.
 
 Each class is tested at its mechanism and through the command line:
 

@@ -1,4 +1,4 @@
-"""The paper's spectral statements judged on measured records, and the rig-signal study (issue 9, section 3)."""
+"""The paper's spectral statements judged on measured records, and the rig-signal study."""
 
 from __future__ import annotations
 

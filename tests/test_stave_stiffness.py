@@ -1,4 +1,4 @@
-"""Load-dependent stave stiffness k(p) = k_ref (p / p_ref)^beta (issue 9, section 2)."""
+"""Load-dependent stave stiffness k(p) = k_ref (p / p_ref)^beta."""
 
 import dataclasses
 

@@ -1,4 +1,4 @@
-"""The sweep engine never reuses, loses or invents a result (issue 10, classes 1-5, 14, 15).
+"""The sweep engine never reuses, loses or invents a result.
 
 The case is the closed-form damped oscillator of rotorbearing.sweep.demo, so each summary
 is known exactly (peak amplification 1/(2 zeta sqrt(1 - zeta^2))) and a case takes

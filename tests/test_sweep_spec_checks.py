@@ -1,4 +1,4 @@
-"""Sweep specs are checked completely, quickly and like the command line (issue 10, classes 5, 6, 12, 13).
+"""Sweep specs are checked completely, quickly and like the command line.
 
 Expected values: a spec error is a ParameterError naming the entry; the reduced model's
 inputs in a spec obey the ranges of ``rotorbearing reduced`` (one table,
