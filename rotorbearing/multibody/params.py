@@ -540,11 +540,6 @@ class MultibodyParams:
                                         self.stern_bearing.length_m)
 
 
-def check_load_case_name(name):
-    """Return ``name`` if it is a known load-case file name stem (see models/load_cases/)."""
-    return check_choice("load_case", name, ("zero-load", "0.2mpa"))
-
-
 _SECTIONS = {
     "shaft": ShaftParams,
     "forward_support": SupportParams,
