@@ -17,11 +17,6 @@ def rpm_to_rad_s(n_rpm):
     return np.asarray(n_rpm, dtype=float) * (2.0 * np.pi / 60.0)
 
 
-def rad_s_to_rpm(omega_rad_s):
-    """Angular speed [rad/s] -> shaft speed [rpm]."""
-    return np.asarray(omega_rad_s, dtype=float) * (60.0 / (2.0 * np.pi))
-
-
 def rpm_to_surface_speed(n_rpm, diameter_m=SHAFT_DIAMETER_M):
     """Shaft speed [rpm] -> journal surface speed ``v = pi D n / 60`` [m/s].
 
@@ -41,21 +36,6 @@ def surface_speed_to_rpm(v_m_s, diameter_m=SHAFT_DIAMETER_M):
 def hz_to_rad_s(f_hz):
     """Frequency [Hz] -> angular frequency [rad/s]."""
     return 2.0 * np.pi * np.asarray(f_hz, dtype=float)
-
-
-def rad_s_to_hz(w_rad_s):
-    """Angular frequency [rad/s] -> frequency [Hz]."""
-    return np.asarray(w_rad_s, dtype=float) / (2.0 * np.pi)
-
-
-def mm_to_m(x_mm):
-    """Length [mm] -> [m]."""
-    return np.asarray(x_mm, dtype=float) * 1e-3
-
-
-def mpa_to_pa(p_mpa):
-    """Pressure [MPa] -> [Pa]."""
-    return np.asarray(p_mpa, dtype=float) * 1e6
 
 
 def projected_bearing_load_n(pressure_pa, diameter_m, length_m):
