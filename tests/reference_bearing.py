@@ -61,7 +61,7 @@ def node_kinematics(kind, qn, qn_t):
 
     Parameters
     ----------
-    kind : {"rxyz", "ep"}
+    kind : {"rxyz"}
     qn, qn_t : ndarray, shape (..., nc)
         Total node coordinates (reference + displacement) and velocities.
 
@@ -98,26 +98,7 @@ def node_kinematics(kind, qn, qn_t):
             axis=-2,
         )
         th_t = qn_t[..., 3:6]
-    elif kind == "ep":
-        p0, p1, p2, p3 = (qn[..., 3 + i] for i in range(4))
-        R = np.stack(
-            [
-                np.stack([1 - 2 * (p2**2 + p3**2), 2 * (p1 * p2 - p0 * p3), 2 * (p1 * p3 + p0 * p2)], axis=-1),
-                np.stack([2 * (p1 * p2 + p0 * p3), 1 - 2 * (p1**2 + p3**2), 2 * (p2 * p3 - p0 * p1)], axis=-1),
-                np.stack([2 * (p1 * p3 - p0 * p2), 2 * (p2 * p3 + p0 * p1), 1 - 2 * (p1**2 + p2**2)], axis=-1),
-            ],
-            axis=-2,
-        )
-        G = 2.0 * np.stack(
-            [
-                np.stack([-p1, p0, -p3, p2], axis=-1),
-                np.stack([-p2, p3, p0, -p1], axis=-1),
-                np.stack([-p3, -p2, p1, p0], axis=-1),
-            ],
-            axis=-2,
-        )
-        th_t = qn_t[..., 3:7]
-    else:  # pragma: no cover - guarded by _NODE_KINDS
+    else:
         raise ValueError(f"unsupported node kind {kind!r}")
     omega = np.einsum("...ij,...j->...i", G, th_t)
     return R, omega, G

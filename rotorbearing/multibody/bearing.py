@@ -47,7 +47,7 @@ __all__ = [
     "evaluate_bearing",
 ]
 
-_NODE_KINDS = {"RigidBodyRxyz": ("rxyz", 6), "RigidBodyEP": ("ep", 7)}
+_NODE_KINDS = {"RigidBodyRxyz": ("rxyz", 6)}
 
 
 def bore_centres_m(params):
@@ -84,7 +84,7 @@ class SternBearingSystem:
     bore_m : ndarray (n_seg, 2)
         Bore centre (y, z) at each segment [m].
     node_kind : str
-        ``"rxyz"`` or ``"ep"``.
+        ``"rxyz"`` (the only node type the kernels take).
     node_reference : ndarray (n_nodes, nc)
         Reference coordinates of the shaft nodes.
     contact : ContactLawParams
@@ -190,10 +190,9 @@ def add_stern_bearing_at(mbs, params, segment_nodes, segment_offsets_m, law, *, 
     shaft_nodes = sorted(set(seg_nodes))
     kinds = {mbs.GetNode(n)["nodeType"] for n in shaft_nodes}
     if len(kinds) != 1 or next(iter(kinds)) not in _NODE_KINDS:
-        raise ValueError(f"stern bearing needs shaft nodes of one type in {sorted(_NODE_KINDS)}, got {sorted(kinds)}")
+        raise ValueError(f"the stern bearing kernels need shaft nodes of one type in {sorted(_NODE_KINDS)}, "
+                         f"got {sorted(kinds)}")
     kind, nc = _NODE_KINDS[next(iter(kinds))]
-    if kind != "rxyz":
-        raise ValueError(f"the stern bearing kernels need RigidBodyRxyz shaft nodes, got {kind!r}")
     area = params.segment_area_m2
     node_ref = np.array([mbs.GetNodeParameter(n, "referenceCoordinates") for n in shaft_nodes], dtype=float)
     seg_node_index = np.array([shaft_nodes.index(n) for n in seg_nodes])
