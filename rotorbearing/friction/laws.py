@@ -32,7 +32,6 @@ cubics of a PCHIP interpolant have no physical meaning outside the data.
 
 from __future__ import annotations
 
-import math
 import warnings
 from dataclasses import dataclass, field
 

@@ -37,7 +37,6 @@ from rotorbearing.friction.base import FrictionLaw
 from rotorbearing.friction.laws import _RangePolicyMixin
 from rotorbearing.kernels.friction import (
     FAMILY_HERSEY,
-    FAMILY_PIECEWISE_CUBIC,
     FAMILY_TABLE_VP,
     HERSEY_P_FLOOR_FRACTION,
     LOAD_INDEPENDENT_FAMILIES,

@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
 from rotorbearing.kernels.friction import contact_pressure, signed_mu, sliding_speed

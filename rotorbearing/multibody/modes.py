@@ -88,7 +88,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.linalg as sla
@@ -536,10 +536,3 @@ def closed_form_reference(params, supports, n_modes=3):
         return {"torsional_hz": list(cf.torsion_drive_train_hz(s, j, params.drive.coupling_stiffness_n_m_rad, kg,
                                                                n_modes))}
     return {"torsional_hz": list(cf.torsion_fixed_free_hz(s, n_modes))}
-
-
-def with_n_elements(params, n_elements):
-    """Copy of ``params`` with ``shaft.n_elements`` replaced."""
-    return replace(params, shaft=replace(params.shaft, n_elements=n_elements))
-
-

@@ -21,7 +21,7 @@ import numpy as np
 
 import rotorbearing.plotting  # noqa: F401  (Agg)
 import matplotlib.pyplot as plt  # noqa: E402
-from rotorbearing.argparsing import ArgumentParser, check_count, check_out_dir  # noqa: E402
+from rotorbearing.argparsing import ArgumentParser, check_count  # noqa: E402
 from rotorbearing.sweep.run import run_sweep  # noqa: E402
 from rotorbearing.io import atomic_write_text, read_toml, save_figure, save_json  # noqa: E402
 from rotorbearing.presets import LOAD_CASE_DIR, model_path  # noqa: E402
