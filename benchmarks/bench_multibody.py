@@ -38,10 +38,10 @@ CASES = ("0.2mpa", "zero-load")
 REFERENCE_STEP_S = 2e-5
 
 
-def _params(load_case, variant, step_s, t_end):
+def _params(load_case, variant, step_s, t_end_s):
     from rotorbearing.campaign.load_comparison import campaign_params
 
-    over = {"solver": {"step_s": step_s}, "operating": {"ramp_s": 0.05, "settle_s": 0.0, "record_s": t_end - 0.05}}
+    over = {"solver": {"step_s": step_s}, "operating": {"ramp_s": 0.05, "settle_s": 0.0, "record_s": t_end_s - 0.05}}
     if variant == "monolithic":
         over["solver"]["stave_coupling"] = "monolithic"
     if variant == "lower_bound":
@@ -51,14 +51,14 @@ def _params(load_case, variant, step_s, t_end):
     return campaign_params(load_case, 87.0, "default", over)
 
 
-def time_run(load_case, variant, step_s, t_end):
+def time_run(load_case, variant, step_s, t_end_s):
     """One timed run: status, seconds per simulated second, steps, Newton iterations per step."""
     from rotorbearing.multibody.simulate import simulate_multibody
 
-    res = simulate_multibody(_params(load_case, variant, step_s, t_end))
+    res = simulate_multibody(_params(load_case, variant, step_s, t_end_s))
     inf = res.info
     steps = max(int(inf.get("steps", 1)), 1)
-    return {"status": res.status, "s_per_s": float(inf["dynamic_wall_s"]) / t_end, "steps": steps,
+    return {"status": res.status, "s_per_s": float(inf["dynamic_wall_s"]) / t_end_s, "steps": steps,
             "newton_per_step": inf.get("newton_iterations", 0) / steps}
 
 

@@ -517,7 +517,7 @@ def test_partitioned_jacobian_matches_finite_differences():
         assert np.abs(J - Jn).max() < 1e-3 * np.abs(Jn).max()
 
 
-def _stave_reference(law, fn_fun, w_fun, m, k, c, t_end, v_reg):
+def _stave_reference(law, fn_fun, w_fun, m, k, c, t_end_s, v_reg):
     """Radau solution (rtol 1e-10) of m x'' + c x' + k x = F_n(t) mu_s(w(t) - x')."""
     from scipy.integrate import solve_ivp
 
@@ -525,7 +525,7 @@ def _stave_reference(law, fn_fun, w_fun, m, k, c, t_end, v_reg):
         f = fn_fun(t) * float(reference_signed_coefficient(law, w_fun(t) - y[1], v_reg)[0])
         return [y[1], (f - c * y[1] - k * y[0]) / m]
 
-    return solve_ivp(rhs, (0.0, t_end), [0.0, 0.0], method="Radau", rtol=1e-10, atol=1e-13, dense_output=True)
+    return solve_ivp(rhs, (0.0, t_end_s), [0.0, 0.0], method="Radau", rtol=1e-10, atol=1e-13, dense_output=True)
 
 
 def test_stave_substepper_matches_reference_through_stick_slip():

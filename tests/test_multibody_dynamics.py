@@ -121,8 +121,8 @@ def test_steady_sliding_friction_torque_with_held_staves():
     assert v.mean() == pytest.approx(87.0 * np.pi * 0.185 / 60.0, rel=1e-2)
 
 
-def _stave_params(load, zeta, law, t_end):
-    p = _params(load, ramp_s=0.0, settle_s=0.0, record_s=t_end)
+def _stave_params(load, zeta, law, t_end_s):
+    p = _params(load, ramp_s=0.0, settle_s=0.0, record_s=t_end_s)
     return dataclasses.replace(p, stave=StaveParams(damping_ratio=zeta)), law
 
 

@@ -62,15 +62,15 @@ def test_constant_normal_matches_closed_form(capsys):
     Also: x* = C0 + q_s v (0.408400288), growth rate -q_s/2 (3.6127e-4 1/s), no Floquet multipliers
     (not periodic), and the regime is the classifier's 'divergent' (the oscillation grows).
     """
-    t_end = 100.0
-    d = _run_json(capsys, "--constant-normal", "--t-end", str(t_end))
+    t_end_s = 100.0
+    d = _run_json(capsys, "--constant-normal", "--t-end", str(t_end_s))
     x_star = C0 + Q_S * V
     sigma = -Q_S / 2.0
     wd = math.sqrt(1.0 - Q_S**2 / 4.0)
     u0, v0 = 0.1 - x_star, 0.1
     b = (v0 - sigma * u0) / wd
-    e = math.exp(sigma * t_end)
-    c, s = math.cos(wd * t_end), math.sin(wd * t_end)
+    e = math.exp(sigma * t_end_s)
+    c, s = math.cos(wd * t_end_s), math.sin(wd * t_end_s)
     x = x_star + e * (u0 * c + b * s)
     xd = e * ((sigma * u0 + wd * b) * c + (sigma * b - wd * u0) * s)
     assert d["state_end"][0] == pytest.approx(x, abs=1e-6)

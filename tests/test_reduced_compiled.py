@@ -34,9 +34,9 @@ def _pressure_table():
                          ((0.2, 0.13, 0.11, 0.11), (0.4, 0.22, 0.15, 0.11), (0.5, 0.3, 0.2, 0.12)), outside="clip")
 
 
-def _recorded_force(t_end=0.012, fs=20000.0):
+def _recorded_force(t_end_s=0.012, fs=20000.0):
     """A synthetic 'recorded' segment force: mean 3.7 kN with a 76 Hz and a 1.2 kHz component."""
-    t = np.arange(0.0, t_end, 1.0 / fs)
+    t = np.arange(0.0, t_end_s, 1.0 / fs)
     n = 3700.0 + 290.0 * np.sin(2 * np.pi * 76.0 * t + 0.7) + 40.0 * np.sin(2 * np.pi * 1200.0 * t)
     return t, n
 

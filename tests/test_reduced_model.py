@@ -78,8 +78,8 @@ class LinearDecreasingMu(FrictionLaw):
         return np.full(np.shape(v_m_s), -self.b)
 
 
-def _ref(t_end, n=2001, **kw):
-    return SolverSettings(t_end_s=t_end, method="reference", n_samples=n, **kw)
+def _ref(t_end_s, n=2001, **kw):
+    return SolverSettings(t_end_s=t_end_s, method="reference", n_samples=n, **kw)
 
 
 def test_constant_mu_linearized_is_harmonic_about_offset():
@@ -218,19 +218,19 @@ def test_sampled_normal_replay_reproduces_sine_run():
     difference). Cubic spline: error O(h^4 w^4 a), replay within 1e-6.
     """
     osc, fr = OscillatorParams(), LinearizedFriction(C0, -0.05)
-    mean, a, w, t_end, h = 1.0, 0.8, 10.0, 10.0, 0.01
+    mean, a, w, t_end_s, h = 1.0, 0.8, 10.0, 10.0, 0.01
     sine = SineNormal(mean, a, w)
-    st = _ref(t_end, n=101)
+    st = _ref(t_end_s, n=101)
 
     def end_state(normal):
         r = simulate_reduced(build_reduced(osc, fr, normal, V), [0.1, 0.1], st)
         assert r.status == "success"
         return np.array([r["x"][-1], r["xdot"][-1]])
 
-    ts = np.arange(0.0, t_end + h / 2, h)
+    ts = np.arange(0.0, t_end_s + h / 2, h)
     lin = SampledNormal(ts, sine(ts), interpolation="linear")
     cub = SampledNormal(ts, sine(ts), interpolation="cubic")
-    tq = np.linspace(0, t_end, 777)
+    tq = np.linspace(0, t_end_s, 777)
     assert np.allclose([lin.scalar(t) for t in tq], lin(tq), rtol=0, atol=1e-14)
     y_sine = end_state(sine)
     y_lin = end_state(lin)
@@ -239,7 +239,7 @@ def test_sampled_normal_replay_reproduces_sine_run():
     y_bias = end_state(SineNormal(mean, a * (1 - eps), w))
     d_lin = np.max(np.abs(y_lin - y_sine))
     max_d = 0.05 * (mean + a)
-    bound = math.exp(max_d * t_end) * t_end * (h * h * w * w * a / 8) * (C0 + 0.05 * (V + 1.0))
+    bound = math.exp(max_d * t_end_s) * t_end_s * (h * h * w * w * a / 8) * (C0 + 0.05 * (V + 1.0))
     assert d_lin < bound
     assert np.max(np.abs(y_lin - y_bias)) < 0.05 * d_lin
     assert np.max(np.abs(y_cub - y_sine)) < 1e-6

@@ -13,9 +13,9 @@ from rotorbearing.analysis.rig_spectrum import (SpectrumSettings, band_rms, judg
 FS = 10000.0
 
 
-def _record(tones, noise=1e-3, t_end=0.4, seed=1):
+def _record(tones, noise=1e-3, t_end_s=0.4, seed=1):
     """Sum of tones (frequency [Hz], amplitude [m/s^2]) in white noise of density ``noise`` [m/s^2/sqrt(Hz)]."""
-    t = np.arange(int(t_end * FS)) / FS
+    t = np.arange(int(t_end_s * FS)) / FS
     rng = np.random.default_rng(seed)
     x = noise * np.sqrt(FS / 2.0) * rng.standard_normal(t.size)
     for f, a in tones:
@@ -81,7 +81,7 @@ def test_lateral_peak_thresholds_are_pinned(seed):
         return np.sqrt(3 * n0**2 * 10 ** (db / 10) / 0.05)
 
     def s2(tones):
-        j = judge_statements({"zero-load": _record(tones, noise=n0, t_end=4.0, seed=seed)})
+        j = judge_statements({"zero-load": _record(tones, noise=n0, t_end_s=4.0, seed=seed)})
         return {st["id"]: st["holds"] for st in j["statements"]}["S2 zero-load"]
 
     assert s2([(200.0, amp(margin + 2.0)), (400.0, amp(margin + 2.0))]) is True

@@ -46,7 +46,7 @@ def test_monolithic_coupling_refuses_load_dependent_stiffness():
         dataclasses.replace(p, solver=dataclasses.replace(p.solver, stave_coupling="monolithic"))
 
 
-def _free_decay(beta, fn, x0=0.0, t_end=0.02, H=2e-5, fs=2e6):
+def _free_decay(beta, fn, x0=0.0, t_end_s=0.02, H=2e-5, fs=2e6):
     """One default stave fed constant inputs: normal force fn [N] on one segment, surface speed 3 m/s
     (always sliding, mu = 0.15 constant: a constant friction force 0.15 fn), released at x0 from rest.
     Returns t, x, v and the stave's (m, k_ref, c_ref)."""
@@ -56,11 +56,11 @@ def _free_decay(beta, fn, x0=0.0, t_end=0.02, H=2e-5, fs=2e6):
     law = CONSTANT_MU if fn > 0.0 else None
     st = StaveSubstepper([0], m, k, c, law, 1e-2, segment_area_m2=AREA, tol_v_m_s=1e-6,
                          stiffness_pressure_exponent=beta, reference_pressure_pa=0.2e6)
-    n = int(round(t_end * fs)) + 1
+    n = int(round(t_end_s * fs)) + 1
     st.set_samples(0.0, fs, n)
     st.x[:] = x0
     st.start(0.0, [fn], [3.0])
-    for t1 in np.arange(H, t_end + 0.5 * H, H):
+    for t1 in np.arange(H, t_end_s + 0.5 * H, H):
         st.advance(t1, [fn], [3.0])
     t, x, v, _ = st.history()
     return t, x[:, 0], v[:, 0], (m, k, c)
@@ -105,7 +105,7 @@ def test_out_of_contact_stave_keeps_floor_stiffness_no_nan(beta):
     """N = 0 (stave out of contact, no friction): released at 1 um it rings at the floor frequency
     f_n 0.01^(beta / 2) (p floored at 1 % of p_ref; 135 Hz for beta = 1) within 0.5 % (measured 0.02 %),
     finite throughout."""
-    t, x, v, _ = _free_decay(beta, 0.0, x0=1e-6, t_end=0.05)
+    t, x, v, _ = _free_decay(beta, 0.0, x0=1e-6, t_end_s=0.05)
     assert np.all(np.isfinite(x)) and np.all(np.isfinite(v))
     f_d, zeta = _frequency_and_damping(t, x)
     assert f_d == pytest.approx(1350.0 * 0.01 ** (beta / 2) * np.sqrt(1 - 0.02**2), rel=5e-3)

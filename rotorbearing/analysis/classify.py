@@ -501,9 +501,9 @@ def classify_ode(
 
         sec.direction = float(s_dir)
         events.append(sec)
-    t_end = t_start + t_rec
-    sol = solve_ivp(f, (t0, t_end), y0, method="DOP853", rtol=rtol, atol=atol, dense_output=True, events=events)
-    ev_extra = {"nfev": int(sol.nfev), "t_start_s": float(t_start), "t_end_s": float(t_end)}
+    t_end_s = t_start + t_rec
+    sol = solve_ivp(f, (t0, t_end_s), y0, method="DOP853", rtol=rtol, atol=atol, dense_output=True, events=events)
+    ev_extra = {"nfev": int(sol.nfev), "t_start_s": float(t_start), "t_end_s": float(t_end_s)}
     t_last = float(sol.t[-1])
     n_grid = max(int(round((t_last - t0) / dt_s)) + 1, 2)
     tg = np.linspace(t0, t_last, n_grid)

@@ -56,13 +56,13 @@ def build(params):
     return build_multibody(params)
 
 
-def simulate(params, *, t_end=None, progress=False, max_wall_s=None):
+def simulate(params, *, t_end_s=None, progress=False, max_wall_s=None):
     """Simulate the shaft in its stern bearing: static equilibrium, start-up ramp, recorded window.
 
     Parameters
     ----------
     params : MultibodyParams
-    t_end : float, optional
+    t_end_s : float, optional
         End time [s]; default ``ramp_s + settle_s + record_s`` of ``params.operating``.
     progress : bool
         tqdm progress bar on stderr.
@@ -92,7 +92,7 @@ def simulate(params, *, t_end=None, progress=False, max_wall_s=None):
     from rotorbearing.multibody.simulate import simulate_multibody
 
     _check_params(params, "simulate")
-    res = simulate_multibody(params, t_end=t_end, progress=progress, max_wall_s=max_wall_s)
+    res = simulate_multibody(params, t_end_s=t_end_s, progress=progress, max_wall_s=max_wall_s)
     line = warning_summary({"run": warning_lines(res.info.get("console", ""))}, where='result.info["console"]')
     if line:
         print(f"simulate: {line}", file=sys.stderr)

@@ -89,9 +89,9 @@ def case_from_args(args):
     q_s = _check("--slope", args.slope)
     c0 = _check("--c0", args.c0)
     x0 = tuple(_check("--x0", v) for v in args.x0)
-    t_end = _check("--t-end", args.t_end)
+    t_end_s = _check("--t-end", args.t_end)
     if args.constant_normal:
-        return paper_case(speed_m_s=speed, q_s=q_s, c0=c0, x0=x0, t_end_s=t_end, constant_normal=True,
+        return paper_case(speed_m_s=speed, q_s=q_s, c0=c0, x0=x0, t_end_s=t_end_s, constant_normal=True,
                           name="constant_normal")
     amplitude = _check("--amplitude", DEFAULT_AMPLITUDE if args.amplitude is None else args.amplitude)
     omega = DEFAULT_OMEGA if args.omega is None else args.omega
@@ -100,7 +100,7 @@ def case_from_args(args):
         hi = hi / (2.0 * math.pi)
     omega = check_real(f"--omega [{args.omega_unit}]", omega, lo=lo, hi=hi, lo_open=True)
     return paper_case(amplitude=amplitude, omega=omega, omega_unit=args.omega_unit, speed_m_s=speed, q_s=q_s,
-                      c0=c0, x0=x0, t_end_s=t_end, name="sine_normal")
+                      c0=c0, x0=x0, t_end_s=t_end_s, name="sine_normal")
 
 
 def case_json(ca) -> dict:

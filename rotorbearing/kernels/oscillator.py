@@ -243,11 +243,11 @@ def _initial_step(sysp, fcode, fcoef, ncode, npar, tk, ck, t0, y0, f0, rtol, ato
 
 
 @njit(cache=True)
-def _advance(sysp, fcode, fcoef, ncode, npar, tk, ck, y, f, t, t_end, h, rtol, atol, h_max, x_max,
+def _advance(sysp, fcode, fcoef, ncode, npar, tk, ck, y, f, t, t_end_s, h, rtol, atol, h_max, x_max,
              max_steps, t_out, y_out, j_out, stats):
-    """Advance ``y`` (with ``f = dy/dt`` there, FSAL) from ``t`` to ``t_end`` in place.
+    """Advance ``y`` (with ``f = dy/dt`` there, FSAL) from ``t`` to ``t_end_s`` in place.
 
-    Writes the dense output at the times ``t_out[j_out:]`` that fall in ``(t, t_end]`` into
+    Writes the dense output at the times ``t_out[j_out:]`` that fall in ``(t, t_end_s]`` into
     ``y_out``; ``stats`` counts ``[nfev, accepted, rejected]``.
 
     Returns
@@ -265,15 +265,15 @@ def _advance(sysp, fcode, fcoef, ncode, npar, tk, ck, y, f, t, t_end, h, rtol, a
     rejected = False
     steps = 0
     n_out = t_out.shape[0]
-    # tolerance of "t reached t_end" [s]
-    eps_t = 1e-13 * max(abs(t_end), 1.0)
-    while t_end - t > eps_t:
+    # tolerance of "t reached t_end_s" [s]
+    eps_t = 1e-13 * max(abs(t_end_s), 1.0)
+    while t_end_s - t > eps_t:
         if steps >= max_steps:
             return t, h, j_out, STATUS_MAX_STEPS, t
         h = min(h, h_max)
         last = False
-        if t + h >= t_end - eps_t:
-            h = t_end - t
+        if t + h >= t_end_s - eps_t:
+            h = t_end_s - t
             last = True
         if h < 10.0 * np.finfo(np.float64).eps * abs(t):
             return t, h, j_out, STATUS_STEP_TOO_SMALL, t
@@ -291,7 +291,7 @@ def _advance(sysp, fcode, fcoef, ncode, npar, tk, ck, y, f, t, t_end, h, rtol, a
         _deriv(sysp, fcode, fcoef, ncode, npar, tk, ck, t + _C5 * h, yt, k5)
         for i in range(d):
             yt[i] = y[i] + h * (_A61 * f[i] + _A62 * k2[i] + _A63 * k3[i] + _A64 * k4[i] + _A65 * k5[i])
-        t_new = t_end if last else t + h
+        t_new = t_end_s if last else t + h
         _deriv(sysp, fcode, fcoef, ncode, npar, tk, ck, t_new, yt, k6)
         for i in range(d):
             yn[i] = y[i] + h * (_A71 * f[i] + _A73 * k3[i] + _A74 * k4[i] + _A75 * k5[i] + _A76 * k6[i])

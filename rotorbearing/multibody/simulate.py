@@ -3,10 +3,10 @@
 Sequence of :func:`simulate_multibody`: build the model (:mod:`rotorbearing.multibody.build`),
 find the static equilibrium at rest (:func:`rotorbearing.multibody.static.equilibrate`,
 friction off), then integrate with implicit generalized-alpha from t = 0 (the speed
-ramps up from rest over ``ramp_s``) to ``t_end`` (default ``ramp_s + settle_s +
+ramps up from rest over ``ramp_s``) to ``t_end_s`` (default ``ramp_s + settle_s +
 record_s``). Sensors are stored in memory at every step; every component gives its signals at the
 sample times ``operating.sample_rate_hz`` over the recorded window ``[ramp_s + settle_s,
-t_end]`` (:meth:`rotorbearing.multibody.component.Component.signals`): the stern bearing
+t_end_s]`` (:meth:`rotorbearing.multibody.component.Component.signals`): the stern bearing
 recomputes its contact quantities from the stored node states with the same compiled law
 and interpolates them, its partitioned staves are sampled by the sub-stepper itself.
 
@@ -210,16 +210,16 @@ def run_dynamic(built, t_end_s, *, t_start_s=0.0, max_wall_s=None, divergence_fa
 
 
 @interrupt_guard()
-def simulate_multibody(params, *, t_end=None, progress=False, law=None, max_wall_s=None, preload=True,
+def simulate_multibody(params, *, t_end_s=None, progress=False, law=None, max_wall_s=None, preload=True,
                        extra_components=()):
     """Simulate the shaft in its stern bearing and return the sampled signals.
 
     Parameters
     ----------
     params : MultibodyParams
-    t_end : float, optional
+    t_end_s : float, optional
         End time [s]; default ``ramp_s + settle_s + record_s``. The recorded window
-        starts at ``min(ramp_s + settle_s, t_end)``.
+        starts at ``min(ramp_s + settle_s, t_end_s)``.
     progress : bool
         Show a progress bar (tqdm, stderr).
     law : FrictionLaw, optional
@@ -242,27 +242,27 @@ def simulate_multibody(params, *, t_end=None, progress=False, law=None, max_wall
         mix with a progress bar or a notebook's output; :mod:`rotorbearing.console`).
     """
     with capture_console(fds=(1,)) as console:  # Exudyn prints to fd 1 from C++
-        res = _simulate(params, t_end=t_end, progress=progress, law=law, max_wall_s=max_wall_s, preload=preload,
+        res = _simulate(params, t_end_s=t_end_s, progress=progress, law=law, max_wall_s=max_wall_s, preload=preload,
                         extra_components=extra_components)
     if console.text:
         res.info["console"] = console.text
     return res
 
 
-def _simulate(params, *, t_end, progress, law, max_wall_s, preload, extra_components):
+def _simulate(params, *, t_end_s, progress, law, max_wall_s, preload, extra_components):
     from rotorbearing.multibody.build import build_multibody
     from rotorbearing.multibody.static import equilibrate
 
     op = params.operating
     t_rec0 = op.ramp_s + op.settle_s
-    t_end = float(t_rec0 + op.record_s if t_end is None else t_end)
-    t_rec0 = min(t_rec0, t_end)
+    t_end_s = float(t_rec0 + op.record_s if t_end_s is None else t_end_s)
+    t_rec0 = min(t_rec0, t_end_s)
     wall0 = time.perf_counter()
     settings = {
         "integrator": "generalized-alpha",
         "linear_solver": "EigenSparse",
         **dataclasses.asdict(params.solver),
-        "t_end_s": t_end,
+        "t_end_s": t_end_s,
         "record_start_s": t_rec0,
         "sample_rate_hz": op.sample_rate_hz,
         "sensor_period_s": params.solver.step_s,
@@ -279,17 +279,17 @@ def _simulate(params, *, t_end, progress, law, max_wall_s, preload, extra_compon
             t=np.zeros(0), signals={}, units=dict(SIGNAL_UNITS), status=STATUS_FAILED,
             message="static equilibrium did not converge", t_fail=0.0, params=to_jsonable(params),
             settings=settings, info=info, wall_time_s=time.perf_counter() - wall0)
-    n_samples = int(math.floor((t_end - t_rec0) * op.sample_rate_hz + 1e-9)) + 1
+    n_samples = int(math.floor((t_end_s - t_rec0) * op.sample_rate_hz + 1e-9)) + 1
     for c in built.components:
         c.set_samples(built, t_rec0, op.sample_rate_hz, n_samples)
-    run = run_dynamic(built, t_end, max_wall_s=max_wall_s, progress=progress)
+    run = run_dynamic(built, t_end_s, max_wall_s=max_wall_s, progress=progress)
     info.update(run["info"])
     info["dynamic_wall_s"] = run["wall_s"]
-    info["seconds_per_simulated_second"] = run["wall_s"] / max(t_end, 1e-300)
+    info["seconds_per_simulated_second"] = run["wall_s"] / max(t_end_s, 1e-300)
     try:
         t_all, _ = _stored_times(built)
         t_last = float(t_all[-1]) if len(t_all) else 0.0
-        n = int(math.floor((min(t_end, t_last) - t_rec0) * op.sample_rate_hz + 1e-9)) + 1
+        n = int(math.floor((min(t_end_s, t_last) - t_rec0) * op.sample_rate_hz + 1e-9)) + 1
         ts = t_rec0 + np.arange(max(n, 0)) / op.sample_rate_hz
         ts, signals, units = collect_signals(built, ts)
     except Exception as exc:  # noqa: BLE001

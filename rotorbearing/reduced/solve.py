@@ -77,8 +77,8 @@ def simulate_reduced(system, x0, settings=None) -> SimulationResult:
     if not isinstance(settings, SolverSettings):
         raise ParameterError(f"settings must be a SolverSettings, got {type(settings).__name__}")
     x0 = _check_x0(x0)
-    t_end = settings.t_end_s
-    system.normal.check_time_range(0.0, t_end)
+    t_end_s = settings.t_end_s
+    system.normal.check_time_range(0.0, t_end_s)
     opts = settings.resolved()
     t_eval = settings.sample_times()
     x_max = settings.x_max
@@ -114,7 +114,7 @@ def simulate_reduced(system, x0, settings=None) -> SimulationResult:
         message = f"initial state exceeds the divergence threshold x_max = {x_max:g}"
     else:
         try:
-            sol = solve_ivp(rhs, (0.0, t_end), x0, t_eval=t_eval, events=escape, **opts)
+            sol = solve_ivp(rhs, (0.0, t_end_s), x0, t_eval=t_eval, events=escape, **opts)
         except _WallTimeExceeded:
             sol = None
             status, message = STATUS_FAILED, (
@@ -141,7 +141,7 @@ def simulate_reduced(system, x0, settings=None) -> SimulationResult:
                 t_fail = float(sol.t[-1]) if sol.t.size else 0.0
                 message = f"solver failed: {sol.message}"
             else:
-                message = f"reached t_end = {t_end:g} s: {sol.message}"
+                message = f"reached t_end = {t_end_s:g} s: {sol.message}"
     wall = time.perf_counter() - t0
 
     xd = y_out[1]
@@ -160,37 +160,37 @@ def simulate_reduced(system, x0, settings=None) -> SimulationResult:
     )
 
 
-def compare_ode45_reference(system, x0, t_end, *, sample_dt=None) -> dict:
+def compare_ode45_reference(system, x0, t_end_s, *, sample_dt=None) -> dict:
     """Run the ode45 preset and the reference preset and compare them.
 
     Parameters
     ----------
     system : ReducedSystem
     x0 : array_like, shape (2,)
-    t_end : float
+    t_end_s : float
         End time [s].
     sample_dt : float or None
         Largest comparison grid spacing [s]; default ``min(0.01, period/20)``. The grid
-        is uniform and ends exactly at ``t_end``.
+        is uniform and ends exactly at ``t_end_s``.
 
     Returns
     -------
     dict
         ``max_abs_diff_x`` (over the common grid), ``max_abs_x_reference``,
         ``state_end_ode45``, ``state_end_reference``, ``rel_error_end``
-        (``|y45 - yref| / |yref|`` at ``t_end``, Euclidean norms), ``nfev_ode45``,
+        (``|y45 - yref| / |yref|`` at ``t_end_s``, Euclidean norms), ``nfev_ode45``,
         ``nfev_reference``, ``wall_time_ode45_s``, ``wall_time_reference_s``, and the
         two statuses.
     """
-    t_end = check_real("t_end", t_end, lo=0.0, lo_open=True)
+    t_end_s = check_real("t_end_s", t_end_s, lo=0.0, lo_open=True)
     if sample_dt is None:
         sample_dt = 0.01 if system.period is None else min(0.01, system.period / 20.0)
     sample_dt = check_real("sample_dt", sample_dt, lo=0.0, lo_open=True)
-    n_samples = max(2, int(math.ceil(t_end / sample_dt)) + 1)  # grid ends exactly at t_end
+    n_samples = max(2, int(math.ceil(t_end_s / sample_dt)) + 1)  # grid ends exactly at t_end_s
     runs = {}
     for method in ("ode45", "reference"):
         runs[method] = simulate_reduced(
-            system, x0, SolverSettings(t_end_s=t_end, method=method, n_samples=n_samples)
+            system, x0, SolverSettings(t_end_s=t_end_s, method=method, n_samples=n_samples)
         )
     a, b = runs["ode45"], runs["reference"]
     if a.t.size == 0 or b.t.size == 0:

@@ -329,21 +329,21 @@ def _slim_evidence(ev: dict) -> dict:
     return out
 
 
-def _state_at_end(system, res, t_end, method):
-    """State at exactly ``t_end`` [s]: the last uniform sample, continued with the run's own settings.
+def _state_at_end(system, res, t_end_s, method):
+    """State at exactly ``t_end_s`` [s]: the last uniform sample, continued with the run's own settings.
 
-    The uniform grid ``k dt`` usually stops short of ``t_end`` (by less than ``dt``); the last
-    sample is integrated on to ``t_end`` with the same preset (DOP853 rtol 1e-10 or ode45's
+    The uniform grid ``k dt`` usually stops short of ``t_end_s`` (by less than ``dt``); the last
+    sample is integrated on to ``t_end_s`` with the same preset (DOP853 rtol 1e-10 or ode45's
     RK45 rtol 1e-3). None when the run did not reach its last sample.
     """
     if not res.success or res.t.size == 0:
         return None
     y = np.array([res["x"][-1], res["xdot"][-1]])
     t_last = float(res.t[-1])
-    if t_end - t_last <= 1e-12 * max(1.0, t_end):
+    if t_end_s - t_last <= 1e-12 * max(1.0, t_end_s):
         return y
-    opts = SolverSettings(t_end_s=t_end, method=method).resolved()
-    sol = solve_ivp(system.rhs_scalar(), (t_last, t_end), y, **opts)
+    opts = SolverSettings(t_end_s=t_end_s, method=method).resolved()
+    sol = solve_ivp(system.rhs_scalar(), (t_last, t_end_s), y, **opts)
     return sol.y[:, -1] if sol.status == 0 else None
 
 
