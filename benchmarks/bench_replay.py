@@ -43,7 +43,7 @@ def main(argv=None):
     ap.add_argument("--json", default=None, help="write the numbers to this file")
     args = ap.parse_args(argv)
 
-    from rotorbearing.analysis.fiv import normal_force_metrics
+    from rotorbearing.analysis.fiv_metrics import normal_force_metrics
     from rotorbearing.analysis.lyapunov import largest_lyapunov_ode
     from rotorbearing.campaign.load_comparison import campaign_params
     from rotorbearing.fiv.replay import replay_reduced

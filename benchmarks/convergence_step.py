@@ -61,7 +61,7 @@ BAND_PEAK_RESOLUTION = 1.0 - 10.0 ** (-1.42 / 20.0)
 
 def run_one(job):
     """One run: (load case, speed, step, member) -> metrics and wall time."""
-    from rotorbearing.analysis.fiv import FIVSettings, band_metrics
+    from rotorbearing.analysis.fiv_metrics import FIVSettings, band_metrics
     from rotorbearing.analysis.spectrum import dominant_frequency
     from rotorbearing.campaign.load_comparison import campaign_params
     from rotorbearing.multibody.simulate import simulate_multibody

@@ -10,7 +10,7 @@ closed form or a published number. What each test protects:
   set) changes, this fails until the golden file is updated on purpose. It cannot catch a code bug by
   itself (it reads a file written earlier).
 - ``test_committed_verdicts_follow_the_current_rules``: the rule constants of the code now against the
-  committed numbers: the presence rule (rotorbearing.analysis.fiv.fiv_present, FIVSettings) and the
+  committed numbers: the presence rule (rotorbearing.analysis.fiv_metrics.fiv_present, FIVSettings) and the
   detection margin (rotorbearing.analysis.detection.DetectionSettings) applied to the committed band peaks
   and prominences must give the committed verdicts. A margin moved from 10 to 14 dB flips zero load at
   22 rpm (10.36 dB) and fails here.
@@ -78,7 +78,7 @@ def test_committed_verdicts_follow_the_current_rules():
     detected from the prominence at the default DetectionSettings margin. The closest call is zero load at
     22 rpm, 0.36 dB above the 10 dB margin (golden detection_margin_db)."""
     from rotorbearing.analysis.detection import DetectionSettings
-    from rotorbearing.analysis.fiv import FIVSettings, fiv_present
+    from rotorbearing.analysis.fiv_metrics import FIVSettings, fiv_present
 
     margin = DetectionSettings().margin_db
     cases = _committed()["cases"]

@@ -240,7 +240,7 @@ def _fiv_metrics(res):
     """Stave amplitude (half peak-to-peak), friction-band (1.1-1.6 kHz) peak of stave_a and its frequency,
     dominant stave frequency (spectral peak of stave_x above 100 Hz), all as means over the staves; mean
     stern-bearing force and mean friction torque."""
-    from rotorbearing.analysis.fiv import band_metrics
+    from rotorbearing.analysis.fiv_metrics import band_metrics
 
     x, a, t = res["stave_x"], res["stave_a"], res.t
     fs = 1.0 / (t[1] - t[0])

@@ -1,7 +1,7 @@
 """The analysis settings of a case, as one validated, frozen record.
 
 Everything that turns a simulated run into verdicts, besides the model itself: the presence
-rule and its bands (:class:`~rotorbearing.analysis.fiv.FIVSettings`), the rig's sensor chain
+rule and its bands (:class:`~rotorbearing.analysis.fiv_metrics.FIVSettings`), the rig's sensor chain
 (:class:`~rotorbearing.analysis.sensor.SensorSettings`), the detection rule on the measured
 record (:class:`~rotorbearing.analysis.detection.DetectionSettings`) and the spectral statements
 (:class:`~rotorbearing.analysis.rig_spectrum.SpectrumSettings`). The record is part of a case
@@ -40,7 +40,7 @@ from dataclasses import dataclass, field
 from rotorbearing._validation import ParameterError
 from rotorbearing.analysis.bands import FRICTION_BAND_HZ, LATERAL_MAX_HZ
 from rotorbearing.analysis.detection import DetectionSettings
-from rotorbearing.analysis.fiv import FIVSettings
+from rotorbearing.analysis.fiv_metrics import FIVSettings
 from rotorbearing.analysis.rig_spectrum import SpectrumSettings
 from rotorbearing.analysis.sensor import SensorSettings
 

@@ -37,7 +37,7 @@ import numpy as np
 from rotorbearing._validation import ParameterError
 from rotorbearing.analysis.amplitude import half_peak_to_peak, settled_amplitude
 from rotorbearing.analysis.detection import DetectionSettings, detect
-from rotorbearing.analysis.fiv import FIVSettings, band_metrics, fiv_present, normal_force_metrics
+from rotorbearing.analysis.fiv_metrics import FIVSettings, band_metrics, fiv_present, normal_force_metrics
 from rotorbearing.analysis.sensor import measure
 from rotorbearing.fiv.replay import dominant_hz, replay_reduced, stave_regime
 from rotorbearing.fiv.summary import FIVCaseSummary, NormalForceStats
@@ -143,7 +143,7 @@ class MeasuredDetection:
         :func:`rotorbearing.analysis.detection.detect` of the record.
     band_peak_m_s2 : float or None
         Friction-band peak of the record's amplitude spectrum [m/s^2]
-        (:func:`rotorbearing.analysis.fiv.band_metrics`), the Fig 11 quantity of a measured signal.
+        (:func:`rotorbearing.analysis.fiv_metrics.band_metrics`), the Fig 11 quantity of a measured signal.
     message : str
         Why the detection was not evaluated ("" when it was).
     """

@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from rotorbearing.analysis.amplitude import settled_amplitude
-from rotorbearing.analysis.fiv import FIVSettings, band_metrics, fiv_present, normal_force_metrics
+from rotorbearing.analysis.fiv_metrics import FIVSettings, band_metrics, fiv_present, normal_force_metrics
 from rotorbearing.analysis.spectrum import dominant_frequency
 from rotorbearing.analysis.stave_regime import STAVE_SECTION_REL_TOL, stave_regime_record
 from rotorbearing.fiv.summary import ReducedReplays, ReplaySummary, SineFit, StaveRegime

@@ -91,7 +91,7 @@ class _Record:
 class SineFit(_Record):
     """Best fit ``mean + amplitude sin(omega t + phase)`` of a normal force.
 
-    From :func:`rotorbearing.analysis.fiv.fit_sine`.
+    From :func:`rotorbearing.analysis.fiv_metrics.fit_sine`.
 
     Attributes
     ----------
@@ -124,7 +124,7 @@ class SineFit(_Record):
 class NormalForceStats(_Record):
     """Mean, fluctuation and spectrum of a normal-force history.
 
-    From :func:`rotorbearing.analysis.fiv.normal_force_metrics`.
+    From :func:`rotorbearing.analysis.fiv_metrics.normal_force_metrics`.
 
     Attributes
     ----------
@@ -147,7 +147,7 @@ class NormalForceStats(_Record):
 
     @classmethod
     def from_metrics(cls, d):
-        """From the dict of :func:`~rotorbearing.analysis.fiv.normal_force_metrics`."""
+        """From the dict of :func:`~rotorbearing.analysis.fiv_metrics.normal_force_metrics`."""
         return cls.from_dict(d)
 
 

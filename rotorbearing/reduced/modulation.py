@@ -85,7 +85,7 @@ perturbation ``perturbation_m_s``, runs ``transient_s`` and is judged over the f
 * **detected**: the detection rule of :mod:`rotorbearing.analysis.detection` (Welch
   prominence of the 1.1-1.6 kHz band over its flanks, 10 dB) applied to the stave
   acceleration, a stand-in for the housing signal (no transfer path, no sensor noise);
-* **FIV present**: the campaign's presence rule (:func:`rotorbearing.analysis.fiv.fiv_present`):
+* **FIV present**: the campaign's presence rule (:func:`rotorbearing.analysis.fiv_metrics.fiv_present`):
   friction-band peak of the stave acceleration at least 10 times that of the same run with the
   speed-independent friction ``mu = mu(v)`` (same ``N(t)``: the forced response alone) and
   above 1 m/s^2.
@@ -249,7 +249,7 @@ def map_point(params, law, n0_n, eps, ratio, settings=None):
         ``reference_band_peak_m_s2``, ``fiv_present``, ``nfev``, ``wall_time_s``.
     """
     from rotorbearing.analysis.detection import detect
-    from rotorbearing.analysis.fiv import FIVSettings, band_metrics, fiv_present
+    from rotorbearing.analysis.fiv_metrics import FIVSettings, band_metrics, fiv_present
     from rotorbearing.analysis.stave_regime import stave_regime_record
     from rotorbearing.reduced.compiled import integrate_compiled
     from rotorbearing.reduced.params import LinearizedFriction

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from rotorbearing import ParameterError
-from rotorbearing.analysis.fiv import FIVSettings, band_metrics, fit_sine, fiv_present, normal_force_metrics
+from rotorbearing.analysis.fiv_metrics import FIVSettings, band_metrics, fit_sine, fiv_present, normal_force_metrics
 
 T = np.arange(0.0, 0.2, 1.0 / 20000.0)
 
