@@ -53,7 +53,7 @@ def main(argv=None):
     from rotorbearing.reduced.compiled import REPLAY_RTOL, integrate_compiled
     from rotorbearing.reduced.model import ReducedSystem
     from rotorbearing.reduced.normal_force import ConstantNormal, SampledNormal, SineNormal
-    from rotorbearing.reduced.params import SolverSettings
+    from rotorbearing.reduced.params import ReducedSolverSettings
     from rotorbearing.reduced.solve import simulate_reduced
 
     params = campaign_params(args.load_case, args.speed, "default")
@@ -83,7 +83,7 @@ def main(argv=None):
     systems = {k: ReducedSystem.from_multibody_stave(params, law, nf) for k, nf in drives.items()}
 
     def scipy_run(system, rtol, atol):
-        return simulate_reduced(system, x0, SolverSettings(t_end_s=float(t[-1]), method="reference", rtol=rtol,
+        return simulate_reduced(system, x0, ReducedSolverSettings(t_end_s=float(t[-1]), method="reference", rtol=rtol,
                                                            atol=atol, n_samples=t.size, max_wall_time_s=3600.0))
 
     c0 = time.process_time()

@@ -107,12 +107,12 @@ def test_plot_returns_figure_and_rejects_unknown_signal():
 def test_run_reduced_matches_direct_call():
     """run_reduced('fig7') is the case of models/paper_reduced.toml integrated by simulate_reduced."""
     from rotorbearing.reduced.model import build_case
-    from rotorbearing.reduced.params import SolverSettings
+    from rotorbearing.reduced.params import ReducedSolverSettings
     from rotorbearing.reduced.solve import simulate_reduced
 
     res = rb.run_reduced("fig7", t_end_s=5.0, n_samples=101)
     case = rb.reduced_cases()["fig7"]
-    direct = simulate_reduced(build_case(case), case.x0, SolverSettings(t_end_s=5.0, method="reference",
+    direct = simulate_reduced(build_case(case), case.x0, ReducedSolverSettings(t_end_s=5.0, method="reference",
                                                                         n_samples=101))
     assert res.success
     np.testing.assert_array_equal(res["x"], direct["x"])

@@ -81,7 +81,7 @@ def test_replay_of_synthetic_signal_matches_direct_run():
     from rotorbearing.friction import law_by_name
     from rotorbearing.reduced.model import build_reduced
     from rotorbearing.reduced.normal_force import SineNormal
-    from rotorbearing.reduced.params import OscillatorParams, SolverSettings
+    from rotorbearing.reduced.params import OscillatorParams, ReducedSolverSettings
     from rotorbearing.reduced.solve import simulate_reduced
     from rotorbearing.units import rpm_to_rad_s
 
@@ -96,7 +96,7 @@ def test_replay_of_synthetic_signal_matches_direct_run():
     v = float(rpm_to_rad_s(87.0)) * params.shaft.radius_m
     direct = simulate_reduced(
         build_reduced(osc, law, SineNormal(mean, amp, w), v, v_reg_m_s=params.solver.friction_v_reg_m_s),
-        (0.0, 0.0), SolverSettings(t_end_s=float(t[-1]), method="reference", rtol=1e-8, n_samples=t.size))
+        (0.0, 0.0), ReducedSolverSettings(t_end_s=float(t[-1]), method="reference", rtol=1e-8, n_samples=t.size))
     amp_direct = 0.5 * np.ptp(direct["x"][t.size // 2:])
     assert rep.recorded.status == "success"
     assert rep.recorded.amplitude_m == pytest.approx(amp_direct, rel=1e-4)

@@ -13,7 +13,7 @@ from rotorbearing.kernels import oscillator as ko
 from rotorbearing.reduced.compiled import REPLAY_RTOL, benettin_compiled, integrate_compiled
 from rotorbearing.reduced.model import build_reduced, paper_system
 from rotorbearing.reduced.normal_force import ConstantNormal, PaperNormal, SampledNormal, SineNormal
-from rotorbearing.reduced.params import LinearizedFriction, OscillatorParams, SolverSettings
+from rotorbearing.reduced.params import LinearizedFriction, OscillatorParams, ReducedSolverSettings
 from rotorbearing.reduced.solve import simulate_reduced
 
 #: The campaign's default stave (0.25 kg, 1350 Hz, 2 % damping), its surface speed at 87 rpm and its friction
@@ -108,7 +108,7 @@ def test_compiled_replay_accuracy_against_converged_reference():
     the earlier replays: 5e-6 and 2e-6). Asserted with a margin of 50: 1e-6, 5e-8, 1.5e-5."""
     system = _systems()["sampled_cubic"]
     t, _ = _recorded_force()
-    ref = simulate_reduced(system, (0.0, 0.0), SolverSettings(t_end_s=float(t[-1]), method="reference", rtol=1e-11,
+    ref = simulate_reduced(system, (0.0, 0.0), ReducedSolverSettings(t_end_s=float(t[-1]), method="reference", rtol=1e-11,
                                                              atol=1e-15, n_samples=t.size))
     run = integrate_compiled(system, (0.0, 0.0), t)
     assert ref.status == run.status == "success"
@@ -129,7 +129,7 @@ def test_compiled_integrator_matches_reference_on_paper_system():
     """Paper eq (10) (linear, smooth) over 20 s: rtol 1e-10 is within 1e-8 of a DOP853 rtol 1e-12 run."""
     s = paper_system(10.0, 10.0)
     t = np.linspace(0.0, 20.0, 2001)
-    ref = simulate_reduced(s, [0.1, 0.1], SolverSettings(t_end_s=20.0, method="reference", rtol=1e-12, atol=1e-14,
+    ref = simulate_reduced(s, [0.1, 0.1], ReducedSolverSettings(t_end_s=20.0, method="reference", rtol=1e-12, atol=1e-14,
                                                          n_samples=t.size))
     run = integrate_compiled(s, [0.1, 0.1], t, rtol=1e-10, atol=1e-14)
     assert np.max(np.abs(run.x - ref["x"])) < 1e-8

@@ -25,7 +25,7 @@ from rotorbearing.reduced import (
     PaperNormal,
     SampledNormal,
     SineNormal,
-    SolverSettings,
+    ReducedSolverSettings,
     build_reduced,
     load_cases_toml,
     paper_system,
@@ -47,14 +47,14 @@ BAD = (float("nan"), float("inf"), -float("inf"))
         (OperatingPoint, {"speed_m_s": 1.0}, "speed_m_s", (0.0, -0.83) + BAD),
         (LinearizedFriction, {"c0": 0.4, "q_s": -1e-3}, "c0", BAD),
         (LinearizedFriction, {"c0": 0.4, "q_s": -1e-3}, "q_s", BAD),
-        (SolverSettings, {}, "t_end_s", (0.0, -1.0) + BAD),
-        (SolverSettings, {}, "rtol", (0.0, 1e-16, 0.5) + BAD),
-        (SolverSettings, {}, "atol", (0.0, -1e-6, 2.0) + BAD),
-        (SolverSettings, {}, "max_step", (0.0, -1.0) + BAD),
-        (SolverSettings, {}, "n_samples", (1, 0, 2.5, float("nan"))),
-        (SolverSettings, {}, "sample_dt", (0.0, -0.1, 1e3) + BAD),
-        (SolverSettings, {}, "x_max", (0.0, -1.0) + BAD),
-        (SolverSettings, {}, "max_wall_time_s", (0.0,) + BAD),
+        (ReducedSolverSettings, {}, "t_end_s", (0.0, -1.0) + BAD),
+        (ReducedSolverSettings, {}, "rtol", (0.0, 1e-16, 0.5) + BAD),
+        (ReducedSolverSettings, {}, "atol", (0.0, -1e-6, 2.0) + BAD),
+        (ReducedSolverSettings, {}, "max_step", (0.0, -1.0) + BAD),
+        (ReducedSolverSettings, {}, "n_samples", (1, 0, 2.5, float("nan"))),
+        (ReducedSolverSettings, {}, "sample_dt", (0.0, -0.1, 1e3) + BAD),
+        (ReducedSolverSettings, {}, "x_max", (0.0, -1.0) + BAD),
+        (ReducedSolverSettings, {}, "max_wall_time_s", (0.0,) + BAD),
         (ConstantNormal, {"n0_n": 1.0}, "n0_n", BAD),
         (SineNormal, {"mean_n": 1.0, "amplitude_n": 1.0, "omega_rad_s": 1.0}, "omega_rad_s",
          (0.0, -1.0) + BAD),
@@ -76,9 +76,9 @@ def test_field_out_of_range_names_field(cls, kwargs, field, bad_values):
 def test_other_bad_inputs():
     """Wrong choices, conflicting options, malformed records and states are refused."""
     with pytest.raises(ParameterError, match="method"):
-        SolverSettings(method="ode23")
+        ReducedSolverSettings(method="ode23")
     with pytest.raises(ParameterError, match="either n_samples or sample_dt"):
-        SolverSettings(n_samples=11, sample_dt=0.1)
+        ReducedSolverSettings(n_samples=11, sample_dt=0.1)
     with pytest.raises(ParameterError, match="unilateral"):
         ConstantNormal(1.0, unilateral="yes")
     t = np.linspace(0, 1, 11)
@@ -181,12 +181,12 @@ def test_sampled_normal_shorter_than_run_is_refused():
     rec = SampledNormal(t, 1.0 + 0.1 * np.sin(t))
     sysm = build_reduced(OscillatorParams(), LinearizedFriction(0.4, -0.01), rec, 0.83)
     with pytest.raises(ParameterError, match="outside the recorded range"):
-        simulate_reduced(sysm, [0.1, 0.1], SolverSettings(t_end_s=20.0))
+        simulate_reduced(sysm, [0.1, 0.1], ReducedSolverSettings(t_end_s=20.0))
     with pytest.raises(ParameterError, match="outside the recorded range"):
         rec(10.5)
     with pytest.raises(ParameterError, match="outside the recorded range"):
         rec.scalar(-0.1)
-    res = simulate_reduced(sysm, [0.1, 0.1], SolverSettings(t_end_s=10.0, n_samples=11))
+    res = simulate_reduced(sysm, [0.1, 0.1], ReducedSolverSettings(t_end_s=10.0, n_samples=11))
     assert res.status == "success" and res.t[-1] == 10.0
 
 
@@ -200,7 +200,7 @@ def test_divergent_case_reports_status_and_time_quickly():
     """
     qs, c0, v = -5.0, 0.409, 0.83
     sysm = paper_system(q_s=qs)
-    res = simulate_reduced(sysm, [0.1, 0.1], SolverSettings(t_end_s=100.0, method="ode45"))
+    res = simulate_reduced(sysm, [0.1, 0.1], ReducedSolverSettings(t_end_s=100.0, method="ode45"))
     assert res.status == "divergent" and not res.success
     assert "divergent" in res.message and "x_max" in res.message
     xs = c0 + qs * v
@@ -218,7 +218,7 @@ def test_divergent_case_reports_status_and_time_quickly():
     # ode45 tolerance (rtol 1e-3) limits the event time: relative error of y ~1e-3 shifts
     # the crossing by ~1e-3 / r1 s; the reference run pins it to 1e-6 relative.
     assert res.t_fail == pytest.approx(t_exact, abs=2e-3)
-    ref = simulate_reduced(sysm, [0.1, 0.1], SolverSettings(t_end_s=100.0, method="reference"))
+    ref = simulate_reduced(sysm, [0.1, 0.1], ReducedSolverSettings(t_end_s=100.0, method="reference"))
     assert ref.status == "divergent"
     assert ref.t_fail == pytest.approx(t_exact, rel=1e-6)
     assert res.t[-1] <= res.t_fail and np.all(np.isfinite(res["x"]))
@@ -228,7 +228,7 @@ def test_divergent_case_reports_status_and_time_quickly():
 def test_wall_time_budget_gives_failed_status():
     """A tiny wall-clock budget stops the run with status "failed" and says why (never hangs)."""
     res = simulate_reduced(paper_system(10.0, 100.0), [0.1, 0.1],
-                           SolverSettings(t_end_s=100.0, method="reference", max_wall_time_s=0.01))
+                           ReducedSolverSettings(t_end_s=100.0, method="reference", max_wall_time_s=0.01))
     assert res.status == "failed"
     assert "max_wall_time_s" in res.message
     assert res.t_fail is not None and 0.0 <= res.t_fail < 100.0

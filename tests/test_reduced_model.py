@@ -33,7 +33,7 @@ from rotorbearing.reduced import (
     PaperNormal,
     SampledNormal,
     SineNormal,
-    SolverSettings,
+    ReducedSolverSettings,
     build_reduced,
     compare_ode45_reference,
     load_cases_toml,
@@ -79,7 +79,7 @@ class LinearDecreasingMu(FrictionLaw):
 
 
 def _ref(t_end_s, n=2001, **kw):
-    return SolverSettings(t_end_s=t_end_s, method="reference", n_samples=n, **kw)
+    return ReducedSolverSettings(t_end_s=t_end_s, method="reference", n_samples=n, **kw)
 
 
 def test_constant_mu_linearized_is_harmonic_about_offset():
@@ -268,7 +268,7 @@ def test_paper_case_result_metadata_and_omega_unit():
     s_rad = paper_system(1.0, 10.0)
     s_hz = paper_system(1.0, omega_hz=10.0)
     assert s_hz.normal.omega_rad_s == pytest.approx(2 * math.pi * 10.0, rel=1e-15)
-    res = simulate_reduced(s_hz, [0.1, 0.1], SolverSettings(t_end_s=1.0, n_samples=11))
+    res = simulate_reduced(s_hz, [0.1, 0.1], ReducedSolverSettings(t_end_s=1.0, n_samples=11))
     notes = res.params["system"]["notes"]
     assert notes["omega_unit"] == "Hz" and notes["omega_input"] == 10.0
     assert notes["omega_rad_s"] == pytest.approx(62.83185307179586, rel=1e-15)

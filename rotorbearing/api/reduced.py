@@ -67,7 +67,7 @@ def run_reduced(case="fig7", *, t_end_s=None, method="reference", n_samples=None
         its dimensionless unit system (m = k = K_b = 1), which ``result.units`` says.
     """
     from rotorbearing.reduced.model import build_case
-    from rotorbearing.reduced.params import ReducedCase, SolverSettings
+    from rotorbearing.reduced.params import ReducedCase, ReducedSolverSettings
     from rotorbearing.reduced.solve import simulate_reduced
 
     if isinstance(case, str):
@@ -79,5 +79,5 @@ def run_reduced(case="fig7", *, t_end_s=None, method="reference", n_samples=None
         raise ParameterError(f"case must be a case name or a ReducedCase, got {type(case).__name__}")
     if t_end_s is not None:
         case = dataclasses.replace(case, t_end_s=t_end_s)
-    settings = SolverSettings(t_end_s=case.t_end_s, method=method, n_samples=n_samples, sample_dt=sample_dt)
+    settings = ReducedSolverSettings(t_end_s=case.t_end_s, method=method, n_samples=n_samples, sample_dt=sample_dt)
     return simulate_reduced(build_case(case), case.x0 if x0 is None else x0, settings)

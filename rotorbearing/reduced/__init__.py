@@ -36,7 +36,7 @@ from rotorbearing.reduced.params import (  # noqa: F401
     OperatingPoint,
     OscillatorParams,
     ReducedCase,
-    SolverSettings,
+    ReducedSolverSettings,
     load_cases_toml,
 )
 from rotorbearing.reduced.solve import compare_ode45_reference, simulate_reduced  # noqa: F401

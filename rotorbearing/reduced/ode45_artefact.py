@@ -17,7 +17,7 @@ from scipy.integrate import solve_ivp
 from rotorbearing._validation import ParameterError, check_int
 from rotorbearing.analysis.chaos01 import zero_one_test
 from rotorbearing.analysis.poincare import poincare_structure, stroboscopic_sampled
-from rotorbearing.reduced.params import SolverSettings
+from rotorbearing.reduced.params import ReducedSolverSettings
 from rotorbearing.reduced.study import (
     MIN_POINTS_01,
     CaseAnalysis,
@@ -52,7 +52,7 @@ def ode45_native_output(system, x0, t_end_s, refine=4):
         with dense output.
     """
     refine = check_int("refine", refine, lo=1, hi=100)
-    opts = SolverSettings(t_end_s=t_end_s, method="ode45").resolved()
+    opts = ReducedSolverSettings(t_end_s=t_end_s, method="ode45").resolved()
     sol = solve_ivp(system.rhs_scalar(), (0.0, t_end_s), np.asarray(x0, dtype=float), dense_output=True, **opts)
     ts = sol.t
     frac = np.arange(1, refine + 1) / refine

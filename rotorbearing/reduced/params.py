@@ -33,7 +33,7 @@ __all__ = [
     "OscillatorParams",
     "OperatingPoint",
     "LinearizedFriction",
-    "SolverSettings",
+    "ReducedSolverSettings",
     "FrictionSpec",
     "NormalSpec",
     "ReducedCase",
@@ -161,7 +161,7 @@ _PRESETS = {
 
 
 @dataclass(frozen=True)
-class SolverSettings:
+class ReducedSolverSettings:
     """Time integration settings of :func:`rotorbearing.reduced.solve.simulate_reduced`.
 
     Parameters
@@ -434,9 +434,9 @@ class ReducedCase:
         """The normal-force object."""
         return self.normal.build()
 
-    def solver_settings(self, method="ode45", **overrides) -> SolverSettings:
+    def solver_settings(self, method="ode45", **overrides) -> ReducedSolverSettings:
         """Solver settings for this case's end time."""
-        return SolverSettings(t_end_s=self.t_end_s, method=method, **overrides)
+        return ReducedSolverSettings(t_end_s=self.t_end_s, method=method, **overrides)
 
     def to_dict(self) -> dict:
         """Plain-data form, with the angular frequency both as given and in rad/s."""

@@ -23,7 +23,7 @@ from scipy.integrate import solve_ivp
 from rotorbearing._validation import ParameterError, check_array, check_real
 from rotorbearing.io import to_jsonable
 from rotorbearing.kernels.friction import sliding_speed
-from rotorbearing.reduced.params import SolverSettings
+from rotorbearing.reduced.params import ReducedSolverSettings
 from rotorbearing.results import STATUS_DIVERGENT, STATUS_FAILED, STATUS_SUCCESS, SimulationResult
 
 __all__ = ["simulate_reduced", "compare_ode45_reference", "compare_runs"]
@@ -49,8 +49,8 @@ def simulate_reduced(system, x0, settings=None) -> SimulationResult:
         From :func:`~rotorbearing.reduced.model.build_reduced` or ``paper_system``.
     x0 : array_like, shape (2,)
         Initial displacement [m] and velocity [m/s] (paper: (0.1, 0.1)).
-    settings : SolverSettings or None
-        Default: ``SolverSettings()`` (ode45 preset, 100 s).
+    settings : ReducedSolverSettings or None
+        Default: ``ReducedSolverSettings()`` (ode45 preset, 100 s).
 
     Returns
     -------
@@ -69,13 +69,13 @@ def simulate_reduced(system, x0, settings=None) -> SimulationResult:
     Examples
     --------
     >>> from rotorbearing.reduced.model import paper_system
-    >>> res = simulate_reduced(paper_system(), [0.1, 0.1], SolverSettings(t_end_s=1.0))
+    >>> res = simulate_reduced(paper_system(), [0.1, 0.1], ReducedSolverSettings(t_end_s=1.0))
     >>> res.status
     'success'
     """
-    settings = SolverSettings() if settings is None else settings
-    if not isinstance(settings, SolverSettings):
-        raise ParameterError(f"settings must be a SolverSettings, got {type(settings).__name__}")
+    settings = ReducedSolverSettings() if settings is None else settings
+    if not isinstance(settings, ReducedSolverSettings):
+        raise ParameterError(f"settings must be a ReducedSolverSettings, got {type(settings).__name__}")
     x0 = _check_x0(x0)
     t_end_s = settings.t_end_s
     system.normal.check_time_range(0.0, t_end_s)
@@ -190,7 +190,7 @@ def compare_ode45_reference(system, x0, t_end_s, *, sample_dt=None) -> dict:
     runs = {}
     for method in ("ode45", "reference"):
         runs[method] = simulate_reduced(
-            system, x0, SolverSettings(t_end_s=t_end_s, method=method, n_samples=n_samples)
+            system, x0, ReducedSolverSettings(t_end_s=t_end_s, method=method, n_samples=n_samples)
         )
     a, b = runs["ode45"], runs["reference"]
     if a.t.size == 0 or b.t.size == 0:

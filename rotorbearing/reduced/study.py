@@ -57,7 +57,7 @@ from rotorbearing.reduced.params import (
     OscillatorParams,
     PAPER_PARAMETERS,
     ReducedCase,
-    SolverSettings,
+    ReducedSolverSettings,
 )
 from rotorbearing.reduced.solve import compare_runs, simulate_reduced
 
@@ -342,7 +342,7 @@ def _state_at_end(system, res, t_end_s, method):
     t_last = float(res.t[-1])
     if t_end_s - t_last <= 1e-12 * max(1.0, t_end_s):
         return y
-    opts = SolverSettings(t_end_s=t_end_s, method=method).resolved()
+    opts = ReducedSolverSettings(t_end_s=t_end_s, method=method).resolved()
     sol = solve_ivp(system.rhs_scalar(), (t_last, t_end_s), y, **opts)
     return sol.y[:, -1] if sol.status == 0 else None
 
@@ -394,7 +394,7 @@ def analyze_case(case: ReducedCase, settings: StudySettings | None = None) -> Ca
     runs = {}
     for method in ("reference", "ode45"):
         t0 = time.perf_counter()
-        runs[method] = simulate_reduced(system, case.x0, SolverSettings(t_end_s=case.t_end_s, method=method,
+        runs[method] = simulate_reduced(system, case.x0, ReducedSolverSettings(t_end_s=case.t_end_s, method=method,
                                                                         sample_dt=dt))
         timings[f"simulate_{method}_s"] = time.perf_counter() - t0
     ref, o45 = runs["reference"], runs["ode45"]

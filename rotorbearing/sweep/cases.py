@@ -173,7 +173,7 @@ class ReducedSweepParams:
     t_end_s : float
         End time [s] ((0, 1e4] and >= one forcing period; paper 100).
     method : {"reference", "ode45"}
-        Integrator preset of :class:`rotorbearing.reduced.params.SolverSettings`.
+        Integrator preset of :class:`rotorbearing.reduced.params.ReducedSolverSettings`.
     samples_per_period : int
         Output samples per forcing period (8 to 1000).
     max_wall_time_s : float
@@ -244,11 +244,11 @@ class ReducedSweepParams:
                              LinearizedFriction(self.c0, self.q_s), normal, self.speed_m_s)
 
     def solver_settings(self):
-        """The :class:`~rotorbearing.reduced.params.SolverSettings` of this case."""
-        from rotorbearing.reduced.params import SolverSettings
+        """The :class:`~rotorbearing.reduced.params.ReducedSolverSettings` of this case."""
+        from rotorbearing.reduced.params import ReducedSolverSettings
 
         check_choice("method", self.method, ("reference", "ode45"))
-        return SolverSettings(t_end_s=self.t_end_s, method=self.method,
+        return ReducedSolverSettings(t_end_s=self.t_end_s, method=self.method,
                               sample_dt=self.period_s / self.samples_per_period,
                               max_wall_time_s=self.max_wall_time_s)
 
