@@ -33,9 +33,9 @@ from rotorbearing.reduced.normal_force import (  # noqa: F401
 )
 from rotorbearing.reduced.params import (  # noqa: F401
     LinearizedFriction,
-    OperatingPoint,
     OscillatorParams,
     ReducedCase,
+    ReducedOperatingPoint,
     ReducedSolverSettings,
     load_cases_toml,
 )

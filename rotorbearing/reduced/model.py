@@ -35,8 +35,8 @@ from rotorbearing.reduced.params import (
     PAPER_PARAMETERS,
     UNIT_SYSTEMS,
     LinearizedFriction,
-    OperatingPoint,
     OscillatorParams,
+    ReducedOperatingPoint,
 )
 from rotorbearing.units import hz_to_rad_s
 
@@ -371,7 +371,7 @@ def build_reduced(oscillator, friction, normal, speed_m_s, *, v_reg_m_s=1e-3,
         :func:`rotorbearing.friction.base.signed_coefficient`.
     normal : NormalForce
         Normal-force history [N].
-    speed_m_s : float or OperatingPoint
+    speed_m_s : float or ReducedOperatingPoint
         Journal surface speed ``v`` [m/s], > 0.
     v_reg_m_s : float
         Regularisation speed of the friction sign [m/s], > 0 (FrictionLaw only).
@@ -401,7 +401,7 @@ def build_reduced(oscillator, friction, normal, speed_m_s, *, v_reg_m_s=1e-3,
         )
     if not isinstance(normal, NormalForce):
         raise ParameterError(f"normal must be a NormalForce, got {type(normal).__name__}")
-    if isinstance(speed_m_s, OperatingPoint):
+    if isinstance(speed_m_s, ReducedOperatingPoint):
         speed_m_s = speed_m_s.speed_m_s
     speed = check_real("speed_m_s", speed_m_s, lo=0.0, lo_open=True)
     v_reg = check_real("v_reg_m_s", v_reg_m_s, lo=0.0, lo_open=True)

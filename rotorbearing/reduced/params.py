@@ -6,7 +6,7 @@ The reduced model is the paper's eq (7), generalised::
 
 with the bearing-slat mass ``m``, damping ``c`` and stiffness ``k`` in
 :class:`OscillatorParams`, the journal surface speed ``v`` in
-:class:`OperatingPoint`, a normal-force history ``N(t)``
+:class:`ReducedOperatingPoint`, a normal-force history ``N(t)``
 (:mod:`rotorbearing.reduced.normal_force`) and a friction coefficient ``mu`` --
 either the paper's linearised law :class:`LinearizedFriction` or any
 :class:`rotorbearing.friction.base.FrictionLaw`.
@@ -31,7 +31,7 @@ from rotorbearing.units import hz_to_rad_s
 
 __all__ = [
     "OscillatorParams",
-    "OperatingPoint",
+    "ReducedOperatingPoint",
     "LinearizedFriction",
     "ReducedSolverSettings",
     "FrictionSpec",
@@ -99,7 +99,7 @@ class OscillatorParams:
 
 
 @dataclass(frozen=True)
-class OperatingPoint:
+class ReducedOperatingPoint:
     """Journal surface speed.
 
     Parameters
@@ -382,7 +382,7 @@ class ReducedCase:
     name : str
         Identifier (``"fig7"``).
     oscillator : OscillatorParams
-    operating_point : OperatingPoint
+    operating_point : ReducedOperatingPoint
     friction : FrictionSpec
     normal : NormalSpec
     x0 : tuple of float
@@ -397,7 +397,7 @@ class ReducedCase:
 
     name: str
     oscillator: OscillatorParams
-    operating_point: OperatingPoint
+    operating_point: ReducedOperatingPoint
     friction: FrictionSpec
     normal: NormalSpec
     x0: tuple = (0.1, 0.1)
@@ -421,7 +421,7 @@ class ReducedCase:
         _set(self, "x0", (float(x0[0]), float(x0[1])))
         _set(self, "t_end_s", check_real("t_end_s", self.t_end_s, lo=0.0, lo_open=True))
         check_choice("unit_system", self.unit_system, UNIT_SYSTEMS)
-        for name, cls in (("oscillator", OscillatorParams), ("operating_point", OperatingPoint),
+        for name, cls in (("oscillator", OscillatorParams), ("operating_point", ReducedOperatingPoint),
                           ("friction", FrictionSpec), ("normal", NormalSpec)):
             if not isinstance(getattr(self, name), cls):
                 raise ParameterError(f"{name} must be a {cls.__name__}")
@@ -452,7 +452,7 @@ class ReducedCase:
 
 _CASE_TABLES = {
     "oscillator": OscillatorParams,
-    "operating_point": OperatingPoint,
+    "operating_point": ReducedOperatingPoint,
     "friction": FrictionSpec,
     "normal": NormalSpec,
 }

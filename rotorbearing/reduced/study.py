@@ -53,10 +53,10 @@ from rotorbearing.reduced.model import build_case
 from rotorbearing.reduced.params import (
     FrictionSpec,
     NormalSpec,
-    OperatingPoint,
     OscillatorParams,
     PAPER_PARAMETERS,
     ReducedCase,
+    ReducedOperatingPoint,
     ReducedSolverSettings,
 )
 from rotorbearing.reduced.solve import compare_runs, simulate_reduced
@@ -162,7 +162,7 @@ def paper_case(*, amplitude=PAPER_PARAMETERS["amplitude"], omega=PAPER_PARAMETER
         desc = f"y_j = A sin(w t), A = {amplitude:g}, w = {omega:g} {omega_unit}"
     osc = OscillatorParams(PAPER_PARAMETERS["mass_kg"], PAPER_PARAMETERS["stiffness_n_m"], PAPER_PARAMETERS["damping_n_s_m"])
     return ReducedCase(
-        name=name, oscillator=osc, operating_point=OperatingPoint(speed_m_s),
+        name=name, oscillator=osc, operating_point=ReducedOperatingPoint(speed_m_s),
         friction=FrictionSpec(kind="linearized", c0=c0, q_s=q_s), normal=normal, x0=tuple(x0),
         t_end_s=t_end_s, unit_system="paper", description=desc, source="rotorbearing reduced (paper eq 10)",
     )
