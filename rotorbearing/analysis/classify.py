@@ -242,13 +242,63 @@ def classify_regime(
     th = RegimeThresholds() if thresholds is None else thresholds
     if not isinstance(th, RegimeThresholds):
         raise ParameterError(f"thresholds must be a RegimeThresholds, got {type(th).__name__}")
-    reasons = []
-    ev = {"thresholds": {k: getattr(th, k) for k in th.__dataclass_fields__}}
     if period is not None:
         period = check_real("period_s", period, lo=0.0, lo_open=True)
-    ev["period_s"] = period
-
     # ---------- evidence ----------
+    ev, reasons, P, trend, mu_abs = _evidence(points, t, x, period, floquet_multipliers, lyapunov, k01,
+                                              section_times, time_scale_s, th)
+
+    def result(regime, k=None):
+        return RegimeResult(regime=regime, period=k, evidence=ev, reasons=reasons)
+
+    # ---------- 1. divergent, 2. decaying ----------
+    regime = _divergent_or_decaying(P, trend, mu_abs, period, th, reasons)
+    if regime is not None:
+        return result(regime)
+
+    # ---------- 3. Floquet: forced response ----------
+    if mu_abs is not None:
+        if mu_abs.max() < 1.0 - th.mu_tol:
+            reasons.append(
+                f"all Floquet multipliers inside the unit circle (max |mu| = {mu_abs.max():.6g}): "
+                "the response settles onto the forced response, period 1"
+            )
+            if P is not None and P.shape[0] >= 2:
+                st = poincare_structure(P, rel_tol=th.rel_tol, max_period=th.max_period)
+                ev["structure"] = st
+                if st["period"] != 1:
+                    reasons.append("the Poincare points have not collapsed yet (transient not over?)")
+            return result("periodic", 1)
+        reasons.append(f"Floquet multipliers on the unit circle (max |mu| = {mu_abs.max():.6g}): free oscillation persists")
+
+    if P is None or P.shape[0] < 2:
+        raise ParameterError(
+            "cannot classify: fewer than 2 Poincare points and the series neither decays nor grows"
+        )
+
+    # ---------- 4. period-k ----------
+    st = poincare_structure(P, rel_tol=th.rel_tol, max_period=th.max_period)
+    ev["structure"] = st
+    if st["period"] is not None:
+        reasons.append(f"Poincare points recur after {st['period']} return(s) within tol = {st['tol']:.3g}")
+        votes = _votes(ev, th)
+        if votes["chaotic"]:
+            reasons.append(f"note: {', '.join(votes['chaotic'])} vote(s) chaotic; the recurrence wins")
+        return result("periodic", int(st["period"]))
+
+    # ---------- 5./6. chaos votes, then geometry ----------
+    return result(_chaos_votes_then_geometry(ev, st, th, reasons))
+
+
+def _evidence(points, t, x, period, floquet_multipliers, lyapunov, k01, section_times, time_scale_s, th):
+    """The evidence dict, the reasons so far, and the parsed inputs of :func:`classify_regime`.
+
+    ``period`` [s] is already checked; ``P`` are the points as an (n, d) array (or None),
+    ``trend`` the :func:`amplitude_trend` of ``(t, x)`` (or None), ``mu_abs`` the moduli of the
+    Floquet multipliers (or None).
+    """
+    reasons = []
+    ev = {"thresholds": {k: getattr(th, k) for k in th.__dataclass_fields__}, "period_s": period}
     P = None
     if points is not None:
         P = np.asarray(points, dtype=float)
@@ -282,91 +332,66 @@ def classify_regime(
         ev["lyapunov_per_time_scale"] = float(lyapunov) * time_scale_s
     if k01 is not None:
         ev["k01"] = float(k01)
+    return ev, reasons, P, trend, mu_abs
 
-    def result(regime, k=None):
-        return RegimeResult(regime=regime, period=k, evidence=ev, reasons=reasons)
 
+def _divergent_or_decaying(P, trend, mu_abs, period, th, reasons):
+    """Rules 1 and 2 of :func:`classify_regime`: ``"divergent"``, ``"decaying"`` or None (neither)."""
     # ---------- 1. divergent ----------
     if P is not None and P.size and not np.all(np.isfinite(P)):
         reasons.append("Poincare points contain NaN/inf")
-        return result("divergent")
+        return "divergent"
     if trend is not None and not trend["finite"]:
         reasons.append("time series contains NaN/inf")
-        return result("divergent")
+        return "divergent"
     if mu_abs is not None and mu_abs.max() > 1.0 + th.mu_tol:
         reasons.append(f"Floquet multiplier |mu| = {mu_abs.max():.6g} > 1 + {th.mu_tol:g}: the homogeneous part grows")
-        return result("divergent")
+        return "divergent"
     if trend is not None and trend["ratio_last_first"] > th.growth_factor and trend["growing_second_half"]:
         reasons.append(
             f"envelope grew {trend['ratio_last_first']:.3g}x (> {th.growth_factor:g}) and still grows in every window"
         )
-        return result("divergent")
+        return "divergent"
 
     # ---------- 2. decaying ----------
     if trend is not None:
         if trend["rest_ratio"] < th.rest_rel:
             reasons.append(f"last-window envelope is {trend['rest_ratio']:.3g} of the largest (< {th.rest_rel:g})")
-            return result("decaying")
+            return "decaying"
         if trend["ratio_last_first"] < th.decay_factor and trend["shrinking_second_half"]:
             reasons.append(
                 f"envelope fell to {trend['ratio_last_first']:.3g} of its start (< {th.decay_factor:g}) and still shrinks"
             )
-            return result("decaying")
+            return "decaying"
         if period is None and P is not None and P.shape[0] == 0 and trend["shrinking_second_half"]:
             reasons.append("no section crossings and a shrinking envelope")
-            return result("decaying")
+            return "decaying"
+    return None
 
-    # ---------- 3. Floquet: forced response ----------
-    if mu_abs is not None:
-        if mu_abs.max() < 1.0 - th.mu_tol:
-            reasons.append(
-                f"all Floquet multipliers inside the unit circle (max |mu| = {mu_abs.max():.6g}): "
-                "the response settles onto the forced response, period 1"
-            )
-            if P is not None and P.shape[0] >= 2:
-                st = poincare_structure(P, rel_tol=th.rel_tol, max_period=th.max_period)
-                ev["structure"] = st
-                if st["period"] != 1:
-                    reasons.append("the Poincare points have not collapsed yet (transient not over?)")
-            return result("periodic", 1)
-        reasons.append(f"Floquet multipliers on the unit circle (max |mu| = {mu_abs.max():.6g}): free oscillation persists")
 
-    if P is None or P.shape[0] < 2:
-        raise ParameterError(
-            "cannot classify: fewer than 2 Poincare points and the series neither decays nor grows"
-        )
-
-    # ---------- 4. period-k ----------
-    st = poincare_structure(P, rel_tol=th.rel_tol, max_period=th.max_period)
-    ev["structure"] = st
-    if st["period"] is not None:
-        reasons.append(f"Poincare points recur after {st['period']} return(s) within tol = {st['tol']:.3g}")
-        votes = _votes(ev, th)
-        if votes["chaotic"]:
-            reasons.append(f"note: {', '.join(votes['chaotic'])} vote(s) chaotic; the recurrence wins")
-        return result("periodic", int(st["period"]))
-
+def _chaos_votes_then_geometry(ev, st, th, reasons):
+    """Rules 5 and 6 of :func:`classify_regime` for a set without a period: the chaos votes, then geometry."""
     # ---------- 5./6. chaos votes, then geometry ----------
     votes = _votes(ev, th)
     ev["votes"] = votes
     geometry = "closed curve" if st["closed_curve"] else "not a closed curve"
     if votes["chaotic"] and not votes["regular"]:
         reasons.append(f"{' and '.join(votes['chaotic'])} indicate chaos; points: {geometry}")
-        return result("chaotic")
+        return "chaotic"
     if votes["regular"] and not votes["chaotic"]:
         reasons.append(
             f"{' and '.join(votes['regular'])} indicate regular motion, no period <= {th.max_period}; points: {geometry}"
         )
-        return result("quasi-periodic")
+        return "quasi-periodic"
     if votes["regular"] and votes["chaotic"]:
         reasons.append(f"indicators conflict ({votes}); geometry decides")
     else:
         reasons.append("no Lyapunov exponent or K given; geometry decides")
     if st["closed_curve"]:
         reasons.append(f"points lie on a closed curve (roughness {st['curve_roughness']:.3g})")
-        return result("quasi-periodic")
+        return "quasi-periodic"
     reasons.append(f"points do not lie on a closed curve (correlation dimension {st['correlation_dimension']:.3g})")
-    return result("chaotic")
+    return "chaotic"
 
 
 def _votes(ev, th):
