@@ -408,6 +408,62 @@ def _votes(ev, th):
     return {"chaotic": chaotic, "regular": regular}
 
 
+def _record_window(period, t_transient, t0, n_periods, t_record, samples_per_period, n_samples):
+    """The recorded window of :func:`classify_ode`.
+
+    Returns the checked ``period``, the window's start and length [s], the number of whole
+    periods in it (forced systems) and the sampling step [s].
+    """
+    if period is not None:
+        period = check_real("period_s", period, lo=0.0, lo_open=True)
+        n_periods = check_int("n_periods", n_periods, lo=2)
+        n_tr = int(np.ceil(t_transient / period - 1e-12))
+        t_start = t0 + n_tr * period
+        t_rec = n_periods * period if t_record is None else check_real("t_record_s", t_record, lo=period)
+        n_periods = int(np.floor(t_rec / period + 1e-9))
+        dt_s = period / check_int("samples_per_period", samples_per_period, lo=4)
+    else:
+        if t_record is None:
+            raise ParameterError("t_record (recording time [s]) is required for an autonomous system (period=None)")
+        t_start = t0 + t_transient
+        t_rec = check_real("t_record_s", t_record, lo=0.0, lo_open=True)
+        dt_s = t_rec / check_int("n_samples", n_samples, lo=100)
+    return period, t_start, t_rec, n_periods, dt_s
+
+
+def _poincare_set(sol, tg, Yg, xg, period, t_start, t_rec, n_periods, observable, section, ev_extra):
+    """The Poincare set of :func:`classify_ode`'s run.
+
+    Returns the points, the scalar signal on them for the 0-1 test, the section times
+    (autonomous systems; None when forced) and the renormalisation interval [s] of the
+    exponent; records the section's index and crossing count in ``ev_extra``.
+    """
+    m = Yg.shape[1]
+    rec = tg >= t_start - 1e-12 * max(1.0, abs(t_start))
+    if period is not None:
+        t_pts, pts = stroboscopic(sol, t_start, period, n_periods)
+        phi = pts[:, observable]
+        dt_renorm = period
+        section_times = None
+    else:
+        if section is not None:
+            t_pts = sol.t_events[1]
+            pts = sol.y_events[1]
+            keep = t_pts >= t_start
+            t_pts, pts = t_pts[keep], pts[keep]
+            s_idx = section[0]
+        else:
+            s_idx = observable
+            s_val = float(np.mean(xg[rec]))
+            t_pts, pts = section_crossings(tg[rec], Yg[rec], observable, s_val, +1)
+        ev_extra["section"] = {"index": int(s_idx), "n_crossings": int(t_pts.size)}
+        other = [j for j in range(m) if j != s_idx]
+        phi = pts[:, other[0] if observable == s_idx and other else observable] if pts.size else np.empty(0)
+        section_times = t_pts
+        dt_renorm = float(np.mean(np.diff(t_pts))) if t_pts.size >= 3 else t_rec / 500.0
+    return pts, phi, section_times, dt_renorm
+
+
 def classify_ode(
     rhs,
     y0,
@@ -491,20 +547,8 @@ def classify_ode(
     t_transient = check_real("t_transient_s", t_transient, lo=0.0)
     t0 = check_real("t0_s", t0)
     observable = check_int("observable", observable, lo=0, hi=m - 1)
-    if period is not None:
-        period = check_real("period_s", period, lo=0.0, lo_open=True)
-        n_periods = check_int("n_periods", n_periods, lo=2)
-        n_tr = int(np.ceil(t_transient / period - 1e-12))
-        t_start = t0 + n_tr * period
-        t_rec = n_periods * period if t_record is None else check_real("t_record_s", t_record, lo=period)
-        n_periods = int(np.floor(t_rec / period + 1e-9))
-        dt_s = period / check_int("samples_per_period", samples_per_period, lo=4)
-    else:
-        if t_record is None:
-            raise ParameterError("t_record (recording time [s]) is required for an autonomous system (period=None)")
-        t_start = t0 + t_transient
-        t_rec = check_real("t_record_s", t_record, lo=0.0, lo_open=True)
-        dt_s = t_rec / check_int("n_samples", n_samples, lo=100)
+    period, t_start, t_rec, n_periods, dt_s = _record_window(period, t_transient, t0, n_periods, t_record,
+                                                             samples_per_period, n_samples)
     limit = blowup * (1.0 + float(np.max(np.abs(y0))))
 
     def f(tt, yy):
@@ -543,28 +587,8 @@ def classify_ode(
     if sol.status != 0:
         raise RuntimeError(f"solve_ivp failed at t = {t_last:g} s: {sol.message}")
 
-    rec = tg >= t_start - 1e-12 * max(1.0, abs(t_start))
-    if period is not None:
-        t_pts, pts = stroboscopic(sol, t_start, period, n_periods)
-        phi = pts[:, observable]
-        dt_renorm = period
-        section_times = None
-    else:
-        if section is not None:
-            t_pts = sol.t_events[1]
-            pts = sol.y_events[1]
-            keep = t_pts >= t_start
-            t_pts, pts = t_pts[keep], pts[keep]
-            s_idx = section[0]
-        else:
-            s_idx = observable
-            s_val = float(np.mean(xg[rec]))
-            t_pts, pts = section_crossings(tg[rec], Yg[rec], observable, s_val, +1)
-        ev_extra["section"] = {"index": int(s_idx), "n_crossings": int(t_pts.size)}
-        other = [j for j in range(m) if j != s_idx]
-        phi = pts[:, other[0] if observable == s_idx and other else observable] if pts.size else np.empty(0)
-        section_times = t_pts
-        dt_renorm = float(np.mean(np.diff(t_pts))) if t_pts.size >= 3 else t_rec / 500.0
+    pts, phi, section_times, dt_renorm = _poincare_set(sol, tg, Yg, xg, period, t_start, t_rec, n_periods,
+                                                       observable, section, ev_extra)
     lam = None
     if compute_lyapunov:
         y_start = sol.sol(t_start)
