@@ -15,6 +15,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from rotorbearing._validation import ParameterError, check_array, check_choice, check_int, check_real
+from rotorbearing.analysis.amplitude import amplitude_trend
 from rotorbearing.analysis.chaos01 import zero_one_test
 from rotorbearing.analysis.lyapunov import largest_lyapunov_ode
 from rotorbearing.analysis.poincare import poincare_structure, section_crossings, stroboscopic
@@ -108,60 +109,6 @@ class RegimeThresholds:
         check_real("k_chaotic", self.k_chaotic, lo=self.k_regular, hi=1.0)
         check_real("rel_tol", self.rel_tol, lo=0.0, lo_open=True)
         check_int("max_period", self.max_period, lo=1)
-
-
-def amplitude_trend(t, x, n_windows=8):
-    """Oscillation envelope of a series in ``n_windows`` equal windows.
-
-    Parameters
-    ----------
-    t : array_like, shape (n,)
-        Times [s] (increasing).
-    x : array_like, shape (n,) or (n, m)
-        Series (a scalar or a state).
-    n_windows : int
-        Number of windows.
-
-    Returns
-    -------
-    dict
-        ``envelope`` (max distance of ``x`` from the median of the last window,
-        per window), ``ratio_last_first``, ``ratio_last_prev``,
-        ``growing_second_half`` / ``shrinking_second_half`` (envelope strictly
-        up / down from window to window over the second half),
-        ``rest_ratio`` (last envelope / largest envelope), ``finite``.
-    """
-    t = np.asarray(t, dtype=float)
-    x = np.asarray(x, dtype=float)
-    if x.ndim == 1:
-        x = x[:, None]
-    if x.shape[0] != t.size:
-        raise ParameterError(f"x has {x.shape[0]} samples but t has {t.size}")
-    n_windows = check_int("n_windows", n_windows, lo=3)
-    if t.size < 2 * n_windows:
-        raise ParameterError(f"series of {t.size} samples too short for {n_windows} windows")
-    finite = bool(np.all(np.isfinite(x)))
-    if not finite:
-        return {"finite": False, "envelope": [], "ratio_last_first": float("inf"), "ratio_last_prev": float("inf"),
-                "growing_second_half": True, "shrinking_second_half": False, "rest_ratio": float("nan")}
-    edges = np.linspace(t[0], t[-1], n_windows + 1)
-    win = np.clip(np.searchsorted(edges, t, side="right") - 1, 0, n_windows - 1)
-    centre = np.median(x[win == n_windows - 1], axis=0)
-    dev = np.linalg.norm(x - centre, axis=1)
-    env = np.zeros(n_windows)
-    np.maximum.at(env, win, dev)
-    tiny = 1e-300
-    half = env[n_windows // 2 - 1 :]
-    steps = half[1:] / np.maximum(half[:-1], tiny)
-    return {
-        "finite": True,
-        "envelope": env.tolist(),
-        "ratio_last_first": float(env[-1] / max(env[0], tiny)),
-        "ratio_last_prev": float(env[-1] / max(env[-2], tiny)),
-        "growing_second_half": bool(np.all(steps > 1.0)),
-        "shrinking_second_half": bool(np.all(steps < 1.0)),
-        "rest_ratio": float(env[-1] / max(env.max(), tiny)),
-    }
 
 
 def classify_regime(
