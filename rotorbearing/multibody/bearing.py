@@ -182,8 +182,6 @@ def add_stern_bearing_at(mbs, params, segment_nodes, segment_offsets_m, law, *, 
     stave_coupling = params.solver.stave_coupling
     check_choice("solver.stave_coupling", stave_coupling, STAVE_COUPLINGS)
     partitioned = stave_coupling == "partitioned"
-    hold_staves = params.stave.held
-    analytic_jacobian = params.solver.analytic_jacobian
     seg_nodes = [int(n) for n in segment_nodes]
     n_seg = len(seg_nodes)
     offs = np.asarray(segment_offsets_m, dtype=float).reshape(n_seg, 3)
@@ -200,77 +198,20 @@ def add_stern_bearing_at(mbs, params, segment_nodes, segment_offsets_m, law, *, 
     st = params.stave
     n_staves = 1 if st.lumped else n_seg
     seg_stave = np.zeros(n_seg, dtype=int) if st.lumped else np.arange(n_seg)
-    stave_mass, stave_k, stave_c = params.stave_modal()
     cp = contact_law_params(params)
     bore = bore_centres_m(params)
     OVT = exu.OutputVariableType
     stepper = None
     if housing_node is not None and (not partitioned or st.lumped):
         raise ValueError("a bearing housing needs the partitioned stave coupling and distributed staves")
+    kernel_args = (len(shaft_nodes), n_staves, node_ref, seg_node_index, offs, seg_stave, bore, cp, law, friction)
     if partitioned:
-        from rotorbearing.multibody.staves import StaveSubstepper
-
-        stave_nodes = []
-        ev = BearingKernel(len(shaft_nodes), n_staves, node_ref, seg_node_index, offs, seg_stave, bore, cp, law,
-                           friction, monolithic=False, segment_area_m2=area, housing=housing_node is not None,
-                           held_staves=hold_staves)
-        stepper = StaveSubstepper(seg_stave, stave_mass, stave_k, stave_c, law, cp.v_reg_m_s, friction=friction,
-                                  held=hold_staves, segment_area_m2=area, tol_v_m_s=params.solver.stave_tol_v_m_s,
-                                  stiffness_pressure_exponent=st.stiffness_pressure_exponent,
-                                  reference_pressure_pa=st.reference_pressure_pa)
-        ev.mu_seg = stepper.mu_seg  # shared arrays: the sub-stepper updates them in place
-        ev.stave_v = stepper.v
-        ev.stave_reaction = stepper.reaction
-        stepper.track_reaction = housing_node is not None and not hold_staves
-        kwargs = {"jacobianUserFunction": ev.jacobian_uf} if analytic_jacobian else {}
-        obj = mbs.AddObject(ei.ObjectGenericODE2(
-            nodeNumbers=list(shaft_nodes) + ([int(housing_node)] if housing_node is not None else []),
-            forceUserFunction=ev,
-            visualization={"show": False, "color": [-1.0, -1.0, -1.0, -1.0], "triangleMesh": [],
-                           "showNodes": False, "graphicsDataUserFunction": 0},
-            **kwargs,
-        ))
-        stave_sensors = {"x": [], "v": [], "a": []}
+        obj, ev, stepper = _add_partitioned_element(mbs, params, kernel_args, shaft_nodes, housing_node, area, law,
+                                                    friction, cp)
+        stave_nodes, stave_sensors = [], {"x": [], "v": [], "a": []}
     else:
-        stave_nodes = [
-            mbs.AddNode(ei.NodeGenericODE2(referenceCoordinates=[0.0], initialCoordinates=[0.0],
-                                           initialCoordinates_t=[0.0], numberOfODE2Coordinates=1))
-            for _ in range(n_staves)
-        ]
-        ev = BearingKernel(len(shaft_nodes), n_staves, node_ref, seg_node_index, offs, seg_stave, bore, cp, law,
-                           friction, monolithic=True, segment_area_m2=area)
-        n = ev.n
-        M = np.zeros((n, n))
-        K = np.zeros((n, n))
-        D = np.zeros((n, n))
-        for i in range(n_staves):
-            k = ev.n_shaft + i
-            M[k, k], K[k, k], D[k, k] = stave_mass, stave_k, stave_c
-        kwargs = {}
-        if analytic_jacobian:
-            kwargs["jacobianUserFunction"] = ev.jacobian_uf
-        obj = mbs.AddObject(ei.ObjectGenericODE2(
-            nodeNumbers=list(shaft_nodes) + stave_nodes,
-            massMatrix=exu.MatrixContainer(M),
-            stiffnessMatrix=exu.MatrixContainer(K),
-            dampingMatrix=exu.MatrixContainer(D),
-            forceUserFunction=ev,
-            visualization={"show": False, "color": [-1.0, -1.0, -1.0, -1.0], "triangleMesh": [],
-                           "showNodes": False, "graphicsDataUserFunction": 0},
-            **kwargs,
-        ))
-        if hold_staves:
-            if ground_marker is None:
-                gnode = mbs.AddNode(ei.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
-                ground_marker = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=gnode, coordinate=0))
-            for sn in stave_nodes:
-                m = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=sn, coordinate=0))
-                mbs.AddObject(ei.ObjectConnectorCoordinate(markerNumbers=[ground_marker, m]))
-        stave_sensors = {
-            key: [mbs.AddSensor(ei.SensorNode(nodeNumber=sn, outputVariableType=ovt, storeInternal=True,
-                                              writeToFile=False)) for sn in stave_nodes]
-            for key, ovt in (("x", OVT.Coordinates), ("v", OVT.Coordinates_t), ("a", OVT.Coordinates_tt))
-        }
+        obj, ev, stave_nodes, stave_sensors = _add_monolithic_element(mbs, params, kernel_args, shaft_nodes, n_staves,
+                                                                      area, ground_marker)
     node_sensors = {
         key: [mbs.AddSensor(ei.SensorNode(nodeNumber=nn, outputVariableType=ovt, storeInternal=True,
                                           writeToFile=False)) for nn in shaft_nodes]
@@ -296,6 +237,86 @@ def add_stern_bearing_at(mbs, params, segment_nodes, segment_offsets_m, law, *, 
         stave_stepper=stepper,
         housing_node=None if housing_node is None else int(housing_node),
     )
+
+
+def _add_partitioned_element(mbs, params, kernel_args, shaft_nodes, housing_node, area, law, friction, cp):
+    """:func:`add_stern_bearing_at`'s element, partitioned: a StaveSubstepper, not Exudyn, integrates the
+    staves and shares its friction coefficients, velocities and reactions. -> (object, kernel, stepper)"""
+    import exudyn.itemInterface as ei
+
+    from rotorbearing.multibody.staves import StaveSubstepper
+
+    st = params.stave
+    hold_staves = st.held
+    analytic_jacobian = params.solver.analytic_jacobian
+    seg_stave = kernel_args[5]
+    stave_mass, stave_k, stave_c = params.stave_modal()
+    ev = BearingKernel(*kernel_args, monolithic=False, segment_area_m2=area, housing=housing_node is not None,
+                       held_staves=hold_staves)
+    stepper = StaveSubstepper(seg_stave, stave_mass, stave_k, stave_c, law, cp.v_reg_m_s, friction=friction,
+                              held=hold_staves, segment_area_m2=area, tol_v_m_s=params.solver.stave_tol_v_m_s,
+                              stiffness_pressure_exponent=st.stiffness_pressure_exponent,
+                              reference_pressure_pa=st.reference_pressure_pa)
+    ev.mu_seg = stepper.mu_seg  # shared arrays: the sub-stepper updates them in place
+    ev.stave_v = stepper.v
+    ev.stave_reaction = stepper.reaction
+    stepper.track_reaction = housing_node is not None and not hold_staves
+    kwargs = {"jacobianUserFunction": ev.jacobian_uf} if analytic_jacobian else {}
+    obj = mbs.AddObject(ei.ObjectGenericODE2(
+        nodeNumbers=list(shaft_nodes) + ([int(housing_node)] if housing_node is not None else []),
+        forceUserFunction=ev,
+        visualization={"show": False, "color": [-1.0, -1.0, -1.0, -1.0], "triangleMesh": [],
+                       "showNodes": False, "graphicsDataUserFunction": 0},
+        **kwargs,
+    ))
+    return obj, ev, stepper
+
+
+def _add_monolithic_element(mbs, params, kernel_args, shaft_nodes, n_staves, area, ground_marker):
+    """:func:`add_stern_bearing_at`'s element, monolithic: one ODE2 node per stave in the element's matrices,
+    held staves tied to ground, stave sensors. -> (object, kernel, stave nodes, stave sensors)"""
+    import exudyn as exu
+    import exudyn.itemInterface as ei
+
+    OVT = exu.OutputVariableType
+    hold_staves = params.stave.held
+    analytic_jacobian = params.solver.analytic_jacobian
+    stave_mass, stave_k, stave_c = params.stave_modal()
+    stave_nodes = [
+        mbs.AddNode(ei.NodeGenericODE2(referenceCoordinates=[0.0], initialCoordinates=[0.0],
+                                       initialCoordinates_t=[0.0], numberOfODE2Coordinates=1))
+        for _ in range(n_staves)
+    ]
+    ev = BearingKernel(*kernel_args, monolithic=True, segment_area_m2=area)
+    n = ev.n
+    M, K, D = np.zeros((n, n)), np.zeros((n, n)), np.zeros((n, n))
+    for i in range(n_staves):
+        k = ev.n_shaft + i
+        M[k, k], K[k, k], D[k, k] = stave_mass, stave_k, stave_c
+    kwargs = {"jacobianUserFunction": ev.jacobian_uf} if analytic_jacobian else {}
+    obj = mbs.AddObject(ei.ObjectGenericODE2(
+        nodeNumbers=list(shaft_nodes) + stave_nodes,
+        massMatrix=exu.MatrixContainer(M),
+        stiffnessMatrix=exu.MatrixContainer(K),
+        dampingMatrix=exu.MatrixContainer(D),
+        forceUserFunction=ev,
+        visualization={"show": False, "color": [-1.0, -1.0, -1.0, -1.0], "triangleMesh": [],
+                       "showNodes": False, "graphicsDataUserFunction": 0},
+        **kwargs,
+    ))
+    if hold_staves:
+        if ground_marker is None:
+            gnode = mbs.AddNode(ei.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
+            ground_marker = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=gnode, coordinate=0))
+        for sn in stave_nodes:
+            m = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=sn, coordinate=0))
+            mbs.AddObject(ei.ObjectConnectorCoordinate(markerNumbers=[ground_marker, m]))
+    stave_sensors = {
+        key: [mbs.AddSensor(ei.SensorNode(nodeNumber=sn, outputVariableType=ovt, storeInternal=True,
+                                          writeToFile=False)) for sn in stave_nodes]
+        for key, ovt in (("x", OVT.Coordinates), ("v", OVT.Coordinates_t), ("a", OVT.Coordinates_tt))
+    }
+    return obj, ev, stave_nodes, stave_sensors
 
 
 def add_stern_bearing(mbs, system, params, law, **kwargs):
