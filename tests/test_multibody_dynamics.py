@@ -121,8 +121,8 @@ def test_steady_sliding_friction_torque_with_held_staves():
     assert v.mean() == pytest.approx(87.0 * np.pi * 0.185 / 60.0, rel=1e-2)
 
 
-def _stave_params(load, zeta, law, t_end):
-    p = _params(load, ramp_s=0.0, settle_s=0.0, record_s=t_end)
+def _stave_params(load, zeta, law, t_end_s):
+    p = _params(load, ramp_s=0.0, settle_s=0.0, record_s=t_end_s)
     return dataclasses.replace(p, stave=StaveParams(damping_ratio=zeta)), law
 
 
@@ -240,7 +240,7 @@ def _fiv_metrics(res):
     """Stave amplitude (half peak-to-peak), friction-band (1.1-1.6 kHz) peak of stave_a and its frequency,
     dominant stave frequency (spectral peak of stave_x above 100 Hz), all as means over the staves; mean
     stern-bearing force and mean friction torque."""
-    from rotorbearing.analysis.fiv import band_metrics
+    from rotorbearing.analysis.fiv_metrics import band_metrics
 
     x, a, t = res["stave_x"], res["stave_a"], res.t
     fs = 1.0 / (t[1] - t[0])

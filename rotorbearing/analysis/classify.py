@@ -15,6 +15,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from rotorbearing._validation import ParameterError, check_array, check_choice, check_int, check_real
+from rotorbearing.analysis.amplitude import amplitude_trend
 from rotorbearing.analysis.chaos01 import zero_one_test
 from rotorbearing.analysis.lyapunov import largest_lyapunov_ode
 from rotorbearing.analysis.poincare import poincare_structure, section_crossings, stroboscopic
@@ -110,60 +111,6 @@ class RegimeThresholds:
         check_int("max_period", self.max_period, lo=1)
 
 
-def amplitude_trend(t, x, n_windows=8):
-    """Oscillation envelope of a series in ``n_windows`` equal windows.
-
-    Parameters
-    ----------
-    t : array_like, shape (n,)
-        Times [s] (increasing).
-    x : array_like, shape (n,) or (n, m)
-        Series (a scalar or a state).
-    n_windows : int
-        Number of windows.
-
-    Returns
-    -------
-    dict
-        ``envelope`` (max distance of ``x`` from the median of the last window,
-        per window), ``ratio_last_first``, ``ratio_last_prev``,
-        ``growing_second_half`` / ``shrinking_second_half`` (envelope strictly
-        up / down from window to window over the second half),
-        ``rest_ratio`` (last envelope / largest envelope), ``finite``.
-    """
-    t = np.asarray(t, dtype=float)
-    x = np.asarray(x, dtype=float)
-    if x.ndim == 1:
-        x = x[:, None]
-    if x.shape[0] != t.size:
-        raise ParameterError(f"x has {x.shape[0]} samples but t has {t.size}")
-    n_windows = check_int("n_windows", n_windows, lo=3)
-    if t.size < 2 * n_windows:
-        raise ParameterError(f"series of {t.size} samples too short for {n_windows} windows")
-    finite = bool(np.all(np.isfinite(x)))
-    if not finite:
-        return {"finite": False, "envelope": [], "ratio_last_first": float("inf"), "ratio_last_prev": float("inf"),
-                "growing_second_half": True, "shrinking_second_half": False, "rest_ratio": float("nan")}
-    edges = np.linspace(t[0], t[-1], n_windows + 1)
-    win = np.clip(np.searchsorted(edges, t, side="right") - 1, 0, n_windows - 1)
-    centre = np.median(x[win == n_windows - 1], axis=0)
-    dev = np.linalg.norm(x - centre, axis=1)
-    env = np.zeros(n_windows)
-    np.maximum.at(env, win, dev)
-    tiny = 1e-300
-    half = env[n_windows // 2 - 1 :]
-    steps = half[1:] / np.maximum(half[:-1], tiny)
-    return {
-        "finite": True,
-        "envelope": env.tolist(),
-        "ratio_last_first": float(env[-1] / max(env[0], tiny)),
-        "ratio_last_prev": float(env[-1] / max(env[-2], tiny)),
-        "growing_second_half": bool(np.all(steps > 1.0)),
-        "shrinking_second_half": bool(np.all(steps < 1.0)),
-        "rest_ratio": float(env[-1] / max(env.max(), tiny)),
-    }
-
-
 def classify_regime(
     points=None,
     t=None,
@@ -242,13 +189,63 @@ def classify_regime(
     th = RegimeThresholds() if thresholds is None else thresholds
     if not isinstance(th, RegimeThresholds):
         raise ParameterError(f"thresholds must be a RegimeThresholds, got {type(th).__name__}")
-    reasons = []
-    ev = {"thresholds": {k: getattr(th, k) for k in th.__dataclass_fields__}}
     if period is not None:
         period = check_real("period_s", period, lo=0.0, lo_open=True)
-    ev["period_s"] = period
-
     # ---------- evidence ----------
+    ev, reasons, P, trend, mu_abs = _evidence(points, t, x, period, floquet_multipliers, lyapunov, k01,
+                                              section_times, time_scale_s, th)
+
+    def result(regime, k=None):
+        return RegimeResult(regime=regime, period=k, evidence=ev, reasons=reasons)
+
+    # ---------- 1. divergent, 2. decaying ----------
+    regime = _divergent_or_decaying(P, trend, mu_abs, period, th, reasons)
+    if regime is not None:
+        return result(regime)
+
+    # ---------- 3. Floquet: forced response ----------
+    if mu_abs is not None:
+        if mu_abs.max() < 1.0 - th.mu_tol:
+            reasons.append(
+                f"all Floquet multipliers inside the unit circle (max |mu| = {mu_abs.max():.6g}): "
+                "the response settles onto the forced response, period 1"
+            )
+            if P is not None and P.shape[0] >= 2:
+                st = poincare_structure(P, rel_tol=th.rel_tol, max_period=th.max_period)
+                ev["structure"] = st
+                if st["period"] != 1:
+                    reasons.append("the Poincare points have not collapsed yet (transient not over?)")
+            return result("periodic", 1)
+        reasons.append(f"Floquet multipliers on the unit circle (max |mu| = {mu_abs.max():.6g}): free oscillation persists")
+
+    if P is None or P.shape[0] < 2:
+        raise ParameterError(
+            "cannot classify: fewer than 2 Poincare points and the series neither decays nor grows"
+        )
+
+    # ---------- 4. period-k ----------
+    st = poincare_structure(P, rel_tol=th.rel_tol, max_period=th.max_period)
+    ev["structure"] = st
+    if st["period"] is not None:
+        reasons.append(f"Poincare points recur after {st['period']} return(s) within tol = {st['tol']:.3g}")
+        votes = _votes(ev, th)
+        if votes["chaotic"]:
+            reasons.append(f"note: {', '.join(votes['chaotic'])} vote(s) chaotic; the recurrence wins")
+        return result("periodic", int(st["period"]))
+
+    # ---------- 5./6. chaos votes, then geometry ----------
+    return result(_chaos_votes_then_geometry(ev, st, th, reasons))
+
+
+def _evidence(points, t, x, period, floquet_multipliers, lyapunov, k01, section_times, time_scale_s, th):
+    """The evidence dict, the reasons so far, and the parsed inputs of :func:`classify_regime`.
+
+    ``period`` [s] is already checked; ``P`` are the points as an (n, d) array (or None),
+    ``trend`` the :func:`amplitude_trend` of ``(t, x)`` (or None), ``mu_abs`` the moduli of the
+    Floquet multipliers (or None).
+    """
+    reasons = []
+    ev = {"thresholds": {k: getattr(th, k) for k in th.__dataclass_fields__}, "period_s": period}
     P = None
     if points is not None:
         P = np.asarray(points, dtype=float)
@@ -282,91 +279,66 @@ def classify_regime(
         ev["lyapunov_per_time_scale"] = float(lyapunov) * time_scale_s
     if k01 is not None:
         ev["k01"] = float(k01)
+    return ev, reasons, P, trend, mu_abs
 
-    def result(regime, k=None):
-        return RegimeResult(regime=regime, period=k, evidence=ev, reasons=reasons)
 
+def _divergent_or_decaying(P, trend, mu_abs, period, th, reasons):
+    """Rules 1 and 2 of :func:`classify_regime`: ``"divergent"``, ``"decaying"`` or None (neither)."""
     # ---------- 1. divergent ----------
     if P is not None and P.size and not np.all(np.isfinite(P)):
         reasons.append("Poincare points contain NaN/inf")
-        return result("divergent")
+        return "divergent"
     if trend is not None and not trend["finite"]:
         reasons.append("time series contains NaN/inf")
-        return result("divergent")
+        return "divergent"
     if mu_abs is not None and mu_abs.max() > 1.0 + th.mu_tol:
         reasons.append(f"Floquet multiplier |mu| = {mu_abs.max():.6g} > 1 + {th.mu_tol:g}: the homogeneous part grows")
-        return result("divergent")
+        return "divergent"
     if trend is not None and trend["ratio_last_first"] > th.growth_factor and trend["growing_second_half"]:
         reasons.append(
             f"envelope grew {trend['ratio_last_first']:.3g}x (> {th.growth_factor:g}) and still grows in every window"
         )
-        return result("divergent")
+        return "divergent"
 
     # ---------- 2. decaying ----------
     if trend is not None:
         if trend["rest_ratio"] < th.rest_rel:
             reasons.append(f"last-window envelope is {trend['rest_ratio']:.3g} of the largest (< {th.rest_rel:g})")
-            return result("decaying")
+            return "decaying"
         if trend["ratio_last_first"] < th.decay_factor and trend["shrinking_second_half"]:
             reasons.append(
                 f"envelope fell to {trend['ratio_last_first']:.3g} of its start (< {th.decay_factor:g}) and still shrinks"
             )
-            return result("decaying")
+            return "decaying"
         if period is None and P is not None and P.shape[0] == 0 and trend["shrinking_second_half"]:
             reasons.append("no section crossings and a shrinking envelope")
-            return result("decaying")
+            return "decaying"
+    return None
 
-    # ---------- 3. Floquet: forced response ----------
-    if mu_abs is not None:
-        if mu_abs.max() < 1.0 - th.mu_tol:
-            reasons.append(
-                f"all Floquet multipliers inside the unit circle (max |mu| = {mu_abs.max():.6g}): "
-                "the response settles onto the forced response, period 1"
-            )
-            if P is not None and P.shape[0] >= 2:
-                st = poincare_structure(P, rel_tol=th.rel_tol, max_period=th.max_period)
-                ev["structure"] = st
-                if st["period"] != 1:
-                    reasons.append("the Poincare points have not collapsed yet (transient not over?)")
-            return result("periodic", 1)
-        reasons.append(f"Floquet multipliers on the unit circle (max |mu| = {mu_abs.max():.6g}): free oscillation persists")
 
-    if P is None or P.shape[0] < 2:
-        raise ParameterError(
-            "cannot classify: fewer than 2 Poincare points and the series neither decays nor grows"
-        )
-
-    # ---------- 4. period-k ----------
-    st = poincare_structure(P, rel_tol=th.rel_tol, max_period=th.max_period)
-    ev["structure"] = st
-    if st["period"] is not None:
-        reasons.append(f"Poincare points recur after {st['period']} return(s) within tol = {st['tol']:.3g}")
-        votes = _votes(ev, th)
-        if votes["chaotic"]:
-            reasons.append(f"note: {', '.join(votes['chaotic'])} vote(s) chaotic; the recurrence wins")
-        return result("periodic", int(st["period"]))
-
+def _chaos_votes_then_geometry(ev, st, th, reasons):
+    """Rules 5 and 6 of :func:`classify_regime` for a set without a period: the chaos votes, then geometry."""
     # ---------- 5./6. chaos votes, then geometry ----------
     votes = _votes(ev, th)
     ev["votes"] = votes
     geometry = "closed curve" if st["closed_curve"] else "not a closed curve"
     if votes["chaotic"] and not votes["regular"]:
         reasons.append(f"{' and '.join(votes['chaotic'])} indicate chaos; points: {geometry}")
-        return result("chaotic")
+        return "chaotic"
     if votes["regular"] and not votes["chaotic"]:
         reasons.append(
             f"{' and '.join(votes['regular'])} indicate regular motion, no period <= {th.max_period}; points: {geometry}"
         )
-        return result("quasi-periodic")
+        return "quasi-periodic"
     if votes["regular"] and votes["chaotic"]:
         reasons.append(f"indicators conflict ({votes}); geometry decides")
     else:
         reasons.append("no Lyapunov exponent or K given; geometry decides")
     if st["closed_curve"]:
         reasons.append(f"points lie on a closed curve (roughness {st['curve_roughness']:.3g})")
-        return result("quasi-periodic")
+        return "quasi-periodic"
     reasons.append(f"points do not lie on a closed curve (correlation dimension {st['correlation_dimension']:.3g})")
-    return result("chaotic")
+    return "chaotic"
 
 
 def _votes(ev, th):
@@ -381,6 +353,62 @@ def _votes(ev, th):
         elif ev["k01"] < th.k_regular:
             regular.append(f"K = {ev['k01']:.3g}")
     return {"chaotic": chaotic, "regular": regular}
+
+
+def _record_window(period, t_transient, t0, n_periods, t_record, samples_per_period, n_samples):
+    """The recorded window of :func:`classify_ode`.
+
+    Returns the checked ``period``, the window's start and length [s], the number of whole
+    periods in it (forced systems) and the sampling step [s].
+    """
+    if period is not None:
+        period = check_real("period_s", period, lo=0.0, lo_open=True)
+        n_periods = check_int("n_periods", n_periods, lo=2)
+        n_tr = int(np.ceil(t_transient / period - 1e-12))
+        t_start = t0 + n_tr * period
+        t_rec = n_periods * period if t_record is None else check_real("t_record_s", t_record, lo=period)
+        n_periods = int(np.floor(t_rec / period + 1e-9))
+        dt_s = period / check_int("samples_per_period", samples_per_period, lo=4)
+    else:
+        if t_record is None:
+            raise ParameterError("t_record (recording time [s]) is required for an autonomous system (period=None)")
+        t_start = t0 + t_transient
+        t_rec = check_real("t_record_s", t_record, lo=0.0, lo_open=True)
+        dt_s = t_rec / check_int("n_samples", n_samples, lo=100)
+    return period, t_start, t_rec, n_periods, dt_s
+
+
+def _poincare_set(sol, tg, Yg, xg, period, t_start, t_rec, n_periods, observable, section, ev_extra):
+    """The Poincare set of :func:`classify_ode`'s run.
+
+    Returns the points, the scalar signal on them for the 0-1 test, the section times
+    (autonomous systems; None when forced) and the renormalisation interval [s] of the
+    exponent; records the section's index and crossing count in ``ev_extra``.
+    """
+    m = Yg.shape[1]
+    rec = tg >= t_start - 1e-12 * max(1.0, abs(t_start))
+    if period is not None:
+        t_pts, pts = stroboscopic(sol, t_start, period, n_periods)
+        phi = pts[:, observable]
+        dt_renorm = period
+        section_times = None
+    else:
+        if section is not None:
+            t_pts = sol.t_events[1]
+            pts = sol.y_events[1]
+            keep = t_pts >= t_start
+            t_pts, pts = t_pts[keep], pts[keep]
+            s_idx = section[0]
+        else:
+            s_idx = observable
+            s_val = float(np.mean(xg[rec]))
+            t_pts, pts = section_crossings(tg[rec], Yg[rec], observable, s_val, +1)
+        ev_extra["section"] = {"index": int(s_idx), "n_crossings": int(t_pts.size)}
+        other = [j for j in range(m) if j != s_idx]
+        phi = pts[:, other[0] if observable == s_idx and other else observable] if pts.size else np.empty(0)
+        section_times = t_pts
+        dt_renorm = float(np.mean(np.diff(t_pts))) if t_pts.size >= 3 else t_rec / 500.0
+    return pts, phi, section_times, dt_renorm
 
 
 def classify_ode(
@@ -466,20 +494,8 @@ def classify_ode(
     t_transient = check_real("t_transient_s", t_transient, lo=0.0)
     t0 = check_real("t0_s", t0)
     observable = check_int("observable", observable, lo=0, hi=m - 1)
-    if period is not None:
-        period = check_real("period_s", period, lo=0.0, lo_open=True)
-        n_periods = check_int("n_periods", n_periods, lo=2)
-        n_tr = int(np.ceil(t_transient / period - 1e-12))
-        t_start = t0 + n_tr * period
-        t_rec = n_periods * period if t_record is None else check_real("t_record_s", t_record, lo=period)
-        n_periods = int(np.floor(t_rec / period + 1e-9))
-        dt_s = period / check_int("samples_per_period", samples_per_period, lo=4)
-    else:
-        if t_record is None:
-            raise ParameterError("t_record (recording time [s]) is required for an autonomous system (period=None)")
-        t_start = t0 + t_transient
-        t_rec = check_real("t_record_s", t_record, lo=0.0, lo_open=True)
-        dt_s = t_rec / check_int("n_samples", n_samples, lo=100)
+    period, t_start, t_rec, n_periods, dt_s = _record_window(period, t_transient, t0, n_periods, t_record,
+                                                             samples_per_period, n_samples)
     limit = blowup * (1.0 + float(np.max(np.abs(y0))))
 
     def f(tt, yy):
@@ -501,9 +517,9 @@ def classify_ode(
 
         sec.direction = float(s_dir)
         events.append(sec)
-    t_end = t_start + t_rec
-    sol = solve_ivp(f, (t0, t_end), y0, method="DOP853", rtol=rtol, atol=atol, dense_output=True, events=events)
-    ev_extra = {"nfev": int(sol.nfev), "t_start_s": float(t_start), "t_end_s": float(t_end)}
+    t_end_s = t_start + t_rec
+    sol = solve_ivp(f, (t0, t_end_s), y0, method="DOP853", rtol=rtol, atol=atol, dense_output=True, events=events)
+    ev_extra = {"nfev": int(sol.nfev), "t_start_s": float(t_start), "t_end_s": float(t_end_s)}
     t_last = float(sol.t[-1])
     n_grid = max(int(round((t_last - t0) / dt_s)) + 1, 2)
     tg = np.linspace(t0, t_last, n_grid)
@@ -518,28 +534,8 @@ def classify_ode(
     if sol.status != 0:
         raise RuntimeError(f"solve_ivp failed at t = {t_last:g} s: {sol.message}")
 
-    rec = tg >= t_start - 1e-12 * max(1.0, abs(t_start))
-    if period is not None:
-        t_pts, pts = stroboscopic(sol, t_start, period, n_periods)
-        phi = pts[:, observable]
-        dt_renorm = period
-        section_times = None
-    else:
-        if section is not None:
-            t_pts = sol.t_events[1]
-            pts = sol.y_events[1]
-            keep = t_pts >= t_start
-            t_pts, pts = t_pts[keep], pts[keep]
-            s_idx = section[0]
-        else:
-            s_idx = observable
-            s_val = float(np.mean(xg[rec]))
-            t_pts, pts = section_crossings(tg[rec], Yg[rec], observable, s_val, +1)
-        ev_extra["section"] = {"index": int(s_idx), "n_crossings": int(t_pts.size)}
-        other = [j for j in range(m) if j != s_idx]
-        phi = pts[:, other[0] if observable == s_idx and other else observable] if pts.size else np.empty(0)
-        section_times = t_pts
-        dt_renorm = float(np.mean(np.diff(t_pts))) if t_pts.size >= 3 else t_rec / 500.0
+    pts, phi, section_times, dt_renorm = _poincare_set(sol, tg, Yg, xg, period, t_start, t_rec, n_periods,
+                                                       observable, section, ev_extra)
     lam = None
     if compute_lyapunov:
         y_start = sol.sol(t_start)

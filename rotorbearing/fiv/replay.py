@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from rotorbearing.analysis.amplitude import settled_amplitude
-from rotorbearing.analysis.fiv import FIVSettings, band_metrics, fiv_present, normal_force_metrics
+from rotorbearing.analysis.fiv_metrics import FIVSettings, band_metrics, fiv_present, normal_force_metrics
 from rotorbearing.analysis.spectrum import dominant_frequency
 from rotorbearing.analysis.stave_regime import STAVE_SECTION_REL_TOL, stave_regime_record
 from rotorbearing.fiv.summary import ReducedReplays, ReplaySummary, SineFit, StaveRegime
@@ -66,7 +66,7 @@ def dominant_hz(t, x):
 
 def replay_reduced(t, normal_n, x0, params, law, *, rtol=None, settings=None, reference_band_peak=None,
                    lyapunov=False) -> ReducedReplays:
-    """The reduced model driven three ways by a recorded normal force (issue 4, section 4).
+    """The reduced model driven three ways by a recorded normal force.
 
     Parameters
     ----------

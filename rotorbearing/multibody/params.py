@@ -243,7 +243,7 @@ class StaveParams:
         Modal damping ratio [-]; 0.02, typical of a polymer stave bonded in a
         metal shell (1-5 %); a sensitivity study varies it.
     lumped : bool
-        If True, a single stave carries all segments (option of the issue).
+        If True, a single stave carries all segments (an option; default False).
     held : bool
         If True, the staves are held at rest (validation of the contact without stave motion).
     stiffness_pressure_exponent : float
@@ -538,11 +538,6 @@ class MultibodyParams:
         """Extra radial load p D L [N] (22.5 kN at 0.2 MPa)."""
         return projected_bearing_load_n(self.load_case.bearing_pressure_pa, self.shaft.diameter_m,
                                         self.stern_bearing.length_m)
-
-
-def check_load_case_name(name):
-    """Return ``name`` if it is a known load-case file name stem (see models/load_cases/)."""
-    return check_choice("load_case", name, ("zero-load", "0.2mpa"))
 
 
 _SECTIONS = {

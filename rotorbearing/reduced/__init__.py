@@ -33,10 +33,10 @@ from rotorbearing.reduced.normal_force import (  # noqa: F401
 )
 from rotorbearing.reduced.params import (  # noqa: F401
     LinearizedFriction,
-    OperatingPoint,
     OscillatorParams,
     ReducedCase,
-    SolverSettings,
+    ReducedOperatingPoint,
+    ReducedSolverSettings,
     load_cases_toml,
 )
 from rotorbearing.reduced.solve import compare_ode45_reference, simulate_reduced  # noqa: F401

@@ -17,7 +17,7 @@ from scipy.integrate import solve_ivp
 from rotorbearing._validation import ParameterError, check_int
 from rotorbearing.analysis.chaos01 import zero_one_test
 from rotorbearing.analysis.poincare import poincare_structure, stroboscopic_sampled
-from rotorbearing.reduced.params import SolverSettings
+from rotorbearing.reduced.params import ReducedSolverSettings
 from rotorbearing.reduced.study import (
     MIN_POINTS_01,
     CaseAnalysis,
@@ -52,7 +52,7 @@ def ode45_native_output(system, x0, t_end_s, refine=4):
         with dense output.
     """
     refine = check_int("refine", refine, lo=1, hi=100)
-    opts = SolverSettings(t_end_s=t_end_s, method="ode45").resolved()
+    opts = ReducedSolverSettings(t_end_s=t_end_s, method="ode45").resolved()
     sol = solve_ivp(system.rhs_scalar(), (0.0, t_end_s), np.asarray(x0, dtype=float), dense_output=True, **opts)
     ts = sol.t
     frac = np.arange(1, refine + 1) / refine
@@ -116,14 +116,14 @@ def ode45_artefact_study(analysis: CaseAnalysis, refine=4) -> dict:
     sysm, case = analysis.system, analysis.case
     T = analysis.period_s
     w = 2.0 * math.pi / T
-    t_end = float(analysis.reference.t[-1])
-    t_out, Y_out, sol = ode45_native_output(sysm, case.x0, t_end, refine)
-    n = int(math.floor(t_end / T + 1e-9)) + 1
+    t_end_s = float(analysis.reference.t[-1])
+    t_out, Y_out, sol = ode45_native_output(sysm, case.x0, t_end_s, refine)
+    n = int(math.floor(t_end_s / T + 1e-9)) + 1
     tk = np.arange(n) * T
     nearest = np.clip(np.searchsorted(t_out, tk), 1, t_out.size - 1)
     nearest = np.where(np.abs(t_out[nearest - 1] - tk) <= np.abs(t_out[nearest] - tk), nearest - 1, nearest)
     alt = 1.0 / w
-    n_alt = int(math.floor(t_end / alt + 1e-9)) + 1
+    n_alt = int(math.floor(t_end_s / alt + 1e-9)) + 1
     t_alt = np.arange(n_alt) * alt
     _, P_alt_ref = stroboscopic_sampled(analysis.reference.t, _state(analysis.reference), 0.0, alt)
     sets = {

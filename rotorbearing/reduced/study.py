@@ -53,11 +53,11 @@ from rotorbearing.reduced.model import build_case
 from rotorbearing.reduced.params import (
     FrictionSpec,
     NormalSpec,
-    OperatingPoint,
     OscillatorParams,
     PAPER_PARAMETERS,
     ReducedCase,
-    SolverSettings,
+    ReducedOperatingPoint,
+    ReducedSolverSettings,
 )
 from rotorbearing.reduced.solve import compare_runs, simulate_reduced
 
@@ -162,7 +162,7 @@ def paper_case(*, amplitude=PAPER_PARAMETERS["amplitude"], omega=PAPER_PARAMETER
         desc = f"y_j = A sin(w t), A = {amplitude:g}, w = {omega:g} {omega_unit}"
     osc = OscillatorParams(PAPER_PARAMETERS["mass_kg"], PAPER_PARAMETERS["stiffness_n_m"], PAPER_PARAMETERS["damping_n_s_m"])
     return ReducedCase(
-        name=name, oscillator=osc, operating_point=OperatingPoint(speed_m_s),
+        name=name, oscillator=osc, operating_point=ReducedOperatingPoint(speed_m_s),
         friction=FrictionSpec(kind="linearized", c0=c0, q_s=q_s), normal=normal, x0=tuple(x0),
         t_end_s=t_end_s, unit_system="paper", description=desc, source="rotorbearing reduced (paper eq 10)",
     )
@@ -329,21 +329,21 @@ def _slim_evidence(ev: dict) -> dict:
     return out
 
 
-def _state_at_end(system, res, t_end, method):
-    """State at exactly ``t_end`` [s]: the last uniform sample, continued with the run's own settings.
+def _state_at_end(system, res, t_end_s, method):
+    """State at exactly ``t_end_s`` [s]: the last uniform sample, continued with the run's own settings.
 
-    The uniform grid ``k dt`` usually stops short of ``t_end`` (by less than ``dt``); the last
-    sample is integrated on to ``t_end`` with the same preset (DOP853 rtol 1e-10 or ode45's
+    The uniform grid ``k dt`` usually stops short of ``t_end_s`` (by less than ``dt``); the last
+    sample is integrated on to ``t_end_s`` with the same preset (DOP853 rtol 1e-10 or ode45's
     RK45 rtol 1e-3). None when the run did not reach its last sample.
     """
     if not res.success or res.t.size == 0:
         return None
     y = np.array([res["x"][-1], res["xdot"][-1]])
     t_last = float(res.t[-1])
-    if t_end - t_last <= 1e-12 * max(1.0, t_end):
+    if t_end_s - t_last <= 1e-12 * max(1.0, t_end_s):
         return y
-    opts = SolverSettings(t_end_s=t_end, method=method).resolved()
-    sol = solve_ivp(system.rhs_scalar(), (t_last, t_end), y, **opts)
+    opts = ReducedSolverSettings(t_end_s=t_end_s, method=method).resolved()
+    sol = solve_ivp(system.rhs_scalar(), (t_last, t_end_s), y, **opts)
     return sol.y[:, -1] if sol.status == 0 else None
 
 
@@ -394,7 +394,7 @@ def analyze_case(case: ReducedCase, settings: StudySettings | None = None) -> Ca
     runs = {}
     for method in ("reference", "ode45"):
         t0 = time.perf_counter()
-        runs[method] = simulate_reduced(system, case.x0, SolverSettings(t_end_s=case.t_end_s, method=method,
+        runs[method] = simulate_reduced(system, case.x0, ReducedSolverSettings(t_end_s=case.t_end_s, method=method,
                                                                         sample_dt=dt))
         timings[f"simulate_{method}_s"] = time.perf_counter() - t0
     ref, o45 = runs["reference"], runs["ode45"]
