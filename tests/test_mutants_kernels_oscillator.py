@@ -1,0 +1,59 @@
+"""Tests of rotorbearing.kernels.oscillator written for mutants that the suite let survive (issue 18.1).
+
+Expected values are independent of the kernel: the tangent flow of a linear oscillator is the matrix
+exponential of its constant state matrix (scipy.linalg.expm), and a recorded initial state is the
+state given.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.linalg import expm
+
+from rotorbearing.reduced.compiled import benettin_compiled
+from rotorbearing.reduced.model import build_reduced
+from rotorbearing.reduced.params import ConstantNormal, LinearizedFriction, OscillatorParams
+
+C = 0.1  # damping coefficient of OscillatorParams(m=1, k=1, c=0.1) [N s/m]: x'' + 0.1 x' + x = const
+
+
+def _linear():
+    # constant N and friction of zero slope: x'' + c x' + x = const, tangent flow exp(A t)
+    return build_reduced(OscillatorParams(1.0, 1.0, C), LinearizedFriction(0.4, 0.0), ConstantNormal(1.0), 0.83)
+
+
+def test_benettin_log_stretches_of_a_linear_oscillator_from_a_non_unit_seed():
+    """Each interval's log stretch is ln |exp(A dt) u_k| with u_0 = w0 / |w0| (w0 the seeded direction,
+    numpy's default_rng(seed).standard_normal(2), as documented) and u_{k+1} the normalised image:
+    the kernel normalises the seed by its full Euclidean norm. rtol 1e-10 supports 1e-8."""
+    s = _linear()
+    A = np.array([[0.0, 1.0], [-1.0, -C]])
+    dt, n = 0.5, 4
+    _, hist = benettin_compiled(s, [0.1, 0.0], t_transient=0.0, t_total=dt * n, dt_renorm=dt, rtol=1e-10,
+                                atol=1e-13, seed=3)
+    u = np.random.default_rng(3).standard_normal(2)
+    u = u / np.hypot(*u)
+    ref = []
+    for _ in range(n):
+        u = expm(A * dt) @ u
+        ref.append(np.log(np.hypot(*u)))
+        u = u / np.hypot(*u)
+    np.testing.assert_allclose(hist["log_stretch"], ref, rtol=0, atol=1e-8)
+
+
+def test_benettin_replay_starts_with_the_given_state():
+    """With t_eval the Benettin run records its state; the first sample (t_eval[0] = t0) is the initial state
+    given, displacement and velocity (a velocity different from zero, so a dropped column shows), and the
+    later samples follow the state's own equation from that state."""
+    s = _linear()
+    tt = np.linspace(0.0, 2.0, 21)
+    _, hist = benettin_compiled(s, [0.1, -0.3], t_transient=0.0, t_total=2.0, dt_renorm=0.5, t_eval=tt)
+    run = hist["run"]
+    assert run.x[0] == 0.1 and run.xdot[0] == -0.3
+    # and the recorded run is the state's: x'' + c x' + x = N mu0 / m = 0.4 (Radau, rtol 1e-10; the kernel's
+    # default replay tolerance supports 1e-6 m here)
+    ref = solve_ivp(lambda t, y: [y[1], 0.4 - C * y[1] - y[0]], (0.0, 2.0), [0.1, -0.3], method="Radau",
+                    rtol=1e-10, atol=1e-13, t_eval=tt)
+    np.testing.assert_allclose(run.x, ref.y[0], rtol=0, atol=1e-6)
+    np.testing.assert_allclose(run.xdot, ref.y[1], rtol=0, atol=1e-6)
