@@ -8,6 +8,7 @@ state given.
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
@@ -57,3 +58,41 @@ def test_benettin_replay_starts_with_the_given_state():
                     rtol=1e-10, atol=1e-13, t_eval=tt)
     np.testing.assert_allclose(run.x, ref.y[0], rtol=0, atol=1e-6)
     np.testing.assert_allclose(run.xdot, ref.y[1], rtol=0, atol=1e-6)
+
+
+def _scipy_first_step(s, y0, rtol, atol):
+    from scipy.integrate._ivp.common import select_initial_step
+
+    f = s.rhs_scalar()
+    fun = lambda t, y: np.asarray(f(t, y), dtype=float)  # noqa: E731
+    y0 = np.asarray(y0, dtype=float)
+    return select_initial_step(fun, 0.0, y0, np.inf, np.inf, fun(0.0, y0), 1, 4, rtol, atol)
+
+
+@pytest.mark.parametrize("case", ["generic", "equilibrium", "equilibrium, slowly forced"])
+def test_initial_step_is_scipys_for_order_4(case):
+    """The kernel's first step is documented as scipy's ``select_initial_step`` for order 4 (Hairer, Norsett,
+    Wanner I, II.4): compared with scipy itself (rtol 1e-12: the same arithmetic up to rounding) at a generic
+    state and at rest at the static equilibrium x = N mu0 / k = 0.4 m (f0 = 0, the branch
+    ``h1 = max(1e-6, h0 1e-3)``), the latter also under a normal force that moves by 1e-7 N/s there
+    (d2 between 1e-15 and 1: the branch is taken only when both d1 and d2 are below 1e-15)."""
+    from rotorbearing.kernels import oscillator as ko
+    from rotorbearing.reduced.normal_force import SineNormal
+
+    rtol, atol = 1e-6, 1e-6
+    if case == "generic":
+        s, y0 = _linear(), [0.1, -0.3]
+    elif case == "equilibrium":
+        s, y0 = _linear(), [0.4, 0.0]
+    else:
+        s = build_reduced(OscillatorParams(1.0, 1.0, C), LinearizedFriction(0.4, 0.0),
+                          SineNormal(1.0, 1e-7, 1.0, 0.0), 0.83)
+        y0 = [0.4, 0.0]
+    y = np.array(y0, dtype=float)
+    k = s.kernel()
+    f0 = np.empty(2)
+    ko._deriv(*k, 0.0, y, f0)
+    if case != "generic":
+        assert np.all(np.abs(f0) <= 1e-15)
+    h = ko._initial_step(*k, 0.0, y, f0, rtol, atol, np.inf)
+    assert h == pytest.approx(_scipy_first_step(s, y0, rtol, atol), rel=1e-12)
