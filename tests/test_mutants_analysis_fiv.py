@@ -1,0 +1,67 @@
+"""Tests of rotorbearing.analysis.fiv written for mutants that the suite let survive (issue 18.1).
+
+Expected values: the presence rule as documented (FIVSettings: ratio at least 10 = 20 dB, any
+presence_ratio >= 1 allowed, the ratio a real quotient), the settings' documented ranges (band edges
+> 0), the sampling theorem (a record sampled at 3200 Hz resolves up to its 1600 Hz Nyquist frequency,
+the band's upper edge), Parseval for tones (the lateral RMS of a tone of amplitude A is A / sqrt(2)
+wherever it lies in 0-800 Hz, the lateral region starting at 0 Hz) and a constant signal having no
+fluctuation.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rotorbearing._validation import ParameterError
+from rotorbearing.analysis.fiv import FIVSettings, band_metrics, fit_sine, fiv_present, normal_force_metrics
+
+
+def test_presence_ratio_just_above_and_below_20_db():
+    s = FIVSettings()
+    assert fiv_present(105.0, 10.0, s)[0]  # ratio 10.5: 20.4 dB
+    assert not fiv_present(95.0, 10.0, s)[0]  # ratio 9.5: 19.6 dB
+
+
+def test_presence_ratio_is_a_real_quotient():
+    """With presence_ratio 2.5 a peak 2.7 times the reference is present (a floor division would give 2)."""
+    s = FIVSettings(presence_ratio=2.5)
+    present, text = fiv_present(27.0, 10.0, s)
+    assert present and "ratio 2.7;" in text
+    assert not fiv_present(23.0, 10.0, s)[0]
+
+
+def test_band_lower_edge_range():
+    assert FIVSettings(band_lo_hz=0.5).band_lo_hz == 0.5
+    for bad in (0.0, -0.5):
+        with pytest.raises(ParameterError, match="band_lo_hz"):
+            FIVSettings(band_lo_hz=bad)
+
+
+def test_nyquist_at_the_band_edge_is_enough():
+    """fs = 3200 Hz, an even number of samples: the spectrum's last bin is 1600 Hz = band_hi_hz, so the band
+    is resolved (a 1500 Hz tone of amplitude 2 found, within 2 %: the Hann window on an exact bin); 3190 Hz
+    (Nyquist 1595 Hz) is refused."""
+    t = np.arange(6400) / 3200.0
+    m = band_metrics(t, 2.0 * np.sin(2 * np.pi * 1500.0 * t))
+    assert m["band_peak_hz"] == pytest.approx(1500.0) and m["band_peak"] == pytest.approx(2.0, rel=0.02)
+    t2 = np.arange(6380) / 3190.0
+    with pytest.raises(ParameterError, match="too low"):
+        band_metrics(t2, np.sin(2 * np.pi * 1500.0 * t2))
+
+
+def test_lateral_region_starts_at_zero_hz():
+    """A 0.5 Hz tone (5 periods in 10 s) counts in the lateral RMS like a 300 Hz tone: A / sqrt(2) (2 %)."""
+    t = np.arange(32000) / 3200.0
+    for f0 in (0.5, 300.0):
+        m = band_metrics(t, 2.0 * np.sin(2 * np.pi * f0 * t))
+        assert m["lateral_rms"] == pytest.approx(np.sqrt(2.0), rel=0.02)
+
+
+def test_constant_normal_force_has_no_fluctuation():
+    """A steady normal force: its mean, no sine (amplitude 0), nothing to explain (r2 = 1), no fluctuation."""
+    t = np.arange(200) / 1000.0
+    fit = fit_sine(t, np.full(200, 5000.0))
+    assert fit["mean"] == 5000.0 and fit["amplitude"] == 0.0 and fit["rms_fluctuation"] == 0.0
+    m = normal_force_metrics(t, np.full(200, 5000.0))
+    assert m["mean_n"] == 5000.0 and m["std_n"] == 0.0 and m["sine_fit"]["amplitude"] == 0.0
