@@ -65,3 +65,15 @@ def test_constant_normal_force_has_no_fluctuation():
     assert fit["mean"] == 5000.0 and fit["amplitude"] == 0.0 and fit["rms_fluctuation"] == 0.0
     m = normal_force_metrics(t, np.full(200, 5000.0))
     assert m["mean_n"] == 5000.0 and m["std_n"] == 0.0 and m["sine_fit"]["amplitude"] == 0.0
+
+
+def test_normal_force_fluctuation_on_the_second_bin_is_found():
+    """A normal force 5000 + 100 sin(2 pi 2 t + 0.3) N over 1 s at 1 kHz: the fluctuation lies on the second
+    nonzero bin (2 Hz; 1 Hz resolution); its dominant frequency is 2 Hz with amplitude 100 N (the Hann
+    amplitude spectrum of a tone on a bin, 1e-6) and the sine fit recovers it."""
+    t = np.arange(1000) / 1000.0
+    m = normal_force_metrics(t, 5000.0 + 100.0 * np.sin(2 * np.pi * 2.0 * t + 0.3))
+    (f0, a0), *_ = m["dominant_hz"]
+    assert f0 == pytest.approx(2.0) and a0 == pytest.approx(100.0, rel=1e-6)
+    assert m["sine_fit"]["frequency_hz"] == pytest.approx(2.0, rel=1e-9)
+    assert m["sine_fit"]["amplitude"] == pytest.approx(100.0, rel=1e-9)
