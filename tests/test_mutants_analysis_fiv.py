@@ -77,3 +77,32 @@ def test_normal_force_fluctuation_on_the_second_bin_is_found():
     assert f0 == pytest.approx(2.0) and a0 == pytest.approx(100.0, rel=1e-6)
     assert m["sine_fit"]["frequency_hz"] == pytest.approx(2.0, rel=1e-9)
     assert m["sine_fit"]["amplitude"] == pytest.approx(100.0, rel=1e-9)
+
+
+@pytest.mark.parametrize("flip_a, flip_w", [(True, False), (False, True), (True, True)])
+def test_sine_fit_normalises_signs_without_changing_the_curve(monkeypatch, flip_a, flip_w):
+    """fit_sine documents amplitude >= 0 (and reports a frequency >= 0). Least squares may end at a negative
+    amplitude or frequency; here it is made to (the optimum rewritten as the same curve with -A and/or -w: -A sin(x) =
+    A sin(x + pi), sin(-w t + p) = sin(w t + pi - p)), the reported parameters must still give the data's
+    curve m + A sin(2 pi f t + phi) (1e-9 of the amplitude) with A, f > 0."""
+    import rotorbearing.analysis.fiv as fiv
+
+    real = fiv.least_squares
+
+    def flipped(fun, x0, **kw):
+        sol = real(fun, x0, **kw)
+        m, a, w, p = sol.x
+        if flip_w:  # sin(w t + p) = sin(-w t + pi - p)
+            w, p = -w, np.pi - p
+        if flip_a:  # A sin(x) = -A sin(x + pi)
+            a, p = -a, p + np.pi
+        sol.x = np.array([m, a, w, p])
+        return sol
+
+    monkeypatch.setattr(fiv, "least_squares", flipped)
+    t = np.arange(500) / 1000.0
+    y = 3.0 + 2.0 * np.sin(2 * np.pi * 37.0 * t - 1.1)
+    fit = fit_sine(t, y)
+    assert fit["amplitude"] > 0 and fit["frequency_hz"] > 0
+    curve = fit["mean"] + fit["amplitude"] * np.sin(2 * np.pi * fit["frequency_hz"] * t + fit["phase_rad"])
+    np.testing.assert_allclose(curve, y, rtol=0, atol=2e-9)
