@@ -156,6 +156,12 @@ def git_clean(path):
     return subprocess.run(["git", "diff", "--quiet", "--", path], cwd=ROOT).returncode == 0
 
 
+def git_head():
+    """The commit the mutants were drawn from (their line numbers refer to it)."""
+    out = subprocess.run(["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True, text=True)
+    return out.stdout.strip() or None
+
+
 def wilson(k, n, z=1.96):
     if n == 0:
         return (0.0, 1.0)
@@ -230,6 +236,9 @@ def markdown(report):
          "(killed + timeout + survived); incompetent mutants (the mutation cannot run, e.g. a bit operator on",
          "floats) are left out. `score now`: after the new tests/test_mutants_*.py, equivalent mutants left out",
          "of the denominator. A sample is a seeded random prefix of the module's mutants; its interval is Wilson's 95 %.",
+         "file:line refer to the commit each module was run at (given per module); the first tranche (2026-12-17, before",
+         "the commit was recorded) ran before main deduplicated formulas into the kernels (e.g. kernels.friction's",
+         "regularised_sign, stribeck, contact_pressure, sliding_speed), so its line numbers may not match the current files.",
          "",
          "| module | JIT | mutants | run | killed | timeout | survived | incompetent | score | score now | 95 % (now, sample) | run time |",
          "|---|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -244,7 +253,10 @@ def markdown(report):
         s = e["summary"]
         L += [f"## {name}", "", f"- file: `{e['path']}`" + (f", lines {e['lines'][0]}-{e['lines'][1]}" if e.get("lines") else ""),
               f"- test command: `{e['command']}`", f"- baseline (unmutated) run: {e['baseline_s']:.1f} s; "
-              f"mean per mutant {s['mean_seconds']} s; sample seed {e['seed']}; run on {e['date']}", ""]
+              f"mean per mutant {s['mean_seconds']} s; sample seed {e['seed']}; run on {e['date']}"
+              + (f" at commit {e['commit'][:10]}" if e.get("commit") else
+                 " (commit not recorded: line numbers refer to the tree of that date, which may differ from the current one)"),
+              ""]
         surv = [r for r in e["results"] if r["status"] == "survived"]
         if surv:
             L += ["| where | operator | mutation | reason |", "|---|---|---|---|"]
@@ -324,6 +336,7 @@ def main(argv=None):
             entry = {"path": spec["path"], "lines": spec.get("lines"), "jit": spec.get("jit", True),
                      "command": command, "baseline_s": round(base, 2), "seed": args.seed,
                      "enumerated": len(mutants), "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
+                     "commit": git_head(),
                      "results": []}
             t_start = time.perf_counter()
             for i, m in enumerate(mutants[: args.sample or None]):
