@@ -106,3 +106,14 @@ def test_sine_fit_normalises_signs_without_changing_the_curve(monkeypatch, flip_
     assert fit["amplitude"] > 0 and fit["frequency_hz"] > 0
     curve = fit["mean"] + fit["amplitude"] * np.sin(2 * np.pi * fit["frequency_hz"] * t + fit["phase_rad"])
     np.testing.assert_allclose(curve, y, rtol=0, atol=2e-9)
+
+
+def test_normal_force_dominant_frequencies_are_the_three_largest():
+    """normal_force_metrics documents the three largest spectral peaks of the fluctuation: with four tones of
+    100, 80, 60 and 40 N (at 20, 50, 120 and 200 Hz, 1 s at 1 kHz, on bins) they are the first three, in order."""
+    t = np.arange(1000) / 1000.0
+    n = 5000.0 + sum(a * np.sin(2 * np.pi * f * t) for a, f in ((100.0, 20.0), (80.0, 50.0), (60.0, 120.0),
+                                                                 (40.0, 200.0)))
+    dom = normal_force_metrics(t, n)["dominant_hz"]
+    assert [round(f) for f, _ in dom] == [20, 50, 120]
+    np.testing.assert_allclose([a for _, a in dom], [100.0, 80.0, 60.0], rtol=1e-6)
