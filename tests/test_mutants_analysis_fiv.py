@@ -36,6 +36,11 @@ def test_band_lower_edge_range():
     for bad in (0.0, -0.5):
         with pytest.raises(ParameterError, match="band_lo_hz"):
             FIVSettings(band_lo_hz=bad)
+    with pytest.raises(ParameterError, match="band_hi_hz"):  # an empty band (hi = lo)
+        FIVSettings(band_lo_hz=1100.0, band_hi_hz=1100.0)
+    assert FIVSettings(presence_floor=0.0).presence_floor == 0.0
+    with pytest.raises(ParameterError, match="presence_floor"):
+        FIVSettings(presence_floor=-0.5)
 
 
 def test_nyquist_at_the_band_edge_is_enough():
@@ -46,7 +51,7 @@ def test_nyquist_at_the_band_edge_is_enough():
     m = band_metrics(t, 2.0 * np.sin(2 * np.pi * 1500.0 * t))
     assert m["band_peak_hz"] == pytest.approx(1500.0) and m["band_peak"] == pytest.approx(2.0, rel=0.02)
     t2 = np.arange(6380) / 3190.0
-    with pytest.raises(ParameterError, match="too low"):
+    with pytest.raises(ParameterError, match="sampling rate 3190 Hz too low"):
         band_metrics(t2, np.sin(2 * np.pi * 1500.0 * t2))
 
 
@@ -63,6 +68,7 @@ def test_constant_normal_force_has_no_fluctuation():
     t = np.arange(200) / 1000.0
     fit = fit_sine(t, np.full(200, 5000.0))
     assert fit["mean"] == 5000.0 and fit["amplitude"] == 0.0 and fit["rms_fluctuation"] == 0.0
+    assert fit["r2"] == 1.0  # the mean describes it completely: nothing is left unexplained
     m = normal_force_metrics(t, np.full(200, 5000.0))
     assert m["mean_n"] == 5000.0 and m["std_n"] == 0.0 and m["sine_fit"]["amplitude"] == 0.0
 
@@ -101,7 +107,7 @@ def test_sine_fit_normalises_signs_without_changing_the_curve(monkeypatch, flip_
 
     monkeypatch.setattr(fiv, "least_squares", flipped)
     t = np.arange(500) / 1000.0
-    y = 3.0 + 2.0 * np.sin(2 * np.pi * 37.0 * t - 1.1)
+    y = 3.0 + 0.5 * np.sin(2 * np.pi * 37.0 * t - 1.1)  # |A| < 1: the sign test is amp < 0, not amp < -1
     fit = fit_sine(t, y)
     assert fit["amplitude"] > 0 and fit["frequency_hz"] > 0
     curve = fit["mean"] + fit["amplitude"] * np.sin(2 * np.pi * fit["frequency_hz"] * t + fit["phase_rad"])
@@ -117,3 +123,27 @@ def test_normal_force_dominant_frequencies_are_the_three_largest():
     dom = normal_force_metrics(t, n)["dominant_hz"]
     assert [round(f) for f, _ in dom] == [20, 50, 120]
     np.testing.assert_allclose([a for _, a in dom], [100.0, 80.0, 60.0], rtol=1e-6)
+
+
+def test_lateral_peaks_are_the_three_largest():
+    """band_metrics documents the three largest lateral peaks: four tones of 4, 3, 2, 1 at 100, 250, 400 and
+    600 Hz (on bins) give the first three, in order (2 %: the Hann window on a bin)."""
+    t = np.arange(6400) / 3200.0
+    x = sum(a * np.sin(2 * np.pi * f * t) for a, f in ((4.0, 100.0), (3.0, 250.0), (2.0, 400.0), (1.0, 600.0)))
+    peaks = band_metrics(t, x)["lateral_peaks"]
+    assert [round(f) for f, _ in peaks] == [100, 250, 400]
+    np.testing.assert_allclose([a for _, a in peaks], [4.0, 3.0, 2.0], rtol=0.02)
+
+
+def test_sine_fit_of_a_ramp_starts_from_the_lowest_bin():
+    """A load ramp has no spectral peak (its spectrum falls from the lowest bin): the fit then starts from
+    the largest bin, here the lowest one, and least squares can only improve on that start, so its r2 is at
+    least that of the linear least-squares sine at 1 / T (computed here with numpy)."""
+    t = np.arange(1000) / 1000.0
+    y = 5000.0 + 100.0 * t
+    w = 2 * np.pi / 1.0
+    basis = np.c_[np.ones_like(t), np.sin(w * t), np.cos(w * t)]
+    c, *_ = np.linalg.lstsq(basis, y, rcond=None)
+    r2_start = 1.0 - np.sum((basis @ c - y) ** 2) / np.sum((y - y.mean()) ** 2)
+    fit = fit_sine(t, y)
+    assert np.isfinite(fit["r2"]) and fit["r2"] >= r2_start - 1e-12
