@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 
 from rotorbearing.campaign.report import summary_csv, summary_rows
+from rotorbearing.case.result import CaseResult
 from rotorbearing.fiv.summary import SUMMARY_COLUMNS, FIVCaseSummary, ReplaySummary
 from rotorbearing.sweep.engine import CaseOutcome
 
@@ -22,9 +23,14 @@ def _cases():
 
 
 def test_case_files_round_trip():
-    """from_dict then to_dict gives back every committed case file unchanged (resume reads these)."""
+    """from_dict then to_dict gives back every committed case file unchanged (resume reads these).
+
+    A case file is a CaseResult's (the summary's fields and, under ``"spec"``, the case specification
+    it was run from); the summary alone must give back every field but the spec."""
     for cid, d in _cases().items():
-        assert FIVCaseSummary.from_dict(d).to_dict() == d, cid
+        assert "spec" in d, cid
+        assert CaseResult.from_dict(d).to_dict() == d, cid
+        assert FIVCaseSummary.from_dict(d).to_dict() == {k: v for k, v in d.items() if k != "spec"}, cid
 
 
 def test_rows_reproduce_committed_summary_csv():
