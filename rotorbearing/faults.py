@@ -25,6 +25,7 @@ import shutil
 from pathlib import Path
 
 __all__ = [
+    "make_folder",
     "ResourceError",
     "Interrupted",
     "RESOURCE_ERRNOS",
@@ -136,6 +137,26 @@ def resource_error(exc: OSError, path, what: str | None = None) -> ResourceError
     label = what or path.name
     return ResourceError(f"cannot write {label} in {path.parent}: {_reason(exc.errno)}; {_ADVICE}",
                          path=path, errno=exc.errno)
+
+
+def make_folder(folder, path=None, what: str | None = None) -> Path:
+    """Create ``folder`` (and its parents); a full or read-only disk raises :class:`ResourceError`.
+
+    Parameters
+    ----------
+    folder : path-like
+        The folder to create (nothing happens if it exists).
+    path, what : optional
+        The file the message names (default ``folder``) and what it is (:func:`resource_error`).
+    """
+    folder = Path(folder)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        if is_resource_error(exc):
+            raise resource_error(exc, folder if path is None else path, what) from None
+        raise
+    return folder
 
 
 def format_bytes(n: float) -> str:

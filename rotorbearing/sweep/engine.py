@@ -52,7 +52,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from rotorbearing._validation import ParameterError, check_choice
-from rotorbearing.faults import Interrupted, ResourceError, check_free_space, is_resource_error, resource_error
+from rotorbearing.faults import Interrupted, ResourceError, check_free_space, is_resource_error, make_folder
 from rotorbearing.interrupt import ignore_in_worker
 from rotorbearing.io import atomic_write_text, remove_temporaries, save_json, to_jsonable
 from rotorbearing.sweep.casefile import (
@@ -276,13 +276,7 @@ def run_cases(
         check_scheduler_address(scheduler)
 
     with out_dir_lock(out_dir):
-        cases_dir = Path(out_dir) / "cases"
-        try:
-            cases_dir.mkdir(parents=True, exist_ok=True)
-        except OSError as exc:
-            if is_resource_error(exc):
-                raise resource_error(exc, cases_dir, "the cases folder") from None
-            raise
+        cases_dir = make_folder(Path(out_dir) / "cases", what="the cases folder")
         outcomes, todo = _find_cached(ids, records, cases_dir, desc)
         if check_space and todo:
             estimate = getattr(case_fn, "output_bytes", None)

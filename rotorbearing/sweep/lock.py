@@ -23,7 +23,7 @@ from contextlib import contextmanager
 from pathlib import Path
 
 from rotorbearing._validation import ParameterError
-from rotorbearing.faults import is_resource_error, resource_error
+from rotorbearing.faults import is_resource_error, make_folder, resource_error
 
 __all__ = ["LOCK_NAME", "OutDirBusy", "out_dir_lock"]
 
@@ -118,12 +118,7 @@ def out_dir_lock(out_dir):
     """
     out = Path(out_dir)
     path = out / LOCK_NAME
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        if is_resource_error(exc):
-            raise resource_error(exc, path, "the output folder") from None
-        raise
+    make_folder(out, path, "the output folder")
     host = socket.gethostname()
     for _ in range(3):
         if _try_create(path):
