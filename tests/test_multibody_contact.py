@@ -398,6 +398,17 @@ def test_nonlinear_liner_force_is_k_d_to_the_p():
                                                              rel=1e-12)
 
 
+def _assert_kernel_matches_reference_and_differences(ev, ref, q, qt):
+    """The compiled force equals the numpy reference (1e-12 of its largest entry); its Jacobians (position
+    and velocity parts) equal the reference W D B products (1e-12) and central differences (1e-3)."""
+    assert np.abs(ev.force(q, qt) - ref.force(q, qt)).max() <= 1e-12 * np.abs(ref.force(q, qt)).max()
+    for f_q, f_v, h in ((1.0, 0.0, 1e-10), (0.0, 1.0, 1e-7)):
+        J = ev.jacobian(q, qt, f_q, f_v)
+        assert np.abs(J - ref.jacobian_reference(q, qt, f_q, f_v)).max() <= 1e-12 * np.abs(J).max()
+        Jn = _numerical_jacobian(ev, q, qt, f_q, h)
+        assert np.abs(J - Jn).max() < 1e-3 * np.abs(Jn).max()
+
+
 def test_nonlinear_liner_kernel_equals_reference_and_finite_differences():
     """Liner exponent 1.5 through the compiled element: force = the numpy reference segment table (1e-12,
     one segment lifted out), analytic Jacobian = the reference W D B products (1e-12) and = central
@@ -411,12 +422,7 @@ def test_nonlinear_liner_kernel_equals_reference_and_finite_differences():
     ref = ReferenceBearing(3, 6, ev.node_ref, _SEG_NODE, ev.seg_off, np.arange(6), ev.bore, CP15, law)
     d = ev.state(q, qt).penetration_m
     assert d.min() > CP.onset_m  # all six in contact, beyond the onset: the k d^p branch
-    assert np.abs(ev.force(q, qt) - ref.force(q, qt)).max() <= 1e-12 * np.abs(ref.force(q, qt)).max()
-    for f_q, f_v, h in ((1.0, 0.0, 1e-10), (0.0, 1.0, 1e-7)):
-        J = ev.jacobian(q, qt, f_q, f_v)
-        assert np.abs(J - ref.jacobian_reference(q, qt, f_q, f_v)).max() <= 1e-12 * np.abs(J).max()
-        Jn = _numerical_jacobian(ev, q, qt, f_q, h)
-        assert np.abs(J - Jn).max() < 1e-3 * np.abs(Jn).max()
+    _assert_kernel_matches_reference_and_differences(ev, ref, q, qt)
     q[6 * 2 + 2] = -1e-4  # one segment in the clearance
     assert np.abs(ev.force(q, qt) - ref.force(q, qt)).max() <= 1e-12 * np.abs(ref.force(q, qt)).max()
 
@@ -449,12 +455,7 @@ def test_kernel_options_at_the_ends_of_their_ranges(option):
     vs = np.abs(ev.state(q, qt).sliding_speed_m_s)
     if option.startswith("clipped"):
         assert (vs < law.valid_range_m_s[0]).any() and (vs > law.valid_range_m_s[1]).any()
-    assert np.abs(ev.force(q, qt) - ref.force(q, qt)).max() <= 1e-12 * np.abs(ref.force(q, qt)).max()
-    for f_q, f_v, h in ((1.0, 0.0, 1e-10), (0.0, 1.0, 1e-7)):
-        J = ev.jacobian(q, qt, f_q, f_v)
-        assert np.abs(J - ref.jacobian_reference(q, qt, f_q, f_v)).max() <= 1e-12 * np.abs(J).max()
-        Jn = _numerical_jacobian(ev, q, qt, f_q, h)
-        assert np.abs(J - Jn).max() < 1e-3 * np.abs(Jn).max()
+    _assert_kernel_matches_reference_and_differences(ev, ref, q, qt)
 
 
 def test_speed_profile_scalar_fast_path_equals_array_path():
