@@ -4,20 +4,8 @@ Run ``python benchmarks/bench_regime_map.py [--n-a 200 --n-w 200 --subset 400 --
 measurement itself is :func:`rotorbearing.studies.regime_map_benchmark.run_benchmark` (also run by
 ``rotorbearing run regime-map``).
 
-Method (all measured in one run, on one machine):
-
-1. Reference multipliers on a seeded random subset of the grid points: DOP853 at
-   rtol 1e-13, atol 1e-15 (:func:`rotorbearing.reduced.floquet.monodromy`).
-2. Per-point loop: the same function on the subset at the loosest rtol of
-   1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 1e-9 (atol = rtol / 100) whose largest multiplier
-   error (:func:`rotorbearing.reduced.regime_map.multiplier_error`) is <= the target
-   1e-6 -- the loop's best setting at the required accuracy. Its time per point times the
-   grid size is the extrapolated loop time.
-3. Batched: :func:`~rotorbearing.reduced.regime_map.monodromy_grid` over the whole grid
-   (best of ``repeat`` runs) at the map's ``eta``; its error is measured on the same
-   subset. Also :func:`rotorbearing.reduced.floquet.monodromy_batch` at the same ``eta``.
-
-The speed-up is the extrapolated loop time over the batched grid time.
+The method (reference, per-point loop at its best tolerance, batched grid, all in one run) is
+described in that module's docstring.
 """
 
 from __future__ import annotations
