@@ -21,6 +21,8 @@ from rotorbearing.presets import model_path
 #: Fields of the defaults that the file does not write, and why.
 NOT_IN_FILE = {
     "stern_bearing.aft_end_m": "None (flush with the shaft end) has no TOML spelling; the file says so in a comment",
+    "components": "the reference system has no further component instances; an empty [[components]] array has no "
+                  "TOML spelling (the file shows the form in a comment)",
 }
 
 

@@ -188,7 +188,7 @@ class CaseSpec:
         """JSON-able: ``preset``, ``params`` (every parameter, nested tables), ``analysis``, ``replay``."""
         from rotorbearing.io import to_jsonable
 
-        return {"preset": self.preset, "params": to_jsonable(dataclasses.asdict(self.params)),
+        return {"preset": self.preset, "params": to_jsonable(self.params.to_dict()),
                 "analysis": self.analysis.to_dict(), "replay": dataclasses.asdict(self.replay)}
 
     @classmethod

@@ -27,15 +27,20 @@ Node types: the kernels need ``RigidBodyRxyz`` (Tait-Bryan xyz) nodes, which the
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
-from rotorbearing.multibody.bearing_element import BearingKernel
-from rotorbearing.multibody.component import Component, interp_columns, stored
-from rotorbearing.multibody.contact import contact_law_params
+from rotorbearing.multibody.bearing_build import (
+    STAVE_COUPLINGS,
+    BearingKernel,
+    SternBearingSystem,
+    add_stern_bearing,
+    add_stern_bearing_at,
+    bore_centres_m,
+)
+from rotorbearing.multibody.component import Component, interp_columns, journal_displacement_check, stored
 
 __all__ = [
+    "STAVE_COUPLINGS",
     "K_REG_SEQUENCE",
     "SternBearing",
     "SternBearingSystem",
@@ -46,294 +51,6 @@ __all__ = [
     "bore_centres_m",
     "evaluate_bearing",
 ]
-
-_NODE_KINDS = {"RigidBodyRxyz": ("rxyz", 6)}
-
-
-def bore_centres_m(params):
-    """Bore centre (y, z) at every segment centre [m], shape (n_seg, 2).
-
-    ``offset + slope * (x_i - x_mid)`` with the offsets and slopes of
-    ``params.stern_bearing`` and x_mid the bearing's mid-length.
-    """
-    sb = params.stern_bearing
-    dx = np.asarray(params.segment_centres_m()) - params.bearing_centre_m
-    return np.stack([sb.bore_offset_y_m + sb.bore_slope_y * dx, sb.bore_offset_z_m + sb.bore_slope_z * dx], axis=-1)
-
-
-@dataclass(frozen=True)
-class SternBearingSystem:
-    """What :func:`add_stern_bearing` added (numbers are Exudyn item indices).
-
-    Attributes
-    ----------
-    object_number : int
-        The ObjectGenericODE2 carrying contact, friction and staves.
-    shaft_nodes : tuple of int
-        Shaft nodes of the element, in element order.
-    stave_nodes : tuple of int
-        Stave nodes (1 ODE2 coordinate each), in element order.
-    segment_x_m : ndarray (n_seg,)
-        Segment centres [m].
-    segment_node_index : ndarray (n_seg,)
-        Index into ``shaft_nodes`` of the node carrying each segment.
-    segment_offsets_m : ndarray (n_seg, 3)
-        Local offset of each segment centre from its node's reference point [m].
-    segment_stave_index : ndarray (n_seg,)
-        Index into ``stave_nodes`` of the stave under each segment.
-    bore_m : ndarray (n_seg, 2)
-        Bore centre (y, z) at each segment [m].
-    node_kind : str
-        ``"rxyz"`` (the only node type the kernels take).
-    node_reference : ndarray (n_nodes, nc)
-        Reference coordinates of the shaft nodes.
-    contact : ContactLawParams
-    law : FrictionLaw or None
-    friction : bool
-    stave_sensors : dict
-        ``"x"``, ``"v"``, ``"a"`` -> list of sensor numbers (one per stave).
-    node_sensors : dict
-        ``"q"``, ``"q_t"`` -> list of sensor numbers (coordinates, velocities per shaft node).
-    user_function : object
-        The force/Jacobian evaluator (counts its calls in ``.calls``).
-    housing_node : int or None
-        The housing's node, the element's last (None: the bore is fixed).
-    stave_stepper : StaveSubstepper or None
-        ``stave_coupling="partitioned"``: the staves' sub-stepper
-        (:mod:`rotorbearing.multibody.staves`); the staves are then not Exudyn
-        coordinates (``stave_nodes`` and the stave sensors are empty).
-    """
-
-    object_number: int
-    shaft_nodes: tuple
-    stave_nodes: tuple
-    segment_x_m: np.ndarray
-    segment_node_index: np.ndarray
-    segment_offsets_m: np.ndarray
-    segment_stave_index: np.ndarray
-    bore_m: np.ndarray
-    node_kind: str
-    node_reference: np.ndarray
-    contact: object
-    law: object
-    friction: bool
-    stave_sensors: dict
-    node_sensors: dict
-    user_function: object
-    stave_stepper: object = None
-    housing_node: int | None = None
-
-    @property
-    def n_segments(self) -> int:
-        return len(self.segment_x_m)
-
-    @property
-    def n_staves(self) -> int:
-        if self.stave_stepper is not None:
-            return self.stave_stepper.n_staves
-        return len(self.stave_nodes)
-
-
-#: ``"monolithic"``: staves are Exudyn coordinates of the bearing element (one implicit
-#: Newton iteration for shaft and staves); ``"partitioned"``: staves integrated by
-#: :class:`rotorbearing.multibody.staves.StaveSubstepper` between accepted shaft steps.
-STAVE_COUPLINGS = ("monolithic", "partitioned")
-
-
-def add_stern_bearing_at(mbs, params, segment_nodes, segment_offsets_m, law, *, friction=True, ground_marker=None,
-                         housing_node=None):
-    """Add the stern-bearing element for given shaft nodes at the segment centres.
-
-    Everything that changes a result comes from ``params``: the contact law
-    (``stern_bearing``, including ``onset_m``), the staves (``stave``, ``stave.held``),
-    the coupling (``solver.stave_coupling``: ``"monolithic"``, the staves are coordinates
-    of the element; ``"partitioned"``, they are integrated between accepted shaft steps by
-    :mod:`rotorbearing.multibody.staves` with ``solver.stave_tol_v_m_s``, which needs
-    :func:`rotorbearing.multibody.simulate.run_dynamic` to install the step hook) and
-    ``solver.analytic_jacobian``.
-
-    Parameters
-    ----------
-    mbs : exudyn.MainSystem
-    params : MultibodyParams
-    segment_nodes : sequence of int
-        Shaft node carrying each segment centre.
-    segment_offsets_m : array_like (n_seg, 3)
-        Local offset of each segment centre from the node's reference point [m].
-    law : FrictionLaw or None
-    friction : bool
-        False: frictionless contact (static equilibrium).
-    ground_marker : int, optional
-        Ground coordinate marker for held staves (default: a new ground node).
-    housing_node : int, optional
-        The housing's node (:mod:`rotorbearing.multibody.housing`): the bore moves with it
-        and the segment and stave reactions act on it (partitioned coupling only). None:
-        the bore is fixed to ground.
-
-    Returns
-    -------
-    SternBearingSystem
-    """
-    import exudyn as exu
-    import exudyn.itemInterface as ei
-
-    from rotorbearing._validation import check_choice
-
-    stave_coupling = params.solver.stave_coupling
-    check_choice("solver.stave_coupling", stave_coupling, STAVE_COUPLINGS)
-    partitioned = stave_coupling == "partitioned"
-    seg_nodes = [int(n) for n in segment_nodes]
-    n_seg = len(seg_nodes)
-    offs = np.asarray(segment_offsets_m, dtype=float).reshape(n_seg, 3)
-    shaft_nodes = sorted(set(seg_nodes))
-    kinds = {mbs.GetNode(n)["nodeType"] for n in shaft_nodes}
-    if len(kinds) != 1 or next(iter(kinds)) not in _NODE_KINDS:
-        raise ValueError(f"the stern bearing kernels need shaft nodes of one type in {sorted(_NODE_KINDS)}, "
-                         f"got {sorted(kinds)}")
-    kind, nc = _NODE_KINDS[next(iter(kinds))]
-    area = params.segment_area_m2
-    node_ref = np.array([mbs.GetNodeParameter(n, "referenceCoordinates") for n in shaft_nodes], dtype=float)
-    seg_node_index = np.array([shaft_nodes.index(n) for n in seg_nodes])
-
-    st = params.stave
-    n_staves = 1 if st.lumped else n_seg
-    seg_stave = np.zeros(n_seg, dtype=int) if st.lumped else np.arange(n_seg)
-    cp = contact_law_params(params)
-    bore = bore_centres_m(params)
-    OVT = exu.OutputVariableType
-    stepper = None
-    if housing_node is not None and (not partitioned or st.lumped):
-        raise ValueError("a bearing housing needs the partitioned stave coupling and distributed staves")
-    kernel_args = (len(shaft_nodes), n_staves, node_ref, seg_node_index, offs, seg_stave, bore, cp, law, friction)
-    if partitioned:
-        obj, ev, stepper = _add_partitioned_element(mbs, params, kernel_args, shaft_nodes, housing_node, area, law,
-                                                    friction, cp)
-        stave_nodes, stave_sensors = [], {"x": [], "v": [], "a": []}
-    else:
-        obj, ev, stave_nodes, stave_sensors = _add_monolithic_element(mbs, params, kernel_args, shaft_nodes, n_staves,
-                                                                      area, ground_marker)
-    node_sensors = {
-        key: [mbs.AddSensor(ei.SensorNode(nodeNumber=nn, outputVariableType=ovt, storeInternal=True,
-                                          writeToFile=False)) for nn in shaft_nodes]
-        for key, ovt in (("q", OVT.Coordinates), ("q_t", OVT.Coordinates_t))
-    }
-    return SternBearingSystem(
-        object_number=obj,
-        shaft_nodes=tuple(shaft_nodes),
-        stave_nodes=tuple(stave_nodes),
-        segment_x_m=np.asarray(params.segment_centres_m()),
-        segment_node_index=seg_node_index,
-        segment_offsets_m=offs,
-        segment_stave_index=seg_stave,
-        bore_m=bore,
-        node_kind=kind,
-        node_reference=node_ref,
-        contact=cp,
-        law=law,
-        friction=friction,
-        stave_sensors=stave_sensors,
-        node_sensors=node_sensors,
-        user_function=ev,
-        stave_stepper=stepper,
-        housing_node=None if housing_node is None else int(housing_node),
-    )
-
-
-def _add_partitioned_element(mbs, params, kernel_args, shaft_nodes, housing_node, area, law, friction, cp):
-    """:func:`add_stern_bearing_at`'s element, partitioned: a StaveSubstepper, not Exudyn, integrates the
-    staves and shares its friction coefficients, velocities and reactions. -> (object, kernel, stepper)"""
-    import exudyn.itemInterface as ei
-
-    from rotorbearing.multibody.staves import StaveSubstepper
-
-    st = params.stave
-    hold_staves = st.held
-    analytic_jacobian = params.solver.analytic_jacobian
-    seg_stave = kernel_args[5]
-    stave_mass, stave_k, stave_c = params.stave_modal()
-    ev = BearingKernel(*kernel_args, monolithic=False, segment_area_m2=area, housing=housing_node is not None,
-                       held_staves=hold_staves)
-    stepper = StaveSubstepper(seg_stave, stave_mass, stave_k, stave_c, law, cp.v_reg_m_s, friction=friction,
-                              held=hold_staves, segment_area_m2=area, tol_v_m_s=params.solver.stave_tol_v_m_s,
-                              stiffness_pressure_exponent=st.stiffness_pressure_exponent,
-                              reference_pressure_pa=st.reference_pressure_pa)
-    ev.mu_seg = stepper.mu_seg  # shared arrays: the sub-stepper updates them in place
-    ev.stave_v = stepper.v
-    ev.stave_reaction = stepper.reaction
-    stepper.track_reaction = housing_node is not None and not hold_staves
-    kwargs = {"jacobianUserFunction": ev.jacobian_uf} if analytic_jacobian else {}
-    obj = mbs.AddObject(ei.ObjectGenericODE2(
-        nodeNumbers=list(shaft_nodes) + ([int(housing_node)] if housing_node is not None else []),
-        forceUserFunction=ev,
-        visualization={"show": False, "color": [-1.0, -1.0, -1.0, -1.0], "triangleMesh": [],
-                       "showNodes": False, "graphicsDataUserFunction": 0},
-        **kwargs,
-    ))
-    return obj, ev, stepper
-
-
-def _add_monolithic_element(mbs, params, kernel_args, shaft_nodes, n_staves, area, ground_marker):
-    """:func:`add_stern_bearing_at`'s element, monolithic: one ODE2 node per stave in the element's matrices,
-    held staves tied to ground, stave sensors. -> (object, kernel, stave nodes, stave sensors)"""
-    import exudyn as exu
-    import exudyn.itemInterface as ei
-
-    OVT = exu.OutputVariableType
-    hold_staves = params.stave.held
-    analytic_jacobian = params.solver.analytic_jacobian
-    stave_mass, stave_k, stave_c = params.stave_modal()
-    stave_nodes = [
-        mbs.AddNode(ei.NodeGenericODE2(referenceCoordinates=[0.0], initialCoordinates=[0.0],
-                                       initialCoordinates_t=[0.0], numberOfODE2Coordinates=1))
-        for _ in range(n_staves)
-    ]
-    ev = BearingKernel(*kernel_args, monolithic=True, segment_area_m2=area)
-    n = ev.n
-    M, K, D = np.zeros((n, n)), np.zeros((n, n)), np.zeros((n, n))
-    for i in range(n_staves):
-        k = ev.n_shaft + i
-        M[k, k], K[k, k], D[k, k] = stave_mass, stave_k, stave_c
-    kwargs = {"jacobianUserFunction": ev.jacobian_uf} if analytic_jacobian else {}
-    obj = mbs.AddObject(ei.ObjectGenericODE2(
-        nodeNumbers=list(shaft_nodes) + stave_nodes,
-        massMatrix=exu.MatrixContainer(M),
-        stiffnessMatrix=exu.MatrixContainer(K),
-        dampingMatrix=exu.MatrixContainer(D),
-        forceUserFunction=ev,
-        visualization={"show": False, "color": [-1.0, -1.0, -1.0, -1.0], "triangleMesh": [],
-                       "showNodes": False, "graphicsDataUserFunction": 0},
-        **kwargs,
-    ))
-    if hold_staves:
-        if ground_marker is None:
-            gnode = mbs.AddNode(ei.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
-            ground_marker = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=gnode, coordinate=0))
-        for sn in stave_nodes:
-            m = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=sn, coordinate=0))
-            mbs.AddObject(ei.ObjectConnectorCoordinate(markerNumbers=[ground_marker, m]))
-    stave_sensors = {
-        key: [mbs.AddSensor(ei.SensorNode(nodeNumber=sn, outputVariableType=ovt, storeInternal=True,
-                                          writeToFile=False)) for sn in stave_nodes]
-        for key, ovt in (("x", OVT.Coordinates), ("v", OVT.Coordinates_t), ("a", OVT.Coordinates_tt))
-    }
-    return obj, ev, stave_nodes, stave_sensors
-
-
-def add_stern_bearing(mbs, system, params, law, **kwargs):
-    """Add the stern bearing to a shaft built by :func:`rotorbearing.multibody.shaft_system.add_shaft_system`.
-
-    The segment centres come from ``params.segment_centres_m()``; the carrying nodes and
-    offsets from :func:`rotorbearing.multibody.shaft.shaft_node_at`. Keyword arguments go
-    to :func:`add_stern_bearing_at`.
-    """
-    from rotorbearing.multibody.shaft import shaft_node_at
-
-    nodes, offs = [], []
-    for x in params.segment_centres_m():
-        node, off = shaft_node_at(system, x)
-        nodes.append(node)
-        offs.append(np.broadcast_to(np.asarray(off, dtype=float), (3,)) if np.ndim(off) else [float(off), 0.0, 0.0])
-    return add_stern_bearing_at(mbs, params, nodes, offs, law, **kwargs)
 
 
 def evaluate_bearing(bearing: SternBearingSystem, q_nodes, q_t_nodes, stave_v, housing=None):
@@ -364,12 +81,12 @@ def evaluate_bearing(bearing: SternBearingSystem, q_nodes, q_t_nodes, stave_v, h
     return ev.state(q, q_t, housing)
 
 
-def bearing_state_now(built, configuration="Current"):
-    """ContactState of the stern bearing at the current (or initial) state of ``built``."""
+def bearing_state_now(built, configuration="Current", name="stern_bearing"):
+    """ContactState of the contact bearing ``name`` at the current (or initial) state of ``built``."""
     import exudyn as exu
 
     cfg = getattr(exu.ConfigurationType, configuration)
-    mbs, br = built.mbs, built.bearing
+    mbs, br = built.mbs, built.handles[name]
     OVT = exu.OutputVariableType
     q = np.array([mbs.GetNodeOutput(n, OVT.Coordinates, configuration=cfg) for n in br.shaft_nodes])
     qt = np.array([mbs.GetNodeOutput(n, OVT.Coordinates_t, configuration=cfg) for n in br.shaft_nodes])
@@ -424,13 +141,51 @@ class SternBearing(Component):
 
     name = "stern_bearing"
 
-    def __init__(self, params, law, friction=True):
-        self.params, self.law, self.friction = params, law, bool(friction)
+    def __init__(self, params, law, friction=True, name="stern_bearing"):
+        self.params, self.law, self.friction, self.name = params, law, bool(friction), str(name)
+
+    @classmethod
+    def from_record(cls, record, params, *, law=None, friction=True):
+        """The component of a ContactBearingParams ``record`` of ``params`` (kind ``"contact_bearing"``).
+
+        The stern bearing with ``bearing.model = "linear"`` is the linear-spring lower bound
+        (:class:`~rotorbearing.multibody.linear_bearing.LinearBearing`). ``law`` None: the
+        record's own friction law (when ``friction``).
+        """
+        from rotorbearing.multibody.friction_law import resolve_friction_law
+        from rotorbearing.multibody.linear_bearing import LinearBearing
+
+        view = params.bearing_view(record)
+        if record.bearing.model == "linear":
+            return LinearBearing(view)
+        if law is None and friction:
+            law = resolve_friction_law(record.friction_law, record.friction_table)
+        return cls(view, law, friction, name=record.name)
+
+    @property
+    def signal_prefix(self):
+        """"" for the stern bearing (its signals keep the names the FIV analysis reads), else ``name + "."``."""
+        return "" if self.name == "stern_bearing" else f"{self.name}."
 
     def add(self, mbs, built):
-        housing = built.handles.get("housing")
+        housing = built.handles.get("housing") if self.name == "stern_bearing" else None
         return add_stern_bearing(mbs, built.handles["shaft"], self.params, self.law, friction=self.friction,
                                  housing_node=None if housing is None else housing.node)
+
+    def divergence_check(self, built, factor):
+        """Divergence when the journal at the bearing's aft segment leaves ``factor`` clearances."""
+        br = built.handles[self.name]
+        node = br.shaft_nodes[int(br.segment_node_index[-1])]
+        label = "" if self.name == "stern_bearing" else f"{self.name}: "
+        return journal_displacement_check(node, factor * self.params.stern_bearing.clearance_m, factor, label)
+
+    def modal_component(self, supports):
+        """In the linear model of the modes: its segments as linear springs (service supports only)."""
+        if supports != "service":
+            return None
+        from rotorbearing.multibody.linear_bearing import LinearisedBearing
+
+        return LinearisedBearing(self.params, self.name)
 
     # -- static problem ------------------------------------------------------------------------
     def static_mode(self, built):
@@ -462,13 +217,13 @@ class SternBearing(Component):
         return tuple(stage(f) for f in K_REG_SEQUENCE)
 
     def static_force_yz_n(self, built):
-        return bearing_state_now(built).shaft_force_n[0].sum(axis=0)
+        return bearing_state_now(built, name=self.name).shaft_force_n[0].sum(axis=0)
 
     def static_summary(self, built):
-        st = bearing_state_now(built)
+        st = bearing_state_now(built, name=self.name)
         fn = st.normal_force_n[0]
         ecc = st.eccentricity_m[0]
-        return {"stern_bearing_force_n": float(fn.sum()), "stern_bearing_force_yz_n": st.shaft_force_n[0].sum(axis=0),
+        return {"force_n": float(fn.sum()), "force_yz_n": st.shaft_force_n[0].sum(axis=0),
                 "segment_forces_n": fn, "segment_x_m": np.asarray(built.handles[self.name].segment_x_m),
                 "eccentricity_m": ecc, "eccentricity_yz_m": st.normal[0] * ecc[:, None]}
 
@@ -495,7 +250,7 @@ class SternBearing(Component):
         from rotorbearing.kernels.contact import surface_speed
 
         mbs, br = built.mbs, built.handles[self.name]
-        fn = bearing_state_now(built, configuration="Initial").normal_force_n[0]
+        fn = bearing_state_now(built, configuration="Initial", name=self.name).normal_force_n[0]
         if not br.friction or br.law is None or omega_rad_s == 0.0:
             return np.zeros(br.n_staves)
         w = surface_speed(float(omega_rad_s), br.contact.radius_m, 0.0)  # journal at rest in the bore, stave at rest
@@ -583,7 +338,7 @@ class SternBearing(Component):
         v_steps, (sx, sv, sa) = self._staves(built, t, keep, ts)
         housing = None
         if br.housing_node is not None:
-            hs = built.handles["housing"].sensors
+            hs = built.handles["housing"].sensors  # only the stern bearing has a housing
             housing = tuple(stored(mbs, hs[k], keep)[:, 1:3] for k in ("q", "q_t"))
         st = evaluate_bearing(br, q, qt, v_steps, housing)
         e = st.normal * st.eccentricity_m[..., None]

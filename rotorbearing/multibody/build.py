@@ -11,7 +11,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-__all__ = ["BuiltModel", "default_components", "resolve_friction_law", "build_multibody", "solver_settings"]
+from rotorbearing.multibody.friction_law import resolve_friction_law
+
+__all__ = ["BuiltModel", "default_components", "model_components", "resolve_friction_law", "build_multibody", "solver_settings"]
 
 
 @dataclass
@@ -53,54 +55,46 @@ class BuiltModel:
 
 
 def default_components(params, law, *, friction=True, speed_profile=None):
-    """The components of the model of ``params``: shaft chain, supports, drive, loads, stern bearing.
+    """The components of the model of ``params``, in build order (:func:`model_components`)."""
+    return model_components(params, law, friction=friction, speed_profile=speed_profile)
+
+
+def model_components(params, law=None, *, friction=True, speed_profile=None):
+    """The model as components: shaft, supports, drive, loads, then every instance of
+    ``params.component_records`` (the stern bearing first), each built by the class its
+    ``kind`` is registered with (:mod:`rotorbearing.multibody.registry`).
 
     With ``housing.enabled`` the bearing housing
     (:class:`~rotorbearing.multibody.housing.BearingHousing`) comes before the stern bearing,
-    whose bore it carries.
+    whose bore it carries. The drive is the imposed speed or, for ``drive.model = "train"``,
+    the drive train (:func:`rotorbearing.multibody.drive_train.drive_component`).
 
-    The drive is the imposed speed or, for ``drive.model = "train"``, the drive train
-    (:func:`rotorbearing.multibody.drive_train.drive_component`).
-    The stern bearing is :class:`~rotorbearing.multibody.bearing.SternBearing` (contact,
-    friction, staves) or, for ``stern_bearing.model = "linear"``,
-    :class:`~rotorbearing.multibody.linear_bearing.LinearBearing`.
+    Parameters
+    ----------
+    params : MultibodyParams
+    law : FrictionLaw or None
+        A friction law for every bearing (the FIV reference run's speed-independent law);
+        None: each bearing's own (``friction_law`` of its record).
+    friction : bool
+        False: frictionless contact (the static equilibrium).
+    speed_profile : SpeedProfile, optional
+        The drive's speed reference.
     """
-    from rotorbearing.multibody.bearing import SternBearing
     from rotorbearing.multibody.drive_train import drive_component
-    from rotorbearing.multibody.linear_bearing import LinearBearing
     from rotorbearing.multibody.loads import Loads
-    from rotorbearing.multibody.shaft import ShaftChain
+    from rotorbearing.multibody.registry import component_class, shaft_component
     from rotorbearing.multibody.supports import Supports
 
     drive = drive_component(params, speed_profile)
-    bearing = SternBearing(params, law, friction) if params.stern_bearing.model == "contact" else LinearBearing(params)
     housing = ()
     if params.housing.enabled:
         from rotorbearing.multibody.housing import BearingHousing
 
         housing = (BearingHousing(params),)
-    return (ShaftChain(params, omega0_rad_s=float(drive.speed.omega(0.0))), Supports(params), drive, Loads(params),
-            *housing, bearing)
-
-
-def resolve_friction_law(name, table=""):
-    """Friction law for ``params.friction_law`` (and ``params.friction_table``).
-
-    ``"best"`` = the best smooth fit to Table 1 (load-independent, the default);
-    ``"best_hersey"`` = its Hersey scaling (Table 1 at 0.2 MPa); ``"table"`` = the CSV table
-    mu(v, p) at the path ``table``; else by name (:func:`rotorbearing.friction.fit.law_by_name`).
-    """
-    from rotorbearing.friction import fit
-
-    if name == "best":
-        return fit.best_law()
-    if name == "best_hersey":
-        return fit.hersey_law(fit.best_law())
-    if name == "table":
-        from rotorbearing.friction.pressure import load_pressure_table
-
-        return load_pressure_table(table)
-    return fit.law_by_name(name)
+    parts = [component_class(rec).from_record(rec, params, law=law, friction=friction)
+             for rec in params.component_records]
+    return (shaft_component(params, omega0_rad_s=float(drive.speed.omega(0.0))), Supports(params), drive,
+            Loads(params), *housing, *parts)
 
 
 def build_multibody(params, *, law=None, friction=True, speed_profile=None, extra=()) -> BuiltModel:
@@ -136,11 +130,11 @@ def build_multibody(params, *, law=None, friction=True, speed_profile=None, extr
     import exudyn as exu
 
     model = params.stern_bearing.model
-    if law is None and friction and model == "contact":
-        law = resolve_friction_law(params.friction_law, params.friction_table)
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
-    parts = tuple(default_components(params, law, friction=friction, speed_profile=speed_profile)) + tuple(extra)
+    parts = tuple(model_components(params, law, friction=friction, speed_profile=speed_profile)) + tuple(extra)
+    if law is None:
+        law = getattr(next((c for c in parts if c.name == "stern_bearing"), None), "law", None)
     options = dict(
         bearing_model=model,
         friction=bool(friction),

@@ -35,6 +35,26 @@ Methods (all but :meth:`Component.add` have defaults that do nothing):
     stored steps ``t`` (``keep`` masks the stored rows that ``t`` keeps).
 ``run_info(built)``
     Statistics of a finished run (dict).
+``divergence_check(built, factor)``
+    A check ``f(mbs, t) -> message or None`` that the time integration calls every 100
+    steps (a bearing: its journal leaving ``factor`` clearances), or None.
+``modal_component(supports)``
+    The component that stands for this one in the linear model of the modes and the
+    Campbell diagram (:mod:`rotorbearing.multibody.modes`) with the support set
+    ``supports``: itself (default; linear parts), a linearised stand-in (a contact bearing:
+    springs of its segment stiffness, service supports only) or None (left out: loads).
+``coordinate_groups(built)``
+    ``((node, groups), ...)``: the coordinate groups (0 axial, 1 lateral, 2 torsion) of
+    the component's own nodes, for the modes' energy classification.
+``signal_prefix``
+    Prefix of its signal names: ``name + "."`` for every instance of the component list
+    but the stern bearing; "" for the fixed parts and the stern bearing, whose signals
+    keep their established names (``normal_force``, ``stave_x``, ...). Two components
+    giving the same (prefixed) name is an error.
+
+Instances of the component list are built from their records by
+``cls.from_record(record, params, law=..., friction=...)``
+(:mod:`rotorbearing.multibody.registry`).
 """
 
 from __future__ import annotations
@@ -43,7 +63,7 @@ import contextlib
 
 import numpy as np
 
-__all__ = ["Component", "stored", "interp_columns"]
+__all__ = ["Component", "stored", "interp_columns", "journal_displacement_check"]
 
 
 def stored(mbs, sensor, keep=None):
@@ -58,6 +78,25 @@ def interp_columns(ts, t, arr):
     a2 = arr.reshape(len(t), -1)
     out = np.stack([np.interp(ts, t, a2[:, j]) for j in range(a2.shape[1])], axis=-1)
     return out.reshape((len(ts),) + arr.shape[1:])
+
+
+def journal_displacement_check(node, limit_m, factor, label=""):
+    """A divergence check: the lateral displacement of ``node`` beyond ``limit_m`` [m] (``factor`` clearances).
+
+    Returns ``f(mbs, t) -> message or None`` (the message names ``label``, the displacement and t).
+    """
+    import math
+
+    def check(mbs, t):
+        import exudyn as exu
+
+        q = mbs.GetNodeOutput(node, exu.OutputVariableType.Coordinates)
+        e = math.hypot(q[1], q[2])
+        if e > limit_m:
+            return f"{label}journal displacement {e:.3g} m exceeds {factor:g} x clearance at t = {t:.6g} s"
+        return None
+
+    return check
 
 
 class Component:
@@ -103,3 +142,16 @@ class Component:
 
     def run_info(self, built):
         return {}
+
+    @property
+    def signal_prefix(self):
+        return ""
+
+    def divergence_check(self, built, factor):
+        return None
+
+    def modal_component(self, supports):
+        return self
+
+    def coordinate_groups(self, built):
+        return ()

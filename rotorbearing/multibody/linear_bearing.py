@@ -16,9 +16,9 @@ from __future__ import annotations
 import numpy as np
 
 from rotorbearing._validation import check_real
-from rotorbearing.multibody.component import Component, interp_columns, stored
+from rotorbearing.multibody.component import Component, interp_columns, journal_displacement_check, stored
 
-__all__ = ["LinearBearing", "add_linear_bearing"]
+__all__ = ["LinearBearing", "LinearisedBearing", "add_linear_bearing"]
 
 
 def add_linear_bearing(mbs, system, x_positions_m, stiffness_n_m, damping_n_s_m=0.0):
@@ -92,11 +92,41 @@ class LinearBearing(Component):
     def static_summary(self, built):
         f = self._forces_now(built)
         fn = np.hypot(f[:, 0], f[:, 1])
-        return {"stern_bearing_force_n": float(fn.sum()), "stern_bearing_force_yz_n": -f.sum(axis=0),
+        return {"force_n": float(fn.sum()), "force_yz_n": -f.sum(axis=0),
                 "segment_forces_n": fn, "segment_x_m": np.asarray(self.params.segment_centres_m())}
+
+    def divergence_check(self, built, factor):
+        """As the contact bearing's: the shaft's aft node beyond ``factor`` clearances."""
+        node = built.handles["shaft"].node_numbers[-1]
+        return journal_displacement_check(node, factor * self.params.stern_bearing.clearance_m, factor)
+
+    def modal_component(self, supports):
+        return LinearisedBearing(self.params, self.name) if supports == "service" else None
 
     def signals(self, built, t, keep, ts):
         h = built.handles[self.name]
         f = np.stack([stored(built.mbs, s, keep)[:, 2:4] for s in h["sensors"]], axis=1)
         fn = interp_columns(ts, t, np.hypot(f[..., 0], f[..., 1]))
         return {"normal_force": (fn, "N"), "normal_force_total": (fn.sum(axis=-1), "N")}
+
+
+class LinearisedBearing(Component):
+    """A bearing in the linear model of the modes: an undamped isotropic spring at every segment centre.
+
+    Parameters
+    ----------
+    params : MultibodyParams
+        The bearing's parameters (its view, :meth:`~rotorbearing.multibody.params.MultibodyParams.bearing_view`).
+    name : str
+        The bearing's instance name.
+    segment_stiffness_n_m : sequence of float or None
+        Per-segment stiffness [N/m]; None: ``liner_stiffness_n_m2 * segment_length`` (all in contact).
+    """
+
+    def __init__(self, params, name="stern_bearing", segment_stiffness_n_m=None):
+        self.params, self.name = params, name
+        k = segment_stiffness_n_m
+        self.stiffness_n_m = [params.segment_stiffness_n_m] * params.stern_bearing.n_segments if k is None else list(k)
+
+    def add(self, mbs, built):
+        return add_linear_bearing(mbs, built.handles["shaft"], self.params.segment_centres_m(), self.stiffness_n_m, 0.0)

@@ -95,9 +95,7 @@ import scipy.linalg as sla
 
 from rotorbearing._validation import ParameterError, check_int, check_real
 from rotorbearing.multibody import closed_form as cf
-from rotorbearing.multibody.linear_bearing import add_linear_bearing
 from rotorbearing.multibody.shaft import check_supports
-from rotorbearing.multibody.shaft_system import add_shaft_system
 from rotorbearing.units import rpm_to_rad_s
 
 __all__ = [
@@ -164,6 +162,45 @@ def _check_segment_stiffness(params, segment_stiffness_n_m):
     return k
 
 
+class _LinearBuild:
+    """The ``built`` argument of the components added to the linear model (handles so far)."""
+
+    def __init__(self, params):
+        self.params, self.handles, self.components = params, {}, []
+
+
+def linear_components(params, supports, *, n_elements=None, segment_stiffness_n_m=None):
+    """The components of the linear model of the modes: the model's own list, each as its
+    :meth:`~rotorbearing.multibody.component.Component.modal_component`.
+
+    The shaft (``n_elements`` segments), the support set ``supports``, the drive (service
+    supports only: torsion fixed-free; else torsion free-free), no loads, no housing (its
+    node is not in the linear model: the bearings' springs go to ground), then every
+    instance of ``params.component_records``: a bearing as undamped springs of its segment
+    stiffness (service supports only; ``segment_stiffness_n_m`` for the stern bearing), a
+    tuned mass damper as itself.
+    """
+    from rotorbearing.multibody.build import model_components
+    from rotorbearing.multibody.drive_train import drive_component
+    from rotorbearing.multibody.registry import shaft_component
+    from rotorbearing.multibody.supports import Supports
+
+    service = supports == "service"
+    drive = drive_component(params, None) if service else None
+    fixed = [shaft_component(params, n_elements=n_elements,
+                             omega0_rad_s=float(drive.speed.omega(0.0)) if drive else 0.0), Supports(params, supports)]
+    fixed += [drive] if drive else []
+    instances = model_components(params, None, friction=False)[-len(params.component_records):]
+    out = []
+    for c in instances:
+        m = c.modal_component(supports)
+        if m is not None and c.name == "stern_bearing" and segment_stiffness_n_m is not None:
+            m.stiffness_n_m = _check_segment_stiffness(params, segment_stiffness_n_m)
+        if m is not None:
+            out.append(m)
+    return fixed + out
+
+
 def linear_shaft_model(params, supports="pinned-pinned", *, n_elements=None, segment_stiffness_n_m=None):
     """Build the Exudyn shaft (no loads) and return its :class:`LinearShaftModel`.
 
@@ -182,15 +219,15 @@ def linear_shaft_model(params, supports="pinned-pinned", *, n_elements=None, seg
     check_supports(supports)
     t0 = time.perf_counter()
     n = params.shaft.n_elements if n_elements is None else check_int("n_elements", n_elements, 2, 400)
+    if supports != "service" and segment_stiffness_n_m is not None:
+        raise ParameterError("segment_stiffness_n_m applies to supports='service' only")
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
-    service = supports == "service"
-    system = add_shaft_system(mbs, params, supports=supports, drive=service, n_elements=n, loads=False)
-    if service:
-        k = _check_segment_stiffness(params, segment_stiffness_n_m)
-        add_linear_bearing(mbs, system, params.segment_centres_m(), k, 0.0)
-    elif segment_stiffness_n_m is not None:
-        raise ParameterError("segment_stiffness_n_m applies to supports='service' only")
+    built = _LinearBuild(params)
+    for c in linear_components(params, supports, n_elements=n, segment_stiffness_n_m=segment_stiffness_n_m):
+        built.handles[c.name] = c.add(mbs, built)
+        built.components.append(c)
+    system = built.handles["shaft"]
     mbs.Assemble()
     M_full, K_full, _ = mbs.ComputeLinearizedSystem()
     out = mbs.ComputeLinearizedSystem(projectIntoConstraintNullspace=True, returnConstraintNullspace=True)
@@ -208,9 +245,14 @@ def linear_shaft_model(params, supports="pinned-pinned", *, n_elements=None, seg
         G_full[i0 + 5, i0 + 4] -= jp
         yi.append(i0 + 1)
         zi.append(i0 + 2)
-    if system.hub_node is not None:
-        i0 = mbs.GetNodeODE2Index(system.hub_node)
+    drive = built.handles.get("drive")
+    if drive is not None:
+        i0 = mbs.GetNodeODE2Index(drive.hub_node)
         group[i0 : i0 + 6] = _COORD_GROUP
+    for c in built.components:
+        for node, groups in c.coordinate_groups(built):
+            i0 = mbs.GetNodeODE2Index(node)
+            group[i0 : i0 + len(groups)] = groups
     Gr = N @ G_full @ N.T
     return LinearShaftModel(
         mass=0.5 * (Mr + Mr.T),

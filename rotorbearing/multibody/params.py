@@ -14,6 +14,7 @@ import math
 from dataclasses import dataclass, field
 
 from rotorbearing._validation import ParameterError, check_choice, check_int, check_real
+from rotorbearing.multibody.params_bearing import ContactBearingParams, HousingParams, SternBearingParams, StaveParams
 from rotorbearing.multibody.params_run import DriveParams, MultibodySolverSettings, OperatingParams
 from rotorbearing.units import projected_bearing_load_n
 
@@ -23,6 +24,7 @@ __all__ = [
     "SternBearingParams",
     "StaveParams",
     "HousingParams",
+    "ContactBearingParams",
     "LoadCase",
     "OperatingParams",
     "DriveParams",
@@ -150,235 +152,6 @@ class SupportParams:
 
 
 @dataclass(frozen=True)
-class SternBearingParams:
-    """Water-lubricated stern bearing with a compliant liner and distributed contact.
-
-    Parameters
-    ----------
-    length_m : float
-        Bearing length [m]; 608 mm (paper).
-    aft_end_m : float or None
-        Axial position of the bearing's aft end [m]; None = flush with the shaft end.
-    clearance_m : float
-        Radial clearance c [m]; 0.25 mm. Water-lubricated polymer/rubber bearings
-        run with a diametral clearance of roughly 0.2-0.3 % of the journal
-        diameter; 0.5 mm diametral on 185 mm is 0.27 %.
-    n_segments : int
-        Number of axial contact segments (>= 1; default 6).
-    liner_stiffness_n_m2 : float
-        Liner contact stiffness per unit bearing length [N/m per m]; 5e8. A
-        polymer liner about 15 mm thick with compression modulus of order 100 MPa
-        over a contact arc of about 75 mm gives E*b/t = 5e8 N/m^2.
-    liner_exponent : float
-        Exponent of the liner law F = k * d**p (1 = linear).
-    contact_damping_ratio_s : float
-        Contact damping as c = ratio * k (stiffness-proportional) [s]; 1e-4 s,
-        i.e. a loss factor of about 0.1 at 160 Hz, typical of elastomers.
-    bore_offset_y_m, bore_offset_z_m : float
-        Offset of the bore centre at the bearing's mid-length from the line of
-        the forward support [m] (misalignment).
-    bore_slope_y, bore_slope_z : float
-        Inclination of the bore axis [rad] (slope boring / misalignment).
-    onset_m : float
-        Contact onset smoothing depth delta [m]; 1 um, a few percent of the zero-load
-        static penetration (0 = the plain law; see :mod:`rotorbearing.multibody.contact`).
-    model : {"contact", "linear"}
-        ``"contact"``: the segment contact, friction and staves; ``"linear"``: Exudyn's
-        built-in linear springs at the segment centres (segment liner stiffness and
-        contact damping, no clearance, no friction): the speed lower bound.
-    """
-
-    length_m: float = 0.608
-    aft_end_m: float | None = None
-    clearance_m: float = 0.25e-3
-    n_segments: int = 6
-    liner_stiffness_n_m2: float = 5e8
-    liner_exponent: float = 1.0
-    contact_damping_ratio_s: float = 1e-4
-    bore_offset_y_m: float = 0.0
-    bore_offset_z_m: float = 0.0
-    bore_slope_y: float = 0.0
-    bore_slope_z: float = 0.0
-    onset_m: float = 1e-6
-    model: str = "contact"
-
-    def __post_init__(self):
-        check_real("stern_bearing.onset_m", self.onset_m, 0.0, 1e-3)
-        check_choice("stern_bearing.model", self.model, ("contact", "linear"))
-        check_real("stern_bearing.length_m", self.length_m, 0.0, 100.0, lo_open=True)
-        if self.aft_end_m is not None:
-            check_real("stern_bearing.aft_end_m", self.aft_end_m, 0.0, 100.0)
-        check_real("stern_bearing.clearance_m", self.clearance_m, 0.0, 0.05, lo_open=True)
-        check_int("stern_bearing.n_segments", self.n_segments, 1, 200)
-        check_real("stern_bearing.liner_stiffness_n_m2", self.liner_stiffness_n_m2, 0.0, 1e14, lo_open=True)
-        check_real("stern_bearing.liner_exponent", self.liner_exponent, 1.0, 3.0)
-        check_real("stern_bearing.contact_damping_ratio_s", self.contact_damping_ratio_s, 0.0, 1.0)
-        for name in ("bore_offset_y_m", "bore_offset_z_m"):
-            check_real(f"stern_bearing.{name}", getattr(self, name), -0.05, 0.05)
-        for name in ("bore_slope_y", "bore_slope_z"):
-            check_real(f"stern_bearing.{name}", getattr(self, name), -0.1, 0.1)
-
-
-@dataclass(frozen=True)
-class StaveParams:
-    """Bearing stave: a 1-DOF mass-spring-damper in the sliding (circumferential) direction.
-
-    Parameters
-    ----------
-    mass_kg : float
-        Modal mass of the stave over ``reference_length_m`` of bearing [kg]; 0.25 kg:
-        a bottom stave about 48 mm wide (pi D / 12), 20 mm polymer (1300 kg/m^3) on a
-        3 mm steel backing strip, over one of six 101 mm segments. A segment of another
-        length carries ``mass_kg * segment_length / reference_length_m``, so that
-        refining the contact segments does not change the stave per unit length
-        (stiffness and damping scale alike; the natural frequency and damping ratio
-        stay).
-    reference_length_m : float
-        Bearing length that ``mass_kg`` refers to [m]; 0.608 / 6 m.
-    natural_frequency_hz : float
-        Natural frequency [Hz]; 1350 Hz, the centre of the 1.1-1.6 kHz band in
-        which the paper measured friction vibration (section 3.1, Fig. 3). The
-        stiffness follows as k = m (2 pi f)^2.
-    damping_ratio : float
-        Modal damping ratio [-]; 0.02, typical of a polymer stave bonded in a
-        metal shell (1-5 %); a sensitivity study varies it.
-    lumped : bool
-        If True, a single stave carries all segments (an option; default False).
-    held : bool
-        If True, the staves are held at rest (validation of the contact without stave motion).
-    stiffness_pressure_exponent : float
-        beta in [0, 1] of the load-dependent tangential stiffness
-        ``k(p) = k_ref (p / p_ref)^beta`` [-], the damping ratio held (c = 2 zeta sqrt(k m)),
-        so that f_n(p) = natural_frequency_hz (p / p_ref)^(beta / 2); p is the stave's
-        pressure, the sum of its segments' normal forces over their projected area, floored
-        at 1 % of p_ref (:data:`rotorbearing.kernels.staves.PRESSURE_FLOOR_FRACTION`: a stave
-        out of contact keeps k_ref 0.01^beta instead of becoming a free mass). 0 (default):
-        constant stiffness. The range [0, 1]: the tangential stiffness of an elastic contact
-        grows with the normal load as N^(1/3) for one Hertz-Mindlin sphere (Mindlin 1949) and
-        as N^1 for a rough surface of exponentially distributed asperity heights
-        (Greenwood-Williamson 1966 with Mindlin asperities); Persson's contact theory gives
-        the same linear law for randomly rough elastomer surfaces at small loads, and
-        simulations and ultrasonic measurements report tangential stiffness roughly
-        proportional to the normal one (the last two quoted from memory, see
-        models/README.md). beta > 1 is supported by none of them and is refused. Only the
-        partitioned stave coupling follows k(p); the monolithic coupling refuses beta != 0
-        and the reduced-model replays keep k_ref.
-    reference_pressure_pa : float
-        p_ref [Pa]: the stave pressure at which ``natural_frequency_hz`` holds; 0.2 MPa, the
-        paper's specific bearing pressure of the loaded case and the reference pressure of
-        the friction laws' Table 1 (:class:`rotorbearing.friction.pressure.HerseyScaled`),
-        so the 1350 Hz stave belongs to the load case the friction vibration was measured in.
-    """
-
-    mass_kg: float = 0.25
-    reference_length_m: float = 0.608 / 6.0
-    natural_frequency_hz: float = 1350.0
-    damping_ratio: float = 0.02
-    lumped: bool = False
-    held: bool = False
-    stiffness_pressure_exponent: float = 0.0
-    reference_pressure_pa: float = 0.2e6
-
-    def __post_init__(self):
-        check_real("stave.mass_kg", self.mass_kg, 0.0, 1e4, lo_open=True)
-        check_real("stave.stiffness_pressure_exponent", self.stiffness_pressure_exponent, 0.0, 1.0)
-        check_real("stave.reference_pressure_pa", self.reference_pressure_pa, 0.0, 1e9, lo_open=True)
-        check_real("stave.reference_length_m", self.reference_length_m, 0.0, 100.0, lo_open=True)
-        check_real("stave.natural_frequency_hz", self.natural_frequency_hz, 0.0, 1e5, lo_open=True)
-        check_real("stave.damping_ratio", self.damping_ratio, 0.0, 10.0)
-        for name in ("lumped", "held"):
-            if not isinstance(getattr(self, name), bool):
-                raise ParameterError(f"stave.{name} must be true or false, got {getattr(self, name)!r}")
-
-    @property
-    def stiffness_n_m(self) -> float:
-        """k = m (2 pi f)^2 over the reference length [N/m]."""
-        return self.mass_kg * (2.0 * math.pi * self.natural_frequency_hz) ** 2
-
-    @property
-    def damping_n_s_m(self) -> float:
-        """c = 2 zeta sqrt(k m) over the reference length [N s/m]."""
-        return 2.0 * self.damping_ratio * math.sqrt(self.stiffness_n_m * self.mass_kg)
-
-    def stiffness_factor(self, pressure_pa):
-        """k(p) / k_ref = (max(p, 0.01 p_ref) / p_ref)^beta [-] at the stave pressure p [Pa]
-        (the kernel's :func:`rotorbearing.kernels.staves.stiffness_factor`)."""
-        from rotorbearing.kernels.staves import stiffness_factor
-
-        return stiffness_factor(float(pressure_pa), float(self.stiffness_pressure_exponent),
-                                float(self.reference_pressure_pa))
-
-    def modal(self, length_m):
-        """(m [kg], k [N/m], c [N s/m]) of the stave over ``length_m`` of bearing."""
-        scale = float(length_m) / self.reference_length_m
-        return self.mass_kg * scale, self.stiffness_n_m * scale, self.damping_n_s_m * scale
-
-
-@dataclass(frozen=True)
-class HousingParams:
-    """Bearing housing: a rigid mass carrying the bore, on springs and dampers to ground in y and z.
-
-    With ``enabled`` the bore centre moves with the housing's lateral displacement; the
-    segments' normal forces and the staves' reactions act on it
-    (:mod:`rotorbearing.multibody.housing`), and its horizontal acceleration is what the
-    rig's accelerometers measured (paper section 2.3, Fig. 2). The paper gives no figure
-    for the housing; the defaults are estimates, varied in the load-mechanisms study.
-
-    Parameters
-    ----------
-    enabled : bool
-        False (default): the bore is fixed to ground (the model without housing).
-    mass_kg : float
-        Housing mass [kg], > 0; 300 kg: a steel sleeve of 0.36 m outer diameter around the
-        bearing's 0.21 m bush over its 0.608 m length is about 320 kg (7850 kg/m^3); the
-        staves (about 1.5 kg in all) are part of it in the normal direction.
-    stiffness_y_n_m, stiffness_z_n_m : float
-        Stiffness of the housing's mount to ground, horizontal and vertical [N/m], > 0;
-        5e8 N/m each: shaft-line bearing pedestals and stern-tube supports are commonly
-        modelled with 1e8-1e9 N/m (order of magnitude quoted from memory, see
-        models/README.md), which puts the housing's own mode at about 205 Hz, between the
-        shaft's first bending modes and the 1.1-1.6 kHz friction band.
-    damping_ratio : float
-        Modal damping ratio of the housing on its mount [-], in [0, 2]; 0.05, the few
-        per cent of a bolted steel structure (quoted from memory). The damping is
-        ``c = 2 zeta sqrt(k m)`` in each direction.
-
-    A housing needs ``solver.stave_coupling = "partitioned"`` and distributed staves
-    (``stave.lumped = false``); a stiff housing (``stiffness * 1e4``) reduces to the model
-    without one (tested).
-    """
-
-    enabled: bool = False
-    mass_kg: float = 300.0
-    stiffness_y_n_m: float = 5e8
-    stiffness_z_n_m: float = 5e8
-    damping_ratio: float = 0.05
-
-    def __post_init__(self):
-        if not isinstance(self.enabled, bool):
-            raise ParameterError(f"housing.enabled must be true or false, got {self.enabled!r}")
-        check_real("housing.mass_kg", self.mass_kg, 0.0, 1e5, lo_open=True)
-        check_real("housing.stiffness_y_n_m", self.stiffness_y_n_m, 0.0, 1e14, lo_open=True)
-        check_real("housing.stiffness_z_n_m", self.stiffness_z_n_m, 0.0, 1e14, lo_open=True)
-        check_real("housing.damping_ratio", self.damping_ratio, 0.0, 2.0)
-
-    @property
-    def stiffness_yz_n_m(self):
-        """(k_y, k_z) [N/m]."""
-        return (float(self.stiffness_y_n_m), float(self.stiffness_z_n_m))
-
-    @property
-    def damping_yz_n_s_m(self):
-        """(c_y, c_z) = 2 zeta sqrt(k m) [N s/m]."""
-        return tuple(2.0 * self.damping_ratio * math.sqrt(k * self.mass_kg) for k in self.stiffness_yz_n_m)
-
-    @property
-    def natural_frequency_yz_hz(self):
-        """Undamped natural frequencies sqrt(k / m) / 2 pi of the housing on its mount [Hz]."""
-        return tuple(math.sqrt(k / self.mass_kg) / (2.0 * math.pi) for k in self.stiffness_yz_n_m)
-
-
-@dataclass(frozen=True)
 class LoadCase:
     """Static and rotating loads.
 
@@ -415,7 +188,16 @@ class LoadCase:
 
 @dataclass(frozen=True)
 class MultibodyParams:
-    """All parameters of one multibody case, with cross-component checks."""
+    """All parameters of one multibody case, with cross-component checks.
+
+    The model is the shaft (``shaft``), its supports (``forward_support``), the drive
+    (``drive``), the loads (``load_case``) and a list of component instances,
+    :attr:`component_records`: the stern bearing (named ``"stern_bearing"``, declared by the
+    ``stern_bearing``, ``stave`` and ``housing`` tables and ``friction_law`` /
+    ``friction_table``), then ``components``, the further instances (``[[components]]`` in a
+    TOML file; kinds in :mod:`rotorbearing.multibody.registry`), e.g. a tuned mass damper
+    or a second bearing. Instance names are unique (a duplicate is an error).
+    """
 
     shaft: ShaftParams = field(default_factory=ShaftParams)
     forward_support: SupportParams = field(default_factory=SupportParams)
@@ -428,6 +210,7 @@ class MultibodyParams:
     solver: MultibodySolverSettings = field(default_factory=MultibodySolverSettings)
     friction_law: str = "best"
     friction_table: str = ""
+    components: tuple = ()
 
     def __post_init__(self):
         L = self.shaft.length_m
@@ -483,6 +266,91 @@ class MultibodyParams:
                 f"friction_table = {self.friction_table!r} is used only with friction_law = 'table', "
                 f"got friction_law = {self.friction_law!r}"
             )
+        self._check_components()
+
+    def _check_components(self):
+        """The further instances: registered records, unique names, each placed on this model."""
+        from rotorbearing.multibody.registry import KINDS, RESERVED_NAMES
+
+        if not isinstance(self.components, tuple):
+            object.__setattr__(self, "components", tuple(self.components))
+        seen = {"stern_bearing"}
+        for rec in self.components:
+            entry = KINDS.get(getattr(rec, "kind", None))
+            if entry is None or entry.role != "component" or not isinstance(rec, entry.record):
+                raise ParameterError(f"components: {rec!r} is not a record of a registered component kind")
+            if not isinstance(rec.name, str) or not rec.name or "." in rec.name:
+                raise ParameterError(f"components: name = {rec.name!r} must be a non-empty name without '.'")
+            if rec.name in RESERVED_NAMES:
+                raise ParameterError(f"components: name = {rec.name!r} is reserved; reserved: {list(RESERVED_NAMES)}")
+            if rec.name in seen:
+                raise ParameterError(f"components: two instances are named {rec.name!r}; every name must be unique")
+            seen.add(rec.name)
+            if hasattr(rec, "check_in"):
+                rec.check_in(self)
+            if isinstance(rec, ContactBearingParams):
+                self._check_bearing(rec)
+
+    def _check_bearing(self, rec):
+        """A further bearing: a station of its own, off the stern bearing, valid as a bearing of this shaft."""
+        if rec.bearing.aft_end_m is None:
+            raise ParameterError(f"{rec.name}.bearing.aft_end_m must be given (its station; only the stern bearing "
+                                 "may be flush with the shaft end)")
+        a1, a0 = rec.bearing.aft_end_m, rec.bearing.aft_end_m - rec.bearing.length_m
+        b1, b0 = self.bearing_aft_end_m, self.bearing_aft_end_m - self.stern_bearing.length_m
+        if a0 < b1 and b0 < a1:
+            raise ParameterError(f"{rec.name}: the bearing [{a0:g}, {a1:g}] m overlaps the stern bearing "
+                                 f"[{b0:g}, {b1:g}] m")
+        try:
+            self.bearing_view(rec)
+        except ParameterError as exc:
+            raise ParameterError(f"{rec.name}: {exc}") from None
+
+    @property
+    def stern_bearing_record(self) -> ContactBearingParams:
+        """The stern bearing as a component record (instance ``"stern_bearing"``)."""
+        return ContactBearingParams(name="stern_bearing", bearing=self.stern_bearing, stave=self.stave,
+                                    friction_law=self.friction_law, friction_table=self.friction_table)
+
+    @property
+    def component_records(self) -> tuple:
+        """The model's component instances, in build order: the stern bearing, then ``components``."""
+        return (self.stern_bearing_record, *self.components)
+
+    def component(self, name):
+        """The record of the instance ``name`` (ParameterError if there is none)."""
+        for rec in self.component_records:
+            if rec.name == name:
+                return rec
+        raise ParameterError(f"no component named {name!r}; the model has {[r.name for r in self.component_records]}")
+
+    def bearing_view(self, record):
+        """These parameters with ``record`` (a ContactBearingParams) in the stern bearing's place.
+
+        The per-bearing quantities (segment centres, areas and stiffness, stave modal values,
+        contact law) are properties of a parameter record with one stern bearing; a further
+        bearing is built from this view (no housing, no further components; the loads stay
+        those of the real record, they are not read from the view).
+        """
+        import dataclasses
+
+        if record.name == "stern_bearing":
+            return self
+        return dataclasses.replace(self, stern_bearing=record.bearing, stave=record.stave, housing=HousingParams(),
+                                   friction_law=record.friction_law, friction_table=record.friction_table,
+                                   components=())
+
+    def to_dict(self) -> dict:
+        """Every parameter as nested tables (``dataclasses.asdict``); ``components`` (a list of
+        tables, each with its ``kind`` and ``name``) only when there are any."""
+        import dataclasses
+
+        out = dataclasses.asdict(self)
+        if self.components:
+            out["components"] = list(out["components"])
+        else:
+            out.pop("components")
+        return out
 
     @property
     def bearing_aft_end_m(self) -> float:
@@ -556,17 +424,25 @@ _SECTIONS = {
 def multibody_params_from_dict(data: dict, *, where: str = "multibody parameters", base=None):
     """Build :class:`MultibodyParams` from nested tables, overriding ``base`` (default: defaults).
 
-    Unknown tables or keys raise ParameterError naming them and ``where``.
+    Tables: the sections of :data:`_SECTIONS`, ``friction_law``, ``friction_table``,
+    ``components`` (a list of tables: ``[[components]]`` in TOML; an entry whose ``name`` is
+    already an instance overrides its fields, else it adds an instance of its ``kind``), and
+    tables keyed by an instance name (``{"tmd": {"mass_kg": 30.0}}``, the form of dotted
+    overrides ``"tmd.mass_kg"``; with a ``kind`` it adds that instance). Unknown tables or
+    keys raise ParameterError naming them and ``where``.
     """
     import dataclasses
 
     from rotorbearing.io import dataclass_from_dict
 
     base = MultibodyParams() if base is None else base
-    allowed = set(_SECTIONS) | {"friction_law", "friction_table"}
-    unknown = sorted(set(data) - allowed)
+    allowed = set(_SECTIONS) | {"friction_law", "friction_table", "components"}
+    names = {r.name for r in base.components}
+    unknown = sorted(k for k in set(data) - allowed - names
+                     if not (isinstance(data[k], dict) and "kind" in data[k]))
     if unknown:
-        raise ParameterError(f"{where}: unknown table(s) {unknown}; allowed: {sorted(allowed)}")
+        raise ParameterError(f"{where}: unknown table(s) {unknown}; allowed: {sorted(allowed | names)} "
+                             "(or a new component: a table with a kind)")
     kwargs = {}
     for name, cls in _SECTIONS.items():
         if name not in data:
@@ -585,7 +461,40 @@ def multibody_params_from_dict(data: dict, *, where: str = "multibody parameters
     for key in ("friction_law", "friction_table"):
         if key in data:
             kwargs[key] = data[key]
+    entries = _component_entries(data, allowed, where)
+    if entries:
+        kwargs["components"] = _merge_components(base.components, entries)
     return dataclasses.replace(base, **kwargs)
+
+
+def _component_entries(data, sections, where):
+    """``[(name or None, table, where)]`` of the ``components`` list and the name-keyed tables."""
+    out = []
+    listed = data.get("components", [])
+    if not isinstance(listed, (list, tuple)):
+        raise ParameterError(f"{where}: components must be a list of tables ([[components]]), "
+                             f"got {type(listed).__name__}")
+    for i, table in enumerate(listed):
+        name = table.get("name") if isinstance(table, dict) else None
+        out.append((name, table, f"{where} [[components]] #{i}" + (f" ({name})" if name else "")))
+    for key, table in data.items():
+        if key not in sections:
+            out.append((key, table, f"{where} [{key}]"))
+    return out
+
+
+def _merge_components(current, entries):
+    """``current`` (a tuple of records) with ``entries`` applied in order (override by name, or add)."""
+    from rotorbearing.multibody.registry import record_from_table
+
+    records = list(current)
+    for name, table, here in entries:
+        index = next((i for i, r in enumerate(records) if name is not None and r.name == name), None)
+        if index is None:
+            records.append(record_from_table(table, where=here, name=name))
+        else:
+            records[index] = record_from_table(table, where=here, current=records[index], name=name)
+    return tuple(records)
 
 
 def load_multibody_params(*paths, base=None):

@@ -81,16 +81,20 @@ def collect_signals(built, t_samples=None):
     t : ndarray
     signals : dict of str -> ndarray
         Per-segment signals have shape (n, n_seg), stave signals (n, n_staves),
-        ``forward_bearing_force`` (n, 2) with columns (y, z).
+        ``forward_bearing_force`` (n, 2) with columns (y, z). The signals of the instances of
+        the component list other than the stern bearing are prefixed with their name
+        (``"tmd.displacement_z"``); a name given twice raises ValueError.
     units : dict of str -> str
     """
     t, keep = _stored_times(built)
     ts = t if t_samples is None else np.asarray(t_samples, dtype=float)
     signals, units = {}, {}
     for c in built.components:
-        for name, (arr, unit) in c.signals(built, t, keep, ts).items():
+        prefix = c.signal_prefix
+        for short, (arr, unit) in c.signals(built, t, keep, ts).items():
+            name = prefix + short
             if name in signals:
-                raise ValueError(f"two components give the signal {name!r}")
+                raise ValueError(f"two components give the signal {name!r} (the second is {c.name!r})")
             signals[name], units[name] = arr, unit
     return ts, signals, units
 
@@ -108,7 +112,8 @@ def run_dynamic(built, t_end_s, *, t_start_s=0.0, max_wall_s=None, divergence_fa
     max_wall_s : float, optional
         Wall-clock limit [s].
     divergence_factor : float
-        Divergence when the journal displacement exceeds this many clearances.
+        Divergence when a bearing's journal displacement exceeds this many of its clearances
+        (each component's :meth:`~rotorbearing.multibody.component.Component.divergence_check`).
     progress : bool
         tqdm progress bar.
     timers : bool
@@ -126,8 +131,8 @@ def run_dynamic(built, t_end_s, *, t_start_s=0.0, max_wall_s=None, divergence_fa
     mbs, params = built.mbs, built.params
     ss = solver_settings(params, t_end_s, t_start_s=t_start_s)
     ss.show.computationTime = bool(timers)
-    limit_e = divergence_factor * params.stern_bearing.clearance_m
-    n0 = built.shaft.node_numbers[-1]  # the aft segment, in the stern bearing
+    checks = [f for f in (c.divergence_check(built, divergence_factor) for c in built.components) if f is not None]
+    n0 = built.shaft.node_numbers[-1]  # the aft segment
     state = {"status": STATUS_SUCCESS, "message": "", "t": t_start_s, "next": t_start_s}
     t_wall0 = time.perf_counter()
     span = max(t_end_s - t_start_s, 1e-300)
@@ -145,11 +150,11 @@ def run_dynamic(built, t_end_s, *, t_start_s=0.0, max_wall_s=None, divergence_fa
             if not np.all(np.isfinite(q)):
                 state.update(status=STATUS_DIVERGENT, message=f"non-finite state at t = {t:.6g} s")
                 return False
-            if math.hypot(q[1], q[2]) > limit_e:
-                state.update(status=STATUS_DIVERGENT,
-                             message=f"journal displacement {math.hypot(q[1], q[2]):.3g} m exceeds "
-                                     f"{divergence_factor:g} x clearance at t = {t:.6g} s")
-                return False
+            for check in checks:  # the components' hooks (a bearing: its journal beyond the clearances)
+                message = check(mbs_, t)
+                if message is not None:
+                    state.update(status=STATUS_DIVERGENT, message=message)
+                    return False
             if max_wall_s is not None and time.perf_counter() - t_wall0 > max_wall_s:
                 state.update(status=STATUS_FAILED, message=f"wall-time limit {max_wall_s:g} s reached at t = {t:.6g} s")
                 return False

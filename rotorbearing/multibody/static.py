@@ -57,8 +57,12 @@ class StaticResult:
     stages : list of dict
         Per stage: k_reg fraction, success.
     extra : dict
-        The other components' static summaries (e.g. the housing's
-        ``housing_deflection_yz_m``), as plain data.
+        The housing's static summary (``housing_deflection_yz_m``), as plain data.
+    components : dict
+        Every component's static summary under its instance name (``"stern_bearing"``:
+        ``force_n``, ``force_yz_n``, ``segment_forces_n``, ...; ``"supports"``, ``"loads"``,
+        ``"tmd"``: its ``force_on_shaft_yz_n``, ...), as plain data. The fields above are the
+        stern bearing's, the forward support's and the loads' entries of it.
     """
 
     stern_bearing_force_n: float
@@ -74,6 +78,7 @@ class StaticResult:
     converged: bool
     stages: list = field(default_factory=list)
     extra: dict = field(default_factory=dict)
+    components: dict = field(default_factory=dict)
 
     def to_dict(self) -> dict:
         """Plain data for JSON output."""
@@ -92,6 +97,7 @@ class StaticResult:
             "converged": bool(self.converged),
             "stages": self.stages,
             **self.extra,
+            "components": self.components,
         }
 
 
@@ -136,7 +142,7 @@ def equilibrate(built):
     with contextlib.ExitStack() as modes:
         for c in built.components:
             modes.enter_context(c.static_mode(built))
-        plan = [st for c in built.components for st in c.static_stages(built)] or [lambda: {}]  # one solve
+        plan = _stage_plan(built) or [lambda: {}]  # one solve when no component has stages
         for set_stage in plan:
             entry = dict(set_stage() or {})
             try:
@@ -148,32 +154,56 @@ def equilibrate(built):
             ok_all = ok_all and ok
             if not ok:
                 break
-    summary = {}
+    summaries = {}
     for c in built.components:
-        summary.update(c.static_summary(built))
+        part = c.static_summary(built)
+        if part:
+            if c.name in summaries:
+                raise ValueError(f"two components are named {c.name!r}: their static summaries would overwrite")
+            summaries[c.name] = part
     residual = sum((np.asarray(c.static_force_yz_n(built), dtype=float) for c in built.components), np.zeros(2))
-    applied = float(summary.get("applied_load_n", 0.0))
-    n_seg = len(summary.get("segment_forces_n", ()))
+    bearing = summaries.get("stern_bearing", {})
+    applied = float(summaries.get("loads", {}).get("applied_load_n", 0.0))
+    n_seg = len(bearing.get("segment_forces_n", ()))
     return StaticResult(
-        stern_bearing_force_n=float(summary.get("stern_bearing_force_n", 0.0)),
-        stern_bearing_force_yz_n=np.asarray(summary.get("stern_bearing_force_yz_n", np.zeros(2))),
-        forward_bearing_force_n=np.asarray(summary.get("forward_bearing_force_n", np.zeros(2))),
-        segment_forces_n=np.asarray(summary.get("segment_forces_n", np.zeros(0))),
-        segment_x_m=np.asarray(summary.get("segment_x_m", np.zeros(0))),
-        eccentricity_m=np.asarray(summary.get("eccentricity_m", np.full(n_seg, np.nan))),
-        eccentricity_yz_m=np.asarray(summary.get("eccentricity_yz_m", np.full((n_seg, 2), np.nan))),
+        stern_bearing_force_n=float(bearing.get("force_n", 0.0)),
+        stern_bearing_force_yz_n=np.asarray(bearing.get("force_yz_n", np.zeros(2))),
+        forward_bearing_force_n=np.asarray(summaries.get("supports", {}).get("forward_bearing_force_n", np.zeros(2))),
+        segment_forces_n=np.asarray(bearing.get("segment_forces_n", np.zeros(0))),
+        segment_x_m=np.asarray(bearing.get("segment_x_m", np.zeros(0))),
+        eccentricity_m=np.asarray(bearing.get("eccentricity_m", np.full(n_seg, np.nan))),
+        eccentricity_yz_m=np.asarray(bearing.get("eccentricity_yz_m", np.full((n_seg, 2), np.nan))),
         applied_load_n=applied,
         residual_n=residual,
         relative_residual=float(np.linalg.norm(residual) / max(applied, 1e-300)),
         converged=ok_all,
         stages=stages,
-        extra={k: np.asarray(v).tolist() for k, v in summary.items() if k not in _KNOWN_SUMMARY},
+        extra={k: np.asarray(v).tolist() for k, v in summaries.get("housing", {}).items()},
+        components={name: {k: (np.asarray(v).tolist() if not isinstance(v, (str, bool)) else v)
+                           for k, v in part.items()} for name, part in summaries.items()},
     )
 
 
-#: Summary keys that are StaticResult fields (the rest go to ``extra``).
-_KNOWN_SUMMARY = ("stern_bearing_force_n", "stern_bearing_force_yz_n", "forward_bearing_force_n", "segment_forces_n",
-                  "segment_x_m", "eccentricity_m", "eccentricity_yz_m", "applied_load_n")
+def _stage_plan(built):
+    """The static solves: stage i sets the i-th stage of every component that has one (a bearing's
+    regularising stiffness), so two bearings run their continuations side by side."""
+    import itertools
+
+    per = [tuple(c.static_stages(built)) for c in built.components]
+    per = [p for p in per if p]
+    if len(per) == 1:
+        return list(per[0])
+
+    def together(fns):
+        def set_stage():
+            entry = {}
+            for fn in fns:
+                if fn is not None:
+                    entry.update(fn() or {})
+            return entry
+        return set_stage
+
+    return [together(fns) for fns in itertools.zip_longest(*per)]
 
 
 def solve_static(params) -> StaticResult:

@@ -414,7 +414,7 @@ def _multibody_context(base_files):
 def _multibody_names(context=None):
     from rotorbearing.multibody.params import MultibodyParams
 
-    return set(flatten(dataclasses.asdict(MultibodyParams())))
+    return set(_flat_params(MultibodyParams() if context is None else context))
 
 
 def friction_law_names():
@@ -425,11 +425,15 @@ def friction_law_names():
 
 
 def _flat_params(params):
-    """Dotted names -> values of MultibodyParams, without deep copies (sections are flat dataclasses)."""
+    """Dotted names -> values of MultibodyParams, without deep copies (sections are flat dataclasses);
+    the further component instances as ``<name>.<field>`` (``kind`` and ``name`` included)."""
     out = {}
     for f in dataclasses.fields(params):
         value = getattr(params, f.name)
-        if dataclasses.is_dataclass(value):
+        if f.name == "components":
+            for rec in value:
+                out.update(flatten(dataclasses.asdict(rec), f"{rec.name}."))
+        elif dataclasses.is_dataclass(value):
             for g in dataclasses.fields(value):
                 v = getattr(value, g.name)
                 out[f"{f.name}.{g.name}"] = list(v) if isinstance(v, tuple) else v

@@ -9,6 +9,12 @@ Format (see ``docs/sweeps.md`` and ``models/sweeps/reduced_example.toml``)::
     save_signals = false              # optional: case functions save their raw signals
     preset = "quick"                  # optional, multibody only: a preset of models/presets/ (its
                                       # parameters under [base], its analysis settings and replays)
+    [[components]]                    # optional, multibody only: further component instances
+    kind = "tuned_mass_damper"        # (as in a parameter file); their fields are then parameters
+    name = "tmd"                      # of the sweep under their instance name ("tmd.mass_kg")
+    position_m = 2.5
+    mass_kg = 26.0
+    stiffness_n_m = 5.0e5
 
     [base]                            # fixed values (override the model defaults)
     t_end_s = 50.0
@@ -50,8 +56,8 @@ from rotorbearing.sweep.cases import BASE_MODELS
 
 __all__ = ["SweepSpec", "load_spec", "parse_spec", "TOP_LEVEL_KEYS"]
 
-TOP_LEVEL_KEYS = ("base_model", "name", "description", "base_files", "save_signals", "preset", "base", "grid",
-                  "list")
+TOP_LEVEL_KEYS = ("base_model", "name", "description", "base_files", "save_signals", "preset", "components", "base",
+                  "grid", "list")
 
 
 def _fmt(v):
@@ -215,6 +221,7 @@ def parse_spec(data: dict, *, where: str = "<dict>", root_dir=None, text: str = 
         context = model.make_context([Path(f) for f in resolved])
     except ParameterError as exc:
         raise ParameterError(f"{where}: base_files: {exc}") from None
+    context = _with_components(data, base_model, context, where)
 
     fixed = _table(data, "base", where)
     grid = _axes(_table(data, "grid", where), "grid", where)
@@ -295,6 +302,18 @@ def parse_spec(data: dict, *, where: str = "<dict>", root_dir=None, text: str = 
     return SweepSpec(base_model=base_model, name=name, description=description, source=where, text=text,
                      fixed=fixed, grid=grid, zipped=zipped, base_files=resolved, save_signals=save_signals,
                      records=tuple(records))
+
+
+def _with_components(data, base_model, context, where):
+    """The base parameters with the spec's ``[[components]]`` added (multibody only)."""
+    if "components" not in data:
+        return context
+    if base_model != "multibody":
+        raise ParameterError(f"{where}: components: component instances are for base_model = 'multibody'")
+    from rotorbearing.multibody.params import MultibodyParams, multibody_params_from_dict
+
+    return multibody_params_from_dict({"components": data["components"]}, where=where,
+                                      base=MultibodyParams() if context is None else context)
 
 
 def _with_preset(data, base_model, where, fixed, grid, zipped):

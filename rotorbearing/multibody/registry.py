@@ -1,0 +1,213 @@
+"""The registry of component kinds: ``kind`` -> (parameter record, component class).
+
+The model is a list of component instances (ROSS's ``Rotor(..., bearing_elements=[...])``,
+PyBaMM's options that pick a class of one family): the parameter record
+(:class:`rotorbearing.multibody.params.MultibodyParams`) holds the shaft, the supports, the
+drive and the list :meth:`~rotorbearing.multibody.params.MultibodyParams.component_records`,
+whose first entry is the stern bearing (declared by the ``[stern_bearing]``, ``[stave]`` and
+``[housing]`` tables) and whose further entries are the ``[[components]]`` of the TOML
+files. Every entry is a frozen record with ``kind``, ``name`` and its station; :data:`KINDS`
+maps its ``kind`` to the record class and to the component class that builds it
+(:mod:`rotorbearing.multibody.component` has the protocol). Build, static solve, modes,
+Campbell diagram and time simulation iterate that one list
+(:func:`rotorbearing.multibody.build.model_components`).
+
+Kinds registered here:
+
+================== ======================================= ==============================================
+kind               record                                  component
+================== ======================================= ==============================================
+contact_bearing    :class:`~.params_bearing.ContactBearingParams` :class:`~.bearing.SternBearing` (or, for the
+                                                           stern bearing with ``model = "linear"``,
+                                                           :class:`~.linear_bearing.LinearBearing`)
+tuned_mass_damper  :class:`~.tmd.TunedMassDamperParams`    :class:`~.tmd.TunedMassDamper`
+================== ======================================= ==============================================
+
+A new kind is one module with its record (``kind``, ``name``, its station, ``check_in(params)``
+for the checks against the whole model) and its component class (``from_record(record, params,
+*, law, friction)``), and one :func:`register_kind` call.
+
+Shaft kinds plug in the same way, under ``role = "shaft"``: the shaft slot of the record is
+built by :func:`shaft_component` from the kind registered as :data:`DEFAULT_SHAFT_KIND` (the
+rigid-body chain of :mod:`rotorbearing.multibody.shaft`). A finite-element shaft becomes
+``register_kind("fe_shaft", FEShaftParams, load_fe_shaft_class, role="shaft")`` plus a ``kind``
+key in ``[shaft]`` that picks it; its component must give the handle the other components use
+(``body_numbers``, ``node_numbers``, ``x_nodes_m``, ``ground_object``, ``element_length_m`` of
+:class:`~rotorbearing.multibody.shaft.ShaftSystem`, and markers at a station through
+:func:`~rotorbearing.multibody.shaft.shaft_marker_at`).
+
+Component classes are imported when a model is built (the loader), so that reading and
+validating parameters does not import Exudyn or compile kernels.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import Callable
+
+from rotorbearing._validation import ParameterError
+from rotorbearing.multibody.params_bearing import ContactBearingParams
+from rotorbearing.multibody.tmd import TunedMassDamperParams
+
+__all__ = ["ComponentKind", "KINDS", "DEFAULT_SHAFT_KIND", "register_kind", "kind_of", "component_class",
+           "shaft_component", "record_from_table", "RESERVED_NAMES"]
+
+
+@dataclass(frozen=True)
+class ComponentKind:
+    """One registered kind.
+
+    Attributes
+    ----------
+    kind : str
+    record : type
+        Its frozen parameter record (fields ``name`` and ``kind`` among them).
+    load_class : callable
+        ``load_class() -> type``: the component class (imported when called).
+    role : str
+        ``"component"`` (an entry of the component list) or ``"shaft"``.
+    """
+
+    kind: str
+    record: type
+    load_class: Callable
+    role: str = "component"
+
+
+#: kind -> ComponentKind.
+KINDS: dict = {}
+
+#: Names an instance may not take: the parameter tables and the fixed parts of the model.
+RESERVED_NAMES = ("shaft", "forward_support", "supports", "stave", "housing", "load_case", "operating", "drive",
+                  "solver", "loads", "friction_law", "friction_table", "components")
+
+
+def register_kind(kind, record, load_class, *, role="component"):
+    """Register (or replace) a kind; returns its :class:`ComponentKind`."""
+    if role not in ("component", "shaft"):
+        raise ParameterError(f"register_kind: role = {role!r} is not one of ['component', 'shaft']")
+    entry = ComponentKind(kind=str(kind), record=record, load_class=load_class, role=role)
+    KINDS[entry.kind] = entry
+    return entry
+
+
+def kind_of(kind, *, where="components", role="component") -> ComponentKind:
+    """The registered kind ``kind`` of role ``role``, else ParameterError listing the kinds."""
+    entry = KINDS.get(kind)
+    if entry is None or entry.role != role:
+        allowed = sorted(k for k, e in KINDS.items() if e.role == role)
+        raise ParameterError(f"{where}: kind = {kind!r} is not a registered {role} kind; allowed: {allowed}")
+    return entry
+
+
+def component_class(record):
+    """The component class that builds ``record`` (imported now)."""
+    return kind_of(record.kind, where=record.name).load_class()
+
+
+def _contact_bearing():
+    from rotorbearing.multibody.bearing import SternBearing
+
+    return SternBearing
+
+
+def _tuned_mass_damper():
+    from rotorbearing.multibody.tmd import TunedMassDamper
+
+    return TunedMassDamper
+
+
+def _rigid_body_chain():
+    from rotorbearing.multibody.shaft import ShaftChain
+
+    return ShaftChain
+
+
+#: The shaft kind the model is built with (the only one so far).
+DEFAULT_SHAFT_KIND = "rigid_body_chain"
+
+register_kind("contact_bearing", ContactBearingParams, _contact_bearing)
+register_kind("tuned_mass_damper", TunedMassDamperParams, _tuned_mass_damper)
+register_kind(DEFAULT_SHAFT_KIND, type(None), _rigid_body_chain, role="shaft")
+
+
+def shaft_component(params, *, n_elements=None, omega0_rad_s=0.0):
+    """The shaft component of ``params`` (the kind :data:`DEFAULT_SHAFT_KIND`)."""
+    cls = kind_of(DEFAULT_SHAFT_KIND, where="shaft", role="shaft").load_class()
+    return cls(params, n_elements, omega0_rad_s)
+
+
+def _merge(current, table, where):
+    """``current`` (a record, or None) with the fields of ``table``; nested records merge by field."""
+    from rotorbearing.io import dataclass_from_dict
+
+    cls = type(current)
+    out = dict(table)
+    for f in dataclasses.fields(cls):
+        sub = getattr(current, f.name)
+        if f.name in out and dataclasses.is_dataclass(sub) and isinstance(out[f.name], dict):
+            names = {g.name for g in dataclasses.fields(sub)}
+            bad = sorted(set(out[f.name]) - names)
+            if bad:
+                raise ParameterError(f"{where}.{f.name}: unknown parameter(s) {bad}; allowed: {sorted(names)}")
+            out[f.name] = dataclass_from_dict(type(sub), {**dataclasses.asdict(sub), **out[f.name]},
+                                              where=f"{where}.{f.name}")
+    merged = {g.name: getattr(current, g.name) for g in dataclasses.fields(cls)}
+    merged.update(out)
+    return dataclass_from_dict(cls, merged, where=where)
+
+
+def record_from_table(table, *, where, current=None, name=None):
+    """A component record from a table (a ``[[components]]`` entry or a name-keyed override).
+
+    Parameters
+    ----------
+    table : dict
+        Its fields; ``kind`` is required for a new instance and, when given for an existing
+        one, must be its kind. Nested records (a contact bearing's ``bearing`` and ``stave``)
+        are tables of their fields.
+    where : str
+        Context of error messages.
+    current : record or None
+        The instance of that name already in the model (its fields are the defaults).
+    name : str or None
+        The instance name (default: ``table["name"]``, else the record's default).
+    """
+    if not isinstance(table, dict):
+        raise ParameterError(f"{where}: a component must be a table, got {type(table).__name__}")
+    table = dict(table)
+    if name is not None:
+        if table.get("name", name) != name:
+            raise ParameterError(f"{where}: name = {table['name']!r} differs from the table's name {name!r}")
+        table["name"] = name
+    if current is not None:
+        if table.get("kind", current.kind) != current.kind:
+            raise ParameterError(f"{where}: kind = {table['kind']!r}, but {current.name!r} is a {current.kind!r}; "
+                                 "an instance keeps its kind")
+        return _merge(current, table, where)
+    if "kind" not in table:
+        allowed = sorted(k for k, e in KINDS.items() if e.role == "component")
+        raise ParameterError(f"{where}: a new component needs a kind (one of {allowed})")
+    entry = kind_of(table["kind"], where=where)
+    names = {f.name for f in dataclasses.fields(entry.record)}
+    bad = sorted(set(table) - names)
+    if bad:
+        raise ParameterError(f"{where}: unknown parameter(s) {bad} of kind {entry.kind!r}; allowed: {sorted(names)}")
+    nested = {f.name: f.default_factory() for f in dataclasses.fields(entry.record)
+              if f.default_factory is not dataclasses.MISSING}
+    plain = {k: v for k, v in table.items() if not (k in nested and isinstance(v, dict))}
+    for key, proto in nested.items():
+        if isinstance(table.get(key), dict):
+            from rotorbearing.io import dataclass_from_dict
+
+            sub = table[key]
+            names_sub = {g.name for g in dataclasses.fields(proto)}
+            bad = sorted(set(sub) - names_sub)
+            if bad:
+                raise ParameterError(f"{where}.{key}: unknown parameter(s) {bad}; allowed: {sorted(names_sub)}")
+            plain[key] = dataclass_from_dict(type(proto), {**dataclasses.asdict(proto), **sub}, where=f"{where}.{key}")
+    try:
+        return entry.record(**plain)
+    except ParameterError as exc:
+        raise ParameterError(f"{where}: {exc}") from None
