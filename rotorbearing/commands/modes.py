@@ -33,6 +33,8 @@ def add_parser(sub):
     p.add_argument("--out", type=Path, default=None, help="write modes.json and campbell.png to this folder")
     p.add_argument("--params", type=Path, action="append", default=None, help="parameter TOML file(s) (repeatable)")
     p.add_argument("--n-elements", type=int, default=None, help="number of shaft segments (default from params)")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
+                   help="override one value, e.g. --set tmd.position_m=2.5 (repeatable)")
     p.add_argument("--n-modes", type=int, default=4, help="number of bending frequencies (default 4)")
     p.add_argument("--load-case", default="zero-load",
                    help="service: load case whose static contact linearises the stern bearing (default zero-load)")
@@ -106,12 +108,15 @@ def _table(summary) -> str:
 def run(args) -> int:
     from rotorbearing.argparsing import check_out_dir
     from rotorbearing.io import save_figure, save_json
+    from rotorbearing.api.params import override
+    from rotorbearing.commands.simulate import parse_set
     from rotorbearing.multibody.params import MultibodyParams, load_multibody_params
 
     supports = check_supports(args.supports)
     n_modes = check_int("--n-modes", args.n_modes, 1, 50)
     n_el = None if args.n_elements is None else check_int("--n-elements", args.n_elements, 2, 400)
     params = load_multibody_params(*args.params) if args.params else MultibodyParams()
+    params = override(params, parse_set(args.overrides))
     if args.out is not None:
         check_out_dir(args.out)  # before the computation
     k_seg = None

@@ -41,17 +41,21 @@ def add_parser(sub):
     )
     p.add_argument("--load-case", default="zero-load", help="load case name (models/load_cases/NAME.toml)")
     p.add_argument("--params", type=Path, action="append", default=None, help="parameter TOML file(s) (repeatable)")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
+                   help="override one value, e.g. --set tmd.mass_kg=30 (repeatable)")
     p.add_argument("--json", action="store_true", help="print a JSON object instead of the table")
     p.set_defaults(func=run)
 
 
-def static_summary(load_case: str, params_files=()) -> dict:
-    """Static equilibrium of a load case as a JSON-ready dict."""
+def static_summary(load_case: str, params_files=(), overrides=None) -> dict:
+    """Static equilibrium of a load case as a JSON-ready dict (every component's summary under
+    ``"components"``, by instance name)."""
+    from rotorbearing.api.params import override
     from rotorbearing.multibody.params import load_multibody_params
     from rotorbearing.multibody.static import solve_static
 
     path = load_case_path(load_case)
-    params = load_multibody_params(*(list(params_files or ()) + [path]))
+    params = override(load_multibody_params(*(list(params_files or ()) + [path])), overrides or {})
     res = solve_static(params)
     out = {"load_case": load_case}
     out.update(res.to_dict())
@@ -59,7 +63,9 @@ def static_summary(load_case: str, params_files=()) -> dict:
 
 
 def run(args) -> int:
-    out = static_summary(args.load_case, args.params)
+    from rotorbearing.commands.simulate import parse_set
+
+    out = static_summary(args.load_case, args.params, parse_set(args.overrides))
     if args.json:
         print(json.dumps(out, indent=2))
     else:
@@ -70,5 +76,8 @@ def run(args) -> int:
         print(f"forward bearing force [N] y {fy:.1f}, z {fz:.1f}")
         print("segment forces [N]        " + ", ".join(f"{v:.1f}" for v in out["segment_forces_n"]))
         print("eccentricity [mm]         " + ", ".join(f"{1e3 * v:.4f}" for v in out["eccentricity_m"]))
+        for name, part in out["components"].items():
+            if name not in ("supports", "loads", "stern_bearing", "housing"):
+                print(f"{name}: " + "; ".join(f"{k} {v}" for k, v in part.items()))
         print(f"relative residual         {out['relative_residual']:.2e}")
     return 0 if out["converged"] else 1

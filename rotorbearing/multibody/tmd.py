@@ -137,6 +137,11 @@ class TunedMassDamper(Component):
     def from_record(cls, record, params, *, law=None, friction=True):
         return cls(record, params)
 
+    @property
+    def signal_prefix(self):
+        """Its signals are namespaced by the instance name: ``"tmd.displacement_z"``."""
+        return f"{self.name}."
+
     def add(self, mbs, built):
         import exudyn as exu
         import exudyn.itemInterface as eii

@@ -1,0 +1,144 @@
+"""The model as a list of component instances: records, registry, TOML, overrides, sweeps.
+
+No Exudyn here: these are the parameter side's rules (a duplicate name is an error, an
+unknown kind or field names the allowed ones, an instance is overridden by its name, the
+default model's serialisation is unchanged so committed case files and sweep fingerprints
+stay valid). The expected values are the inputs themselves (round trips) or the rules.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import pytest
+
+import rotorbearing as rb
+from rotorbearing import ParameterError
+from rotorbearing.multibody.params import ContactBearingParams, MultibodyParams, multibody_params_from_dict
+from rotorbearing.multibody.registry import KINDS, kind_of
+from rotorbearing.multibody.tmd import TunedMassDamperParams, den_hartog_optimum
+
+TMD = {"kind": "tuned_mass_damper", "name": "tmd", "position_m": 2.5, "mass_kg": 20.0, "stiffness_n_m": 1e5}
+
+
+def test_registry_kinds_and_unknown_kind():
+    """Every registered component kind has its record and class; an unknown kind lists the allowed ones."""
+    assert kind_of("tuned_mass_damper").record is TunedMassDamperParams
+    assert kind_of("contact_bearing").record is ContactBearingParams
+    assert kind_of("rigid_body_chain", role="shaft").role == "shaft"
+    with pytest.raises(ParameterError, match=r"kind = 'damper' is not a registered component kind.*tuned_mass_damper"):
+        multibody_params_from_dict({"components": [{**TMD, "kind": "damper"}]})
+    assert {k for k, e in KINDS.items() if e.role == "component"} >= {"tuned_mass_damper", "contact_bearing"}
+
+
+def test_component_list_starts_with_the_stern_bearing():
+    """The stern bearing is the first instance of the list, built from the [stern_bearing]/[stave] tables."""
+    p = multibody_params_from_dict({"components": [TMD], "stave": {"damping_ratio": 0.05}})
+    names = [r.name for r in p.component_records]
+    assert names == ["stern_bearing", "tmd"]
+    assert p.component("stern_bearing").stave.damping_ratio == 0.05
+    assert p.component("tmd").mass_kg == 20.0
+    with pytest.raises(ParameterError, match="no component named 'aft'"):
+        p.component("aft")
+
+
+def test_duplicate_and_reserved_names_are_errors():
+    """Two instances of one name, or an instance named like a table or the stern bearing, are refused."""
+    with pytest.raises(ParameterError, match="two instances are named 'tmd'"):
+        MultibodyParams(components=(TunedMassDamperParams(**{k: v for k, v in TMD.items() if k != "kind"}),) * 2)
+    with pytest.raises(ParameterError, match="two instances are named 'stern_bearing'"):
+        multibody_params_from_dict({"components": [{**TMD, "name": "stern_bearing"}]})
+    with pytest.raises(ParameterError, match="name = 'drive' is reserved"):
+        multibody_params_from_dict({"components": [{**TMD, "name": "drive"}]})
+
+
+def test_missing_and_bad_fields_name_the_instance():
+    """A tuned mass damper needs its station, mass and stiffness; an unknown field lists the allowed ones."""
+    with pytest.raises(ParameterError, match="tmd.mass_kg must be given"):
+        multibody_params_from_dict({"components": [{k: v for k, v in TMD.items() if k != "mass_kg"}]})
+    with pytest.raises(ParameterError, match=r"unknown parameter\(s\) \['mass'\]"):
+        multibody_params_from_dict({"components": [{**TMD, "mass": 3.0}]})
+    with pytest.raises(ParameterError, match="tmd.position_m = 7 lies beyond the shaft end 5 m"):
+        multibody_params_from_dict({"components": [{**TMD, "position_m": 7.0}]})
+    with pytest.raises(ParameterError, match="tmd.stiffness_n_m"):
+        multibody_params_from_dict({"components": [{**TMD, "stiffness_n_m": -1.0}]})
+
+
+def test_override_by_instance_name_api_and_dotted():
+    """rb.override changes an instance by its dotted name and keeps the others; its kind cannot change."""
+    p = rb.override(rb.load_params(), {"components": [TMD]})
+    q = rb.override(p, {"tmd.mass_kg": 30.0}, tmd__damping_n_s_m=12.0)
+    assert (q.component("tmd").mass_kg, q.component("tmd").damping_n_s_m) == (30.0, 12.0)
+    assert p.component("tmd").mass_kg == 20.0  # unchanged (frozen records)
+    with pytest.raises(ParameterError, match="an instance keeps its kind"):
+        rb.override(p, {"tmd": {"kind": "contact_bearing"}})
+    with pytest.raises(ParameterError, match=r"unknown table\(s\) \['tdm'\]"):
+        rb.override(p, {"tdm.mass_kg": 1.0})
+
+
+def test_toml_array_of_tables(tmp_path):
+    """[[components]] in a parameter file, with nested bearing tables; a later file overrides by name."""
+    f1 = tmp_path / "a.toml"
+    f1.write_text('[[components]]\nkind = "tuned_mass_damper"\nname = "tmd"\nposition_m = 2.5\nmass_kg = 20.0\n'
+                  'stiffness_n_m = 1e5\n\n[[components]]\nkind = "contact_bearing"\nname = "mid"\n'
+                  'bearing = {aft_end_m = 2.8, length_m = 0.3, n_segments = 2}\nstave = {damping_ratio = 0.1}\n')
+    f2 = tmp_path / "b.toml"
+    f2.write_text('[tmd]\nmass_kg = 40.0\n\n[[components]]\nname = "mid"\nbearing = {clearance_m = 0.3e-3}\n')
+    p = rb.load_params(f1, f2)
+    tmd, mid = p.component("tmd"), p.component("mid")
+    assert tmd.mass_kg == 40.0 and tmd.stiffness_n_m == 1e5
+    assert (mid.bearing.aft_end_m, mid.bearing.length_m, mid.bearing.n_segments) == (2.8, 0.3, 2)
+    assert mid.bearing.clearance_m == 0.3e-3 and mid.stave.damping_ratio == 0.1
+
+
+def test_second_bearing_placement_is_checked():
+    """A further bearing needs its own station, off the stern bearing, aft of the forward support."""
+    with pytest.raises(ParameterError, match="mid.bearing.aft_end_m must be given"):
+        multibody_params_from_dict({"mid": {"kind": "contact_bearing"}})
+    with pytest.raises(ParameterError, match="overlaps the stern bearing"):
+        multibody_params_from_dict({"mid": {"kind": "contact_bearing", "bearing": {"aft_end_m": 4.6}}})
+    with pytest.raises(ParameterError, match="mid: forward_support.position_m"):
+        multibody_params_from_dict({"mid": {"kind": "contact_bearing", "bearing": {"aft_end_m": 0.5,
+                                                                                    "length_m": 0.3}}})
+
+
+def test_default_serialisation_is_unchanged_and_round_trips():
+    """The default model's to_dict has no 'components' key (the committed case files' layout); a model
+    with instances round-trips through to_dict / from_dict."""
+    d = MultibodyParams().to_dict()
+    assert "components" not in d
+    assert d == {k: v for k, v in dataclasses.asdict(MultibodyParams()).items() if k != "components"}
+    p = multibody_params_from_dict({"components": [TMD, {"kind": "contact_bearing", "name": "mid",
+                                                         "bearing": {"aft_end_m": 2.8, "length_m": 0.3}}]})
+    assert multibody_params_from_dict(p.to_dict()) == p
+    assert rb.CaseSpec.from_dict(rb.CaseSpec(params=p).to_dict()) == rb.CaseSpec(params=p)
+
+
+def test_sweep_spec_components_key_and_instance_parameters():
+    """A sweep spec's [[components]] adds instances whose fields are swept by '<name>.<field>'; the
+    default model's records carry no component entries (fingerprints of committed sweeps unchanged)."""
+    from rotorbearing.sweep.cases import multibody_spec
+    from rotorbearing.sweep.spec import parse_spec
+
+    spec = parse_spec({"base_model": "multibody", "components": [TMD],
+                       "grid": {"tmd.mass_kg": [10.0, 20.0], "operating.speed_rpm": [50.0]}})
+    assert [r["swept"]["tmd.mass_kg"] for r in spec.records] == [10.0, 20.0]
+    assert spec.records[1]["params"]["tmd.kind"] == "tuned_mass_damper"
+    assert multibody_spec(spec.records[0]).params.component("tmd").mass_kg == 10.0
+    plain = parse_spec({"base_model": "multibody", "grid": {"operating.speed_rpm": [50.0]}})
+    assert not any(k.startswith("components") or k.startswith("tmd") for k in plain.records[0]["params"])
+    with pytest.raises(ParameterError, match="unknown parameter of base model"):
+        parse_spec({"base_model": "multibody", "grid": {"tmd.mass_kg": [10.0]}})
+    with pytest.raises(ParameterError, match="component instances are for base_model = 'multibody'"):
+        parse_spec({"base_model": "reduced", "components": [TMD], "grid": {"amplitude": [1.0]}})
+
+
+def test_den_hartog_optimum_closed_form():
+    """Den Hartog (1956, section 3.3): f_d = f / (1 + mu), zeta = sqrt(3 mu / (8 (1 + mu)^3)), written out here."""
+    m, k, c = den_hartog_optimum(500.0, 20.0, 0.05)
+    w = 2 * 3.141592653589793 * 20.0 / 1.05
+    zeta = (3 * 0.05 / (8 * 1.05**3)) ** 0.5
+    assert m == pytest.approx(25.0, rel=1e-14)
+    assert k == pytest.approx(25.0 * w**2, rel=1e-14)
+    assert c == pytest.approx(2 * zeta * 25.0 * w, rel=1e-14)
+    assert zeta == pytest.approx(0.1273, abs=1e-4)  # the textbook value for mu = 0.05
