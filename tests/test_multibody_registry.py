@@ -142,3 +142,64 @@ def test_den_hartog_optimum_closed_form():
     assert k == pytest.approx(25.0 * w**2, rel=1e-14)
     assert c == pytest.approx(2 * zeta * 25.0 * w, rel=1e-14)
     assert zeta == pytest.approx(0.1273, abs=1e-4)  # the textbook value for mu = 0.05
+
+
+# --------------------------------------------------------------------------- friction-law records
+
+
+def _best_as_record():
+    from rotorbearing.friction import fit
+
+    b = fit.best_law()
+    return b, {"kind": "stribeck", "mu0": b.mu0, "mu1": b.mu1, "a_s_m": b.a, "b_s_m": b.b}
+
+
+def test_friction_law_record_from_toml_is_the_same_kernel(tmp_path):
+    """A Stribeck record with the coefficients of the default fit ("best") gives the same compiled kernel
+    (family code and coefficient array, bit for bit) as the name: the record is the law's data, its class
+    owns the kernel family (FAMILY_STRIBECK; a quadratic record: FAMILY_POLY2)."""
+    from rotorbearing.kernels.friction import FAMILY_POLY2, FAMILY_STRIBECK
+
+    best, rec = _best_as_record()
+    f = tmp_path / "law.toml"
+    f.write_text("friction_law = {" + ", ".join(f"{k} = {v!r}" if not isinstance(v, str) else f'{k} = "{v}"'
+                                                for k, v in rec.items()) + "}\n")
+    p = rb.load_params(f)
+    code, coef = p.friction_law.law().kernel()
+    assert code == best.kernel()[0] == FAMILY_STRIBECK
+    assert coef.tobytes() == best.kernel()[1].tobytes()
+    q = rb.override(p, {"components": [{"kind": "contact_bearing", "name": "mid", "bearing": {"aft_end_m": 2.8},
+                                        "friction_law": {"kind": "quadratic", "c0": 0.35, "c1": -1.9e-3,
+                                                         "c2": 3e-6}}]})
+    assert q.component("mid").friction_law.law().kernel()[0] == FAMILY_POLY2
+    assert q.component("stern_bearing").friction_law == p.friction_law
+
+
+def test_friction_law_record_checks_and_overrides():
+    """Its coefficients are checked by the law's own rules; a dotted override changes one coefficient."""
+    _, rec = _best_as_record()
+    with pytest.raises(ParameterError, match=r"friction_law \(Stribeck\): mu0"):
+        rb.override(rb.load_params(), {"friction_law": {**rec, "mu0": -1.0}})
+    with pytest.raises(ParameterError, match=r"kind = 'coulomb' is not one of \['quadratic', 'stribeck'\]"):
+        rb.override(rb.load_params(), {"friction_law": {"kind": "coulomb", "mu": 0.1}})
+    with pytest.raises(ParameterError, match="friction_table = 'x.csv' is used only with friction_law = 'table'"):
+        rb.override(rb.load_params(), {"friction_law": rec, "friction_table": "x.csv"})
+    p = rb.override(rb.load_params(), {"friction_law": rec})
+    q = rb.override(p, {"friction_law.mu0": 0.7})
+    assert (q.friction_law.mu0, q.friction_law.mu1) == (0.7, rec["mu1"])
+    assert multibody_params_from_dict(q.to_dict()) == q
+
+
+def test_sweep_over_a_friction_law_coefficient(tmp_path):
+    """A sweep whose base file gives the law as a record varies its coefficient by 'friction_law.mu0'."""
+    from rotorbearing.sweep.cases import multibody_spec
+    from rotorbearing.sweep.spec import parse_spec
+
+    _, rec = _best_as_record()
+    base = tmp_path / "base.toml"
+    base.write_text("friction_law = {" + ", ".join(f"{k} = {v!r}" if not isinstance(v, str) else f'{k} = "{v}"'
+                                                   for k, v in rec.items()) + "}\n")
+    spec = parse_spec({"base_model": "multibody", "base_files": [str(base)], "grid": {"friction_law.mu0": [0.5, 0.6]},
+                       "list": {"operating.speed_rpm": [50.0]}})
+    laws = [multibody_spec(r).params.friction_law for r in spec.records]
+    assert [law.mu0 for law in laws] == [0.5, 0.6] and all(law.mu1 == rec["mu1"] for law in laws)

@@ -1,17 +1,36 @@
-"""The friction law of a bearing, from its parameter record.
+"""The friction law of a bearing, from its parameter record: a name, or a record with its coefficients.
 
-:func:`resolve_friction_law` turns a bearing's ``friction_law`` (and ``friction_table``) into
-the law object whose compiled kernel family the bearing element and the stave sub-stepper
-evaluate (:mod:`rotorbearing.friction`, :mod:`rotorbearing.kernels.friction`).
+A bearing's ``friction_law`` (``MultibodyParams.friction_law`` for the stern bearing, the field
+of the same name of a :class:`~rotorbearing.multibody.params_bearing.ContactBearingParams`) is
+
+- a name of :func:`rotorbearing.friction.fit.friction_law_choices` (``"best"``, a fit to Table 1,
+  ``"table"`` with ``friction_table``), or
+- a record with its ``kind`` and coefficients, from a TOML table::
+
+      friction_law = {kind = "stribeck", mu0 = 0.63, mu1 = 0.11, a_s_m = 3.15, b_s_m = 5.0e-4}
+
+  (:class:`StribeckLaw`, :class:`QuadraticLaw`; :data:`FRICTION_LAW_KINDS`). Its :meth:`law`
+  is the law object of :mod:`rotorbearing.friction.laws`, whose class owns the compiled kernel
+  family the bearing element and the stave sub-stepper evaluate
+  (:mod:`rotorbearing.kernels.friction`: ``Stribeck`` -> ``FAMILY_STRIBECK``, ``Quadratic`` ->
+  ``FAMILY_POLY2``).
+
+:func:`resolve_friction_law` turns either into the law object.
 """
 
 from __future__ import annotations
 
-__all__ = ["resolve_friction_law"]
+from dataclasses import dataclass
+
+from rotorbearing._validation import ParameterError, check_choice
+
+__all__ = ["resolve_friction_law", "StribeckLaw", "QuadraticLaw", "FRICTION_LAW_KINDS", "friction_law_record",
+           "check_friction_law"]
 
 
 def resolve_friction_law(name, table=""):
-    """Friction law for ``params.friction_law`` (and ``params.friction_table``).
+    """Friction law for ``params.friction_law`` (and ``params.friction_table``); a law record
+    (:class:`StribeckLaw`, :class:`QuadraticLaw`) gives its :meth:`law`.
 
     ``"best"`` = the best smooth fit to Table 1 (load-independent, the default);
     ``"best_hersey"`` = its Hersey scaling (Table 1 at 0.2 MPa); ``"table"`` = the CSV table
@@ -19,6 +38,8 @@ def resolve_friction_law(name, table=""):
     """
     from rotorbearing.friction import fit
 
+    if hasattr(name, "law"):
+        return name.law()
     if name == "best":
         return fit.best_law()
     if name == "best_hersey":
@@ -28,3 +49,153 @@ def resolve_friction_law(name, table=""):
 
         return load_pressure_table(table)
     return fit.law_by_name(name)
+
+
+# --------------------------------------------------------------------------- law records
+
+
+@dataclass(frozen=True)
+class StribeckLaw:
+    """A Stribeck law given by its coefficients (kind ``"stribeck"``):
+    ``mu = mu1 + (mu0 - mu1) exp(-a v) + b v`` (:class:`rotorbearing.friction.laws.Stribeck`).
+
+    Parameters
+    ----------
+    mu0, mu1 : float
+        Limit at v -> 0 and asymptotic coefficient [-], > 0.
+    a_s_m : float
+        Inverse velocity constant a [s/m], > 0.
+    b_s_m : float
+        Viscous slope b [s/m], >= 0.
+    outside : {"extrapolate", "clip", "warn"}
+        Out-of-range policy outside Table 1's speeds.
+    hersey : bool
+        Scale by the Hersey number, ``mu(v, p) = mu(v p_ref / p)`` with p_ref = 0.2 MPa
+        (:func:`rotorbearing.friction.fit.hersey_law`).
+    kind : str
+        ``"stribeck"``.
+    """
+
+    mu0: float = 0.0
+    mu1: float = 0.0
+    a_s_m: float = 0.0
+    b_s_m: float = 0.0
+    outside: str = "extrapolate"
+    hersey: bool = False
+    kind: str = "stribeck"
+
+    def __post_init__(self):
+        check_choice("friction_law.kind", self.kind, ("stribeck",))
+        self.law()  # the law's own checks (mu0, mu1, a > 0, b >= 0, outside), with its messages
+
+    def law(self):
+        """The FrictionLaw object (its class owns the kernel family, FAMILY_STRIBECK)."""
+        from rotorbearing.friction.laws import Stribeck
+
+        base = _law_or_error(Stribeck, mu0=self.mu0, mu1=self.mu1, a=self.a_s_m, b=self.b_s_m, outside=self.outside,
+                             name="stribeck")
+        return _maybe_hersey(base, self.hersey)
+
+
+@dataclass(frozen=True)
+class QuadraticLaw:
+    """A quadratic law given by its coefficients (kind ``"quadratic"``): ``mu = c0 + c1 x + c2 x^2``
+    with x = n [rpm] or v [m/s] (:class:`rotorbearing.friction.laws.Quadratic`).
+
+    Parameters
+    ----------
+    c0, c1, c2 : float
+        Coefficients [-], [1/rpm or s/m], [1/rpm^2 or s^2/m^2].
+    variable : {"rpm", "m_s"}
+        The polynomial's variable.
+    outside : {"extrapolate", "clip", "warn"}
+    hersey : bool
+        As :class:`StribeckLaw`.
+    kind : str
+        ``"quadratic"``.
+    """
+
+    c0: float = 0.0
+    c1: float = 0.0
+    c2: float = 0.0
+    variable: str = "rpm"
+    outside: str = "extrapolate"
+    hersey: bool = False
+    kind: str = "quadratic"
+
+    def __post_init__(self):
+        check_choice("friction_law.kind", self.kind, ("quadratic",))
+        self.law()
+
+    def law(self):
+        """The FrictionLaw object (its class owns the kernel family, FAMILY_POLY2)."""
+        from rotorbearing.friction.laws import Quadratic
+
+        base = _law_or_error(Quadratic, c0=self.c0, c1=self.c1, c2=self.c2, variable=self.variable,
+                             outside=self.outside, name="quadratic")
+        return _maybe_hersey(base, self.hersey)
+
+
+def _law_or_error(cls, **kwargs):
+    try:
+        return cls(**kwargs)
+    except ParameterError as exc:
+        raise ParameterError(f"friction_law ({cls.__name__}): {exc}") from None
+
+
+def _maybe_hersey(base, hersey):
+    if not isinstance(hersey, bool):
+        raise ParameterError(f"friction_law.hersey must be true or false, got {hersey!r}")
+    if not hersey:
+        return base
+    from rotorbearing.friction.fit import hersey_law
+
+    return hersey_law(base)
+
+
+#: kind -> record class of a friction law given by its coefficients.
+FRICTION_LAW_KINDS = {"stribeck": StribeckLaw, "quadratic": QuadraticLaw}
+
+
+def friction_law_record(table, *, where="friction_law"):
+    """The record of a friction-law table ``{kind = "stribeck", mu0 = ..., ...}``; unknown kinds or
+    fields raise ParameterError listing the allowed ones."""
+    from rotorbearing.io import dataclass_from_dict
+
+    if isinstance(table, tuple(FRICTION_LAW_KINDS.values())):
+        return table
+    if not isinstance(table, dict):
+        raise ParameterError(f"{where}: a friction law is a name or a table with a kind, got {table!r}")
+    kind = table.get("kind")
+    if kind not in FRICTION_LAW_KINDS:
+        raise ParameterError(f"{where}: kind = {kind!r} is not one of {sorted(FRICTION_LAW_KINDS)}")
+    return dataclass_from_dict(FRICTION_LAW_KINDS[kind], dict(table), where=where)
+
+
+def check_friction_law(value, table, *, where=""):
+    """``value`` (a law name or a law record; a table becomes a record) checked with ``friction_table``.
+
+    Returns the value to store (a name, or a record)."""
+    from rotorbearing.friction.fit import friction_law_choices
+
+    if isinstance(value, (dict, *FRICTION_LAW_KINDS.values())):
+        if table:
+            raise ParameterError(f"{where}friction_table = {table!r} is used only with friction_law = 'table'")
+        return friction_law_record(value, where=f"{where}friction_law")
+    check_choice(f"{where}friction_law", value, friction_law_choices())
+    if not isinstance(table, str):
+        raise ParameterError(f"{where}friction_table must be a CSV file path (string), got {table!r}")
+    if value == "table":
+        if not table:
+            raise ParameterError(
+                f"{where}friction_law = 'table' needs friction_table = the path of a CSV table mu(v, p) "
+                "(columns pressure_pa, v_m_s, mu; see models/README.md)"
+            )
+        from rotorbearing.friction.pressure import load_pressure_table
+
+        load_pressure_table(table)  # a bad table is reported here, with its line
+    elif table:
+        raise ParameterError(
+            f"{where}friction_table = {table!r} is used only with friction_law = 'table', got friction_law = {value!r}"
+        )
+    return value

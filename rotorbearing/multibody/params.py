@@ -197,6 +197,10 @@ class MultibodyParams:
     ``friction_table``), then ``components``, the further instances (``[[components]]`` in a
     TOML file; kinds in :mod:`rotorbearing.multibody.registry`), e.g. a tuned mass damper
     or a second bearing. Instance names are unique (a duplicate is an error).
+
+    ``friction_law`` is the stern bearing's law: a name (``"best"``, the fit to Table 1) or a
+    record with its kind and coefficients (a TOML table ``{kind = "stribeck", mu0 = ...}``,
+    :mod:`rotorbearing.multibody.friction_law`); ``friction_table`` the CSV file of ``"table"``.
     """
 
     shaft: ShaftParams = field(default_factory=ShaftParams)
@@ -208,7 +212,7 @@ class MultibodyParams:
     operating: OperatingParams = field(default_factory=OperatingParams)
     drive: DriveParams = field(default_factory=DriveParams)
     solver: MultibodySolverSettings = field(default_factory=MultibodySolverSettings)
-    friction_law: str = "best"
+    friction_law: object = "best"
     friction_table: str = ""
     components: tuple = ()
 
@@ -247,25 +251,9 @@ class MultibodyParams:
                 f"forward_support.position_m = {fwd:g} must lie in [0, {aft - sb.length_m:g}) m, "
                 "forward of the stern bearing"
             )
-        from rotorbearing.friction.fit import friction_law_choices
+        from rotorbearing.multibody.friction_law import check_friction_law
 
-        check_choice("friction_law", self.friction_law, friction_law_choices())
-        if not isinstance(self.friction_table, str):
-            raise ParameterError(f"friction_table must be a CSV file path (string), got {self.friction_table!r}")
-        if self.friction_law == "table":
-            if not self.friction_table:
-                raise ParameterError(
-                    "friction_law = 'table' needs friction_table = the path of a CSV table mu(v, p) "
-                    "(columns pressure_pa, v_m_s, mu; see models/README.md)"
-                )
-            from rotorbearing.friction.pressure import load_pressure_table
-
-            load_pressure_table(self.friction_table)  # a bad table is reported here, with its line
-        elif self.friction_table:
-            raise ParameterError(
-                f"friction_table = {self.friction_table!r} is used only with friction_law = 'table', "
-                f"got friction_law = {self.friction_law!r}"
-            )
+        object.__setattr__(self, "friction_law", check_friction_law(self.friction_law, self.friction_table))
         self._check_components()
 
     def _check_components(self):
@@ -461,6 +449,9 @@ def multibody_params_from_dict(data: dict, *, where: str = "multibody parameters
     for key in ("friction_law", "friction_table"):
         if key in data:
             kwargs[key] = data[key]
+    law = kwargs.get("friction_law")
+    if isinstance(law, dict) and "kind" not in law and dataclasses.is_dataclass(base.friction_law):
+        kwargs["friction_law"] = {**dataclasses.asdict(base.friction_law), **law}  # a coefficient of the record
     entries = _component_entries(data, allowed, where)
     if entries:
         kwargs["components"] = _merge_components(base.components, entries)

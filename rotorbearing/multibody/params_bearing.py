@@ -273,8 +273,11 @@ class ContactBearingParams:
         only (``"linear"``: :class:`rotorbearing.multibody.linear_bearing.LinearBearing`).
     stave : StaveParams
         Its staves.
-    friction_law, friction_table : str
-        Its friction law, as ``MultibodyParams.friction_law`` / ``friction_table``.
+    friction_law : str or StribeckLaw or QuadraticLaw
+        Its friction law: a name, or a record with its coefficients (a TOML table with a
+        ``kind``; :mod:`rotorbearing.multibody.friction_law`).
+    friction_table : str
+        The CSV table of ``friction_law = "table"``.
     kind : str
         ``"contact_bearing"`` (fixed).
     """
@@ -282,7 +285,7 @@ class ContactBearingParams:
     name: str = "stern_bearing"
     bearing: SternBearingParams = field(default_factory=SternBearingParams)
     stave: StaveParams = field(default_factory=StaveParams)
-    friction_law: str = "best"
+    friction_law: object = "best"
     friction_table: str = ""
     kind: str = "contact_bearing"
 
@@ -291,6 +294,10 @@ class ContactBearingParams:
         for name, cls in (("bearing", SternBearingParams), ("stave", StaveParams)):
             if not isinstance(getattr(self, name), cls):
                 raise ParameterError(f"{self.name}.{name} must be a {cls.__name__}, got {getattr(self, name)!r}")
+        from rotorbearing.multibody.friction_law import check_friction_law
+
+        object.__setattr__(self, "friction_law", check_friction_law(self.friction_law, self.friction_table,
+                                                                    where=f"{self.name}."))
         if self.bearing.model != "contact" and self.name != "stern_bearing":
             raise ParameterError(f"{self.name}.bearing.model = {self.bearing.model!r}: a further bearing is a contact "
                                  "bearing (\"contact\"); the linear springs replace the stern bearing only")

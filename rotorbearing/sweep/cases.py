@@ -467,6 +467,8 @@ def _build_sections(nested, where, base):
     out = {}
     for name, table in nested.items():
         if name in ("friction_law", "friction_table"):
+            if isinstance(table, dict):  # a law record's coefficients: the full path
+                return None
             continue
         section = getattr(base, name, None)
         if not isinstance(table, dict) or not dataclasses.is_dataclass(section):
@@ -507,9 +509,11 @@ def _multibody_validate(overrides, *, where, context=None):
         flat = dict(_SECTION_CACHE["flat"])
         for _, part in sections.values():
             flat.update(part)
-        flat["friction_law"] = params.friction_law
+        if isinstance(params.friction_law, str):  # a law record is flattened with the base's sections
+            flat["friction_law"] = params.friction_law
         flat["friction_table"] = params.friction_table
-    check_choice("friction_law", params.friction_law, friction_law_names())
+    if isinstance(params.friction_law, str):
+        check_choice("friction_law", params.friction_law, friction_law_names())
     return flat
 
 
