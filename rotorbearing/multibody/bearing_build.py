@@ -6,6 +6,29 @@ its :class:`SternBearingSystem` handle; :func:`add_stern_bearing` finds the node
 of the bearing's segment centres on the shaft. The component that uses them, and the
 post-processing of recorded states, are in :mod:`rotorbearing.multibody.bearing`, which
 re-exports these names.
+
+The two stave couplings, and why the monolithic one stays
+----------------------------------------------------------
+``solver.stave_coupling = "partitioned"`` (the default) integrates the staves outside Exudyn
+(:mod:`rotorbearing.multibody.staves`), about 4x faster. ``"monolithic"`` makes every stave an
+ODE2 coordinate of the element, in its constant mass, stiffness and damping matrices, so shaft
+and staves are one implicit system. It is kept for two jobs, and only for them:
+
+1. the reference the partitioned scheme is validated against: the partitioned staves hold the
+   friction coefficient over a shaft step; the monolithic run has no such lag, and the two
+   agree within 1 % on stave amplitude, band peak and mean forces at 87 rpm
+   (``benchmarks/README.md``; ``tests/test_multibody_dynamics.py`` and
+   ``tests/test_multibody_contact.py`` run both);
+2. the linearisation basis of the whole model: with the staves as Exudyn coordinates,
+   ``mbs.ComputeLinearizedSystem`` (and the analytic Jacobian of the element,
+   :mod:`rotorbearing.kernels.bearing`) gives the mass, stiffness and damping matrices of
+   shaft *and* staves about a sliding state, including the friction slope ``N dmu/dv`` that
+   makes a stave unstable, which a complex-eigenvalue (linear stability) analysis needs; the
+   partitioned staves are not in Exudyn's system, so a linearisation of it would miss them.
+
+What it does not do: follow the pressure-dependent stave stiffness
+(``stave.stiffness_pressure_exponent`` must be 0) or carry a bearing housing; both are refused
+with a ParameterError.
 """
 
 from __future__ import annotations
