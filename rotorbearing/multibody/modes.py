@@ -1,7 +1,9 @@
 """Natural frequencies, mode classification and Campbell diagram of the Exudyn shaft model.
 
-The linear model is taken from Exudyn itself: the shaft system of
-:func:`rotorbearing.multibody.shaft_system.add_shaft_system` (no loads) is assembled and
+The linear model is taken from Exudyn itself: the model's own component list, each component
+as its linear stand-in (:func:`linear_components`: the shaft, the supports, the drive, every
+bearing as springs of its segment stiffness, a tuned mass damper as itself; no loads) is
+assembled and
 ``mbs.ComputeLinearizedSystem(projectIntoConstraintNullspace=True)`` gives the mass
 and stiffness matrices projected into the null space N of the constraints (pins,
 drive): ``M_r = N M N^T``, ``q = N^T q_r``. The undamped modes solve
@@ -72,9 +74,8 @@ Forward minus backward whirl, first four bending pairs: "service" 0.0061 / 0.021
 range (22-141 rpm) the split is below 0.04 Hz for every mode below 250 Hz, i.e.
 negligible; the 1x line meets the first service bending mode only at 1398 rpm.
 
-"service" supports: the forward support of ``add_shaft_system`` plus the stern
-bearing linearised as one isotropic lateral spring per contact segment at its
-centre, stiffness ``liner_stiffness_n_m2 * segment_length`` (all segments in
+"service" supports: the forward support plus every bearing of the component list
+linearised as one isotropic lateral spring per contact segment at its centre, stiffness ``liner_stiffness_n_m2 * segment_length`` (all segments in
 contact; a first approximation - the static contact may lift some segments off,
 pass ``segment_stiffness_n_m`` from the static solution then). The drive
 constraint fixes the spin angle at x = 0, so torsion is fixed-free (with
@@ -102,6 +103,7 @@ __all__ = [
     "LinearShaftModel",
     "ModesResult",
     "CampbellResult",
+    "linear_components",
     "linear_shaft_model",
     "compute_modes",
     "campbell",

@@ -1,4 +1,8 @@
-"""The shaft with its supports, drive and loads, without the bearing (shaft-only studies: modes).
+"""The shaft with its supports, drive and loads, without the bearing (shaft-only studies and tests).
+
+The modes and the Campbell diagram do not use it: they are built from the model's component
+list (:func:`rotorbearing.multibody.modes.linear_components`), so that every instance
+(bearings, a tuned mass damper) is in them.
 
 :func:`add_shaft_system` adds the components of :mod:`rotorbearing.multibody.shaft`,
 :mod:`~rotorbearing.multibody.supports`, :mod:`~rotorbearing.multibody.drive_train` and
