@@ -65,7 +65,7 @@ def test_tmd_splits_the_first_pinned_pinned_mode_as_the_two_dof_closed_form():
     f = res.bending_frequencies_hz
     assert f[0] == pytest.approx(lo, rel=5e-3)
     assert f[1] == pytest.approx(hi, rel=5e-3)
-    assert hi / lo > 1.2  # the split is real: 13.4 vs 16.4 Hz
+    assert hi / lo > 1.2  # the split is real: 13.4 vs 16.8 Hz
     # without the damper the first mode sits between the two
     plain = compute_modes(rb.load_params(), "pinned-pinned", 0.0, 2).bending_frequencies_hz[0]
     assert lo < plain < hi
@@ -144,3 +144,46 @@ def test_tmd_reaches_the_cli(tmp_path, capsys):
     assert main(["modes", "--params", str(f), "--set", "tmd.position_m=2.5", "--json"]) == 0
     modes = json.loads(capsys.readouterr().out)
     assert modes["bending_frequencies_hz"][0] == pytest.approx(_expected_pair_hz(w1)[0], rel=5e-3)
+
+
+def test_den_hartog_damper_complex_eigenvalues_match_the_two_dof_closed_form():
+    """Damped: the damper at Den Hartog's optimum for the first pinned-pinned mode (mu = 0.05; f_d =
+    f1 / (1 + mu), zeta_d = sqrt(3 mu / (8 (1 + mu)^3)), written out here). The model's linearisation,
+    built from the same component list as the modes (mass, stiffness and damping matrices from Exudyn,
+    projected into the constraints' null space), has the two lowest complex eigenvalues of the lumped
+    system ``(M s^2 + c s + K + k)(m s^2 + c s + k) - (c s + k)^2 = 0`` (numpy roots of the quartic):
+    within 1 % in frequency and 0.005 in damping ratio (the shaft's own damping, beta = 1e-5 s, adds
+    beta w1 / 2 = 5e-4)."""
+    import exudyn as exu
+
+    from rotorbearing.multibody.modes import linear_components
+
+    p0 = rb.load_params()
+    M, w1 = _lumped_mode1(p0)
+    m = MU * M
+    w_d = w1 / (1.0 + MU)
+    zeta_d = math.sqrt(3.0 * MU / (8.0 * (1.0 + MU) ** 3))
+    k, c = m * w_d**2, 2.0 * zeta_d * m * w_d
+    p = _with_tmd(p0, stiffness_n_m=k, damping_n_s_m=c)
+    quartic = np.polymul([M, c, M * w1**2 + k], [m, c, k]) - np.pad(np.polymul([c, k], [c, k]), (2, 0))
+    expected = sorted((r for r in np.roots(quartic) if r.imag > 0), key=lambda r: r.imag)
+
+    mbs = exu.SystemContainer().AddSystem()
+
+    class _Ctx:
+        handles = {}
+
+    for comp in linear_components(p, "pinned-pinned"):
+        _Ctx.handles[comp.name] = comp.add(mbs, _Ctx)
+    mbs.Assemble()
+    Mr, Kr, Dr = (np.asarray(a) for a in mbs.ComputeLinearizedSystem(projectIntoConstraintNullspace=True)[:3])
+    n = Mr.shape[0]
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-np.linalg.solve(Mr, Kr), -np.linalg.solve(Mr, Dr)]])
+    s = np.linalg.eigvals(A)
+    s = sorted((v for v in s if v.imag > 2 * math.pi * 1.0), key=lambda v: v.imag)
+    got = [s[0], s[2]]  # each root twice: the y and z planes
+    assert abs(s[0] - s[1]) < 1e-6 * abs(s[0]) and abs(s[2] - s[3]) < 1e-6 * abs(s[2])
+    for g, e in zip(got, expected):
+        assert abs(g) == pytest.approx(abs(e), rel=1e-2)
+        assert -g.real / abs(g) == pytest.approx(-e.real / abs(e), abs=5e-3)
+    assert -expected[0].real / abs(expected[0]) > 0.05  # the optimum damps both modes by several per cent
