@@ -34,7 +34,7 @@ import numpy as np
 
 from rotorbearing.multibody.component import Component, interp_columns, stored
 
-__all__ = ["HousingSystem", "BearingHousing", "add_housing", "housing_frf"]
+__all__ = ["HousingSystem", "BearingHousing", "LinearisedHousing", "add_housing", "housing_frf"]
 
 
 @dataclass(frozen=True)
@@ -127,6 +127,10 @@ class BearingHousing(Component):
     def add(self, mbs, built):
         return add_housing(mbs, self.params.housing)
 
+    def modal_component(self, supports):
+        """In the linear model of the modes (service supports): :class:`LinearisedHousing`."""
+        return LinearisedHousing(self.params) if supports == "service" else None
+
     def static_summary(self, built):
         import exudyn as exu
 
@@ -143,3 +147,50 @@ class BearingHousing(Component):
             for j, name in enumerate(names):
                 out[name] = (rec[:, j], SIGNAL_UNITS[name])
         return out
+
+
+@dataclass(frozen=True)
+class LinearHousingSystem:
+    """What :class:`LinearisedHousing` added: its point node, mass point and position marker."""
+
+    node: int
+    body: int
+    marker: int
+
+
+class LinearisedHousing(Component):
+    """The housing in the linear model of the modes: a point mass on its mount springs and dampers.
+
+    The same mass, stiffness and damping as :class:`BearingHousing`, as an Exudyn point mass at
+    the stern bearing's mid-length (axial coordinate held) on an
+    ``ObjectConnectorCartesianSpringDamper`` to ground, so that the stern bearing's linear springs
+    (:class:`~rotorbearing.multibody.linear_bearing.LinearisedBearing`) can go from the shaft to it
+    (a ``NodeGenericODE2`` has no position marker). Its coordinates count as lateral in the modes.
+    """
+
+    name = "housing"
+
+    def __init__(self, params):
+        self.params = params
+
+    def add(self, mbs, built):
+        import exudyn.itemInterface as eii
+
+        from rotorbearing.multibody.shaft import ground_marker
+
+        hp, x = self.params.housing, float(self.params.bearing_centre_m)
+        node = int(mbs.AddNode(eii.NodePoint(referenceCoordinates=[x, 0.0, 0.0])))
+        body = int(mbs.AddObject(eii.ObjectMassPoint(mass=hp.mass_kg, nodeNumber=node)))
+        gnode = mbs.AddNode(eii.NodePointGround(referenceCoordinates=[x, 0.0, 0.0]))
+        mg = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=gnode, coordinate=0))
+        mx = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=node, coordinate=0))
+        mbs.AddObject(eii.ObjectConnectorCoordinate(markerNumbers=[mg, mx]))
+        marker = int(mbs.AddMarker(eii.MarkerNodePosition(nodeNumber=node)))
+        (ky, kz), (cy, cz) = hp.stiffness_yz_n_m, hp.damping_yz_n_s_m
+        mbs.AddObject(eii.ObjectConnectorCartesianSpringDamper(
+            markerNumbers=[ground_marker(mbs, built.handles["shaft"].ground_object, x), marker],
+            stiffness=[0.0, ky, kz], damping=[0.0, cy, cz]))
+        return LinearHousingSystem(node=node, body=body, marker=marker)
+
+    def coordinate_groups(self, built):
+        return ((built.handles[self.name].node, (0, 1, 1)),)

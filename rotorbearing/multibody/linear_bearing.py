@@ -21,7 +21,7 @@ from rotorbearing.multibody.component import Component, interp_columns, journal_
 __all__ = ["LinearBearing", "LinearisedBearing", "add_linear_bearing"]
 
 
-def add_linear_bearing(mbs, system, x_positions_m, stiffness_n_m, damping_n_s_m=0.0):
+def add_linear_bearing(mbs, system, x_positions_m, stiffness_n_m, damping_n_s_m=0.0, base_marker=None):
     """Add linear isotropic lateral spring-dampers to ground at the given axial positions.
 
     Parameters
@@ -34,6 +34,9 @@ def add_linear_bearing(mbs, system, x_positions_m, stiffness_n_m, damping_n_s_m=
         Lateral stiffness (y and z) of each spring [N/m]; a scalar applies to all.
     damping_n_s_m : float or sequence of float
         Lateral damping of each spring [N s/m].
+    base_marker : int or None
+        Position marker the springs go to (the bearing housing's in the linear model); None:
+        ground, at each spring's axial position.
 
     Returns
     -------
@@ -51,7 +54,7 @@ def add_linear_bearing(mbs, system, x_positions_m, stiffness_n_m, damping_n_s_m=
     for x, ki, ci in zip(xs, k, c):
         check_real("stiffness_n_m", ki, 0.0, 1e14)
         check_real("damping_n_s_m", ci, 0.0, 1e12)
-        mg = ground_marker(mbs, system.ground_object, x)
+        mg = ground_marker(mbs, system.ground_object, x) if base_marker is None else int(base_marker)
         ms = shaft_marker_at(mbs, system, x)
         out.append(int(mbs.AddObject(eii.ObjectConnectorCartesianSpringDamper(
             markerNumbers=[mg, ms], stiffness=[0.0, float(ki), float(ki)], damping=[0.0, float(ci), float(ci)]))))
@@ -129,4 +132,7 @@ class LinearisedBearing(Component):
         self.stiffness_n_m = [params.segment_stiffness_n_m] * params.stern_bearing.n_segments if k is None else list(k)
 
     def add(self, mbs, built):
-        return add_linear_bearing(mbs, built.handles["shaft"], self.params.segment_centres_m(), self.stiffness_n_m, 0.0)
+        housing = built.handles.get("housing") if self.name == "stern_bearing" else None
+        base = getattr(housing, "marker", None)  # the linearised housing carries the bore
+        return add_linear_bearing(mbs, built.handles["shaft"], self.params.segment_centres_m(), self.stiffness_n_m, 0.0,
+                                  base_marker=base)

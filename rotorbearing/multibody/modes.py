@@ -176,11 +176,11 @@ def linear_components(params, supports, *, n_elements=None, segment_stiffness_n_
     :meth:`~rotorbearing.multibody.component.Component.modal_component`.
 
     The shaft (``n_elements`` segments), the support set ``supports``, the drive (service
-    supports only: torsion fixed-free; else torsion free-free), no loads, no housing (its
-    node is not in the linear model: the bearings' springs go to ground), then every
-    instance of ``params.component_records``: a bearing as undamped springs of its segment
-    stiffness (service supports only; ``segment_stiffness_n_m`` for the stern bearing), a
-    tuned mass damper as itself.
+    supports only: torsion fixed-free; else torsion free-free), no loads; the bearing housing
+    (service supports, ``housing.enabled``) as a point mass on its mount, carrying the stern
+    bearing's springs; then every instance of ``params.component_records``: a bearing as
+    undamped springs of its segment stiffness (service supports only; ``segment_stiffness_n_m``
+    for the stern bearing), a tuned mass damper as itself.
     """
     from rotorbearing.multibody.build import model_components
     from rotorbearing.multibody.drive_train import drive_component
@@ -192,7 +192,7 @@ def linear_components(params, supports, *, n_elements=None, segment_stiffness_n_
     fixed = [shaft_component(params, n_elements=n_elements,
                              omega0_rad_s=float(drive.speed.omega(0.0)) if drive else 0.0), Supports(params, supports)]
     fixed += [drive] if drive else []
-    instances = model_components(params, None, friction=False)[-len(params.component_records):]
+    instances = model_components(params, None, friction=False)[4:]  # after shaft, supports, drive, loads
     out = []
     for c in instances:
         m = c.modal_component(supports)
