@@ -203,3 +203,14 @@ def test_sweep_over_a_friction_law_coefficient(tmp_path):
                        "list": {"operating.speed_rpm": [50.0]}})
     laws = [multibody_spec(r).params.friction_law for r in spec.records]
     assert [law.mu0 for law in laws] == [0.5, 0.6] and all(law.mu1 == rec["mu1"] for law in laws)
+
+
+def test_drive_kinds_are_registered():
+    """drive.model names a drive kind of the registry; an unknown one lists the registered kinds."""
+    from rotorbearing.multibody.drive import ImposedSpeedDrive
+    from rotorbearing.multibody.drive_train import DriveTrain
+
+    assert kind_of("imposed", role="drive").load_class() is ImposedSpeedDrive
+    assert kind_of("train", role="drive").load_class() is DriveTrain
+    with pytest.raises(ParameterError, match=r"drive.model = 'belt'.*'imposed', 'train'"):
+        rb.override(rb.load_params(), {"drive.model": "belt"})

@@ -67,7 +67,7 @@ def model_components(params, law=None, *, friction=True, speed_profile=None):
     With ``housing.enabled`` the bearing housing
     (:class:`~rotorbearing.multibody.housing.BearingHousing`) comes before the stern bearing,
     whose bore it carries. The drive is the imposed speed or, for ``drive.model = "train"``,
-    the drive train (:func:`rotorbearing.multibody.drive_train.drive_component`).
+    the drive train (:func:`rotorbearing.multibody.registry.drive_component`).
 
     Parameters
     ----------
@@ -80,7 +80,7 @@ def model_components(params, law=None, *, friction=True, speed_profile=None):
     speed_profile : SpeedProfile, optional
         The drive's speed reference.
     """
-    from rotorbearing.multibody.drive_train import drive_component
+    from rotorbearing.multibody.registry import drive_component
     from rotorbearing.multibody.loads import Loads
     from rotorbearing.multibody.registry import component_class, shaft_component
     from rotorbearing.multibody.supports import Supports

@@ -52,9 +52,9 @@ from __future__ import annotations
 import numpy as np
 
 from rotorbearing.multibody.component import Component, stored
-from rotorbearing.multibody.drive import DRIVE_SENSOR_SIGN, DriveSystem, ImposedSpeedDrive, add_spin_hub, reference_profile
+from rotorbearing.multibody.drive import DRIVE_SENSOR_SIGN, DriveSystem, add_spin_hub, reference_profile
 
-__all__ = ["DRIVE_TRAIN_SIGNAL_UNITS", "DriveTrain", "drive_component", "reflected", "coupling_stiffness_damping"]
+__all__ = ["DRIVE_TRAIN_SIGNAL_UNITS", "DriveTrain", "reflected", "coupling_stiffness_damping"]
 
 #: Units of the drive train's signals (the imposed drive gives ``drive_torque`` only).
 DRIVE_TRAIN_SIGNAL_UNITS = {"drive_torque": "N m", "motor_speed": "rad/s", "motor_torque": "N m"}
@@ -169,11 +169,3 @@ class DriveTrain(Component):
         return {"drive_torque": (np.interp(ts, t, torque), u["drive_torque"]),
                 "motor_speed": (np.interp(ts, t, speed), u["motor_speed"]),
                 "motor_torque": (np.interp(ts, t, motor), u["motor_torque"])}
-
-
-def drive_component(params, speed_profile=None):
-    """The drive component of ``params.drive.model``: :class:`~rotorbearing.multibody.drive.ImposedSpeedDrive`
-    (``"imposed"``) or :class:`DriveTrain` (``"train"``)."""
-    if params.drive.model == "train":
-        return DriveTrain(params, speed_profile)
-    return ImposedSpeedDrive(params, speed_profile)

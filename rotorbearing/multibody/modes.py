@@ -183,7 +183,7 @@ def linear_components(params, supports, *, n_elements=None, segment_stiffness_n_
     for the stern bearing), a tuned mass damper as itself.
     """
     from rotorbearing.multibody.build import model_components
-    from rotorbearing.multibody.drive_train import drive_component
+    from rotorbearing.multibody.registry import drive_component
     from rotorbearing.multibody.registry import shaft_component
     from rotorbearing.multibody.supports import Supports
 

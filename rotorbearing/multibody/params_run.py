@@ -104,7 +104,9 @@ class DriveParams:
     integral_gain_n_m_rad: float = 7500.0
 
     def __post_init__(self):
-        check_choice("drive.model", self.model, ("imposed", "train"))
+        from rotorbearing.multibody.registry import KINDS
+
+        check_choice("drive.model", self.model, tuple(k for k, e in KINDS.items() if e.role == "drive"))
         check_real("drive.motor_inertia_kg_m2", self.motor_inertia_kg_m2, 0.0, 1e5, lo_open=True)
         check_real("drive.gear_ratio", self.gear_ratio, 0.0, 1e3, lo_open=True)
         check_real("drive.coupling_stiffness_n_m_rad", self.coupling_stiffness_n_m_rad, 0.0, 1e12, lo_open=True)

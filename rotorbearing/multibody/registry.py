@@ -27,7 +27,8 @@ A new kind is one module with its record (``kind``, ``name``, its station, ``che
 for the checks against the whole model) and its component class (``from_record(record, params,
 *, law, friction)``), and one :func:`register_kind` call.
 
-Shaft kinds plug in the same way, under ``role = "shaft"``: the shaft slot of the record is
+The drive is a kind too (``role = "drive"``): ``drive.model`` names it (``"imposed"``, ``"train"``),
+and :func:`drive_component` builds it. Shaft kinds plug in the same way, under ``role = "shaft"``: the shaft slot of the record is
 built by :func:`shaft_component` from the kind registered as :data:`DEFAULT_SHAFT_KIND` (the
 rigid-body chain of :mod:`rotorbearing.multibody.shaft`). A finite-element shaft becomes
 ``register_kind("fe_shaft", FEShaftParams, load_fe_shaft_class, role="shaft")`` plus a ``kind``
@@ -51,7 +52,7 @@ from rotorbearing.multibody.params_bearing import ContactBearingParams
 from rotorbearing.multibody.tmd import TunedMassDamperParams
 
 __all__ = ["ComponentKind", "KINDS", "DEFAULT_SHAFT_KIND", "register_kind", "kind_of", "component_class",
-           "shaft_component", "record_from_table", "RESERVED_NAMES"]
+           "shaft_component", "drive_component", "record_from_table", "RESERVED_NAMES", "ROLES"]
 
 
 @dataclass(frozen=True)
@@ -66,7 +67,7 @@ class ComponentKind:
     load_class : callable
         ``load_class() -> type``: the component class (imported when called).
     role : str
-        ``"component"`` (an entry of the component list) or ``"shaft"``.
+        ``"component"`` (an entry of the component list), ``"shaft"`` or ``"drive"``.
     """
 
     kind: str
@@ -83,10 +84,14 @@ RESERVED_NAMES = ("shaft", "forward_support", "supports", "stave", "housing", "l
                   "solver", "loads", "friction_law", "friction_table", "components")
 
 
+#: Roles of a kind: an entry of the component list, the shaft, the drive.
+ROLES = ("component", "shaft", "drive")
+
+
 def register_kind(kind, record, load_class, *, role="component"):
     """Register (or replace) a kind; returns its :class:`ComponentKind`."""
-    if role not in ("component", "shaft"):
-        raise ParameterError(f"register_kind: role = {role!r} is not one of ['component', 'shaft']")
+    if role not in ROLES:
+        raise ParameterError(f"register_kind: role = {role!r} is not one of {list(ROLES)}")
     entry = ComponentKind(kind=str(kind), record=record, load_class=load_class, role=role)
     KINDS[entry.kind] = entry
     return entry
@@ -124,18 +129,41 @@ def _rigid_body_chain():
     return ShaftChain
 
 
+def _imposed_drive():
+    from rotorbearing.multibody.drive import ImposedSpeedDrive
+
+    return ImposedSpeedDrive
+
+
+def _drive_train():
+    from rotorbearing.multibody.drive_train import DriveTrain
+
+    return DriveTrain
+
+
 #: The shaft kind the model is built with (the only one so far).
 DEFAULT_SHAFT_KIND = "rigid_body_chain"
 
 register_kind("contact_bearing", ContactBearingParams, _contact_bearing)
 register_kind("tuned_mass_damper", TunedMassDamperParams, _tuned_mass_damper)
 register_kind(DEFAULT_SHAFT_KIND, type(None), _rigid_body_chain, role="shaft")
+# drive kinds: the record is DriveParams, its ``model`` field the kind
+register_kind("imposed", type(None), _imposed_drive, role="drive")
+register_kind("train", type(None), _drive_train, role="drive")
 
 
 def shaft_component(params, *, n_elements=None, omega0_rad_s=0.0):
     """The shaft component of ``params`` (the kind :data:`DEFAULT_SHAFT_KIND`)."""
     cls = kind_of(DEFAULT_SHAFT_KIND, where="shaft", role="shaft").load_class()
     return cls(params, n_elements, omega0_rad_s)
+
+
+def drive_component(params, speed_profile=None):
+    """The drive of ``params``: the class of the drive kind ``params.drive.model`` (``"imposed"``:
+    :class:`~rotorbearing.multibody.drive.ImposedSpeedDrive`; ``"train"``:
+    :class:`~rotorbearing.multibody.drive_train.DriveTrain`)."""
+    cls = kind_of(params.drive.model, where="drive.model", role="drive").load_class()
+    return cls(params, speed_profile)
 
 
 def _merge(current, table, where):

@@ -14,8 +14,8 @@ from __future__ import annotations
 
 import dataclasses
 
-from rotorbearing.multibody.drive_train import drive_component
 from rotorbearing.multibody.loads import Loads
+from rotorbearing.multibody.registry import drive_component
 from rotorbearing.multibody.shaft import ShaftChain
 from rotorbearing.multibody.supports import Supports
 
