@@ -90,3 +90,32 @@ def test_a_signal_name_given_twice_is_an_error_not_an_overwrite():
     res = simulate_multibody(p, extra_components=(_Clash(),))
     assert res.status == "failed"
     assert "two components give the signal 'normal_force_total'" in res.message
+
+
+def test_cli_simulate_reports_every_instance(tmp_path, capsys):
+    """`rotorbearing simulate --params FILE --json` with a second bearing and a damper: the summary has
+    both instances under their names (their one-dimensional signals' means), the second bearing's mean
+    normal force within 20 % of its static force, the damper's mean stretch within 20 % of -m g / k."""
+    import json
+
+    from rotorbearing.cli import main
+
+    f = tmp_path / "two.toml"
+    f.write_text('[shaft]\nn_elements = 10\n[stern_bearing]\nn_segments = 4\n'
+                 '[operating]\nramp_s = 0.02\nsettle_s = 0.0\nrecord_s = 0.01\n'
+                 '[[components]]\nkind = "contact_bearing"\nname = "mid_bearing"\n'
+                 'bearing = {aft_end_m = 2.8, length_m = 0.3, n_segments = 2}\n'
+                 '[[components]]\nkind = "tuned_mass_damper"\nname = "tmd"\nposition_m = 1.5\nmass_kg = 20.0\n'
+                 'stiffness_n_m = 2e6\ndamping_n_s_m = 2000.0\n')
+    assert main(["simulate", "--params", str(f), "--load-case", "0.2mpa", "--json", "--no-progress"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    parts = out["components"]
+    assert set(parts) == {"mid_bearing", "tmd"}
+    static = rb.load_params(f, load_case="0.2mpa")
+    from rotorbearing.multibody.static import solve_static
+
+    st = solve_static(static)
+    assert parts["mid_bearing"]["normal_force_total"]["mean"] == pytest.approx(
+        st.components["mid_bearing"]["force_n"], rel=0.2)
+    assert parts["tmd"]["relative_z"]["mean"] == pytest.approx(-20.0 * 9.81 / 2e6, rel=0.2)
+    assert parts["tmd"]["relative_z"]["unit"] == "m"

@@ -111,7 +111,21 @@ def case_summary(params, res) -> dict:
             orbit_amplitude_z_m=float(0.5 * np.ptp(res["journal_z_mid"])),
             friction_torque_mean_n_m=float(np.mean(res["friction_torque"])),
         )
+        out.update(_instance_summaries(res))
     return out
+
+
+def _instance_summaries(res) -> dict:
+    """``{"components": {name: {signal: {"mean", "half_range"} [unit]}}}`` of the signals of the further
+    component instances (named ``"<name>.<signal>"``), one-dimensional ones only; {} without instances."""
+    parts: dict = {}
+    for key, values in res.signals.items():
+        name, dot, short = key.partition(".")
+        arr = np.asarray(values)
+        if dot and arr.ndim == 1 and arr.size:
+            parts.setdefault(name, {})[short] = {"mean": float(np.mean(arr)), "half_range": float(0.5 * np.ptp(arr)),
+                                                 "unit": res.units.get(key, "")}
+    return {"components": parts} if parts else {}
 
 
 def run(args) -> int:
