@@ -166,24 +166,30 @@ def drive_component(params, speed_profile=None):
     return cls(params, speed_profile)
 
 
-def _merge(current, table, where):
-    """``current`` (a record, or None) with the fields of ``table``; nested records merge by field."""
+def _with_nested(protos, table, where):
+    """``table`` with every nested record table (a contact bearing's ``bearing``, ``stave``, a law's
+    coefficients) merged into its record of ``protos`` (field -> current record)."""
     from rotorbearing.io import dataclass_from_dict
 
-    cls = type(current)
     out = dict(table)
-    for f in dataclasses.fields(cls):
-        sub = getattr(current, f.name)
-        if f.name in out and dataclasses.is_dataclass(sub) and isinstance(out[f.name], dict):
+    for key, sub in protos.items():
+        if dataclasses.is_dataclass(sub) and isinstance(out.get(key), dict):
             names = {g.name for g in dataclasses.fields(sub)}
-            bad = sorted(set(out[f.name]) - names)
+            bad = sorted(set(out[key]) - names)
             if bad:
-                raise ParameterError(f"{where}.{f.name}: unknown parameter(s) {bad}; allowed: {sorted(names)}")
-            out[f.name] = dataclass_from_dict(type(sub), {**dataclasses.asdict(sub), **out[f.name]},
-                                              where=f"{where}.{f.name}")
-    merged = {g.name: getattr(current, g.name) for g in dataclasses.fields(cls)}
-    merged.update(out)
-    return dataclass_from_dict(cls, merged, where=where)
+                raise ParameterError(f"{where}.{key}: unknown parameter(s) {bad}; allowed: {sorted(names)}")
+            out[key] = dataclass_from_dict(type(sub), {**dataclasses.asdict(sub), **out[key]}, where=f"{where}.{key}")
+    return out
+
+
+def _build(cls, values, where):
+    from rotorbearing.io import dataclass_from_dict
+
+    try:
+        return dataclass_from_dict(cls, values, where=where)
+    except ParameterError as exc:
+        message = str(exc)
+        raise ParameterError(message if message.startswith(where) else f"{where}: {message}") from None
 
 
 def record_from_table(table, *, where, current=None, name=None):
@@ -213,29 +219,12 @@ def record_from_table(table, *, where, current=None, name=None):
         if table.get("kind", current.kind) != current.kind:
             raise ParameterError(f"{where}: kind = {table['kind']!r}, but {current.name!r} is a {current.kind!r}; "
                                  "an instance keeps its kind")
-        return _merge(current, table, where)
+        fields = {f.name: getattr(current, f.name) for f in dataclasses.fields(current)}
+        return _build(type(current), {**fields, **_with_nested(fields, table, where)}, where)
     if "kind" not in table:
         allowed = sorted(k for k, e in KINDS.items() if e.role == "component")
         raise ParameterError(f"{where}: a new component needs a kind (one of {allowed})")
     entry = kind_of(table["kind"], where=where)
-    names = {f.name for f in dataclasses.fields(entry.record)}
-    bad = sorted(set(table) - names)
-    if bad:
-        raise ParameterError(f"{where}: unknown parameter(s) {bad} of kind {entry.kind!r}; allowed: {sorted(names)}")
-    nested = {f.name: f.default_factory() for f in dataclasses.fields(entry.record)
+    protos = {f.name: f.default_factory() for f in dataclasses.fields(entry.record)
               if f.default_factory is not dataclasses.MISSING}
-    plain = {k: v for k, v in table.items() if not (k in nested and isinstance(v, dict))}
-    for key, proto in nested.items():
-        if isinstance(table.get(key), dict):
-            from rotorbearing.io import dataclass_from_dict
-
-            sub = table[key]
-            names_sub = {g.name for g in dataclasses.fields(proto)}
-            bad = sorted(set(sub) - names_sub)
-            if bad:
-                raise ParameterError(f"{where}.{key}: unknown parameter(s) {bad}; allowed: {sorted(names_sub)}")
-            plain[key] = dataclass_from_dict(type(proto), {**dataclasses.asdict(proto), **sub}, where=f"{where}.{key}")
-    try:
-        return entry.record(**plain)
-    except ParameterError as exc:
-        raise ParameterError(f"{where}: {exc}") from None
+    return _build(entry.record, _with_nested(protos, table, where), where)

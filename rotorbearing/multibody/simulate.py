@@ -131,39 +131,15 @@ def run_dynamic(built, t_end_s, *, t_start_s=0.0, max_wall_s=None, divergence_fa
     mbs, params = built.mbs, built.params
     ss = solver_settings(params, t_end_s, t_start_s=t_start_s)
     ss.show.computationTime = bool(timers)
-    checks = [f for f in (c.divergence_check(built, divergence_factor) for c in built.components) if f is not None]
-    n0 = built.shaft.node_numbers[-1]  # the aft segment
     state = {"status": STATUS_SUCCESS, "message": "", "t": t_start_s, "next": t_start_s}
     t_wall0 = time.perf_counter()
-    span = max(t_end_s - t_start_s, 1e-300)
     bar = None
     if progress:
         from tqdm import tqdm
 
         bar = tqdm(total=100, desc="multibody", unit="%")
-
-    def pre_step(mbs_, t):
-        state["t"] = t
-        if t >= state["next"]:
-            state["next"] = t + 100.0 * params.solver.step_s
-            q = mbs_.GetNodeOutput(n0, exu.OutputVariableType.Coordinates)
-            if not np.all(np.isfinite(q)):
-                state.update(status=STATUS_DIVERGENT, message=f"non-finite state at t = {t:.6g} s")
-                return False
-            for check in checks:  # the components' hooks (a bearing: its journal beyond the clearances)
-                message = check(mbs_, t)
-                if message is not None:
-                    state.update(status=STATUS_DIVERGENT, message=message)
-                    return False
-            if max_wall_s is not None and time.perf_counter() - t_wall0 > max_wall_s:
-                state.update(status=STATUS_FAILED, message=f"wall-time limit {max_wall_s:g} s reached at t = {t:.6g} s")
-                return False
-            if bar is not None:
-                bar.n = int(100 * (t - t_start_s) / span)
-                bar.refresh()
-        return True
-
-    mbs.SetPreStepUserFunction(pre_step)
+    mbs.SetPreStepUserFunction(_pre_step_hook(built, state, divergence_factor, max_wall_s, t_wall0, bar,
+                                              (t_start_s, t_end_s)))
     for c in built.components:
         c.start(built, t_start_s)
     hooks = [h for h in (c.post_step(built) for c in built.components) if h is not None]
@@ -189,21 +165,7 @@ def run_dynamic(built, t_end_s, *, t_start_s=0.0, max_wall_s=None, divergence_fa
         if hooks:
             mbs.SetPostStepUserFunction(0)
     wall = time.perf_counter() - t_wall0
-    info = {}
-    solver = mbs.sys.get("dynamicSolver") if hasattr(mbs, "sys") else None
-    if solver is not None:
-        it = solver.it
-        info = {
-            "steps": int(it.currentStepIndex),
-            "newton_iterations": int(it.newtonStepsCount),
-            "jacobian_updates": int(it.newtonJacobiCount),
-            "rejected_modified_newton_steps": int(it.rejectedModifiedNewtonSteps),
-            "final_step_size_s": float(it.currentStepSize),
-        }
-        if timers:
-            tm = solver.timer
-            info["timers_s"] = {k: float(getattr(tm, k)) for k in dir(tm)
-                                if not k.startswith("_") and isinstance(getattr(tm, k), float)}
+    info = _solver_info(mbs, timers)
     t_reached = float(mbs.systemData.GetTime())
     if state["status"] == STATUS_SUCCESS and (not ok or t_reached < t_end_s - 0.5 * params.solver.step_s):
         state.update(status=STATUS_FAILED, message=f"solver stopped at t = {t_reached:.6g} s (Newton failure)")
@@ -212,6 +174,61 @@ def run_dynamic(built, t_end_s, *, t_start_s=0.0, max_wall_s=None, divergence_fa
         info.update(c.run_info(built))
     return {"status": state["status"], "message": state["message"] or "completed", "t_fail": t_fail,
             "wall_s": wall, "info": info}
+
+
+def _pre_step_hook(built, state, divergence_factor, max_wall_s, t_wall0, bar, span_s):
+    """:func:`run_dynamic`'s pre-step function: every 100 steps, the non-finite check of the aft shaft
+    node, the components' divergence hooks, the wall-time limit and the progress bar (``state`` is
+    updated with the status and message of a stop)."""
+    import exudyn as exu
+
+    checks = [f for f in (c.divergence_check(built, divergence_factor) for c in built.components) if f is not None]
+    n0 = built.shaft.node_numbers[-1]  # the aft segment
+    every_s = 100.0 * built.params.solver.step_s
+    t0, span = span_s[0], max(span_s[1] - span_s[0], 1e-300)
+
+    def pre_step(mbs_, t):
+        state["t"] = t
+        if t >= state["next"]:
+            state["next"] = t + every_s
+            q = mbs_.GetNodeOutput(n0, exu.OutputVariableType.Coordinates)
+            if not np.all(np.isfinite(q)):
+                state.update(status=STATUS_DIVERGENT, message=f"non-finite state at t = {t:.6g} s")
+                return False
+            for check in checks:  # the components' hooks (a bearing: its journal beyond the clearances)
+                message = check(mbs_, t)
+                if message is not None:
+                    state.update(status=STATUS_DIVERGENT, message=message)
+                    return False
+            if max_wall_s is not None and time.perf_counter() - t_wall0 > max_wall_s:
+                state.update(status=STATUS_FAILED, message=f"wall-time limit {max_wall_s:g} s reached at t = {t:.6g} s")
+                return False
+            if bar is not None:
+                bar.n = int(100 * (t - t0) / span)
+                bar.refresh()
+        return True
+
+    return pre_step
+
+
+def _solver_info(mbs, timers):
+    """Statistics of the dynamic solver of ``mbs`` (steps, Newton iterations, ...; Exudyn's timers)."""
+    solver = mbs.sys.get("dynamicSolver") if hasattr(mbs, "sys") else None
+    if solver is None:
+        return {}
+    it = solver.it
+    info = {
+        "steps": int(it.currentStepIndex),
+        "newton_iterations": int(it.newtonStepsCount),
+        "jacobian_updates": int(it.newtonJacobiCount),
+        "rejected_modified_newton_steps": int(it.rejectedModifiedNewtonSteps),
+        "final_step_size_s": float(it.currentStepSize),
+    }
+    if timers:
+        tm = solver.timer
+        info["timers_s"] = {k: float(getattr(tm, k)) for k in dir(tm)
+                            if not k.startswith("_") and isinstance(getattr(tm, k), float)}
+    return info
 
 
 @interrupt_guard()
