@@ -187,3 +187,25 @@ def test_den_hartog_damper_complex_eigenvalues_match_the_two_dof_closed_form():
         assert abs(g) == pytest.approx(abs(e), rel=1e-2)
         assert -g.real / abs(g) == pytest.approx(-e.real / abs(e), abs=5e-3)
     assert -expected[0].real / abs(expected[0]) > 0.05  # the optimum damps both modes by several per cent
+
+
+def test_tmd_sweep_end_to_end(tmp_path):
+    """A sweep spec with [[components]] and the damper's mass on its grid runs through the sweep engine
+    (serial executor, two short cases): every case's record carries the damper (the swept value, its kind)."""
+    import json as _json
+
+    from rotorbearing.sweep.run import run_sweep
+
+    spec = tmp_path / "tmd_sweep.toml"
+    spec.write_text('base_model = "multibody"\nname = "tmd_sweep"\n'
+                    '[[components]]\nkind = "tuned_mass_damper"\nname = "tmd"\nposition_m = 2.5\n'
+                    'mass_kg = 20.0\nstiffness_n_m = 2e6\n'
+                    '[base]\n"shaft.n_elements" = 10\n"stern_bearing.n_segments" = 4\n"operating.ramp_s" = 0.02\n'
+                    '"operating.settle_s" = 0.0\n"operating.record_s" = 0.01\n'
+                    '[grid]\n"tmd.mass_kg" = [10.0, 40.0]\n')
+    _, outcomes, summary = run_sweep(spec, tmp_path / "out", executor="serial", progress=False)
+    assert [o.status for o in outcomes] == ["done", "done"], [(o.status, o.error) for o in outcomes]
+    files = sorted((tmp_path / "out" / "cases").glob("*.json"))
+    records = [_json.loads(f.read_text())["record"] for f in files]
+    assert sorted(r["params"]["tmd.mass_kg"] for r in records) == [10.0, 40.0]
+    assert all(r["params"]["tmd.kind"] == "tuned_mass_damper" for r in records)
