@@ -28,60 +28,90 @@ __all__ = ["StaticResult", "equilibrate", "solve_static"]
 
 @dataclass
 class StaticResult:
-    """Static equilibrium.
+    """Static equilibrium: every component's summary under its instance name, and the force balance.
 
     Attributes
     ----------
-    stern_bearing_force_n : float
-        Total normal force of the stern bearing (sum over segments) [N].
-    stern_bearing_force_yz_n : ndarray (2,)
-        Resultant force of the stern bearing on the shaft (y, z) [N].
-    forward_bearing_force_n : ndarray (2,)
-        Force of the forward support on the shaft (y, z) [N].
-    segment_forces_n : ndarray (n_seg,)
-        Normal force of every segment [N].
-    segment_x_m : ndarray (n_seg,)
-        Segment centres [m].
-    eccentricity_m : ndarray (n_seg,)
-        Journal eccentricity |e| at every segment [m].
-    eccentricity_yz_m : ndarray (n_seg, 2)
-        Eccentricity vector (y, z) relative to the bore centre [m].
+    components : dict
+        Every component's static summary under its instance name, as plain data (lists):
+        ``"stern_bearing"`` (and any further bearing): ``force_n`` (total normal force [N]),
+        ``force_yz_n`` (resultant on the shaft (y, z) [N]), ``segment_forces_n``, ``segment_x_m``,
+        ``eccentricity_m``, ``eccentricity_yz_m``; ``"supports"``: ``forward_bearing_force_n``;
+        ``"loads"``: ``applied_load_n``; ``"housing"``: ``housing_deflection_yz_m``; a tuned mass
+        damper: ``force_on_shaft_yz_n``, ``relative_displacement_yz_m``. A name is never merged
+        into another.
     applied_load_n : float
         Weight plus extra bearing load [N] (downward).
     residual_n : ndarray (2,)
-        Force balance residual (y, z): reactions + applied loads [N].
+        Force balance residual (y, z): the sum of every component's lateral force on the shaft
+        (reactions and applied loads) [N].
     relative_residual : float
         ``|residual| / applied_load``.
     converged : bool
         All continuation stages converged.
     stages : list of dict
         Per stage: k_reg fraction, success.
-    extra : dict
-        The housing's static summary (``housing_deflection_yz_m``), as plain data.
-    components : dict
-        Every component's static summary under its instance name (``"stern_bearing"``:
-        ``force_n``, ``force_yz_n``, ``segment_forces_n``, ...; ``"supports"``, ``"loads"``,
-        ``"tmd"``: its ``force_on_shaft_yz_n``, ...), as plain data. The fields above are the
-        stern bearing's, the forward support's and the loads' entries of it.
+
+    The properties ``stern_bearing_force_n``, ``stern_bearing_force_yz_n``, ``segment_forces_n``,
+    ``segment_x_m``, ``eccentricity_m``, ``eccentricity_yz_m`` (the stern bearing's entry),
+    ``forward_bearing_force_n`` (the supports') and ``extra`` (the housing's) read ``components``.
     """
 
-    stern_bearing_force_n: float
-    stern_bearing_force_yz_n: np.ndarray
-    forward_bearing_force_n: np.ndarray
-    segment_forces_n: np.ndarray
-    segment_x_m: np.ndarray
-    eccentricity_m: np.ndarray
-    eccentricity_yz_m: np.ndarray
+    components: dict
     applied_load_n: float
     residual_n: np.ndarray
     relative_residual: float
     converged: bool
     stages: list = field(default_factory=list)
-    extra: dict = field(default_factory=dict)
-    components: dict = field(default_factory=dict)
+
+    def _bearing(self, key, default):
+        value = self.components.get("stern_bearing", {}).get(key)
+        return np.asarray(default if value is None else value, dtype=float)
+
+    @property
+    def stern_bearing_force_n(self) -> float:
+        """Total normal force of the stern bearing (sum over segments) [N]."""
+        return float(self._bearing("force_n", 0.0))
+
+    @property
+    def stern_bearing_force_yz_n(self) -> np.ndarray:
+        """Resultant force of the stern bearing on the shaft (y, z) [N]."""
+        return self._bearing("force_yz_n", np.zeros(2))
+
+    @property
+    def segment_forces_n(self) -> np.ndarray:
+        """Normal force of every segment of the stern bearing [N]."""
+        return self._bearing("segment_forces_n", np.zeros(0))
+
+    @property
+    def segment_x_m(self) -> np.ndarray:
+        """Segment centres of the stern bearing [m]."""
+        return self._bearing("segment_x_m", np.zeros(0))
+
+    @property
+    def eccentricity_m(self) -> np.ndarray:
+        """Journal eccentricity |e| at every segment of the stern bearing [m] (NaN: not given)."""
+        return self._bearing("eccentricity_m", np.full(len(self.segment_forces_n), np.nan))
+
+    @property
+    def eccentricity_yz_m(self) -> np.ndarray:
+        """Eccentricity vector (y, z) relative to the bore centre at every segment [m]."""
+        return self._bearing("eccentricity_yz_m", np.full((len(self.segment_forces_n), 2), np.nan))
+
+    @property
+    def forward_bearing_force_n(self) -> np.ndarray:
+        """Force of the forward support on the shaft (y, z) [N]."""
+        return np.asarray(self.components.get("supports", {}).get("forward_bearing_force_n", np.zeros(2)),
+                          dtype=float)
+
+    @property
+    def extra(self) -> dict:
+        """The housing's summary (``housing_deflection_yz_m``), or {}."""
+        return dict(self.components.get("housing", {}))
 
     def to_dict(self) -> dict:
-        """Plain data for JSON output."""
+        """Plain data for JSON output: the stern bearing's, the support's and the housing's values under
+        their established keys, and every component's summary under ``"components"``."""
         return {
             "stern_bearing_force_n": float(self.stern_bearing_force_n),
             "stern_bearing_force_yz_n": [float(v) for v in self.stern_bearing_force_yz_n],
@@ -162,25 +192,15 @@ def equilibrate(built):
                 raise ValueError(f"two components are named {c.name!r}: their static summaries would overwrite")
             summaries[c.name] = part
     residual = sum((np.asarray(c.static_force_yz_n(built), dtype=float) for c in built.components), np.zeros(2))
-    bearing = summaries.get("stern_bearing", {})
     applied = float(summaries.get("loads", {}).get("applied_load_n", 0.0))
-    n_seg = len(bearing.get("segment_forces_n", ()))
     return StaticResult(
-        stern_bearing_force_n=float(bearing.get("force_n", 0.0)),
-        stern_bearing_force_yz_n=np.asarray(bearing.get("force_yz_n", np.zeros(2))),
-        forward_bearing_force_n=np.asarray(summaries.get("supports", {}).get("forward_bearing_force_n", np.zeros(2))),
-        segment_forces_n=np.asarray(bearing.get("segment_forces_n", np.zeros(0))),
-        segment_x_m=np.asarray(bearing.get("segment_x_m", np.zeros(0))),
-        eccentricity_m=np.asarray(bearing.get("eccentricity_m", np.full(n_seg, np.nan))),
-        eccentricity_yz_m=np.asarray(bearing.get("eccentricity_yz_m", np.full((n_seg, 2), np.nan))),
+        components={name: {k: (np.asarray(v).tolist() if not isinstance(v, (str, bool)) else v)
+                           for k, v in part.items()} for name, part in summaries.items()},
         applied_load_n=applied,
         residual_n=residual,
         relative_residual=float(np.linalg.norm(residual) / max(applied, 1e-300)),
         converged=ok_all,
         stages=stages,
-        extra={k: np.asarray(v).tolist() for k, v in summaries.get("housing", {}).items()},
-        components={name: {k: (np.asarray(v).tolist() if not isinstance(v, (str, bool)) else v)
-                           for k, v in part.items()} for name, part in summaries.items()},
     )
 
 
