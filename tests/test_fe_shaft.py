@@ -204,22 +204,29 @@ def test_damping_ratios():
 @pytest.mark.exudyn
 def test_against_the_rigid_chain():
     """Modes below 2 kHz, pinned-pinned: the FE shaft (160 elements) is within 0.1 % of the closed forms
-    for every bending and torsion mode and closer to them than the project's 20-body rigid chain
-    (rotorbearing.multibody.modes.compute_modes); where FE and chain differ by more than 0.5 % (bending
-    above ~1.5 kHz, torsion above ~0.9 kHz) the chain is the one off the closed form."""
+    for every bending, torsion and axial (fixed-free) mode and closer to them than the project's 20-body
+    rigid chain (rotorbearing.multibody.modes.compute_modes); where FE and chain differ by more than 0.5 %
+    (bending above ~1.5 kHz, torsion above ~0.9 kHz, axial: all four, the chain +1.2 ... +2.5 %) the
+    chain is the one off the closed form (table in docs/fe_shaft.md)."""
     from rotorbearing.multibody.modes import compute_modes
 
     mp = MultibodyParams()
     chain = compute_modes(mp, "pinned-pinned", n_modes=20)
     fe = frequencies_by_kind(_fe(160, pinned_pinned(L)), 2000.0)
+    c_a = math.sqrt(SHAFT.youngs_modulus_pa / SHAFT.density_kg_m3)
+
+    def axial_fixed_free(shaft, n):
+        return (2 * np.arange(1, n + 1) - 1) * c_a / (4 * L)
+
     for kind, chain_hz, ref in (
         ("bending", chain.bending_frequencies_hz, cf.timoshenko_pinned_pinned_hz),
         ("torsion", chain.torsional_frequencies_hz, cf.torsion_free_free_hz),
+        ("axial", chain.axial_frequencies_hz, axial_fixed_free),
     ):
         f = fe[kind]
         c = np.array(chain_hz)[: f.size]
         r = ref(SHAFT, f.size)
-        assert c.size == f.size and f.size >= 6
+        assert c.size == f.size and f.size >= (4 if kind == "axial" else 6)
         assert np.max(_rel(f, r)) < 1e-3
         assert np.all(_rel(f, r) < _rel(c, r))
 

@@ -26,7 +26,8 @@ from rotorbearing._validation import ParameterError, check_real
 from rotorbearing.fe.elements import SectionProperties, element_matrices
 from rotorbearing.fe.params import DOF_NAMES, dof_index
 
-__all__ = ["FeShaftModel", "assemble", "node_index", "build_fe_shaft", "RayleighDamping", "ModalDamping", "with_damping"]
+__all__ = ["FeShaftModel", "assemble", "node_index", "build_fe_shaft", "RayleighDamping", "ModalDamping",
+           "with_damping"]
 
 
 def assemble(params):
