@@ -7,9 +7,9 @@ References (the expected values are never taken from the code under test):
   :mod:`rotorbearing.multibody.closed_form` (independent of rotorbearing.fe);
   Euler-Bernoulli ``(n pi / L)^2 sqrt(EI / rho A)``;
 - torsion and axial rods: ``f_n = n c / 2L`` (free-free), ``(2n - 1) c / 4L`` (fixed-free),
-  c = sqrt(G / rho) or sqrt(E / rho) (Rao 2007, ch. 5/8);
+  c = sqrt(G / rho) or sqrt(E / rho) (Rao 2007, rods);
 - the spinning Timoshenko shaft, pinned-pinned: per mode k = n pi / L the determinant of
-  ``w = W sin kx, psi = Psi cos kx`` in the equations of Friswell et al. (2010, sec. 5.4)
+  ``w = W sin kx, psi = Psi cos kx`` in the equations of Friswell et al. (2010, ch. 5)
   with the gyroscopic moment rho J Omega, solved in the test with brentq;
 - Craig-Bampton: the full mesh it reduces (frequencies below 2 kHz), exact statics at the
   boundary DOFs (Craig & Bampton 1968);
@@ -192,7 +192,7 @@ def test_craig_bampton_static_deflection_is_exact():
 
 def test_damping_ratios():
     """Modal damping 2 %: every elastic mode has -Re(s)/|s| = 0.02; Rayleigh beta: zeta = beta omega / 2
-    (the definition of proportional damping, Craig & Kurdila 2006, sec. 10.3)."""
+    (the definition of proportional damping, Craig & Kurdila 2006)."""
     model = _fe(10, pinned_pinned(L))
     s, _ = complex_modes(with_damping(model, ModalDamping(0.02)))
     np.testing.assert_allclose(-s.real / np.abs(s), 0.02, rtol=1e-6)

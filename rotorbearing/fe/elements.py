@@ -4,7 +4,7 @@ Each matrix is one integral of the element's shape functions, evaluated once by 
 Gauss-Legendre quadrature (exact: the integrands are polynomials of degree <= 6).
 
 Bending, in each lateral plane, uses the interdependent interpolation of Timoshenko beam
-theory (Reddy 1997; the element of Nelson 1980 and of Friswell et al. 2010, sec. 5.5, which
+theory (Reddy 1997; the element of Nelson 1980 and of Friswell et al. 2010, ch. 5, which
 ROSS's ``ShaftElement`` also uses): with ``xi = s / l`` and ``phi = 12 E I / (k_s G A l^2)``,
 
     N_w   = [1 - 3 xi^2 + 2 xi^3 + phi (1 - xi),  l (xi - 2 xi^2 + xi^3 + phi (xi - xi^2) / 2),
@@ -17,7 +17,7 @@ the stiffness is the exact end stiffness of a prismatic beam (Przemieniecki 1968
 and the shear strain ``N_w' - N_psi`` is constant over the element. Planes: x-y with
 ``(w, psi) = (uy, rz)``; x-z with ``(w, psi) = (uz, -ry)`` (right-handed small rotations).
 
-    M = int rho A N_w^T N_w + rho I N_psi^T N_psi ds        (both planes; eq. 5.81 of [2])
+    M = int rho A N_w^T N_w + rho I N_psi^T N_psi ds        (both planes)
     K = int E I N_psi'^T N_psi' + k_s G A (N_w' - N_psi)^T (N_w' - N_psi) ds
     G = int rho J (N_ry^T N_rz - N_rz^T N_ry) ds             (skew; times the spin Omega)
 

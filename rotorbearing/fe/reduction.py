@@ -16,7 +16,7 @@ References
 .. [1] R. R. Craig, M. C. C. Bampton, "Coupling of substructures for dynamic analyses",
    AIAA J. 6(7) (1968) 1313-1319.
 .. [2] R. R. Craig, A. J. Kurdila, Fundamentals of Structural Dynamics, 2nd ed., Wiley 2006,
-   sec. 18.4.
+   (component-mode synthesis).
 """
 
 from __future__ import annotations
