@@ -245,6 +245,10 @@ def test_bad_input_names_the_parameter():
         craig_bampton(_fe(10), (0.0,), 4, ("uy", "uz"))
     with pytest.raises(ParameterError, match="singular"):
         _fe(10, pinned_pinned(L)).static_deflection(np.ones(66))
+    with pytest.raises(ParameterError, match=r"speed_rad_s = 0 .*\(0, 100000\]"):
+        whirl_frequencies(_fe(10, pinned_pinned(L)), 0.0)
+    with pytest.raises(ParameterError, match="PointSupport"):
+        _fe(10, ("pinned",))
 
 
 def test_stations_are_nodes():

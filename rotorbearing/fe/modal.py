@@ -110,7 +110,7 @@ def whirl_frequencies(model, speed_rad_s, n_modes=5, rigid_tol_hz=0.5):
     Parameters
     ----------
     speed_rad_s : float
-        Spin Omega [rad/s] (> 0: about +x).
+        Spin Omega [rad/s], (0, 1e5] (about +x; at zero spin the orbit sense is undefined).
     n_modes : int
         Number of bending pairs.
 
@@ -124,6 +124,7 @@ def whirl_frequencies(model, speed_rad_s, n_modes=5, rigid_tol_hz=0.5):
     forward whirl (``u_y = cos wt, u_z = sin wt`` has ``u_z = -i u_y``).
     """
     n_modes = check_int("n_modes", n_modes, 1, 500)
+    check_real("speed_rad_s", speed_rad_s, 0.0, 1e5, lo_open=True)  # the orbit sense needs a spin
     s, q = complex_modes(model, speed_rad_s)
     f = s.imag / (2.0 * math.pi)
     sh = energy_shares(model, q)

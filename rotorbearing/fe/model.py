@@ -24,7 +24,7 @@ import scipy.linalg as sla
 
 from rotorbearing._validation import ParameterError, check_real
 from rotorbearing.fe.elements import SectionProperties, element_matrices
-from rotorbearing.fe.params import DOF_NAMES, dof_index
+from rotorbearing.fe.params import DOF_NAMES, PointSupport, dof_index
 
 __all__ = ["FeShaftModel", "assemble", "node_index", "build_fe_shaft", "RayleighDamping", "ModalDamping",
            "with_damping"]
@@ -170,6 +170,8 @@ def build_fe_shaft(params, supports=()):
     c = np.zeros((nd, nd))
     fixed = set()
     for s in supports:
+        if not isinstance(s, PointSupport):
+            raise ParameterError(f"supports must be PointSupport instances, got {type(s).__name__}")
         node = node_index(x, params.length_m, s.position_m)
         for d in s.fixed:
             fixed.add(6 * node + dof_index(d))
