@@ -19,8 +19,8 @@ What it does, in one run (one thread, this machine):
    support spring-damper and one linear spring-damper per contact segment, the stiffness of
    ``stern_bearing.model = "linear"``; the drive coupling as a torsional spring to ground at
    x = 0, where the chain has the drive train), spinning at 87 rpm (the gyroscopic matrix times the spin
-   in the damping matrix, plus Rayleigh beta = ``shaft.damping_s``), self weight and the
-   0.2 MPa extra load (22.5 kN over the six segments) as a constant ``forceVector``, started at
+   in the damping matrix, plus Rayleigh beta = ``shaft.damping_s``), self weight (consistent) and the
+   0.2 MPa extra load (22.5 kN over the six segment nodes) as a constant ``forceVector``, started at
    rest: generalized-alpha (spectral radius 0.8), EigenSparse, modified Newton with the
    project's tolerances, step ``--step``, ``--t-end`` simulated. Cost = wall time of
    ``SolveDynamic`` / simulated time. The response of a segment's uz is recorded to compare
@@ -83,14 +83,9 @@ def service_supports(mp, seg, fwd):
 
 
 def mesh_load(model, mp, seg):
-    """Self weight (lumped at the nodes, -z) and the extra load p D L over the segment nodes [N]."""
-    x = model.node_x_m
-    trib = np.zeros_like(x)
-    le = np.diff(x)
-    trib[:-1] += 0.5 * le
-    trib[1:] += 0.5 * le
-    f = np.zeros(6 * x.size)
-    f[2::6] = -mp.shaft.density_kg_m3 * mp.shaft.area_m2 * G_M_S2 * trib
+    """Self weight (consistent line load, -z) and the 0.2 MPa extra load p D L split over the segment
+    nodes (as the chain's loads component splits it over the segments) [N]."""
+    f = model.line_load(q_z_n_m=-mp.shaft.density_kg_m3 * mp.shaft.area_m2 * G_M_S2)
     extra = _extra_load_n(mp)
     for s in seg:
         f[model.mesh_dof(s, "uz")] -= extra / len(seg)

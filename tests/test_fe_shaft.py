@@ -190,6 +190,44 @@ def test_craig_bampton_static_deflection_is_exact():
     assert np.max(np.abs(u_red - u_full)) < 1e-9 * np.max(np.abs(u_full))
 
 
+def test_static_self_weight_sag_and_reactions_pinned_pinned():
+    """Self weight q = rho A g on pinned ends (torsion held at x = 0), 40 elements: mid-span sag equals
+    5 q L^4 / (384 E I) + q L^2 / (8 k_s G A) (1.3985 mm, closed_form.simply_supported_sag_m) and each
+    end reaction q L / 2 to 1e-9 (the element is statically exact under a uniform load)."""
+    model = _fe(40, (*pinned_pinned(L), PointSupport(0.0, fixed=("rx",))))
+    q = SHAFT.density_kg_m3 * SHAFT.area_m2 * 9.81
+    f = model.line_load(q_z_n_m=-q)
+    u = model.static_deflection(f)
+    assert -u[model.mesh_dof(L / 2, "uz")] == pytest.approx(cf.simply_supported_sag_m(SHAFT), rel=1e-9)
+    r = model.support_reactions(u, f)
+    np.testing.assert_allclose(r[:2, 2], q * L / 2, rtol=1e-9)
+    assert np.max(np.abs(r[:, [0, 1, 3, 4, 5]])) < 1e-6 * q * L
+
+
+def test_static_reactions_on_the_service_springs_match_the_beam_solution():
+    """Forward support spring and six segment springs, self weight plus 22.5 kN uniform over the bearing:
+    deflections at the stations and every reaction equal the exact beam solution of
+    closed_form.beam_static_deflection (Timoshenko, same springs and loads) to 1e-8 relative."""
+    mp = MultibodyParams()
+    seg, fwd = _contact_stations()
+    x0, x1 = mp.bearing_aft_end_m - mp.stern_bearing.length_m, mp.bearing_aft_end_m
+    k_f, k_s = mp.forward_support.stiffness_n_m, mp.segment_stiffness_n_m
+    sup = (PointSupport(fwd, stiffness=(1e9, k_f, k_f, 0, 0, 0)), PointSupport(0.0, fixed=("rx",)),
+           *(PointSupport(x, stiffness=(0, k_s, k_s, 0, 0, 0)) for x in seg))
+    model = _fe(40, sup, station_positions_m=(*seg, fwd, x0, x1))
+    q = SHAFT.density_kg_m3 * SHAFT.area_m2 * 9.81
+    extra = 0.2e6 * SHAFT.diameter_m * mp.stern_bearing.length_m  # p D L at 0.2 MPa [N]
+    f = model.line_load(q_z_n_m=-q) + model.line_load(q_z_n_m=-extra / (x1 - x0), x0_m=x0, x1_m=x1)
+    u = model.static_deflection(f)
+    r = model.support_reactions(u, f)
+    xs = (fwd, *seg)
+    w_ref, r_ref = cf.beam_static_deflection(SHAFT, xs, springs=[(fwd, k_f, 0.0)] + [(x, k_s, 0.0) for x in seg],
+                                             distributed_loads=[(x0, x1, extra / (x1 - x0))])
+    np.testing.assert_allclose([u[model.mesh_dof(x, "uz")] for x in xs], w_ref, rtol=1e-8)
+    np.testing.assert_allclose(r[[0, *range(2, 8)], 2], r_ref, rtol=1e-8)
+    assert r[:, 2].sum() == pytest.approx(q * L + extra, rel=1e-12)
+
+
 def test_damping_ratios():
     """Modal damping 2 %: every elastic mode has -Re(s)/|s| = 0.02; Rayleigh beta: zeta = beta omega / 2
     (the definition of proportional damping, Craig & Kurdila 2006)."""

@@ -47,7 +47,7 @@ import numpy as np
 
 from rotorbearing._validation import check_real
 
-__all__ = ["SectionProperties", "plane_shape_functions", "element_matrices"]
+__all__ = ["SectionProperties", "plane_shape_functions", "element_matrices", "element_line_load"]
 
 _XG, _WG = np.polynomial.legendre.leggauss(4)
 #: element DOFs of the two bending planes (w1, psi1, w2, psi2) and the sign of psi
@@ -174,3 +174,21 @@ def element_matrices(section, length_m):
         k[np.ix_(idx, idx)] += kk * bar_k
         m[np.ix_(idx, idx)] += mm * bar_m
     return 0.5 * (m + m.T), 0.5 * (k + k.T), 0.5 * (g - g.T)
+
+
+def element_line_load(section, length_m, q_y_n_m, q_z_n_m):
+    """Consistent nodal loads (12,) of uniform line loads q_y, q_z [N/m] on one element.
+
+    ``f = int N_w^T q ds`` in each plane: ``(q l / 2, q l^2 / 12, q l / 2, -q l^2 / 12)`` for
+    (w1, psi1, w2, psi2), independent of phi, so that the element's nodal displacements under a
+    piecewise-uniform load are the beam-theory ones (the element is exact statically).
+    """
+    le = check_real("element length_m", length_m, 0.0, None, lo_open=True)
+    s = section
+    phi = 0.0 if np.isinf(s.ksga_n) else 12.0 * s.ei_n_m2 / (s.ksga_n * le * le)
+    n_w = plane_shape_functions(0.5 * (_XG + 1.0), le, phi)[0]
+    w = 0.5 * le * _WG
+    f = np.zeros(12)
+    for plane, q in ((_PLANE_Y, q_y_n_m), (_PLANE_Z, q_z_n_m)):
+        f += float(q) * (w @ _embed(n_w, plane))
+    return f

@@ -23,7 +23,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from rotorbearing._validation import ParameterError, check_real
-from rotorbearing.fe.elements import SectionProperties, element_matrices
+from rotorbearing.fe.elements import SectionProperties, element_line_load, element_matrices
 from rotorbearing.fe.params import DOF_NAMES, PointSupport, dof_index
 
 __all__ = ["FeShaftModel", "assemble", "node_index", "build_fe_shaft", "RayleighDamping", "ModalDamping",
@@ -90,8 +90,9 @@ class FeShaftModel:
         M, K, G (per rad/s of spin) and C in model coordinates.
     basis : ndarray, shape (6 n_nodes, n)
         Mesh DOFs ``u = basis @ q``.
-    mesh_mass : ndarray, shape (6 n_nodes, 6 n_nodes)
-        Mass matrix of the free mesh (energy shares of mode shapes).
+    mesh_mass, mesh_stiffness : ndarray, shape (6 n_nodes, 6 n_nodes)
+        Mass and stiffness of the free mesh, without supports (energy shares of mode shapes,
+        support reactions).
     labels : tuple of str
         One per coordinate: ``"<node>.<dof>"`` for a mesh DOF, ``"mode<k>"`` for a modal one.
     reduction : str
@@ -107,6 +108,7 @@ class FeShaftModel:
     damping: np.ndarray
     basis: np.ndarray
     mesh_mass: np.ndarray
+    mesh_stiffness: np.ndarray
     labels: tuple
     reduction: str = "none"
 
@@ -142,6 +144,39 @@ class FeShaftModel:
             raise ParameterError("the stiffness matrix is singular: the supports leave a rigid-body motion "
                                  "(e.g. torsion of pinned-pinned ends); add a support") from exc
 
+    def line_load(self, q_y_n_m=0.0, q_z_n_m=0.0, x0_m=0.0, x1_m=None):
+        """Mesh load vector [N, N m] of uniform line loads q_y, q_z [N/m] on [x0, x1] (nodes; default the
+        whole shaft), consistent (:func:`~rotorbearing.fe.elements.element_line_load`)."""
+        i0 = self.node_at(x0_m)
+        i1 = self.node_at(self.params.length_m if x1_m is None else x1_m)
+        if i1 <= i0:
+            raise ParameterError(f"line load from x0_m = {x0_m:g} to x1_m = {x1_m:g}: x1 must lie beyond x0")
+        sec = SectionProperties.from_params(self.params)
+        f = np.zeros(6 * self.node_x_m.size)
+        for e in range(i0, i1):
+            f[6 * e: 6 * e + 12] += element_line_load(sec, self.node_x_m[e + 1] - self.node_x_m[e], q_y_n_m, q_z_n_m)
+        return f
+
+    def support_reactions(self, u, load_n):
+        """Force/moment of each support on the shaft [N, N m] at static mesh displacements ``u``.
+
+        Fixed DOFs: ``K_mesh u - f`` there (the force that holds them); springs: ``-k u``. Returns an
+        array of shape (n_supports, 6) in DOF order; a support's share of a DOF fixed by two supports
+        at one node is all given to the first.
+        """
+        r_fixed = self.mesh_stiffness @ u - np.asarray(load_n, dtype=float)
+        out = np.zeros((len(self.supports), 6))
+        taken = set()
+        for j, s in enumerate(self.supports):
+            i = 6 * self.node_at(s.position_m) + np.arange(6)
+            out[j] -= np.asarray(s.stiffness) * u[i]
+            for d in s.fixed:
+                g = i[dof_index(d)]
+                if g not in taken:
+                    out[j, dof_index(d)] += r_fixed[g]
+                    taken.add(g)
+        return out
+
 
 def build_fe_shaft(params, supports=()):
     """Assemble the FE shaft of ``params`` with ``supports`` (no structural damping).
@@ -166,6 +201,7 @@ def build_fe_shaft(params, supports=()):
     61
     """
     x, m, k, g = assemble(params)
+    k_mesh = k.copy()
     nd = m.shape[0]
     c = np.zeros((nd, nd))
     fixed = set()
@@ -182,7 +218,7 @@ def build_fe_shaft(params, supports=()):
     basis = np.eye(nd)[:, free]
     labels = tuple(f"{i // 6}.{DOF_NAMES[i % 6]}" for i in free)
     sub = np.ix_(free, free)
-    return FeShaftModel(params, tuple(supports), x, m[sub], k[sub], g[sub], c[sub], basis, m, labels)
+    return FeShaftModel(params, tuple(supports), x, m[sub], k[sub], g[sub], c[sub], basis, m, k_mesh, labels)
 
 
 @dataclass(frozen=True)
