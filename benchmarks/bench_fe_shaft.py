@@ -43,13 +43,12 @@ from pathlib import Path
 
 import numpy as np
 
-HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE))
+from rotorbearing.fe import FeShaftParams, PointSupport, RayleighDamping, build_fe_shaft, with_damping
+from rotorbearing.fe.modal import undamped_modes
+from rotorbearing.fe.reduction import craig_bampton
+from rotorbearing.io import save_json, to_jsonable, versions
 
-from rotorbearing.fe import FeShaftParams, PointSupport, RayleighDamping, build_fe_shaft, with_damping  # noqa: E402
-from rotorbearing.fe.modal import undamped_modes  # noqa: E402
-from rotorbearing.fe.reduction import craig_bampton  # noqa: E402
-from rotorbearing.io import save_json, to_jsonable, versions  # noqa: E402
+HERE = Path(__file__).resolve().parent
 
 SPEED_RPM = 87.0
 G_M_S2 = 9.81
@@ -219,6 +218,8 @@ def time_chain(step_s, t_end_s):
     ``cpu_total_s_per_s`` the process CPU time of the whole run (build and static solve included,
     so an upper bound of the dynamic solve's CPU cost) per simulated second.
     """
+    if str(HERE) not in sys.path:
+        sys.path.insert(0, str(HERE))
     from bench_multibody import time_run
 
     c0 = time.process_time()
