@@ -71,3 +71,28 @@ def test_generic_ode2_free_vibration_of_one_mode(bench):
     exact = np.outer(np.cos(2 * math.pi * f[k] * t), mode)
     assert t[-1] == pytest.approx(0.1)
     assert np.max(np.abs(q - exact)) < 1e-3 * np.max(np.abs(mode))
+
+
+def test_generic_ode2_gyroscopic_eigenvalues_equal_numpy(bench):
+    """Pinned-pinned, 10 elements, 3000 rpm, the gyroscopic matrix times the spin as ObjectGenericODE2's
+    damping matrix: Exudyn's complex eigenvalues (computeComplexEigenvalues) equal the first-order
+    eigenproblem solved by numpy (rotorbearing.fe.modal.complex_modes) to 1e-8 for every mode above
+    0.5 Hz (forward and backward whirl split included), with zero real parts (gyroscopic forces do no work)."""
+    import exudyn as exu
+
+    from rotorbearing.fe.modal import complex_modes
+
+    model = build_fe_shaft(FeShaftParams(n_elements=10), pinned_pinned(5.0))
+    om = 3000.0 * 2 * math.pi / 60.0
+    sc = exu.SystemContainer()
+    mbs = sc.AddSystem()
+    bench.add_generic_ode2(mbs, model, damping=om * model.gyroscopic)
+    mbs.Assemble()
+    ev, _ = mbs.ComputeODE2Eigenvalues(computeComplexEigenvalues=True, useAbsoluteValues=False)
+    ev = np.asarray(ev)
+    w_exu = np.sort(ev.imag[ev.imag > 2 * math.pi * 0.5])
+    s, _ = complex_modes(model, om)
+    w_np = s.imag[s.imag > 2 * math.pi * 0.5]
+    assert w_exu.size == w_np.size == model.n_coordinates - 1  # one rigid (torsion) mode
+    np.testing.assert_allclose(w_exu, w_np, rtol=1e-8)
+    assert np.max(np.abs(ev.real)) < 1e-6 * np.max(np.abs(ev.imag))
