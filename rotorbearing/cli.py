@@ -20,7 +20,7 @@ from rotorbearing.faults import EXIT_BAD_INPUT, EXIT_ENVIRONMENT, EXIT_INTERRUPT
 from rotorbearing.interrupt import enable_ctrl_c
 
 #: Command modules, in the order they appear in ``--help``.
-COMMANDS = ("run", "friction", "reduced", "modes", "static", "sweep", "simulate", "view")
+COMMANDS = ("run", "friction", "reduced", "modes", "static", "sweep", "simulate", "view", "stability")
 
 
 def build_parser() -> ArgumentParser:

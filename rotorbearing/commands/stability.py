@@ -1,0 +1,89 @@
+"""``rotorbearing stability``: complex eigenvalues of the whole model about steady sliding, per speed.
+
+Examples
+--------
+``rotorbearing stability --load-case 0.2mpa --speeds 22 54 87 141`` prints, per speed, the
+least stable modes of the linearised multibody model (frequency [Hz], growth rate [1/s],
+damping ratio, where the energy sits, mechanism) and the stave-only criterion
+``c + N dmu/dv`` of the most loaded stave. ``--json`` prints the same as a JSON object
+("load_case", "speeds": [{"speed_rpm", "least_stable", "unstable", "stave_only_damping_n_s_m",
+"stave_only_unstable", "whole_model_unstable", ...}]). ``--out DIR`` writes
+``DIR/stability.json`` and ``DIR/eigenvalues.png`` (growth rate and frequency against speed).
+``--load-case`` may be given more than once (one colour each in the figure).
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+from rotorbearing._validation import check_int, check_real
+
+#: The paper's test speeds below the friction minimum [rpm].
+DEFAULT_SPEEDS_RPM = (22.0, 54.0, 87.0, 141.0)
+
+
+def add_parser(sub):
+    p = sub.add_parser(
+        "stability",
+        help="complex eigenvalues of the linearised whole model (negative damping vs mode coupling)",
+        description="Linearise the multibody model about steady sliding and list its least stable complex modes.",
+    )
+    p.add_argument("--load-case", action="append", default=None,
+                   help="load case (models/load_cases/NAME.toml): zero-load or 0.2mpa (repeatable; default 0.2mpa)")
+    p.add_argument("--speeds", type=float, nargs="+", default=list(DEFAULT_SPEEDS_RPM),
+                   help="shaft speeds [rpm] (default 22 54 87 141)")
+    p.add_argument("--params", type=Path, action="append", default=None, help="parameter TOML file(s) (repeatable)")
+    p.add_argument("--n-modes", type=int, default=8, help="least stable modes listed per speed (default 8)")
+    p.add_argument("--json", action="store_true", help="print a JSON object instead of the table")
+    p.add_argument("--out", type=Path, default=None, help="write stability.json and eigenvalues.png to this folder")
+    p.set_defaults(func=run)
+
+
+def _table(summary) -> str:
+    lines = []
+    for scan in summary["scans"]:
+        lines.append(f"load case {scan['load_case']} (unstable: growth rate > {scan['unstable_tol_1_s']:g} 1/s)")
+        head = f"{'rpm':>6} {'f [Hz]':>9} {'sigma [1/s]':>12} {'zeta':>8} {'location':>14} {'mechanism':>17}"
+        lines.append(head)
+        for sp in scan["speeds"]:
+            for r in sp["least_stable"]:
+                lines.append(f"{r['speed_rpm']:6.1f} {r['frequency_hz']:9.2f} {r['growth_rate_1_s']:12.4g} "
+                             f"{r['damping_ratio']:8.4f} {r['location']:>14} {r['mechanism']:>17}")
+            d = min(sp["stave_only_damping_n_s_m"])
+            lines.append(f"{'':6} stave-only c + N dmu/dv (most negative stave) = {d:.1f} N s/m -> "
+                         f"{'unstable' if sp['stave_only_unstable'] else 'stable'}; whole model "
+                         f"{len(sp['unstable'])} unstable mode(s); {sp['wall_s']:.1f} s")
+        lines.append("")
+    return "\n".join(lines)
+
+
+def run(args) -> int:
+    from rotorbearing.argparsing import check_out_dir
+    from rotorbearing.commands.static import load_case_path
+    from rotorbearing.io import save_figure, save_json
+    from rotorbearing.multibody.params import MultibodyParams, load_multibody_params
+    from rotorbearing.stability.scan import stability_scan
+
+    n_modes = check_int("--n-modes", args.n_modes, 1, 200)
+    speeds = [check_real("--speeds", s, 0.0, 2000.0, lo_open=True) for s in args.speeds]
+    cases = args.load_case or ["0.2mpa"]
+    paths = [load_case_path(c) for c in cases]  # unknown names fail before anything runs
+    base = load_multibody_params(*args.params) if args.params else MultibodyParams()
+    if args.out is not None:
+        check_out_dir(args.out)
+    scans = [stability_scan(load_multibody_params(path, base=base), speeds, load_case=case)
+             for case, path in zip(cases, paths)]
+    summary = {"scans": [s.to_dict(n_modes) for s in scans]}
+    if args.json:
+        json.dump(summary, sys.stdout, indent=2, default=float)
+        sys.stdout.write("\n")
+    else:
+        print(_table(summary))
+    if args.out is not None:
+        from rotorbearing.stability.plot import plot_scan
+
+        save_json(args.out / "stability.json", summary)
+        save_figure(plot_scan(scans), args.out / "eigenvalues.png")
+    return 0 if all(p.static_converged for s in scans for p in s.points) else 1
