@@ -47,7 +47,7 @@ from rotorbearing._validation import ParameterError, check_real
 from rotorbearing.units import rpm_to_rad_s
 
 __all__ = ["LinearisedModel", "steady_sliding_params", "to_inertial_tilts", "constraint_basis",
-           "steady_sliding_model", "linearise_built", "linearise_steady_sliding"]
+           "steady_sliding_model", "linearise_built", "linearise_steady_sliding", "mode_perturbation"]
 
 
 def steady_sliding_params(params, speed_rpm):
@@ -256,6 +256,21 @@ def _static_settings(params):
     return ss
 
 
+def _set_steady_rates(sd, tilts, omega, cfgs):
+    """Spin ``omega`` on every spinning node and the tilt rates of a steadily turning bent shaft.
+
+    The inertial tilt ``phi = R(theta_x) u`` stays constant when ``u' = -Omega J u``
+    (module docstring): ``theta_y' = Omega theta_z``, ``theta_z' = -Omega theta_y``.
+    """
+    q = np.array(sd.GetODE2Coordinates(configuration=cfgs[0]))
+    qt = np.array(sd.GetODE2Coordinates_t(configuration=cfgs[0]))
+    for iy, iz in tilts:
+        qt[iy - 1], qt[iy], qt[iz] = omega, omega * q[iz], -omega * q[iy]
+    for c in cfgs:
+        sd.SetODE2Coordinates(q, configuration=c)
+        sd.SetODE2Coordinates_t(qt, configuration=c)
+
+
 def _steady_state(built, omega):
     """Frictionless equilibrium, staves preloaded, static solve with friction at the spin. -> converged"""
     import exudyn as exu
@@ -266,11 +281,13 @@ def _steady_state(built, omega):
     bearing = next(c for c in built.components if c.name == "stern_bearing")
     bearing.preload_staves(built, omega)
     sd = built.mbs.systemData
-    cfg = exu.ConfigurationType.Initial
-    qt = np.array(sd.GetODE2Coordinates_t(configuration=cfg))
-    ok2 = bool(built.mbs.SolveStatic(_static_settings(built.params), updateInitialValues=True))
-    sd.SetODE2Coordinates(sd.GetODE2Coordinates(configuration=cfg), configuration=exu.ConfigurationType.Current)
-    sd.SetODE2Coordinates_t(qt, configuration=exu.ConfigurationType.Current)
+    cfgs = (exu.ConfigurationType.Initial, exu.ConfigurationType.Current)
+    _, tilts = _coordinate_groups(built, sd.ODE2Size())
+    ok2 = True
+    for _ in range(2):  # the tilt rates follow the tilts of the previous solve
+        _set_steady_rates(sd, tilts, omega, cfgs)
+        ok2 = bool(built.mbs.SolveStatic(_static_settings(built.params), updateInitialValues=True)) and ok2
+    _set_steady_rates(sd, tilts, omega, cfgs)
     return ok and ok2
 
 
@@ -340,3 +357,29 @@ def linearise_steady_sliding(params, speed_rpm) -> LinearisedModel:
     """
     built, converged = steady_sliding_model(params, speed_rpm)
     return linearise_built(built, converged)
+
+
+def mode_perturbation(lin, shape, eigenvalue_1_s, omega_rad_s=None):
+    """Exudyn coordinate and velocity perturbation of the real part of a complex mode at t = 0.
+
+    Parameters
+    ----------
+    lin : LinearisedModel
+    shape : ndarray (complex, n_full)
+        Mode shape in full coordinates (``ComplexModes.shape[:, j]``), inertial tilts.
+    eigenvalue_1_s : complex
+        Its eigenvalue [1/s].
+    omega_rad_s : float, optional
+        Spin [rad/s] (default ``lin.spin_rad_s``).
+
+    Returns
+    -------
+    dq, dqt : ndarray
+        ``Re(shape)`` and ``Re(lambda shape)`` with the tilt rates turned into Exudyn's rotating tilt
+        coordinates, ``u' = phi' - Omega J phi`` (module docstring).
+    """
+    om = lin.spin_rad_s if omega_rad_s is None else float(omega_rad_s)
+    dq, dqt = np.real(shape).copy(), np.real(eigenvalue_1_s * shape).copy()
+    for iy, iz in lin.tilt_pairs:
+        dqt[iy], dqt[iz] = dqt[iy] + om * dq[iz], dqt[iz] - om * dq[iy]
+    return dq, dqt
