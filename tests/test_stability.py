@@ -12,7 +12,8 @@ References used (none is the code under test):
   ``J_p Omega`` (rigid-body dynamics of an axisymmetric body spinning at Omega).
 * Time domain: the early exponential growth of the full nonlinear Exudyn model (generalized-alpha,
   step 2e-6 s, 10 e-folds from a 1e-6 m/s perturbation along the mode, far below the sliding speed)
-  against the real part of the eigenvalue.
+  against the real part of the eigenvalue; the same for a shaft bending mode with the staves held
+  (step 2e-5 s, 0.3 s from 1e-8 m).
 * Mesh: the eigenvalues with the shaft chain refined from 20 to 40 segments (1 %).
 """
 
@@ -140,6 +141,41 @@ def test_growth_rate_matches_nonlinear_time_domain(model87):
     assert v.max() < 0.05 * lin.segment_sliding_speed_m_s.min()  # still linear
     growth = np.polyfit(t[pk], np.log(v[pk]), 1)[0]
     assert growth == pytest.approx(lam.real, rel=0.02)
+
+
+def test_shaft_mode_growth_matches_nonlinear_time_domain():
+    """0.2 MPa, 87 rpm, staves held (no stave modes): the least stable mode is a 114 Hz shaft bending mode
+    made unstable by the falling friction curve; the full nonlinear Exudyn model started 1e-8 m along it
+    grows at its eigenvalue's real part within 2 % (journal displacement of the aft node, peaks after
+    20 ms over 0.3 s). This checks the rotating-tilt transformation and the gyroscopic terms in time."""
+    from rotorbearing.multibody.simulate import run_dynamic
+    from rotorbearing.stability.linearise import linearise_built, mode_perturbation, steady_sliding_model
+
+    import exudyn as exu
+
+    p = load_multibody_params(load_case_path("0.2mpa"))
+    p = dataclasses.replace(p, stave=dataclasses.replace(p.stave, held=True))
+    built, ok = steady_sliding_model(p, 87.0)
+    lin = linearise_built(built, ok)
+    assert lin.stave_index.size == 0
+    r = lin.modes(classify=False)
+    lam, phi = r.eigenvalue_1_s[0], r.shape[:, 0]
+    assert r.location(0) == "shaft bending" and 1.0 < lam.real < 50.0
+    sd, cfg = built.mbs.systemData, exu.ConfigurationType.Initial
+    ltg = list(sd.GetNodeLTGODE2(built.bearing.shaft_nodes[-1]))
+    c = 1 + int(np.argmax(np.abs(phi[ltg[1:3]])))  # the larger lateral component (y or z)
+    dq, dqt = mode_perturbation(lin, phi * (1e-8 / abs(phi[ltg[c]])), lam)
+    q0, qt0 = np.array(sd.GetODE2Coordinates(configuration=cfg)), np.array(sd.GetODE2Coordinates_t(configuration=cfg))
+    sd.SetODE2Coordinates(q0 + dq, configuration=cfg)
+    sd.SetODE2Coordinates_t(qt0 + dqt, configuration=cfg)
+    info = run_dynamic(built, 0.3)
+    assert info["status"] == "success", info["message"]
+    data = built.mbs.GetSensorStoredData(built.bearing.node_sensors["q"][-1])
+    t, a = data[:, 0], np.abs(data[:, 1 + c] - q0[ltg[c]])
+    pk = np.flatnonzero((a[1:-1] > a[:-2]) & (a[1:-1] >= a[2:])) + 1
+    pk = pk[t[pk] > 0.02]
+    assert len(pk) > 50
+    assert np.polyfit(t[pk], np.log(a[pk]), 1)[0] == pytest.approx(lam.real, rel=0.02)
 
 
 def test_eigenvalues_converged_in_shaft_mesh(model87):

@@ -150,7 +150,7 @@ class LinearisedModel:
         Full-coordinate indices (theta_y, theta_z) of the spinning nodes (rotating in Exudyn's
         coordinates, inertial in these matrices).
     stave_index : ndarray
-        Reduced-coordinate index of each stave.
+        Reduced-coordinate index of each stave (empty for held staves, which are constrained).
     stave_mass_kg, stave_stiffness_n_m, stave_damping_n_s_m : float
     segment_normal_force_n, segment_sliding_speed_m_s : ndarray
         Steady-sliding state of every segment.
@@ -196,7 +196,7 @@ class LinearisedModel:
         (:func:`rotorbearing.kernels.oscillator.linearised_damping`; negative: unstable)."""
         from rotorbearing.kernels.oscillator import linearised_damping
 
-        n_st = len(self.stave_index)
+        n_st = int(self.segment_stave.max()) + 1 if self.segment_stave.size else 0
         fn = np.bincount(self.segment_stave, weights=self.segment_normal_force_n, minlength=n_st)
         fs = np.bincount(self.segment_stave, weights=self.segment_normal_force_n * self.segment_friction_slope_s_m,
                          minlength=n_st)
@@ -329,7 +329,9 @@ def linearise_built(built, converged=True) -> LinearisedModel:
     st = bearing_state_now(built)
     w, fn = np.asarray(st.sliding_speed_m_s[0], dtype=float), np.asarray(st.normal_force_n[0], dtype=float)
     slope = _friction_slope(built.law, w, fn / p.segment_area_m2)
-    stave_red = np.array([int(np.flatnonzero(T[i] == 1.0)[0]) for i in groups["stave"]], dtype=int)
+    free = {int(i): int(np.flatnonzero(T[i] == 1.0)[0]) for i in range(n_full) if np.count_nonzero(T[i]) == 1
+            and np.any(T[i] == 1.0)}
+    stave_red = np.array([free[i] for i in groups["stave"] if i in free], dtype=int)  # held staves: none
     m_st, k_st, c_st = p.stave_modal()
     return LinearisedModel(
         speed_rpm=float(p.operating.speed_rpm), spin_rad_s=float(rpm_to_rad_s(p.operating.speed_rpm)),
