@@ -28,7 +28,9 @@ a periodic system. For the axisymmetric shaft the inertial tilts ``phi = R(Omega
 
 (``J^`` = J on every spinning node's tilt pair). Check: the skew part of a shaft body's tilt
 block of the transformed damping is ``J_p Omega``, the gyroscopic term of a spinning disc
-(tests/test_stability.py).
+(tests/test_stability.py). For the same reason the steady state of the bent (sagging) shaft has
+non-zero rates of the rotating tilts, ``u' = -Omega J u``; they are set before and after the
+static solves, so that a time integration started there stays there.
 
 Constraints: the coordinates that a constraint touches (the drive hub's fixed coordinates
 and its prescribed spin) are replaced by the null space of the constraint Jacobian there;

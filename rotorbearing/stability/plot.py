@@ -23,8 +23,8 @@ def plot_scan(scans, *, n_modes=12, ax=None):
     Returns
     -------
     matplotlib.figure.Figure
-        Top: growth rate against speed (symlog; marker = mechanism); bottom: frequency against speed
-        (filled: unstable).
+        Top: growth rate against speed (symlog; marker = mechanism, x = the stave-only estimate);
+        bottom: frequency against speed (filled: unstable).
     """
     import rotorbearing.plotting  # noqa: F401  (Agg)
     import matplotlib.pyplot as plt
@@ -34,17 +34,19 @@ def plot_scan(scans, *, n_modes=12, ax=None):
     fig = ax[0].figure
     for c, scan in enumerate(scans):
         colour = f"C{c}"
+        dx = (c - 0.5 * (len(scans) - 1)) * 1.5  # side by side per load [rpm]
         for p in scan.points:
             m = p.modes
+            x = p.speed_rpm + dx
             k = min(int(n_modes), m.n_modes)
             for j in range(k):
                 unstable = m.growth_rate_1_s[j] > scan.unstable_tol_1_s
                 mk = _MARKERS.get(m.mechanism[j], "o")
                 face = colour if unstable else "none"
-                ax[0].plot(p.speed_rpm, m.growth_rate_1_s[j], mk, mec=colour, mfc=face, ms=5)
+                ax[0].plot(x, m.growth_rate_1_s[j], mk, mec=colour, mfc=face, ms=5)
                 if m.frequency_hz[j] > 0.0:
-                    ax[1].plot(p.speed_rpm, m.frequency_hz[j], mk, mec=colour, mfc=face, ms=5)
-            ax[0].plot(p.speed_rpm, np.max(p.stave_only_growth_1_s), "x", color=colour, ms=8)
+                    ax[1].plot(x, m.frequency_hz[j], mk, mec=colour, mfc=face, ms=5)
+            ax[0].plot(x, np.max(p.stave_only_growth_1_s), "x", color=colour, ms=8)
         ax[0].plot([], [], "s", color=colour, label=f"{scan.load_case}")
     ax[0].plot([], [], "v", color="k", mfc="none", label="negative damping")
     ax[0].plot([], [], "D", color="k", mfc="none", label="mode coupling")
@@ -55,7 +57,7 @@ def plot_scan(scans, *, n_modes=12, ax=None):
     ax[0].legend(fontsize=7, loc="best")
     ax[1].set_yscale("log")
     ax[1].set_ylabel("damped frequency [Hz]")
-    ax[1].set_xlabel("shaft speed [rpm]")
+    ax[1].set_xlabel("shaft speed [rpm] (load cases side by side, 1.5 rpm apart)")
     ax[0].set_title("least stable complex modes of the linearised model (filled: unstable)", fontsize=9)
     fig.tight_layout()
     return fig
