@@ -1,8 +1,10 @@
 """Friction that depends on the contact pressure: the Hersey law, the table law mu(v, p), p = 0, bad input.
 
 Expected values come from closed forms (the Hersey identity, the chain rule, linear interpolation
-between the table's curves, scipy's PchipInterpolator) or from the Table 1 fits of
-tests/test_friction.py (rms 0.007609 of the best fit, stribeck_viscous).
+between the table's curves, scipy's PchipInterpolator), from the Table 1 fits of
+tests/test_friction.py (rms 0.007609 of the best fit, stribeck_viscous), or from Table 1 itself
+(models/table1_friction.csv) for the bearing-level normalisation (the force-weighted mean of the
+local coefficients over the 0.2 MPa load case's static segment pressures is Table 1).
 """
 
 import json
@@ -20,17 +22,23 @@ from rotorbearing.friction.fit import (
     best_law,
     hersey_law,
     law_by_name,
-    residual_stats,
 )
 from rotorbearing.friction.pressure import (
     LOAD_CASE_PRESSURES_PA,
     TABLE1_PRESSURE_PA,
+    TABLE1_SEGMENT_FORCES_N,
     HerseyScaled,
     PressureTable,
     load_pressure_table,
 )
 from rotorbearing.friction.table import load_table1
-from rotorbearing.kernels.friction import FAMILY_HERSEY, FAMILY_TABLE_VP, law_mu_array, signed_mu_array
+from rotorbearing.kernels.friction import (
+    FAMILY_HERSEY,
+    FAMILY_HERSEY_BEARING,
+    FAMILY_TABLE_VP,
+    law_mu_array,
+    signed_mu_array,
+)
 
 V = np.concatenate([[0.0, 1e-4, 5e-3], np.linspace(0.05, 6.0, 60)])
 
@@ -44,6 +52,11 @@ def _table(outside="error"):
     return PressureTable(P3, VN, MN, outside=outside)
 
 
+def _plain(base):
+    """The plain Hersey law of ``base`` (no bearing-level normalisation)."""
+    return HerseyScaled(base, bearing_pressures_pa=())
+
+
 # ----------------------------------------------------------------------------- Table 1 reference
 def test_table1_reference_pressure_is_the_papers_0_2_mpa():
     """Section 2.2 of the paper lists 'the pressure is 0.2 MPa' with Table 1; the load cases' mean
@@ -55,25 +68,118 @@ def test_table1_reference_pressure_is_the_papers_0_2_mpa():
 
 @pytest.mark.parametrize("name", LAW_NAMES)
 def test_hersey_at_p_ref_equals_the_table1_fit(name):
-    """mu(v, p_ref) of the Hersey law is the Table 1 fit itself, bit for bit (x = v p_ref / p_ref = v),
+    """mu(v, p_ref) of the plain Hersey law is the Table 1 fit itself, bit for bit (x = v p_ref / p_ref = v),
     with the same slope, and a call without a pressure takes p_ref."""
     base = law_by_name(name)
-    h = law_by_name(f"{name}_hersey")
-    assert isinstance(h, HerseyScaled) and h.p_ref_pa == TABLE1_PRESSURE_PA
+    h = _plain(base)
+    assert law_by_name(f"{name}_hersey").base == base
+    assert h.kernel()[0] == FAMILY_HERSEY and h.p_ref_pa == TABLE1_PRESSURE_PA
     v = V[V > 0]
     assert np.array_equal(h.mu(v, TABLE1_PRESSURE_PA), base.mu(v))
     assert np.array_equal(h.dmu_dv(v, TABLE1_PRESSURE_PA), base.dmu_dv(v))
     assert np.array_equal(h.mu(v), base.mu(v))
 
 
-def test_best_hersey_at_p_ref_has_the_best_fit_rms():
-    """The best fit's rms against Table 1 is 0.007609 (test_friction.py); its Hersey law at 0.2 MPa
-    has the same residuals."""
+#: The seven speeds of the paper's detection study, 22 ... 141 rpm [rpm].
+SEVEN_RPM = (22.0, 27.0, 33.0, 43.0, 54.0, 87.0, 141.0)
+
+
+def _segment_pressures_pa(forces_n):
+    """Static segment pressures N_i / (l_seg D) [Pa], l_seg = 0.608 m / 6, D = 0.185 m (written out)."""
+    return np.asarray(forces_n, dtype=float) / (0.608 / 6 * 0.185)
+
+
+def _bearing_mean(law, v, forces_n):
+    """sum_i mu(v, p_i) N_i / sum_i N_i, the coefficient the rig's torque / (R W) measures."""
+    n = np.asarray(forces_n, dtype=float)
+    p = _segment_pressures_pa(n)
+    return sum(ni * np.asarray(law.mu(v, np.full(v.shape, pi))) for ni, pi in zip(n, p)) / n.sum()
+
+
+def test_hersey_reproduces_table1_at_the_bearing_level_under_0_2_mpa():
+    """Table 1 is torque / (R W) at 0.2 MPa, a force-weighted mean over the bearing. The Hersey law of
+    the Table 1 interpolant (pchip_hersey), evaluated at each segment's static pressure of the 0.2 MPa
+    load case (82 ... 426 kPa, forces 7994 ... 1534 N from the static solver), averaged with the segment
+    forces, is Table 1 at each of the 7 speeds within 1e-3 (the normalisation makes it exact up to
+    rounding). The plain law (p_ref applied to each local pressure) misses it by more than 0.02
+    somewhere, which is what the normalisation fixes."""
     table = load_table1()
+    rpm = np.asarray(table.speed_rpm)
+    pick = np.isin(rpm, SEVEN_RPM)
+    assert pick.sum() == 7
+    v, mu_t1 = np.asarray(table.v_m_s)[pick], np.asarray(table.mu)[pick]
+    h = law_by_name("pchip_hersey")
+    assert h.kernel()[0] == FAMILY_HERSEY_BEARING
+    assert np.max(np.abs(_bearing_mean(h, v, TABLE1_SEGMENT_FORCES_N) - mu_t1)) < 1e-3
+    assert np.max(np.abs(_bearing_mean(_plain(h.base), v, TABLE1_SEGMENT_FORCES_N) - mu_t1)) > 0.02
+
+
+def test_hersey_bearing_level_holds_however_the_pressures_spread():
+    """The normalisation holds for any static distribution it is given: a steeper spread (one segment
+    lifted off, 0 N) and a uniform one; with a uniform distribution at p_ref the law is the plain one
+    (C(v) = 1, to 1e-15)."""
+    table = load_table1()
+    v = np.asarray(table.v_m_s)
+    base = law_by_name("pchip")
+    for forces in ((12000.0, 8000.0, 5000.0, 2500.0, 700.0, 0.0), (3000.0,) * 6):
+        h = HerseyScaled(base, bearing_pressures_pa=tuple(_segment_pressures_pa(forces)))
+        assert np.max(np.abs(_bearing_mean(h, v, forces) - np.asarray(table.mu))) < 1e-12
+    uniform = HerseyScaled(base, bearing_pressures_pa=(TABLE1_PRESSURE_PA,) * 6)
+    assert np.allclose(uniform.mu(v, 1e5), _plain(base).mu(v, 1e5), rtol=1e-15, atol=0)
+
+
+def test_best_hersey_at_the_bearing_level_has_the_best_fit_rms():
+    """The best fit's rms against Table 1 is 0.007609 (test_friction.py); its (normalised) Hersey law
+    averaged over the 0.2 MPa load case's static segment forces has the same residuals (the bearing
+    level reproduces the fit to 1e-12)."""
+    table = load_table1()
+    v = np.asarray(table.v_m_s)
     h = hersey_law(best_law())
-    res = np.asarray(h.mu(table.v_m_s, TABLE1_PRESSURE_PA)) - table.mu
+    mean = _bearing_mean(h, v, TABLE1_SEGMENT_FORCES_N)
+    assert np.allclose(mean, best_law().mu(v), rtol=0, atol=1e-12)
+    assert np.allclose(h.bearing_mean_mu(v), mean, rtol=0, atol=1e-12)
+    res = mean - table.mu
     assert float(np.sqrt(np.mean(res**2))) == pytest.approx(0.007609, abs=2e-6)
-    assert float(np.sqrt(np.mean(res**2))) == residual_stats(best_law(), table)["rms"]
+
+
+def test_normalised_hersey_kernel_equals_its_formula_written_out():
+    """FAMILY_HERSEY_BEARING of the best fit (Stribeck + viscous) = C(v) g(v p_ref / p) with
+    g(x) = mu1 + (mu0 - mu1) exp(-a x) + b x and C(v) = g(v) / sum_i w_i g(v p_ref / p_i),
+    w_i = N_i / sum N (the class docstring's formula, in numpy), to 1e-12; its slopes dmu/dv and
+    dmu/dp match central differences of the formula to 1e-6 relative."""
+    base = best_law()
+    h = hersey_law(base)
+    n = np.asarray(TABLE1_SEGMENT_FORCES_N)
+    p_i, w = _segment_pressures_pa(n), n / n.sum()
+
+    def g(x):
+        return base.mu1 + (base.mu0 - base.mu1) * np.exp(-base.a * x) + base.b * x
+
+    def formula(v, p):
+        c = g(v) / sum(wi * g(v * TABLE1_PRESSURE_PA / pi) for wi, pi in zip(w, p_i))
+        return c * g(v * TABLE1_PRESSURE_PA / p)
+
+    v = np.linspace(0.1, 4.0, 40)
+    for p in (5e4, 2e5, 4.26e5):
+        pp = np.full(v.shape, p)
+        mu, dmu, dmp = law_mu_array(*h.kernel(), v, pp)
+        assert np.allclose(mu, formula(v, p), rtol=1e-12, atol=0)
+        dv, dp = 1e-6 * v, 1e-6 * p
+        assert np.allclose(dmu, (formula(v + dv, p) - formula(v - dv, p)) / (2 * dv), rtol=1e-6, atol=1e-9)
+        assert np.allclose(dmp, (formula(v, p + dp) - formula(v, p - dp)) / (2 * dp), rtol=1e-6, atol=1e-15)
+
+
+@pytest.mark.exudyn
+def test_table1_segment_forces_are_the_static_solution_under_0_2_mpa():
+    """TABLE1_SEGMENT_FORCES_N is the static solver's segment forces of the default model under the
+    0.2 MPa load case (to 0.1 %; the constant is rounded to 0.01 N)."""
+    from rotorbearing.api.params import load_case
+    from rotorbearing.multibody.params import MultibodyParams
+    from rotorbearing.multibody.static import solve_static
+
+    r = solve_static(MultibodyParams(load_case=load_case("0.2mpa")))
+    assert r.converged
+    assert np.allclose(r.segment_forces_n, TABLE1_SEGMENT_FORCES_N, rtol=1e-3, atol=0)
 
 
 def test_load_independent_laws_ignore_the_pressure():
@@ -92,7 +198,7 @@ def test_hersey_scaling_identity_and_chain_rule():
     mu(l v, l p) = mu(v, p); dmu/dv = mu_base'(x) p_ref / p and dmu/dp = -mu_base'(x) x / p, which a
     central difference in p reproduces to 1e-6 relative."""
     base = best_law()
-    h = hersey_law(base)
+    h = _plain(base)
     v = np.linspace(0.1, 4.0, 40)
     for p in (LOAD_CASE_PRESSURES_PA["zero-load"], 1e5, LOAD_CASE_PRESSURES_PA["0.2mpa"], 6e5):
         x = v * TABLE1_PRESSURE_PA / p
@@ -109,7 +215,7 @@ def test_hersey_kernel_equals_the_stribeck_formula_written_out():
     """Compiled FAMILY_HERSEY of the best fit (Stribeck with viscous term) = the formula
     mu1 + (mu0 - mu1) exp(-a x) + b x at x = v p_ref / p, signed with tanh(v / v_reg), to 1e-12."""
     base = best_law()
-    h = hersey_law(base)
+    h = _plain(base)
     code, coef = h.kernel()
     assert code == FAMILY_HERSEY
     v = np.concatenate([-V[::-1], V])
@@ -186,12 +292,12 @@ def test_table_law_from_csv(tmp_path):
 
 
 def test_shipped_example_table_loads_and_is_the_hersey_law_at_its_nodes():
-    """models/friction_table_example.csv is the Hersey law of the best fit at 50, 200, 300 kPa
+    """models/friction_table_example.csv is the plain Hersey law of the best fit at 50, 200, 300 kPa
     (rounded to 4 decimals, its header says so)."""
     from rotorbearing.friction.table import default_table1_path
 
     t = load_pressure_table(default_table1_path().parent / "friction_table_example.csv")
-    h = hersey_law(best_law())
+    h = _plain(best_law())
     assert t.pressures_pa == (5e4, 2e5, 3e5)
     for p, vs, ms in zip(t.pressures_pa, t.v_nodes_m_s, t.mu_nodes):
         assert np.allclose(ms, h.mu(np.array(vs), p), atol=1e-4)
@@ -205,7 +311,7 @@ def test_zero_pressure_gives_finite_mu_and_zero_force():
     v = np.concatenate([-V[::-1], V])
     z = np.zeros_like(v)
     base = best_law()
-    h = hersey_law(base)
+    h = _plain(base)
     assert h.p_floor_pa == 2000.0
     for law in (h, _table("clip"), _table("error"), _table("extrapolate")):
         mu, dmu, dmp = signed_mu_array(*law.kernel(), v, z, 1.0 / 1e-2)
@@ -276,8 +382,9 @@ def test_bad_csv_tables_are_exit_2(tmp_path, capsys):
 # ----------------------------------------------------------------------------- CLI
 def test_cli_shows_the_laws_at_both_load_cases(tmp_path, capsys):
     """`rotorbearing friction --json` lists mu at 22..141 rpm at 0.2 MPa and at both load cases'
-    pressures; the load-independent best fit is the same at every pressure, its Hersey law equals it at
-    0.2 MPa and at zero load (48.5 kPa) equals mu_base(v * 0.2 MPa / 48.5 kPa); `--out` writes
+    pressures; the load-independent best fit is the same at every pressure, its Hersey law at a pressure
+    p is C(v) mu_base(v * 0.2 MPa / p) (C(v) the bearing-level normalisation, the law's own factor read
+    back as mu(v, 0.2 MPa) / mu_base(v), the same at every pressure); `--out` writes
     friction_pressure.png."""
     assert main(["friction", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)["pressure"]
@@ -287,10 +394,11 @@ def test_cli_shows_the_laws_at_both_load_cases(tmp_path, capsys):
     lind = laws[best.name]["mu"]
     assert lind["zero-load"] == lind["0.2mpa"] == lind["table1_reference"]
     hmu = laws[f"best_hersey ({best.name})"]["mu"]
-    assert hmu["table1_reference"] == pytest.approx(lind["table1_reference"], rel=1e-15)
     v = np.array(data["v_m_s"])
+    c = np.asarray(hmu["table1_reference"]) / best.mu(v)
+    assert np.all((c > 0.6) & (c < 1.3))
     p0 = LOAD_CASE_PRESSURES_PA["zero-load"]
-    assert np.allclose(hmu["zero-load"], best.mu(v * 2e5 / p0), rtol=1e-14)
+    assert np.allclose(hmu["zero-load"], c * best.mu(v * 2e5 / p0), rtol=1e-14)
     assert main(["friction", "--out", str(tmp_path), "--pressure-table",
                  str(tmp_path.parent / "none.csv")]) == 2
     capsys.readouterr()

@@ -84,10 +84,10 @@ def test_compiled_signed_coefficient_of_a_scalar_is_a_float():
 
 def test_pressure_law_without_pressure_is_its_base_law_at_p_ref():
     """``p_pa=None`` means the law's reference pressure (signed_coefficient docstring), and the
-    Hersey law at p_ref is its base law exactly: mu(v, p_ref) = mu_base(v) (1e-14)."""
+    plain Hersey law at p_ref is its base law exactly: mu(v, p_ref) = mu_base(v) (1e-14)."""
     from rotorbearing.friction.pressure import HerseyScaled
 
-    law = HerseyScaled(STRIBECK)
+    law = HerseyScaled(STRIBECK, bearing_pressures_pa=())
     np.testing.assert_allclose(signed_coefficient(law, V, V_REG), signed_coefficient(STRIBECK, V, V_REG),
                                rtol=1e-14, atol=1e-16)
     np.testing.assert_allclose(signed_coefficient(law, V, V_REG, law.p_ref_pa),

@@ -212,11 +212,11 @@ def test_reduced_model_passes_the_contact_pressure():
     a load-independent law gives the same x'' with or without the area (bit for bit)."""
     from rotorbearing._validation import ParameterError
     from rotorbearing.campaign.load_comparison import campaign_params
-    from rotorbearing.friction.pressure import TABLE1_PRESSURE_PA
+    from rotorbearing.friction.pressure import TABLE1_PRESSURE_PA, HerseyScaled
     from rotorbearing.reduced.model import ReducedSystem
 
     base = law_by_name("stribeck_viscous")
-    h = law_by_name("stribeck_viscous_hersey")
+    h = HerseyScaled(base, bearing_pressures_pa=())  # the plain Hersey law, whose closed form is written out
     s = build_reduced(STAVE, h, ConstantNormal(3700.0), SPEED_M_S, v_reg_m_s=V_REG_M_S,
                       contact_area_m2=SEGMENT_AREA_M2)
     p = 3700.0 / SEGMENT_AREA_M2

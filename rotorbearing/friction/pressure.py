@@ -19,8 +19,10 @@ among the test parameters (section 2.2) and runs its tests at "the bearing press
 0.20 MPa" (section 2.3), so :data:`TABLE1_PRESSURE_PA` = 0.2 MPa: the rig's nominal
 specific bearing pressure W / (L D). The paper does not say whether the shaft's own weight
 is in W; the model's 0.2 MPa load case adds self weight (static stern force 28 196 N, mean
-pressure 0.251 MPa), so there the Hersey law gives mu(0.80 v) of Table 1, and at zero load
-(5455 N, 48.5 kPa) mu(4.12 v) (:data:`LOAD_CASE_PRESSURES_PA`).
+pressure 0.251 MPa; at zero load 5455 N, 48.5 kPa: :data:`LOAD_CASE_PRESSURES_PA`). Table 1
+is a bearing-level coefficient (torque over R W), so :class:`HerseyScaled` is normalised by
+default so that its force-weighted mean over the 0.2 MPa load case's static segment pressures
+(:data:`TABLE1_SEGMENT_PRESSURES_PA`) is Table 1's fit at every speed (its Notes say why).
 """
 
 from __future__ import annotations
@@ -37,6 +39,7 @@ from rotorbearing.friction.base import FrictionLaw
 from rotorbearing.friction.laws import _RangePolicyMixin
 from rotorbearing.kernels.friction import (
     FAMILY_HERSEY,
+    FAMILY_HERSEY_BEARING,
     FAMILY_TABLE_VP,
     HERSEY_P_FLOOR_FRACTION,
     LOAD_INDEPENDENT_FAMILIES,
@@ -48,6 +51,8 @@ __all__ = [
     "BEARING_AREA_M2",
     "LOAD_CASE_STERN_FORCE_N",
     "LOAD_CASE_PRESSURES_PA",
+    "TABLE1_SEGMENT_FORCES_N",
+    "TABLE1_SEGMENT_PRESSURES_PA",
     "TABLE_OUTSIDE_POLICIES",
     "PRESSURE_TABLE_COLUMNS",
     "HerseyScaled",
@@ -67,6 +72,17 @@ LOAD_CASE_STERN_FORCE_N = {"zero-load": 5455.0, "0.2mpa": 28196.0}
 
 #: Mean contact pressure of each load case, static stern force over L D [Pa] (48.5 kPa, 250.6 kPa).
 LOAD_CASE_PRESSURES_PA = {k: f / BEARING_AREA_M2 for k, f in LOAD_CASE_STERN_FORCE_N.items()}
+
+#: Static normal force of each of the six stern-bearing segments under the 0.2 MPa load case
+#: [N], aft to forward (``rotorbearing static``, default model; static_segment_forces_n of
+#: results/load_comparison/summary.json; tests/test_friction_pressure.py checks them against
+#: the static solver).
+TABLE1_SEGMENT_FORCES_N = (7994.04, 6607.56, 5296.69, 3985.83, 2776.97, 1534.45)
+
+#: Their contact pressures, force over the segment's projected area (L / 6) D [Pa]
+#: (426, 352, 283, 213, 148, 82 kPa): the distribution under which Table 1 is the bearing-level
+#: coefficient (:class:`HerseyScaled`, "Bearing-level normalisation").
+TABLE1_SEGMENT_PRESSURES_PA = tuple(f / (BEARING_AREA_M2 / len(TABLE1_SEGMENT_FORCES_N)) for f in TABLE1_SEGMENT_FORCES_N)
 
 #: ``outside`` of :class:`PressureTable`.
 TABLE_OUTSIDE_POLICIES = ("error", "clip", "extrapolate")
@@ -91,6 +107,13 @@ class HerseyScaled(_RangePolicyMixin, FrictionLaw):
         (default 0.01, i.e. 2 kPa for Table 1; see :mod:`rotorbearing.kernels.friction`).
     name : str
         Default ``base.name + "_hersey"``.
+    bearing_pressures_pa : tuple of float
+        Static contact pressures of the bearing's segments [Pa], each >= 0 (equal segment
+        areas, so the segment normal forces are proportional to them), of the load case at
+        which ``base`` was measured *at the bearing level*. Default
+        :data:`TABLE1_SEGMENT_PRESSURES_PA`, the model's static distribution under the
+        0.2 MPa load case. ``()``: no normalisation (the plain Hersey law, ``mu(v, p_ref) =
+        mu_base(v)`` locally).
 
     Notes
     -----
@@ -99,15 +122,40 @@ class HerseyScaled(_RangePolicyMixin, FrictionLaw):
     is ``mu = g(eta v / p_ref)``; at another pressure it is
     ``g(eta v / p) = mu_base(v p_ref / p)``. Slopes by the chain rule:
     ``dmu/dv = mu_base'(x) p_ref / p`` and ``dmu/dp = -mu_base'(x) x / p`` with
-    ``x = v p_ref / p``. ``mu(v, p_ref) = mu_base(v)`` exactly. The base law's range policy
-    (clip or extrapolate) applies to the scaled speed ``x``; a base with ``outside="warn"``
-    warns about the unscaled speed v. Calls without a pressure take ``p_ref``.
+    ``x = v p_ref / p``. The base law's range policy (clip or extrapolate) applies to the
+    scaled speed ``x``; a base with ``outside="warn"`` warns about the unscaled speed v.
+    Calls without a pressure take ``p_ref``.
+
+    Bearing-level normalisation. Table 1 is a *bearing-level* coefficient: the rig measured
+    the friction torque over (R W), i.e. ``sum_i mu_i N_i / sum_i N_i``, the force-weighted
+    mean of the local coefficients of a bearing whose pressure is far from uniform (under the
+    0.2 MPa load case the model's segments carry 82-426 kPa). Reading ``mu_base`` at
+    ``p_ref`` *locally* at every segment (the plain law) therefore does not reproduce Table 1
+    at the very condition it was measured at: the bearing mean becomes
+    ``sum_i w_i mu_base(v p_ref / p_i)`` with ``w_i = N_i / sum N``. The local law that keeps
+    the Hersey number's pressure dependence *and* reproduces the measurement is
+
+    ``mu(v, p) = C(v) mu_base(v p_ref / p)``,  ``C(v) = mu_base(v) / sum_i w_i mu_base(v p_ref / p_i)``
+
+    with ``p_i`` the static segment pressures of that load case (``bearing_pressures_pa``,
+    ``w_i = p_i / sum p``). Then ``sum_i w_i mu(v, p_i) = mu_base(v)`` exactly at every speed
+    (the identity the rig's measurement imposes), and the ratio of two segments'
+    coefficients ``mu(v, p_a) / mu(v, p_b)`` is the Hersey ratio, unchanged. ``C`` is a
+    function of the speed only (a level correction of the measured curve), so the law stays
+    a Hersey law in its pressure dependence; ``C(v)`` is close to 1 where ``mu_base`` is
+    flat and largest where Table 1 is steep. The static distribution is used (not the
+    dynamic one) because Table 1 is a steady mean and the static pressures are what the
+    load case defines; the segments' dynamic mean normal forces differ from the static ones by
+    under 2 % (results/load_comparison). With ``bearing_pressures_pa = ()`` the law is the
+    plain Hersey law (``C = 1``, ``mu(v, p_ref) = mu_base(v)``).
+    The kernel family is ``FAMILY_HERSEY_BEARING`` (``FAMILY_HERSEY`` for the plain law).
     """
 
     base: FrictionLaw
     p_ref_pa: float = TABLE1_PRESSURE_PA
     p_floor_fraction: float = HERSEY_P_FLOOR_FRACTION
     name: str = ""
+    bearing_pressures_pa: tuple = None
     valid_range_m_s: tuple = field(init=False, default=None)
     outside: str = field(init=False, default=None)
     _spec: object = field(init=False, repr=False, compare=False, default=None)
@@ -132,8 +180,31 @@ class HerseyScaled(_RangePolicyMixin, FrictionLaw):
         object.__setattr__(self, "valid_range_m_s", tuple(self.base.valid_range_m_s))
         object.__setattr__(self, "outside", self.base.outside)
         self._validate_common()
-        self._set_kernel(FAMILY_HERSEY, np.concatenate(
-            [[self.p_ref_pa, self.p_floor_fraction * self.p_ref_pa, float(code)], np.asarray(coef, float)]))
+        head = [self.p_ref_pa, self.p_floor_fraction * self.p_ref_pa, float(code)]
+        p_i = _check_bearing_pressures(
+            TABLE1_SEGMENT_PRESSURES_PA if self.bearing_pressures_pa is None else self.bearing_pressures_pa)
+        object.__setattr__(self, "bearing_pressures_pa", tuple(float(x) for x in p_i))
+        if p_i.size == 0:
+            self._set_kernel(FAMILY_HERSEY, np.concatenate([head, np.asarray(coef, float)]))
+            return
+        w = p_i / p_i.sum()
+        s = self.p_ref_pa / np.maximum(p_i, self.p_floor_pa)
+        self._set_kernel(FAMILY_HERSEY_BEARING, np.concatenate([head, [float(p_i.size)], w, s, np.asarray(coef, float)]))
+
+    def bearing_mean_mu(self, v_m_s, pressures_pa=None):
+        """Force-weighted bearing-level coefficient ``sum_i mu(v, p_i) p_i / sum_i p_i`` [-].
+
+        Parameters
+        ----------
+        v_m_s : array_like
+            Sliding-speed magnitudes [m/s].
+        pressures_pa : array_like or None
+            Segment pressures [Pa] (equal areas); default ``bearing_pressures_pa``.
+        """
+        p = np.asarray(self.bearing_pressures_pa if pressures_pa is None else pressures_pa, dtype=float)
+        v = np.asarray(v_m_s, dtype=float)
+        num = sum(pi * np.asarray(self.mu(v, np.full(v.shape, pi))) for pi in p)
+        return num / p.sum()
 
     def default_pressure_pa(self):
         """``p_ref_pa``: a call without a pressure evaluates the base law."""
@@ -146,9 +217,20 @@ class HerseyScaled(_RangePolicyMixin, FrictionLaw):
 
     @property
     def coefficients(self) -> dict:
-        """``{"base", "p_ref_pa", "p_floor_pa", "base_coefficients"}``."""
+        """``{"base", "p_ref_pa", "p_floor_pa", "bearing_pressures_pa", "base_coefficients"}``."""
         return {"base": self.base.name, "p_ref_pa": self.p_ref_pa, "p_floor_pa": self.p_floor_pa,
+                "bearing_pressures_pa": list(self.bearing_pressures_pa),
                 "base_coefficients": dict(self.base.coefficients)}
+
+
+def _check_bearing_pressures(p):
+    try:
+        p = np.asarray(p, dtype=float).ravel()
+    except (TypeError, ValueError):
+        raise ParameterError(f"bearing_pressures_pa must be numbers [Pa], got {p!r}") from None
+    if p.size and (not np.all(np.isfinite(p)) or np.any(p < 0) or not p.sum() > 0):
+        raise ParameterError(f"bearing_pressures_pa must be finite, >= 0 [Pa] and not all 0, got {list(map(float, p))}")
+    return p
 
 
 def _check_curve(j, p, v, m):

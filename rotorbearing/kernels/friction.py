@@ -34,7 +34,15 @@ Coefficient layout (``coef``), common header then the family's own numbers:
     linearly in p beyond the end pressures (0.0: hold the end curves, slope 0), then the
     ``n_p`` pressures (ascending) [Pa], then the ``n_p`` offsets into ``coef`` of the
     pressure curves, each a complete ``FAMILY_PIECEWISE_CUBIC`` vector (header first);
-    ``mu`` is linear in p between adjacent curves.
+    ``mu`` is linear in p between adjacent curves;
+``FAMILY_HERSEY_BEARING`` (6)
+    the Hersey law normalised to a bearing-level law: ``coef[3:6]`` as ``FAMILY_HERSEY``,
+    ``coef[6] = n`` segments, ``coef[7:7 + n]`` their weights ``w_i`` (sum 1),
+    ``coef[7 + n:7 + 2 n]`` their Hersey factors ``s_i = p_ref / max(p_i, p_floor)``, then the
+    base law's complete vector from ``coef[7 + 2 n]``;
+    ``mu(v, p) = C(v) mu_base(v p_ref / max(p, p_floor))`` with
+    ``C(v) = mu_base(v) / sum_i w_i mu_base(v s_i)``, so that ``sum_i w_i mu(v, p_i) = mu_base(v)``
+    (:class:`rotorbearing.friction.pressure.HerseyScaled`).
 
 The pressure argument ``p`` [Pa] is the contact pressure of the segment (its normal
 force over its projected area); families 1-3 do not depend on it (``dmu/dp = 0``).
@@ -62,6 +70,7 @@ __all__ = [
     "FAMILY_PIECEWISE_CUBIC",
     "FAMILY_HERSEY",
     "FAMILY_TABLE_VP",
+    "FAMILY_HERSEY_BEARING",
     "LOAD_INDEPENDENT_FAMILIES",
     "HERSEY_P_FLOOR_FRACTION",
     "NO_FRICTION",
@@ -84,6 +93,7 @@ FAMILY_STRIBECK = 2
 FAMILY_PIECEWISE_CUBIC = 3
 FAMILY_HERSEY = 4
 FAMILY_TABLE_VP = 5
+FAMILY_HERSEY_BEARING = 6
 
 #: Families whose mu does not depend on the pressure (the base laws of FAMILY_HERSEY).
 LOAD_INDEPENDENT_FAMILIES = (FAMILY_POLY2, FAMILY_STRIBECK, FAMILY_PIECEWISE_CUBIC)
@@ -185,14 +195,40 @@ def _family_mu(code, coef, o, v):
 
 
 @njit(cache=True)
-def _hersey_mu(coef, v, p):
+def _hersey_at(coef, o, v, p):
+    """Hersey scaling of the base law whose vector (header first) starts at ``coef[o]``;
+    ``coef[3:6]`` = p_ref, p_floor, base code."""
     p_ref, p_floor = coef[3], coef[4]
     floored = p < p_floor
     pe = p_floor if floored else p
     s = p_ref / pe
-    mu, dm = _family_mu(int(coef[5]), coef, 6, v * s)
+    mu, dm = _family_mu(int(coef[5]), coef, o, v * s)
     dp = 0.0 if floored else -dm * v * s / pe
     return mu, dm * s, dp
+
+
+@njit(cache=True)
+def _hersey_mu(coef, v, p):
+    return _hersey_at(coef, 6, v, p)
+
+
+@njit(cache=True)
+def _hersey_bearing_mu(coef, v, p):
+    """FAMILY_HERSEY_BEARING: the Hersey law times ``C(v) = mu_base(v) / sum_i w_i mu_base(v s_i)``."""
+    code = int(coef[5])
+    n = int(coef[6])
+    o = 7 + 2 * n
+    mu_h, dmu_h, dp_h = _hersey_at(coef, o, v, p)
+    g, dg = _family_mu(code, coef, o, v)
+    d, dd = 0.0, 0.0
+    for i in range(n):
+        w, s = coef[7 + i], coef[7 + n + i]
+        gi, dgi = _family_mu(code, coef, o, v * s)
+        d += w * gi
+        dd += w * dgi * s
+    c = g / d
+    dc = (dg * d - g * dd) / (d * d)
+    return c * mu_h, dc * mu_h + c * dmu_h, c * dp_h
 
 
 @njit(cache=True)
@@ -247,6 +283,8 @@ def law_mu(code, coef, v, p):
         return _hersey_mu(coef, v, p)
     if code == FAMILY_TABLE_VP:
         return _table_mu(coef, v, p)
+    if code == FAMILY_HERSEY_BEARING:
+        return _hersey_bearing_mu(coef, v, p)
     mu, dmu = _family_mu(code, coef, 0, v)
     return mu, dmu, 0.0
 
