@@ -46,8 +46,8 @@ from rotorbearing.kernels.contact import surface_speed
 from rotorbearing.kernels.oscillator import linearised_damping
 from rotorbearing.units import rpm_to_rad_s
 
-__all__ = ["REFERENCE_STEP_S", "fiv_case", "evaluate_fiv_case", "case_output_bytes", "constant_law", "reference_run", "measured_signal", "measured_detection",
-           "MeasuredDetection"]
+__all__ = ["REFERENCE_STEP_S", "fiv_case", "evaluate_fiv_case", "case_output_bytes", "constant_law", "reference_run",
+           "segment_pressure", "measured_signal", "measured_detection", "MeasuredDetection"]
 
 
 #: Bytes per recorded sample that a case writes (signals.npz compressed, measured on the quick
@@ -85,12 +85,21 @@ def constant_law(law, v_m_s, p_pa=None):
                      name="constant_reference")
 
 
-def _mean_pressure(params, res):
-    """Mean contact pressure of the bearing: static stern-bearing force over L D [Pa] (None if unknown)."""
-    f = res.info.get("static", {}).get("stern_bearing_force_n")
-    if f is None:
-        return None
-    return float(f) / params.bearing_area_m2
+def segment_pressure(params, result, segment):
+    """Static contact pressure of the segment ``segment`` of the run ``result`` [Pa].
+
+    Its static normal force (``result.info["static"]["segment_forces_n"]``) over the segment's
+    projected area ``l_seg D`` (``params.segment_area_m2``): the pressure the segment's contact
+    law :func:`rotorbearing.kernels.friction.contact_pressure` is evaluated at, at the static
+    equilibrium the run starts from. Without a static result, the run's mean normal force of
+    that segment over the area.
+    """
+    forces = result.info.get("static", {}).get("segment_forces_n")
+    if forces is not None and len(forces) > segment:
+        f = float(forces[segment])
+    else:
+        f = float(np.mean(result["normal_force"][:, segment]))
+    return f / params.segment_area_m2
 
 
 #: Shaft step of the constant-friction reference run [s] (or the case's own step, if coarser).
@@ -106,28 +115,44 @@ def _surface_speed_m_s(params):
     return surface_speed(float(rpm_to_rad_s(params.operating.speed_rpm)), params.shaft.radius_m, 0.0)
 
 
-def _law_pressure(params, law, result):
-    """The pressure at which a pressure-dependent law is read for the reference [Pa]; None for the others."""
-    return _mean_pressure(params, result) if getattr(law, "pressure_dependent", False) else None
+def _law_pressure(params, law, result, segment):
+    """The pressure at which a pressure-dependent law is read for the reference and the linear damping
+    [Pa]: the static pressure of the analysed segment (:func:`segment_pressure`); None for the others."""
+    return segment_pressure(params, result, segment) if getattr(law, "pressure_dependent", False) else None
 
 
-def reference_run(params, law, result):
+def reference_run(params, law, result, segment=None):
     """The constant-friction reference of the run ``result`` of ``params`` with ``law``.
 
-    The same model with the friction coefficient fixed at ``mu(Omega R)`` (a pressure-dependent
-    law at the run's mean contact pressure), at the shaft step :data:`REFERENCE_STEP_S` or the
-    run's own, if coarser. Returns the reference's SimulationResult.
+    The same model with the friction coefficient fixed at ``mu(Omega R)``, at the shaft step
+    :data:`REFERENCE_STEP_S` or the run's own, if coarser. A pressure-dependent law is read at the
+    static pressure of the analysed segment ``segment`` (default: the most loaded segment of
+    ``result``, the one whose stave the FIV metrics judge), not at the bearing-mean pressure: the
+    reference must carry the friction level the analysed stave sees (about 200 kPa at zero load
+    and 426 kPa under 0.2 MPa, against bearing means of 48.5 and 251 kPa).
+    Returns the reference's SimulationResult.
     """
     from rotorbearing.multibody.simulate import simulate_multibody
 
+    segment = _analysed_segment(result) if segment is None else int(segment)
     ref_params = dataclasses.replace(
         params, solver=dataclasses.replace(params.solver, step_s=max(params.solver.step_s, REFERENCE_STEP_S)))
     return simulate_multibody(ref_params, law=constant_law(law, _surface_speed_m_s(params),
-                                                           _law_pressure(params, law, result)))
+                                                           _law_pressure(params, law, result, segment)))
 
 
 def _most_loaded(result):
+    """The analysed segment: the one with the largest mean normal force over the record."""
     return int(np.argmax(np.mean(result["normal_force"], axis=0)))
+
+
+def _analysed_segment(result):
+    """:func:`_most_loaded` of a run with samples; of a run without, the statically most loaded segment."""
+    nf = result.signals.get("normal_force")
+    if nf is not None and np.asarray(nf).ndim == 2 and np.asarray(nf).shape[0] > 0:
+        return _most_loaded(result)
+    forces = result.info.get("static", {}).get("segment_forces_n")
+    return int(np.argmax(forces)) if forces is not None and len(forces) else 0
 
 
 @dataclasses.dataclass(frozen=True)
@@ -276,7 +301,6 @@ def evaluate_fiv_case(params, *, replay=True, replay_rtol=None, replay_lyapunov=
     law = resolve_friction_law(params.friction_law, params.friction_table)
     v = _surface_speed_m_s(params)
     res = simulate_multibody(params, law=law)
-    p_mean = _law_pressure(params, law, res)
     ref = reference_run(params, law, res)
     static = res.info.get("static", {})
     seg_static = static.get("segment_forces_n")
@@ -299,6 +323,7 @@ def evaluate_fiv_case(params, *, replay=True, replay_rtol=None, replay_lyapunov=
         return FIVCaseSummary(**head, fiv_present=None), None
     t = res.t
     j = _most_loaded(res)
+    p_seg = _law_pressure(params, law, res, j)
     stave_col = j if res["stave_x"].shape[1] > 1 else 0  # one column: a lumped stave
     sig = res["stave_a"][:, stave_col]
     sig_ref = ref["stave_a"][:, stave_col]
@@ -320,7 +345,7 @@ def evaluate_fiv_case(params, *, replay=True, replay_rtol=None, replay_lyapunov=
         reduced = replay_reduced(
             t, n_seg, (float(x_st[0]), float(res["stave_v"][0, stave_col])), params, law, rtol=replay_rtol,
             settings=fiv_settings, reference_band_peak=bm_ref["band_peak"], lyapunov=replay_lyapunov)
-    slope = _mu_and_slope(law, v, p_mean)[1]
+    slope = _mu_and_slope(law, v, p_seg)[1]
     c_stave = params.stave_modal()[2]
     signals = dict(
         t=t,
