@@ -104,7 +104,8 @@ def test_band_edges_are_pinned():
 def test_sensor_noise_floor_and_passband():
     """measure() of a zero signal has the stated noise density in the band (Welch median within 10 % of
     n0^2 = 2.25e-10 (m/s^2)^2/Hz), and a 1350 Hz tone passes the 4 kHz anti-alias filter with the
-    Butterworth gain (0.99994 at 20 kHz input) within 0.5 %."""
+    Butterworth gain (0.99994 at 20 kHz input) within 0.5 % (the Chebyshev II default: at most its
+    designed 0.5 dB passband loss)."""
     from scipy.signal import welch
 
     t = np.arange(40000) / 20000.0  # 2 s at the simulation's 20 kHz
@@ -114,16 +115,19 @@ def test_sensor_noise_floor_and_passband():
     f, p = welch(ad, fs=1e4, nperseg=500)
     band = (f > 1000) & (f < 2000)
     assert np.median(p[band]) == pytest.approx(s.noise_density**2, rel=0.10)
-    td, tone = measure(t, np.sin(2 * np.pi * 1350.0 * t), SensorSettings(noise_density=0.0))
+    td, tone = measure(t, np.sin(2 * np.pi * 1350.0 * t), SensorSettings(noise_density=0.0, filter_kind="butterworth"))
     amp = _tone_amplitude(td[5000:], tone[5000:], 1350.0)
     assert amp == pytest.approx(_butterworth_gain(1350.0, 4000.0, 20000.0), rel=5e-3)
+    td, tone = measure(t, np.sin(2 * np.pi * 1350.0 * t), SensorSettings(noise_density=0.0))
+    amp = _tone_amplitude(td[5000:], tone[5000:], 1350.0)
+    assert 10 ** (-0.5 / 20) <= amp <= 1.0 + 1e-9
 
 
 def test_anti_alias_filter_attenuates_an_aliasing_tone_as_the_closed_form():
     """An 8 kHz tone (above the acquisition's 5 kHz Nyquist) folds to 2 kHz, attenuated by the 4th-order
     Butterworth at 4 kHz (40 kHz input: gain 0.0399) within 1 %."""
     t = np.arange(80000) / 40000.0
-    td, ad = measure(t, np.sin(2 * np.pi * 8000.0 * t), SensorSettings(noise_density=0.0))
+    td, ad = measure(t, np.sin(2 * np.pi * 8000.0 * t), SensorSettings(noise_density=0.0, filter_kind="butterworth"))
     amp = _tone_amplitude(td[5000:], ad[5000:], 2000.0)
     assert _butterworth_gain(8000.0, 4000.0, 40000.0) == pytest.approx(0.0399, abs=5e-4)
     assert amp == pytest.approx(_butterworth_gain(8000.0, 4000.0, 40000.0), rel=0.01)
@@ -143,3 +147,31 @@ def test_bad_input_names_the_parameter():
         DetectionSettings(band_lo_hz=1600.0, band_hi_hz=1100.0)
     with pytest.raises(ParameterError, match="Nyquist"):
         detect(np.arange(2000) / 3000.0, np.zeros(2000))
+
+
+def _rejection_db(f_hz, settings, fs_in=20000.0):
+    """Alias rejection measured with a tone: unit sine at f_hz through measure(), amplitude at its folded
+    frequency |f - 10 kHz| in the steady part (after 0.05 s), in dB below the input."""
+    t = np.arange(int(0.5 * fs_in)) / fs_in
+    td, ad = measure(t, np.sin(2 * np.pi * f_hz * t), settings)
+    keep = td >= 0.05
+    return -20.0 * math.log10(_tone_amplitude(td[keep], ad[keep], abs(f_hz - 10000.0)))
+
+
+@pytest.mark.parametrize("f_hz", [8000.0, 8400.0, 8650.0, 8900.0, 9300.0])
+def test_anti_alias_filter_rejects_the_folding_band_by_its_design(f_hz):
+    """Tones at 8.0-9.3 kHz (20 kHz simulation) fold onto the friction band 1.1-1.6 kHz and its 400 Hz
+    flanks at the 10 kHz acquisition. The default Chebyshev II filter is designed for at least 80 dB from
+    5 kHz on: measured with the tone, >= 80 dB - 0.05 dB (>= 60 dB asked for). The former 4th-order
+    Butterworth at 4 kHz rejects them by its bilinear closed form 1 / sqrt(1 + (tan(pi f / fs) /
+    tan(pi fc / fs))^8) (58.3 dB at 8.4 kHz), measured within 0.05 dB; alias_rejection_db states the same
+    for the band."""
+    from rotorbearing.analysis.sensor import alias_rejection_db
+
+    cheb = _rejection_db(f_hz, SensorSettings(noise_density=0.0))
+    assert cheb >= 80.0 - 0.05
+    bw = _rejection_db(f_hz, SensorSettings(noise_density=0.0, filter_kind="butterworth"))
+    assert bw == pytest.approx(-20 * math.log10(_butterworth_gain(f_hz, 4000.0, 20000.0)), abs=0.05)
+    assert alias_rejection_db(SensorSettings(filter_kind="butterworth")) == pytest.approx(
+        -20 * math.log10(_butterworth_gain(8400.0, 4000.0, 20000.0)), abs=0.01)
+    assert alias_rejection_db() >= 80.0 - 1e-6

@@ -20,7 +20,8 @@ File layout (every key optional; the defaults are the records' defaults)::
     lateral_max_hz = 800.0           # lateral-vibration region [Hz]
     [analysis.fiv]                   # presence_ratio, presence_floor
     [analysis.detection]             # flank_hz, segment_s, margin_db
-    [analysis.sensor]                # noise_density, sample_rate_hz, cutoff_fraction, filter_order, seed
+    [analysis.sensor]                # noise_density, sample_rate_hz, cutoff_fraction, filter_order, seed,
+                                     # filter_kind, stopband_db, stopband_fraction
     [analysis.spectrum]              # segment_s, peak_margin_db
 
 Example

@@ -207,7 +207,7 @@ def measured_detection(t_s, acceleration_m_s2, *, sensor_settings=None, detectio
     >>> t = np.arange(4000) / 20000.0
     >>> m = measured_detection(t, 100.0 * np.sin(2 * np.pi * 1350.0 * t))
     >>> bool(m.detection.detected), round(m.detection.peak_hz)
-    (True, 1340)
+    (True, 1360)
     """
     try:
         t_daq, a_daq = measure(t_s, acceleration_m_s2, sensor_settings)
