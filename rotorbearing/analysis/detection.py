@@ -15,6 +15,12 @@ Statistic (:func:`detect`):
    ignores isolated harmonics there);
 4. prominence ``10 log10(P_band / P_bg)`` [dB]; detected when it reaches ``margin_db``.
 
+False alarms (:func:`false_alarm_rate`): the rule applied to records that hold no FIV by
+construction -- the measured records of constant-friction references, which have the same
+loads and mean friction but no negative slope -- fires with the rule's false-alarm rate; k
+firings in n records estimate it, with the Wilson interval
+(:func:`rotorbearing.analysis.stats.wilson_interval`).
+
 For a tone of amplitude A in white noise of one-sided density n0 (variance n0^2 fs / 2 per
 sample), the Hann-window Welch estimate puts the tone at ``A^2 / 2 / (1.5 / T_seg)`` and the
 noise at ``n0^2``, so the expected prominence is ``10 log10(A^2 T_seg / (3 n0^2))`` (the
@@ -36,7 +42,8 @@ import numpy as np
 from rotorbearing._validation import ParameterError, check_real
 from rotorbearing.analysis.bands import FRICTION_BAND_HZ
 
-__all__ = ["DetectionSettings", "Detection", "detect", "expected_tone_prominence_db", "welch_psd"]
+__all__ = ["DetectionSettings", "Detection", "detect", "expected_tone_prominence_db", "welch_psd", "FalseAlarmRate",
+           "false_alarm_rate"]
 
 
 @dataclass(frozen=True)
@@ -170,3 +177,82 @@ def detect(t_s, signal, settings=None) -> Detection:
     prom = 10.0 * math.log10(peak / bg) if bg > 0.0 and peak > 0.0 else (math.inf if peak > 0.0 else -math.inf)
     return Detection(detected=bool(prom >= s.margin_db), prominence_db=float(prom), peak_hz=float(f[i]),
                      band_psd=peak, background_psd=bg, resolution_hz=float(f[1] - f[0]))
+
+
+@dataclass(frozen=True)
+class FalseAlarmRate:
+    """The detection rule's false-alarm rate on records without FIV.
+
+    Attributes
+    ----------
+    rate : Proportion
+        k firings of n records, ``estimate`` k / n, ``ci95`` the Wilson interval
+        (:class:`rotorbearing.analysis.stats.Proportion`).
+    rule : str
+        The rule that was applied (its settings, or the callable's name).
+    """
+
+    rate: object
+    rule: str
+
+    def within(self, max_rate) -> str:
+        """``"yes"`` when the whole interval is at most ``max_rate`` (e.g. the declared 0.05), ``"no"``
+        when it lies wholly above, else ``"undecided"``."""
+        check_real("max_rate", max_rate, 0.0, 1.0)
+        lo, hi = self.rate.ci95
+        return "yes" if hi <= max_rate else ("no" if lo > max_rate else "undecided")
+
+    def to_dict(self) -> dict:
+        """JSON-ready: the rate's ``successes`` (false alarms), ``trials``, ``estimate``, ``ci95`` and the rule."""
+        return {**self.rate.to_dict(), "rule": self.rule}
+
+
+def false_alarm_rate(records, rule=None) -> FalseAlarmRate:
+    """False-alarm rate of a detection rule on reference records (no FIV by construction), with its interval.
+
+    Parameters
+    ----------
+    records : iterable of (t_s, signal)
+        Measured records without FIV [s], [unit]: e.g. the measured records of an ensemble of
+        constant-friction references (``reference_measured_t``, ``reference_measured_acceleration``
+        of the cases' signals).
+    rule : DetectionSettings, callable or None
+        The declared rule: DetectionSettings for :func:`detect` (default
+        :class:`DetectionSettings`), or a callable ``rule(t_s, signal) -> bool`` (e.g. an
+        amplitude-over-noise-floor rule).
+
+    Returns
+    -------
+    FalseAlarmRate
+
+    Raises
+    ------
+    ParameterError
+        No record, or a record the rule cannot judge (too short, sampled too slowly): a
+        false-alarm rate over a silently thinned set would not be the declared one.
+
+    Examples
+    --------
+    >>> rng = np.random.default_rng(0)
+    >>> t = np.arange(2000) / 1e4
+    >>> far = false_alarm_rate([(t, rng.standard_normal(t.size)) for _ in range(20)])
+    >>> far.rate.successes, far.rate.trials, far.within(0.05)
+    (0, 20, 'undecided')
+    """
+    from rotorbearing.analysis.stats import Proportion, wilson_interval
+
+    if rule is None or isinstance(rule, DetectionSettings):
+        settings = DetectionSettings() if rule is None else rule
+        name = f"band prominence >= {settings.margin_db:g} dB ({settings})"
+
+        def fires(t, x):
+            return detect(t, x, settings).detected
+    elif callable(rule):
+        fires, name = rule, getattr(rule, "__name__", repr(rule))
+    else:
+        raise ParameterError(f"rule must be a DetectionSettings or a callable (t_s, signal) -> bool, got {rule!r}")
+    flags = [bool(fires(np.asarray(t, dtype=float), np.asarray(x, dtype=float))) for t, x in records]
+    if not flags:
+        raise ParameterError("records: no reference record given")
+    k, n = sum(flags), len(flags)
+    return FalseAlarmRate(rate=Proportion(k, n, k / n, wilson_interval(k, n)), rule=name)
