@@ -20,6 +20,7 @@ from rotorbearing.case.ensemble import (
     EnsembleSettings,
     bearing_friction_coefficient,
     realization_seed,
+    reference_records,
     realization_spec,
     run_ensemble,
 )
@@ -82,7 +83,10 @@ def test_two_seeds_agree_within_their_intervals_and_a_seed_reproduces_bit_for_bi
     realizations differ (band peak spread > 0), the two ensembles' 95 % intervals of the band peak,
     the prominence, mu_b and the detection probability overlap; re-running base seed 1 with 2
     realizations reproduces its first two results bit for bit (every summary field but the wall-clock
-    cost, and the signals); mu_b is torque / (R N) of the summary."""
+    cost, and the signals); mu_b is torque / (R N) of the summary; the false-alarm rate of the rule on the
+    references' measured records is the summary's reference detection probability (same k of n)."""
+    from rotorbearing.analysis.detection import false_alarm_rate
+
     spec = _spec()
     e1 = run_ensemble(spec, EnsembleSettings(realizations=4, base_seed=1))
     e2 = run_ensemble(spec, EnsembleSettings(realizations=4, base_seed=2))
@@ -101,3 +105,6 @@ def test_two_seeds_agree_within_their_intervals_and_a_seed_reproduces_bit_for_bi
     expected = r0.friction_torque_mean_n_m / (0.185 / 2 * r0.normal_force_total.mean_n)
     assert bearing_friction_coefficient(r0) == pytest.approx(expected, rel=1e-12)
     assert 0.05 < expected < 0.4
+    far = false_alarm_rate(reference_records(e1.results), spec.analysis.detection)
+    ref = s1["reference_detection_probability"]
+    assert (far.rate.successes, far.rate.trials) == (ref["successes"], ref["trials"]) == (ref["successes"], 4)

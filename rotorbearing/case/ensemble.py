@@ -52,7 +52,7 @@ from rotorbearing.case.run import run_case
 from rotorbearing.case.spec import CaseSpec
 
 __all__ = ["EnsembleSettings", "Realization", "EnsembleResult", "realization_seed", "realization_spec",
-           "run_ensemble", "bearing_friction_coefficient", "ensemble_summary"]
+           "run_ensemble", "bearing_friction_coefficient", "ensemble_summary", "reference_records"]
 
 
 @dataclass(frozen=True)
@@ -182,6 +182,21 @@ def ensemble_summary(results) -> dict:
         "detection_prominence_db": _mean_dict([x.detection_prominence_db for x in s]),
         "bearing_friction_coefficient": _mean_dict([bearing_friction_coefficient(r) for r in results]),
     }
+
+
+def reference_records(results) -> list:
+    """The measured records of the cases' constant-friction references, ``[(t_s, acceleration_m_s2), ...]``.
+
+    Records without FIV by construction, for the rule's false-alarm rate
+    (:func:`rotorbearing.analysis.detection.false_alarm_rate`); cases without a measured
+    reference record (a failed run, a record too short to measure) are left out.
+    """
+    out = []
+    for r in results:
+        sig = r.signals or {}
+        if "reference_measured_t" in sig and "reference_measured_acceleration" in sig:
+            out.append((sig["reference_measured_t"], sig["reference_measured_acceleration"]))
+    return out
 
 
 @dataclass(frozen=True)
