@@ -302,9 +302,58 @@ def evaluate_fiv_case(params, *, replay=True, replay_rtol=None, replay_lyapunov=
     v = _surface_speed_m_s(params)
     res = simulate_multibody(params, law=law)
     ref = reference_run(params, law, res)
+    head = _case_head(params, law, v, res, ref, fiv_settings)
+    if not (res.success and ref.success and res.t.size > 16 and ref.t.size > 16):
+        return FIVCaseSummary(**head, fiv_present=None), None
+    t = res.t
+    j = _most_loaded(res)
+    p_seg = _law_pressure(params, law, res, j)
+    stave_col = j if res["stave_x"].shape[1] > 1 else 0  # one column: a lumped stave
+    sig = res["stave_a"][:, stave_col]
+    sig_ref = ref["stave_a"][:, stave_col]
+    bm = band_metrics(t, sig, fiv_settings)
+    bm_ref = band_metrics(ref.t, sig_ref, fiv_settings)
+    present, rule = fiv_present(bm["band_peak"], bm_ref["band_peak"], fiv_settings)
+    kw = dict(sensor_settings=sensor_settings, detection_settings=detection_settings, fiv_settings=fiv_settings)
+    det_name, det_note, meas, meas_ref = _measure_pair(params, res, ref, stave_col, kw)
+    x_st = res["stave_x"][:, stave_col]
+    n_seg = res["normal_force"][:, j]
+    motion = _motion_fields(res, stave_col, j)
+    reduced = None if not replay else replay_reduced(
+        t, n_seg, (float(x_st[0]), float(res["stave_v"][0, stave_col])), params, law, rtol=replay_rtol,
+        settings=fiv_settings, reference_band_peak=bm_ref["band_peak"], lyapunov=replay_lyapunov)
+    signals = dict(t=t, bearing_acceleration=sig, reference_bearing_acceleration=sig_ref, stave_x=x_st,
+                   normal_force_segment=n_seg, normal_force_total=res["normal_force_total"],
+                   journal_y_mid=res["journal_y_mid"], journal_z_mid=res["journal_z_mid"],
+                   **_measured_arrays(meas, meas_ref))
+    return FIVCaseSummary(
+        **head,
+        fiv_present=bool(present) if math.isfinite(bm["band_peak"]) else None,
+        segment_index=j,
+        **_linear_fields(params, law, v, p_seg, motion["normal_force_segment"].mean_n),
+        band_peak_m_s2=bm["band_peak"], band_peak_hz=bm["band_peak_hz"], band_rms_m_s2=bm["band_rms"],
+        lateral_rms_m_s2=bm["lateral_rms"], lateral_peaks=tuple(tuple(p) for p in bm["lateral_peaks"]),
+        reference_band_peak_m_s2=bm_ref["band_peak"], fiv_rule=rule,
+        **motion,
+        reduced=reduced,
+        **_detection_fields(det_name, det_note, meas, meas_ref,
+                            (detection_settings or DetectionSettings()).margin_db),
+    ), signals
+
+
+def _measure_pair(params, res, ref, stave_col, kw):
+    """The measured records of the run and of its reference, and the detection rule on each:
+    (signal name, note, MeasuredDetection of the run, of the reference)."""
+    det_name, det_sig, det_note = measured_signal(params, res, stave_col)
+    _, det_ref_sig, _ = measured_signal(params, ref, stave_col)
+    return det_name, det_note, measured_detection(res.t, det_sig, **kw), measured_detection(ref.t, det_ref_sig, **kw)
+
+
+def _case_head(params, law, v, res, ref, fiv_settings):
+    """The fields of :class:`FIVCaseSummary` that every case has, judged or not."""
     static = res.info.get("static", {})
     seg_static = static.get("segment_forces_n")
-    head = dict(
+    return dict(
         load_case=params.load_case.name,
         speed_rpm=float(params.operating.speed_rpm),
         surface_speed_m_s=v,
@@ -319,74 +368,36 @@ def evaluate_fiv_case(params, *, replay=True, replay_rtol=None, replay_lyapunov=
         stave_damping_ratio=params.stave.damping_ratio,
         band_hz=(fiv_settings.band_lo_hz, fiv_settings.band_hi_hz),
     )
-    if not (res.success and ref.success and res.t.size > 16 and ref.t.size > 16):
-        return FIVCaseSummary(**head, fiv_present=None), None
+
+
+def _motion_fields(res, stave_col, j):
+    """The analysed stave's motion, the normal forces, the orbit and the torques of a run."""
     t = res.t
-    j = _most_loaded(res)
-    p_seg = _law_pressure(params, law, res, j)
-    stave_col = j if res["stave_x"].shape[1] > 1 else 0  # one column: a lumped stave
-    sig = res["stave_a"][:, stave_col]
-    sig_ref = ref["stave_a"][:, stave_col]
-    bm = band_metrics(t, sig, fiv_settings)
-    bm_ref = band_metrics(ref.t, sig_ref, fiv_settings)
-    present, rule = fiv_present(bm["band_peak"], bm_ref["band_peak"], fiv_settings)
-    det_name, det_sig, det_note = measured_signal(params, res, stave_col)
-    _, det_ref_sig, _ = measured_signal(params, ref, stave_col)
-    kw = dict(sensor_settings=sensor_settings, detection_settings=detection_settings, fiv_settings=fiv_settings)
-    meas = measured_detection(t, det_sig, **kw)
-    meas_ref = measured_detection(ref.t, det_ref_sig, **kw)
     x_st = res["stave_x"][:, stave_col]
     n_seg = res["normal_force"][:, j]
-    nf_total = NormalForceStats.from_metrics(normal_force_metrics(t, res["normal_force_total"]))
-    nf_seg = NormalForceStats.from_metrics(normal_force_metrics(t, n_seg))
     orbit_y, orbit_z = res["journal_y_mid"], res["journal_z_mid"]
-    reduced = None
-    if replay:
-        reduced = replay_reduced(
-            t, n_seg, (float(x_st[0]), float(res["stave_v"][0, stave_col])), params, law, rtol=replay_rtol,
-            settings=fiv_settings, reference_band_peak=bm_ref["band_peak"], lyapunov=replay_lyapunov)
-    slope = _mu_and_slope(law, v, p_seg)[1]
-    c_stave = params.stave_modal()[2]
-    signals = dict(
-        t=t,
-        bearing_acceleration=sig,
-        reference_bearing_acceleration=sig_ref,
-        stave_x=x_st,
-        normal_force_segment=n_seg,
-        normal_force_total=res["normal_force_total"],
-        journal_y_mid=orbit_y,
-        journal_z_mid=orbit_z,
-        **_measured_arrays(meas, meas_ref),
-    )
-    return FIVCaseSummary(
-        **head,
-        fiv_present=bool(present) if math.isfinite(bm["band_peak"]) else None,
-        segment_index=j,
-        friction_slope_s_m=slope,
-        stave_damping_n_s_m=c_stave,
-        linear_damping_n_s_m=float(linearised_damping(float(c_stave), float(nf_seg.mean_n), float(slope))),
-        band_peak_m_s2=bm["band_peak"],
-        band_peak_hz=bm["band_peak_hz"],
-        band_rms_m_s2=bm["band_rms"],
-        lateral_rms_m_s2=bm["lateral_rms"],
-        lateral_peaks=tuple(tuple(p) for p in bm["lateral_peaks"]),
-        reference_band_peak_m_s2=bm_ref["band_peak"],
-        fiv_rule=rule,
+    return dict(
         stave_amplitude_m=settled_amplitude(x_st),
         stave_dominant_hz=dominant_hz(t, x_st),
         regime=stave_regime(t, x_st, res["stave_v"][:, stave_col], n_seg),
-        normal_force_total=nf_total,
-        normal_force_segment=nf_seg,
+        normal_force_total=NormalForceStats.from_metrics(normal_force_metrics(t, res["normal_force_total"])),
+        normal_force_segment=NormalForceStats.from_metrics(normal_force_metrics(t, n_seg)),
         normal_force_min_segment_n=float(np.min(res["normal_force"])),
         orbit_amplitude_y_m=float(half_peak_to_peak(orbit_y)),
         orbit_amplitude_z_m=float(half_peak_to_peak(orbit_z)),
         orbit_mean_eccentricity_m=float(np.mean(np.hypot(orbit_y, orbit_z))),
         friction_torque_mean_n_m=float(np.mean(res["friction_torque"])),
         drive_torque_mean_n_m=float(np.mean(res["drive_torque"])),
-        reduced=reduced,
-        **_detection_fields(det_name, det_note, meas, meas_ref,
-                            (detection_settings or DetectionSettings()).margin_db),
-    ), signals
+    )
+
+
+def _linear_fields(params, law, v, p_seg, n_mean):
+    """Friction slope at the analysed segment's pressure ``p_seg`` [Pa] (None: a load-independent law),
+    the stave damping and the linearised damping ``c + N dmu/dv`` with the segment's mean force [N]."""
+    slope = _mu_and_slope(law, v, p_seg)[1]
+    c_stave = params.stave_modal()[2]
+    return dict(friction_slope_s_m=slope, stave_damping_n_s_m=c_stave,
+                linear_damping_n_s_m=float(linearised_damping(float(c_stave), float(n_mean), float(slope))))
 
 
 def _measured_arrays(meas, meas_ref):
