@@ -306,7 +306,8 @@ class FIVCaseSummary(_Record):
     segment_index : int
         The most loaded segment, whose stave is analysed.
     friction_slope_s_m : float
-        ``d mu / d v`` at the surface speed [s/m].
+        ``d mu / d v`` at the surface speed [s/m]; a pressure-dependent law at the static pressure of
+        the analysed segment (:func:`rotorbearing.fiv.case.segment_pressure`).
     stave_damping_n_s_m, linear_damping_n_s_m : float
         Stave damping, and with the friction slope times the mean segment force [N s/m].
     band_peak_m_s2, band_peak_hz, band_rms_m_s2 : float
