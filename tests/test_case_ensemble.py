@@ -64,7 +64,8 @@ def test_realization_draws_stay_in_their_ranges():
 
 
 def test_bad_ensemble_settings_name_the_field():
-    for kw, match in ((dict(realizations=0), "ensemble.realizations"), (dict(realizations=2.5), "ensemble.realizations"),
+    for kw, match in ((dict(realizations=0), "ensemble.realizations"),
+                      (dict(realizations=2.5), "ensemble.realizations"),
                       (dict(base_seed=-1), "ensemble.base_seed"), (dict(ramp_jitter=0.7), "ensemble.ramp_jitter"),
                       (dict(start_offset_max_s=-1e-3), "ensemble.start_offset_max_s")):
         with pytest.raises(ParameterError, match=match):

@@ -82,7 +82,8 @@ TABLE1_SEGMENT_FORCES_N = (7994.04, 6607.56, 5296.69, 3985.83, 2776.97, 1534.45)
 #: Their contact pressures, force over the segment's projected area (L / 6) D [Pa]
 #: (426, 352, 283, 213, 148, 82 kPa): the distribution under which Table 1 is the bearing-level
 #: coefficient (:class:`HerseyScaled`, "Bearing-level normalisation").
-TABLE1_SEGMENT_PRESSURES_PA = tuple(f / (BEARING_AREA_M2 / len(TABLE1_SEGMENT_FORCES_N)) for f in TABLE1_SEGMENT_FORCES_N)
+TABLE1_SEGMENT_PRESSURES_PA = tuple(f / (BEARING_AREA_M2 / len(TABLE1_SEGMENT_FORCES_N))
+                                    for f in TABLE1_SEGMENT_FORCES_N)
 
 #: ``outside`` of :class:`PressureTable`.
 TABLE_OUTSIDE_POLICIES = ("error", "clip", "extrapolate")
@@ -93,7 +94,7 @@ PRESSURE_TABLE_COLUMNS = ("pressure_pa", "v_m_s", "mu")
 
 @dataclass(frozen=True)
 class HerseyScaled(_RangePolicyMixin, FrictionLaw):
-    """Hersey-number scaling of a load-independent law: ``mu(v, p) = mu_base(v p_ref / p)``.
+    """Hersey scaling of a load-independent law, normalised to the bearing level: ``C(v) mu_base(v p_ref / p)``.
 
     Parameters
     ----------
@@ -142,12 +143,14 @@ class HerseyScaled(_RangePolicyMixin, FrictionLaw):
     (the identity the rig's measurement imposes), and the ratio of two segments'
     coefficients ``mu(v, p_a) / mu(v, p_b)`` is the Hersey ratio, unchanged. ``C`` is a
     function of the speed only (a level correction of the measured curve), so the law stays
-    a Hersey law in its pressure dependence; ``C(v)`` is close to 1 where ``mu_base`` is
-    flat and largest where Table 1 is steep. The static distribution is used (not the
-    dynamic one) because Table 1 is a steady mean and the static pressures are what the
-    load case defines; the segments' dynamic mean normal forces differ from the static ones by
-    under 2 % (results/load_comparison). With ``bearing_pressures_pa = ()`` the law is the
-    plain Hersey law (``C = 1``, ``mu(v, p_ref) = mu_base(v)``).
+    a Hersey law in its pressure dependence. For the best fit, ``C`` is 1.00 at 4.7 m/s, where
+    the curve is flat, and 0.73-0.88 over 22-141 rpm, where Table 1 is steep: there the plain
+    law read locally overestimates the bearing mean (the loaded segments' low Hersey numbers sit
+    on the steep part). The static distribution is used (not the dynamic one) because Table 1
+    is a steady mean and the static pressures are what the load case defines; the most loaded
+    segment's dynamic mean normal force differs from its static one by 1.4 % under 0.2 MPa and
+    by up to 3.8 % at zero load (results/load_comparison). With ``bearing_pressures_pa = ()``
+    the law is the plain Hersey law (``C = 1``, ``mu(v, p_ref) = mu_base(v)``).
     The kernel family is ``FAMILY_HERSEY_BEARING`` (``FAMILY_HERSEY`` for the plain law).
     """
 
@@ -189,7 +192,8 @@ class HerseyScaled(_RangePolicyMixin, FrictionLaw):
             return
         w = p_i / p_i.sum()
         s = self.p_ref_pa / np.maximum(p_i, self.p_floor_pa)
-        self._set_kernel(FAMILY_HERSEY_BEARING, np.concatenate([head, [float(p_i.size)], w, s, np.asarray(coef, float)]))
+        self._set_kernel(FAMILY_HERSEY_BEARING,
+                         np.concatenate([head, [float(p_i.size)], w, s, np.asarray(coef, float)]))
 
     def bearing_mean_mu(self, v_m_s, pressures_pa=None):
         """Force-weighted bearing-level coefficient ``sum_i mu(v, p_i) p_i / sum_i p_i`` [-].
