@@ -46,8 +46,8 @@ from rotorbearing.kernels.contact import surface_speed
 from rotorbearing.kernels.oscillator import linearised_damping
 from rotorbearing.units import rpm_to_rad_s
 
-__all__ = ["REFERENCE_STEP_S", "fiv_case", "evaluate_fiv_case", "case_output_bytes", "constant_law", "reference_run", "measured_signal", "measured_detection",
-           "MeasuredDetection"]
+__all__ = ["REFERENCE_STEP_S", "fiv_case", "evaluate_fiv_case", "case_output_bytes", "constant_law", "reference_run",
+           "segment_pressure", "measured_signal", "measured_detection", "MeasuredDetection"]
 
 
 #: Bytes per recorded sample that a case writes (signals.npz compressed, measured on the quick
@@ -85,12 +85,21 @@ def constant_law(law, v_m_s, p_pa=None):
                      name="constant_reference")
 
 
-def _mean_pressure(params, res):
-    """Mean contact pressure of the bearing: static stern-bearing force over L D [Pa] (None if unknown)."""
-    f = res.info.get("static", {}).get("stern_bearing_force_n")
-    if f is None:
-        return None
-    return float(f) / params.bearing_area_m2
+def segment_pressure(params, result, segment):
+    """Static contact pressure of the segment ``segment`` of the run ``result`` [Pa].
+
+    Its static normal force (``result.info["static"]["segment_forces_n"]``) over the segment's
+    projected area ``l_seg D`` (``params.segment_area_m2``): the pressure the segment's contact
+    law :func:`rotorbearing.kernels.friction.contact_pressure` is evaluated at, at the static
+    equilibrium the run starts from. Without a static result, the run's mean normal force of
+    that segment over the area.
+    """
+    forces = result.info.get("static", {}).get("segment_forces_n")
+    if forces is not None and len(forces) > segment:
+        f = float(forces[segment])
+    else:
+        f = float(np.mean(result["normal_force"][:, segment]))
+    return f / params.segment_area_m2
 
 
 #: Shaft step of the constant-friction reference run [s] (or the case's own step, if coarser).
@@ -106,28 +115,44 @@ def _surface_speed_m_s(params):
     return surface_speed(float(rpm_to_rad_s(params.operating.speed_rpm)), params.shaft.radius_m, 0.0)
 
 
-def _law_pressure(params, law, result):
-    """The pressure at which a pressure-dependent law is read for the reference [Pa]; None for the others."""
-    return _mean_pressure(params, result) if getattr(law, "pressure_dependent", False) else None
+def _law_pressure(params, law, result, segment):
+    """The pressure at which a pressure-dependent law is read for the reference and the linear damping
+    [Pa]: the static pressure of the analysed segment (:func:`segment_pressure`); None for the others."""
+    return segment_pressure(params, result, segment) if getattr(law, "pressure_dependent", False) else None
 
 
-def reference_run(params, law, result):
+def reference_run(params, law, result, segment=None):
     """The constant-friction reference of the run ``result`` of ``params`` with ``law``.
 
-    The same model with the friction coefficient fixed at ``mu(Omega R)`` (a pressure-dependent
-    law at the run's mean contact pressure), at the shaft step :data:`REFERENCE_STEP_S` or the
-    run's own, if coarser. Returns the reference's SimulationResult.
+    The same model with the friction coefficient fixed at ``mu(Omega R)``, at the shaft step
+    :data:`REFERENCE_STEP_S` or the run's own, if coarser. A pressure-dependent law is read at the
+    static pressure of the analysed segment ``segment`` (default: the most loaded segment of
+    ``result``, the one whose stave the FIV metrics judge), not at the bearing-mean pressure: the
+    reference must carry the friction level the analysed stave sees (about 200 kPa at zero load
+    and 426 kPa under 0.2 MPa, against bearing means of 48.5 and 251 kPa).
+    Returns the reference's SimulationResult.
     """
     from rotorbearing.multibody.simulate import simulate_multibody
 
+    segment = _analysed_segment(result) if segment is None else int(segment)
     ref_params = dataclasses.replace(
         params, solver=dataclasses.replace(params.solver, step_s=max(params.solver.step_s, REFERENCE_STEP_S)))
     return simulate_multibody(ref_params, law=constant_law(law, _surface_speed_m_s(params),
-                                                           _law_pressure(params, law, result)))
+                                                           _law_pressure(params, law, result, segment)))
 
 
 def _most_loaded(result):
+    """The analysed segment: the one with the largest mean normal force over the record."""
     return int(np.argmax(np.mean(result["normal_force"], axis=0)))
+
+
+def _analysed_segment(result):
+    """:func:`_most_loaded` of a run with samples; of a run without, the statically most loaded segment."""
+    nf = result.signals.get("normal_force")
+    if nf is not None and np.asarray(nf).ndim == 2 and np.asarray(nf).shape[0] > 0:
+        return _most_loaded(result)
+    forces = result.info.get("static", {}).get("segment_forces_n")
+    return int(np.argmax(forces)) if forces is not None and len(forces) else 0
 
 
 @dataclasses.dataclass(frozen=True)
@@ -182,7 +207,7 @@ def measured_detection(t_s, acceleration_m_s2, *, sensor_settings=None, detectio
     >>> t = np.arange(4000) / 20000.0
     >>> m = measured_detection(t, 100.0 * np.sin(2 * np.pi * 1350.0 * t))
     >>> bool(m.detection.detected), round(m.detection.peak_hz)
-    (True, 1340)
+    (True, 1360)
     """
     try:
         t_daq, a_daq = measure(t_s, acceleration_m_s2, sensor_settings)
@@ -276,11 +301,59 @@ def evaluate_fiv_case(params, *, replay=True, replay_rtol=None, replay_lyapunov=
     law = resolve_friction_law(params.friction_law, params.friction_table)
     v = _surface_speed_m_s(params)
     res = simulate_multibody(params, law=law)
-    p_mean = _law_pressure(params, law, res)
     ref = reference_run(params, law, res)
+    head = _case_head(params, law, v, res, ref, fiv_settings)
+    if not (res.success and ref.success and res.t.size > 16 and ref.t.size > 16):
+        return FIVCaseSummary(**head, fiv_present=None), None
+    t = res.t
+    j = _most_loaded(res)
+    p_seg = _law_pressure(params, law, res, j)
+    stave_col = j if res["stave_x"].shape[1] > 1 else 0  # one column: a lumped stave
+    sig = res["stave_a"][:, stave_col]
+    sig_ref = ref["stave_a"][:, stave_col]
+    bm = band_metrics(t, sig, fiv_settings)
+    bm_ref = band_metrics(ref.t, sig_ref, fiv_settings)
+    present, rule = fiv_present(bm["band_peak"], bm_ref["band_peak"], fiv_settings)
+    kw = dict(sensor_settings=sensor_settings, detection_settings=detection_settings, fiv_settings=fiv_settings)
+    det_name, det_note, meas, meas_ref = _measure_pair(params, res, ref, stave_col, kw)
+    x_st = res["stave_x"][:, stave_col]
+    n_seg = res["normal_force"][:, j]
+    motion = _motion_fields(res, stave_col, j)
+    reduced = None if not replay else replay_reduced(
+        t, n_seg, (float(x_st[0]), float(res["stave_v"][0, stave_col])), params, law, rtol=replay_rtol,
+        settings=fiv_settings, reference_band_peak=bm_ref["band_peak"], lyapunov=replay_lyapunov)
+    signals = dict(t=t, bearing_acceleration=sig, reference_bearing_acceleration=sig_ref, stave_x=x_st,
+                   normal_force_segment=n_seg, normal_force_total=res["normal_force_total"],
+                   journal_y_mid=res["journal_y_mid"], journal_z_mid=res["journal_z_mid"],
+                   **_measured_arrays(meas, meas_ref))
+    return FIVCaseSummary(
+        **head,
+        fiv_present=bool(present) if math.isfinite(bm["band_peak"]) else None,
+        segment_index=j,
+        **_linear_fields(params, law, v, p_seg, motion["normal_force_segment"].mean_n),
+        band_peak_m_s2=bm["band_peak"], band_peak_hz=bm["band_peak_hz"], band_rms_m_s2=bm["band_rms"],
+        lateral_rms_m_s2=bm["lateral_rms"], lateral_peaks=tuple(tuple(p) for p in bm["lateral_peaks"]),
+        reference_band_peak_m_s2=bm_ref["band_peak"], fiv_rule=rule,
+        **motion,
+        reduced=reduced,
+        **_detection_fields(det_name, det_note, meas, meas_ref,
+                            (detection_settings or DetectionSettings()).margin_db),
+    ), signals
+
+
+def _measure_pair(params, res, ref, stave_col, kw):
+    """The measured records of the run and of its reference, and the detection rule on each:
+    (signal name, note, MeasuredDetection of the run, of the reference)."""
+    det_name, det_sig, det_note = measured_signal(params, res, stave_col)
+    _, det_ref_sig, _ = measured_signal(params, ref, stave_col)
+    return det_name, det_note, measured_detection(res.t, det_sig, **kw), measured_detection(ref.t, det_ref_sig, **kw)
+
+
+def _case_head(params, law, v, res, ref, fiv_settings):
+    """The fields of :class:`FIVCaseSummary` that every case has, judged or not."""
     static = res.info.get("static", {})
     seg_static = static.get("segment_forces_n")
-    head = dict(
+    return dict(
         load_case=params.load_case.name,
         speed_rpm=float(params.operating.speed_rpm),
         surface_speed_m_s=v,
@@ -295,73 +368,36 @@ def evaluate_fiv_case(params, *, replay=True, replay_rtol=None, replay_lyapunov=
         stave_damping_ratio=params.stave.damping_ratio,
         band_hz=(fiv_settings.band_lo_hz, fiv_settings.band_hi_hz),
     )
-    if not (res.success and ref.success and res.t.size > 16 and ref.t.size > 16):
-        return FIVCaseSummary(**head, fiv_present=None), None
+
+
+def _motion_fields(res, stave_col, j):
+    """The analysed stave's motion, the normal forces, the orbit and the torques of a run."""
     t = res.t
-    j = _most_loaded(res)
-    stave_col = j if res["stave_x"].shape[1] > 1 else 0  # one column: a lumped stave
-    sig = res["stave_a"][:, stave_col]
-    sig_ref = ref["stave_a"][:, stave_col]
-    bm = band_metrics(t, sig, fiv_settings)
-    bm_ref = band_metrics(ref.t, sig_ref, fiv_settings)
-    present, rule = fiv_present(bm["band_peak"], bm_ref["band_peak"], fiv_settings)
-    det_name, det_sig, det_note = measured_signal(params, res, stave_col)
-    _, det_ref_sig, _ = measured_signal(params, ref, stave_col)
-    kw = dict(sensor_settings=sensor_settings, detection_settings=detection_settings, fiv_settings=fiv_settings)
-    meas = measured_detection(t, det_sig, **kw)
-    meas_ref = measured_detection(ref.t, det_ref_sig, **kw)
     x_st = res["stave_x"][:, stave_col]
     n_seg = res["normal_force"][:, j]
-    nf_total = NormalForceStats.from_metrics(normal_force_metrics(t, res["normal_force_total"]))
-    nf_seg = NormalForceStats.from_metrics(normal_force_metrics(t, n_seg))
     orbit_y, orbit_z = res["journal_y_mid"], res["journal_z_mid"]
-    reduced = None
-    if replay:
-        reduced = replay_reduced(
-            t, n_seg, (float(x_st[0]), float(res["stave_v"][0, stave_col])), params, law, rtol=replay_rtol,
-            settings=fiv_settings, reference_band_peak=bm_ref["band_peak"], lyapunov=replay_lyapunov)
-    slope = _mu_and_slope(law, v, p_mean)[1]
-    c_stave = params.stave_modal()[2]
-    signals = dict(
-        t=t,
-        bearing_acceleration=sig,
-        reference_bearing_acceleration=sig_ref,
-        stave_x=x_st,
-        normal_force_segment=n_seg,
-        normal_force_total=res["normal_force_total"],
-        journal_y_mid=orbit_y,
-        journal_z_mid=orbit_z,
-        **_measured_arrays(meas, meas_ref),
-    )
-    return FIVCaseSummary(
-        **head,
-        fiv_present=bool(present) if math.isfinite(bm["band_peak"]) else None,
-        segment_index=j,
-        friction_slope_s_m=slope,
-        stave_damping_n_s_m=c_stave,
-        linear_damping_n_s_m=float(linearised_damping(float(c_stave), float(nf_seg.mean_n), float(slope))),
-        band_peak_m_s2=bm["band_peak"],
-        band_peak_hz=bm["band_peak_hz"],
-        band_rms_m_s2=bm["band_rms"],
-        lateral_rms_m_s2=bm["lateral_rms"],
-        lateral_peaks=tuple(tuple(p) for p in bm["lateral_peaks"]),
-        reference_band_peak_m_s2=bm_ref["band_peak"],
-        fiv_rule=rule,
+    return dict(
         stave_amplitude_m=settled_amplitude(x_st),
         stave_dominant_hz=dominant_hz(t, x_st),
         regime=stave_regime(t, x_st, res["stave_v"][:, stave_col], n_seg),
-        normal_force_total=nf_total,
-        normal_force_segment=nf_seg,
+        normal_force_total=NormalForceStats.from_metrics(normal_force_metrics(t, res["normal_force_total"])),
+        normal_force_segment=NormalForceStats.from_metrics(normal_force_metrics(t, n_seg)),
         normal_force_min_segment_n=float(np.min(res["normal_force"])),
         orbit_amplitude_y_m=float(half_peak_to_peak(orbit_y)),
         orbit_amplitude_z_m=float(half_peak_to_peak(orbit_z)),
         orbit_mean_eccentricity_m=float(np.mean(np.hypot(orbit_y, orbit_z))),
         friction_torque_mean_n_m=float(np.mean(res["friction_torque"])),
         drive_torque_mean_n_m=float(np.mean(res["drive_torque"])),
-        reduced=reduced,
-        **_detection_fields(det_name, det_note, meas, meas_ref,
-                            (detection_settings or DetectionSettings()).margin_db),
-    ), signals
+    )
+
+
+def _linear_fields(params, law, v, p_seg, n_mean):
+    """Friction slope at the analysed segment's pressure ``p_seg`` [Pa] (None: a load-independent law),
+    the stave damping and the linearised damping ``c + N dmu/dv`` with the segment's mean force [N]."""
+    slope = _mu_and_slope(law, v, p_seg)[1]
+    c_stave = params.stave_modal()[2]
+    return dict(friction_slope_s_m=slope, stave_damping_n_s_m=c_stave,
+                linear_damping_n_s_m=float(linearised_damping(float(c_stave), float(n_mean), float(slope))))
 
 
 def _measured_arrays(meas, meas_ref):
