@@ -23,7 +23,8 @@ and staves are one implicit system. It is kept for two jobs, and only for them:
    ``mbs.ComputeLinearizedSystem`` (and the analytic Jacobian of the element,
    :mod:`rotorbearing.kernels.bearing`) gives the mass, stiffness and damping matrices of
    shaft *and* staves about a sliding state, including the friction slope ``N dmu/dv`` that
-   makes a stave unstable, which a complex-eigenvalue (linear stability) analysis needs; the
+   makes a stave unstable, which the complex-eigenvalue analysis needs
+   (:mod:`rotorbearing.stability.linearise` builds its model with this coupling); the
    partitioned staves are not in Exudyn's system, so a linearisation of it would miss them.
 
 What it does not do: follow the pressure-dependent stave stiffness
