@@ -28,55 +28,90 @@ __all__ = ["StaticResult", "equilibrate", "solve_static"]
 
 @dataclass
 class StaticResult:
-    """Static equilibrium.
+    """Static equilibrium: every component's summary under its instance name, and the force balance.
 
     Attributes
     ----------
-    stern_bearing_force_n : float
-        Total normal force of the stern bearing (sum over segments) [N].
-    stern_bearing_force_yz_n : ndarray (2,)
-        Resultant force of the stern bearing on the shaft (y, z) [N].
-    forward_bearing_force_n : ndarray (2,)
-        Force of the forward support on the shaft (y, z) [N].
-    segment_forces_n : ndarray (n_seg,)
-        Normal force of every segment [N].
-    segment_x_m : ndarray (n_seg,)
-        Segment centres [m].
-    eccentricity_m : ndarray (n_seg,)
-        Journal eccentricity |e| at every segment [m].
-    eccentricity_yz_m : ndarray (n_seg, 2)
-        Eccentricity vector (y, z) relative to the bore centre [m].
+    components : dict
+        Every component's static summary under its instance name, as plain data (lists):
+        ``"stern_bearing"`` (and any further bearing): ``force_n`` (total normal force [N]),
+        ``force_yz_n`` (resultant on the shaft (y, z) [N]), ``segment_forces_n``, ``segment_x_m``,
+        ``eccentricity_m``, ``eccentricity_yz_m``; ``"supports"``: ``forward_bearing_force_n``;
+        ``"loads"``: ``applied_load_n``; ``"housing"``: ``housing_deflection_yz_m``; a tuned mass
+        damper: ``force_on_shaft_yz_n``, ``relative_displacement_yz_m``. A name is never merged
+        into another.
     applied_load_n : float
         Weight plus extra bearing load [N] (downward).
     residual_n : ndarray (2,)
-        Force balance residual (y, z): reactions + applied loads [N].
+        Force balance residual (y, z): the sum of every component's lateral force on the shaft
+        (reactions and applied loads) [N].
     relative_residual : float
         ``|residual| / applied_load``.
     converged : bool
         All continuation stages converged.
     stages : list of dict
         Per stage: k_reg fraction, success.
-    extra : dict
-        The other components' static summaries (e.g. the housing's
-        ``housing_deflection_yz_m``), as plain data.
+
+    The properties ``stern_bearing_force_n``, ``stern_bearing_force_yz_n``, ``segment_forces_n``,
+    ``segment_x_m``, ``eccentricity_m``, ``eccentricity_yz_m`` (the stern bearing's entry),
+    ``forward_bearing_force_n`` (the supports') and ``extra`` (the housing's) read ``components``.
     """
 
-    stern_bearing_force_n: float
-    stern_bearing_force_yz_n: np.ndarray
-    forward_bearing_force_n: np.ndarray
-    segment_forces_n: np.ndarray
-    segment_x_m: np.ndarray
-    eccentricity_m: np.ndarray
-    eccentricity_yz_m: np.ndarray
+    components: dict
     applied_load_n: float
     residual_n: np.ndarray
     relative_residual: float
     converged: bool
     stages: list = field(default_factory=list)
-    extra: dict = field(default_factory=dict)
+
+    def _bearing(self, key, default):
+        value = self.components.get("stern_bearing", {}).get(key)
+        return np.asarray(default if value is None else value, dtype=float)
+
+    @property
+    def stern_bearing_force_n(self) -> float:
+        """Total normal force of the stern bearing (sum over segments) [N]."""
+        return float(self._bearing("force_n", 0.0))
+
+    @property
+    def stern_bearing_force_yz_n(self) -> np.ndarray:
+        """Resultant force of the stern bearing on the shaft (y, z) [N]."""
+        return self._bearing("force_yz_n", np.zeros(2))
+
+    @property
+    def segment_forces_n(self) -> np.ndarray:
+        """Normal force of every segment of the stern bearing [N]."""
+        return self._bearing("segment_forces_n", np.zeros(0))
+
+    @property
+    def segment_x_m(self) -> np.ndarray:
+        """Segment centres of the stern bearing [m]."""
+        return self._bearing("segment_x_m", np.zeros(0))
+
+    @property
+    def eccentricity_m(self) -> np.ndarray:
+        """Journal eccentricity |e| at every segment of the stern bearing [m] (NaN: not given)."""
+        return self._bearing("eccentricity_m", np.full(len(self.segment_forces_n), np.nan))
+
+    @property
+    def eccentricity_yz_m(self) -> np.ndarray:
+        """Eccentricity vector (y, z) relative to the bore centre at every segment [m]."""
+        return self._bearing("eccentricity_yz_m", np.full((len(self.segment_forces_n), 2), np.nan))
+
+    @property
+    def forward_bearing_force_n(self) -> np.ndarray:
+        """Force of the forward support on the shaft (y, z) [N]."""
+        return np.asarray(self.components.get("supports", {}).get("forward_bearing_force_n", np.zeros(2)),
+                          dtype=float)
+
+    @property
+    def extra(self) -> dict:
+        """The housing's summary (``housing_deflection_yz_m``), or {}."""
+        return dict(self.components.get("housing", {}))
 
     def to_dict(self) -> dict:
-        """Plain data for JSON output."""
+        """Plain data for JSON output: the stern bearing's, the support's and the housing's values under
+        their established keys, and every component's summary under ``"components"``."""
         return {
             "stern_bearing_force_n": float(self.stern_bearing_force_n),
             "stern_bearing_force_yz_n": [float(v) for v in self.stern_bearing_force_yz_n],
@@ -92,6 +127,7 @@ class StaticResult:
             "converged": bool(self.converged),
             "stages": self.stages,
             **self.extra,
+            "components": self.components,
         }
 
 
@@ -136,7 +172,7 @@ def equilibrate(built):
     with contextlib.ExitStack() as modes:
         for c in built.components:
             modes.enter_context(c.static_mode(built))
-        plan = [st for c in built.components for st in c.static_stages(built)] or [lambda: {}]  # one solve
+        plan = _stage_plan(built) or [lambda: {}]  # one solve when no component has stages
         for set_stage in plan:
             entry = dict(set_stage() or {})
             try:
@@ -148,32 +184,46 @@ def equilibrate(built):
             ok_all = ok_all and ok
             if not ok:
                 break
-    summary = {}
+    summaries = {}
     for c in built.components:
-        summary.update(c.static_summary(built))
+        part = c.static_summary(built)
+        if part:
+            if c.name in summaries:
+                raise ValueError(f"two components are named {c.name!r}: their static summaries would overwrite")
+            summaries[c.name] = part
     residual = sum((np.asarray(c.static_force_yz_n(built), dtype=float) for c in built.components), np.zeros(2))
-    applied = float(summary.get("applied_load_n", 0.0))
-    n_seg = len(summary.get("segment_forces_n", ()))
+    applied = float(summaries.get("loads", {}).get("applied_load_n", 0.0))
     return StaticResult(
-        stern_bearing_force_n=float(summary.get("stern_bearing_force_n", 0.0)),
-        stern_bearing_force_yz_n=np.asarray(summary.get("stern_bearing_force_yz_n", np.zeros(2))),
-        forward_bearing_force_n=np.asarray(summary.get("forward_bearing_force_n", np.zeros(2))),
-        segment_forces_n=np.asarray(summary.get("segment_forces_n", np.zeros(0))),
-        segment_x_m=np.asarray(summary.get("segment_x_m", np.zeros(0))),
-        eccentricity_m=np.asarray(summary.get("eccentricity_m", np.full(n_seg, np.nan))),
-        eccentricity_yz_m=np.asarray(summary.get("eccentricity_yz_m", np.full((n_seg, 2), np.nan))),
+        components={name: {k: (np.asarray(v).tolist() if not isinstance(v, (str, bool)) else v)
+                           for k, v in part.items()} for name, part in summaries.items()},
         applied_load_n=applied,
         residual_n=residual,
         relative_residual=float(np.linalg.norm(residual) / max(applied, 1e-300)),
         converged=ok_all,
         stages=stages,
-        extra={k: np.asarray(v).tolist() for k, v in summary.items() if k not in _KNOWN_SUMMARY},
     )
 
 
-#: Summary keys that are StaticResult fields (the rest go to ``extra``).
-_KNOWN_SUMMARY = ("stern_bearing_force_n", "stern_bearing_force_yz_n", "forward_bearing_force_n", "segment_forces_n",
-                  "segment_x_m", "eccentricity_m", "eccentricity_yz_m", "applied_load_n")
+def _stage_plan(built):
+    """The static solves: stage i sets the i-th stage of every component that has one (a bearing's
+    regularising stiffness), so two bearings run their continuations side by side."""
+    import itertools
+
+    per = [tuple(c.static_stages(built)) for c in built.components]
+    per = [p for p in per if p]
+    if len(per) == 1:
+        return list(per[0])
+
+    def together(fns):
+        def set_stage():
+            entry = {}
+            for fn in fns:
+                if fn is not None:
+                    entry.update(fn() or {})
+            return entry
+        return set_stage
+
+    return [together(fns) for fns in itertools.zip_longest(*per)]
 
 
 def solve_static(params) -> StaticResult:
