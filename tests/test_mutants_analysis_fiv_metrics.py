@@ -147,3 +147,22 @@ def test_sine_fit_of_a_ramp_starts_from_the_lowest_bin():
     r2_start = 1.0 - np.sum((basis @ c - y) ** 2) / np.sum((y - y.mean()) ** 2)
     fit = fit_sine(t, y)
     assert np.isfinite(fit["r2"]) and fit["r2"] >= r2_start - 1e-12
+
+
+@pytest.mark.parametrize("f_hz, phase_rad", [(1.0, 0.3), (500.0, np.pi / 2)])
+def test_sine_fit_of_a_fluctuation_on_an_end_bin(f_hz, phase_rad):
+    """A fluctuation on the first nonzero bin (exactly one period in the record: 1 Hz over 1 s) or on the
+    last one (500 Hz, the Nyquist frequency of 1 kHz sampling) is the record's largest spectral component,
+    though no local maximum (one neighbour only): the fit must start from it. Expected values are the
+    record's own: 5000 + 100 sin(2 pi f t + phi) N gives mean 5000 N, frequency f, amplitude 100 N (at
+    Nyquist only 100 |sin phi| is observable; phi = pi / 2 makes it 100) and r2 = 1. Before the fix the
+    start was a round-off peak elsewhere (423 Hz for the 1 Hz record) and the fit returned amplitude ~1e-13,
+    r2 = 0."""
+    t = np.arange(1000) / 1000.0
+    fit = fit_sine(t, 5000.0 + 100.0 * np.sin(2 * np.pi * f_hz * t + phase_rad))
+    assert fit["frequency_hz"] == pytest.approx(f_hz, rel=1e-9)
+    # the observable amplitude: A |sin phi| at Nyquist (sin(pi n + phi) = (-1)^n sin phi), A elsewhere
+    observable = abs(np.sin(fit["phase_rad"])) if f_hz == 500.0 else 1.0
+    assert fit["amplitude"] * observable == pytest.approx(100.0, rel=1e-9)
+    assert fit["mean"] == pytest.approx(5000.0, rel=1e-12)
+    assert fit["r2"] == pytest.approx(1.0, abs=1e-12)

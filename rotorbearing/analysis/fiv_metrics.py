@@ -98,11 +98,36 @@ def band_metrics(t, x, settings=None):
     }
 
 
+def _start_sine(t, y):
+    """Start of :func:`fit_sine`: ``(w0 [rad/s], (mean, b_sin, b_cos))``.
+
+    The window spreads a tone over the bins next to its own, so the amplitude spectrum places it
+    within one bin of its largest bin above 0 Hz; of that bin and its neighbours (0 Hz left out),
+    the one whose linear least-squares fit ``mean + b_sin sin(w t) + b_cos cos(w t)`` leaves the
+    smallest residual is the start. The largest bin, not the largest local maximum
+    (:func:`~rotorbearing.analysis.spectrum.dominant_frequencies`): a fluctuation on the first
+    nonzero bin (one period in the record) or on the Nyquist bin has one neighbour only and is no
+    local maximum; and a Nyquist tone shows on the last two bins with the same amplitude.
+    """
+    f, a = amplitude_spectrum(t, y, detrend="constant")
+    k = 1 + int(np.argmax(a[1:]))
+    best = None
+    for j in range(max(k - 1, 1), min(k + 2, f.size)):
+        w = 2.0 * np.pi * f[j]
+        basis = np.c_[np.ones_like(t), np.sin(w * t), np.cos(w * t)]
+        c, *_ = np.linalg.lstsq(basis, y, rcond=None)
+        ss = float(np.sum((basis @ c - y) ** 2))
+        if best is None or ss < best[0]:
+            best = (ss, w, c)
+    return best[1], best[2]
+
+
 def fit_sine(t, y):
     """Least-squares fit ``y ~ mean + A sin(w t + phi)``.
 
-    The start value of ``w`` is the dominant peak of the amplitude spectrum of ``y``
-    minus its mean; then mean, A, w and phi are refined together.
+    The start value of ``w`` is at the largest bin above 0 Hz of the amplitude spectrum of
+    ``y`` minus its mean, or a neighbour of it (see :func:`_start_sine`; an end bin too: the
+    first nonzero one or the Nyquist one); then mean, A, w and phi are refined together.
 
     Parameters
     ----------
@@ -126,13 +151,7 @@ def fit_sine(t, y):
     if rms == 0.0 or t.size < 8:
         return {"mean": mean0, "amplitude": 0.0, "omega_rad_s": 0.0, "frequency_hz": 0.0,
                 "phase_rad": 0.0, "r2": 1.0, "rms_fluctuation": rms}
-    f, a = amplitude_spectrum(t, y, detrend="constant")
-    peaks = dominant_frequencies(f, a, n=1, fmin=f[1])
-    f0 = peaks[0][0] if peaks else f[1 + int(np.argmax(a[1:]))]
-    w0 = 2.0 * np.pi * f0
-    # linear least squares for mean, sin and cos at w0, then refine w
-    basis = np.c_[np.ones_like(t), np.sin(w0 * t), np.cos(w0 * t)]
-    c, *_ = np.linalg.lstsq(basis, y, rcond=None)
+    w0, c = _start_sine(t, y)
     p0 = [c[0], np.hypot(c[1], c[2]), w0, np.arctan2(c[2], c[1])]
 
     def resid(p):
