@@ -200,7 +200,11 @@ def attach_reasons(entry, equivalents):
             continue
         key = mutant_key(r)
         if r.get("rerun_status") in ("killed", "timeout"):
-            r["reason"] = f"killed by new test {r['rerun_killed_by']}"
+            by = r["rerun_killed_by"] or "timeout"
+            if "test_mutants_" in by or by == "timeout":
+                r["reason"] = f"killed by new test {by}"
+            else:  # a test of the default suite whose file was added to the module's tests after the first pass
+                r["reason"] = f"killed by {by} (default suite; file added to the module's tests since the first pass)"
         elif key in equivalents:
             r["reason"] = equivalents[key]
         else:
@@ -211,6 +215,8 @@ def _compact(report):
     """Keep report.json small: the full diff for survivors only, the changed lines for the rest."""
     for e in report["modules"].values():
         e["command"] = e["command"].replace(sys.executable, "python")
+        if e.get("rerun_command"):
+            e["rerun_command"] = e["rerun_command"].replace(sys.executable, "python")
         for r in e["results"]:
             if "diff" in r and r["status"] != "survived":
                 r["mutation"] = " / ".join(x[1:].strip() for x in r.pop("diff").splitlines()
@@ -248,15 +254,29 @@ def markdown(report):
         L.append(f"| {name} | {'on' if e['jit'] else 'off'} | {s['enumerated']} | {s['run']}{' (sample)' if s['sample'] else ''} "
                  f"| {s['killed']} | {s['timeout']} | {s['survived']} | {s['incompetent']} | {pct(s['score'])} "
                  f"| {pct(s['score_now'])} | {ci} | {s['seconds'] / 60:.1f} min |")
-    L += [""]
+    tot = {k: sum(e["summary"][k] for e in report["modules"].values())
+           for k in ("run", "killed", "timeout", "survived", "incompetent", "killed_by_new_tests", "equivalent", "seconds")}
+    det = tot["killed"] + tot["timeout"]
+    n = det + tot["survived"]
+    now_n = n - tot["equivalent"]
+    L.append(f"| all | | | {tot['run']} | {tot['killed']} | {tot['timeout']} | {tot['survived']} | {tot['incompetent']} "
+             f"| {pct(det / n if n else None)} | {pct((det + tot['killed_by_new_tests']) / now_n if now_n else None)} "
+             f"| | {tot['seconds'] / 60:.1f} min |")
+    L += ["", f"Survivors now: {tot['survived']} = {tot['killed_by_new_tests']} killed by a test added or added to the "
+          f"module's tests since the first pass + {tot['equivalent']} equivalent + "
+          f"{tot['survived'] - tot['killed_by_new_tests'] - tot['equivalent']} still counted as survivors "
+          "(accepted or open; see each module).", ""]
     for name, e in report["modules"].items():
         s = e["summary"]
         L += [f"## {name}", "", f"- file: `{e['path']}`" + (f", lines {e['lines'][0]}-{e['lines'][1]}" if e.get("lines") else ""),
               f"- test command: `{e['command']}`", f"- baseline (unmutated) run: {e['baseline_s']:.1f} s; "
               f"mean per mutant {s['mean_seconds']} s; sample seed {e['seed']}; run on {e['date']}"
               + (f" at commit {e['commit'][:10]}" if e.get("commit") else
-                 " (commit not recorded: line numbers refer to the tree of that date, which may differ from the current one)"),
-              ""]
+                 " (commit not recorded: line numbers refer to the tree of that date, which may differ from the current one)")]
+        if e.get("rerun_command"):
+            L += [f"- survivors rerun on {e['rerun_date']} at commit {(e.get('rerun_commit') or '?')[:10]} with "
+                  f"`{e['rerun_command']}`"]
+        L += [""]
         surv = [r for r in e["results"] if r["status"] == "survived"]
         if surv:
             L += ["| where | operator | mutation | reason |", "|---|---|---|---|"]
@@ -295,6 +315,9 @@ def main(argv=None):
     report["tool"] = "cosmic-ray"
     report["tool_version"] = version("cosmic-ray")
     equivalents = load_equivalents()
+    for gone in [k for k in report["modules"] if k not in modules]:  # renamed or removed from modules.toml
+        print(f"dropping {gone!r} from the report: not in modules.toml", flush=True)
+        del report["modules"][gone]
 
     if args.report_only:
         for e in report["modules"].values():
@@ -313,6 +336,9 @@ def main(argv=None):
             entry = report["modules"][name]
             command = test_command(name, spec, new_first=True)
             base = baseline(command)
+            entry["rerun_command"] = command
+            entry["rerun_date"] = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
+            entry["rerun_commit"] = git_head()
             for r in entry["results"]:
                 if r["status"] != "survived":
                     continue
