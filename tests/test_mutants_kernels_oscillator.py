@@ -96,3 +96,27 @@ def test_initial_step_is_scipys_for_order_4(case):
         assert np.all(np.abs(f0) <= 1e-15)
     h = ko._initial_step(*k, 0.0, y, f0, rtol, atol, np.inf)
     assert h == pytest.approx(_scipy_first_step(s, y0, rtol, atol), rel=1e-12)
+
+
+def test_overflowing_trial_steps_are_rejected_and_count_against_the_budget():
+    """A trial step whose error norm is not finite (the acceleration overflows) is rejected: it counts in
+    ``stats[2]`` (rejected), not ``stats[1]`` (accepted), and against ``max_steps`` ("step budget (accepted
+    + rejected)", integrate's docstring), and shrinks the step by 0.2. Here N = 1.7e308 N on a 1 g mass:
+    N mu / m = 6.8e310 overflows float64 at every stage time, whatever the step, so no step can be
+    accepted: with a budget of 10 the kernel must stop at t = 1 s with STATUS_MAX_STEPS after 10
+    rejections, 60 evaluations (6 per trial step) and h = 1e-3 * 0.2^10. Without the budget count the step
+    would shrink on to below 10 eps t (STATUS_STEP_TOO_SMALL after 17 rejections)."""
+    from rotorbearing.kernels import oscillator as ko
+
+    s = build_reduced(OscillatorParams(1e-3, 1.0, 0.0), LinearizedFriction(0.4, 0.0), ConstantNormal(1.7e308), 0.83)
+    y, f = np.zeros(2), np.zeros(2)  # the state and a finite FSAL derivative there
+    t_out = np.array([0.0, 2.0])
+    y_out = np.full((2, 2), np.nan)
+    stats = np.zeros(3, dtype=np.int64)
+    with np.errstate(over="ignore", invalid="ignore"):  # NUMBA_DISABLE_JIT=1: the kernel runs as numpy
+        t, h, j, status, _ = ko._advance(*s.kernel(), y, f, 1.0, 2.0, 1e-3, 1e-6, 1e-9, np.inf, 1e6, 10,
+                                         t_out, y_out, 1, stats)
+    assert status == ko.STATUS_MAX_STEPS
+    assert (t, j) == (1.0, 1)
+    assert stats.tolist() == [60, 0, 10]
+    assert h == pytest.approx(1e-3 * 0.2 ** 10, rel=1e-12)
