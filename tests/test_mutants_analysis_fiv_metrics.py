@@ -166,3 +166,56 @@ def test_sine_fit_of_a_fluctuation_on_an_end_bin(f_hz, phase_rad):
     assert fit["amplitude"] * observable == pytest.approx(100.0, rel=1e-9)
     assert fit["mean"] == pytest.approx(5000.0, rel=1e-12)
     assert fit["r2"] == pytest.approx(1.0, abs=1e-12)
+
+
+def test_fiv_settings_are_frozen():
+    """FIVSettings is a frozen parameter record (the project's rule for parameters): assigning a field
+    after construction raises dataclasses.FrozenInstanceError and leaves the 10 (20 dB) ratio."""
+    import dataclasses
+
+    s = FIVSettings()
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        s.presence_ratio = 5.0
+    assert s.presence_ratio == 10.0
+
+
+def test_sine_fit_of_a_slow_fluctuation_reports_a_positive_frequency():
+    """A fluctuation slower than 1 rad/s, 2 + 0.5 sin(2 pi 0.1 t + 0.4) over 20 s at 50 Hz (0.628 rad/s, on
+    the second bin): the fit reports the record's own frequency 0.1 Hz (> 0, as documented), amplitude 0.5
+    and phase 0.4 rad."""
+    t = np.arange(1000) / 50.0
+    fit = fit_sine(t, 2.0 + 0.5 * np.sin(2 * np.pi * 0.1 * t + 0.4))
+    assert fit["frequency_hz"] == pytest.approx(0.1, rel=1e-9)
+    assert fit["amplitude"] == pytest.approx(0.5, rel=1e-9)
+    assert fit["phase_rad"] == pytest.approx(0.4, abs=1e-8)
+
+
+@pytest.mark.parametrize("rewrite", ["negative_slow_w", "phase_plus_256_pi"])
+def test_sine_fit_reports_the_same_curve_from_an_equivalent_optimum(monkeypatch, rewrite):
+    """Least squares may end at any of the equivalent parameter sets of one curve; here it is made to (the
+    optimum of 2 + 0.5 sin(2 pi 0.1 t + 0.4) rewritten as sin(-w t + pi - p) with |w| = 0.628 < 1 rad/s, or
+    with p + 256 pi). fit_sine must still report f = 0.1 Hz > 0, A = 0.5, the phase wrapped to (-pi, pi]
+    (0.4 rad) and so the record's curve (1e-9)."""
+    import rotorbearing.analysis.fiv_metrics as fiv
+
+    real = fiv.least_squares
+
+    def rewritten(fun, x0, **kw):
+        sol = real(fun, x0, **kw)
+        m, a, w, p = sol.x
+        if rewrite == "negative_slow_w":
+            w, p = -w, np.pi - p
+        else:
+            p = p + 256 * np.pi
+        sol.x = np.array([m, a, w, p])
+        return sol
+
+    monkeypatch.setattr(fiv, "least_squares", rewritten)
+    t = np.arange(1000) / 50.0
+    y = 2.0 + 0.5 * np.sin(2 * np.pi * 0.1 * t + 0.4)
+    fit = fit_sine(t, y)
+    assert fit["frequency_hz"] == pytest.approx(0.1, rel=1e-9)
+    assert fit["amplitude"] == pytest.approx(0.5, rel=1e-9)
+    assert fit["phase_rad"] == pytest.approx(0.4, abs=1e-8)
+    curve = fit["mean"] + fit["amplitude"] * np.sin(2 * np.pi * fit["frequency_hz"] * t + fit["phase_rad"])
+    np.testing.assert_allclose(curve, y, rtol=0, atol=1e-9)
