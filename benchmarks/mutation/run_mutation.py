@@ -183,8 +183,11 @@ def summarise(entry):
     n = detected + count["survived"]
     detected_now = detected + after["killed"] + after["timeout"]
     n_now = n - equiv
+    surv = [r for r in res if r["status"] == "survived" and r.get("rerun_status") not in ("killed", "timeout")]
     entry["summary"] = {
-        **count, "run": len(res), "enumerated": entry["enumerated"], "sample": len(res) < entry["enumerated"],
+        **count,
+        "accepted": sum(r.get("reason", "").startswith("survives") for r in surv),
+        "open": sum(r.get("reason", "").startswith("OPEN") for r in surv), "run": len(res), "enumerated": entry["enumerated"], "sample": len(res) < entry["enumerated"],
         "score": detected / n if n else None, "wilson95": wilson(detected, n) if len(res) < entry["enumerated"] else None,
         "killed_by_new_tests": after["killed"] + after["timeout"], "equivalent": equiv,
         "score_now": detected_now / n_now if n_now else None,
@@ -246,26 +249,29 @@ def markdown(report):
          "the commit was recorded) ran before main deduplicated formulas into the kernels (e.g. kernels.friction's",
          "regularised_sign, stribeck, contact_pressure, sliding_speed), so its line numbers may not match the current files.",
          "",
-         "| module | JIT | mutants | run | killed | timeout | survived | incompetent | score | score now | 95 % (now, sample) | run time |",
-         "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+         "| module | JIT | mutants | run | killed | timeout | survived | incompetent | score | survivors killed since | "
+         "equivalent | accepted | open | score now | 95 % (now, sample) | run time |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, e in report["modules"].items():
         s = e["summary"]
         ci = "-" if not s["wilson95_now"] else f"{100 * s['wilson95_now'][0]:.1f}-{100 * s['wilson95_now'][1]:.1f} %"
         L.append(f"| {name} | {'on' if e['jit'] else 'off'} | {s['enumerated']} | {s['run']}{' (sample)' if s['sample'] else ''} "
                  f"| {s['killed']} | {s['timeout']} | {s['survived']} | {s['incompetent']} | {pct(s['score'])} "
+                 f"| {s['killed_by_new_tests']} | {s['equivalent']} | {s['accepted']} | {s['open']} "
                  f"| {pct(s['score_now'])} | {ci} | {s['seconds'] / 60:.1f} min |")
     tot = {k: sum(e["summary"][k] for e in report["modules"].values())
-           for k in ("run", "killed", "timeout", "survived", "incompetent", "killed_by_new_tests", "equivalent", "seconds")}
+           for k in ("run", "killed", "timeout", "survived", "incompetent", "killed_by_new_tests", "equivalent",
+                     "accepted", "open", "seconds")}
     det = tot["killed"] + tot["timeout"]
     n = det + tot["survived"]
     now_n = n - tot["equivalent"]
     L.append(f"| all | | | {tot['run']} | {tot['killed']} | {tot['timeout']} | {tot['survived']} | {tot['incompetent']} "
-             f"| {pct(det / n if n else None)} | {pct((det + tot['killed_by_new_tests']) / now_n if now_n else None)} "
+             f"| {pct(det / n if n else None)} | {tot['killed_by_new_tests']} | {tot['equivalent']} | {tot['accepted']} "
+             f"| {tot['open']} | {pct((det + tot['killed_by_new_tests']) / now_n if now_n else None)} "
              f"| | {tot['seconds'] / 60:.1f} min |")
-    L += ["", f"Survivors now: {tot['survived']} = {tot['killed_by_new_tests']} killed by a test added or added to the "
-          f"module's tests since the first pass + {tot['equivalent']} equivalent + "
-          f"{tot['survived'] - tot['killed_by_new_tests'] - tot['equivalent']} still counted as survivors "
-          "(accepted or open; see each module).", ""]
+    L += ["", f"Survivors: {tot['survived']} = {tot['killed_by_new_tests']} killed by a test added (or added to the "
+          f"module's tests) since the first pass + {tot['equivalent']} equivalent (left out of the score) + "
+          f"{tot['accepted']} accepted (kept in the score as survivors) + {tot['open']} open.", ""]
     for name, e in report["modules"].items():
         s = e["summary"]
         L += [f"## {name}", "", f"- file: `{e['path']}`" + (f", lines {e['lines'][0]}-{e['lines'][1]}" if e.get("lines") else ""),
@@ -298,6 +304,9 @@ def main(argv=None):
     ap.add_argument("--rerun-survivors", action="store_true", help="re-run the report's survivors with the current tests")
     ap.add_argument("--open-only", action="store_true",
                     help="with --rerun-survivors: only those neither killed by a rerun nor classified")
+    ap.add_argument("--resume", action="store_true",
+                    help="continue a module's first pass (same seed, file unchanged since its commit): run the next "
+                         "mutants of the same seeded order, up to --sample in all")
     ap.add_argument("--list", action="store_true", help="only count the mutants")
     ap.add_argument("--report-only", action="store_true", help="rewrite report.md from report.json and equivalents.toml")
     args = ap.parse_args(argv)
@@ -354,18 +363,29 @@ def main(argv=None):
             if args.list:
                 print(f"{name}: {len(mutants)} mutants")
                 continue
-            random.Random(args.seed).shuffle(mutants)
             command = test_command(name, spec)
+            prev = report["modules"].get(name) if args.resume else None
+            if prev is not None:
+                unchanged = subprocess.run(["git", "diff", "--quiet", prev["commit"], "--", spec["path"]],
+                                           cwd=ROOT).returncode == 0
+                if not unchanged or prev["seed"] != args.seed or prev["command"] != command.replace(sys.executable, "python"):
+                    sys.exit(f"--resume {name}: the file, the seed or the test command changed since the first pass")
+            random.Random(args.seed).shuffle(mutants)
             base = baseline(command)
             timeout = max(20.0, 3 * base)
             print(f"[{name}] {len(mutants)} mutants; baseline {base:.1f} s; timeout {timeout:.0f} s", flush=True)
-            entry = {"path": spec["path"], "lines": spec.get("lines"), "jit": spec.get("jit", True),
-                     "command": command, "baseline_s": round(base, 2), "seed": args.seed,
-                     "enumerated": len(mutants), "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
-                     "commit": git_head(),
-                     "results": []}
+            entry = prev or {"path": spec["path"], "lines": spec.get("lines"), "jit": spec.get("jit", True),
+                             "command": command, "baseline_s": round(base, 2), "seed": args.seed,
+                             "enumerated": len(mutants), "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
+                             "commit": git_head(),
+                             "results": []}
+            done = {mutant_key(r) for r in entry["results"]}
+            if prev is not None:
+                entry["resumed"] = entry.get("resumed", []) + [time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())]
             t_start = time.perf_counter()
             for i, m in enumerate(mutants[: args.sample or None]):
+                if mutant_key(m) in done:
+                    continue
                 if args.budget_min and time.perf_counter() - t_start > 60 * args.budget_min:
                     print(f"[{name}] time budget reached after {i} mutants", flush=True)
                     break
