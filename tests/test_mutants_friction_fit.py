@@ -262,3 +262,18 @@ def test_slope_analysis_and_hersey_names_use_the_given_table():
     assert h.p_ref_pa == 2e5
     ref = base.mu1 + (base.mu0 - base.mu1) * np.exp(-base.a * v)
     np.testing.assert_allclose(h.mu(v, np.full(v.size, 2e5)), ref, rtol=1e-12)
+
+
+def test_three_point_derivative_of_a_parabola_at_widely_spaced_speeds():
+    """On rows of a parabola mu = 0.3 - 1e-3 n + 1e-6 n^2 (n in rpm) the quadratic through any three nodes is
+    the parabola itself, so the three-point candidate is its derivative -1e-3 + 2e-6 n at every interior
+    node (closed form), here at speeds that more than double from row to row (10 ... 810 rpm)."""
+    from rotorbearing.friction.table import Table1
+
+    n = np.array([10.0, 30, 90, 270, 810])
+    mu = 0.3 - 1e-3 * n + 1e-6 * n ** 2
+    v = np.pi * 0.185 * n / 60.0
+    t = Table1(speed_rpm=n, mu=mu, slope_per_rpm=np.full(n.size, -1e-4), velocity_m_s=v, diameter_m=0.185)
+    est = slope_column_analysis(t)["three_point_quadratic_rpm"]["estimate_per_rpm"]
+    assert est[0] is None and est[-1] is None
+    np.testing.assert_allclose(est[1:-1], -1e-3 + 2e-6 * n[1:-1], rtol=1e-9)

@@ -227,7 +227,11 @@ def _compact(report):
             r.pop("rerun_command", None)
 
 
-def write_reports(report):
+def write_reports(report, equivalents=None):
+    if equivalents is not None:  # every module's reasons and summary with the current equivalents.toml
+        for e in report["modules"].values():
+            attach_reasons(e, equivalents)
+            summarise(e)
     _compact(report)
     tmp = REPORT_JSON.with_suffix(".json.tmp")
     tmp.write_text(json.dumps(report, indent=0) + "\n")
@@ -329,10 +333,7 @@ def main(argv=None):
         del report["modules"][gone]
 
     if args.report_only:
-        for e in report["modules"].values():
-            attach_reasons(e, equivalents)
-            summarise(e)
-        write_reports(report)
+        write_reports(report, equivalents)
         return 0
 
     workdir = Path(tempfile.mkdtemp(prefix="rb-mutation-"))
@@ -395,9 +396,7 @@ def main(argv=None):
                 if not git_clean(spec["path"]):
                     sys.exit(f"{spec['path']} was left mutated; restore it with git checkout")
             report["modules"][name] = entry
-        attach_reasons(report["modules"][name], equivalents)
-        summarise(report["modules"][name])
-        write_reports(report)
+        write_reports(report, equivalents)
     return 0
 
 
