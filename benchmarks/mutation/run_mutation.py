@@ -252,6 +252,9 @@ def markdown(report):
          "file:line refer to the commit each module was run at (given per module); the first tranche (2026-12-17, before",
          "the commit was recorded) ran before main deduplicated formulas into the kernels (e.g. kernels.friction's",
          "regularised_sign, stribeck, contact_pressure, sliding_speed), so its line numbers may not match the current files.",
+         "For speed each module's mutants run only against the test files of the default suite that cover it (its test",
+         "command below, from modules.toml, plus tests/test_mutants_<module>.py), so the score is a lower bound for the",
+         "default suite; the kernel modules (JIT off) run with NUMBA_DISABLE_JIT=1, i.e. as Python (README: JIT setting).",
          "",
          "| module | JIT | mutants | run | killed | timeout | survived | incompetent | score | survivors killed since | "
          "equivalent | accepted | open | score now | 95 % (now, sample) | run time |",
