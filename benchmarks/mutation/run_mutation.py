@@ -183,8 +183,11 @@ def summarise(entry):
     n = detected + count["survived"]
     detected_now = detected + after["killed"] + after["timeout"]
     n_now = n - equiv
+    surv = [r for r in res if r["status"] == "survived" and r.get("rerun_status") not in ("killed", "timeout")]
     entry["summary"] = {
-        **count, "run": len(res), "enumerated": entry["enumerated"], "sample": len(res) < entry["enumerated"],
+        **count,
+        "accepted": sum(r.get("reason", "").startswith("survives") for r in surv),
+        "open": sum(r.get("reason", "").startswith("OPEN") for r in surv), "run": len(res), "enumerated": entry["enumerated"], "sample": len(res) < entry["enumerated"],
         "score": detected / n if n else None, "wilson95": wilson(detected, n) if len(res) < entry["enumerated"] else None,
         "killed_by_new_tests": after["killed"] + after["timeout"], "equivalent": equiv,
         "score_now": detected_now / n_now if n_now else None,
@@ -200,7 +203,11 @@ def attach_reasons(entry, equivalents):
             continue
         key = mutant_key(r)
         if r.get("rerun_status") in ("killed", "timeout"):
-            r["reason"] = f"killed by new test {r['rerun_killed_by']}"
+            by = r["rerun_killed_by"] or "timeout"
+            if "test_mutants_" in by or by == "timeout":
+                r["reason"] = f"killed by new test {by}"
+            else:  # a test of the default suite whose file was added to the module's tests after the first pass
+                r["reason"] = f"killed by {by} (default suite; file added to the module's tests since the first pass)"
         elif key in equivalents:
             r["reason"] = equivalents[key]
         else:
@@ -211,6 +218,8 @@ def _compact(report):
     """Keep report.json small: the full diff for survivors only, the changed lines for the rest."""
     for e in report["modules"].values():
         e["command"] = e["command"].replace(sys.executable, "python")
+        if e.get("rerun_command"):
+            e["rerun_command"] = e["rerun_command"].replace(sys.executable, "python")
         for r in e["results"]:
             if "diff" in r and r["status"] != "survived":
                 r["mutation"] = " / ".join(x[1:].strip() for x in r.pop("diff").splitlines()
@@ -218,7 +227,11 @@ def _compact(report):
             r.pop("rerun_command", None)
 
 
-def write_reports(report):
+def write_reports(report, equivalents=None):
+    if equivalents is not None:  # every module's reasons and summary with the current equivalents.toml
+        for e in report["modules"].values():
+            attach_reasons(e, equivalents)
+            summarise(e)
     _compact(report)
     tmp = REPORT_JSON.with_suffix(".json.tmp")
     tmp.write_text(json.dumps(report, indent=0) + "\n")
@@ -239,24 +252,44 @@ def markdown(report):
          "file:line refer to the commit each module was run at (given per module); the first tranche (2026-12-17, before",
          "the commit was recorded) ran before main deduplicated formulas into the kernels (e.g. kernels.friction's",
          "regularised_sign, stribeck, contact_pressure, sliding_speed), so its line numbers may not match the current files.",
+         "For speed each module's mutants run only against the test files of the default suite that cover it (its test",
+         "command below, from modules.toml, plus tests/test_mutants_<module>.py), so the score is a lower bound for the",
+         "default suite; the kernel modules (JIT off) run with NUMBA_DISABLE_JIT=1, i.e. as Python (README: JIT setting).",
          "",
-         "| module | JIT | mutants | run | killed | timeout | survived | incompetent | score | score now | 95 % (now, sample) | run time |",
-         "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+         "| module | JIT | mutants | run | killed | timeout | survived | incompetent | score | survivors killed since | "
+         "equivalent | accepted | open | score now | 95 % (now, sample) | run time |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, e in report["modules"].items():
         s = e["summary"]
         ci = "-" if not s["wilson95_now"] else f"{100 * s['wilson95_now'][0]:.1f}-{100 * s['wilson95_now'][1]:.1f} %"
         L.append(f"| {name} | {'on' if e['jit'] else 'off'} | {s['enumerated']} | {s['run']}{' (sample)' if s['sample'] else ''} "
                  f"| {s['killed']} | {s['timeout']} | {s['survived']} | {s['incompetent']} | {pct(s['score'])} "
+                 f"| {s['killed_by_new_tests']} | {s['equivalent']} | {s['accepted']} | {s['open']} "
                  f"| {pct(s['score_now'])} | {ci} | {s['seconds'] / 60:.1f} min |")
-    L += [""]
+    tot = {k: sum(e["summary"][k] for e in report["modules"].values())
+           for k in ("run", "killed", "timeout", "survived", "incompetent", "killed_by_new_tests", "equivalent",
+                     "accepted", "open", "seconds")}
+    det = tot["killed"] + tot["timeout"]
+    n = det + tot["survived"]
+    now_n = n - tot["equivalent"]
+    L.append(f"| all | | | {tot['run']} | {tot['killed']} | {tot['timeout']} | {tot['survived']} | {tot['incompetent']} "
+             f"| {pct(det / n if n else None)} | {tot['killed_by_new_tests']} | {tot['equivalent']} | {tot['accepted']} "
+             f"| {tot['open']} | {pct((det + tot['killed_by_new_tests']) / now_n if now_n else None)} "
+             f"| | {tot['seconds'] / 60:.1f} min |")
+    L += ["", f"Survivors: {tot['survived']} = {tot['killed_by_new_tests']} killed by a test added (or added to the "
+          f"module's tests) since the first pass + {tot['equivalent']} equivalent (left out of the score) + "
+          f"{tot['accepted']} accepted (kept in the score as survivors) + {tot['open']} open.", ""]
     for name, e in report["modules"].items():
         s = e["summary"]
         L += [f"## {name}", "", f"- file: `{e['path']}`" + (f", lines {e['lines'][0]}-{e['lines'][1]}" if e.get("lines") else ""),
               f"- test command: `{e['command']}`", f"- baseline (unmutated) run: {e['baseline_s']:.1f} s; "
               f"mean per mutant {s['mean_seconds']} s; sample seed {e['seed']}; run on {e['date']}"
               + (f" at commit {e['commit'][:10]}" if e.get("commit") else
-                 " (commit not recorded: line numbers refer to the tree of that date, which may differ from the current one)"),
-              ""]
+                 " (commit not recorded: line numbers refer to the tree of that date, which may differ from the current one)")]
+        if e.get("rerun_command"):
+            L += [f"- survivors rerun on {e['rerun_date']} at commit {(e.get('rerun_commit') or '?')[:10]} with "
+                  f"`{e['rerun_command']}`"]
+        L += [""]
         surv = [r for r in e["results"] if r["status"] == "survived"]
         if surv:
             L += ["| where | operator | mutation | reason |", "|---|---|---|---|"]
@@ -278,6 +311,9 @@ def main(argv=None):
     ap.add_argument("--rerun-survivors", action="store_true", help="re-run the report's survivors with the current tests")
     ap.add_argument("--open-only", action="store_true",
                     help="with --rerun-survivors: only those neither killed by a rerun nor classified")
+    ap.add_argument("--resume", action="store_true",
+                    help="continue a module's first pass (same seed, file unchanged since its commit): run the next "
+                         "mutants of the same seeded order, up to --sample in all")
     ap.add_argument("--list", action="store_true", help="only count the mutants")
     ap.add_argument("--report-only", action="store_true", help="rewrite report.md from report.json and equivalents.toml")
     args = ap.parse_args(argv)
@@ -295,12 +331,12 @@ def main(argv=None):
     report["tool"] = "cosmic-ray"
     report["tool_version"] = version("cosmic-ray")
     equivalents = load_equivalents()
+    for gone in [k for k in report["modules"] if k not in modules]:  # renamed or removed from modules.toml
+        print(f"dropping {gone!r} from the report: not in modules.toml", flush=True)
+        del report["modules"][gone]
 
     if args.report_only:
-        for e in report["modules"].values():
-            attach_reasons(e, equivalents)
-            summarise(e)
-        write_reports(report)
+        write_reports(report, equivalents)
         return 0
 
     workdir = Path(tempfile.mkdtemp(prefix="rb-mutation-"))
@@ -313,6 +349,9 @@ def main(argv=None):
             entry = report["modules"][name]
             command = test_command(name, spec, new_first=True)
             base = baseline(command)
+            entry["rerun_command"] = command
+            entry["rerun_date"] = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
+            entry["rerun_commit"] = git_head()
             for r in entry["results"]:
                 if r["status"] != "survived":
                     continue
@@ -328,18 +367,29 @@ def main(argv=None):
             if args.list:
                 print(f"{name}: {len(mutants)} mutants")
                 continue
-            random.Random(args.seed).shuffle(mutants)
             command = test_command(name, spec)
+            prev = report["modules"].get(name) if args.resume else None
+            if prev is not None:
+                unchanged = subprocess.run(["git", "diff", "--quiet", prev["commit"], "--", spec["path"]],
+                                           cwd=ROOT).returncode == 0
+                if not unchanged or prev["seed"] != args.seed or prev["command"] != command.replace(sys.executable, "python"):
+                    sys.exit(f"--resume {name}: the file, the seed or the test command changed since the first pass")
+            random.Random(args.seed).shuffle(mutants)
             base = baseline(command)
             timeout = max(20.0, 3 * base)
             print(f"[{name}] {len(mutants)} mutants; baseline {base:.1f} s; timeout {timeout:.0f} s", flush=True)
-            entry = {"path": spec["path"], "lines": spec.get("lines"), "jit": spec.get("jit", True),
-                     "command": command, "baseline_s": round(base, 2), "seed": args.seed,
-                     "enumerated": len(mutants), "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
-                     "commit": git_head(),
-                     "results": []}
+            entry = prev or {"path": spec["path"], "lines": spec.get("lines"), "jit": spec.get("jit", True),
+                             "command": command, "baseline_s": round(base, 2), "seed": args.seed,
+                             "enumerated": len(mutants), "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
+                             "commit": git_head(),
+                             "results": []}
+            done = {mutant_key(r) for r in entry["results"]}
+            if prev is not None:
+                entry["resumed"] = entry.get("resumed", []) + [time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())]
             t_start = time.perf_counter()
             for i, m in enumerate(mutants[: args.sample or None]):
+                if mutant_key(m) in done:
+                    continue
                 if args.budget_min and time.perf_counter() - t_start > 60 * args.budget_min:
                     print(f"[{name}] time budget reached after {i} mutants", flush=True)
                     break
@@ -349,9 +399,7 @@ def main(argv=None):
                 if not git_clean(spec["path"]):
                     sys.exit(f"{spec['path']} was left mutated; restore it with git checkout")
             report["modules"][name] = entry
-        attach_reasons(report["modules"][name], equivalents)
-        summarise(report["modules"][name])
-        write_reports(report)
+        write_reports(report, equivalents)
     return 0
 
 
