@@ -4,6 +4,34 @@
 points, the time series, Floquet multipliers, a largest Lyapunov exponent, the
 0-1 test K); :func:`classify_ode` produces that evidence for ``y' = rhs(t, y)``
 and classifies it.
+
+Rules of :func:`classify_regime`, applied in this order (thresholds are
+:class:`RegimeThresholds` fields, defaults in brackets; rules 1-6 are the
+numbers the helpers below refer to):
+
+1. **divergent** if ``x`` or the points hold NaN/inf; or a Floquet
+   multiplier has ``|mu| > 1 + mu_tol`` [1e-6] (the homogeneous solution
+   grows like ``|mu|^n``); or the envelope grew by more than
+   ``growth_factor`` [10] from the first to the last of ``n_windows`` [8]
+   windows and grew in every window of the second half.
+2. **decaying** if the last-window envelope is below ``rest_rel`` [1e-6] of
+   the largest one (the motion died out), or it fell below
+   ``decay_factor`` [1e-2] of the first and still shrinks in every window
+   of the second half; also when an autonomous run has no section
+   crossings and the envelope shrinks.
+3. **periodic, k = 1** if all Floquet multipliers have
+   ``|mu| < 1 - mu_tol``: the homogeneous part decays, so the response
+   settles onto the forced response, which has the forcing period.
+4. **periodic, k** if the Poincare points recur after ``k <= max_period``
+   [16] returns to within ``rel_tol`` [1e-3] of the set's scale (see
+   :func:`~rotorbearing.analysis.poincare.poincare_structure`).
+5. Chaos votes: ``lyapunov * time_scale > lyap_tol`` [0.05] votes chaotic,
+   otherwise regular; ``K > k_chaotic`` [0.7] votes chaotic,
+   ``K < k_regular`` [0.3] regular. **chaotic** if there are chaotic votes
+   and no regular vote; **quasi-periodic** if there are regular votes and
+   no chaotic vote (regular but not periodic within the tolerance).
+6. Conflicting or no votes: the geometry decides: **quasi-periodic** if the
+   points lie on a closed curve, else **chaotic**.
 """
 
 from __future__ import annotations
@@ -57,7 +85,7 @@ class RegimeResult:
 
 @dataclass(frozen=True)
 class RegimeThresholds:
-    """Thresholds of :func:`classify_regime` (see its Notes for the rules).
+    """Thresholds of :func:`classify_regime` (the module docstring gives the rules).
 
     Attributes
     ----------
@@ -112,17 +140,8 @@ class RegimeThresholds:
 
 
 def classify_regime(
-    points=None,
-    t=None,
-    x=None,
-    *,
-    period=None,
-    floquet_multipliers=None,
-    lyapunov=None,
-    k01=None,
-    section_times=None,
-    time_scale_s=None,
-    thresholds=None,
+    points=None, t=None, x=None, *, period=None, floquet_multipliers=None, lyapunov=None, k01=None,
+    section_times=None, time_scale_s=None, thresholds=None,
 ):
     """Classify a response from its Poincare set, time series and chaos indicators.
 
@@ -159,32 +178,7 @@ def classify_regime(
 
     Notes
     -----
-    Rules, applied in this order (thresholds are :class:`RegimeThresholds`
-    fields, defaults in brackets):
-
-    1. **divergent** if ``x`` or the points hold NaN/inf; or a Floquet
-       multiplier has ``|mu| > 1 + mu_tol`` [1e-6] (the homogeneous solution
-       grows like ``|mu|^n``); or the envelope grew by more than
-       ``growth_factor`` [10] from the first to the last of ``n_windows`` [8]
-       windows and grew in every window of the second half.
-    2. **decaying** if the last-window envelope is below ``rest_rel`` [1e-6] of
-       the largest one (the motion died out), or it fell below
-       ``decay_factor`` [1e-2] of the first and still shrinks in every window
-       of the second half; also when an autonomous run has no section
-       crossings and the envelope shrinks.
-    3. **periodic, k = 1** if all Floquet multipliers have
-       ``|mu| < 1 - mu_tol``: the homogeneous part decays, so the response
-       settles onto the forced response, which has the forcing period.
-    4. **periodic, k** if the Poincare points recur after ``k <= max_period``
-       [16] returns to within ``rel_tol`` [1e-3] of the set's scale (see
-       :func:`~rotorbearing.analysis.poincare.poincare_structure`).
-    5. Chaos votes: ``lyapunov * time_scale > lyap_tol`` [0.05] votes chaotic,
-       otherwise regular; ``K > k_chaotic`` [0.7] votes chaotic,
-       ``K < k_regular`` [0.3] regular. **chaotic** if there are chaotic votes
-       and no regular vote; **quasi-periodic** if there are regular votes and
-       no chaotic vote (regular but not periodic within the tolerance).
-    6. Conflicting or no votes: the geometry decides: **quasi-periodic** if the
-       points lie on a closed curve, else **chaotic**.
+    The rules, applied in order, are listed in the module docstring.
     """
     th = RegimeThresholds() if thresholds is None else thresholds
     if not isinstance(th, RegimeThresholds):
@@ -204,19 +198,8 @@ def classify_regime(
         return result(regime)
 
     # ---------- 3. Floquet: forced response ----------
-    if mu_abs is not None:
-        if mu_abs.max() < 1.0 - th.mu_tol:
-            reasons.append(
-                f"all Floquet multipliers inside the unit circle (max |mu| = {mu_abs.max():.6g}): "
-                "the response settles onto the forced response, period 1"
-            )
-            if P is not None and P.shape[0] >= 2:
-                st = poincare_structure(P, rel_tol=th.rel_tol, max_period=th.max_period)
-                ev["structure"] = st
-                if st["period"] != 1:
-                    reasons.append("the Poincare points have not collapsed yet (transient not over?)")
-            return result("periodic", 1)
-        reasons.append(f"Floquet multipliers on the unit circle (max |mu| = {mu_abs.max():.6g}): free oscillation persists")
+    if mu_abs is not None and _floquet_settles(mu_abs, P, ev, th, reasons):
+        return result("periodic", 1)
 
     if P is None or P.shape[0] < 2:
         raise ParameterError(
@@ -235,6 +218,27 @@ def classify_regime(
 
     # ---------- 5./6. chaos votes, then geometry ----------
     return result(_chaos_votes_then_geometry(ev, st, th, reasons))
+
+
+def _floquet_settles(mu_abs, P, ev, th, reasons):
+    """Rule 3: True if every Floquet multiplier ``|mu| < 1 - mu_tol`` (the forced response, period 1).
+
+    Appends the reason (and, when the Poincare points are given, their
+    structure to ``ev`` with a note if they have not collapsed yet).
+    """
+    if mu_abs.max() < 1.0 - th.mu_tol:
+        reasons.append(
+            f"all Floquet multipliers inside the unit circle (max |mu| = {mu_abs.max():.6g}): "
+            "the response settles onto the forced response, period 1"
+        )
+        if P is not None and P.shape[0] >= 2:
+            st = poincare_structure(P, rel_tol=th.rel_tol, max_period=th.max_period)
+            ev["structure"] = st
+            if st["period"] != 1:
+                reasons.append("the Poincare points have not collapsed yet (transient not over?)")
+        return True
+    reasons.append(f"Floquet multipliers on the unit circle (max |mu| = {mu_abs.max():.6g}): free oscillation persists")
+    return False
 
 
 def _evidence(points, t, x, period, floquet_multipliers, lyapunov, k01, section_times, time_scale_s, th):
@@ -356,11 +360,12 @@ def _votes(ev, th):
 
 
 def _record_window(period, t_transient, t0, n_periods, t_record, samples_per_period, n_samples):
-    """The recorded window of :func:`classify_ode`.
+    """The recorded window of :func:`classify_ode` (``t0`` [s] already checked).
 
     Returns the checked ``period``, the window's start and length [s], the number of whole
     periods in it (forced systems) and the sampling step [s].
     """
+    t_transient = check_real("t_transient_s", t_transient, lo=0.0)
     if period is not None:
         period = check_real("period_s", period, lo=0.0, lo_open=True)
         n_periods = check_int("n_periods", n_periods, lo=2)
@@ -412,101 +417,129 @@ def _poincare_set(sol, tg, Yg, xg, period, t_start, t_rec, n_periods, observable
 
 
 def classify_ode(
-    rhs,
-    y0,
-    period=None,
-    t_transient=100.0,
-    n_periods=200,
-    *,
-    t_record=None,
-    t0=0.0,
-    observable=0,
-    section=None,
-    jac=None,
-    compute_lyapunov=True,
-    compute_k01=True,
-    lyap_time=None,
-    samples_per_period=32,
-    n_samples=20000,
-    floquet_multipliers=None,
-    rtol=1e-10,
-    atol=1e-12,
-    blowup=1e8,
-    thresholds=None,
+    rhs, y0, period=None, t_transient=100.0, n_periods=200, *, t_record=None, t0=0.0, observable=0, section=None,
+    jac=None, compute_lyapunov=True, compute_k01=True, lyap_time=None, samples_per_period=32, n_samples=20000,
+    floquet_multipliers=None, rtol=1e-10, atol=1e-12, blowup=1e8, thresholds=None,
 ):
     """Integrate ``y' = rhs(t, y)``, build the evidence and classify the response.
 
     Parameters
     ----------
-    rhs : callable
-        ``rhs(t, y)``.
-    y0 : array_like, shape (m,)
-        Initial state at ``t0``.
+    rhs, y0 : callable, array_like of shape (m,)
+        ``rhs(t, y)`` and the initial state at ``t0``.
     period : float or None
-        Forcing period [s]; None for an autonomous system (then ``t_record`` is
-        required and a Poincare section is used).
+        Forcing period [s]; None for an autonomous system (then ``t_record`` is required
+        and a Poincare section is used).
     t_transient : float
-        Time [s] discarded before the Poincare set (rounded up to whole
-        periods for a forced system, so the section phase is ``t0``).
+        Time [s] discarded before the Poincare set (rounded up to whole periods for a
+        forced system, so the section phase is ``t0``).
     n_periods : int
         Forcing periods recorded after the transient (forced systems).
     t_record : float or None
-        Recording time [s] after the transient (autonomous systems; for forced
-        ones it defaults to ``n_periods * period``).
+        Recording time [s] after the transient (autonomous systems; for forced ones it
+        defaults to ``n_periods * period``).
     t0 : float
         Initial time [s].
     observable : int
         State component used as the scalar signal (envelope, 0-1 test).
     section : (int, float, int) or None
-        ``(index, value, direction)`` of the autonomous section, located exactly
-        by a solve_ivp event; None = the observable crossing its record mean
-        upwards (located on the sampled record by cubic interpolation).
+        ``(index, value, direction)`` of the autonomous section, located exactly by a
+        solve_ivp event; None = the observable crossing its record mean upwards
+        (located on the sampled record by cubic interpolation).
     jac : callable or None
         Jacobian for the variational Lyapunov computation.
     compute_lyapunov, compute_k01 : bool
         Whether to compute the exponent and K.
     lyap_time : float or None
         Averaging time [s] of the exponent; default the record length. The
-        renormalisation interval is one period (or the mean return time),
-        multiplied by ``max(1, int(lyap_time / interval / 1000))`` so that there
-        are at most ~1000 renormalisations.
+        renormalisation interval is one period (or the mean return time), multiplied by
+        ``max(1, int(lyap_time / interval / 1000))``: at most ~1000 renormalisations.
     samples_per_period, n_samples : int
-        Sampling of the recorded series: per forcing period (forced), or in
-        total (autonomous).
-    floquet_multipliers : array_like or None
+        Sampling of the recorded series: per forcing period (forced), or in total
+        (autonomous).
+    floquet_multipliers, thresholds : array_like or None, RegimeThresholds or None
         Passed to :func:`classify_regime`.
     rtol, atol : float
-        Tolerances of solve_ivp (DOP853) for the trajectory; the exponent is
-        integrated with ``max(rtol, 1e-9)`` and ``atol``.
+        Tolerances of solve_ivp (DOP853) for the trajectory; the exponent is integrated
+        with ``max(rtol, 1e-9)`` and ``atol``.
     blowup : float
         The run is divergent if ``max |y|`` exceeds ``blowup * (1 + max|y0|)``.
-    thresholds : RegimeThresholds or None
 
     Returns
     -------
     RegimeResult
-        ``evidence`` also holds ``lyapunov_history`` summary, ``nfev``,
-        ``wall_time_s``.
+        ``evidence`` also holds ``lyapunov_history`` summary, ``nfev``, ``wall_time_s``.
     """
     wall0 = time.perf_counter()
     y0 = check_array("y0", y0)
-    m = y0.size
-    t_transient = check_real("t_transient_s", t_transient, lo=0.0)
     t0 = check_real("t0_s", t0)
-    observable = check_int("observable", observable, lo=0, hi=m - 1)
+    observable = check_int("observable", observable, lo=0, hi=y0.size - 1)
     period, t_start, t_rec, n_periods, dt_s = _record_window(period, t_transient, t0, n_periods, t_record,
                                                              samples_per_period, n_samples)
     limit = blowup * (1.0 + float(np.max(np.abs(y0))))
+    events = _blowup_and_section_events(limit, None if period is not None else section, y0.size)
+    sol, tg, Yg = _sampled_run(rhs, (t0, t_start + t_rec), y0, rtol, atol, events, dt_s)
+    xg = Yg[:, observable]
+    ev_extra = {"nfev": int(sol.nfev), "t_start_s": float(t_start), "t_end_s": float(t_start + t_rec)}
+    if sol.status == 1 and sol.t_events[0].size:
+        return _blown_up(sol.t_events[0][0], limit, ev_extra, wall0)
+    if sol.status != 0:
+        raise RuntimeError(f"solve_ivp failed at t = {tg[-1]:g} s: {sol.message}")
+
+    pts, phi, section_times, dt_renorm = _poincare_set(sol, tg, Yg, xg, period, t_start, t_rec, n_periods,
+                                                       observable, section, ev_extra)
+    lam = (_record_exponent(rhs, sol.sol(t_start), t_start, t_rec, lyap_time, dt_renorm, jac, rtol, atol, ev_extra)
+           if compute_lyapunov else None)
+    k = _record_k01(phi, ev_extra) if compute_k01 else None
+    res = classify_regime(pts, tg, xg, period=period, floquet_multipliers=floquet_multipliers, lyapunov=lam,
+                          k01=k, section_times=section_times, thresholds=thresholds)
+    res.evidence.update(ev_extra)
+    res.evidence["wall_time_s"] = time.perf_counter() - wall0
+    return res
+
+
+def _sampled_run(rhs, t_span, y0, rtol, atol, events, dt_s):
+    """DOP853 run of :func:`classify_ode` with dense output, and its samples every ~``dt_s`` [s] to its end.
+
+    Returns the solve_ivp result, the sample times [s] (at least 2, ending where the run
+    ended) and the states there, shape (n, m).
+    """
 
     def f(tt, yy):
         return np.asarray(rhs(tt, yy), dtype=float)
+
+    sol = solve_ivp(f, t_span, y0, method="DOP853", rtol=rtol, atol=atol, dense_output=True, events=events)
+    t_last = float(sol.t[-1])
+    n_grid = max(int(round((t_last - t_span[0]) / dt_s)) + 1, 2)
+    tg = np.linspace(t_span[0], t_last, n_grid)
+    return sol, tg, sol.sol(tg).T
+
+
+def _blown_up(t_blowup, limit, ev_extra, wall0):
+    """The divergent result of a :func:`classify_ode` run stopped where ``max |y| = limit`` (at ``t_blowup`` [s])."""
+    ev_extra["t_blowup_s"] = float(t_blowup)
+    ev_extra["wall_time_s"] = time.perf_counter() - wall0
+    return RegimeResult("divergent", None, {**ev_extra, "limit": limit},
+                        [f"|y| exceeded {limit:.3g} at t = {t_blowup:.6g} s"])
+
+
+def _record_k01(phi, ev_extra):
+    """0-1 test K of the Poincare samples ``phi``; None (noted in ``ev_extra``) below 30 samples."""
+    if phi.size >= 30:
+        return zero_one_test(phi)
+    ev_extra["k01_skipped"] = f"only {phi.size} Poincare samples (< 30)"
+    return None
+
+
+def _blowup_and_section_events(limit, section, m):
+    """solve_ivp events of :func:`classify_ode`: a terminal ``max |y| = limit``, then the section if given."""
 
     def blow(tt, yy):
         return limit - np.max(np.abs(yy))
 
     blow.terminal = True
     events = [blow]
-    if period is None and section is not None:
+    if section is not None:
         s_idx, s_val, s_dir = section
         s_idx = check_int("section index", s_idx, lo=0, hi=m - 1)
         s_val = check_real("section value", s_val)
@@ -517,46 +550,17 @@ def classify_ode(
 
         sec.direction = float(s_dir)
         events.append(sec)
-    t_end_s = t_start + t_rec
-    sol = solve_ivp(f, (t0, t_end_s), y0, method="DOP853", rtol=rtol, atol=atol, dense_output=True, events=events)
-    ev_extra = {"nfev": int(sol.nfev), "t_start_s": float(t_start), "t_end_s": float(t_end_s)}
-    t_last = float(sol.t[-1])
-    n_grid = max(int(round((t_last - t0) / dt_s)) + 1, 2)
-    tg = np.linspace(t0, t_last, n_grid)
-    Yg = sol.sol(tg).T
-    xg = Yg[:, observable]
+    return events
 
-    if sol.status == 1 and sol.t_events[0].size:
-        ev_extra["t_blowup_s"] = float(sol.t_events[0][0])
-        ev_extra["wall_time_s"] = time.perf_counter() - wall0
-        return RegimeResult("divergent", None, {**ev_extra, "limit": limit},
-                            [f"|y| exceeded {limit:.3g} at t = {sol.t_events[0][0]:.6g} s"])
-    if sol.status != 0:
-        raise RuntimeError(f"solve_ivp failed at t = {t_last:g} s: {sol.message}")
 
-    pts, phi, section_times, dt_renorm = _poincare_set(sol, tg, Yg, xg, period, t_start, t_rec, n_periods,
-                                                       observable, section, ev_extra)
-    lam = None
-    if compute_lyapunov:
-        y_start = sol.sol(t_start)
-        lt = t_rec if lyap_time is None else check_real("lyap_time_s", lyap_time, lo=dt_renorm)
-        # at most ~1000 renormalisations (whole periods for a forced system): each is a solve_ivp call
-        dt_renorm *= max(1, int(lt / dt_renorm / 1000.0))
-        lam, hist = largest_lyapunov_ode(rhs, y_start, 0.0, lt, dt_renorm, jac=jac, t0=t_start,
-                                         rtol=max(rtol, 1e-9), atol=atol)
-        ev_extra["lyapunov_history"] = {"n_renorm": hist["n_renorm"], "spread_last_half": hist["spread_last_half"],
-                                        "method": hist["method"], "message": hist["message"],
-                                        "dt_renorm_s": dt_renorm, "t_total_s": lt}
-        if not np.isfinite(lam):
-            lam = None
-    k = None
-    if compute_k01:
-        if phi.size >= 30:
-            k = zero_one_test(phi)
-        else:
-            ev_extra["k01_skipped"] = f"only {phi.size} Poincare samples (< 30)"
-    res = classify_regime(pts, tg, xg, period=period, floquet_multipliers=floquet_multipliers, lyapunov=lam,
-                          k01=k, section_times=section_times, thresholds=thresholds)
-    res.evidence.update(ev_extra)
-    res.evidence["wall_time_s"] = time.perf_counter() - wall0
-    return res
+def _record_exponent(rhs, y_start, t_start, t_rec, lyap_time, dt_renorm, jac, rtol, atol, ev_extra):
+    """Largest Lyapunov exponent [1/s] over the record (None if not finite); its summary goes to ``ev_extra``."""
+    lt = t_rec if lyap_time is None else check_real("lyap_time_s", lyap_time, lo=dt_renorm)
+    # at most ~1000 renormalisations (whole periods for a forced system): each is a solve_ivp call
+    dt_renorm *= max(1, int(lt / dt_renorm / 1000.0))
+    lam, hist = largest_lyapunov_ode(rhs, y_start, 0.0, lt, dt_renorm, jac=jac, t0=t_start,
+                                     rtol=max(rtol, 1e-9), atol=atol)
+    ev_extra["lyapunov_history"] = {"n_renorm": hist["n_renorm"], "spread_last_half": hist["spread_last_half"],
+                                    "method": hist["method"], "message": hist["message"],
+                                    "dt_renorm_s": dt_renorm, "t_total_s": lt}
+    return lam if np.isfinite(lam) else None
