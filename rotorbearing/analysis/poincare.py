@@ -390,6 +390,19 @@ def _closed_curve_metrics(P, scale):
     return roughness, thickness
 
 
+def _set_resolution(P, tol, rel_tol):
+    """Extent, scale and point-identity distance ``tol`` of a point set (see :func:`poincare_structure`)."""
+    extent = float(np.max(np.ptp(P, axis=0))) if P.shape[0] > 1 else 0.0
+    rms_norm = float(np.sqrt(np.mean(np.sum(P**2, axis=1))))
+    scale = max(extent, rms_norm)
+    if tol is None:
+        rel_tol = check_real("rel_tol", rel_tol, lo=0.0, lo_open=True)
+        tol = rel_tol * scale if scale > 0.0 else 1e-300
+    else:
+        tol = check_real("tol", tol, lo=0.0, lo_open=True)
+    return extent, scale, tol
+
+
 def poincare_structure(points, tol=None, rel_tol=1e-3, max_period=16, min_points_curve=20):
     """Describe a Poincare point set: period-k, closed curve, dimension and spread.
 
@@ -438,14 +451,7 @@ def poincare_structure(points, tol=None, rel_tol=1e-3, max_period=16, min_points
     P = _as_2d("points", points)
     n, d = P.shape
     centroid = P.mean(axis=0)
-    extent = float(np.max(np.ptp(P, axis=0))) if n > 1 else 0.0
-    rms_norm = float(np.sqrt(np.mean(np.sum(P**2, axis=1))))
-    scale = max(extent, rms_norm)
-    if tol is None:
-        rel_tol = check_real("rel_tol", rel_tol, lo=0.0, lo_open=True)
-        tol = rel_tol * scale if scale > 0.0 else 1e-300
-    else:
-        tol = check_real("tol", tol, lo=0.0, lo_open=True)
+    extent, scale, tol = _set_resolution(P, tol, rel_tol)
     max_period = check_int("max_period", max_period, lo=1)
     n_clusters, _ = _clusters(P, tol)
     period = _recurrence_period(P, tol, max_period) if n >= 2 else None
