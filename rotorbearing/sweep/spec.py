@@ -185,6 +185,27 @@ def parse_spec(data: dict, *, where: str = "<dict>", root_dir=None, text: str = 
         or a record whose parameters do not validate (the message names the case, its
         swept values and their positions).
     """
+    base_model, model, name, description, save_signals, resolved, context = _spec_header(
+        data, where, root_dir, default_name)
+    fixed = _table(data, "base", where)
+    grid = _axes(_table(data, "grid", where), "grid", where)
+    zipped = _axes(_table(data, "list", where), "list", where)
+    if not grid and not zipped:
+        raise ParameterError(f"{where}: the sweep needs a non-empty [grid] or [list] table")
+    _check_parameter_tables(where, base_model, model.parameter_names(context), fixed, grid, zipped)
+    fixed, case_options = _with_preset(data, base_model, where, fixed, grid, zipped)
+    options = {"save_signals": save_signals}
+    if case_options is not None:
+        options["case"] = case_options
+    records = _expand_records(model, base_model, where, context, fixed, grid, _combinations(grid, zipped), options)
+    return SweepSpec(base_model=base_model, name=name, description=description, source=where, text=text,
+                     fixed=fixed, grid=grid, zipped=zipped, base_files=resolved, save_signals=save_signals,
+                     records=tuple(records))
+
+
+def _spec_header(data, where, root_dir, default_name):
+    """The spec's checked top-level entries: base model (name and entry of :data:`BASE_MODELS`), name,
+    description, save_signals, the resolved base files and the model's context built from them."""
     if not isinstance(data, dict):
         raise ParameterError(f"{where}: a sweep spec must be a table, got {type(data).__name__}")
     unknown = sorted(set(data) - set(TOP_LEVEL_KEYS))
@@ -215,14 +236,11 @@ def parse_spec(data: dict, *, where: str = "<dict>", root_dir=None, text: str = 
         context = model.make_context([Path(f) for f in resolved])
     except ParameterError as exc:
         raise ParameterError(f"{where}: base_files: {exc}") from None
+    return base_model, model, name, description, save_signals, resolved, context
 
-    fixed = _table(data, "base", where)
-    grid = _axes(_table(data, "grid", where), "grid", where)
-    zipped = _axes(_table(data, "list", where), "list", where)
-    if not grid and not zipped:
-        raise ParameterError(f"{where}: the sweep needs a non-empty [grid] or [list] table")
 
-    allowed = model.parameter_names(context)
+def _check_parameter_tables(where, base_model, allowed, fixed, grid, zipped):
+    """Every [base], [grid] and [list] name is a parameter of the model, given once; zipped lists match."""
     for kind, table in (("base", fixed), ("grid", grid), ("list", zipped)):
         for pname in table:
             if pname not in allowed:
@@ -238,12 +256,14 @@ def parse_spec(data: dict, *, where: str = "<dict>", root_dir=None, text: str = 
     lengths = {k: len(v) for k, v in zipped.items()}
     if len(set(lengths.values())) > 1:
         raise ParameterError(f"{where}: [list] entries have unequal lengths {lengths}; zipped lists must match")
-    fixed, case_options = _with_preset(data, base_model, where, fixed, grid, zipped)
 
-    # expand: product over grid axes (first slowest), zipped block as the last (fastest) axis
+
+def _combinations(grid, zipped):
+    """The cases' ``(name, position, value)`` entries: the product over grid axes (first slowest),
+    the zipped block as the last (fastest) axis."""
     axes = [[(name, i, v) for i, v in enumerate(values)] for name, values in grid.items()]
     if zipped:
-        n_zip = next(iter(lengths.values()))
+        n_zip = len(next(iter(zipped.values())))
         axes.append([tuple((name, i, values[i]) for name, values in zipped.items()) for i in range(n_zip)])
     combos = []
     for combo in itertools.product(*axes):
@@ -251,10 +271,11 @@ def parse_spec(data: dict, *, where: str = "<dict>", root_dir=None, text: str = 
         for item in combo:
             entries.extend(item if isinstance(item[0], tuple) else [item])
         combos.append(entries)
+    return combos
 
-    options = {"save_signals": save_signals}
-    if case_options is not None:
-        options["case"] = case_options
+
+def _expand_records(model, base_model, where, context, fixed, grid, combos, options):
+    """One validated record per combination, with a stable case id (index and a digest of the parameters)."""
     width = max(4, len(str(len(combos) - 1)))
     records, seen = [], {}
     key_text = names = None
@@ -292,9 +313,7 @@ def parse_spec(data: dict, *, where: str = "<dict>", root_dir=None, text: str = 
             "swept": _jsonable_flat(swept),
             "options": dict(options),
         })
-    return SweepSpec(base_model=base_model, name=name, description=description, source=where, text=text,
-                     fixed=fixed, grid=grid, zipped=zipped, base_files=resolved, save_signals=save_signals,
-                     records=tuple(records))
+    return records
 
 
 def _with_preset(data, base_model, where, fixed, grid, zipped):
