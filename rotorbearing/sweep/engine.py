@@ -205,16 +205,8 @@ def _find_cached(ids, records, cases_dir, desc):
 
 
 def run_cases(
-    case_fn,
-    records,
-    out_dir,
-    *,
-    executor: str = "processes",
-    workers: int | None = None,
-    scheduler: str | None = None,
-    progress: bool = True,
-    desc: str = "cases",
-    check_space: bool = True,
+    case_fn, records, out_dir, *, executor: str = "processes", workers: int | None = None,
+    scheduler: str | None = None, progress: bool = True, desc: str = "cases", check_space: bool = True,
     extra_output_bytes: float = 0.0,
 ):
     """Run ``case_fn`` over ``records``, saving each summary atomically; resume finished ones.
@@ -232,16 +224,13 @@ def run_cases(
     executor : {"serial", "processes", "dask"}
         Where cases run. ``"processes"`` uses local worker processes (no server).
     workers : int or None
-        Number of worker processes (default: ``os.cpu_count()``), or Dask workers of a
-        LocalCluster.
+        Number of worker processes (default: ``os.cpu_count()``), or Dask workers of a LocalCluster.
     scheduler : str or None
         Address of an existing Dask scheduler (``tcp://host:port``); only with ``"dask"``.
         It is checked (format, and a connection within :func:`connect_timeout_s`) before
         anything is written.
-    progress : bool
-        Show a progress bar with an ETA.
-    desc : str
-        Name of the run in messages and the progress bar.
+    progress, desc : bool, str
+        Show a progress bar with an ETA; the run's name in messages and the progress bar.
     check_space : bool
         Refuse to start when the estimated output of the cases to run (plus
         ``extra_output_bytes``) exceeds the free space of ``out_dir``'s file system.
@@ -264,78 +253,105 @@ def run_cases(
     Interrupted
         Ctrl-C: the run stops, finished cases are kept.
     """
-    check_choice("executor", executor, EXECUTORS)
-    if scheduler is not None and executor != "dask":
-        raise ParameterError(f"scheduler = {scheduler!r} is only used with executor 'dask', not {executor!r}")
-    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
-        raise ParameterError(f"workers = {workers!r} must be a positive integer")
+    _check_run_arguments(executor, scheduler, workers)
     records = list(records)
     ids = [case_id_for(r) for r in records]
     check_unique_ids(ids)
     if scheduler is not None:
         check_scheduler_address(scheduler)
-
     with out_dir_lock(out_dir):
         cases_dir = make_folder(Path(out_dir) / "cases", what="the cases folder")
         outcomes, todo = _find_cached(ids, records, cases_dir, desc)
         if check_space and todo:
-            estimate = getattr(case_fn, "output_bytes", None)
-            need = sum(estimate(rec) if estimate else DEFAULT_CASE_BYTES for _, rec, _ in todo)
-            check_free_space(out_dir, need + extra_output_bytes + SPACE_MARGIN_BYTES,
-                             f"{len(todo)} case(s) of {desc}" + (" and its figures" if extra_output_bytes else ""))
+            _check_case_space(case_fn, todo, out_dir, extra_output_bytes, desc)
         n_cached = len(outcomes)
         console_warnings = {}
+        bar = _progress(len(todo), f"{desc} ({n_cached} cached)" if n_cached else desc, progress and bool(todo))
 
         def finish(cid, rec, fp, res):
-            if res.get("fault"):
-                raise ResourceError(res["fault"])
-            text = res.get("console") or ""
-            warn = tuple(warning_lines(text))
-            if warn:
-                console_warnings[cid] = warn
-            entry = {"case_id": cid, "record": rec, "fingerprint": fp, "code_version": CODE_VERSION,
-                     "summary": res["summary"], "error": res["error"], "wall_time_s": res["wall_time_s"]}
-            if res["error"] is None:  # the result first: a log that does not fit loses no case
-                save_json(cases_dir / f"{cid}.json", entry, what=f"the result of case {cid}")
-                err_path = cases_dir / f"{cid}.error.json"
-                if err_path.exists():
-                    err_path.unlink()
-                outcomes[cid] = CaseOutcome(cid, "done", res["summary"], None, res["wall_time_s"], warn)
-            else:
-                save_json(cases_dir / f"{cid}.error.json", entry, what=f"the error record of case {cid}")
-                outcomes[cid] = CaseOutcome(cid, "error", None, res["error"], res["wall_time_s"], warn)
-            log_path = cases_dir / f"{cid}.log"
-            if text:
-                atomic_write_text(log_path, text, what=f"the console log of case {cid}")
-            elif log_path.exists():
-                log_path.unlink()
+            _save_outcome(cases_dir, cid, rec, fp, res, outcomes, console_warnings)
             bar.update()
 
-        label = f"{desc} ({n_cached} cached)" if n_cached else desc
-        bar = _progress(len(todo), label, progress and bool(todo))
         try:
-            if executor == "serial" or not todo:
-                for cid, rec, fp in todo:
-                    finish(cid, rec, fp, _execute(case_fn, rec, cases_dir / cid))
-            elif executor == "processes":
-                _run_processes(case_fn, todo, cases_dir, workers or os.cpu_count() or 1, finish, bar)
-            else:
-                _run_dask(case_fn, todo, cases_dir, workers, scheduler, finish)
+            _dispatch(case_fn, todo, cases_dir, executor, workers, scheduler, finish, bar)
         except (KeyboardInterrupt, ResourceError) as exc:
             bar.close()
             remove_temporaries(out_dir)
-            n_new = sum(1 for o in outcomes.values() if o.status == "done")
-            kept = (f"{n_new} case(s) finished in this run and {n_cached} from earlier runs are kept in {cases_dir}; "
-                    f"the other {len(ids) - n_new - n_cached} run when the same command is given again (it resumes)")
-            if isinstance(exc, KeyboardInterrupt):
-                raise Interrupted(f"{desc}: interrupted (Ctrl-C); {kept}") from None
-            raise ResourceError(f"{desc}: {exc} ({kept})", path=exc.path, errno=exc.errno) from None
+            raise _stopped(exc, desc, outcomes, n_cached, len(ids), cases_dir) from None
         finally:
             bar.close()
         line = warning_summary(console_warnings)
         if line:
             _note(f"{desc}: {line}")
     return [outcomes[cid] for cid in ids]
+
+
+def _check_run_arguments(executor, scheduler, workers):
+    """The executor, the scheduler (only with Dask) and the worker count of :func:`run_cases`."""
+    check_choice("executor", executor, EXECUTORS)
+    if scheduler is not None and executor != "dask":
+        raise ParameterError(f"scheduler = {scheduler!r} is only used with executor 'dask', not {executor!r}")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+        raise ParameterError(f"workers = {workers!r} must be a positive integer")
+
+
+def _check_case_space(case_fn, todo, out_dir, extra_output_bytes, desc):
+    """ResourceError if the estimated output of the cases to run does not fit on ``out_dir``'s disk."""
+    estimate = getattr(case_fn, "output_bytes", None)
+    need = sum(estimate(rec) if estimate else DEFAULT_CASE_BYTES for _, rec, _ in todo)
+    check_free_space(out_dir, need + extra_output_bytes + SPACE_MARGIN_BYTES,
+                     f"{len(todo)} case(s) of {desc}" + (" and its figures" if extra_output_bytes else ""))
+
+
+def _save_outcome(cases_dir, cid, rec, fp, res, outcomes, console_warnings):
+    """Write one finished case (result or error record, then its console log) and enter its outcome.
+
+    A worker's file fault (``res["fault"]``) is raised as a ResourceError; console warnings
+    go to ``console_warnings[cid]``.
+    """
+    if res.get("fault"):
+        raise ResourceError(res["fault"])
+    text = res.get("console") or ""
+    warn = tuple(warning_lines(text))
+    if warn:
+        console_warnings[cid] = warn
+    entry = {"case_id": cid, "record": rec, "fingerprint": fp, "code_version": CODE_VERSION,
+             "summary": res["summary"], "error": res["error"], "wall_time_s": res["wall_time_s"]}
+    if res["error"] is None:  # the result first: a log that does not fit loses no case
+        save_json(cases_dir / f"{cid}.json", entry, what=f"the result of case {cid}")
+        err_path = cases_dir / f"{cid}.error.json"
+        if err_path.exists():
+            err_path.unlink()
+        outcomes[cid] = CaseOutcome(cid, "done", res["summary"], None, res["wall_time_s"], warn)
+    else:
+        save_json(cases_dir / f"{cid}.error.json", entry, what=f"the error record of case {cid}")
+        outcomes[cid] = CaseOutcome(cid, "error", None, res["error"], res["wall_time_s"], warn)
+    log_path = cases_dir / f"{cid}.log"
+    if text:
+        atomic_write_text(log_path, text, what=f"the console log of case {cid}")
+    elif log_path.exists():
+        log_path.unlink()
+
+
+def _dispatch(case_fn, todo, cases_dir, executor, workers, scheduler, finish, bar):
+    """Run the cases ``todo`` on the executor, calling ``finish(cid, record, fingerprint, result)`` for each."""
+    if executor == "serial" or not todo:
+        for cid, rec, fp in todo:
+            finish(cid, rec, fp, _execute(case_fn, rec, cases_dir / cid))
+    elif executor == "processes":
+        _run_processes(case_fn, todo, cases_dir, workers or os.cpu_count() or 1, finish, bar)
+    else:
+        _run_dask(case_fn, todo, cases_dir, workers, scheduler, finish)
+
+
+def _stopped(exc, desc, outcomes, n_cached, n_cases, cases_dir):
+    """The Interrupted (Ctrl-C) or ResourceError to raise when a run stops early, saying what is kept."""
+    n_new = sum(1 for o in outcomes.values() if o.status == "done")
+    kept = (f"{n_new} case(s) finished in this run and {n_cached} from earlier runs are kept in {cases_dir}; "
+            f"the other {n_cases - n_new - n_cached} run when the same command is given again (it resumes)")
+    if isinstance(exc, KeyboardInterrupt):
+        return Interrupted(f"{desc}: interrupted (Ctrl-C); {kept}")
+    return ResourceError(f"{desc}: {exc} ({kept})", path=exc.path, errno=exc.errno)
 
 
 def _new_pool(n_workers):
