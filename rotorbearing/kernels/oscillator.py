@@ -243,6 +243,96 @@ def _initial_step(sysp, fcode, fcoef, ncode, npar, tk, ck, t0, y0, f0, rtol, ato
 
 
 @njit(cache=True)
+def _dopri_stages(sysp, fcode, fcoef, ncode, npar, tk, ck, y, f, t, h, t_new, yt, k2, k3, k4, k5, k6, yn, k7):
+    """One Dormand-Prince 5(4) step of size ``h`` [s] from ``(t, y)`` with ``f = dy/dt`` there (FSAL).
+
+    Writes the stages ``k2 .. k7`` and the 5th-order solution ``yn`` at ``t_new`` (``t + h``,
+    or the end time exactly on the last step); six evaluations of the right-hand side.
+    """
+    d = y.shape[0]
+    for i in range(d):
+        yt[i] = y[i] + h * _A21 * f[i]
+    _deriv(sysp, fcode, fcoef, ncode, npar, tk, ck, t + _C2 * h, yt, k2)
+    for i in range(d):
+        yt[i] = y[i] + h * (_A31 * f[i] + _A32 * k2[i])
+    _deriv(sysp, fcode, fcoef, ncode, npar, tk, ck, t + _C3 * h, yt, k3)
+    for i in range(d):
+        yt[i] = y[i] + h * (_A41 * f[i] + _A42 * k2[i] + _A43 * k3[i])
+    _deriv(sysp, fcode, fcoef, ncode, npar, tk, ck, t + _C4 * h, yt, k4)
+    for i in range(d):
+        yt[i] = y[i] + h * (_A51 * f[i] + _A52 * k2[i] + _A53 * k3[i] + _A54 * k4[i])
+    _deriv(sysp, fcode, fcoef, ncode, npar, tk, ck, t + _C5 * h, yt, k5)
+    for i in range(d):
+        yt[i] = y[i] + h * (_A61 * f[i] + _A62 * k2[i] + _A63 * k3[i] + _A64 * k4[i] + _A65 * k5[i])
+    _deriv(sysp, fcode, fcoef, ncode, npar, tk, ck, t_new, yt, k6)
+    for i in range(d):
+        yn[i] = y[i] + h * (_A71 * f[i] + _A73 * k3[i] + _A74 * k4[i] + _A75 * k5[i] + _A76 * k6[i])
+    _deriv(sysp, fcode, fcoef, ncode, npar, tk, ck, t_new, yn, k7)
+
+
+@njit(cache=True)
+def _error_norm(h, y, yn, f, k3, k4, k5, k6, k7, rtol, atol):
+    """RMS of the embedded error estimate over ``atol + rtol max(|y|, |yn|)`` (scipy RK45's norm)."""
+    d = y.shape[0]
+    err = 0.0
+    for i in range(d):
+        e = h * (_E1 * f[i] + _E3 * k3[i] + _E4 * k4[i] + _E5 * k5[i] + _E6 * k6[i] + _E7 * k7[i])
+        sc = atol + rtol * max(abs(y[i]), abs(yn[i]))
+        err += (e / sc) ** 2
+    return math.sqrt(err / d)
+
+
+@njit(cache=True)
+def _dense_coefficients(h, y, yn, f, k3, k4, k5, k6, k7, r1, r2, r3, r4, r5):
+    """Coefficients ``r1 .. r5`` of the step's 4th-order dense output (:func:`_dense_value`)."""
+    for i in range(y.shape[0]):
+        r1[i] = y[i]
+        r2[i] = yn[i] - y[i]
+        r3[i] = h * f[i] - r2[i]
+        r4[i] = r2[i] - h * k7[i] - r3[i]
+        r5[i] = h * (_D1 * f[i] + _D3 * k3[i] + _D4 * k4[i] + _D5 * k5[i] + _D6 * k6[i] + _D7 * k7[i])
+
+
+@njit(cache=True)
+def _dense_value(r1, r2, r3, r4, r5, i, th):
+    """Component ``i`` of the dense output at the step fraction ``th`` in [0, 1]."""
+    th1 = 1.0 - th
+    return r1[i] + th * (r2[i] + th1 * (r3[i] + th * (r4[i] + th1 * r5[i])))
+
+
+@njit(cache=True)
+def _divergence_fraction(r1, r2, r3, r4, r5, x_max):
+    """Step fraction where ``max(|x|, |x'|)`` of the dense output first exceeds ``x_max`` (60 bisections)."""
+    a, b = 0.0, 1.0
+    for _ in range(60):
+        th = 0.5 * (a + b)
+        big = False
+        for i in range(2):
+            if abs(_dense_value(r1, r2, r3, r4, r5, i, th)) > x_max:
+                big = True
+        if big:
+            b = th
+        else:
+            a = th
+    return b
+
+
+@njit(cache=True)
+def _write_dense_output(t, h, t_stop, eps_t, r1, r2, r3, r4, r5, t_out, y_out, j_out):
+    """Dense output at the times ``t_out[j_out:]`` up to ``t_stop`` [s] into ``y_out``; the next index."""
+    n_out = t_out.shape[0]
+    while j_out < n_out and t_out[j_out] <= t_stop + eps_t:
+        if t_out[j_out] > t_stop:  # within eps_t of the stop: the stop time's value
+            th = (t_stop - t) / h
+        else:
+            th = (t_out[j_out] - t) / h
+        for i in range(r1.shape[0]):  # the state's columns (y_out may be wider: Benettin's transient)
+            y_out[j_out, i] = _dense_value(r1, r2, r3, r4, r5, i, th)
+        j_out += 1
+    return j_out
+
+
+@njit(cache=True)
 def _advance(sysp, fcode, fcoef, ncode, npar, tk, ck, y, f, t, t_end_s, h, rtol, atol, h_max, x_max,
              max_steps, t_out, y_out, j_out, stats):
     """Advance ``y`` (with ``f = dy/dt`` there, FSAL) from ``t`` to ``t_end_s`` in place.
@@ -264,7 +354,6 @@ def _advance(sysp, fcode, fcoef, ncode, npar, tk, ck, y, f, t, t_end_s, h, rtol,
     r1, r2, r3, r4, r5 = np.empty(d), np.empty(d), np.empty(d), np.empty(d), np.empty(d)
     rejected = False
     steps = 0
-    n_out = t_out.shape[0]
     # tolerance of "t reached t_end_s" [s]
     eps_t = 1e-13 * max(abs(t_end_s), 1.0)
     while t_end_s - t > eps_t:
@@ -277,85 +366,29 @@ def _advance(sysp, fcode, fcoef, ncode, npar, tk, ck, y, f, t, t_end_s, h, rtol,
             last = True
         if h < 10.0 * np.finfo(np.float64).eps * abs(t):
             return t, h, j_out, STATUS_STEP_TOO_SMALL, t
-        for i in range(d):
-            yt[i] = y[i] + h * _A21 * f[i]
-        _deriv(sysp, fcode, fcoef, ncode, npar, tk, ck, t + _C2 * h, yt, k2)
-        for i in range(d):
-            yt[i] = y[i] + h * (_A31 * f[i] + _A32 * k2[i])
-        _deriv(sysp, fcode, fcoef, ncode, npar, tk, ck, t + _C3 * h, yt, k3)
-        for i in range(d):
-            yt[i] = y[i] + h * (_A41 * f[i] + _A42 * k2[i] + _A43 * k3[i])
-        _deriv(sysp, fcode, fcoef, ncode, npar, tk, ck, t + _C4 * h, yt, k4)
-        for i in range(d):
-            yt[i] = y[i] + h * (_A51 * f[i] + _A52 * k2[i] + _A53 * k3[i] + _A54 * k4[i])
-        _deriv(sysp, fcode, fcoef, ncode, npar, tk, ck, t + _C5 * h, yt, k5)
-        for i in range(d):
-            yt[i] = y[i] + h * (_A61 * f[i] + _A62 * k2[i] + _A63 * k3[i] + _A64 * k4[i] + _A65 * k5[i])
         t_new = t_end_s if last else t + h
-        _deriv(sysp, fcode, fcoef, ncode, npar, tk, ck, t_new, yt, k6)
-        for i in range(d):
-            yn[i] = y[i] + h * (_A71 * f[i] + _A73 * k3[i] + _A74 * k4[i] + _A75 * k5[i] + _A76 * k6[i])
-        _deriv(sysp, fcode, fcoef, ncode, npar, tk, ck, t_new, yn, k7)
+        _dopri_stages(sysp, fcode, fcoef, ncode, npar, tk, ck, y, f, t, h, t_new, yt, k2, k3, k4, k5, k6, yn, k7)
         stats[0] += 6
-        err = 0.0
-        for i in range(d):
-            e = h * (_E1 * f[i] + _E3 * k3[i] + _E4 * k4[i] + _E5 * k5[i] + _E6 * k6[i] + _E7 * k7[i])
-            sc = atol + rtol * max(abs(y[i]), abs(yn[i]))
-            err += (e / sc) ** 2
-        err = math.sqrt(err / d)
-        if not math.isfinite(err):
-            h *= 0.2
+        err = _error_norm(h, y, yn, f, k3, k4, k5, k6, k7, rtol, atol)
+        if not math.isfinite(err) or err > 1.0:
+            h *= 0.2 if not math.isfinite(err) else max(0.2, 0.9 * err ** -0.2)
             rejected = True
             stats[2] += 1
             steps += 1
             continue
-        if err > 1.0:
-            h *= max(0.2, 0.9 * err ** -0.2)
-            rejected = True
-            stats[2] += 1
-            steps += 1
-            continue
-        # accepted: dense output coefficients of the step [t, t_new]
-        for i in range(d):
-            r1[i] = y[i]
-            r2[i] = yn[i] - y[i]
-            r3[i] = h * f[i] - r2[i]
-            r4[i] = r2[i] - h * k7[i] - r3[i]
-            r5[i] = h * (_D1 * f[i] + _D3 * k3[i] + _D4 * k4[i] + _D5 * k5[i] + _D6 * k6[i] + _D7 * k7[i])
+        # accepted: dense output of the step [t, t_new], cut where it first leaves |x|, |x'| <= x_max
+        _dense_coefficients(h, y, yn, f, k3, k4, k5, k6, k7, r1, r2, r3, r4, r5)
         t_stop = t_new
         status = STATUS_OK
         if max(abs(yn[0]), abs(yn[1])) > x_max:
-            # bisect the dense output for the first crossing of x_max
-            a, b = 0.0, 1.0
-            for _ in range(60):
-                th = 0.5 * (a + b)
-                th1 = 1.0 - th
-                big = False
-                for i in range(2):
-                    yi = r1[i] + th * (r2[i] + th1 * (r3[i] + th * (r4[i] + th1 * r5[i])))
-                    if abs(yi) > x_max:
-                        big = True
-                if big:
-                    b = th
-                else:
-                    a = th
-            t_stop = t + b * h
+            t_stop = t + _divergence_fraction(r1, r2, r3, r4, r5, x_max) * h
             status = STATUS_DIVERGENT
-        while j_out < n_out and t_out[j_out] <= t_stop + eps_t:
-            if t_out[j_out] > t_stop:  # within eps_t of the stop: the stop time's value
-                th = (t_stop - t) / h
-            else:
-                th = (t_out[j_out] - t) / h
-            th1 = 1.0 - th
-            for i in range(d):
-                y_out[j_out, i] = r1[i] + th * (r2[i] + th1 * (r3[i] + th * (r4[i] + th1 * r5[i])))
-            j_out += 1
-        if status == STATUS_DIVERGENT:
-            for i in range(d):
-                y[i] = yn[i]
-            return t_new, h, j_out, status, t_stop
+        j_out = _write_dense_output(t, h, t_stop, eps_t, r1, r2, r3, r4, r5, t_out, y_out, j_out)
         for i in range(d):
             y[i] = yn[i]
+        if status == STATUS_DIVERGENT:
+            return t_new, h, j_out, status, t_stop
+        for i in range(d):
             f[i] = k7[i]
         t = t_new
         stats[1] += 1
