@@ -141,114 +141,130 @@ def bearing_jacobian(q, qt, f_q, f_v, ref, seg_idx, seg_geo, cpar, code, coef, m
     R, inv, kreg, area = cpar[5], cpar[6], cpar[7], cpar[8]
     for i in range(seg_idx.shape[0]):
         j, ks = seg_idx[i, 0], seg_idx[i, 1]
-        a = seg_geo[i, 0]
         fr = node_frame(ref, q, qt, j)
         rx, ry, rz, ey, ez, edy, edz = _segment(fr, seg_geo[i], q, qt, hb)
         em, ny, nz, d, fn, fdd, fdv, et = contact_point(ey, ez, edy, edz, cpar)
         if fn == 0.0 and fdd == 0.0 and kreg == 0.0:
             continue
-        c0, s0, c1, s1, c2, s2, ox = fr[4], fr[5], fr[6], fr[7], fr[8], fr[9], fr[10]
         if monolithic:
-            m, dm, dmp = signed_mu(code, coef, sliding_speed(surface_speed(ox, R, et), qt[ks]),
-                                   contact_pressure(fn, area), inv)
+            mu = signed_mu(code, coef, sliding_speed(surface_speed(fr[10], R, et), qt[ks]),
+                           contact_pressure(fn, area), inv)
         else:
-            m, dm, dmp = mu_given[i], 0.0, 0.0
-        einv = 1.0 / em if em > 0.0 else 0.0
-        dny0, dny1 = (1.0 - ny * ny) * einv, -ny * nz * einv
-        dnz0, dnz1 = dny1, (1.0 - nz * nz) * einv
-        # segment law over the inputs (ey, ez, edy, edz, Om, vst)
-        dfn = (fdd * ny + fdv * (edy * dny0 + edz * dnz0), fdd * nz + fdv * (edy * dny1 + edz * dnz1),
-               fdv * ny, fdv * nz, 0.0, 0.0)
-        fdm = fn * dm
-        dvs = (-edy * dnz0 + edz * dny0, -edy * dnz1 + edz * dny1, -nz, ny, R, -1.0)
-        ff = m * fn
-        dff = np.empty(6)
-        dfy = np.empty(6)
-        dfz = np.empty(6)
-        # pressure-dependent law: mu also moves with p = F_n / area, d mu = dmu/dp dF_n / area
-        mp = m + fn * dmp / area if dmp != 0.0 else m
-        for c in range(6):
-            dff[c] = mp * dfn[c] + fdm * dvs[c]
-            dfy[c] = -dfn[c] * ny + dff[c] * nz
-            dfz[c] = -dfn[c] * nz - dff[c] * ny
-        dfy[0] += -fn * dny0 + ff * dnz0 - kreg
-        dfy[1] += -fn * dny1 + ff * dnz1
-        dfz[0] += -fn * dnz0 - ff * dny0
-        dfz[1] += -fn * dnz1 - ff * dny1 - kreg
-        # input rows of B = f_q Bq + f_v Bv over the angle columns (th0, th1, th2)
-        duy = (-fr[15], s0 * c1 * c2, -s0 * s1 * s2 + c0 * c2)
-        duz = (fr[14], -c0 * c1 * c2, c0 * s1 * s2 + s0 * c2)
-        g0, g1, g2 = (1.0, 0.0, s1), (0.0, c0, -c1 * s0), (0.0, s0, c0 * c1)
-        fa = f_q * a
-        B = np.empty((5, 3))
-        for c in range(3):
-            B[0, c] = fa * duy[c]
-            B[1, c] = fa * duz[c]
-            B[2, c] = -ox * fa * duz[c] + f_v * (g2[c] * rx - g0[c] * rz)
-            B[3, c] = ox * fa * duy[c] + f_v * (g0[c] * ry - g1[c] * rx)
-            B[4, c] = f_v * g0[c]
-        # housing: its force F_n n + g t + k_reg e over the inputs (g = ff, or a given stave reaction)
-        n_rows = 3
-        if hb >= 0:
-            n_rows = 5
-            g = react[ks] if react_on else ff
-            dhy = np.empty(6)
-            dhz = np.empty(6)
-            for c in range(6):
-                dg = 0.0 if react_on else dff[c]
-                dhy[c] = dfn[c] * ny - dg * nz
-                dhz[c] = dfn[c] * nz + dg * ny
-            dhy[0] += fn * dny0 - g * dnz0 + kreg
-            dhy[1] += fn * dny1 - g * dnz1
-            dhz[0] += fn * dnz0 + g * dny0
-            dhz[1] += fn * dnz1 + g * dny1 + kreg
-        # d(fy, fz, ff[, hy, hz]) over (y, z, th0, th1, th2, stave, housing y, housing z); tx = -R ff
-        rows = np.empty((n_rows, 8))
-        for r in range(n_rows):
-            if r == 0:
-                D = dfy
-            elif r == 1:
-                D = dfz
-            elif r == 2:
-                D = dff
-            elif r == 3:
-                D = dhy
-            else:
-                D = dhz
-            rows[r, 0] = D[0] * f_q + D[2] * f_v
-            rows[r, 1] = D[1] * f_q + D[3] * f_v
-            for c in range(3):
-                rows[r, 2 + c] = D[0] * B[0, c] + D[1] * B[1, c] + D[2] * B[2, c] + D[3] * B[3, c] + D[4] * B[4, c]
-            rows[r, 5] = D[5] * f_v
-            rows[r, 6] = -rows[r, 0]  # e = p - bore - h: the housing enters with the opposite sign
-            rows[r, 7] = -rows[r, 1]
-        b = 6 * j
-        w40, w41 = s0 * rx, -c0 * rx
-        w50, w51 = -s1 * rz + c0 * c1 * rx, s1 * ry + c1 * s0 * rx
-        for c in range(8):
-            if c < 5:
-                col = b + 1 + c
-            elif c == 5:
-                if not monolithic:
-                    continue
-                col = ks
-            else:
-                if hb < 0:
-                    break
-                col = hb + c - 6
-            if hb >= 0:
-                J[hb, col] -= rows[3, c]
-                J[hb + 1, col] -= rows[4, c]
-            y_, z_, f_ = rows[0, c], rows[1, c], rows[2, c]
-            t_ = -R * f_
-            J[b + 1, col] -= y_
-            J[b + 2, col] -= z_
-            J[b + 3, col] -= -rz * y_ + ry * z_ + t_
-            J[b + 4, col] -= w40 * y_ + w41 * z_
-            J[b + 5, col] -= w50 * y_ + w51 * z_ + s1 * t_
-            if monolithic:
-                J[ks, col] -= f_
+            mu = (mu_given[i], 0.0, 0.0)
+        D = _segment_force_derivatives(em, ny, nz, fn, fdd, fdv, edy, edz, mu, cpar, hb >= 0, react_on,
+                                       react[ks] if react_on and hb >= 0 else 0.0)
+        B = _segment_input_rows(fr, rx, ry, rz, seg_geo[i, 0], f_q, f_v)
+        rows = _chain_rows(D, B, 5 if hb >= 0 else 3, f_q, f_v)
+        _scatter_segment(J, rows, fr, rx, ry, rz, R, 6 * j, ks, hb, monolithic)
     return J
+
+
+@njit(cache=True)
+def _segment_force_derivatives(em, ny, nz, fn, fdd, fdv, edy, edz, mu, cpar, housing, react_on, react_g):
+    """Derivatives of one segment's ``(fy, fz, ff[, hy, hz])`` over its inputs ``(ey, ez, edy, edz, Om, vst)``.
+
+    ``mu = (mu, dmu/dv, dmu/dp)``; the housing rows (3, 4: its force ``F_n n + g t + k_reg e``)
+    are filled only when ``housing``, with ``g = react_g`` (a given stave reaction) if
+    ``react_on``, else ``g = ff``. Returns an array of shape (5, 6).
+    """
+    R, kreg, area = cpar[5], cpar[7], cpar[8]
+    m, dm, dmp = mu
+    einv = 1.0 / em if em > 0.0 else 0.0
+    dny0, dny1 = (1.0 - ny * ny) * einv, -ny * nz * einv
+    dnz0, dnz1 = dny1, (1.0 - nz * nz) * einv
+    # segment law over the inputs (ey, ez, edy, edz, Om, vst)
+    dfn = (fdd * ny + fdv * (edy * dny0 + edz * dnz0), fdd * nz + fdv * (edy * dny1 + edz * dnz1),
+           fdv * ny, fdv * nz, 0.0, 0.0)
+    fdm = fn * dm
+    dvs = (-edy * dnz0 + edz * dny0, -edy * dnz1 + edz * dny1, -nz, ny, R, -1.0)
+    ff = m * fn
+    D = np.empty((5, 6))
+    # pressure-dependent law: mu also moves with p = F_n / area, d mu = dmu/dp dF_n / area
+    mp = m + fn * dmp / area if dmp != 0.0 else m
+    for c in range(6):
+        D[2, c] = mp * dfn[c] + fdm * dvs[c]
+        D[0, c] = -dfn[c] * ny + D[2, c] * nz
+        D[1, c] = -dfn[c] * nz - D[2, c] * ny
+    D[0, 0] += -fn * dny0 + ff * dnz0 - kreg
+    D[0, 1] += -fn * dny1 + ff * dnz1
+    D[1, 0] += -fn * dnz0 - ff * dny0
+    D[1, 1] += -fn * dnz1 - ff * dny1 - kreg
+    if housing:  # its force F_n n + g t + k_reg e over the inputs (g = ff, or a given stave reaction)
+        g = react_g if react_on else ff
+        for c in range(6):
+            dg = 0.0 if react_on else D[2, c]
+            D[3, c] = dfn[c] * ny - dg * nz
+            D[4, c] = dfn[c] * nz + dg * ny
+        D[3, 0] += fn * dny0 - g * dnz0 + kreg
+        D[3, 1] += fn * dny1 - g * dnz1
+        D[4, 0] += fn * dnz0 + g * dny0
+        D[4, 1] += fn * dnz1 + g * dny1 + kreg
+    return D
+
+
+@njit(cache=True)
+def _segment_input_rows(fr, rx, ry, rz, a, f_q, f_v):
+    """Rows of ``B = f_q Bq + f_v Bv``: the inputs ``(ey, ez, edy, edz, Om)`` over the node's angles (5 x 3)."""
+    c0, s0, c1, s1, c2, s2, ox = fr[4], fr[5], fr[6], fr[7], fr[8], fr[9], fr[10]
+    duy = (-fr[15], s0 * c1 * c2, -s0 * s1 * s2 + c0 * c2)
+    duz = (fr[14], -c0 * c1 * c2, c0 * s1 * s2 + s0 * c2)
+    g0, g1, g2 = (1.0, 0.0, s1), (0.0, c0, -c1 * s0), (0.0, s0, c0 * c1)
+    fa = f_q * a
+    B = np.empty((5, 3))
+    for c in range(3):
+        B[0, c] = fa * duy[c]
+        B[1, c] = fa * duz[c]
+        B[2, c] = -ox * fa * duz[c] + f_v * (g2[c] * rx - g0[c] * rz)
+        B[3, c] = ox * fa * duy[c] + f_v * (g0[c] * ry - g1[c] * rx)
+        B[4, c] = f_v * g0[c]
+    return B
+
+
+@njit(cache=True)
+def _chain_rows(D, B, n_rows, f_q, f_v):
+    """d(fy, fz, ff[, hy, hz]) over (y, z, th0, th1, th2, stave, housing y, housing z), shape (n_rows, 8)."""
+    rows = np.empty((n_rows, 8))
+    for r in range(n_rows):
+        rows[r, 0] = D[r, 0] * f_q + D[r, 2] * f_v
+        rows[r, 1] = D[r, 1] * f_q + D[r, 3] * f_v
+        for c in range(3):
+            rows[r, 2 + c] = (D[r, 0] * B[0, c] + D[r, 1] * B[1, c] + D[r, 2] * B[2, c] + D[r, 3] * B[3, c]
+                              + D[r, 4] * B[4, c])
+        rows[r, 5] = D[r, 5] * f_v
+        rows[r, 6] = -rows[r, 0]  # e = p - bore - h: the housing enters with the opposite sign
+        rows[r, 7] = -rows[r, 1]
+    return rows
+
+
+@njit(cache=True)
+def _scatter_segment(J, rows, fr, rx, ry, rz, R, b, ks, hb, monolithic):
+    """Subtract one segment's rows from ``J``: node ``b`` (its generalised forces, tx = -R ff), stave, housing."""
+    c0, s0, c1, s1 = fr[4], fr[5], fr[6], fr[7]
+    w40, w41 = s0 * rx, -c0 * rx
+    w50, w51 = -s1 * rz + c0 * c1 * rx, s1 * ry + c1 * s0 * rx
+    for c in range(8):
+        if c < 5:
+            col = b + 1 + c
+        elif c == 5:
+            if not monolithic:
+                continue
+            col = ks
+        else:
+            if hb < 0:
+                break
+            col = hb + c - 6
+        if hb >= 0:
+            J[hb, col] -= rows[3, c]
+            J[hb + 1, col] -= rows[4, c]
+        y_, z_, f_ = rows[0, c], rows[1, c], rows[2, c]
+        t_ = -R * f_
+        J[b + 1, col] -= y_
+        J[b + 2, col] -= z_
+        J[b + 3, col] -= -rz * y_ + ry * z_ + t_
+        J[b + 4, col] -= w40 * y_ + w41 * z_
+        J[b + 5, col] -= w50 * y_ + w51 * z_ + s1 * t_
+        if monolithic:
+            J[ks, col] -= f_
 
 
 @njit(cache=True)
