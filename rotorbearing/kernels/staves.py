@@ -101,6 +101,50 @@ def _record(rec, cursor, t_rec0, fs, n_rec, t_a, t_b, k, x, v, a, x1, v1, a1, H,
 
 
 @njit(cache=True)
+def _solve_end_velocity(s1, v1, A, b, h, ntol, k, ptr, idx, fn0, dfn, w0, dw, code, coef, inv, area, stats):
+    """Safeguarded Newton solve of the trapezoidal step ``A v1 - h f(s1, v1) - b = 0`` for stave ``k``.
+
+    Starts at the predictor ``v1`` [m/s]; bisects inside the bracket when a Newton step leaves
+    it; stops when the step or the bracket is below ``ntol`` (at most 30 iterations, counted
+    in ``stats[2]``). Returns ``(converged, v1, f1)`` with ``f1`` the friction force there [N].
+    """
+    lo, hi = -math.inf, math.inf
+    for _ in range(30):
+        stats[2] += 1
+        f, df = stave_force(s1, v1, k, ptr, idx, fn0, dfn, w0, dw, code, coef, inv, area)
+        r = A * v1 - h * f - b
+        if r > 0.0:
+            hi = v1
+        elif r < 0.0:
+            lo = v1
+        else:
+            return True, v1, f
+        step = -r / (A + h * df)
+        vn = v1 + step
+        if not lo < vn < hi:
+            if lo > -math.inf and hi < math.inf:
+                vn = 0.5 * (lo + hi)
+                step = vn - v1
+        v1 = vn
+        if abs(step) < ntol or (hi - lo) < ntol:
+            return True, v1, (A * v1 - b) / h
+    return False, v1, 0.0
+
+
+@njit(cache=True)
+def _local_error(dt, a1, ak, ap, dtp, tol):
+    """Trapezoidal local error over ``tol``: ``dt^3 / 12 |a''|`` from the last two sub-steps [-].
+
+    On the first sub-step (``ap`` NaN: no history) a first difference, ``dt / 12 |a1 - ak|``
+    (conservative).
+    """
+    if math.isnan(ap):
+        return dt / 12.0 * abs(a1 - ak) / tol
+    d2 = 2.0 * ((a1 - ak) / dt - (ak - ap) / dtp) / (dt + dtp)
+    return dt * dt * dt / 12.0 * abs(d2) / tol
+
+
+@njit(cache=True)
 def advance_staves(t0, H, fn0, fn1, w0, w1, ptr, idx, x, v, a, a_prev, dt_prev, dt_next, m, c, kk, code, coef,
                    inv, area, tol, min_dt, stats, rec, cursor, t_rec0, fs, beta, p_ref):
     """Integrate every stave over the shaft step [t0, t0 + H] (inputs linear in between).
@@ -142,38 +186,12 @@ def advance_staves(t0, H, fn0, fn1, w0, w1, ptr, idx, x, v, a, a_prev, dt_prev, 
                 A = m + h * (c1 + h * k1)
                 b = m * vk + h * (f0 - c0 * vk - k0 * xk - k1 * xk - k1 * h * vk)
                 v1 = vk + dt * (f0 - c0 * vk - k0 * xk) / m
-            lo, hi = -math.inf, math.inf
-            ok = False
-            f1 = x1 = 0.0
-            for _ in range(30):
-                stats[2] += 1
-                f, df = stave_force(s1, v1, k, ptr, idx, fn0, dfn, w0, dw, code, coef, inv, area)
-                r = A * v1 - h * f - b
-                if r > 0.0:
-                    hi = v1
-                elif r < 0.0:
-                    lo = v1
-                else:
-                    x1, f1, ok = xk + h * (vk + v1), f, True
-                    break
-                step = -r / (A + h * df)
-                vn = v1 + step
-                if not lo < vn < hi:
-                    if lo > -math.inf and hi < math.inf:
-                        vn = 0.5 * (lo + hi)
-                        step = vn - v1
-                v1 = vn
-                if abs(step) < ntol or (hi - lo) < ntol:
-                    f1 = (A * v1 - b) / h
-                    x1, ok = xk + h * (vk + v1), True
-                    break
+            ok, v1, f1 = _solve_end_velocity(s1, v1, A, b, h, ntol, k, ptr, idx, fn0, dfn, w0, dw, code, coef, inv,
+                                             area, stats)
             if ok:
+                x1 = xk + h * (vk + v1)
                 a1 = (f1 - c1 * v1 - k1 * x1) / m
-                if math.isnan(ap):  # first sub-step: no history, a first difference (conservative)
-                    err = dt / 12.0 * abs(a1 - ak) / tol
-                else:
-                    d2 = 2.0 * ((a1 - ak) / dt - (ak - ap) / dtp) / (dt + dtp)
-                    err = dt * dt * dt / 12.0 * abs(d2) / tol
+                err = _local_error(dt, a1, ak, ap, dtp, tol)
                 if err <= 1.0 or dt <= min_dt:
                     stats[0] += 1
                     if n_rec > 0:
