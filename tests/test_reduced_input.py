@@ -52,7 +52,7 @@ BAD = (float("nan"), float("inf"), -float("inf"))
         (ReducedSolverSettings, {}, "atol", (0.0, -1e-6, 2.0) + BAD),
         (ReducedSolverSettings, {}, "max_step", (0.0, -1.0) + BAD),
         (ReducedSolverSettings, {}, "n_samples", (1, 0, 2.5, float("nan"))),
-        (ReducedSolverSettings, {}, "sample_dt", (0.0, -0.1, 1e3) + BAD),
+        (ReducedSolverSettings, {}, "sample_dt_s", (0.0, -0.1, 1e3) + BAD),
         (ReducedSolverSettings, {}, "x_max", (0.0, -1.0) + BAD),
         (ReducedSolverSettings, {}, "max_wall_time_s", (0.0,) + BAD),
         (ConstantNormal, {"n0_n": 1.0}, "n0_n", BAD),
@@ -77,8 +77,8 @@ def test_other_bad_inputs():
     """Wrong choices, conflicting options, malformed records and states are refused."""
     with pytest.raises(ParameterError, match="method"):
         ReducedSolverSettings(method="ode23")
-    with pytest.raises(ParameterError, match="either n_samples or sample_dt"):
-        ReducedSolverSettings(n_samples=11, sample_dt=0.1)
+    with pytest.raises(ParameterError, match="either n_samples or sample_dt_s"):
+        ReducedSolverSettings(n_samples=11, sample_dt_s=0.1)
     with pytest.raises(ParameterError, match="unilateral"):
         ConstantNormal(1.0, unilateral="yes")
     t = np.linspace(0, 1, 11)

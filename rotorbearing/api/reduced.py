@@ -40,7 +40,7 @@ def reduced_cases(path=None) -> dict:
     return load_cases_toml(PAPER_CASES_FILE if path is None else path)
 
 
-def run_reduced(case="fig7", *, t_end_s=None, method="reference", n_samples=None, sample_dt=None, x0=None,
+def run_reduced(case="fig7", *, t_end_s=None, method="reference", n_samples=None, sample_dt_s=None, x0=None,
                 path=None):
     """Integrate one reduced-model case.
 
@@ -53,7 +53,7 @@ def run_reduced(case="fig7", *, t_end_s=None, method="reference", n_samples=None
     method : {"reference", "ode45"}
         ``"reference"``: DOP853, rtol 1e-10; ``"ode45"``: RK45 at MATLAB ode45's default
         tolerances (the paper's integrator).
-    n_samples, sample_dt : optional
+    n_samples, sample_dt_s : optional
         Output sampling: number of uniform samples (>= 2) or spacing [s]; default 10001 samples.
     x0 : (float, float), optional
         Initial state (x [m], x' [m/s]); default the case's (paper: (0.1, 0.1)).
@@ -79,5 +79,5 @@ def run_reduced(case="fig7", *, t_end_s=None, method="reference", n_samples=None
         raise ParameterError(f"case must be a case name or a ReducedCase, got {type(case).__name__}")
     if t_end_s is not None:
         case = dataclasses.replace(case, t_end_s=t_end_s)
-    settings = ReducedSolverSettings(t_end_s=case.t_end_s, method=method, n_samples=n_samples, sample_dt=sample_dt)
+    settings = ReducedSolverSettings(t_end_s=case.t_end_s, method=method, n_samples=n_samples, sample_dt_s=sample_dt_s)
     return simulate_reduced(build_case(case), case.x0 if x0 is None else x0, settings)

@@ -179,8 +179,8 @@ class ReducedSolverSettings:
         unbounded for reference.
     n_samples : int or None
         Number of uniformly spaced output samples on ``[0, t_end]`` (>= 2).
-    sample_dt : float or None
-        Output sample spacing [s] (> 0, <= t_end); samples at ``k * sample_dt <= t_end``.
+    sample_dt_s : float or None
+        Output sample spacing [s] (> 0, <= t_end); samples at ``k * sample_dt_s <= t_end``.
         Give either this or ``n_samples``. When both are None, 10001 samples are used.
     x_max : float
         Divergence threshold: the run stops as "divergent" when ``|x|`` or ``|x'|``
@@ -200,7 +200,7 @@ class ReducedSolverSettings:
     atol: float | None = None
     max_step: float | None = None
     n_samples: int | None = None
-    sample_dt: float | None = None
+    sample_dt_s: float | None = None
     x_max: float = 1e6
     max_wall_time_s: float = 300.0
 
@@ -213,15 +213,15 @@ class ReducedSolverSettings:
             _set(self, "atol", check_real("atol", self.atol, lo=0.0, hi=1.0, lo_open=True))
         if self.max_step is not None:
             _set(self, "max_step", check_real("max_step", self.max_step, lo=0.0, lo_open=True))
-        if self.n_samples is not None and self.sample_dt is not None:
-            raise ParameterError("give either n_samples or sample_dt, not both")
+        if self.n_samples is not None and self.sample_dt_s is not None:
+            raise ParameterError("give either n_samples or sample_dt_s, not both")
         if self.n_samples is not None:
             _set(self, "n_samples", check_int("n_samples", self.n_samples, lo=2, hi=100_000_000))
-        if self.sample_dt is not None:
+        if self.sample_dt_s is not None:
             _set(
                 self,
-                "sample_dt",
-                check_real("sample_dt", self.sample_dt, lo=0.0, hi=self.t_end_s, lo_open=True),
+                "sample_dt_s",
+                check_real("sample_dt_s", self.sample_dt_s, lo=0.0, hi=self.t_end_s, lo_open=True),
             )
         _set(self, "x_max", check_real("x_max", self.x_max, lo=0.0, lo_open=True))
         _set(
@@ -253,9 +253,9 @@ class ReducedSolverSettings:
 
     def sample_times(self) -> np.ndarray:
         """Uniform output times [s] on ``[0, t_end_s]``."""
-        if self.sample_dt is not None:
-            n = int(math.floor(self.t_end_s / self.sample_dt + 1e-9)) + 1
-            return np.arange(n) * self.sample_dt
+        if self.sample_dt_s is not None:
+            n = int(math.floor(self.t_end_s / self.sample_dt_s + 1e-9)) + 1
+            return np.arange(n) * self.sample_dt_s
         return np.linspace(0.0, self.t_end_s, self.n_samples or 10001)
 
 

@@ -160,7 +160,7 @@ def simulate_reduced(system, x0, settings=None) -> SimulationResult:
     )
 
 
-def compare_ode45_reference(system, x0, t_end_s, *, sample_dt=None) -> dict:
+def compare_ode45_reference(system, x0, t_end_s, *, sample_dt_s=None) -> dict:
     """Run the ode45 preset and the reference preset and compare them.
 
     Parameters
@@ -169,7 +169,7 @@ def compare_ode45_reference(system, x0, t_end_s, *, sample_dt=None) -> dict:
     x0 : array_like, shape (2,)
     t_end_s : float
         End time [s].
-    sample_dt : float or None
+    sample_dt_s : float or None
         Largest comparison grid spacing [s]; default ``min(0.01, period/20)``. The grid
         is uniform and ends exactly at ``t_end_s``.
 
@@ -183,10 +183,10 @@ def compare_ode45_reference(system, x0, t_end_s, *, sample_dt=None) -> dict:
         two statuses.
     """
     t_end_s = check_real("t_end_s", t_end_s, lo=0.0, lo_open=True)
-    if sample_dt is None:
-        sample_dt = 0.01 if system.period is None else min(0.01, system.period / 20.0)
-    sample_dt = check_real("sample_dt", sample_dt, lo=0.0, lo_open=True)
-    n_samples = max(2, int(math.ceil(t_end_s / sample_dt)) + 1)  # grid ends exactly at t_end_s
+    if sample_dt_s is None:
+        sample_dt_s = 0.01 if system.period is None else min(0.01, system.period / 20.0)
+    sample_dt_s = check_real("sample_dt_s", sample_dt_s, lo=0.0, lo_open=True)
+    n_samples = max(2, int(math.ceil(t_end_s / sample_dt_s)) + 1)  # grid ends exactly at t_end_s
     runs = {}
     for method in ("ode45", "reference"):
         runs[method] = simulate_reduced(

@@ -395,7 +395,7 @@ def analyze_case(case: ReducedCase, settings: StudySettings | None = None) -> Ca
     for method in ("reference", "ode45"):
         t0 = time.perf_counter()
         runs[method] = simulate_reduced(system, case.x0, ReducedSolverSettings(t_end_s=case.t_end_s, method=method,
-                                                                        sample_dt=dt))
+                                                                        sample_dt_s=dt))
         timings[f"simulate_{method}_s"] = time.perf_counter() - t0
     ref, o45 = runs["reference"], runs["ode45"]
     end_ref = _state_at_end(system, ref, case.t_end_s, "reference")

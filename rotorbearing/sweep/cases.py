@@ -249,7 +249,7 @@ class ReducedSweepParams:
 
         check_choice("method", self.method, ("reference", "ode45"))
         return ReducedSolverSettings(t_end_s=self.t_end_s, method=self.method,
-                              sample_dt=self.period_s / self.samples_per_period,
+                              sample_dt_s=self.period_s / self.samples_per_period,
                               max_wall_time_s=self.max_wall_time_s)
 
 
