@@ -141,6 +141,21 @@ def integrate_compiled(system, x0, t_eval, *, rtol=REPLAY_RTOL, atol=REPLAY_ATOL
                        n_rejected=int(stats[2]), wall_time_s=wall)
 
 
+def _benettin_run(k, t_out, y_out, n_out, stats, message, t0, max_steps, wall):
+    """The replay recorded along a compiled Benettin run (its first ``n_out`` samples) as a CompiledRun."""
+    from rotorbearing.kernels import oscillator as ko
+
+    t, x, xd = t_out[:n_out], y_out[:n_out, 0].copy(), y_out[:n_out, 1].copy()
+    acc, nn, mu = ko.stave_signals(*k, t, x, xd)
+    if n_out == t_out.size:
+        st, msg = _message(ko.STATUS_OK, float(t_out[-1]), math.inf, max_steps)
+    else:
+        st, msg = STATUS_FAILED, message
+    return CompiledRun(t=t, x=x, xdot=xd, acceleration=acc, normal_force=nn, mu=mu, status=st, message=msg,
+                       t_stop_s=float(t[-1]) if n_out else t0, nfev=int(stats[0]), n_accepted=int(stats[1]),
+                       n_rejected=int(stats[2]), wall_time_s=wall)
+
+
 def benettin_compiled(system, x0, *, t_transient, t_total, dt_renorm, rtol=REPLAY_RTOL, atol=REPLAY_ATOL,
                       t0=0.0, seed=0, max_steps=20_000_000, t_eval=None):
     """Largest Lyapunov exponent [1/s] of the reduced model (Benettin, variational equation).
@@ -210,16 +225,7 @@ def benettin_compiled(system, x0, *, t_transient, t_total, dt_renorm, rtol=REPLA
         "nfev": int(stats[0]), "wall_time_s": wall,
     }
     if t_out.size:
-        t, x, xd = t_out[:n_out], y_out[:n_out, 0].copy(), y_out[:n_out, 1].copy()
-        acc, nn, mu = ko.stave_signals(*k, t, x, xd)
-        if n_out == t_out.size:
-            st, msg = _message(ko.STATUS_OK, float(t_out[-1]), math.inf, max_steps)
-        else:
-            st, msg = STATUS_FAILED, hist["message"]
-        hist["run"] = CompiledRun(t=t, x=x, xdot=xd, acceleration=acc, normal_force=nn, mu=mu, status=st,
-                                  message=msg, t_stop_s=float(t[-1]) if n_out else t0,
-                                  nfev=int(stats[0]), n_accepted=int(stats[1]), n_rejected=int(stats[2]),
-                                  wall_time_s=wall)
+        hist["run"] = _benettin_run(k, t_out, y_out, n_out, stats, hist["message"], t0, max_steps, wall)
     if status != ko.STATUS_OK or n_done < n_renorm:
         return float("nan"), hist
     return float(running[-1]), hist

@@ -77,71 +77,15 @@ def simulate_reduced(system, x0, settings=None) -> SimulationResult:
     if not isinstance(settings, ReducedSolverSettings):
         raise ParameterError(f"settings must be a ReducedSolverSettings, got {type(settings).__name__}")
     x0 = _check_x0(x0)
-    t_end_s = settings.t_end_s
-    system.normal.check_time_range(0.0, t_end_s)
+    system.normal.check_time_range(0.0, settings.t_end_s)
     opts = settings.resolved()
-    t_eval = settings.sample_times()
-    x_max = settings.x_max
-    deadline = time.perf_counter() + settings.max_wall_time_s
-
-    f = system.rhs_scalar()
-    clock = time.perf_counter
-
-    last_t = [0.0]
-
-    def rhs(t, y):
-        if clock() > deadline:
-            raise _WallTimeExceeded
-        last_t[0] = t
-        return f(t, y)
-
-    def escape(t, y):
-        return x_max - max(abs(y[0]), abs(y[1]))
-
-    escape.terminal = True
-    escape.direction = -1
-
     params = {"system": system.describe(), "x0": x0.tolist()}
     settings_d = to_jsonable(dataclasses.asdict(settings))
     settings_d["resolved"] = to_jsonable(opts)
     units = system.units()
 
     t0 = time.perf_counter()
-    status, message, t_fail, info = STATUS_SUCCESS, "", None, {"solver": opts["method"]}
-    if max(abs(x0[0]), abs(x0[1])) > x_max:
-        t_out, y_out = np.array([0.0]), x0[:, None]
-        status, t_fail = STATUS_DIVERGENT, 0.0
-        message = f"initial state exceeds the divergence threshold x_max = {x_max:g}"
-    else:
-        try:
-            sol = solve_ivp(rhs, (0.0, t_end_s), x0, t_eval=t_eval, events=escape, **opts)
-        except _WallTimeExceeded:
-            sol = None
-            status, message = STATUS_FAILED, (
-                f"wall-clock budget max_wall_time_s = {settings.max_wall_time_s:g} s exhausted "
-                f"at t = {last_t[0]:.6g} s (no samples kept)"
-            )
-        except (ParameterError, FloatingPointError, ValueError) as exc:
-            sol = None
-            status, message = STATUS_FAILED, f"integration raised {type(exc).__name__}: {exc}"
-        if sol is None:
-            t_out, y_out = np.empty(0), np.empty((2, 0))
-            t_fail = float(last_t[0])
-        else:
-            t_out, y_out = sol.t, sol.y
-            info["nfev"] = int(sol.nfev)
-            if sol.status == 1:
-                t_fail = float(sol.t_events[0][0])
-                status = STATUS_DIVERGENT
-                info["state_at_t_fail"] = sol.y_events[0][0].tolist()
-                message = (f"divergent: max(|x|, |x'|) exceeded x_max = {x_max:g} at "
-                           f"t = {t_fail:.6g} s")
-            elif sol.status < 0:
-                status = STATUS_FAILED
-                t_fail = float(sol.t[-1]) if sol.t.size else 0.0
-                message = f"solver failed: {sol.message}"
-            else:
-                message = f"reached t_end = {t_end_s:g} s: {sol.message}"
+    t_out, y_out, status, message, t_fail, info = _integrate(system, x0, settings, opts)
     wall = time.perf_counter() - t0
 
     xd = y_out[1]
@@ -158,6 +102,55 @@ def simulate_reduced(system, x0, settings=None) -> SimulationResult:
         message=message, t_fail=t_fail, params=params, settings=settings_d, info=info,
         wall_time_s=wall,
     )
+
+
+def _integrate(system, x0, settings, opts):
+    """solve_ivp run of :func:`simulate_reduced` with the divergence event and the wall-clock budget.
+
+    Returns ``(t, y, status, message, t_fail, info)``: the samples (y of shape (2, n)), the
+    status and its message, the failure or divergence time [s] (None on success) and
+    ``info`` (solver, nfev, the state at a divergence).
+    """
+    t_end_s, x_max = settings.t_end_s, settings.x_max
+    info = {"solver": opts["method"]}
+    if max(abs(x0[0]), abs(x0[1])) > x_max:
+        return (np.array([0.0]), x0[:, None], STATUS_DIVERGENT,
+                f"initial state exceeds the divergence threshold x_max = {x_max:g}", 0.0, info)
+    deadline = time.perf_counter() + settings.max_wall_time_s
+    f = system.rhs_scalar()
+    clock = time.perf_counter
+    last_t = [0.0]
+
+    def rhs(t, y):
+        if clock() > deadline:
+            raise _WallTimeExceeded
+        last_t[0] = t
+        return f(t, y)
+
+    def escape(t, y):
+        return x_max - max(abs(y[0]), abs(y[1]))
+
+    escape.terminal = True
+    escape.direction = -1
+    try:
+        sol = solve_ivp(rhs, (0.0, t_end_s), x0, t_eval=settings.sample_times(), events=escape, **opts)
+    except _WallTimeExceeded:
+        return (np.empty(0), np.empty((2, 0)), STATUS_FAILED,
+                f"wall-clock budget max_wall_time_s = {settings.max_wall_time_s:g} s exhausted "
+                f"at t = {last_t[0]:.6g} s (no samples kept)", float(last_t[0]), info)
+    except (ParameterError, FloatingPointError, ValueError) as exc:
+        return (np.empty(0), np.empty((2, 0)), STATUS_FAILED, f"integration raised {type(exc).__name__}: {exc}",
+                float(last_t[0]), info)
+    info["nfev"] = int(sol.nfev)
+    if sol.status == 1:
+        t_fail = float(sol.t_events[0][0])
+        info["state_at_t_fail"] = sol.y_events[0][0].tolist()
+        return (sol.t, sol.y, STATUS_DIVERGENT,
+                f"divergent: max(|x|, |x'|) exceeded x_max = {x_max:g} at t = {t_fail:.6g} s", t_fail, info)
+    if sol.status < 0:
+        return (sol.t, sol.y, STATUS_FAILED, f"solver failed: {sol.message}",
+                float(sol.t[-1]) if sol.t.size else 0.0, info)
+    return sol.t, sol.y, STATUS_SUCCESS, f"reached t_end = {t_end_s:g} s: {sol.message}", None, info
 
 
 def compare_ode45_reference(system, x0, t_end_s, *, sample_dt_s=None) -> dict:

@@ -403,35 +403,15 @@ def analyze_case(case: ReducedCase, settings: StudySettings | None = None) -> Ca
     comparison = compare_runs(o45, ref, end_45, end_ref)
 
     t0 = time.perf_counter()
-    if period is not None:
-        kind = f"stroboscopic at t = n T, T = 2 pi / w = {period:.6g} s (every {k}th sample)"
-        t_ref, P_ref = ref.t[::k], _state(ref)[::k]
-        t_45, P_45 = o45.t[::k], _state(o45)[::k]
-    else:
-        kind = "section x' = 0 downward (maxima of x), cubic-spline crossings on the samples"
-        t_ref, P_ref = _crossings(ref)
-        t_45, P_45 = _crossings(o45)
+    kind, t_ref, P_ref, t_45, P_45 = _poincare_sets(ref, o45, period, k)
     timings["poincare_s"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
-    floquet, multipliers = None, None
-    if period is not None:
-        floquet, lyap, lin, _, S = _linear_periodic(system, case.x0, P_ref)
-        multipliers = floquet.multipliers
-        if S is not None and P_45.shape[0] and lin.get("periodic_orbit_y0") is not None:
-            lin["invariant_spread_ode45"] = relative_spread(
-                invariant_amplitude(P_45, lin["periodic_orbit_y0"], S))
-    else:
-        lyap, lin = _linear_constant(system, case.x0, ref, P_ref)
-        multipliers = np.array([complex(*m) for m in lin["multipliers_over_damped_period"]])
+    floquet, multipliers, lyap, lin = _linear_analysis(system, case.x0, ref, P_ref, P_45)
     timings["linear_analysis_s"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
-    k01 = None
-    if P_ref.shape[0] >= MIN_POINTS_01 and ref.success:
-        k01 = zero_one_test(P_ref[:, 0], n_c=st.n_c)
-    else:
-        lin["k01_note"] = f"0-1 test skipped: {P_ref.shape[0]} Poincare points (< {MIN_POINTS_01})"
+    k01 = _zero_one(ref, P_ref, st, lin)
     timings["zero_one_s"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
@@ -441,10 +421,7 @@ def analyze_case(case: ReducedCase, settings: StudySettings | None = None) -> Ca
     t0 = time.perf_counter()
     spec_ref = _spectrum(ref)
     spec_45 = _spectrum(o45)
-    peaks = []
-    if spec_ref[0].size > 3:
-        peaks = dominant_frequencies(*spec_ref, n=4, fmin=float(spec_ref[0][1]))
-        peaks = [p for p in peaks if p[1] > 1e-6 * peaks[0][1]]  # drop round-off ripples
+    peaks = _peaks(spec_ref)
     timings["spectrum_s"] = time.perf_counter() - t0
     timings["total_s"] = time.perf_counter() - t_all
     return CaseAnalysis(
@@ -453,6 +430,47 @@ def analyze_case(case: ReducedCase, settings: StudySettings | None = None) -> Ca
         poincare_ode45=P_45, linear=lin, floquet=floquet, lyapunov_1_s=lyap, k01=k01, regime=regime,
         spectrum_reference=spec_ref, spectrum_ode45=spec_45, peaks=peaks, timings_s=timings,
     )
+
+
+def _poincare_sets(ref, o45, period, k):
+    """The Poincare sets of both runs: their description, times [s] and points (x, x')."""
+    if period is not None:
+        kind = f"stroboscopic at t = n T, T = 2 pi / w = {period:.6g} s (every {k}th sample)"
+        t_ref, P_ref = ref.t[::k], _state(ref)[::k]
+        t_45, P_45 = o45.t[::k], _state(o45)[::k]
+    else:
+        kind = "section x' = 0 downward (maxima of x), cubic-spline crossings on the samples"
+        t_ref, P_ref = _crossings(ref)
+        t_45, P_45 = _crossings(o45)
+    return kind, t_ref, P_ref, t_45, P_45
+
+
+def _linear_analysis(system, x0, ref, P_ref, P_45):
+    """Floquet analysis (None for a constant force), multipliers, the exact exponent [1/s] and the linear dict."""
+    if system.period is not None:
+        floquet, lyap, lin, _, S = _linear_periodic(system, x0, P_ref)
+        if S is not None and P_45.shape[0] and lin.get("periodic_orbit_y0") is not None:
+            lin["invariant_spread_ode45"] = relative_spread(
+                invariant_amplitude(P_45, lin["periodic_orbit_y0"], S))
+        return floquet, floquet.multipliers, lyap, lin
+    lyap, lin = _linear_constant(system, x0, ref, P_ref)
+    return None, np.array([complex(*m) for m in lin["multipliers_over_damped_period"]]), lyap, lin
+
+
+def _zero_one(ref, P_ref, st, lin):
+    """0-1 test K of the reference Poincare points' x; None (noted in ``lin``) when too few or the run failed."""
+    if P_ref.shape[0] >= MIN_POINTS_01 and ref.success:
+        return zero_one_test(P_ref[:, 0], n_c=st.n_c)
+    lin["k01_note"] = f"0-1 test skipped: {P_ref.shape[0]} Poincare points (< {MIN_POINTS_01})"
+    return None
+
+
+def _peaks(spec):
+    """Up to four dominant (frequency, amplitude) peaks of a spectrum, without round-off ripples."""
+    if spec[0].size <= 3:
+        return []
+    peaks = dominant_frequencies(*spec, n=4, fmin=float(spec[0][1]))
+    return [p for p in peaks if p[1] > 1e-6 * peaks[0][1]]  # drop round-off ripples
 
 
 def _crossings(res):

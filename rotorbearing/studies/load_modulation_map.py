@@ -167,34 +167,12 @@ def main(argv=None) -> int:
 
     # fast-modulation limit: Floquet growth rate of the sliding orbit against averaging
     t1 = time.perf_counter()
-    fast = []
-    for k in keys:
-        p = params[k]
-        wn = maps[k]["omega_stave_rad_s"]
-        s0 = maps[k]["constant_force_growth_rate_1_s"]
-        for r in FAST_RATIOS[-1:] if args.quick else FAST_RATIOS:
-            for e in FAST_EPS[-1:] if args.quick else FAST_EPS:
-                fl = mo.floquet_growth_rate(p, law, n0[k], e, r * wn)
-                av = mo.averaged_growth_rate(p, law, n0[k], e, r * wn)
-                vamp, _ = mo.fast_velocity_amplitude(p, law, n0[k], e, r * wn)
-                fast.append({"load_case": k[0], "speed_rpm": k[1], "eps": e, "ratio": r, "V_m_s": vamp,
-                             "constant_force_1_s": s0, "averaged_1_s": av, "floquet_1_s": fl["growth_rate_1_s"],
-                             "complex_pair": fl["complex_pair"], "orbit_slips": fl["slips"]})
+    fast = _fast_limit(keys, params, law, n0, maps, args.quick)
     t_fast = time.perf_counter() - t1
 
     # the campaign cases at their own emergent (eps, w)
     t2 = time.perf_counter()
-    camp_pts = []
-    for c in camp:
-        k = (c["load_case"], c["speed_rpm"])
-        if c["load_case"] not in settings.load_cases or (args.quick and k not in params):
-            continue
-        p = params.get(k) or campaign_params(*k)
-        wn = math.sqrt(p.stave_modal()[1] / p.stave_modal()[0])
-        ratio = 2.0 * math.pi * c["f_hz"] / wn
-        pt = mo.map_point(p, law, c["n0_n"], min(c["eps"], 1.0), ratio, settings)
-        p0 = mo.map_point(p, law, c["n0_n"], 0.0, ratio, settings)
-        camp_pts.append({**c, "ratio": ratio, "stave": pt, "stave_constant_force": p0})
+    camp_pts = _campaign_points(camp, params, law, settings, args.quick)
     t_camp = time.perf_counter() - t2
 
     findings = {f"{k[0]} {k[1]:g} rpm": _findings(k, maps[k], settings) for k in keys}
@@ -223,6 +201,45 @@ def main(argv=None) -> int:
     print(f"load-modulation-map: {sum(len(m['points']) for m in maps.values())} points in {t_map:.1f} s; "
           f"wrote {out}/summary.json, report.md and {len(figs)} figures")
     return 0
+
+
+def _fast_limit(keys, params, law, n0, maps, quick):
+    """Floquet growth rate of the sliding orbit against averaging at fast modulation, per case, ratio and eps."""
+    from rotorbearing.reduced import modulation as mo
+
+    fast = []
+    for k in keys:
+        p = params[k]
+        wn = maps[k]["omega_stave_rad_s"]
+        s0 = maps[k]["constant_force_growth_rate_1_s"]
+        for r in FAST_RATIOS[-1:] if quick else FAST_RATIOS:
+            for e in FAST_EPS[-1:] if quick else FAST_EPS:
+                fl = mo.floquet_growth_rate(p, law, n0[k], e, r * wn)
+                av = mo.averaged_growth_rate(p, law, n0[k], e, r * wn)
+                vamp, _ = mo.fast_velocity_amplitude(p, law, n0[k], e, r * wn)
+                fast.append({"load_case": k[0], "speed_rpm": k[1], "eps": e, "ratio": r, "V_m_s": vamp,
+                             "constant_force_1_s": s0, "averaged_1_s": av, "floquet_1_s": fl["growth_rate_1_s"],
+                             "complex_pair": fl["complex_pair"], "orbit_slips": fl["slips"]})
+    return fast
+
+
+def _campaign_points(camp, params, law, settings, quick):
+    """The campaign cases at their own emergent modulation (eps, w), and at eps = 0."""
+    from rotorbearing.campaign.load_comparison import campaign_params
+    from rotorbearing.reduced import modulation as mo
+
+    camp_pts = []
+    for c in camp:
+        k = (c["load_case"], c["speed_rpm"])
+        if c["load_case"] not in settings.load_cases or (quick and k not in params):
+            continue
+        p = params.get(k) or campaign_params(*k)
+        wn = math.sqrt(p.stave_modal()[1] / p.stave_modal()[0])
+        ratio = 2.0 * math.pi * c["f_hz"] / wn
+        pt = mo.map_point(p, law, c["n0_n"], min(c["eps"], 1.0), ratio, settings)
+        p0 = mo.map_point(p, law, c["n0_n"], 0.0, ratio, settings)
+        camp_pts.append({**c, "ratio": ratio, "stave": pt, "stave_constant_force": p0})
+    return camp_pts
 
 
 def _report(summary, figs, settings):
