@@ -11,12 +11,11 @@ import numpy as np
 
 import rotorbearing.plotting  # noqa: F401  (selects Agg before pyplot is imported)
 import matplotlib.pyplot as plt  # noqa: E402
+from rotorbearing.campaign import load_case_style as lcs  # noqa: E402
 from rotorbearing.plotting import new_axes  # noqa: E402
 
 __all__ = ["plot_fig11_analog", "plot_fig11_grid"]
 
-_STYLE = {"zero-load": dict(color="tab:blue", marker="o"), "0.2mpa": dict(color="tab:red", marker="s")}
-_LABEL = {"zero-load": "zero load", "0.2mpa": "0.2 MPa"}
 _SIGNAL = {"housing_a_y": "housing horizontal acceleration", "stave_a": "stave acceleration"}
 
 
@@ -49,12 +48,12 @@ def plot_fig11_analog(summaries, title="", ax=None, legend=True):
             by.setdefault(s.load_case, []).append(s)
     for lc, rs in sorted(by.items()):
         rs.sort(key=lambda r: r.speed_rpm)
-        st = _STYLE.get(lc, dict(color="k", marker="^"))
+        st = lcs.style(lc)
         n = np.array([r.speed_rpm for r in rs])
         peak = np.maximum(np.array([r.measured_band_peak_m_s2 for r in rs]), 1e-12)
         det = np.array([bool(r.detected) for r in rs])
         fiv = np.array([bool(r.fiv_present) for r in rs])
-        ax.plot(n, peak, "-", color=st["color"], label=_LABEL.get(lc, lc))
+        ax.plot(n, peak, "-", color=st["color"], label=lcs.label(lc, short=True))
         ax.plot(n[det], peak[det], st["marker"], color=st["color"], ls="none")
         ax.plot(n[~det], peak[~det], st["marker"], mfc="white", color=st["color"], ls="none")
         ax.plot(n[fiv], peak[fiv], "+", color="k", ms=9, ls="none")

@@ -10,8 +10,12 @@ from rotorbearing.campaign.mechanisms import (
     loses_low_speeds,
     speed_sets,
 )
+from rotorbearing.presets import load_cases_by_load
 
 __all__ = ["hypothesis_result", "report_markdown", "margin_sensitivity", "RANGE_DEFINITION", "MARGINS_DB"]
+
+#: The load cases, lightest first (``models/load_cases/``).
+LOAD_CASES = load_cases_by_load()
 
 #: Detection margins [dB] of the margin study (the rule's own margin, fixed before the study, is 10 dB).
 MARGINS_DB = tuple(float(m) for m in range(3, 31))
@@ -65,7 +69,7 @@ def margin_sensitivity(summaries, margins_db=MARGINS_DB) -> dict:
     for m in margins_db:
         sets = {lc: sorted(s.speed_rpm for s in summaries if s.load_case == lc
                            and s.detection_prominence_db is not None and s.detection_prominence_db >= m)
-                for lc in ("zero-load", "0.2mpa")}
+                for lc in LOAD_CASES}
         if compresses_range(sets["zero-load"], sets["0.2mpa"]):
             out["compresses_range_at_db"].append(float(m))
         if loses_low_speeds(sets["zero-load"], sets["0.2mpa"]):
@@ -150,7 +154,7 @@ def _linear_theory(summaries_by_hypothesis):
                   "linearly unstable):", "",
                   "| n [rpm] | H0 zero load | H0 0.2 MPa | H1 zero load | H1 0.2 MPa |", "|---|---|---|---|---|"]
         for n in speeds:
-            vals = [tables[h].get(n, {}).get(lc) for h in ("H0", "H1") for lc in ("zero-load", "0.2mpa")]
+            vals = [tables[h].get(n, {}).get(lc) for h in ("H0", "H1") for lc in LOAD_CASES]
             lines.append(f"| {n:g} | " + " | ".join("-" if v is None else f"{v:.4g}" for v in vals) + " |")
     h1_stable = [n for n, d in tables["H1"].items() if (d.get("zero-load") or -1.0) > 0.0]
     lines += [
@@ -196,7 +200,7 @@ def _reasoning(name, res, summaries):
         text += (" The paper's low-speed pattern " + ("holds." if res["loses_low_speeds"] else
                                                       "does not hold (the loss is not at <= 43 rpm)."))
     # stave level against detection, when they disagree
-    for lc in ("zero-load", "0.2mpa"):
+    for lc in LOAD_CASES:
         f, d = set(res[lc]["fiv_speeds_rpm"]), set(res[lc]["detected_speeds_rpm"])
         if f != d:
             text += (f" At {lc}, stave-level FIV at {_speeds(sorted(f))} rpm, detected at {_speeds(sorted(d))} rpm.")
@@ -232,7 +236,7 @@ def _prominence_table(summaries_by_hypothesis):
         return f"{mark}{s.detection_prominence_db:.0f}{mark} ({'-' if ref is None else f'{ref:.0f}'})"
 
     for name, ss in summaries_by_hypothesis.items():
-        for lc in ("zero-load", "0.2mpa"):
+        for lc in LOAD_CASES:
             by_n = {s.speed_rpm: s for s in ss if s.load_case == lc}
             lines.append(f"| {name} | {lc} | " + " | ".join(cell(by_n.get(n)) for n in speeds) + " |")
     return lines
@@ -339,7 +343,7 @@ def _verdict_lines(results, summaries_by_hypothesis):
               "measured signal than about the presence of FIV (caveat below)."]
     never = {lc: sorted(set.intersection(*[
         {s.speed_rpm for s in ss if s.load_case == lc and s.detected is False}
-        for ss in summaries_by_hypothesis.values()])) for lc in ("zero-load", "0.2mpa")} \
+        for ss in summaries_by_hypothesis.values()])) for lc in LOAD_CASES} \
         if summaries_by_hypothesis else {}
     if never:
         def _or_none(v):

@@ -12,13 +12,12 @@ import matplotlib.pyplot as plt  # noqa: E402
 from rotorbearing.analysis.bands import FRICTION_BAND_HZ, LATERAL_MAX_HZ
 from rotorbearing.analysis.plot import plot_spectrum
 from rotorbearing.analysis.spectrum import amplitude_spectrum
+from rotorbearing.campaign import load_case_style as lcs
 from rotorbearing.plotting import new_axes
 
 __all__ = ["plot_band_peak_vs_speed", "plot_case_spectrum", "plot_case_time_history", "plot_case_orbit",
            "plot_reduced_comparison"]
 
-_STYLE = {"zero-load": dict(color="tab:blue", marker="o"), "0.2mpa": dict(color="tab:red", marker="s")}
-_LABEL = {"zero-load": "zero load (self weight)", "0.2mpa": "0.2 MPa"}
 
 
 def _by_load(summaries):
@@ -46,16 +45,16 @@ def plot_band_peak_vs_speed(rows, ax=None):
     """
     fig, ax = new_axes(ax, figsize=(6.5, 4.2))
     for lc, rs in _by_load(rows).items():
-        st = _STYLE.get(lc, dict(color="k", marker="^"))
+        st = lcs.style(lc)
         ok = [r for r in rs if r.band_peak_m_s2 is not None]
         n = np.array([r.speed_rpm for r in ok])
         peak = np.array([r.band_peak_m_s2 for r in ok])
         ref = np.array([r.reference_band_peak_m_s2 for r in ok])
         present = np.array([bool(r.fiv_present) for r in ok])
-        ax.plot(n, peak, "-", color=st["color"], label=_LABEL.get(lc, lc))
+        ax.plot(n, peak, "-", color=st["color"], label=lcs.label(lc))
         ax.plot(n[present], peak[present], st["marker"], color=st["color"], ls="none")
         ax.plot(n[~present], peak[~present], st["marker"], mfc="white", color=st["color"], ls="none")
-        ax.plot(n, ref, "--", color=st["color"], lw=0.8, label=f"{_LABEL.get(lc, lc)}, constant-mu reference")
+        ax.plot(n, ref, "--", color=st["color"], lw=0.8, label=f"{lcs.label(lc)}, constant-mu reference")
     ax.set_yscale("log")
     ax.set_xlabel("shaft speed n [rpm]")
     ax.set_ylabel("friction-band peak of bearing acceleration [m/s^2]")
@@ -130,7 +129,7 @@ def plot_reduced_comparison(rows):
             ax.plot(n, np.asarray(amp, dtype=float) * 1e6, marker=marker, color=color, ls="--", label=label)
         ax.set_xlabel("shaft speed n [rpm]")
         ax.set_ylabel("stave amplitude [um]")
-        ax.set_title(_LABEL.get(lc, lc))
+        ax.set_title(lcs.label(lc))
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=7)
     return fig
