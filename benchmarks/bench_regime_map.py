@@ -34,17 +34,15 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     p = RegimeMapParams(n_a=args.n_a, n_omega=args.n_w, eta=args.eta, n0=args.n0, damping_n_s_m=args.damping)
     res = run_benchmark(p, n_subset=args.subset, seed=args.seed)
-    loop, grid, batch = res["per_point_loop"], res["batched_grid"], res["floquet_monodromy_batch"]
+    loop, grid = res["per_point_loop"], res["batched_grid"]
     print(f"grid {res['grid'][0]} x {res['grid'][1]} = {res['n_points']} points, subset {res['n_subset']}")
     for row in loop["ladder"]:
         print(f"  loop rtol {row['rtol']:.0e}: max error {row['max_error']:.2e}, "
               f"{1e3 * row['time_per_point_s']:.3f} ms/point")
     print(f"per-point loop (rtol {loop['chosen_rtol']:.0e}, error {loop['max_error']:.2e}): "
           f"extrapolated {loop['extrapolated_grid_time_s']:.2f} s")
-    print(f"monodromy_grid (eta {grid['eta']}, error {grid['max_error_on_subset']:.2e}): "
+    print(f"monodromy_batch (eta {grid['eta']}, error {grid['max_error_on_subset']:.2e}): "
           f"{grid['grid_time_s']:.4f} s -> speed-up {grid['speedup_vs_loop']:.0f}x")
-    print(f"monodromy_batch (eta {batch['eta']}, error {batch['max_error_on_subset']:.2e}): "
-          f"{batch['grid_time_s']:.4f} s -> speed-up {batch['speedup_vs_loop']:.0f}x")
     if args.json:
         from rotorbearing.io import save_json
 

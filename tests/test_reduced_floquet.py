@@ -198,6 +198,23 @@ def test_monodromy_batch_matches_solve_ivp():
         assert np.max(err / scale) < 1e-12
 
 
+def test_monodromy_batch_whole_matrix_matches_solve_ivp_both_branches():
+    """The one batched monodromy (rotorbearing.reduced.magnus) entry by entry against per-point DOP853
+    of the variational equation (rtol 1e-12, independent of the package): both of its branches (c = 0:
+    half a period and the reversibility R P^-1 R P; c != 0: the whole period with the trace factor),
+    k = 0 (no restoring force) and m != 1, at the map's eta 0.07 and the default 0.03. The bound
+    2e-6 max(1, |Phi|) is the Magnus-4 error at eta 0.07 (measured 4e-7 on the regime map's grid);
+    the default eta gives about 1e-8."""
+    rng = np.random.default_rng(7)
+    qa, w = rng.uniform(-2.0, 2.0, 12), 10 ** rng.uniform(-0.3, 1.5, 12)
+    for c, k, m in ((0.0, 1.0, 1.0), (0.3, 2.0, 1.5), (-0.1, 0.0, 1.0), (0.0, 0.0, 2.0)):
+        ref = np.array([_ref_monodromy(a, b, c=c, k=k, m=m) for a, b in zip(qa, w)])
+        scale = np.maximum(1.0, np.abs(ref).max(axis=(1, 2)))[:, None, None]
+        for eta, tol in ((0.07, 2e-6), (0.03, 1e-7)):
+            err = np.abs(monodromy_batch(qa, w, c=c, k=k, m=m, eta=eta) - ref) / scale
+            assert err.max() < tol, (c, k, m, eta, err.max())
+
+
 def test_monodromy_batch_fourth_order_and_shapes():
     """Magnus-4 convergence: halving the step divides the error by ~16 (log2 ratio > 3.8).
 

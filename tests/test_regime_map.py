@@ -21,12 +21,12 @@ from rotorbearing.commands.run import load_scenario
 from rotorbearing.io import load_json
 from rotorbearing.reduced import LinearizedFriction, OscillatorParams, PaperNormal, SineNormal, build_reduced
 from rotorbearing.reduced.floquet import floquet_analysis
+from rotorbearing.reduced.magnus import monodromy_batch
 from rotorbearing.reduced.regime_map import (
     REGIMES,
     RegimeMapParams,
     classify_multipliers,
     compute_regime_map,
-    monodromy_grid,
     multiplier_error,
     multipliers_2x2,
     tongue_index,
@@ -58,13 +58,13 @@ def test_first_tongue_unstable_and_far_point_stable():
     """w = 2, |q_s| A = 1: inside the first tongue (real negative multipliers, |mu| > 1, tongue 1).
     w = 3.5, |q_s| A = 0.22 with c = 0.05 > 0: stable, |mu| = exp(-c pi / 3.5) to 1e-9, forced
     orbit attracting ("periodic")."""
-    mu, real = multipliers_2x2(monodromy_grid(-1.0, 2.0))
+    mu, real = multipliers_2x2(monodromy_batch(-1.0, 2.0))
     assert real and mu[0].real < -1.5
     assert tongue_index(mu, real, 2.0) == 1
     code, _, _ = classify_multipliers(mu, True)
     assert REGIMES[int(code)] == "divergent"
     c = 0.05
-    mu, real = multipliers_2x2(monodromy_grid(-0.22, 3.5, c=c))
+    mu, real = multipliers_2x2(monodromy_batch(-0.22, 3.5, c=c))
     assert not real
     assert np.abs(mu) == pytest.approx([math.exp(-c * math.pi / 3.5)] * 2, abs=1e-9)
     code, period, _ = classify_multipliers(mu, True)
@@ -78,7 +78,7 @@ def test_first_tongue_width_matches_averaging():
     to O(eps^2) + the grid spacing 1e-4."""
     eps = 0.1
     w = np.linspace(1.8, 2.2, 4001)
-    mu, _ = multipliers_2x2(monodromy_grid(-eps, w))
+    mu, _ = multipliers_2x2(monodromy_batch(-eps, w))
     unstable = w[np.abs(mu[:, 0]) > 1 + 1e-6]
     assert unstable.max() - unstable.min() == pytest.approx(eps, abs=eps**2 + 2e-4)
     assert 0.5 * (unstable.max() + unstable.min()) == pytest.approx(2.0, abs=eps**2)

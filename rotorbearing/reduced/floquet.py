@@ -14,10 +14,10 @@ zero-mean ``N = K_b A sin(w t)`` with ``c = 0`` the integral vanishes and
 resonance, one multiplier outside the unit circle).
 
 :func:`monodromy` integrates one system with scipy's DOP853;
-:func:`monodromy_batch` integrates many (``q_s K_b A``, ``w``) pairs at once with a
-fixed-step fourth-order Magnus method on the normalised period ``tau = w t`` in
-``[0, 2 pi]``, which keeps ``det`` equal to the exact Liouville value up to
-round-off for a sinusoidal modulation.
+:func:`monodromy_batch` (from :mod:`rotorbearing.reduced.magnus`, the one implementation,
+re-exported here) integrates many (``q_s K_b A``, ``w``) pairs at once with a fixed-step
+fourth-order Magnus method on the normalised period ``tau = w t``, which keeps ``det``
+equal to the exact Liouville value up to round-off for a sinusoidal modulation.
 """
 
 from __future__ import annotations
@@ -28,8 +28,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from rotorbearing._validation import ParameterError, check_int, check_real
+from rotorbearing._validation import ParameterError, check_real
 from rotorbearing.kernels.oscillator import linearised_damping
+from rotorbearing.reduced.magnus import batch_steps_required, monodromy_batch
 from rotorbearing.reduced.normal_force import SampledNormal
 
 __all__ = [
@@ -297,156 +298,3 @@ def forced_periodic_orbit(system, t0=0.0, rtol=1e-11, atol=1e-12, *, period_s=No
     y0 = np.linalg.solve(np.eye(2) - phi, yp)
     return PeriodicOrbit(y0=y0, t0_s=t0, period_s=period, monodromy=phi,
                          particular_end=yp, min_distance_to_one=dist)
-
-
-# --------------------------------------------------------------------------
-# Batched monodromy: fourth-order Magnus on tau = w t in [0, 2 pi]
-# --------------------------------------------------------------------------
-
-#: Default Magnus step bound ``eta`` on ``h_tau * max(1, rate / w)``: measured relative
-#: error of the largest multiplier about 4e-3 * eta**4 (about 3e-9 at eta = 0.03).
-BATCH_ETA = 0.03
-
-
-def batch_steps_required(q_s_times_a, omega_rad_s, c=0.0, k=1.0, m=1.0, eta=BATCH_ETA):
-    """Steps per period each point needs in :func:`monodromy_batch` (array of int).
-
-    ``n = ceil(2 pi max(1, rate / w) / eta)`` with
-    ``rate = max(sqrt(k/m), (|c| + |q_s K_b A|) / m)`` [1/s]: the step in real time,
-    ``2 pi / (w n)``, is at most ``eta / rate`` and the step in ``tau`` at most ``eta``.
-    """
-    qa = np.abs(np.asarray(q_s_times_a, dtype=float))
-    w = np.asarray(omega_rad_s, dtype=float)
-    rate = np.maximum(math.sqrt(k / m), (abs(c) + qa) / m)
-    return np.ceil(2.0 * math.pi * np.maximum(1.0, rate / w) / eta).astype(np.int64)
-
-
-def _magnus4_block(qa, w, c, k, m, n):
-    """Monodromy entries for 1-D arrays ``qa``, ``w`` with ``n`` Magnus-4 steps."""
-    h = 2.0 * math.pi / n
-    u = 1.0 / w                      # tau-scaled (1,2) entry of J
-    a = -(k / m) * u                 # tau-scaled (2,1) entry
-    g = math.sqrt(3.0) / 6.0
-    fac = math.sqrt(3.0) / 12.0 * h * h
-    p00 = np.ones_like(qa)
-    p01 = np.zeros_like(qa)
-    p10 = np.zeros_like(qa)
-    p11 = np.ones_like(qa)
-    o01_base = h * u
-    o10_base = h * a
-    cm = c / m
-    qm = qa / m
-    for i in range(n):
-        tau = i * h
-        s1 = math.sin(tau + (0.5 - g) * h)
-        s2 = math.sin(tau + (0.5 + g) * h)
-        b1 = -(cm + qm * s1) * u     # (2,2) entry of J at the two Gauss nodes, tau-scaled
-        b2 = -(cm + qm * s2) * u
-        d = b1 - b2
-        # Omega = h/2 (A1 + A2) + sqrt(3)/12 h^2 [A2, A1];  [A2, A1] = [[0, u d], [-a d, 0]]
-        o01 = o01_base + fac * u * d
-        o10 = o10_base - fac * a * d
-        o11 = 0.5 * h * (b1 + b2)
-        half_tr = 0.5 * o11
-        n00 = -half_tr               # traceless part: [[n00, o01], [o10, -n00]]
-        d2 = n00 * n00 + o01 * o10
-        s = np.sqrt(np.abs(d2))
-        pos = d2 >= 0.0
-        cosx = np.where(pos, np.cosh(s), np.cos(s))
-        small = s < 1e-6
-        s_safe = np.where(small, 1.0, s)
-        sinc = np.where(small, 1.0 + d2 / 6.0, np.where(pos, np.sinh(s_safe), np.sin(s_safe)) / s_safe)
-        e = np.exp(half_tr)
-        e00 = e * (cosx + sinc * n00)
-        e11 = e * (cosx - sinc * n00)
-        e01 = e * sinc * o01
-        e10 = e * sinc * o10
-        p00, p01, p10, p11 = (e00 * p00 + e01 * p10, e00 * p01 + e01 * p11,
-                              e10 * p00 + e11 * p10, e10 * p01 + e11 * p11)
-    return p00, p01, p10, p11
-
-
-def monodromy_batch(q_s_times_A_array, omega_array, c=0.0, k=1.0, m=1.0, n_steps=None, *,
-                    eta=BATCH_ETA, max_steps=2_000_000):
-    """Monodromy matrices of many modulated oscillators at once.
-
-    For every pair (``q_s K_b A``, ``w``) the homogeneous equation
-    ``m x'' + [c + q_s K_b A sin(w t)] x' + k x = 0`` is integrated over one period
-    ``T = 2 pi / w``, in the normalised time ``tau = w t`` in ``[0, 2 pi]`` so that all
-    points share one step grid, with the fourth-order Magnus method (two Gauss
-    points; the 2x2 exponential in closed form). The paper's eq (10) is
-    ``q_s_times_A = q_s * A`` (``K_b = 1``), ``c = 0``, ``k = m = 1``. A sine normal force
-    with mean ``N0`` is covered by passing ``c + q_s N0`` as ``c``.
-
-    Parameters
-    ----------
-    q_s_times_A_array : array_like
-        ``q_s K_b A`` [N s/m] (broadcast with ``omega_array``).
-    omega_array : array_like
-        ``w`` [rad/s], > 0.
-    c, k, m : float
-        Damping [N s/m] (any sign here), stiffness [N/m] (>= 0), mass [kg] (> 0).
-    n_steps : int or None
-        Steps per period for every point. None: per point from
-        :func:`batch_steps_required` (points are grouped by powers of two of that
-        number and each group uses its largest requirement).
-    eta : float
-        Step bound of the automatic choice (see :func:`batch_steps_required`).
-    max_steps : int
-        Refuse (ParameterError) when a point would need more steps than this.
-
-    Returns
-    -------
-    ndarray, shape broadcast_shape + (2, 2)
-
-    Notes
-    -----
-    The Magnus step is ``exp(Omega)`` with ``tr Omega`` the two-point Gauss rule of
-    ``tr J``; over a full period of a sine that rule is exact, so
-    ``det Phi = exp(-c T / m)`` to round-off and for the paper's case ``det = 1``. Measured
-    against DOP853 at rtol 1e-12 (tests/test_reduced_floquet.py) the relative error of
-    the largest multiplier is below 1e-8 with the default ``eta``.
-
-    References
-    ----------
-    S. Blanes, F. Casas, J. A. Oteo, J. Ros, "The Magnus expansion and some of its
-    applications", Physics Reports 470 (2009) 151-238: the fourth-order Magnus
-    integrator with two Gauss-Legendre nodes,
-    ``Omega = h/2 (A1 + A2) + sqrt(3)/12 h^2 [A2, A1]``.
-    """
-    qa, w = np.broadcast_arrays(np.asarray(q_s_times_A_array, dtype=float),
-                                np.asarray(omega_array, dtype=float))
-    shape = qa.shape
-    qa = np.ascontiguousarray(qa).ravel()
-    w = np.ascontiguousarray(w).ravel()
-    if not (np.all(np.isfinite(qa)) and np.all(np.isfinite(w))):
-        raise ParameterError("q_s_times_A_array and omega_array must be finite")
-    if np.any(w <= 0):
-        raise ParameterError(f"omega_array must be > 0, got min {w.min():g}")
-    c = check_real("c", c)
-    k = check_real("k", k, lo=0.0)
-    m = check_real("m", m, lo=0.0, lo_open=True)
-    eta = check_real("eta", eta, lo=0.0, hi=1.0, lo_open=True)
-    out = np.empty((qa.size, 2, 2))
-    if qa.size == 0:
-        return out.reshape(shape + (2, 2))
-    if n_steps is not None:
-        n_steps = check_int("n_steps", n_steps, lo=1, hi=max_steps)
-        groups = [(np.arange(qa.size), n_steps)]
-    else:
-        need = batch_steps_required(qa, w, c, k, m, eta)
-        if need.max() > max_steps:
-            i = int(need.argmax())
-            raise ParameterError(
-                f"point q_s*A = {qa[i]:g}, omega = {w[i]:g} rad/s needs {need[i]} steps per "
-                f"period > max_steps = {max_steps}"
-            )
-        level = np.ceil(np.log2(need)).astype(int)
-        groups = []
-        for lv in np.unique(level):
-            idx = np.nonzero(level == lv)[0]
-            groups.append((idx, int(need[idx].max())))
-    for idx, n in groups:
-        p00, p01, p10, p11 = _magnus4_block(qa[idx], w[idx], c, k, m, n)
-        out[idx, 0, 0], out[idx, 0, 1], out[idx, 1, 0], out[idx, 1, 1] = p00, p01, p10, p11
-    return out.reshape(shape + (2, 2))

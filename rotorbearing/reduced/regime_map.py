@@ -16,9 +16,8 @@ are invisible unless ``eps`` is O(1), i.e. ``A`` of order 1000: the map therefor
 over ``A`` in ``[0, A_max]`` with ``A_max = 2500`` by default (``|q_s| A`` up to 1.8) and
 reports ``q_s K_b A`` alongside.
 
-:func:`monodromy_grid` is a batched fourth-order Magnus integrator written for the map
-(see its Notes for why it is faster than
-:func:`rotorbearing.reduced.floquet.monodromy_batch`); :func:`classify_multipliers`
+:func:`rotorbearing.reduced.magnus.monodromy_batch` (the batched fourth-order Magnus
+integrator) gives the monodromies; :func:`classify_multipliers`
 and :func:`tongue_index` turn multipliers into regimes and tongues;
 :func:`compute_regime_map` does the whole grid.
 
@@ -52,7 +51,8 @@ import numpy as np
 from rotorbearing._validation import ParameterError, check_int, check_real
 from rotorbearing.analysis.classify import REGIMES
 from rotorbearing.kernels.oscillator import linearised_damping
-from rotorbearing.reduced.floquet import batch_steps_required, multipliers_from_monodromy
+from rotorbearing.reduced.floquet import multipliers_from_monodromy
+from rotorbearing.reduced.magnus import monodromy_batch
 from rotorbearing.reduced.model import PAPER_C0, PAPER_Q_S, PAPER_SPEED_M_S
 
 __all__ = [
@@ -60,7 +60,6 @@ __all__ = [
     "MAP_REGIMES",
     "RegimeMapParams",
     "RegimeMap",
-    "monodromy_grid",
     "multipliers_2x2",
     "multiplier_error",
     "classify_multipliers",
@@ -77,8 +76,6 @@ assert set(MAP_REGIMES) <= set(REGIMES)
 #: Default Magnus step bound of the map: measured largest-multiplier error about 4e-7 on the
 #: default grid (benchmarks/bench_regime_map.py), inside the 1e-6 accuracy target.
 MAP_ETA = 0.07
-
-_ELEMENT_BUDGET = 1 << 14   # elements per (steps x points) block: 128 kB per array (cache-resident)
 
 
 # --------------------------------------------------------------------------
@@ -122,7 +119,7 @@ class RegimeMapParams:
     max_denominator : int
         Largest ``q`` of a rational rotation number (default 12).
     eta : float
-        Step bound of the Magnus integrator (see :func:`monodromy_grid`).
+        Step bound of the Magnus integrator (see :func:`rotorbearing.reduced.magnus.monodromy_batch`).
     """
 
     a_max: float = 2500.0
@@ -181,160 +178,6 @@ class RegimeMapParams:
     def omegas(self) -> np.ndarray:
         """Grid of ``w`` [rad/s], shape (n_omega,)."""
         return np.linspace(self.omega_min_rad_s, self.omega_max_rad_s, self.n_omega)
-
-
-# --------------------------------------------------------------------------
-# Batched monodromy
-# --------------------------------------------------------------------------
-
-
-def _taylor_terms(delta_max):
-    """Terms j = 0..J-1 of cosh(sqrt d) = sum d^j/(2j)! so the first neglected one is < 2^-60."""
-    j, term = 1, delta_max
-    while term / math.factorial(2 * j) > 2.0 ** -60:
-        j += 1
-        term *= delta_max
-        if j > 40:
-            raise ParameterError(f"Magnus step too large (|delta| = {delta_max:g}); lower eta")
-    return j
-
-
-def _chunk_product(qm, u, a, cm, n, span):
-    """Product of the ``n`` Magnus-4 step matrices over tau in [0, span] for 1-D point arrays.
-
-    Returns the four entries and the log of the scalar factor ``exp(sum tr(Omega)/2)``.
-    """
-    h = span / n
-    g = math.sqrt(3.0) / 6.0
-    tau = np.arange(n) * h
-    s1 = np.sin(tau + (0.5 - g) * h)[:, None]
-    s2 = np.sin(tau + (0.5 + g) * h)[:, None]
-    ds, ss = s1 - s2, s1 + s2
-    f = math.sqrt(3.0) / 12.0 * h * h
-    beta1 = -qm * u                      # b_i = -(cm + qm sin) u = beta0 + beta1 sin
-    beta0 = -cm * u
-    o01 = (u * h)[None, :] + (f * u * beta1)[None, :] * ds      # (n, P)
-    o10 = (a * h)[None, :] - (f * a * beta1)[None, :] * ds
-    n00 = (-0.5 * h * beta0)[None, :] - (0.25 * h * beta1)[None, :] * ss
-    delta = n00 * n00 + o01 * o10
-    jt = _taylor_terms(float(np.max(np.abs(delta))) if delta.size else 0.0)
-    # C = sum d^j/(2j)!, S = sum d^j/(2j+1)!  (Horner)
-    C = np.full_like(delta, 1.0 / math.factorial(2 * jt - 2))
-    S = np.full_like(delta, 1.0 / math.factorial(2 * jt - 1))
-    for j in range(jt - 2, -1, -1):
-        C *= delta
-        C += 1.0 / math.factorial(2 * j)
-        S *= delta
-        S += 1.0 / math.factorial(2 * j + 1)
-    e00 = C + S * n00
-    e11 = C - S * n00
-    e01 = S * o01
-    e10 = S * o10
-    # tree product Phi = E_{n-1} ... E_1 E_0
-    while e00.shape[0] > 1:
-        m = e00.shape[0]
-        odd = m % 2
-        a00, a01, a10, a11 = e00[0:m - odd:2], e01[0:m - odd:2], e10[0:m - odd:2], e11[0:m - odd:2]
-        b00, b01, b10, b11 = e00[1::2], e01[1::2], e10[1::2], e11[1::2]
-        p00 = b00 * a00 + b01 * a10
-        p01 = b00 * a01 + b01 * a11
-        p10 = b10 * a00 + b11 * a10
-        p11 = b10 * a01 + b11 * a11
-        if odd:
-            p00, p01, p10, p11 = (np.concatenate([p, e[-1:]]) for p, e in
-                                  ((p00, e00), (p01, e01), (p10, e10), (p11, e11)))
-        e00, e01, e10, e11 = p00, p01, p10, p11
-    # sum over steps of tr(Omega)/2 = -sum n00
-    log_scale = 0.5 * h * beta0 * n + 0.25 * h * beta1 * float(np.sum(ss))
-    return e00[0], e01[0], e10[0], e11[0], log_scale
-
-
-def monodromy_grid(q_s_times_a, omega_rad_s, c=0.0, k=1.0, m=1.0, *, eta=MAP_ETA, max_steps=2_000_000):
-    """Monodromy matrices ``Phi(2 pi / w, 0)`` of ``m x'' + [c + qa sin(w t)] x' + k x = 0``.
-
-    Same problem and method (fourth-order Magnus, two Gauss nodes, on ``tau = w t``) as
-    :func:`rotorbearing.reduced.floquet.monodromy_batch`, organised for large grids.
-
-    Parameters
-    ----------
-    q_s_times_a : array_like
-        ``qa = q_s K_b A`` [N s/m], broadcast with ``omega_rad_s``.
-    omega_rad_s : array_like
-        ``w`` [rad/s], > 0.
-    c, k, m : float
-        Mean damping [N s/m] (any sign), stiffness [N/m] (> 0), mass [kg] (> 0).
-    eta : float
-        Step bound: ``n = ceil(2 pi max(1, rate/w) / eta)`` steps per period, as in
-        :func:`~rotorbearing.reduced.floquet.batch_steps_required`.
-    max_steps : int
-        Refuse points that need more steps per period.
-
-    Returns
-    -------
-    ndarray, shape broadcast_shape + (2, 2)
-
-    Notes
-    -----
-    Differences from ``monodromy_batch``, each measured in benchmarks/bench_regime_map.py:
-
-    * **No transcendental function per step.** ``exp(Omega) = e^{tr/2} (C I + S N)`` with
-      ``N`` the traceless part, ``delta = -det N``, ``C = cosh sqrt(delta)`` and
-      ``S = sinh sqrt(delta) / sqrt(delta)``; since ``|delta| = O(eta^2)`` both are summed
-      as short Taylor series in ``delta`` (Horner, first neglected term < 2^-60), and the
-      scalar factors ``e^{tr/2}`` commute and are multiplied once per point at the end.
-    * **Half a period when c = 0.** ``J(-tau) = -R J(tau) R`` with ``R = diag(1, -1)``
-      (the system is reversible), so ``Phi(-tau) = R Phi(tau) R`` and with
-      ``P = Phi(pi, 0)``: ``Phi(2 pi, 0) = Phi(0, -pi) P = R P^{-1} R P``, i.e.
-      ``[[ps + qr, 2qs], [2pr, ps + qr]] / det P``; ``det Phi = 1`` exactly.
-    * **All steps at once.** Points are grouped by step count in buckets of ratio
-      ``2^(1/8)`` (at most 9 % extra steps, against up to 100 % with power-of-two
-      groups); the step matrices of a block of points are built for every step in a
-      few array operations and multiplied by a pairwise (tree) product, so the number of
-      numpy calls grows like ``log2(n)`` rather than ``n``.
-    """
-    qa, w = np.broadcast_arrays(np.asarray(q_s_times_a, dtype=float), np.asarray(omega_rad_s, dtype=float))
-    shape = qa.shape
-    qa, w = qa.ravel(), w.ravel()
-    if not (np.all(np.isfinite(qa)) and np.all(np.isfinite(w))):
-        raise ParameterError("q_s_times_a and omega_rad_s must be finite")
-    if w.size and np.any(w <= 0):
-        raise ParameterError(f"omega_rad_s must be > 0, got min {w.min():g}")
-    c = check_real("c", c)
-    k = check_real("k", k, lo=0.0, lo_open=True)
-    m = check_real("m", m, lo=0.0, lo_open=True)
-    eta = check_real("eta", eta, lo=0.0, hi=0.5, lo_open=True)
-    out = np.empty((qa.size, 2, 2))
-    if qa.size == 0:
-        return out.reshape(shape + (2, 2))
-    need = batch_steps_required(qa, w, c, k, m, eta)
-    if need.max() > max_steps:
-        i = int(need.argmax())
-        raise ParameterError(f"point q_s*A = {qa[i]:g}, w = {w[i]:g} rad/s needs {need[i]} steps > {max_steps}")
-    half = c == 0.0
-    span = math.pi if half else 2.0 * math.pi
-    if half:
-        need = np.ceil(need / 2.0).astype(np.int64)
-    bucket = np.ceil(8.0 * np.log2(need) - 1e-9).astype(np.int64)
-    order = np.argsort(bucket, kind="stable")
-    bounds = np.flatnonzero(np.diff(bucket[order])) + 1
-    for idx in np.split(order, bounds):
-        n = int(need[idx].max())
-        per = max(1, _ELEMENT_BUDGET // n)
-        for start in range(0, idx.size, per):
-            sel = idx[start:start + per]
-            u = 1.0 / w[sel]
-            p, q, r, s, log_scale = _chunk_product(qa[sel] / m, u, -(k / m) * u, c / m, n, span)
-            if half:
-                det_p = p * s - q * r
-                diag = (p * s + q * r) / det_p
-                out[sel, 0, 0], out[sel, 1, 1] = diag, diag
-                out[sel, 0, 1] = 2.0 * q * s / det_p
-                out[sel, 1, 0] = 2.0 * p * r / det_p
-            else:
-                scale = np.exp(log_scale)
-                out[sel, 0, 0], out[sel, 0, 1] = scale * p, scale * q
-                out[sel, 1, 0], out[sel, 1, 1] = scale * r, scale * s
-    return out.reshape(shape + (2, 2))
 
 
 # --------------------------------------------------------------------------
@@ -556,34 +399,26 @@ class RegimeMap:
         }
 
 
-def compute_regime_map(params=None, *, method="grid") -> RegimeMap:
+def compute_regime_map(params=None) -> RegimeMap:
     """Floquet multipliers, stability, regimes and tongues on the A-w grid.
 
     Parameters
     ----------
     params : RegimeMapParams or None
-    method : {"grid", "batch"}
-        ``"grid"``: :func:`monodromy_grid`; ``"batch"``:
-        :func:`rotorbearing.reduced.floquet.monodromy_batch` (same method, for comparison).
 
     Returns
     -------
     RegimeMap
+        Monodromies from :func:`rotorbearing.reduced.magnus.monodromy_batch` (``info["method"]``
+        keeps the name ``"grid"`` the saved maps use for it).
     """
-    from rotorbearing.reduced.floquet import monodromy_batch
-
     p = RegimeMapParams() if params is None else params
     if not isinstance(p, RegimeMapParams):
         raise ParameterError(f"params must be a RegimeMapParams, got {type(p).__name__}")
     a = p.amplitudes()
     w = p.omegas()
     qa = p.q_s * p.k_b * a
-    if method == "grid":
-        phi = monodromy_grid(qa[:, None], w[None, :], p.c_mean, p.stiffness_n_m, p.mass_kg, eta=p.eta)
-    elif method == "batch":
-        phi = monodromy_batch(qa[:, None], w[None, :], p.c_mean, p.stiffness_n_m, p.mass_kg, eta=p.eta)
-    else:
-        raise ParameterError(f"method = {method!r} is not one of ['batch', 'grid']")
+    phi = monodromy_batch(qa[:, None], w[None, :], p.c_mean, p.stiffness_n_m, p.mass_kg, eta=p.eta)
     mu, real = multipliers_2x2(phi)
     forcing_amp = p.c0 + p.q_s * p.speed_m_s
     forced = (a[:, None] != 0.0) & (forcing_amp != 0.0) & np.ones((1, w.size), dtype=bool)
@@ -594,5 +429,5 @@ def compute_regime_map(params=None, *, method="grid") -> RegimeMap:
     return RegimeMap(
         params=p, amplitude=a, omega_rad_s=w, q_s_times_a=qa, multipliers=mu, largest_modulus=mod,
         rotation_number=rho, stable=mod <= 1.0 + p.tol, regime=code, period=period, tongue=tongue,
-        real_multipliers=real, info={"method": method},
+        real_multipliers=real, info={"method": "grid"},
     )

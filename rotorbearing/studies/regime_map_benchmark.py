@@ -12,9 +12,9 @@ Method (all measured in one run, on one machine):
    error (:func:`rotorbearing.reduced.regime_map.multiplier_error`) is <= the target
    1e-6 -- the loop's best setting at the required accuracy. Its time per point times the
    grid size is the extrapolated loop time.
-3. Batched: :func:`~rotorbearing.reduced.regime_map.monodromy_grid` over the whole grid
-   (best of ``repeat`` runs) at the map's ``eta``; its error is measured on the same
-   subset. Also :func:`rotorbearing.reduced.floquet.monodromy_batch` at the same ``eta``.
+3. Batched: :func:`~rotorbearing.reduced.magnus.monodromy_batch` (the one batched Magnus
+   monodromy) over the whole grid (best of ``repeat`` runs) at the map's ``eta``; its error
+   is measured on the same subset.
 
 The speed-up is the extrapolated loop time over the batched grid time.
 """
@@ -75,8 +75,9 @@ def _loop_ladder(p, a_sub, w_sub, mu_ref, target):
 
 def run_benchmark(params=None, *, n_subset=400, seed=0, repeat=3, target=TARGET_ERROR):
     """Measure the batched map against the per-point loop; returns a JSON-able dict."""
-    from rotorbearing.reduced.floquet import monodromy_batch, multipliers_from_monodromy
-    from rotorbearing.reduced.regime_map import RegimeMapParams, monodromy_grid, multiplier_error
+    from rotorbearing.reduced.floquet import multipliers_from_monodromy
+    from rotorbearing.reduced.magnus import monodromy_batch
+    from rotorbearing.reduced.regime_map import RegimeMapParams, multiplier_error
 
     p = RegimeMapParams() if params is None else params
     a, w = p.amplitudes(), p.omegas()
@@ -99,8 +100,7 @@ def run_benchmark(params=None, *, n_subset=400, seed=0, repeat=3, target=TARGET_
         err = multiplier_error(multipliers_from_monodromy(phi.reshape(-1, 2, 2)[sub]), mu_ref)
         return best, float(err.max())
 
-    t_grid, err_grid = batched(monodromy_grid)
-    t_batch, err_batch = batched(monodromy_batch)
+    t_grid, err_grid = batched(monodromy_batch)
 
     ladder, chosen = _loop_ladder(p, a_sub, w_sub, mu_ref, target)
     t_loop = chosen["time_per_point_s"] * n_grid
@@ -122,7 +122,7 @@ def run_benchmark(params=None, *, n_subset=400, seed=0, repeat=3, target=TARGET_
             "extrapolated_grid_time_s": t_loop,
         },
         "batched_grid": {
-            "method": "rotorbearing.reduced.regime_map.monodromy_grid",
+            "method": "rotorbearing.reduced.magnus.monodromy_batch",
             "eta": p.eta,
             "c_mean_n_s_m": p.c_mean,
             "half_period_symmetry": p.c_mean == 0.0,
@@ -130,13 +130,6 @@ def run_benchmark(params=None, *, n_subset=400, seed=0, repeat=3, target=TARGET_
             "max_error_on_subset": err_grid,
             "accuracy_ok": err_grid <= target,
             "speedup_vs_loop": t_loop / t_grid,
-        },
-        "floquet_monodromy_batch": {
-            "method": "rotorbearing.reduced.floquet.monodromy_batch",
-            "eta": p.eta,
-            "grid_time_s": t_batch,
-            "max_error_on_subset": err_batch,
-            "speedup_vs_loop": t_loop / t_batch,
         },
         "timing": f"best of {repeat} for the batched runs; one pass for the loop",
     }
