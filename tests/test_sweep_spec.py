@@ -166,3 +166,27 @@ def test_multibody_spec_validates_without_simulate(tmp_path):
     assert rec["stave.damping_ratio"] == 0.03
     assert s.model.unit("load_case.bearing_pressure_pa") == "Pa"
     assert s.model.unit("operating.speed_rpm") == "rpm"
+
+
+def test_multibody_spec_without_preset_stores_the_analysis_settings_it_is_judged_by():
+    """A multibody sweep without ``preset`` (the shipped fiv_onset.toml) stores in every record the
+    analysis settings and replays its cases run with: preset None, the default AnalysisSettings (the
+    paper's friction band 1.1-1.6 kHz, the 10 dB detection margin) and no replays; multibody_spec
+    turns the record back into exactly that specification. So a change of a default is a new case
+    (another fingerprint), not a cached one judged under other settings."""
+    from rotorbearing.analysis.settings import AnalysisSettings
+    from rotorbearing.presets import model_path
+    from rotorbearing.sweep.cases import multibody_spec
+    from rotorbearing.sweep.spec import load_spec
+
+    spec = load_spec(model_path("sweeps", "fiv_onset.toml"))
+    for rec in spec.records:
+        case = rec["options"]["case"]
+        assert case["preset"] is None and case["replay"]["enabled"] is False
+        assert case["analysis"]["band_hz"] == [1100.0, 1600.0]
+        assert case["analysis"]["detection"]["margin_db"] == 10.0
+    cs = multibody_spec(spec.records[0])
+    assert cs.analysis == AnalysisSettings() and cs.replay.enabled is False and cs.preset is None
+    changed = dict(spec.records[0], options={**spec.records[0]["options"], "case": {
+        **spec.records[0]["options"]["case"], "analysis": {**AnalysisSettings().to_dict(), "lateral_max_hz": 700.0}}})
+    assert multibody_spec(changed).analysis.lateral_max_hz == 700.0

@@ -317,20 +317,27 @@ def _expand_records(model, base_model, where, context, fixed, grid, combos, opti
 
 
 def _with_preset(data, base_model, where, fixed, grid, zipped):
-    """``(fixed values, options.case)`` of a spec that names a ``preset`` (else ``(fixed, None)``).
+    """``(fixed values, options.case)`` of a spec: its preset's, or the default settings'.
 
     The preset's parameters (``models/presets/<name>.toml``) go under ``[base]``: the spec's own
     ``[base]``, ``[grid]`` and ``[list]`` values win. ``options.case`` carries the preset's name,
     analysis settings and replays into every record (so into the fingerprint and the case files),
-    where :func:`rotorbearing.sweep.cases.multibody_spec` reads them.
+    where :func:`rotorbearing.sweep.cases.multibody_spec` reads them. A multibody spec without a
+    preset stores the default analysis settings and no replays the same way (``preset`` None), so
+    that a record says how it was judged and a change of those defaults is a new case; a reduced
+    spec has no case options (``(fixed, None)``).
     """
     import dataclasses
 
-    from rotorbearing.case import read_case_preset
+    from rotorbearing.analysis.settings import AnalysisSettings
+    from rotorbearing.case import ReplaySettings, read_case_preset
     from rotorbearing.sweep.cases import flatten
 
     if "preset" not in data:
-        return fixed, None
+        if base_model != "multibody":
+            return fixed, None
+        return fixed, {"preset": None, "analysis": AnalysisSettings().to_dict(),
+                       "replay": dataclasses.asdict(ReplaySettings(enabled=False))}
     name = data["preset"]
     if base_model != "multibody":
         raise ParameterError(f"{where}: preset = {name!r}: presets are for base_model = 'multibody'")
