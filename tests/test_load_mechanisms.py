@@ -16,13 +16,13 @@ import pytest
 from rotorbearing._validation import ParameterError
 from rotorbearing.campaign.mechanisms import (
     HYPOTHESES,
-    QUICK_HYPOTHESES,
     check_hypotheses,
     compresses_range,
     loses_low_speeds,
     mechanism_records,
     speed_sets,
 )
+from rotorbearing.studies.load_mechanisms import QUICK_HYPOTHESES
 from rotorbearing.campaign.mechanisms_report import hypothesis_result
 from rotorbearing.cli import main as cli_main
 from rotorbearing.commands.run import load_scenario

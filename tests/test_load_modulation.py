@@ -17,6 +17,7 @@ from rotorbearing._validation import ParameterError
 from rotorbearing.campaign.load_comparison import campaign_params
 from rotorbearing.multibody.build import resolve_friction_law
 from rotorbearing.reduced import modulation as mo
+from rotorbearing.studies.load_modulation_map import quick_modulation_settings
 
 #: Mean normal force of the most loaded segment, results/load_comparison/summary.csv
 #: (segment_force_mean_n): zero load 22 rpm and 87 rpm, 0.2 MPa 87 rpm [N].
@@ -50,7 +51,7 @@ def test_eps_zero_is_the_constant_force_stave(law):
         np.testing.assert_array_equal(rs.x, rc.x)
         np.testing.assert_array_equal(rs.xdot, rc.xdot)
     # and the map's eps = 0 point is the stick-slip of the constant-force stave (sliding is unstable)
-    pt = mo.map_point(p, law, N0_ZERO_22, 0.0, 1.0, mo.QUICK_SETTINGS)
+    pt = mo.map_point(p, law, N0_ZERO_22, 0.0, 1.0, quick_modulation_settings())
     assert pt["stick_fraction"] > 0.1 and pt["fiv_present"] and pt["contact"] == "stick-slip"
     assert mo.constant_force_growth_rate(p, law, N0_ZERO_22) > 0.0
 

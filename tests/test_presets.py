@@ -124,3 +124,27 @@ def test_campaign_records_carry_the_analysis_settings():
     assert rec["analysis"]["detection"]["segment_s"] == 0.025
     assert rec["analysis"]["band_hz"] == [1100.0, 1600.0]
     assert rec["replay"] == {"rtol": 1e-8, "lyapunov": False}
+
+
+def test_quick_settings_file_is_complete_and_strict(tmp_path):
+    """models/studies/quick.toml holds a table for every study that has a --quick size and nothing else;
+    the values the studies read are the smoke-test sizes stated in the file (t_end 20 s instead of the
+    paper's 100 s, a 60 x 60 regime map); an unknown key is an error naming the file, table and key."""
+    import pytest
+
+    from rotorbearing._validation import ParameterError
+    from rotorbearing.io import read_toml
+    from rotorbearing.studies import quick
+    from rotorbearing.studies.load_modulation_map import quick_modulation_settings
+
+    assert set(read_toml(quick.QUICK_FILE)) == set(quick.QUICK_KEYS)
+    assert quick.quick_settings("paper_reduced") == {"t_end_s": 20.0}
+    assert quick.quick_settings("regime_map")["n_grid"] == 60
+    s = quick_modulation_settings()
+    assert s.speeds_rpm == (87.0,) and s.load_cases == ("zero-load",) and s.record_s == 0.1
+    bad = tmp_path / "quick.toml"
+    bad.write_text("[regime_map]\nn_gird = 60\n")
+    with pytest.raises(ParameterError, match=r"\[regime_map\] unknown key\(s\) \['n_gird'\]"):
+        quick._read(str(bad))
+    with pytest.raises(ParameterError, match="study = 'nope'"):
+        quick.quick_settings("nope")

@@ -31,7 +31,6 @@ from rotorbearing.presets import load_cases_by_load
 __all__ = [
     "Hypothesis",
     "HYPOTHESES",
-    "QUICK_HYPOTHESES",
     "HERTZ_MINDLIN_BETA",
     "ROUGH_CONTACT_BETA",
     "check_hypotheses",
@@ -160,10 +159,6 @@ _LIST = (
 #: Name -> hypothesis, in the order of the report.
 HYPOTHESES = {h.name: h for h in _LIST}
 
-#: The hypotheses of ``--quick``: every single mechanism and the required combinations, without the
-#: H2 bracket (H2-mindlin). Measured on an idle 2-core machine: 7 hypotheses x 14 quick cases plus
-#: the 2 x 2 onset maps in about 80 s (3.0 min while another job shared the machine).
-QUICK_HYPOTHESES = ("H0", "H1", "H2", "H3", "H4", "H1+H2+H3", "all")
 
 
 def check_hypotheses(names) -> tuple:

@@ -104,7 +104,6 @@ from rotorbearing.analysis.amplitude import half_peak_to_peak
 
 __all__ = [
     "ModulationMapSettings",
-    "QUICK_SETTINGS",
     "stave_system",
     "map_point",
     "modulation_map",
@@ -185,9 +184,6 @@ class ModulationMapSettings:
         check_real("rtol", self.rtol, 1e-12, 1e-3)
 
 
-#: The ``--quick`` map: one load, one speed, 2 x 2 grid, the shortest record (seconds).
-QUICK_SETTINGS = ModulationMapSettings(load_cases=("zero-load",), speeds_rpm=(87.0,), eps_values=(0.0, 0.5),
-                                       ratio_values=(0.1, 10.0), transient_s=0.02, record_s=0.1)
 
 
 def stave_system(params, law, n0_n, eps=0.0, omega_rad_s=1.0, *, friction=None):

@@ -26,12 +26,11 @@ from rotorbearing.sweep.run import run_sweep  # noqa: E402
 from rotorbearing.io import atomic_write_text, read_toml, save_figure, save_json  # noqa: E402
 from rotorbearing.presets import LOAD_CASE_DIR, model_path  # noqa: E402
 from rotorbearing.studies import RESULTS_DIR  # noqa: E402
+from rotorbearing.studies.quick import quick_settings  # noqa: E402
 from rotorbearing.sweep.spec import parse_spec  # noqa: E402
 from rotorbearing.units import rpm_to_surface_speed  # noqa: E402
 
 DEFAULT_SPEC = model_path("sweeps", "fiv_onset.toml")
-QUICK_GRID = {"operating.speed_rpm": [33.0, 141.0], "stave.damping_ratio": [0.02, 1.0]}
-QUICK_BASE = {"operating.ramp_s": 0.015, "operating.settle_s": 0.015, "operating.record_s": 0.03}
 
 
 def parse_args(argv):
@@ -88,8 +87,9 @@ def main(argv=None) -> int:
     if args.load_case is not None:
         data = with_load_case(data, args.load_case)
     if args.quick:
-        data = {**data, "name": data.get("name", "fiv_onset") + "_quick", "grid": QUICK_GRID,
-                "base": {**data.get("base", {}), **QUICK_BASE}}
+        quick = quick_settings("fiv_onset_map")  # models/studies/quick.toml
+        data = {**data, "name": data.get("name", "fiv_onset") + "_quick", "grid": quick["grid"],
+                "base": {**data.get("base", {}), **quick["base"]}}
     spec = parse_spec(data, where=str(args.spec), root_dir=args.spec.parent, text=args.spec.read_text())
     out = args.out or RESULTS_DIR / spec.name
     spec, outcomes, summary = run_sweep(spec, out, executor=args.executor, workers=workers,

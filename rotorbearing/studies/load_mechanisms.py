@@ -22,7 +22,7 @@ from pathlib import Path
 
 from rotorbearing.argparsing import ArgumentParser, check_count, check_out_dir
 from rotorbearing.campaign.load_comparison import LOAD_CASES, SPEEDS_RPM, load_comparison_case
-from rotorbearing.campaign.mechanisms import HYPOTHESES, QUICK_HYPOTHESES, check_hypotheses, mechanism_records
+from rotorbearing.campaign.mechanisms import HYPOTHESES, check_hypotheses, mechanism_records
 from rotorbearing.campaign.mechanisms_plot import plot_fig11_grid
 from rotorbearing.campaign.mechanisms_report import RANGE_DEFINITION, hypothesis_result, report_markdown
 from rotorbearing.fiv.summary import FIVCaseSummary
@@ -30,7 +30,11 @@ from rotorbearing.faults import IGNORE_FREE_SPACE_OPTION
 from rotorbearing.io import atomic_write_text, load_json, save_figure, save_json, versions
 from rotorbearing.sweep import run_cases
 from rotorbearing.studies import RESULTS_DIR
+from rotorbearing.studies.quick import quick_settings
 from rotorbearing.sweep.lock import out_dir_lock
+
+#: The --quick hypotheses (models/studies/quick.toml).
+QUICK_HYPOTHESES = tuple(quick_settings("load_mechanisms")["hypotheses"])
 
 DEFAULT_OUT = RESULTS_DIR / "load_mechanisms"
 

@@ -149,7 +149,7 @@ def main(argv=None) -> int:
     args = parse_args(argv)
     out = check_out_dir(args.out or DEFAULT_OUT)
     camp = read_campaign(args.campaign)
-    settings = mo.QUICK_SETTINGS if args.quick else mo.ModulationMapSettings()
+    settings = quick_modulation_settings() if args.quick else mo.ModulationMapSettings()
     t_all = time.perf_counter()
     t_warm = warm_up()
     n0 = {(c["load_case"], c["speed_rpm"]): c["n0_n"] for c in camp}
@@ -201,6 +201,15 @@ def main(argv=None) -> int:
     print(f"load-modulation-map: {sum(len(m['points']) for m in maps.values())} points in {t_map:.1f} s; "
           f"wrote {out}/summary.json, report.md and {len(figs)} figures")
     return 0
+
+
+def quick_modulation_settings():
+    """The ``--quick`` map's ModulationMapSettings (``[load_modulation_map]`` of models/studies/quick.toml)."""
+    from rotorbearing.reduced.modulation import ModulationMapSettings
+    from rotorbearing.studies.quick import quick_settings
+
+    q = quick_settings("load_modulation_map")
+    return ModulationMapSettings(**{k: tuple(v) if isinstance(v, list) else v for k, v in q.items()})
 
 
 def _fast_limit(keys, params, law, n0, maps, quick):

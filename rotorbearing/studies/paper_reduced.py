@@ -29,9 +29,10 @@ from rotorbearing.reduced.ode45_artefact import ode45_artefact_study
 from rotorbearing.reduced import study as reduced_study
 from rotorbearing.reduced.study import with_omega_unit
 from rotorbearing.studies import RESULTS_DIR
+from rotorbearing.studies.quick import quick_settings
 
 CASES_TOML = model_path("paper_reduced.toml")
-QUICK_T_END_S = 20.0
+QUICK_T_END_S = quick_settings("paper_reduced")["t_end_s"]  # models/studies/quick.toml
 PLOT_KINDS = ("time", "phase", "poincare", "spectrum")
 FIG = {"fig6": 6, "fig7": 7, "fig8": 8, "fig9": 9}
 

@@ -58,9 +58,11 @@ def main(argv=None) -> int:
     from rotorbearing.io import save_figure, save_json, save_npz, versions
     from rotorbearing.reduced.regime_map import RegimeMapParams, compute_regime_map
     from rotorbearing.reduced.regime_map_plot import plot_regime_map
+    from rotorbearing.studies.quick import quick_settings
 
     args = build_parser().parse_args(argv)
-    n_def = 60 if args.quick else 200
+    quick = quick_settings("regime_map") if args.quick else {}  # models/studies/quick.toml
+    n_def = quick.get("n_grid", 200)
     n_a, n_w = check_count("--n-a", args.n_a, lo=2), check_count("--n-w", args.n_w, lo=2)
     subset = check_count("--subset", args.subset)
     params = RegimeMapParams(
@@ -79,9 +81,9 @@ def main(argv=None) -> int:
     if not args.no_benchmark:
         from rotorbearing.studies.regime_map_benchmark import run_benchmark
 
-        n_sub = subset if subset is not None else (40 if args.quick else 400)
+        n_sub = subset if subset is not None else quick.get("benchmark_subset", 400)
         t1 = time.perf_counter()
-        summary["benchmark"] = run_benchmark(params, n_subset=n_sub, repeat=1 if args.quick else 3)
+        summary["benchmark"] = run_benchmark(params, n_subset=n_sub, repeat=quick.get("benchmark_repeat", 3))
         summary["timings_s"]["benchmark"] = time.perf_counter() - t1
     summary["versions"] = versions()
     save_npz(out / "regime_map.npz", **rmap.arrays())

@@ -60,7 +60,9 @@ def _params(load, speed, quick, housing=None):
 
     over = {"housing": {"enabled": True, **(housing or {})}}
     if quick:
-        over["operating"] = {"ramp_s": 0.02, "settle_s": 0.02, "record_s": 0.1}
+        from rotorbearing.studies.quick import quick_settings
+
+        over["operating"] = quick_settings("rig_signal")["operating"]  # models/studies/quick.toml
     return campaign_params(load, speed, "quick" if quick else "default", overrides=over)
 
 
