@@ -76,6 +76,13 @@ def with_load_case(data, load_case):
             "name": f"{data.get('name', 'fiv_onset')}_{load_case}"}
 
 
+def _quick_spec(data):
+    """The spec table with the ``--quick`` grid and short record of models/studies/quick.toml."""
+    quick = quick_settings("fiv_onset_map")
+    return {**data, "name": data.get("name", "fiv_onset") + "_quick", "grid": quick["grid"],
+            "base": {**data.get("base", {}), **quick["base"]}}
+
+
 def main(argv=None) -> int:
     from rotorbearing.multibody.build import resolve_friction_law
     from rotorbearing.multibody.params import load_multibody_params, multibody_params_from_dict
@@ -87,9 +94,7 @@ def main(argv=None) -> int:
     if args.load_case is not None:
         data = with_load_case(data, args.load_case)
     if args.quick:
-        quick = quick_settings("fiv_onset_map")  # models/studies/quick.toml
-        data = {**data, "name": data.get("name", "fiv_onset") + "_quick", "grid": quick["grid"],
-                "base": {**data.get("base", {}), **quick["base"]}}
+        data = _quick_spec(data)
     spec = parse_spec(data, where=str(args.spec), root_dir=args.spec.parent, text=args.spec.read_text())
     out = args.out or RESULTS_DIR / spec.name
     spec, outcomes, summary = run_sweep(spec, out, executor=args.executor, workers=workers,
