@@ -22,7 +22,8 @@ SETUP_CFG = ROOT / "setup.cfg"
 pytest.importorskip("importlinter", reason="import-linter is in the [test] extra")
 
 #: The layers, top to bottom, as docs/layers.md states them.
-LAYERS = ["cli", "commands", "api", "studies", "campaign | sweep", "case", "fiv | viewer | stability",
+LAYERS = ["cli", "commands", "api", "studies", "campaign | sweep", "case",
+          "fiv | viewer | stability | calibration",
           "multibody | reduced", "friction | analysis | fe", "results",
           "io | plotting | presets | argparsing | ranges | units | console | interrupt",
           "_validation | _version | faults", "kernels"]

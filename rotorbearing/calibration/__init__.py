@@ -29,3 +29,12 @@ from rotorbearing.calibration.stave_mean import (  # noqa: F401
     mean_friction_curve,
     segment_normal_force_n,
 )
+from rotorbearing.calibration.inverse import (  # noqa: F401
+    CalibrationBounds,
+    ConsistentSet,
+    FitResult,
+    consistent_set,
+    fit_table1,
+    table1_targets,
+)
+from rotorbearing.calibration.study import CalibrationStudy, calibration_study  # noqa: F401

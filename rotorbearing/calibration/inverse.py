@@ -171,12 +171,14 @@ class FitResult:
         return np.array([self.theta[n] for n in PARAMETER_NAMES])
 
 
-def _initial_points(bounds, n_starts, seed):
-    """The Table 1 Stribeck fit at the middle of the stave ranges, then Sobol points in [0, 1]^6."""
-    s = fit_stribeck(load_table1())
+def _initial_points(bounds, n_starts, seed, x0=None):
+    """``x0``, or the Table 1 Stribeck fit at the middle of the stave ranges; then Sobol points in [0, 1]^6."""
     lo, hi = bounds.as_arrays()
-    mid = bounds.from_unit(np.full(len(PARAMETER_NAMES), 0.5))
-    first = np.clip(np.array([s.mu0, s.mu1, s.a, mid[3], mid[4], mid[5]]), lo, hi)
+    if x0 is None:
+        s = fit_stribeck(load_table1())
+        mid = bounds.from_unit(np.full(len(PARAMETER_NAMES), 0.5))
+        x0 = [s.mu0, s.mu1, s.a, mid[3], mid[4], mid[5]]
+    first = np.clip(np.asarray(x0, dtype=float), lo, hi)
     pts = [bounds.to_unit(first)]
     if n_starts > 1:
         pts += list(qmc.Sobol(len(PARAMETER_NAMES), scramble=True, seed=seed).random(n_starts - 1))
@@ -184,7 +186,7 @@ def _initial_points(bounds, n_starts, seed):
 
 
 def fit_table1(bounds=None, *, n_starts=3, seed=0, settings=FIT_SETTINGS, speeds_m_s=None, targets=None,
-               max_nfev=60, normal_force_n=None) -> FitResult:
+               max_nfev=60, normal_force_n=None, x0=None) -> FitResult:
     """Least-squares fit of the stave mean to Table 1 (module docstring).
 
     Parameters
@@ -203,6 +205,9 @@ def fit_table1(bounds=None, *, n_starts=3, seed=0, settings=FIT_SETTINGS, speeds
         Residual evaluations per start.
     normal_force_n : float, optional
         Stave normal force [N] (default one segment at 0.2 MPa).
+    x0 : array_like, optional
+        First start, a parameter vector (clipped to the bounds); default the Table 1 Stribeck
+        fit at the middle of the stave ranges.
 
     Returns
     -------
@@ -234,7 +239,9 @@ def fit_table1(bounds=None, *, n_starts=3, seed=0, settings=FIT_SETTINGS, speeds
         return stave_residuals(full(u_free, u0), speeds, targets, settings, normal_force_n)[0]
 
     best, starts = None, []
-    for u0 in _initial_points(bounds, n_starts, seed):
+    if x0 is not None and np.shape(x0) != (len(PARAMETER_NAMES),):
+        raise ParameterError(f"x0 must have {len(PARAMETER_NAMES)} entries {PARAMETER_NAMES}, got shape {np.shape(x0)}")
+    for u0 in _initial_points(bounds, n_starts, seed, x0):
         if free.any():
             sol = least_squares(fun, u0[free], args=(u0,), bounds=(0.0, 1.0), diff_step=1e-2, max_nfev=max_nfev,
                                 x_scale=1.0)

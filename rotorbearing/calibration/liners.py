@@ -127,7 +127,8 @@ class LinerPreset:
 
     def __post_init__(self):
         p = f"{self.name}."
-        object.__setattr__(self, "youngs_modulus_pa", _range(p + "youngs_modulus_pa", self.youngs_modulus_pa, 1.0, 1e12))
+        e = _range(p + "youngs_modulus_pa", self.youngs_modulus_pa, 1.0, 1e12)
+        object.__setattr__(self, "youngs_modulus_pa", e)
         object.__setattr__(self, "poisson_ratio", _range(p + "poisson_ratio", self.poisson_ratio, -0.99, 0.5))
         object.__setattr__(self, "density_kg_m3", _range(p + "density_kg_m3", self.density_kg_m3, 1.0, 1e5))
         object.__setattr__(self, "loss_factor", _range(p + "loss_factor", self.loss_factor, 0.0, 4.0))
