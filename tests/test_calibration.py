@@ -41,7 +41,9 @@ from rotorbearing.calibration.inverse import (
     stave_residuals,
     table1_targets,
 )
-from rotorbearing.friction import Stribeck
+from rotorbearing.calibration.study import calibration_study
+from rotorbearing.friction import Stribeck, load_table1
+from rotorbearing.friction.fit import fit_stribeck
 from rotorbearing.friction.base import signed_coefficient, signed_coefficient_slope
 
 #: The Table 1 Stribeck fit (models/README.md): a falling law, stick-slip on the default stave.
@@ -94,8 +96,8 @@ def _reference_mean(law, v, stave, t_end_s, t_tr_s, v_reg_m_s):
         return [[0.0, 1.0, 0.0], [-k / m, (dfdv - c) / m, 0.0], [0.0, dfdv, 0.0]]
 
     x0 = n * float(law.mu(v)) / k
-    sol = solve_ivp(rhs, (0.0, t_end_s), [x0, 0.01 * v, 0.0], method="Radau", jac=jac, rtol=1e-8, atol=[1e-12, 1e-8, 1e-8],
-                    dense_output=True)
+    sol = solve_ivp(rhs, (0.0, t_end_s), [x0, 0.01 * v, 0.0], method="Radau", jac=jac, rtol=1e-8,
+                    atol=[1e-12, 1e-8, 1e-8], dense_output=True)
     assert sol.success
     t = np.linspace(t_tr_s, t_end_s, 400001)
     y = sol.sol(t)
@@ -164,6 +166,22 @@ def test_liner_presets_load_and_order():
     assert set(presets) == {"rubber", "polymer", "composite"}
     assert k["rubber"][1] < k["polymer"][0] and k["polymer"][1] < k["composite"][0]
     assert k["polymer"][0] < 1.8e7 < k["polymer"][1]
+
+
+def test_study_smoke_baseline_at_141_rpm_is_the_law():
+    """Study (one preset, one short start): 7 residuals, 4 predictions above 141 rpm; the baseline's
+    141 rpm mean is the Table 1 Stribeck law there (steady sliding is stable: c + N mu' > 0), 1e-4."""
+    study = calibration_study(["composite"], n_starts=1, n_consistent=1, max_nfev=1)
+    p = study.presets["composite"]
+    assert p.fit.residuals.shape == (7,) and p.prediction_speeds_m_s.shape == (4,)
+    v = float(study.baseline_speeds_m_s[-1])
+    stave = StaveOscillator()
+    assert stave.damping_n_s_m + stave.normal_force_n * float(TABLE1_LAW.dmu_dv(v)) > 0
+    assert study.baseline_mu_mean[-1] == pytest.approx(float(fit_stribeck(load_table1()).mu(v)), abs=1e-4)
+    d = study.to_dict()
+    assert d["presets"]["composite"]["band_hz"] == [1100.0, 1600.0]
+    with pytest.raises(ParameterError, match=r"unknown liner preset\(s\) \['wood'\]"):
+        calibration_study(["wood"])
 
 
 def test_bad_input_errors(tmp_path):

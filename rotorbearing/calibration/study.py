@@ -90,8 +90,8 @@ class CalibrationStudy:
                                "worst_min": round(float(p.consistent.worst.min()), 4)},
                 "band_hz": list(p.band_hz), "fit_in_band": p.fit_in_band,
                 "preset_overlaps_band": p.preset_overlaps_band,
-                "prediction_196_489_rpm": {"speed_m_s": r3(p.prediction_speeds_m_s), "mu_mean": r3(p.prediction_mu_mean),
-                                           "table1": r3(p.prediction_table1)},
+                "prediction_196_489_rpm": {"speed_m_s": r3(p.prediction_speeds_m_s),
+                                           "mu_mean": r3(p.prediction_mu_mean), "table1": r3(p.prediction_table1)},
             }
         return out
 
@@ -105,10 +105,10 @@ def _prediction(theta, settings):
     return v_all[keep], res + mu_all[keep], mu_all[keep]
 
 
-def _one_preset(name, preset, geometry, n_starts, n_consistent, seed, settings, max_nfev):
+def _one_preset(name, preset, geometry, n_starts, n_consistent, radius, seed, settings, max_nfev):
     bounds = CalibrationBounds.from_preset(preset, geometry)
     fit = fit_table1(bounds, n_starts=n_starts, seed=seed, settings=settings, max_nfev=max_nfev)
-    cons = consistent_set(bounds, fit.vector, n_samples=n_consistent, seed=seed + 1, settings=settings)
+    cons = consistent_set(bounds, fit.vector, radius=radius, n_samples=n_consistent, seed=seed + 1, settings=settings)
     r = preset.ranges(geometry)
     f_lo, f_hi = r["natural_frequency_hz"]
     band = tuple(float(b) for b in FRICTION_BAND_HZ)
@@ -117,8 +117,8 @@ def _one_preset(name, preset, geometry, n_starts, n_consistent, seed, settings, 
                              f_lo <= band[1] and f_hi >= band[0], v, mu, tab)
 
 
-def calibration_study(presets=None, *, n_starts=2, n_consistent=24, seed=0, settings=FIT_SETTINGS,
-                      max_nfev=40) -> CalibrationStudy:
+def calibration_study(presets=None, *, n_starts=2, n_consistent=32, consistent_radius=0.02, seed=0,
+                      settings=FIT_SETTINGS, max_nfev=40) -> CalibrationStudy:
     """Run the stave-level inverse problem for each liner preset (module docstring).
 
     Parameters
@@ -128,7 +128,11 @@ def calibration_study(presets=None, *, n_starts=2, n_consistent=24, seed=0, sett
     n_starts, seed, max_nfev
         Of :func:`~rotorbearing.calibration.inverse.fit_table1`.
     n_consistent : int
-        Samples of :func:`~rotorbearing.calibration.inverse.consistent_set` around each best fit.
+        Samples of :func:`~rotorbearing.calibration.inverse.consistent_set` around each best fit
+        (a power of 2: scrambled Sobol points).
+    consistent_radius : float
+        Half-width of the sampled box in normalised coordinates (0.1 kept no sample in the run of
+        docs/calibration.md, 0.02 kept 5-6 of 32).
     settings : RecordSettings
         Stave records.
 
@@ -141,7 +145,8 @@ def calibration_study(presets=None, *, n_starts=2, n_consistent=24, seed=0, sett
     unknown = sorted(set(names) - set(all_presets))
     if unknown:
         raise ParameterError(f"presets: unknown liner preset(s) {unknown}; allowed: {sorted(all_presets)}")
-    out = {n: _one_preset(n, all_presets[n], geometry, n_starts, n_consistent, seed, settings, max_nfev)
+    out = {n: _one_preset(n, all_presets[n], geometry, n_starts, n_consistent, consistent_radius, seed, settings,
+                         max_nfev)
            for n in names}
     v, mu = table1_targets()
     base = mean_friction_curve(fit_stribeck(load_table1()), v, StaveOscillator(), settings)
