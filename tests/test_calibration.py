@@ -29,6 +29,7 @@ from rotorbearing.calibration import (
     StaveGeometry,
     StaveMaterialPoint,
     StaveOscillator,
+    critical_damping_ratio,
     load_liners,
     mean_friction,
     segment_normal_force_n,
@@ -71,6 +72,21 @@ def test_stiff_damped_stave_mean_equals_local_law(start, speeds_m_s):
         r = mean_friction(TABLE1_LAW, v, stave, RecordSettings(start=start))
         assert r.mu_mean == pytest.approx(float(TABLE1_LAW.mu(v)), abs=1e-6)
         assert r.stick_fraction == 0.0
+
+
+def test_critical_damping_ratio_separates_sliding_from_stick_slip():
+    """Closed form zeta_c = -N mu'(v) / (2 sqrt(k m)) at 22 rpm (Table 1 law, default stave: 0.74); at
+    1.2 zeta_c the stave slides steadily (mean = law, 1e-6), at 0.5 zeta_c it stick-slips (mean off by > 0.01)."""
+    v = float(table1_targets()[0][0])
+    st = StaveOscillator()
+    zc = -st.normal_force_n * float(TABLE1_LAW.dmu_dv(v)) / (2.0 * math.sqrt(st.stiffness_n_m * st.mass_kg))
+    assert critical_damping_ratio(TABLE1_LAW, v, st) == pytest.approx(zc, rel=1e-12)
+    assert zc == pytest.approx(0.74, abs=0.01)
+    above = mean_friction(TABLE1_LAW, v, StaveOscillator(damping_ratio=1.2 * zc))
+    below = mean_friction(TABLE1_LAW, v, StaveOscillator(damping_ratio=0.5 * zc))
+    assert above.mu_mean == pytest.approx(float(TABLE1_LAW.mu(v)), abs=1e-6)
+    assert below.stick_fraction > 0.1 and abs(below.mu_mean - float(TABLE1_LAW.mu(v))) > 0.01
+    assert critical_damping_ratio(Stribeck(mu0=0.1, mu1=0.2, a=2.0), v, st) == 0.0
 
 
 def test_sliding_without_stick_on_a_rising_law_equals_the_law():

@@ -25,6 +25,7 @@ from rotorbearing.calibration.stave_mean import (  # noqa: F401
     RecordSettings,
     StaveMean,
     StaveOscillator,
+    critical_damping_ratio,
     mean_friction,
     mean_friction_curve,
     segment_normal_force_n,

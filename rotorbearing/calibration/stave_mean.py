@@ -44,11 +44,12 @@ import numpy as np
 
 from rotorbearing._validation import ParameterError, check_choice, check_real
 from rotorbearing.friction import TABLE1_PRESSURE_PA
+from rotorbearing.kernels.oscillator import linearised_damping
 from rotorbearing.multibody.staves import StaveSubstepper
 from rotorbearing.units import SHAFT_DIAMETER_M
 
 __all__ = ["SEGMENT_LENGTH_M", "segment_normal_force_n", "StaveOscillator",
-           "RecordSettings", "StaveMean", "mean_friction", "mean_friction_curve"]
+           "RecordSettings", "StaveMean", "mean_friction", "mean_friction_curve", "critical_damping_ratio"]
 
 #: Axial length of one contact segment (one stave): 0.608 m / 6 [m] (models/stern_shaft.toml).
 SEGMENT_LENGTH_M = 0.608 / 6.0
@@ -289,6 +290,28 @@ def mean_friction(law, speed_m_s, stave=None, settings=None) -> StaveMean:
     xs = x[sel]
     return StaveMean(float(speed_m_s), float(f / stave.normal_force_n), float(law.mu(speed_m_s)), stick,
                      int(n_cycles), float(tb - ta), float(half), float(0.5 * (xs.max() - xs.min())))
+
+
+def critical_damping_ratio(law, speed_m_s, stave=None) -> float:
+    """Damping ratio above which steady sliding at belt speed v is linearly stable [-].
+
+    Steady sliding is stable when the linearised damping ``c + N dmu/dv`` is positive
+    (:func:`rotorbearing.kernels.oscillator.linearised_damping`), i.e. for
+    ``zeta > -N mu'(v) / (2 sqrt(k m))``; 0 where the law rises. Above it the stave slides steadily
+    and its mean is the law itself, ``mu_mean(v) = mu_local(v)``.
+
+    Parameters
+    ----------
+    law : FrictionLaw
+    speed_m_s : float
+        Belt speed [m/s], > 0.
+    stave : StaveOscillator, optional
+        Mass, stiffness and normal force (its damping is not used).
+    """
+    check_real("speed_m_s", speed_m_s, 0.0, 1e3, lo_open=True)
+    stave = StaveOscillator() if stave is None else stave
+    c_crit = -linearised_damping(0.0, stave.normal_force_n, float(law.dmu_dv(speed_m_s)))
+    return max(c_crit, 0.0) / (2.0 * math.sqrt(stave.stiffness_n_m * stave.mass_kg))
 
 
 def mean_friction_curve(law, speeds_m_s, stave=None, settings=None) -> list:
