@@ -118,8 +118,11 @@ _LIST = (
                "housing, imposed spin. The reference every other hypothesis is compared with.", {}),
     Hypothesis("H1", "Hersey-scaled friction",
                "friction_law = best_hersey: Table 1 taken at 0.2 MPa and scaled by the Hersey number "
-               "eta v / p, mu(v, p) = mu_0.2MPa(v p_ref / p): the lightly loaded contact sits at a larger "
-               "Hersey number, further along the Stribeck curve, with slope mu_0.2MPa'(v p_ref / p) p_ref / p. "
+               "eta v / p, mu(v, p) = C(v) mu_0.2MPa(v p_ref / p), with C(v) chosen so that the force-weighted "
+               "mean over the segments' static pressures under the 0.2 MPa load case is Table 1 (the rig "
+               "measured torque / (R W), a bearing-level mean): the lightly loaded contact sits at a larger "
+               "Hersey number, further along the Stribeck curve. The reference and c + N dmu/dv are read at "
+               "the analysed segment's static pressure. "
                "Makes the load change the friction slope itself, the one way the load enters c + N dmu/dv "
                "other than through N.", _H1),
     Hypothesis("H2", f"load-stiffened staves, beta = {ROUGH_CONTACT_BETA:g}",
