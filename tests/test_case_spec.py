@@ -132,3 +132,55 @@ def test_api_cli_and_sweep_give_the_same_verdicts(tmp_path):
     assert {k: cli[k] for k in verdicts} == verdicts
     assert {k: sw[k] for k in verdicts} == verdicts
     assert cli["spec"] == api.spec.to_dict()
+
+
+def test_outputs_are_validated_and_stored_only_when_not_default():
+    """``CaseSpec.outputs`` (the reference run, the kept runs) is a validated option; a default spec's
+    ``to_dict`` has no ``outputs`` key, so stored specs and cache fingerprints of the reference-run
+    cases are those written before the option existed."""
+    from rotorbearing.case import CaseOutputs
+
+    with pytest.raises(ParameterError, match="outputs.reference"):
+        CaseOutputs(reference="no")
+    spec = CaseSpec.from_preset("quick", LOAD_CASE, SPEED_RPM)
+    assert "outputs" not in spec.to_dict() and spec.replay.enabled
+    with pytest.raises(ParameterError, match="outputs.reference = true"):
+        spec.replace(outputs=CaseOutputs(reference=False))
+    single = CaseSpec.from_preset("quick", LOAD_CASE, SPEED_RPM, outputs=CaseOutputs(reference=False, keep_runs=True))
+    assert not single.replay.enabled  # from_preset drops the replays with the reference
+    d = json.loads(json.dumps(single.to_dict()))
+    assert d["outputs"] == {"reference": False, "keep_runs": True} and CaseSpec.from_dict(d) == single
+    with pytest.raises(ParameterError, match="outputs"):
+        CaseSpec.from_dict({**d, "outputs": {"refrence": False}})
+
+
+@pytest.mark.exudyn
+def test_single_run_case_matches_the_model_run_of_the_full_case():
+    """0.2 MPa at 87 rpm, quick preset, housing on: the case without the reference run (what
+    ``rotorbearing simulate`` and rig-signal's sensitivity runs use) has the same model-run numbers as
+    the full case, bit for bit (the model run does not depend on its reference); its stave-level
+    verdict is not judged. The kept run's largest stave amplitude equals an independent numpy
+    ``max(0.5 ptp)`` over all staves, and the measured record is the housing's ``housing_a_y`` through
+    the sensor (:func:`rotorbearing.analysis.sensor.measure`, called here directly)."""
+    from rotorbearing.analysis.sensor import measure
+    from rotorbearing.case import CaseOutputs
+
+    over = {"housing": {"enabled": True}}
+    full = run_case(CaseSpec.from_preset("quick", LOAD_CASE, SPEED_RPM, over).replace(
+        replay=ReplaySettings(enabled=False), outputs=CaseOutputs(keep_runs=True)))
+    single = run_case(CaseSpec.from_preset("quick", LOAD_CASE, SPEED_RPM, over,
+                                           outputs=CaseOutputs(reference=False, keep_runs=True)))
+    assert full.success and single.success
+    for name in ("band_peak_m_s2", "stave_amplitude_m", "detected", "detection_prominence_db",
+                 "orbit_amplitude_y_m", "friction_torque_mean_n_m"):
+        assert getattr(single, name) == getattr(full, name), name
+    assert single.fiv_present is None and single.reference_status == "not run" and single.reference_run is None
+    assert single.reference_detected is None and "reference_measured_t" not in single.signals
+    x = np.asarray(single.run["stave_x"])
+    assert single.largest_stave_amplitude_m() == pytest.approx(float(np.max(0.5 * (x.max(0) - x.min(0)))), rel=1e-15)
+    assert full.largest_stave_amplitude_m(reference=True) < full.largest_stave_amplitude_m()
+    t_daq, a_daq = measure(single.run.t, single.run["housing_a_y"])
+    np.testing.assert_array_equal(single.signals["measured_t"], t_daq)
+    np.testing.assert_array_equal(single.signals["measured_acceleration"], a_daq)
+    with pytest.raises(ParameterError, match="keep_runs"):
+        CaseResult(spec=full.spec.replace(outputs=CaseOutputs()), summary=full.summary).largest_stave_amplitude_m()

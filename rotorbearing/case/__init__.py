@@ -13,6 +13,6 @@
 
 from rotorbearing.case.result import CaseResult
 from rotorbearing.case.run import run_case
-from rotorbearing.case.spec import CasePreset, CaseSpec, ReplaySettings, preset_params, read_case_preset
+from rotorbearing.case.spec import CaseOutputs, CasePreset, CaseSpec, ReplaySettings, preset_params, read_case_preset
 
-__all__ = ["CaseSpec", "CasePreset", "ReplaySettings", "CaseResult", "run_case", "read_case_preset", "preset_params"]
+__all__ = ["CaseSpec", "CaseOutputs", "CasePreset", "ReplaySettings", "CaseResult", "run_case", "read_case_preset", "preset_params"]

@@ -37,11 +37,17 @@ class CaseResult:
         The signals the figures need (``t`` [s], ``bearing_acceleration`` [m/s^2],
         ``normal_force_segment`` [N], ``measured_t``, ``measured_acceleration``, ...); None when a
         run did not succeed or the result was loaded without them. Not part of equality.
+    run, reference_run : SimulationResult or None
+        The model's run and its constant-friction reference, every recorded signal, when
+        ``spec.outputs.keep_runs``; else None (and ``reference_run`` None without the reference).
+        Neither saved nor part of equality.
     """
 
     spec: CaseSpec
     summary: FIVCaseSummary
     signals: dict | None = field(default=None, repr=False, compare=False)
+    run: object | None = field(default=None, repr=False, compare=False)
+    reference_run: object | None = field(default=None, repr=False, compare=False)
 
     def __getattr__(self, name):
         # only called for names that are not attributes of the result: the summary's fields
@@ -52,9 +58,30 @@ class CaseResult:
 
     @property
     def success(self) -> bool:
-        """Both runs (the model and its constant-friction reference) succeeded and the case was judged."""
-        return self.summary.status == "success" and self.summary.reference_status == "success" \
-            and self.summary.fiv_present is not None
+        """The runs (the model and, if ``spec.outputs.reference``, its constant-friction reference) succeeded
+        and the case was judged (``fiv_present`` set; without the reference: the metrics computed)."""
+        s = self.summary
+        if not self.spec.outputs.reference:
+            return s.status == "success" and s.band_peak_m_s2 is not None
+        return s.status == "success" and s.reference_status == "success" and s.fiv_present is not None
+
+    def largest_stave_amplitude_m(self, reference=False) -> float | None:
+        """Largest whole-record half peak-to-peak over all staves [m] of the run (or of its ``reference``)
+        (:func:`rotorbearing.analysis.amplitude.largest_stave_amplitude`); None when that run did not
+        succeed. Needs the kept runs (``spec.outputs.keep_runs``).
+
+        Raises
+        ------
+        ParameterError
+            The result keeps no runs.
+        """
+        from rotorbearing._validation import ParameterError
+        from rotorbearing.analysis.amplitude import largest_stave_amplitude
+
+        if not self.spec.outputs.keep_runs:
+            raise ParameterError("CaseResult.largest_stave_amplitude_m needs the runs: CaseSpec.outputs.keep_runs = True")
+        r = self.reference_run if reference else self.run
+        return None if r is None or not r.success else largest_stave_amplitude(r["stave_x"])
 
     def verdicts(self) -> dict:
         """The case's verdicts: ``fiv_present`` (stave band peak against the reference), ``detected``

@@ -18,13 +18,15 @@ from rotorbearing.case.spec import CaseSpec
 __all__ = ["run_case"]
 
 
-def run_case(spec: CaseSpec) -> CaseResult:
-    """Run ``spec``: the multibody run, its constant-friction reference, the FIV metrics, the measured
-    record and its detection, and (``spec.replay.enabled``) the reduced replays.
+def run_case(spec: CaseSpec, *, progress: bool = False) -> CaseResult:
+    """Run ``spec``: the multibody run, its constant-friction reference (``spec.outputs.reference``), the FIV
+    metrics, the measured record and its detection, and (``spec.replay.enabled``) the reduced replays.
 
     Parameters
     ----------
     spec : CaseSpec
+    progress : bool
+        A progress bar for the model run (tqdm, stderr); changes nothing in the result.
 
     Returns
     -------
@@ -39,13 +41,14 @@ def run_case(spec: CaseSpec) -> CaseResult:
     >>> result.fiv_present, result.detected                               # doctest: +SKIP
     (True, True)
     """
-    from rotorbearing.fiv.case import evaluate_fiv_case
+    from rotorbearing.fiv.case import evaluate_fiv_runs
 
     if not isinstance(spec, CaseSpec):
         raise ParameterError(f"run_case: spec must be a CaseSpec (see CaseSpec.from_preset), got {type(spec).__name__}")
-    a, r = spec.analysis, spec.replay
-    summary, signals = evaluate_fiv_case(spec.params, replay=r.enabled, replay_rtol=r.rtol, replay_lyapunov=r.lyapunov,
-                                         settings=a.fiv, sensor_settings=a.sensor, detection_settings=a.detection)
-    if spec.preset is not None:
-        summary = dataclasses.replace(summary, preset=spec.preset)
-    return CaseResult(spec=spec, summary=summary, signals=signals)
+    a, r, o = spec.analysis, spec.replay, spec.outputs
+    e = evaluate_fiv_runs(spec.params, replay=r.enabled, replay_rtol=r.rtol, replay_lyapunov=r.lyapunov,
+                          settings=a.fiv, sensor_settings=a.sensor, detection_settings=a.detection,
+                          reference=o.reference, progress=progress)
+    summary = e.summary if spec.preset is None else dataclasses.replace(e.summary, preset=spec.preset)
+    runs = dict(run=e.run, reference_run=e.reference) if o.keep_runs else {}
+    return CaseResult(spec=spec, summary=summary, signals=e.signals, **runs)

@@ -28,7 +28,7 @@ from rotorbearing.analysis.settings import AnalysisSettings
 from rotorbearing.presets import load_case_path, load_cases_by_load, preset_names, preset_path, read_preset
 from rotorbearing.reduced.compiled import REPLAY_RTOL
 
-__all__ = ["ReplaySettings", "CasePreset", "CaseSpec", "read_case_preset", "preset_params"]
+__all__ = ["ReplaySettings", "CaseOutputs", "CasePreset", "CaseSpec", "read_case_preset", "preset_params"]
 
 
 @dataclass(frozen=True)
@@ -54,6 +54,36 @@ class ReplaySettings:
             if not isinstance(getattr(self, name), bool):
                 raise ParameterError(f"replay.{name} must be true or false, got {getattr(self, name)!r}")
         check_real("replay.rtol", self.rtol, 1e-13, 1e-2)
+
+
+@dataclass(frozen=True)
+class CaseOutputs:
+    """What :func:`rotorbearing.case.run_case` runs besides the model, and what its result keeps.
+
+    Parameters
+    ----------
+    reference : bool
+        Run the constant-friction reference (:func:`rotorbearing.fiv.case.reference_run`). Without it
+        the stave-level verdict ``fiv_present`` and the reference's fields are None (a single run, as
+        ``rotorbearing simulate`` makes); the measured record and its detection are still judged.
+    keep_runs : bool
+        The result keeps the model's and the reference's SimulationResults (``result.run``,
+        ``result.reference_run``: every recorded signal, e.g. all staves), for callers that need
+        more than the summary and the figure signals. Not saved, not part of equality.
+
+    Raises
+    ------
+    ParameterError
+        A value that is not true or false.
+    """
+
+    reference: bool = True
+    keep_runs: bool = False
+
+    def __post_init__(self):
+        for name in ("reference", "keep_runs"):
+            if not isinstance(getattr(self, name), bool):
+                raise ParameterError(f"outputs.{name} must be true or false, got {getattr(self, name)!r}")
 
 
 @dataclass(frozen=True)
@@ -143,12 +173,21 @@ class CaseSpec:
     replay : ReplaySettings
     preset : str or None
         The preset the spec was made from (provenance; None for a spec made by hand).
+    outputs : CaseOutputs
+        The reference run and what the result keeps.
+
+    Raises
+    ------
+    ParameterError
+        A part of the wrong type, or replays without the reference run (the replays' verdicts are
+        judged against the reference's band peak).
     """
 
     params: object
     analysis: AnalysisSettings = field(default_factory=AnalysisSettings)
     replay: ReplaySettings = field(default_factory=ReplaySettings)
     preset: str | None = None
+    outputs: CaseOutputs = field(default_factory=CaseOutputs)
 
     def __post_init__(self):
         from rotorbearing.multibody.params import MultibodyParams
@@ -161,14 +200,22 @@ class CaseSpec:
             raise ParameterError(f"CaseSpec.replay must be a ReplaySettings, got {type(self.replay).__name__}")
         if self.preset is not None and not isinstance(self.preset, str):
             raise ParameterError(f"CaseSpec.preset must be a name or None, got {self.preset!r}")
+        if not isinstance(self.outputs, CaseOutputs):
+            raise ParameterError(f"CaseSpec.outputs must be a CaseOutputs, got {type(self.outputs).__name__}")
+        if self.replay.enabled and not self.outputs.reference:
+            raise ParameterError("CaseSpec: replay.enabled = true needs outputs.reference = true (the replays are "
+                                 "judged against the reference's band peak); disable the replays or keep the reference")
 
     @classmethod
-    def from_preset(cls, preset, load_case, speed_rpm, overrides=None) -> CaseSpec:
+    def from_preset(cls, preset, load_case, speed_rpm, overrides=None, *, outputs=None) -> CaseSpec:
         """The spec of ``load_case`` at ``speed_rpm`` [rpm] under ``preset``: its parameters
-        (:func:`preset_params`), analysis settings and replays."""
+        (:func:`preset_params`), analysis settings and replays; ``outputs`` (default
+        :class:`CaseOutputs`). Without the reference run the preset's replays are disabled."""
         p = read_case_preset(preset)
+        outputs = CaseOutputs() if outputs is None else outputs
+        replay = p.replay if getattr(outputs, "reference", True) else dataclasses.replace(p.replay, enabled=False)
         return cls(params=preset_params(load_case, speed_rpm, preset, overrides), analysis=p.analysis,
-                   replay=p.replay, preset=preset)
+                   replay=replay, preset=preset, outputs=outputs)
 
     @property
     def load_case(self) -> str:
@@ -185,11 +232,16 @@ class CaseSpec:
         return dataclasses.replace(self, **changes)
 
     def to_dict(self) -> dict:
-        """JSON-able: ``preset``, ``params`` (every parameter, nested tables), ``analysis``, ``replay``."""
+        """JSON-able: ``preset``, ``params`` (every parameter, nested tables), ``analysis``, ``replay``, and
+        ``outputs`` when it is not the default (so that the stored specs and cache fingerprints of the
+        default, reference-run cases are those written before the option existed)."""
         from rotorbearing.io import to_jsonable
 
-        return {"preset": self.preset, "params": to_jsonable(self.params.to_dict()),
-                "analysis": self.analysis.to_dict(), "replay": dataclasses.asdict(self.replay)}
+        out = {"preset": self.preset, "params": to_jsonable(self.params.to_dict()),
+               "analysis": self.analysis.to_dict(), "replay": dataclasses.asdict(self.replay)}
+        if self.outputs != CaseOutputs():
+            out["outputs"] = dataclasses.asdict(self.outputs)
+        return out
 
     @classmethod
     def from_dict(cls, data, *, where: str = "case spec") -> CaseSpec:
@@ -199,10 +251,12 @@ class CaseSpec:
 
         if not isinstance(data, dict):
             raise ParameterError(f"{where}: expected a table, got {type(data).__name__}")
-        unknown = sorted(set(data) - {"preset", "params", "analysis", "replay"})
+        allowed = ["analysis", "outputs", "params", "preset", "replay"]
+        unknown = sorted(set(data) - set(allowed))
         if unknown:
-            raise ParameterError(f"{where}: unknown key(s) {unknown}; allowed: ['analysis', 'params', 'preset', 'replay']")
+            raise ParameterError(f"{where}: unknown key(s) {unknown}; allowed: {allowed}")
         return cls(params=multibody_params_from_dict(data.get("params", {}), where=f"{where} [params]"),
                    analysis=AnalysisSettings.from_dict(data.get("analysis", {}), where=where),
                    replay=dataclass_from_dict(ReplaySettings, data.get("replay", {}), where=f"{where} [replay]"),
-                   preset=data.get("preset"))
+                   preset=data.get("preset"),
+                   outputs=dataclass_from_dict(CaseOutputs, data.get("outputs", {}), where=f"{where} [outputs]"))

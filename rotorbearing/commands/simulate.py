@@ -21,7 +21,7 @@ import numpy as np
 from rotorbearing._validation import ParameterError
 from rotorbearing.presets import preset_names
 
-__all__ = ["add_parser", "run", "params_from_args", "params_options_given", "parse_set", "case_summary"]
+__all__ = ["add_parser", "run", "params_from_args", "params_options_given", "parse_set", "case_summary", "case_spec_from_args"]
 
 DEFAULT_LOAD_CASE = "zero-load"
 DEFAULT_SPEED_RPM = 87.0
@@ -97,7 +97,10 @@ def params_options_given(args) -> list:
 
 
 def case_summary(params, res) -> dict:
-    """A few numbers of a multibody result (JSON-able)."""
+    """A few numbers of a multibody result (JSON-able): ``res`` is the run of :func:`rotorbearing.case.run_case`
+    (``CaseResult.run``; the amplitudes by :mod:`rotorbearing.analysis.amplitude`)."""
+    from rotorbearing.analysis.amplitude import half_peak_to_peak, largest_stave_amplitude
+
     out = {"load_case": params.load_case.name, "speed_rpm": params.operating.speed_rpm, "status": res.status,
            "message": res.message, "t_fail_s": res.t_fail, "wall_time_s": res.wall_time_s,
            "seconds_per_simulated_second": res.info.get("seconds_per_simulated_second"), "n_samples": int(res.t.size)}
@@ -106,9 +109,9 @@ def case_summary(params, res) -> dict:
         out.update(
             normal_force_mean_n=float(np.mean(res["normal_force_total"])),
             most_loaded_segment=int(np.argmax(nf.mean(axis=0))),
-            stave_amplitude_m=float(0.5 * np.ptp(np.asarray(res["stave_x"]), axis=0).max()),
-            orbit_amplitude_y_m=float(0.5 * np.ptp(res["journal_y_mid"])),
-            orbit_amplitude_z_m=float(0.5 * np.ptp(res["journal_z_mid"])),
+            stave_amplitude_m=largest_stave_amplitude(res["stave_x"]),
+            orbit_amplitude_y_m=float(half_peak_to_peak(res["journal_y_mid"])),
+            orbit_amplitude_z_m=float(half_peak_to_peak(res["journal_z_mid"])),
             friction_torque_mean_n_m=float(np.mean(res["friction_torque"])),
         )
         out.update(_instance_summaries(res))
@@ -128,14 +131,33 @@ def _instance_summaries(res) -> dict:
     return {"components": parts} if parts else {}
 
 
+def case_spec_from_args(args):
+    """The CaseSpec of ``rotorbearing simulate``: the parameters of :func:`params_from_args`, the preset's
+    analysis settings (the defaults with ``--params``), one run (no constant-friction reference, no
+    replays) whose SimulationResult the result keeps (the summary and the stored solution read it)."""
+    from rotorbearing.case import CaseOutputs, CaseSpec, ReplaySettings, read_case_preset
+
+    params = params_from_args(args)
+    preset = None if args.params is not None else (args.preset or "quick")
+    analysis = {} if preset is None else {"analysis": read_case_preset(preset).analysis}
+    return CaseSpec(params=params, replay=ReplaySettings(enabled=False), preset=preset,
+                    outputs=CaseOutputs(reference=False, keep_runs=True), **analysis)
+
+
 def run(args) -> int:
-    from rotorbearing.api.multibody import simulate
+    import sys
+
+    from rotorbearing.case import run_case
+    from rotorbearing.console import warning_lines, warning_summary
     from rotorbearing.io import save_json, to_jsonable
 
     if args.store_solution and args.out is None:
         raise ParameterError("--store-solution needs --out DIR (the solution goes to DIR/solution/)")
-    params = params_from_args(args)
-    res = simulate(params, progress=not args.no_progress)
+    spec = case_spec_from_args(args)
+    params, res = spec.params, run_case(spec, progress=not args.no_progress).run
+    line = warning_summary({"run": warning_lines(res.info.get("console", ""))}, where='result.info["console"]')
+    if line:
+        print(f"simulate: {line}", file=sys.stderr)
     summary = case_summary(params, res)
     if args.out is not None:
         if res.info.get("console"):

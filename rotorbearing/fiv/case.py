@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -46,7 +47,7 @@ from rotorbearing.kernels.contact import surface_speed
 from rotorbearing.kernels.oscillator import linearised_damping
 from rotorbearing.units import rpm_to_rad_s
 
-__all__ = ["REFERENCE_STEP_S", "fiv_case", "evaluate_fiv_case", "case_output_bytes", "constant_law", "reference_run",
+__all__ = ["REFERENCE_STEP_S", "fiv_case", "evaluate_fiv_case", "evaluate_fiv_runs", "FIVEvaluation", "case_output_bytes", "constant_law", "reference_run",
            "segment_pressure", "measured_signal", "measured_detection", "MeasuredDetection"]
 
 
@@ -260,11 +261,21 @@ def fiv_case(params, case_dir, *, replay=True, replay_rtol=None, replay_lyapunov
     return summary
 
 
+class FIVEvaluation(NamedTuple):
+    """What :func:`evaluate_fiv_runs` returns: the summary, the figure signals and the two runs."""
+
+    summary: FIVCaseSummary
+    signals: dict | None
+    run: object
+    reference: object | None
+
+
 def evaluate_fiv_case(params, *, replay=True, replay_rtol=None, replay_lyapunov=False,
                       settings=None, sensor_settings=None, detection_settings=None):
     """Multibody run + constant-friction reference + FIV metrics (+ reduced replays) of one parameter set.
 
     Writes no file (:func:`fiv_case` and the callers of ``rotorbearing.case.run_case`` do).
+    :func:`evaluate_fiv_runs` with the reference run, without the runs.
 
     Parameters
     ----------
@@ -294,26 +305,58 @@ def evaluate_fiv_case(params, *, replay=True, replay_rtol=None, replay_lyapunov=
         The signals the figures need (the entries of ``signals.npz``: ``t`` [s],
         ``bearing_acceleration`` [m/s^2], ...); None when a run did not succeed.
     """
+    e = evaluate_fiv_runs(params, replay=replay, replay_rtol=replay_rtol, replay_lyapunov=replay_lyapunov,
+                          settings=settings, sensor_settings=sensor_settings, detection_settings=detection_settings)
+    return e.summary, e.signals
+
+
+def evaluate_fiv_runs(params, *, replay=True, replay_rtol=None, replay_lyapunov=False, settings=None,
+                      sensor_settings=None, detection_settings=None, reference=True, progress=False) -> FIVEvaluation:
+    """:func:`evaluate_fiv_case`, optionally without the reference run, returning the runs too.
+
+    Parameters
+    ----------
+    params, replay, replay_rtol, replay_lyapunov, settings, sensor_settings, detection_settings
+        See :func:`evaluate_fiv_case`.
+    reference : bool
+        Run the constant-friction reference. Without it ``fiv_present``, ``reference_*`` and the
+        replays are None (``replay=True`` is refused: the replays are judged against the
+        reference's band peak); the stave metrics, the measured record and its detection are kept.
+    progress : bool
+        A progress bar for the model run (tqdm, stderr).
+
+    Returns
+    -------
+    FIVEvaluation
+        ``summary``, ``signals`` (as :func:`evaluate_fiv_case`), ``run`` and ``reference`` (the
+        SimulationResults; ``reference`` None without the reference run).
+    """
     from rotorbearing.multibody.build import resolve_friction_law
     from rotorbearing.multibody.simulate import simulate_multibody
 
+    if replay and not reference:
+        raise ParameterError("evaluate_fiv_runs: replay=True needs reference=True (the replays are judged "
+                             "against the reference's band peak)")
     fiv_settings = FIVSettings() if settings is None else settings
     law = resolve_friction_law(params.friction_law, params.friction_table)
     v = _surface_speed_m_s(params)
-    res = simulate_multibody(params, law=law)
-    ref = reference_run(params, law, res)
+    res = simulate_multibody(params, law=law, progress=progress)
+    ref = reference_run(params, law, res) if reference else None
     head = _case_head(params, law, v, res, ref, fiv_settings)
-    if not (res.success and ref.success and res.t.size > 16 and ref.t.size > 16):
-        return FIVCaseSummary(**head, fiv_present=None), None
+    if not (res.success and res.t.size > 16 and (ref is None or (ref.success and ref.t.size > 16))):
+        return FIVEvaluation(FIVCaseSummary(**head, fiv_present=None), None, res, ref)
     t = res.t
     j = _most_loaded(res)
     p_seg = _law_pressure(params, law, res, j)
     stave_col = j if res["stave_x"].shape[1] > 1 else 0  # one column: a lumped stave
     sig = res["stave_a"][:, stave_col]
-    sig_ref = ref["stave_a"][:, stave_col]
     bm = band_metrics(t, sig, fiv_settings)
-    bm_ref = band_metrics(ref.t, sig_ref, fiv_settings)
-    present, rule = fiv_present(bm["band_peak"], bm_ref["band_peak"], fiv_settings)
+    if ref is not None:
+        sig_ref = ref["stave_a"][:, stave_col]
+        bm_ref = band_metrics(ref.t, sig_ref, fiv_settings)
+        present, rule = fiv_present(bm["band_peak"], bm_ref["band_peak"], fiv_settings)
+    else:
+        sig_ref, bm_ref, present, rule = None, {"band_peak": None}, None, "not judged: no reference run"
     kw = dict(sensor_settings=sensor_settings, detection_settings=detection_settings, fiv_settings=fiv_settings)
     det_name, det_note, meas, meas_ref = _measure_pair(params, res, ref, stave_col, kw)
     x_st = res["stave_x"][:, stave_col]
@@ -322,13 +365,13 @@ def evaluate_fiv_case(params, *, replay=True, replay_rtol=None, replay_lyapunov=
     reduced = None if not replay else replay_reduced(
         t, n_seg, (float(x_st[0]), float(res["stave_v"][0, stave_col])), params, law, rtol=replay_rtol,
         settings=fiv_settings, reference_band_peak=bm_ref["band_peak"], lyapunov=replay_lyapunov)
-    signals = dict(t=t, bearing_acceleration=sig, reference_bearing_acceleration=sig_ref, stave_x=x_st,
-                   normal_force_segment=n_seg, normal_force_total=res["normal_force_total"],
+    signals = dict(t=t, bearing_acceleration=sig, **({} if sig_ref is None else {"reference_bearing_acceleration": sig_ref}),
+                   stave_x=x_st, normal_force_segment=n_seg, normal_force_total=res["normal_force_total"],
                    journal_y_mid=res["journal_y_mid"], journal_z_mid=res["journal_z_mid"],
                    **_measured_arrays(meas, meas_ref))
-    return FIVCaseSummary(
+    summary = FIVCaseSummary(
         **head,
-        fiv_present=bool(present) if math.isfinite(bm["band_peak"]) else None,
+        fiv_present=bool(present) if present is not None and math.isfinite(bm["band_peak"]) else None,
         segment_index=j,
         **_linear_fields(params, law, v, p_seg, motion["normal_force_segment"].mean_n),
         band_peak_m_s2=bm["band_peak"], band_peak_hz=bm["band_peak_hz"], band_rms_m_s2=bm["band_rms"],
@@ -338,13 +381,16 @@ def evaluate_fiv_case(params, *, replay=True, replay_rtol=None, replay_lyapunov=
         reduced=reduced,
         **_detection_fields(det_name, det_note, meas, meas_ref,
                             (detection_settings or DetectionSettings()).margin_db),
-    ), signals
+    )
+    return FIVEvaluation(summary, signals, res, ref)
 
 
 def _measure_pair(params, res, ref, stave_col, kw):
     """The measured records of the run and of its reference, and the detection rule on each:
     (signal name, note, MeasuredDetection of the run, of the reference)."""
     det_name, det_sig, det_note = measured_signal(params, res, stave_col)
+    if ref is None:
+        return det_name, det_note, measured_detection(res.t, det_sig, **kw), MeasuredDetection(message="no reference run")
     _, det_ref_sig, _ = measured_signal(params, ref, stave_col)
     return det_name, det_note, measured_detection(res.t, det_sig, **kw), measured_detection(ref.t, det_ref_sig, **kw)
 
@@ -360,7 +406,7 @@ def _case_head(params, law, v, res, ref, fiv_settings):
         friction_law=law.name,
         status=res.status,
         message=res.message,
-        reference_status=ref.status,
+        reference_status="not run" if ref is None else ref.status,
         static_stern_bearing_force_n=static.get("stern_bearing_force_n"),
         static_segment_forces_n=None if seg_static is None else tuple(float(f) for f in seg_static),
         seconds_per_simulated_second=res.info.get("seconds_per_simulated_second"),

@@ -23,11 +23,11 @@ load against 0.2 MPa, the lateral region below 800 Hz marked).
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 import time
 from pathlib import Path
 
-from rotorbearing.analysis.amplitude import largest_stave_amplitude
 from rotorbearing.argparsing import ArgumentParser, check_out_dir
 from rotorbearing.presets import load_cases_by_load
 from rotorbearing.studies import RESULTS_DIR
@@ -55,43 +55,48 @@ SENSITIVITY = {
 }
 
 
-def _params(load, speed, quick, housing=None):
-    from rotorbearing.campaign.load_comparison import campaign_params
-
+def _overrides(quick, housing=None):
+    """Parameter overrides of the study's cases: the housing on (with ``housing`` changes), the quick record."""
     over = {"housing": {"enabled": True, **(housing or {})}}
     if quick:
         from rotorbearing.studies.quick import quick_settings
 
         over["operating"] = quick_settings("rig_signal")["operating"]  # models/studies/quick.toml
-    return campaign_params(load, speed, "quick" if quick else "default", overrides=over)
+    return over
 
 
-def run_case(params, reference=True):
-    """Model run and (if ``reference``) constant-friction reference of ``params``; the measured housing records.
+def case_spec(load, speed, quick, housing=None, reference=True):
+    """The CaseSpec of one run of the study: the campaign's preset (``quick`` or ``default``) with the
+    housing, no replays, the runs kept (the measured records and all staves' amplitudes are read from
+    the result); ``reference`` runs the constant-friction reference too."""
+    from rotorbearing.case import CaseOutputs, CaseSpec
 
-    Returns dict: ``t``, ``model`` / ``reference`` -> (t_daq [s], measured a_y [m/s^2]), statuses.
+    spec = CaseSpec.from_preset("quick" if quick else "default", load, speed, overrides=_overrides(quick, housing),
+                                outputs=CaseOutputs(reference=reference, keep_runs=True))
+    return spec.replace(replay=dataclasses.replace(spec.replay, enabled=False, lyapunov=False))
+
+
+def run_case(spec):
+    """Run ``spec`` (:func:`case_spec`) through :func:`rotorbearing.case.run_case`; the measured housing records.
+
+    Returns dict: ``model`` / ``reference`` -> (t_daq [s], measured a_y [m/s^2]) when measured,
+    ``<key>_stave_amplitude_m`` (largest over all staves [m]), ``status``, ``reference_status``
+    (None without the reference), ``console`` and ``warnings`` (what Exudyn printed).
     """
-    from rotorbearing.analysis.sensor import measure
-    from rotorbearing.fiv.case import reference_run
-    from rotorbearing.multibody.build import resolve_friction_law
-    from rotorbearing.multibody.simulate import simulate_multibody
-    from rotorbearing.console import capture_console, warning_lines
+    from rotorbearing.case import run_case as run_spec
+    from rotorbearing.console import warning_lines
 
-    law = resolve_friction_law(params.friction_law, params.friction_table)
-    with capture_console() as console:  # Exudyn's C++ output goes to the study's console.log
-        res = simulate_multibody(params, law=law)
-        pairs = [("model", res)]
-        out = {"status": res.status, "reference_status": None}
-        if reference:
-            ref = reference_run(params, law, res)  # the FIV cases' constant-friction reference
-            out["reference_status"] = ref.status
-            pairs.append(("reference", ref))
-    out["console"] = console.text or ""
-    out["warnings"] = warning_lines(console.text)
-    for key, r in pairs:
-        if r.success:
-            out[key] = measure(r.t, r["housing_a_y"])
-            out[key + "_stave_amplitude_m"] = largest_stave_amplitude(r["stave_x"])
+    result = run_spec(spec)
+    reference = spec.outputs.reference
+    out = {"status": result.status, "reference_status": result.reference_status if reference else None}
+    runs = [("model", result.run)] + ([("reference", result.reference_run)] if reference else [])
+    text = "".join(r.info.get("console", "") or "" for _, r in runs if r is not None)
+    out["console"], out["warnings"] = text, warning_lines(text)
+    sig = result.signals or {}
+    for key, prefix in (("model", ""), ("reference", "reference_")):
+        if f"{prefix}measured_t" in sig:
+            out[key] = (sig[f"{prefix}measured_t"], sig[f"{prefix}measured_acceleration"])
+            out[key + "_stave_amplitude_m"] = result.largest_stave_amplitude_m(reference=key == "reference")
     return out
 
 
@@ -174,15 +179,15 @@ def main(argv=None) -> int:
     from rotorbearing.analysis.rig_spectrum import SpectrumSettings, judge_statements
     from rotorbearing.io import atomic_write_text, save_json, versions
     args = parse_args(argv)
-    params_of = {load: _params(load, args.speed, args.quick) for load in LOADS}  # bad --speed: exit 2 here
+    spec_of = {load: case_spec(load, args.speed, args.quick) for load in LOADS}  # bad --speed: exit 2 here
     out = check_out_dir(args.out or DEFAULT_OUT)
     settings = SpectrumSettings()
     t0 = time.perf_counter()
     runs, per_run = {}, {}
     for load in LOADS:
         print(f"rig-signal: {load}, {args.speed:g} rpm (model and reference)", flush=True)
-        runs[load] = run_case(params_of[load])
-    record_s = params_of[LOADS[0]].operating.record_s
+        runs[load] = run_case(spec_of[load])
+    record_s = spec_of[LOADS[0]].params.operating.record_s
     # the model runs of both loads, judged once: per-load numbers and the statements S1-S3
     judged = judge_statements({load: runs[load]["model"] for load in LOADS if "model" in runs[load]},
                               settings=settings)
@@ -204,7 +209,7 @@ def main(argv=None) -> int:
             sensitivity["default"] = sensitivity_row(judged, {})
         for name, over in SENSITIVITY.items():
             print(f"rig-signal: housing sensitivity, {name}", flush=True)
-            rec = {load: run_case(_params(load, args.speed, False, over), reference=False).get("model")
+            rec = {load: run_case(case_spec(load, args.speed, False, over, reference=False)).get("model")
                    for load in LOADS}
             if all(r is not None for r in rec.values()):
                 sensitivity[name] = sensitivity_row(judge_statements(rec, settings=settings), over)
