@@ -221,3 +221,19 @@ def test_margin_sensitivity_recomputes_the_detected_sets_from_prominences():
     assert ms["loses_low_speeds_at_db"] == [float(m) for m in range(6, 31)]
     assert ms["reference_detected_at_db"]["12"] == 1 and ms["reference_detected_at_db"]["13"] == 0
     assert ms["reference_detected_at_db"]["3"] == 1
+
+
+def test_report_reads_light_and_loaded_cases_from_the_load_case_files():
+    """The report's light and loaded cases are the lightest and heaviest ``bearing_pressure_pa`` of
+    ``models/load_cases/*.toml`` (read here with tomllib: 0 Pa self weight and 0.2 MPa), and its
+    verdict table is headed with their labels (the committed report's header)."""
+    import tomllib
+
+    from rotorbearing.campaign import mechanisms_report as mr
+    from rotorbearing.presets import LOAD_CASE_DIR
+
+    p = {f.stem: tomllib.loads(f.read_text())["load_case"]["bearing_pressure_pa"] for f in LOAD_CASE_DIR.glob("*.toml")}
+    assert (mr.LIGHT, mr.LOADED) == (min(p, key=p.get), max(p, key=p.get)) == ("zero-load", "0.2mpa")
+    md = mr.report_markdown({}, {}, preset="quick", figures={"fig11_grid": "f.png"}, onset={}, timing={})
+    assert ("| hypothesis | judged by | FIV zero load [rpm] | FIV 0.2 MPa [rpm] | detected zero load [rpm] | "
+            "detected 0.2 MPa [rpm] | compresses_range | paper's low-speed pattern |") in md

@@ -10,12 +10,16 @@ from rotorbearing.campaign.mechanisms import (
     loses_low_speeds,
     speed_sets,
 )
+from rotorbearing.campaign.load_case_style import label
 from rotorbearing.presets import load_cases_by_load
 
 __all__ = ["hypothesis_result", "report_markdown", "margin_sensitivity", "RANGE_DEFINITION", "MARGINS_DB"]
 
 #: The load cases, lightest first (``models/load_cases/``).
 LOAD_CASES = load_cases_by_load()
+
+#: The two load cases the study compares: the lightest (zero load) and the most loaded (0.2 MPa).
+LIGHT, LOADED = LOAD_CASES[0], LOAD_CASES[-1]
 
 #: Detection margins [dB] of the margin study (the rule's own margin, fixed before the study, is 10 dB).
 MARGINS_DB = tuple(float(m) for m in range(3, 31))
@@ -41,8 +45,8 @@ def hypothesis_result(hypothesis, summaries) -> dict:
     fallback = sum(1 for s in summaries if s.detection_rule and "no housing_a_y" in s.detection_rule)
     return {
         **sets,
-        "compresses_range": compresses_range(judged["zero-load"], judged["0.2mpa"]),
-        "loses_low_speeds": loses_low_speeds(judged["zero-load"], judged["0.2mpa"]),
+        "compresses_range": compresses_range(judged[LIGHT], judged[LOADED]),
+        "loses_low_speeds": loses_low_speeds(judged[LIGHT], judged[LOADED]),
         "judged_by": hypothesis.judged_by,
         "judged_speeds_rpm": judged,
         "title": hypothesis.title,
@@ -70,9 +74,9 @@ def margin_sensitivity(summaries, margins_db=MARGINS_DB) -> dict:
         sets = {lc: sorted(s.speed_rpm for s in summaries if s.load_case == lc
                            and s.detection_prominence_db is not None and s.detection_prominence_db >= m)
                 for lc in LOAD_CASES}
-        if compresses_range(sets["zero-load"], sets["0.2mpa"]):
+        if compresses_range(sets[LIGHT], sets[LOADED]):
             out["compresses_range_at_db"].append(float(m))
-        if loses_low_speeds(sets["zero-load"], sets["0.2mpa"]):
+        if loses_low_speeds(sets[LIGHT], sets[LOADED]):
             out["loses_low_speeds_at_db"].append(float(m))
         out["reference_detected_at_db"][f"{m:g}"] = sum(
             1 for s in summaries
@@ -131,8 +135,7 @@ def _damping_by_speed(summaries):
 
 def _linear_theory(summaries_by_hypothesis):
     h0 = summaries_by_hypothesis.get("H0", [])
-    pairs = [(n, d["zero-load"], d["0.2mpa"]) for n, d in _damping_by_speed(h0).items()
-             if {"zero-load", "0.2mpa"} <= set(d)]
+    pairs = [(n, d[LIGHT], d[LOADED]) for n, d in _damping_by_speed(h0).items() if {LIGHT, LOADED} <= set(d)]
     lines = [
         "## Linear theory",
         "",
@@ -152,11 +155,12 @@ def _linear_theory(summaries_by_hypothesis):
     if speeds:
         lines += ["", "c + N dmu/dv [N s/m] at the mean force of the most loaded segment (negative: steady sliding "
                   "linearly unstable):", "",
-                  "| n [rpm] | H0 zero load | H0 0.2 MPa | H1 zero load | H1 0.2 MPa |", "|---|---|---|---|---|"]
+                  "| n [rpm] | " + " | ".join(f"{h} {label(lc, short=True)}" for h in ("H0", "H1") for lc in (LIGHT, LOADED))
+                  + " |", "|---|---|---|---|---|"]
         for n in speeds:
-            vals = [tables[h].get(n, {}).get(lc) for h in ("H0", "H1") for lc in LOAD_CASES]
+            vals = [tables[h].get(n, {}).get(lc) for h in ("H0", "H1") for lc in (LIGHT, LOADED)]
             lines.append(f"| {n:g} | " + " | ".join("-" if v is None else f"{v:.4g}" for v in vals) + " |")
-    h1_stable = [n for n, d in tables["H1"].items() if (d.get("zero-load") or -1.0) > 0.0]
+    h1_stable = [n for n, d in tables["H1"].items() if (d.get(LIGHT) or -1.0) > 0.0]
     lines += [
         "",
         "The other mechanisms in the same linear picture. H1 makes the slope itself depend on the pressure, "
@@ -184,7 +188,7 @@ def _linear_theory(summaries_by_hypothesis):
 def _reasoning(name, res, summaries):
     h = HYPOTHESES[name]
     j = res["judged_speeds_rpm"]
-    z, p = set(j["zero-load"]), set(j["0.2mpa"])
+    z, p = set(j[LIGHT]), set(j[LOADED])
     what = "detected (measured signal)" if h.uses_housing else "stave-level FIV"
     if p == z:
         rel = f"the same speeds under both loads ({_speeds(sorted(z))} rpm)"
@@ -304,8 +308,9 @@ def _intro_lines(preset):
         "",
         "## Verdicts",
         "",
-        "| hypothesis | judged by | FIV zero load [rpm] | FIV 0.2 MPa [rpm] | detected zero load [rpm] | "
-        "detected 0.2 MPa [rpm] | compresses_range | paper's low-speed pattern |",
+        "| hypothesis | judged by | " + " | ".join(f"{what} {label(lc, short=True)} [rpm]" for what in ("FIV", "detected")
+                                                  for lc in (LIGHT, LOADED))
+        + " | compresses_range | paper's low-speed pattern |",
         "|---|---|---|---|---|---|---|---|",
     ]
 
@@ -315,12 +320,12 @@ def _verdict_lines(results, summaries_by_hypothesis):
     lines = []
     for name, r in results.items():
         lines.append(f"| {name} | {'detected' if r['judged_by'] == 'detected_speeds_rpm' else 'stave level'} | "
-                     f"{_speeds(r['zero-load']['fiv_speeds_rpm'])} | {_speeds(r['0.2mpa']['fiv_speeds_rpm'])} | "
-                     f"{_speeds(r['zero-load']['detected_speeds_rpm'])} | "
-                     f"{_speeds(r['0.2mpa']['detected_speeds_rpm'])} | {_yes(r['compresses_range'])} | "
+                     f"{_speeds(r[LIGHT]['fiv_speeds_rpm'])} | {_speeds(r[LOADED]['fiv_speeds_rpm'])} | "
+                     f"{_speeds(r[LIGHT]['detected_speeds_rpm'])} | "
+                     f"{_speeds(r[LOADED]['detected_speeds_rpm'])} | {_yes(r['compresses_range'])} | "
                      f"{_yes(r['loses_low_speeds'])} |")
     n_comp = [n for n, r in results.items() if r["compresses_range"]]
-    same = [n for n, r in results.items() if r["zero-load"]["fiv_speeds_rpm"] == r["0.2mpa"]["fiv_speeds_rpm"]]
+    same = [n for n, r in results.items() if r[LIGHT]["fiv_speeds_rpm"] == r[LOADED]["fiv_speeds_rpm"]]
     every = [s for ss in summaries_by_hypothesis.values() for s in ss if s.reference_detected is not None]
     ref_hits = sum(1 for s in every if s.reference_detected)
     no_housing = [n for n, r in results.items() if HYPOTHESES[n].uses_housing and r["cases_without_recorded_housing"]]
@@ -349,8 +354,8 @@ def _verdict_lines(results, summaries_by_hypothesis):
         def _or_none(v):
             return f"{_speeds(v)} rpm" if v else "none"
 
-        lines += ["", f"Speeds detected in no hypothesis: zero load {_or_none(never['zero-load'])}, 0.2 MPa "
-                  f"{_or_none(never['0.2mpa'])}. A detected set with the low-speed end missing under load is what "
+        lines += ["", f"Speeds detected in no hypothesis: {label(LIGHT, short=True)} {_or_none(never[LIGHT])}, "
+                  f"{label(LOADED, short=True)} {_or_none(never[LOADED])}. A detected set with the low-speed end missing under load is what "
                   "the paper reports; whether the load compresses the detected range is judged within each "
                   "hypothesis (the table above)" + ("." if n_comp else ", where the zero-load set misses speeds "
                                                     "of its own, so the sets do not nest.")]
@@ -413,8 +418,8 @@ def _onset_lines(onset, figures):
                   "", f"![onset map {lc}]({figures.get('onset_' + lc, '')})", ""]
     if len(onset) == 2 and all(onset.values()):
         zc = {lc: o["critical_damping_ratio"] for lc, o in onset.items()}
-        common = [n for n in zc["zero-load"] if n in zc["0.2mpa"]]
-        higher = [n for n in common if zc["0.2mpa"][n] > zc["zero-load"][n]]
+        common = [n for n in zc[LIGHT] if n in zc[LOADED]]
+        higher = [n for n in common if zc[LOADED][n] > zc[LIGHT][n]]
         lines += [f"The critical damping ratio is higher under 0.2 MPa at {len(higher)} of {len(common)} speeds: "
                   "the load enlarges the unstable region of the map, as linear theory says.", ""]
     return lines
