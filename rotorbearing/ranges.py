@@ -1,9 +1,10 @@
-"""Allowed ranges of the reduced model's inputs, one table for the command line and for sweeps.
+"""Allowed ranges of the reduced model's inputs: one table for the parameter records, the command line and sweeps.
 
-``rotorbearing reduced --slope`` and a sweep's ``q_s`` are the same quantity, so they obey
-the same range: :data:`REDUCED_RANGES` maps the sweep parameter name
-to ``(lo, hi, lo_open)`` (closed at ``hi``), and :data:`REDUCED_OPTIONS` maps each option of
-``rotorbearing reduced`` to its parameter.
+``rotorbearing reduced --slope``, a sweep's ``q_s``, :class:`~rotorbearing.reduced.params.LinearizedFriction`'s
+``q_s`` and :class:`~rotorbearing.reduced.regime_map.RegimeMapParams`' ``q_s`` are the same quantity, so
+they obey the same range: :data:`REDUCED_RANGES` maps the parameter name to ``(lo, hi, lo_open)``
+(closed at ``hi``; ``hi`` None: unbounded), the records check with :func:`check_reduced`, and
+:data:`REDUCED_OPTIONS` maps each option of ``rotorbearing reduced`` to its parameter.
 """
 
 from __future__ import annotations
@@ -12,7 +13,9 @@ from rotorbearing._validation import check_real
 
 __all__ = ["REDUCED_RANGES", "REDUCED_OPTIONS", "check_reduced"]
 
-#: Parameter name -> (lo, hi, lo_open) [SI units of the parameter].
+#: Parameter name -> (lo, hi, lo_open) [SI units of the parameter; the paper's unit system m = k = K_b = 1
+#: reads them as dimensionless]. The bounds above the physics (1e4, 1e3, 10) keep a run finite and its
+#: inputs plausible: |q_s| <= 10 s/m is four orders above Table 1, x0 within 1 km, at most 1e4 s.
 REDUCED_RANGES = {
     "amplitude": (0.0, 1e4, False),
     "omega_rad_s": (0.0, 1e4, True),   # rotorbearing reduced --omega-unit Hz: the bound / (2 pi)
@@ -21,6 +24,10 @@ REDUCED_RANGES = {
     "c0": (-10.0, 10.0, False),
     "x0": (-1e3, 1e3, False),
     "t_end_s": (0.0, 1e4, True),
+    "mass_kg": (0.0, None, True),
+    "stiffness_n_m": (0.0, None, False),
+    "damping_n_s_m": (0.0, None, False),
+    "k_b": (0.0, None, True),
 }
 
 #: Option of ``rotorbearing reduced`` -> parameter name in :data:`REDUCED_RANGES`.

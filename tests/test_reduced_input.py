@@ -139,13 +139,15 @@ def _edited_copy(tmp_path, old, new):
     "old, new, expected",
     [
         ("[cases.fig7.normal]\n", "[cases.fig7.normal]\nomgea = 3.0\n", r"cases\.fig7\.normal.*omgea"),
-        ("[cases.fig6.oscillator]\n", "[cases.fig6.oscillator]\nmass = 1.0\n",
+        ("[cases.fig6.normal]\n", "[cases.fig6.oscillator]\nmass = 1.0\n[cases.fig6.normal]\n",
          r"cases\.fig6\.oscillator.*mass'"),
         ('unit_system = "paper"\n', 'unit_system = "paper"\ntend = 5.0\n', r"cases\.fig6\].*tend"),
         ("[source]\n", "[sources]\n", r"unknown top-level.*sources"),
-        ("mass_kg = 1.0\n", "mass_kg = -1.0\n", r"cases\.fig6\.oscillator.*mass_kg"),
-        ('omega_unit = "rad/s"\n', 'omega_unit = "rpm"\n', r"cases\.fig7\.normal.*omega_unit"),
-        ("[cases.fig9.friction]\n", "[cases.fig9.frictoin]\n", r"cases\.fig9"),
+        ("[cases.fig6.normal]\n", "[cases.fig6.oscillator]\nmass_kg = -1.0\n[cases.fig6.normal]\n",
+         r"cases\.fig6\.oscillator.*mass_kg"),
+        ("[cases.fig7.normal]\n", '[cases.fig7.normal]\nomega_unit = "rpm"\n', r"cases\.fig7\.normal.*omega_unit"),
+        ("[cases.fig9.normal]\n", "[cases.fig9.frictoin]\nq_s = 1.0\n[cases.fig9.normal]\n", r"cases\.fig9"),
+        ('parameters = "paper"\n', 'parameters = "papers"\n', r"cases\.fig6\].*parameters.*papers"),
     ],
 )
 def test_cases_toml_is_strict(tmp_path, old, new, expected):
@@ -158,7 +160,7 @@ def test_cases_toml_is_strict(tmp_path, old, new, expected):
 
 def test_cases_toml_hz_option(tmp_path):
     """omega_unit = "Hz" converts the paper's "10 Hz" to 2 pi 10 rad/s and records it."""
-    path = _edited_copy(tmp_path, 'omega = 10.0\nomega_unit = "rad/s"\n', 'omega = 10.0\nomega_unit = "Hz"\n')
+    path = _edited_copy(tmp_path, "[cases.fig7.normal]\n", '[cases.fig7.normal]\nomega_unit = "Hz"\n')  # w = 10 of the set
     case = load_cases_toml(path)["fig7"]
     assert case.normal.omega_rad_s == pytest.approx(20 * math.pi, rel=1e-15)
     sysm = build_case(case)

@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from rotorbearing._validation import ParameterError, check_array, check_choice, check_real
+from rotorbearing.ranges import check_reduced
 
 __all__ = [
     "NormalForce",
@@ -280,9 +281,10 @@ class PaperNormal(NormalForce):
     k_b : float
         Compression stiffness of the bearing ``K_b`` [N/m] (paper: 1), > 0.
     amplitude : float
-        Amplitude ``A`` of the journal's normal motion [m] (paper: 1 or 10).
+        Amplitude ``A`` of the journal's normal motion [m] (paper: 1 or 10), in [0, 1e4].
     omega_rad_s : float
-        Angular frequency ``w`` [rad/s], > 0. The paper writes ``sin(wt)`` and quotes
+        Angular frequency ``w`` [rad/s], in (0, 1e4] (the ranges of
+        :data:`rotorbearing.ranges.REDUCED_RANGES`). The paper writes ``sin(wt)`` and quotes
         "10 Hz"; this class takes rad/s (convert at the boundary, see
         ``rotorbearing.units.hz_to_rad_s``).
     unilateral : bool
@@ -301,11 +303,8 @@ class PaperNormal(NormalForce):
     kind = "paper"
 
     def __post_init__(self):
-        object.__setattr__(self, "k_b", check_real("k_b", self.k_b, lo=0.0, lo_open=True))
-        object.__setattr__(self, "amplitude", check_real("amplitude", self.amplitude))
-        object.__setattr__(
-            self, "omega_rad_s", check_real("omega_rad_s", self.omega_rad_s, lo=0.0, lo_open=True)
-        )
+        for name in ("k_b", "amplitude", "omega_rad_s"):  # the ranges of rotorbearing.ranges.REDUCED_RANGES
+            object.__setattr__(self, name, check_reduced(name, getattr(self, name)))
         object.__setattr__(self, "unilateral", _check_bool("unilateral", self.unilateral))
 
     @property

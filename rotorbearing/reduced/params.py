@@ -26,6 +26,7 @@ import numpy as np
 
 from rotorbearing._validation import ParameterError, check_choice, check_int, check_real
 from rotorbearing.io import dataclass_from_dict, read_toml
+from rotorbearing.ranges import check_reduced
 from rotorbearing.reduced.normal_force import ConstantNormal, PaperNormal, SineNormal
 from rotorbearing.units import hz_to_rad_s
 
@@ -41,6 +42,7 @@ __all__ = [
     "UNIT_SYSTEMS",
     "OMEGA_UNITS",
     "PAPER_PARAMETERS",
+    "PARAMETER_SETS",
 ]
 
 #: The paper's parameter set of the reduced model, declared once (a named set as data, like pvlib's
@@ -48,8 +50,9 @@ __all__ = [
 #: linearised friction C0 + q_s v_rel with q_s = -0.000722545 s/m as quoted in section 3.2 (Table 1
 #: prints -0.0007225) and C0 = 0.409 (eq 8), v = 0.83 m/s, x(0) = (0.1, 0.1), 100 s, and the Fig 7
 #: modulation A = 1, w = 10. The defaults of :class:`FrictionSpec`, :func:`rotorbearing.reduced.model.paper_system`,
-#: :func:`rotorbearing.reduced.study.paper_case` and ``rotorbearing reduced`` read it;
-#: ``models/paper_reduced.toml`` writes the same numbers per case (tests/test_paper_parameters.py).
+#: :func:`rotorbearing.reduced.study.paper_case`, the oscillator, solver, regime-map and sweep records
+#: and ``rotorbearing reduced`` read it; the cases of ``models/paper_reduced.toml`` refer to it
+#: (``parameters = "paper"``) and state only their normal force.
 PAPER_PARAMETERS = MappingProxyType({
     "speed_m_s": 0.83,
     "q_s": -0.000722545,
@@ -88,14 +91,13 @@ class OscillatorParams:
         Viscous damping ``c`` [N s/m], >= 0 (paper: 0, "very small ... ignored").
     """
 
-    mass_kg: float = 1.0
-    stiffness_n_m: float = 1.0
-    damping_n_s_m: float = 0.0
+    mass_kg: float = PAPER_PARAMETERS["mass_kg"]
+    stiffness_n_m: float = PAPER_PARAMETERS["stiffness_n_m"]
+    damping_n_s_m: float = PAPER_PARAMETERS["damping_n_s_m"]
 
     def __post_init__(self):
-        _set(self, "mass_kg", check_real("mass_kg", self.mass_kg, lo=0.0, lo_open=True))
-        _set(self, "stiffness_n_m", check_real("stiffness_n_m", self.stiffness_n_m, lo=0.0))
-        _set(self, "damping_n_s_m", check_real("damping_n_s_m", self.damping_n_s_m, lo=0.0))
+        for name in ("mass_kg", "stiffness_n_m", "damping_n_s_m"):  # rotorbearing.ranges.REDUCED_RANGES
+            _set(self, name, check_reduced(name, getattr(self, name)))
 
 
 @dataclass(frozen=True)
@@ -111,7 +113,7 @@ class ReducedOperatingPoint:
     speed_m_s: float
 
     def __post_init__(self):
-        _set(self, "speed_m_s", check_real("speed_m_s", self.speed_m_s, lo=0.0, lo_open=True))
+        _set(self, "speed_m_s", check_reduced("speed_m_s", self.speed_m_s))
 
 
 @dataclass(frozen=True)
@@ -140,8 +142,8 @@ class LinearizedFriction:
     name = "linearized"
 
     def __post_init__(self):
-        _set(self, "c0", check_real("c0", self.c0))
-        _set(self, "q_s", check_real("q_s", self.q_s))
+        _set(self, "c0", check_reduced("c0", self.c0))
+        _set(self, "q_s", check_reduced("q_s", self.q_s))
 
     def mu_relative(self, v_rel_m_s):
         """``C0 + q_s * v_rel`` [-] for the signed relative speed ``v_rel = v - x'`` [m/s]."""
@@ -194,7 +196,7 @@ class ReducedSolverSettings:
     sequence of the ode45 preset is close to, not identical with, MATLAB's.
     """
 
-    t_end_s: float = 100.0
+    t_end_s: float = PAPER_PARAMETERS["t_end_s"]
     method: str = "ode45"
     rtol: float | None = None
     atol: float | None = None
@@ -205,7 +207,7 @@ class ReducedSolverSettings:
     max_wall_time_s: float = 300.0
 
     def __post_init__(self):
-        _set(self, "t_end_s", check_real("t_end_s", self.t_end_s, lo=0.0, lo_open=True))
+        _set(self, "t_end_s", check_reduced("t_end_s", self.t_end_s))
         check_choice("method", self.method, tuple(_PRESETS))
         if self.rtol is not None:
             _set(self, "rtol", check_real("rtol", self.rtol, lo=1e-13, hi=0.1))
@@ -400,8 +402,8 @@ class ReducedCase:
     operating_point: ReducedOperatingPoint
     friction: FrictionSpec
     normal: NormalSpec
-    x0: tuple = (0.1, 0.1)
-    t_end_s: float = 100.0
+    x0: tuple = PAPER_PARAMETERS["x0"]
+    t_end_s: float = PAPER_PARAMETERS["t_end_s"]
     unit_system: str = "SI"
     description: str = ""
     source: str = ""
@@ -418,8 +420,8 @@ class ReducedCase:
             x0 = None
         if x0 is None or x0.shape != (2,) or not np.all(np.isfinite(x0)):
             raise ParameterError(f"x0 must be two finite numbers (x, x'), got {self.x0!r}")
-        _set(self, "x0", (float(x0[0]), float(x0[1])))
-        _set(self, "t_end_s", check_real("t_end_s", self.t_end_s, lo=0.0, lo_open=True))
+        _set(self, "x0", tuple(check_reduced("x0", v, f"x0[{i}]") for i, v in enumerate(x0.tolist())))
+        _set(self, "t_end_s", check_reduced("t_end_s", self.t_end_s))
         check_choice("unit_system", self.unit_system, UNIT_SYSTEMS)
         for name, cls in (("oscillator", OscillatorParams), ("operating_point", ReducedOperatingPoint),
                           ("friction", FrictionSpec), ("normal", NormalSpec)):
@@ -450,6 +452,38 @@ class ReducedCase:
         return d
 
 
+#: Named parameter sets a case file may refer to (``parameters = "paper"`` in a ``[cases.<name>]`` table).
+PARAMETER_SETS = MappingProxyType({"paper": PAPER_PARAMETERS})
+
+
+def _case_defaults(ps, normal_kind) -> dict:
+    """The tables of a case that the named set ``ps`` fills (the case's own entries win): the initial
+    state, the end time, the oscillator, the speed, the linearised friction, and ``K_b``, ``A``, ``w`` of a
+    ``"paper"`` normal force."""
+    normal = {"k_b": ps["k_b"], "amplitude": ps["amplitude"], "omega": ps["omega_rad_s"], "omega_unit": "rad/s"} \
+        if normal_kind == "paper" else {}
+    return {"x0": list(ps["x0"]), "t_end_s": ps["t_end_s"],
+            "oscillator": {k: ps[k] for k in ("mass_kg", "stiffness_n_m", "damping_n_s_m")},
+            "operating_point": {"speed_m_s": ps["speed_m_s"]},
+            "friction": {"kind": "linearized", "c0": ps["c0"], "q_s": ps["q_s"]},
+            "normal": normal}
+
+
+def _with_parameter_set(table, where) -> dict:
+    """``table`` with the entries of its named set (``parameters = "<set>"``, :data:`PARAMETER_SETS`) filled in."""
+    name = table.pop("parameters", None)
+    if name is None:
+        return table
+    check_choice(f"{where} parameters", name, tuple(PARAMETER_SETS))
+    normal = table.get("normal", {})
+    defaults = _case_defaults(PARAMETER_SETS[name], normal.get("kind") if isinstance(normal, dict) else None)
+    out = {**defaults, **table}
+    for sub, values in defaults.items():
+        if isinstance(values, dict) and isinstance(table.get(sub, {}), dict):
+            out[sub] = {**values, **table.get(sub, {})}
+    return out
+
+
 _CASE_TABLES = {
     "oscillator": OscillatorParams,
     "operating_point": ReducedOperatingPoint,
@@ -466,7 +500,9 @@ def load_cases_toml(path) -> dict:
     path : str or Path
         File with an optional ``[source]`` table and one ``[cases.<name>]`` table per
         case, each with sub-tables ``oscillator``, ``operating_point``, ``friction`` and
-        ``normal`` (see ``models/paper_reduced.toml``).
+        ``normal`` (see ``models/paper_reduced.toml``). A case with ``parameters = "paper"``
+        takes every value it does not set from the named set (:data:`PARAMETER_SETS`,
+        :data:`PAPER_PARAMETERS`), so the file states only what differs between its cases.
 
     Returns
     -------
@@ -492,7 +528,7 @@ def load_cases_toml(path) -> dict:
         where = f"{path} [cases.{name}]"
         if not isinstance(table, dict):
             raise ParameterError(f"{where}: expected a table")
-        table = dict(table)
+        table = _with_parameter_set(dict(table), where)
         kwargs = {"name": name}
         for sub, cls in _CASE_TABLES.items():
             if sub not in table:

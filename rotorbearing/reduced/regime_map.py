@@ -53,7 +53,9 @@ from rotorbearing.analysis.classify import REGIMES
 from rotorbearing.kernels.oscillator import linearised_damping
 from rotorbearing.reduced.floquet import multipliers_from_monodromy
 from rotorbearing.reduced.magnus import monodromy_batch
+from rotorbearing.ranges import check_reduced
 from rotorbearing.reduced.model import PAPER_C0, PAPER_Q_S, PAPER_SPEED_M_S
+from rotorbearing.reduced.params import PAPER_PARAMETERS
 
 __all__ = [
     "REGIMES",
@@ -128,11 +130,11 @@ class RegimeMapParams:
     omega_max_rad_s: float = 4.0
     n_omega: int = 200
     q_s: float = PAPER_Q_S
-    k_b: float = 1.0
+    k_b: float = PAPER_PARAMETERS["k_b"]
     n0: float = 0.0
-    damping_n_s_m: float = 0.0
-    mass_kg: float = 1.0
-    stiffness_n_m: float = 1.0
+    damping_n_s_m: float = PAPER_PARAMETERS["damping_n_s_m"]
+    mass_kg: float = PAPER_PARAMETERS["mass_kg"]
+    stiffness_n_m: float = PAPER_PARAMETERS["stiffness_n_m"]
     c0: float = PAPER_C0
     speed_m_s: float = PAPER_SPEED_M_S
     tol: float = 1e-6
@@ -148,14 +150,11 @@ class RegimeMapParams:
         s(self, "omega_max_rad_s", check_real("omega_max_rad_s", self.omega_max_rad_s,
                                               lo=self.omega_min_rad_s, lo_open=True))
         s(self, "n_omega", check_int("n_omega", self.n_omega, lo=2, hi=20000))
-        s(self, "q_s", check_real("q_s", self.q_s))
-        s(self, "k_b", check_real("k_b", self.k_b, lo=0.0, lo_open=True))
+        for name in ("q_s", "k_b", "damping_n_s_m", "mass_kg", "stiffness_n_m", "c0", "speed_m_s"):
+            s(self, name, check_reduced(name, getattr(self, name)))  # rotorbearing.ranges.REDUCED_RANGES
+        if self.stiffness_n_m == 0.0:  # the map's frequency axis is read against w_n = sqrt(k/m)
+            raise ParameterError("stiffness_n_m = 0 has no natural frequency: the regime map needs k > 0")
         s(self, "n0", check_real("n0", self.n0))
-        s(self, "damping_n_s_m", check_real("damping_n_s_m", self.damping_n_s_m, lo=0.0))
-        s(self, "mass_kg", check_real("mass_kg", self.mass_kg, lo=0.0, lo_open=True))
-        s(self, "stiffness_n_m", check_real("stiffness_n_m", self.stiffness_n_m, lo=0.0, lo_open=True))
-        s(self, "c0", check_real("c0", self.c0))
-        s(self, "speed_m_s", check_real("speed_m_s", self.speed_m_s, lo=0.0, lo_open=True))
         s(self, "tol", check_real("tol", self.tol, lo=0.0, hi=0.1))
         s(self, "rotation_tol", check_real("rotation_tol", self.rotation_tol, lo=0.0, hi=0.1))
         s(self, "max_denominator", check_int("max_denominator", self.max_denominator, lo=1, hi=1000))

@@ -35,6 +35,7 @@ from rotorbearing._validation import ParameterError, check_choice, check_int, ch
 from rotorbearing.io import dataclass_from_dict
 from rotorbearing.ranges import check_reduced
 from rotorbearing.reduced.model import PAPER_C0, PAPER_Q_S, PAPER_SPEED_M_S
+from rotorbearing.reduced.params import PAPER_PARAMETERS
 
 __all__ = [
     "BaseModel",
@@ -186,13 +187,13 @@ class ReducedSweepParams:
     q_s: float = PAPER_Q_S
     c0: float = PAPER_C0
     n0: float = 0.0
-    k_b: float = 1.0
-    mass_kg: float = 1.0
-    stiffness_n_m: float = 1.0
-    damping_n_s_m: float = 0.0
+    k_b: float = PAPER_PARAMETERS["k_b"]
+    mass_kg: float = PAPER_PARAMETERS["mass_kg"]
+    stiffness_n_m: float = PAPER_PARAMETERS["stiffness_n_m"]
+    damping_n_s_m: float = PAPER_PARAMETERS["damping_n_s_m"]
     unilateral: bool = False
-    x0: tuple = (0.1, 0.1)
-    t_end_s: float = 100.0
+    x0: tuple = PAPER_PARAMETERS["x0"]
+    t_end_s: float = PAPER_PARAMETERS["t_end_s"]
     method: str = "reference"
     samples_per_period: int = 32
     max_wall_time_s: float = 60.0
