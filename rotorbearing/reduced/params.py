@@ -25,6 +25,7 @@ from types import MappingProxyType
 import numpy as np
 
 from rotorbearing._validation import ParameterError, check_choice, check_int, check_real
+from rotorbearing.friction.laws import PAPER_EQ8_COEFFICIENTS
 from rotorbearing.io import dataclass_from_dict, read_toml
 from rotorbearing.ranges import check_reduced
 from rotorbearing.reduced.normal_force import ConstantNormal, PaperNormal, SineNormal
@@ -56,7 +57,7 @@ __all__ = [
 PAPER_PARAMETERS = MappingProxyType({
     "speed_m_s": 0.83,
     "q_s": -0.000722545,
-    "c0": 0.409,
+    "c0": PAPER_EQ8_COEFFICIENTS["c0"],  # the intercept of eq (8), declared in rotorbearing.friction.laws
     "mass_kg": 1.0,
     "stiffness_n_m": 1.0,
     "damping_n_s_m": 0.0,
@@ -107,7 +108,8 @@ class ReducedOperatingPoint:
     Parameters
     ----------
     speed_m_s : float
-        Journal surface speed ``v = x_j'`` [m/s], > 0 (paper: 0.83 m/s at 87 rpm).
+        Journal surface speed ``v = x_j'`` [m/s], in (0, 1e3] (paper: 0.83 m/s at 87 rpm;
+        :data:`rotorbearing.ranges.REDUCED_RANGES`).
     """
 
     speed_m_s: float
@@ -129,7 +131,8 @@ class LinearizedFriction:
         Constant term ``C0`` [-] (paper: 0.409, the intercept of the fit eq 8).
     q_s : float
         Slope ``q_s`` [s/m] of friction coefficient versus speed (paper Table 1:
-        -0.000722545 at 0.83 m/s). Any finite value.
+        -0.000722545 at 0.83 m/s), in [-10, 10]. The ranges of both are those of
+        :data:`rotorbearing.ranges.REDUCED_RANGES` (``c0`` in [-10, 10]), as for the command line.
 
     Examples
     --------
@@ -169,7 +172,7 @@ class ReducedSolverSettings:
     Parameters
     ----------
     t_end_s : float
-        End time [s] (start is 0), > 0 (paper: 100 s).
+        End time [s] (start is 0), in (0, 1e4] (paper: 100 s; :data:`rotorbearing.ranges.REDUCED_RANGES`).
     method : {"ode45", "reference"}
         ``"ode45"``: scipy ``RK45`` (Dormand-Prince 5(4), the pair MATLAB's ode45 uses)
         with MATLAB's default tolerances rtol 1e-3, atol 1e-6 and MaxStep
@@ -388,9 +391,9 @@ class ReducedCase:
     friction : FrictionSpec
     normal : NormalSpec
     x0 : tuple of float
-        Initial state ``(x, x')`` [m, m/s] (paper: (0.1, 0.1)).
+        Initial state ``(x, x')`` [m, m/s], each in [-1e3, 1e3] (paper: (0.1, 0.1)).
     t_end_s : float
-        End time [s] (paper: 100).
+        End time [s], in (0, 1e4] (paper: 100).
     unit_system : {"SI", "paper"}
         ``"paper"``: m = k = K_b = 1, results are dimensionless.
     description, source : str

@@ -102,7 +102,10 @@ class RegimeMapParams:
     n_omega : int
         Number of frequencies (>= 2; default 200).
     q_s : float
-        Friction slope [s/m] (paper Table 1: -0.000722545).
+        Friction slope [s/m] (paper Table 1: -0.000722545). ``q_s``, ``k_b``, ``damping_n_s_m``,
+        ``mass_kg``, ``stiffness_n_m``, ``c0`` and ``speed_m_s`` obey the ranges of
+        :data:`rotorbearing.ranges.REDUCED_RANGES` (those of ``rotorbearing reduced`` and of sweeps),
+        and the map needs ``k > 0``.
     k_b : float
         Contact stiffness ``K_b`` [N/m] (> 0; paper: 1).
     n0 : float
