@@ -133,3 +133,20 @@ def test_rig_signal_bad_speed_is_exit_2_before_computing(tmp_path, capsys):
     assert cli_main(["run", "rig-signal", "--speed", "-5", "--out", str(out)]) == 2
     assert "speed" in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_rig_signal_sensitivity_run_is_one_run_through_run_case():
+    """A housing-sensitivity run of the study (no constant-friction reference) goes through
+    ``rotorbearing.case.run_case`` with ``CaseSpec.outputs``: one run, no replays, its measured housing
+    record (10 kHz acquisition, the sensor model's default: the 0.1 s quick record gives about 1000
+    samples) and the largest amplitude over all staves."""
+    from rotorbearing.studies.rig_signal import case_spec, run_case
+
+    spec = case_spec("zero-load", 87.0, True, {"mass_kg": 150.0}, reference=False)
+    assert spec.params.housing.mass_kg == 150.0 and not spec.replay.enabled and not spec.outputs.reference
+    out = run_case(spec)
+    assert out["status"] == "success" and out["reference_status"] is None and "reference" not in out
+    t_daq, a_daq = out["model"]
+    assert abs(t_daq.size - 1000) <= 2 and np.all(np.isfinite(a_daq))
+    assert np.median(np.diff(t_daq)) == pytest.approx(1e-4, rel=1e-9)
+    assert out["model_stave_amplitude_m"] > 0.0
