@@ -181,8 +181,8 @@ class ReducedSweepParams:
         Wall-clock budget of the run [s] (> 0); past it the run fails and the case raises.
     """
 
-    amplitude: float = 10.0
-    omega_rad_s: float = 10.0
+    amplitude: float = 10.0  # Fig. 8: ten times the set's A = 1 (Fig. 7)
+    omega_rad_s: float = PAPER_PARAMETERS["omega_rad_s"]
     speed_m_s: float = PAPER_SPEED_M_S
     q_s: float = PAPER_Q_S
     c0: float = PAPER_C0
