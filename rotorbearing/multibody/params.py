@@ -453,9 +453,34 @@ def multibody_params_from_dict(data: dict, *, where: str = "multibody parameters
     if isinstance(law, dict) and "kind" not in law and dataclasses.is_dataclass(base.friction_law):
         kwargs["friction_law"] = {**dataclasses.asdict(base.friction_law), **law}  # a coefficient of the record
     entries = _component_entries(data, allowed, where)
+    stern = [e for e in entries if e[0] == STERN_BEARING]
+    entries = [e for e in entries if e[0] != STERN_BEARING]
+    if stern:
+        kwargs.update(_stern_bearing_fields(base, kwargs, stern))
     if entries:
         kwargs["components"] = _merge_components(base.components, entries)
     return dataclasses.replace(base, **kwargs)
+
+
+#: The instance name of the stern bearing (its record is spread over the tables of :func:`_stern_bearing_fields`).
+STERN_BEARING = "stern_bearing"
+
+
+def _stern_bearing_fields(base, kwargs, entries):
+    """The fields ``stern_bearing``, ``stave``, ``friction_law``, ``friction_table`` of the stern bearing after its
+    ``[[components]]`` entries (``name = "stern_bearing"``, kind ``contact_bearing``) are applied, in order, over
+    the tables already read (``kwargs``) and ``base``: the two spellings of the stern bearing give one record."""
+    from rotorbearing.multibody.registry import record_from_table
+
+    current = ContactBearingParams(name=STERN_BEARING,
+                                   bearing=kwargs.get("stern_bearing", base.stern_bearing),
+                                   stave=kwargs.get("stave", base.stave),
+                                   friction_law=kwargs.get("friction_law", base.friction_law),
+                                   friction_table=kwargs.get("friction_table", base.friction_table))
+    for name, table, here in entries:
+        current = record_from_table(table, where=here, current=current, name=name)
+    return dict(stern_bearing=current.bearing, stave=current.stave, friction_law=current.friction_law,
+                friction_table=current.friction_table)
 
 
 def _component_entries(data, sections, where):
