@@ -171,34 +171,19 @@ def add_stern_bearing_at(mbs, params, segment_nodes, segment_offsets_m, law, *, 
     -------
     SternBearingSystem
     """
-    import exudyn as exu
-    import exudyn.itemInterface as ei
-
     from rotorbearing._validation import check_choice
 
     stave_coupling = params.solver.stave_coupling
     check_choice("solver.stave_coupling", stave_coupling, STAVE_COUPLINGS)
     partitioned = stave_coupling == "partitioned"
-    seg_nodes = [int(n) for n in segment_nodes]
-    n_seg = len(seg_nodes)
-    offs = np.asarray(segment_offsets_m, dtype=float).reshape(n_seg, 3)
-    shaft_nodes = sorted(set(seg_nodes))
-    kinds = {mbs.GetNode(n)["nodeType"] for n in shaft_nodes}
-    if len(kinds) != 1 or next(iter(kinds)) not in _NODE_KINDS:
-        raise ValueError(f"the stern bearing kernels need shaft nodes of one type in {sorted(_NODE_KINDS)}, "
-                         f"got {sorted(kinds)}")
-    kind, nc = _NODE_KINDS[next(iter(kinds))]
+    offs, shaft_nodes, kind, node_ref, seg_node_index = _segment_node_layout(mbs, segment_nodes, segment_offsets_m)
+    n_seg = len(seg_node_index)
     area = params.segment_area_m2
-    node_ref = np.array([mbs.GetNodeParameter(n, "referenceCoordinates") for n in shaft_nodes], dtype=float)
-    seg_node_index = np.array([shaft_nodes.index(n) for n in seg_nodes])
-
     st = params.stave
     n_staves = 1 if st.lumped else n_seg
     seg_stave = np.zeros(n_seg, dtype=int) if st.lumped else np.arange(n_seg)
     cp = contact_law_params(params)
     bore = bore_centres_m(params)
-    OVT = exu.OutputVariableType
-    stepper = None
     if housing_node is not None and (not partitioned or st.lumped):
         raise ValueError("a bearing housing needs the partitioned stave coupling and distributed staves")
     kernel_args = (len(shaft_nodes), n_staves, node_ref, seg_node_index, offs, seg_stave, bore, cp, law, friction)
@@ -209,11 +194,7 @@ def add_stern_bearing_at(mbs, params, segment_nodes, segment_offsets_m, law, *, 
     else:
         obj, ev, stave_nodes, stave_sensors = _add_monolithic_element(mbs, params, kernel_args, shaft_nodes, n_staves,
                                                                       area, ground_marker)
-    node_sensors = {
-        key: [mbs.AddSensor(ei.SensorNode(nodeNumber=nn, outputVariableType=ovt, storeInternal=True,
-                                          writeToFile=False)) for nn in shaft_nodes]
-        for key, ovt in (("q", OVT.Coordinates), ("q_t", OVT.Coordinates_t))
-    }
+        stepper = None
     return SternBearingSystem(
         object_number=obj,
         shaft_nodes=tuple(shaft_nodes),
@@ -229,11 +210,53 @@ def add_stern_bearing_at(mbs, params, segment_nodes, segment_offsets_m, law, *, 
         law=law,
         friction=friction,
         stave_sensors=stave_sensors,
-        node_sensors=node_sensors,
+        node_sensors=_shaft_node_sensors(mbs, shaft_nodes),
         user_function=ev,
         stave_stepper=stepper,
         housing_node=None if housing_node is None else int(housing_node),
     )
+
+
+def _segment_node_layout(mbs, segment_nodes, segment_offsets_m):
+    """The shaft nodes under the segments of :func:`add_stern_bearing_at`.
+
+    Returns
+    -------
+    offsets_m : ndarray (n_seg, 3)
+        Each segment centre's local offset from its node [m].
+    shaft_nodes : list of int
+        The distinct carrying nodes, sorted.
+    node_kind : str
+        Their kernel node kind (:data:`_NODE_KINDS`; all nodes must be of one type).
+    node_reference : ndarray (n_nodes, nc)
+        Their reference coordinates.
+    segment_node_index : ndarray of int (n_seg,)
+        Index into ``shaft_nodes`` of each segment's node.
+    """
+    seg_nodes = [int(n) for n in segment_nodes]
+    offs = np.asarray(segment_offsets_m, dtype=float).reshape(len(seg_nodes), 3)
+    shaft_nodes = sorted(set(seg_nodes))
+    kinds = {mbs.GetNode(n)["nodeType"] for n in shaft_nodes}
+    if len(kinds) != 1 or next(iter(kinds)) not in _NODE_KINDS:
+        raise ValueError(f"the stern bearing kernels need shaft nodes of one type in {sorted(_NODE_KINDS)}, "
+                         f"got {sorted(kinds)}")
+    kind = _NODE_KINDS[next(iter(kinds))][0]
+    node_ref = np.array([mbs.GetNodeParameter(n, "referenceCoordinates") for n in shaft_nodes], dtype=float)
+    seg_node_index = np.array([shaft_nodes.index(n) for n in seg_nodes])
+    return offs, shaft_nodes, kind, node_ref, seg_node_index
+
+
+def _shaft_node_sensors(mbs, shaft_nodes):
+    """Coordinate and velocity sensors of the bearing's shaft nodes: ``{"q": [...], "q_t": [...]}``."""
+    import exudyn as exu
+    import exudyn.itemInterface as ei
+
+    OVT = exu.OutputVariableType
+    return {
+        key: [mbs.AddSensor(ei.SensorNode(nodeNumber=nn, outputVariableType=ovt, storeInternal=True,
+                                          writeToFile=False)) for nn in shaft_nodes]
+        for key, ovt in (("q", OVT.Coordinates), ("q_t", OVT.Coordinates_t))
+    }
 
 
 def _add_partitioned_element(mbs, params, kernel_args, shaft_nodes, housing_node, area, law, friction, cp):

@@ -301,6 +301,43 @@ def _beam_element_stiffness(EI, kGA, le):
     )
 
 
+def _beam_stiffness_and_loads(xs, EI, kGA, dist):
+    """Stiffness matrix and consistent load vector of the free beam of :func:`beam_static_deflection`.
+
+    Parameters
+    ----------
+    xs : ndarray
+        Sorted node positions [m]; elements shorter than 1e-12 m are skipped.
+    EI : float
+        Bending stiffness [N m^2].
+    kGA : float or None
+        Shear stiffness [N] (None: Euler-Bernoulli).
+    dist : sequence of (x0_m, x1_m, q_n_m)
+        Uniform downward line loads [N/m].
+
+    Returns
+    -------
+    K : ndarray (2 n, 2 n)
+        Over (w, theta) of every node [N/m, N, N m].
+    f : ndarray (2 n,)
+        Nodal loads, w positive up [N, N m].
+    """
+    nn = len(xs)
+    K = np.zeros((2 * nn, 2 * nn))
+    f = np.zeros(2 * nn)
+    for e in range(nn - 1):
+        le = xs[e + 1] - xs[e]
+        if le <= 1e-12:
+            continue
+        idx = [2 * e, 2 * e + 1, 2 * e + 2, 2 * e + 3]
+        K[np.ix_(idx, idx)] += _beam_element_stiffness(EI, kGA, le)
+        xm = 0.5 * (xs[e] + xs[e + 1])
+        q = sum(qq for a, b, qq in dist if a - 1e-12 <= xm <= b + 1e-12)
+        # consistent load of a uniform downward q (w positive up)
+        f[idx] += -q * np.array([le / 2.0, le * le / 12.0, le / 2.0, -le * le / 12.0])
+    return K, f
+
+
 def beam_static_deflection(
     shaft,
     x_eval_m,
@@ -361,19 +398,7 @@ def beam_static_deflection(
     for x in pts:
         check_real("x_m", x, 0.0, L)
     xs = np.array(sorted(pts))
-    nn = len(xs)
-    K = np.zeros((2 * nn, 2 * nn))
-    f = np.zeros(2 * nn)
-    for e in range(nn - 1):
-        le = xs[e + 1] - xs[e]
-        if le <= 1e-12:
-            continue
-        idx = [2 * e, 2 * e + 1, 2 * e + 2, 2 * e + 3]
-        K[np.ix_(idx, idx)] += _beam_element_stiffness(EI, kGA, le)
-        xm = 0.5 * (xs[e] + xs[e + 1])
-        q = sum(qq for a, b, qq in dist if a - 1e-12 <= xm <= b + 1e-12)
-        # consistent load of a uniform downward q (w positive up)
-        f[idx] += -q * np.array([le / 2.0, le * le / 12.0, le / 2.0, -le * le / 12.0])
+    K, f = _beam_stiffness_and_loads(xs, EI, kGA, dist)
     node = {x: i for i, x in enumerate(xs)}
 
     def nid(x):

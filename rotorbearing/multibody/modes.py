@@ -431,16 +431,7 @@ def compute_modes(
     fw = bw = tuple(bend[:n_modes])
     if speed_rpm > 0.0:
         fs, sh, sense = _whirl_modes(model, float(rpm_to_rad_s(speed_rpm)), und, n_basis)
-        lat = [i for i in range(len(fs)) if fs[i] >= rigid_tol_hz and int(np.argmax(sh[i])) == 1]
-        fwl, bwl = [], []
-        for j in range(0, min(2 * n_modes, len(lat) - len(lat) % 2), 2):
-            a, b = lat[j], lat[j + 1]
-            lo, hi = (a, b) if fs[a] <= fs[b] else (b, a)
-            if sense[lo] > 0 and sense[hi] < 0:  # forward below backward (not expected)
-                lo, hi = hi, lo
-            bwl.append(fs[lo])
-            fwl.append(fs[hi])
-        fw, bw = tuple(fwl), tuple(bwl)
+        fw, bw = _whirl_pairs(fs, sh, sense, rigid_tol_hz, n_modes)
         bend = [0.5 * (a + b) for a, b in zip(fw, bw)]
     return ModesResult(
         supports=supports,
@@ -457,6 +448,22 @@ def compute_modes(
         n_rigid=int(sum(k == "rigid" for k in kinds)),
         timing_s={"build": model.build_time_s, "eigen": time.perf_counter() - t0},
     )
+
+
+def _whirl_pairs(fs, shares, sense, rigid_tol_hz, n_modes):
+    """(forward, backward) whirl frequencies [Hz] of the first ``n_modes`` bending pairs of
+    :func:`_whirl_modes`' output: consecutive lateral (bending-dominated) modes above ``rigid_tol_hz``
+    taken two by two, the higher of a pair forward unless its whirl sense says otherwise."""
+    lat = [i for i in range(len(fs)) if fs[i] >= rigid_tol_hz and int(np.argmax(shares[i])) == 1]
+    fwl, bwl = [], []
+    for j in range(0, min(2 * n_modes, len(lat) - len(lat) % 2), 2):
+        a, b = lat[j], lat[j + 1]
+        lo, hi = (a, b) if fs[a] <= fs[b] else (b, a)
+        if sense[lo] > 0 and sense[hi] < 0:  # forward below backward (not expected)
+            lo, hi = hi, lo
+        bwl.append(fs[lo])
+        fwl.append(fs[hi])
+    return tuple(fwl), tuple(bwl)
 
 
 @dataclass(frozen=True)
