@@ -47,6 +47,10 @@ def test_duplicate_and_reserved_names_are_errors():
     with pytest.raises(ParameterError, match="two instances are named 'tmd'"):
         MultibodyParams(components=(TunedMassDamperParams(**{k: v for k, v in TMD.items() if k != "kind"}),) * 2)
     with pytest.raises(ParameterError, match="two instances are named 'stern_bearing'"):
+        MultibodyParams(components=(TunedMassDamperParams(**{**{k: v for k, v in TMD.items() if k != "kind"},
+                                                             "name": "stern_bearing"}),))
+    # in a file, an entry named stern_bearing is the stern bearing itself, whose kind it cannot change
+    with pytest.raises(ParameterError, match="'stern_bearing' is a 'contact_bearing'"):
         multibody_params_from_dict({"components": [{**TMD, "name": "stern_bearing"}]})
     with pytest.raises(ParameterError, match="name = 'drive' is reserved"):
         multibody_params_from_dict({"components": [{**TMD, "name": "drive"}]})
@@ -214,3 +218,25 @@ def test_drive_kinds_are_registered():
     assert kind_of("train", role="drive").load_class() is DriveTrain
     with pytest.raises(ParameterError, match=r"drive.model = 'belt'.*'imposed', 'train'"):
         rb.override(rb.load_params(), {"drive.model": "belt"})
+
+
+def test_support_sets_and_bore_mounts_are_registered_classes():
+    """``forward_support.arrangement`` and ``housing.enabled`` pick classes of one family from the
+    registry: the service set carries the bearings and turns the connector's Force output (minus the
+    reaction, supports.py's measured -4575.5 N for +4575.5 N) into the reaction (sign -1); the
+    joints of pinned-pinned give the reaction itself (+1); a fixed bore adds no component."""
+    from rotorbearing.multibody.housing import BearingHousing
+    from rotorbearing.multibody.registry import housing_components, supports_component
+    from rotorbearing.multibody.supports import FreeFreeSupports, PinnedPinnedSupports, ServiceSupports
+
+    p = MultibodyParams()
+    service = supports_component(p)
+    assert type(service) is ServiceSupports and service.carries_bearings and service.force_sign == -1.0
+    pinned = supports_component(p, "pinned-pinned")
+    assert type(pinned) is PinnedPinnedSupports and not pinned.carries_bearings and pinned.force_sign == 1.0
+    assert type(supports_component(p, "free-free")) is FreeFreeSupports
+    with pytest.raises(ParameterError, match="clamped"):
+        supports_component(p, "clamped")
+    assert housing_components(p) == ()
+    (housing,) = housing_components(multibody_params_from_dict({"housing": {"enabled": True}}))
+    assert type(housing) is BearingHousing and housing.name == "housing"

@@ -181,7 +181,7 @@ class SternBearing(Component):
 
     def modal_component(self, supports):
         """In the linear model of the modes: its segments as linear springs (service supports only)."""
-        if supports != "service":
+        if not supports.carries_bearings:
             return None
         from rotorbearing.multibody.linear_bearing import LinearisedBearing
 

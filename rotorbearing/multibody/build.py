@@ -64,10 +64,13 @@ def model_components(params, law=None, *, friction=True, speed_profile=None):
     ``params.component_records`` (the stern bearing first), each built by the class its
     ``kind`` is registered with (:mod:`rotorbearing.multibody.registry`).
 
-    With ``housing.enabled`` the bearing housing
-    (:class:`~rotorbearing.multibody.housing.BearingHousing`) comes before the stern bearing,
-    whose bore it carries. The drive is the imposed speed or, for ``drive.model = "train"``,
-    the drive train (:func:`rotorbearing.multibody.registry.drive_component`).
+    The support set, the drive and the bore mount are classes of their families, looked up in
+    the registry by ``forward_support.arrangement``, ``drive.model`` and ``housing.kind``
+    (:func:`~rotorbearing.multibody.registry.supports_component`,
+    :func:`~rotorbearing.multibody.registry.drive_component`,
+    :func:`~rotorbearing.multibody.registry.housing_components`): with ``housing.enabled`` the
+    bearing housing (:class:`~rotorbearing.multibody.housing.BearingHousing`) comes before the
+    stern bearing, whose bore it carries.
 
     Parameters
     ----------
@@ -80,21 +83,15 @@ def model_components(params, law=None, *, friction=True, speed_profile=None):
     speed_profile : SpeedProfile, optional
         The drive's speed reference.
     """
-    from rotorbearing.multibody.registry import drive_component
     from rotorbearing.multibody.loads import Loads
-    from rotorbearing.multibody.registry import component_class, shaft_component
-    from rotorbearing.multibody.supports import Supports
+    from rotorbearing.multibody.registry import (component_class, drive_component, housing_components,
+                                                 shaft_component, supports_component)
 
     drive = drive_component(params, speed_profile)
-    housing = ()
-    if params.housing.enabled:
-        from rotorbearing.multibody.housing import BearingHousing
-
-        housing = (BearingHousing(params),)
     parts = [component_class(rec).from_record(rec, params, law=law, friction=friction)
              for rec in params.component_records]
-    return (shaft_component(params, omega0_rad_s=float(drive.speed.omega(0.0))), Supports(params), drive,
-            Loads(params), *housing, *parts)
+    return (shaft_component(params, omega0_rad_s=float(drive.speed.omega(0.0))), supports_component(params), drive,
+            Loads(params), *housing_components(params), *parts)
 
 
 def build_multibody(params, *, law=None, friction=True, speed_profile=None, extra=()) -> BuiltModel:

@@ -41,8 +41,10 @@ Methods (all but :meth:`Component.add` have defaults that do nothing):
 ``modal_component(supports)``
     The component that stands for this one in the linear model of the modes and the
     Campbell diagram (:mod:`rotorbearing.multibody.modes`) with the support set
-    ``supports``: itself (default; linear parts), a linearised stand-in (a contact bearing:
-    springs of its segment stiffness, service supports only) or None (left out: loads).
+    ``supports`` (a :class:`~rotorbearing.multibody.supports.Supports` instance): itself
+    (default; linear parts), a linearised stand-in (a contact bearing: springs of its
+    segment stiffness, only on supports that ``carries_bearings``, the service supports) or
+    None (left out: loads).
 ``coordinate_groups(built)``
     ``((node, groups), ...)``: the coordinate groups (0 axial, 1 lateral, 2 torsion) of
     the component's own nodes, for the modes' energy classification.

@@ -129,7 +129,7 @@ class BearingHousing(Component):
 
     def modal_component(self, supports):
         """In the linear model of the modes (service supports): :class:`LinearisedHousing`."""
-        return LinearisedHousing(self.params) if supports == "service" else None
+        return LinearisedHousing(self.params) if supports.carries_bearings else None
 
     def static_summary(self, built):
         import exudyn as exu

@@ -104,7 +104,7 @@ class LinearBearing(Component):
         return journal_displacement_check(node, factor * self.params.stern_bearing.clearance_m, factor)
 
     def modal_component(self, supports):
-        return LinearisedBearing(self.params, self.name) if supports == "service" else None
+        return LinearisedBearing(self.params, self.name) if supports.carries_bearings else None
 
     def signals(self, built, t, keep, ts):
         h = built.handles[self.name]

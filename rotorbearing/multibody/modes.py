@@ -183,19 +183,17 @@ def linear_components(params, supports, *, n_elements=None, segment_stiffness_n_
     for the stern bearing), a tuned mass damper as itself.
     """
     from rotorbearing.multibody.build import model_components
-    from rotorbearing.multibody.registry import drive_component
-    from rotorbearing.multibody.registry import shaft_component
-    from rotorbearing.multibody.supports import Supports
+    from rotorbearing.multibody.registry import drive_component, shaft_component, supports_component
 
-    service = supports == "service"
-    drive = drive_component(params, None) if service else None
+    sup = supports_component(params, supports)
+    drive = drive_component(params, None) if sup.carries_bearings else None
     fixed = [shaft_component(params, n_elements=n_elements,
-                             omega0_rad_s=float(drive.speed.omega(0.0)) if drive else 0.0), Supports(params, supports)]
+                             omega0_rad_s=float(drive.speed.omega(0.0)) if drive else 0.0), sup]
     fixed += [drive] if drive else []
     instances = model_components(params, None, friction=False)[4:]  # after shaft, supports, drive, loads
     out = []
     for c in instances:
-        m = c.modal_component(supports)
+        m = c.modal_component(sup)
         if m is not None and c.name == "stern_bearing" and segment_stiffness_n_m is not None:
             m.stiffness_n_m = _check_segment_stiffness(params, segment_stiffness_n_m)
         if m is not None:

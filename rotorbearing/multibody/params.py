@@ -233,18 +233,7 @@ class MultibodyParams:
                 f"(the monolithic coupling has constant stave stiffness and damping matrices); "
                 f"got solver.stave_coupling = {self.solver.stave_coupling!r}"
             )
-        if self.housing.enabled:
-            if self.solver.stave_coupling != "partitioned":
-                raise ParameterError(
-                    "housing.enabled = true needs solver.stave_coupling = \"partitioned\" (the staves' reactions on "
-                    f"the housing come from the stave sub-stepper); got solver.stave_coupling = "
-                    f"{self.solver.stave_coupling!r}")
-            if self.stave.lumped:
-                raise ParameterError("housing.enabled = true needs stave.lumped = false (each stave's reaction acts "
-                                     "on the housing along its own segment's sliding direction)")
-            if self.stern_bearing.model != "contact":
-                raise ParameterError(f"housing.enabled = true needs stern_bearing.model = \"contact\", got "
-                                     f"{self.stern_bearing.model!r}")
+        self.housing.check_in(self)
         fwd = self.forward_support.position_m
         if not 0.0 <= fwd < aft - sb.length_m:
             raise ParameterError(

@@ -114,6 +114,11 @@ class StaveParams:
         If True, a single stave carries all segments (an option; default False).
     held : bool
         If True, the staves are held at rest (validation of the contact without stave motion).
+
+    ``lumped`` and ``held`` are options of a contact bearing's stave set, not component kinds:
+    they change the number of staves (one, or one per segment) and a flag of the compiled
+    stave kernels, both inside the bearing's own build (``bearing_build``, ``staves``), and no
+    other module reads them (the viewer draws the one lumped stave over the whole bearing).
     stiffness_pressure_exponent : float
         beta in [0, 1] of the load-dependent tangential stiffness
         ``k(p) = k_ref (p / p_ref)^beta`` [-], the damping ratio held (c = 2 zeta sqrt(k m)),
@@ -229,6 +234,31 @@ class HousingParams:
         check_real("housing.stiffness_y_n_m", self.stiffness_y_n_m, 0.0, 1e14, lo_open=True)
         check_real("housing.stiffness_z_n_m", self.stiffness_z_n_m, 0.0, 1e14, lo_open=True)
         check_real("housing.damping_ratio", self.damping_ratio, 0.0, 2.0)
+
+    def check_in(self, params):
+        """Checks against the whole model ``params`` (MultibodyParams): a housing needs the partitioned
+        stave coupling, distributed staves and the contact stern bearing (ParameterError otherwise)."""
+        if not self.enabled:
+            return
+        if params.solver.stave_coupling != "partitioned":
+            raise ParameterError(
+                "housing.enabled = true needs solver.stave_coupling = \"partitioned\" (the staves' reactions on "
+                f"the housing come from the stave sub-stepper); got solver.stave_coupling = "
+                f"{params.solver.stave_coupling!r}")
+        if params.stave.lumped:
+            raise ParameterError("housing.enabled = true needs stave.lumped = false (each stave's reaction acts "
+                                 "on the housing along its own segment's sliding direction)")
+        if params.stern_bearing.model != "contact":
+            raise ParameterError(f"housing.enabled = true needs stern_bearing.model = \"contact\", got "
+                                 f"{params.stern_bearing.model!r}")
+
+    @property
+    def kind(self) -> str:
+        """The bore mount's kind in the registry (role ``"housing"``, :mod:`rotorbearing.multibody.registry`):
+        ``"bearing_housing"`` with ``enabled`` (the component
+        :class:`~rotorbearing.multibody.housing.BearingHousing`), else ``"fixed_bore"`` (no component).
+        ``enabled`` stays the TOML name, so the committed files keep their meaning."""
+        return "bearing_housing" if self.enabled else "fixed_bore"
 
     @property
     def stiffness_yz_n_m(self):

@@ -135,7 +135,11 @@ class MultibodySolverSettings:
         step and act through friction coefficients held for the next step; validated
         against ``"monolithic"`` (staves inside Exudyn's Newton iteration) to within 1 % on
         amplitude, band peak and mean forces at 87 rpm (friction torque 1.6 % at zero load)
-        and about 4x faster (benchmarks/README.md).
+        and about 4x faster (benchmarks/README.md). A solver setting, not a component kind:
+        both couplings integrate the same equations of the same bearing (one Newton
+        iteration for shaft and staves, or the staves sub-stepped between shaft steps), so
+        it stays a choice inside the bearing's build (``bearing_build.add_stern_bearing_at``)
+        and is stored with the solver settings of every result.
     stave_tol_v_m_s : float
         ``"partitioned"``: local error tolerance of the stave velocity per sub-step [m/s];
         1e-3, a tenth of v_reg (benchmarks/README.md: convergence study).

@@ -27,8 +27,16 @@ A new kind is one module with its record (``kind``, ``name``, its station, ``che
 for the checks against the whole model) and its component class (``from_record(record, params,
 *, law, friction)``), and one :func:`register_kind` call.
 
-The drive is a kind too (``role = "drive"``): ``drive.model`` names it (``"imposed"``, ``"train"``),
-and :func:`drive_component` builds it. Shaft kinds plug in the same way, under ``role = "shaft"``: the shaft slot of the record is
+The fixed parts whose variants are different components are families of classes picked by an
+option (PyBaMM's options), registered under their role: the drive (``role = "drive"``:
+``drive.model`` names it, ``"imposed"`` or ``"train"``; :func:`drive_component`), the support set
+(``role = "supports"``: ``forward_support.arrangement``, ``"service"``, ``"pinned-pinned"`` or
+``"free-free"``; :func:`supports_component`) and the stern bearing's bore mount (``role =
+"housing"``: ``housing.kind``, ``"bearing_housing"`` when ``housing.enabled``, else
+``"fixed_bore"``, which adds no component; :func:`housing_components`). Nothing outside these
+look-ups branches on those options. ``solver.stave_coupling`` and ``stave.lumped`` /
+``stave.held`` are not kinds: they are a solver setting and options of one bearing's stave
+set, resolved inside the bearing's build (their docstrings say why). Shaft kinds plug in the same way, under ``role = "shaft"``: the shaft slot of the record is
 built by :func:`shaft_component` from the kind registered as :data:`DEFAULT_SHAFT_KIND` (the
 rigid-body chain of :mod:`rotorbearing.multibody.shaft`). A finite-element shaft becomes
 ``register_kind("fe_shaft", FEShaftParams, load_fe_shaft_class, role="shaft")`` plus a ``kind``
@@ -52,7 +60,7 @@ from rotorbearing.multibody.params_bearing import ContactBearingParams
 from rotorbearing.multibody.tmd import TunedMassDamperParams
 
 __all__ = ["ComponentKind", "KINDS", "DEFAULT_SHAFT_KIND", "register_kind", "kind_of", "component_class",
-           "shaft_component", "drive_component", "record_from_table", "RESERVED_NAMES", "ROLES"]
+           "shaft_component", "drive_component", "supports_component", "housing_components", "record_from_table", "RESERVED_NAMES", "ROLES"]
 
 
 @dataclass(frozen=True)
@@ -67,7 +75,8 @@ class ComponentKind:
     load_class : callable
         ``load_class() -> type``: the component class (imported when called).
     role : str
-        ``"component"`` (an entry of the component list), ``"shaft"`` or ``"drive"``.
+        ``"component"`` (an entry of the component list), ``"shaft"``, ``"drive"``,
+        ``"supports"`` (a support set) or ``"housing"`` (the stern bearing's bore mount).
     """
 
     kind: str
@@ -84,8 +93,8 @@ RESERVED_NAMES = ("shaft", "forward_support", "supports", "stave", "housing", "l
                   "solver", "loads", "friction_law", "friction_table", "components")
 
 
-#: Roles of a kind: an entry of the component list, the shaft, the drive.
-ROLES = ("component", "shaft", "drive")
+#: Roles of a kind: an entry of the component list, the shaft, the drive, the support set, the bore mount.
+ROLES = ("component", "shaft", "drive", "supports", "housing")
 
 
 def register_kind(kind, record, load_class, *, role="component"):
@@ -129,6 +138,26 @@ def _rigid_body_chain():
     return ShaftChain
 
 
+def _supports(arrangement):
+    def load():
+        from rotorbearing.multibody import supports
+
+        return {c.arrangement: c for c in (supports.ServiceSupports, supports.PinnedPinnedSupports,
+                                           supports.FreeFreeSupports)}[arrangement]
+
+    return load
+
+
+def _bearing_housing():
+    from rotorbearing.multibody.housing import BearingHousing
+
+    return BearingHousing
+
+
+def _no_housing():
+    return None
+
+
 def _imposed_drive():
     from rotorbearing.multibody.drive import ImposedSpeedDrive
 
@@ -150,12 +179,36 @@ register_kind(DEFAULT_SHAFT_KIND, type(None), _rigid_body_chain, role="shaft")
 # drive kinds: the record is DriveParams, its ``model`` field the kind
 register_kind("imposed", type(None), _imposed_drive, role="drive")
 register_kind("train", type(None), _drive_train, role="drive")
+# support sets: ``forward_support.arrangement`` is the kind
+for _arrangement in ("service", "pinned-pinned", "free-free"):
+    register_kind(_arrangement, type(None), _supports(_arrangement), role="supports")
+# bore mounts: ``housing.kind`` (from ``housing.enabled``) is the kind; "fixed_bore" adds no component
+register_kind("bearing_housing", type(None), _bearing_housing, role="housing")
+register_kind("fixed_bore", type(None), _no_housing, role="housing")
 
 
 def shaft_component(params, *, n_elements=None, omega0_rad_s=0.0):
     """The shaft component of ``params`` (the kind :data:`DEFAULT_SHAFT_KIND`)."""
     cls = kind_of(DEFAULT_SHAFT_KIND, where="shaft", role="shaft").load_class()
     return cls(params, n_elements, omega0_rad_s)
+
+
+def supports_component(params, arrangement=None):
+    """The support set of ``params`` (the kind ``forward_support.arrangement``) or, given, of
+    ``arrangement`` (the validation supports of the modes): a
+    :class:`~rotorbearing.multibody.supports.Supports` subclass instance."""
+    from rotorbearing.multibody.shaft import check_supports
+
+    name = check_supports(params.forward_support.arrangement if arrangement is None else arrangement)
+    return kind_of(name, where="forward_support.arrangement", role="supports").load_class()(params)
+
+
+def housing_components(params):
+    """The bore mount of the stern bearing as a tuple of components: the kind ``params.housing.kind``
+    (``"bearing_housing"``: :class:`~rotorbearing.multibody.housing.BearingHousing`, when
+    ``housing.enabled``; ``"fixed_bore"``: none, the bore is fixed to ground)."""
+    cls = kind_of(params.housing.kind, where="housing.enabled", role="housing").load_class()
+    return () if cls is None else (cls(params),)
 
 
 def drive_component(params, speed_profile=None):

@@ -15,9 +15,8 @@ from __future__ import annotations
 import dataclasses
 
 from rotorbearing.multibody.loads import Loads
-from rotorbearing.multibody.registry import drive_component
+from rotorbearing.multibody.registry import drive_component, supports_component
 from rotorbearing.multibody.shaft import ShaftChain
-from rotorbearing.multibody.supports import Supports
 
 __all__ = ["add_shaft_system"]
 
@@ -55,7 +54,7 @@ def add_shaft_system(mbs, params, *, supports=None, speed_profile=None, drive=Tr
     ShaftSystem
         The chain's handle with the supports' and the drive's handles merged in.
     """
-    sup = Supports(params, supports)
+    sup = supports_component(params, supports)
     drv = drive_component(params, speed_profile) if drive else None
     parts = [ShaftChain(params, n_elements, float(drv.speed.omega(0.0)) if drv else 0.0), sup]
     parts += [drv] if drv else []
