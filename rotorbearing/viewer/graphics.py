@@ -1,4 +1,4 @@
-"""Exudyn graphics of the stern shaft, the bearing segments and the staves (pure, no model).
+"""Exudyn graphics of the stern shaft, the bearing segments, the staves and the further components (pure, no model).
 
 Lengths [m]; the axis is global x (x = 0 forward end), z up. The staves sit at the
 bottom of the bore, where the journal rests under load, and slide along +y (the
@@ -8,7 +8,7 @@ journal surface there moves along +y for the positive spin about +x).
 from __future__ import annotations
 
 __all__ = ["LINER_THICKNESS_M", "STAVE_THICKNESS_M", "shaft_element", "bearing_segments", "stave_box",
-           "stave_positions", "forward_support", "COLORS"]
+           "stave_positions", "forward_support", "tuned_mass_damper", "further_components", "COLORS"]
 
 #: Drawn thickness of the liner ring [m] (graphics only; the model's liner is a stiffness law).
 LINER_THICKNESS_M = 0.03
@@ -22,6 +22,7 @@ COLORS = {
     "segment_b": [0.1, 0.7, 0.5, 0.35],
     "stave": [0.95, 0.6, 0.1, 1.0],
     "support": [0.3, 0.3, 0.3, 0.6],
+    "tmd": [0.55, 0.25, 0.7, 1.0],
 }
 
 
@@ -89,3 +90,41 @@ def forward_support(params):
     x = params.forward_support.position_m
     return [g.Cylinder(pAxis=[x - 0.04, 0.0, 0.0], vAxis=[0.08, 0.0, 0.0], radius=1.35 * r, radiusInner=1.05 * r,
                        color=COLORS["support"], nTiles=24)]
+
+
+def tuned_mass_damper(params, record):
+    """A tuned mass damper in its own coordinates (its node on the shaft axis at 0): a cube of the
+    damper's mass in steel (7850 kg/m^3, edge at least half the shaft radius), hung below the shaft."""
+    g = _g()
+    r = params.shaft.radius_m
+    edge = max(0.5 * r, (float(record.mass_kg) / 7850.0) ** (1.0 / 3.0))
+    return [g.Brick(centerPoint=[0.0, 0.0, -(1.4 * r + 0.5 * edge)], size=[edge, edge, edge], color=COLORS["tmd"])]
+
+
+def further_components(params, *, magnify=1.0, records=None):
+    """Ground graphics of the instances of ``params.components`` (global coordinates).
+
+    A further contact bearing: its liner rings (:func:`bearing_segments` of its bearing view) at
+    the bore ``R + magnify * c`` of its own clearance; a tuned mass damper: its cube at its station
+    (:func:`tuned_mass_damper`). Other kinds are not drawn.
+
+    Parameters
+    ----------
+    params : MultibodyParams
+    magnify : float
+        Displacement magnification of the drawing [-] (the bore is drawn at ``R + magnify * c``).
+    records : sequence of records or None
+        Draw these instances of ``params`` only (None: all of ``params.components``).
+    """
+    from rotorbearing.multibody.params_bearing import ContactBearingParams
+    from rotorbearing.multibody.tmd import TunedMassDamperParams
+
+    g = _g()
+    out = []
+    for rec in params.components if records is None else records:
+        if isinstance(rec, ContactBearingParams):
+            view = params.bearing_view(rec)
+            out += bearing_segments(view, bore_radius_m=view.shaft.radius_m + magnify * rec.bearing.clearance_m)
+        elif isinstance(rec, TunedMassDamperParams):
+            out += [g.Move(d, [float(rec.position_m), 0.0, 0.0]) for d in tuned_mass_damper(params, rec)]
+    return out

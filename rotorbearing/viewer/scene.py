@@ -2,8 +2,11 @@
 
 Built model (:func:`decorate_built_model`): the model of
 :func:`rotorbearing.multibody.build.build_multibody` with graphics attached to its shaft
-bodies and a ground object carrying the bearing segments, the staves and the forward
-support. Its physics is untouched; it is built for viewing only.
+bodies and a ground object carrying the bearing segments, the staves, the forward
+support and the liner rings of every further bearing; a tuned mass damper is drawn on its
+own mass point. Its physics is untouched; it is built for viewing only. The replay scene
+draws the further bearings and the dampers at rest (the record has no signals to move them
+by in the replay's reconstruction).
 
 Replay scene (:func:`replay_scene`, :func:`solution_from_result`): a model that is never
 solved -- one rigid body per shaft element and one point per stave -- whose coordinates
@@ -75,7 +78,20 @@ def decorate_built_model(built):
     ground = gr.bearing_segments(p, bore_radius_m=bore) + gr.forward_support(p)
     for xc, ln in gr.stave_positions(p):
         ground += [g.Move(d, [xc, 0.0, _stave_depth_m(bore)]) for d in gr.stave_box(ln, stave_width_m(p))]
+    ground += _further_components(built)
     return int(mbs.AddObject(ei.ObjectGround(visualization=ei.VObjectGround(graphicsData=ground))))
+
+
+def _further_components(built):
+    """Ground graphics of the further instances of a built model; a tuned mass damper is drawn on its
+    own mass point instead (it moves with it)."""
+    from rotorbearing.multibody.tmd import TunedMassDamperParams
+
+    p = built.params
+    for rec in p.components:
+        if isinstance(rec, TunedMassDamperParams):
+            built.mbs.SetObjectParameter(built.handles[rec.name].body, "VgraphicsData", gr.tuned_mass_damper(p, rec))
+    return gr.further_components(p, records=[r for r in p.components if not isinstance(r, TunedMassDamperParams)])
 
 
 @dataclass
@@ -130,7 +146,8 @@ def replay_scene(params, magnify=200.0):
             visualization=ei.VObjectRigidBody(graphicsData=gr.shaft_element(length, R))))))
     bore = R + magnify * params.stern_bearing.clearance_m
     mbs.AddObject(ei.ObjectGround(visualization=ei.VObjectGround(
-        graphicsData=gr.bearing_segments(params, bore_radius_m=bore) + gr.forward_support(params))))
+        graphicsData=gr.bearing_segments(params, bore_radius_m=bore) + gr.forward_support(params)
+        + gr.further_components(params, magnify=magnify))))
     stave_objects = []
     for xc, ln in gr.stave_positions(params):
         nd = mbs.AddNode(ei.NodePoint(referenceCoordinates=[xc, 0.0, _stave_depth_m(bore)]))
