@@ -33,12 +33,14 @@ option (PyBaMM's options), registered under their role: the drive (``role = "dri
 (``role = "supports"``: ``forward_support.arrangement``, ``"service"``, ``"pinned-pinned"`` or
 ``"free-free"``; :func:`supports_component`) and the stern bearing's bore mount (``role =
 "housing"``: ``housing.kind``, ``"bearing_housing"`` when ``housing.enabled``, else
-``"fixed_bore"``, which adds no component; :func:`housing_components`). Nothing outside these
-look-ups branches on those options. ``solver.stave_coupling`` and ``stave.lumped`` /
+``"fixed_bore"``, which adds no component; :func:`housing_components`). No build step branches
+on those options outside these look-ups (the closed-form references of the modes are picked by
+the arrangement name: they are validation formulas, not parts of the model). ``solver.stave_coupling`` and ``stave.lumped`` /
 ``stave.held`` are not kinds: they are a solver setting and options of one bearing's stave
-set, resolved inside the bearing's build (their docstrings say why). Shaft kinds plug in the same way, under ``role = "shaft"``: the shaft slot of the record is
-built by :func:`shaft_component` from the kind registered as :data:`DEFAULT_SHAFT_KIND` (the
-rigid-body chain of :mod:`rotorbearing.multibody.shaft`). A finite-element shaft becomes
+set, resolved inside the bearing's build (their docstrings say why).
+
+Shaft kinds plug in the same way, under ``role = "shaft"``: the shaft slot of the record is built
+by :func:`shaft_component` from the kind registered as :data:`DEFAULT_SHAFT_KIND` (the rigid-body chain of :mod:`rotorbearing.multibody.shaft`). A finite-element shaft becomes
 ``register_kind("fe_shaft", FEShaftParams, load_fe_shaft_class, role="shaft")`` plus a ``kind``
 key in ``[shaft]`` that picks it; its component must give the handle the other components use
 (``body_numbers``, ``node_numbers``, ``x_nodes_m``, ``ground_object``, ``element_length_m`` of
@@ -60,7 +62,8 @@ from rotorbearing.multibody.params_bearing import ContactBearingParams
 from rotorbearing.multibody.tmd import TunedMassDamperParams
 
 __all__ = ["ComponentKind", "KINDS", "DEFAULT_SHAFT_KIND", "register_kind", "kind_of", "component_class",
-           "shaft_component", "drive_component", "supports_component", "housing_components", "record_from_table", "RESERVED_NAMES", "ROLES"]
+           "shaft_component", "drive_component", "supports_component", "housing_components", "record_from_table",
+           "RESERVED_NAMES", "ROLES"]
 
 
 @dataclass(frozen=True)
