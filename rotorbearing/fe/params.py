@@ -25,6 +25,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from rotorbearing._validation import ParameterError, check_int, check_real
+from rotorbearing.fe.section import (circle_area_m2, circle_polar_moment_m4, circle_second_moment_m4,
+                                     cowper_shear_coefficient, shear_modulus_pa)
 
 __all__ = ["DOF_NAMES", "FeShaftParams", "PointSupport", "pinned_pinned", "dof_index"]
 
@@ -119,30 +121,29 @@ class FeShaftParams:
     @property
     def area_m2(self) -> float:
         """Cross-section area A = pi D^2 / 4 [m^2]."""
-        return math.pi * self.diameter_m**2 / 4.0
+        return circle_area_m2(self.diameter_m)
 
     @property
     def second_moment_m4(self) -> float:
         """Second moment of area I = pi D^4 / 64 [m^4]."""
-        return math.pi * self.diameter_m**4 / 64.0
+        return circle_second_moment_m4(self.diameter_m)
 
     @property
     def polar_moment_m4(self) -> float:
         """Polar moment J = 2 I [m^4]."""
-        return 2.0 * self.second_moment_m4
+        return circle_polar_moment_m4(self.diameter_m)
 
     @property
     def shear_modulus_pa(self) -> float:
         """G = E / (2 (1 + nu)) [Pa]."""
-        return self.youngs_modulus_pa / (2.0 * (1.0 + self.poisson_ratio))
+        return shear_modulus_pa(self.youngs_modulus_pa, self.poisson_ratio)
 
     @property
     def effective_shear_coefficient(self) -> float:
         """k_s [-]: the given one, else Cowper's 6 (1 + nu) / (7 + 6 nu)."""
         if self.shear_coefficient is not None:
             return float(self.shear_coefficient)
-        nu = self.poisson_ratio
-        return 6.0 * (1.0 + nu) / (7.0 + 6.0 * nu)
+        return cowper_shear_coefficient(self.poisson_ratio)
 
     @property
     def mass_kg(self) -> float:

@@ -10,13 +10,14 @@ x = L. Lateral axes: y horizontal, z vertical (up); gravity acts along -z.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 from rotorbearing._validation import ParameterError, check_choice, check_int, check_real
 from rotorbearing.multibody.params_bearing import ContactBearingParams, HousingParams, SternBearingParams, StaveParams
 from rotorbearing.multibody.params_run import DriveParams, MultibodySolverSettings, OperatingParams
 from rotorbearing.units import projected_bearing_load_n
+from rotorbearing.fe.section import (circle_area_m2, circle_polar_moment_m4, circle_second_moment_m4,
+                                     cowper_shear_coefficient, shear_modulus_pa)
 
 __all__ = [
     "ShaftParams",
@@ -87,28 +88,27 @@ class ShaftParams:
     @property
     def area_m2(self) -> float:
         """Cross-section area A [m^2]."""
-        return math.pi * self.diameter_m**2 / 4.0
+        return circle_area_m2(self.diameter_m)
 
     @property
     def second_moment_m4(self) -> float:
         """Second moment of area I = pi D^4 / 64 [m^4]."""
-        return math.pi * self.diameter_m**4 / 64.0
+        return circle_second_moment_m4(self.diameter_m)
 
     @property
     def polar_moment_m4(self) -> float:
         """Polar moment J = pi D^4 / 32 [m^4]."""
-        return math.pi * self.diameter_m**4 / 32.0
+        return circle_polar_moment_m4(self.diameter_m)
 
     @property
     def shear_modulus_pa(self) -> float:
         """G = E / (2 (1 + nu)) [Pa]."""
-        return self.youngs_modulus_pa / (2.0 * (1.0 + self.poisson_ratio))
+        return shear_modulus_pa(self.youngs_modulus_pa, self.poisson_ratio)
 
     @property
     def shear_coefficient(self) -> float:
         """Timoshenko shear coefficient of a solid circle, 6(1+nu)/(7+6nu) (Cowper 1966) [-]."""
-        nu = self.poisson_ratio
-        return 6.0 * (1.0 + nu) / (7.0 + 6.0 * nu)
+        return cowper_shear_coefficient(self.poisson_ratio)
 
     @property
     def mass_kg(self) -> float:
