@@ -25,8 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rotorbearing._validation import ParameterError, check_int, check_real
-from rotorbearing.fe.section import (circle_area_m2, circle_polar_moment_m4, circle_second_moment_m4,
-                                     cowper_shear_coefficient, shear_modulus_pa)
+from rotorbearing.fe.section import SolidCircularShaft, cowper_shear_coefficient
 
 __all__ = ["DOF_NAMES", "FeShaftParams", "PointSupport", "pinned_pinned", "dof_index"]
 
@@ -42,7 +41,7 @@ def dof_index(name):
 
 
 @dataclass(frozen=True)
-class FeShaftParams:
+class FeShaftParams(SolidCircularShaft):
     """Uniform solid shaft, meshed into Timoshenko beam elements.
 
     Parameters
@@ -119,36 +118,11 @@ class FeShaftParams:
         return cls(**{n: getattr(shaft, n) for n in names}, **kw)
 
     @property
-    def area_m2(self) -> float:
-        """Cross-section area A = pi D^2 / 4 [m^2]."""
-        return circle_area_m2(self.diameter_m)
-
-    @property
-    def second_moment_m4(self) -> float:
-        """Second moment of area I = pi D^4 / 64 [m^4]."""
-        return circle_second_moment_m4(self.diameter_m)
-
-    @property
-    def polar_moment_m4(self) -> float:
-        """Polar moment J = 2 I [m^4]."""
-        return circle_polar_moment_m4(self.diameter_m)
-
-    @property
-    def shear_modulus_pa(self) -> float:
-        """G = E / (2 (1 + nu)) [Pa]."""
-        return shear_modulus_pa(self.youngs_modulus_pa, self.poisson_ratio)
-
-    @property
     def effective_shear_coefficient(self) -> float:
         """k_s [-]: the given one, else Cowper's 6 (1 + nu) / (7 + 6 nu)."""
         if self.shear_coefficient is not None:
             return float(self.shear_coefficient)
         return cowper_shear_coefficient(self.poisson_ratio)
-
-    @property
-    def mass_kg(self) -> float:
-        """Shaft mass rho A L [kg]."""
-        return self.density_kg_m3 * self.area_m2 * self.length_m
 
     def node_positions_m(self):
         """Axial node positions [m], ascending: the ends, the stations, equal elements between them."""

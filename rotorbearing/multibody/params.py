@@ -16,8 +16,7 @@ from rotorbearing._validation import ParameterError, check_choice, check_int, ch
 from rotorbearing.multibody.params_bearing import ContactBearingParams, HousingParams, SternBearingParams, StaveParams
 from rotorbearing.multibody.params_run import DriveParams, MultibodySolverSettings, OperatingParams
 from rotorbearing.units import projected_bearing_load_n
-from rotorbearing.fe.section import (circle_area_m2, circle_polar_moment_m4, circle_second_moment_m4,
-                                     cowper_shear_coefficient, shear_modulus_pa)
+from rotorbearing.fe.section import SolidCircularShaft, cowper_shear_coefficient
 
 __all__ = [
     "ShaftParams",
@@ -38,7 +37,7 @@ __all__ = [
 
 
 @dataclass(frozen=True)
-class ShaftParams:
+class ShaftParams(SolidCircularShaft):
     """Solid steel stern shaft.
 
     Parameters
@@ -86,34 +85,9 @@ class ShaftParams:
         return 0.5 * self.diameter_m
 
     @property
-    def area_m2(self) -> float:
-        """Cross-section area A [m^2]."""
-        return circle_area_m2(self.diameter_m)
-
-    @property
-    def second_moment_m4(self) -> float:
-        """Second moment of area I = pi D^4 / 64 [m^4]."""
-        return circle_second_moment_m4(self.diameter_m)
-
-    @property
-    def polar_moment_m4(self) -> float:
-        """Polar moment J = pi D^4 / 32 [m^4]."""
-        return circle_polar_moment_m4(self.diameter_m)
-
-    @property
-    def shear_modulus_pa(self) -> float:
-        """G = E / (2 (1 + nu)) [Pa]."""
-        return shear_modulus_pa(self.youngs_modulus_pa, self.poisson_ratio)
-
-    @property
     def shear_coefficient(self) -> float:
         """Timoshenko shear coefficient of a solid circle, 6(1+nu)/(7+6nu) (Cowper 1966) [-]."""
         return cowper_shear_coefficient(self.poisson_ratio)
-
-    @property
-    def mass_kg(self) -> float:
-        """Total shaft mass [kg] (about 1055 kg)."""
-        return self.density_kg_m3 * self.area_m2 * self.length_m
 
 
 @dataclass(frozen=True)
