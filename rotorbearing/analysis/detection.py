@@ -1,9 +1,20 @@
-"""Would the experimenter see friction-induced vibration? A detection rule on a measured signal.
+"""Would the experimenter see friction-induced vibration? Two detection rules on a measured signal.
 
 The paper identifies FIV from "small-peak groups in the range from 1.1 kHz to 1.6 kHz"
 standing out in the horizontal vibration spectrum of the bearing (section 3.1, Fig. 3). The
 rule here reads a measured record (:func:`rotorbearing.analysis.sensor.measure`) the same
-way, against the signal's own background, so that "not detected" is a possible outcome.
+way, so that "not detected" is a possible outcome. Two rules read one spectral estimate, both
+declared before any study runs (:class:`DetectionSettings`, table ``[analysis.detection]`` of the
+preset files):
+
+- **band prominence**: the band against the signal's own background around it (steps 1-4);
+- **band amplitude over the rig's noise floor**: the band's peak acceleration, the quantity the
+  paper's Fig. 11 plots ("the peak value of the friction region", section 3.2), against a stated
+  background level of the rig (steps 5-6).
+
+``verdict_rule`` says which of them makes ``Detection.detected`` (the verdict the studies use):
+``"prominence"`` (default), ``"amplitude"``, ``"both"`` or ``"either"``; the result records
+whether each rule fired.
 
 Statistic (:func:`detect`):
 
@@ -13,7 +24,14 @@ Statistic (:func:`detect`):
 3. ``P_bg``: its median over the flanks ``[band_lo_hz - flank_hz, band_lo_hz)`` and
    ``(band_hi_hz, band_hi_hz + flank_hz]`` (the background around the band; the median
    ignores isolated harmonics there);
-4. prominence ``10 log10(P_band / P_bg)`` [dB]; detected when it reaches ``margin_db``.
+4. prominence ``10 log10(P_band / P_bg)`` [dB]; the prominence rule fires when it reaches ``margin_db``;
+5. band amplitude ``A_band = sqrt(2 P_band B_enbw)`` [m/s^2], with ``B_enbw = fs sum(w^2) / (sum w)^2``
+   the noise-equivalent bandwidth of the Hann segment window ``w`` (1.5 / ``segment_s`` [Hz]):
+   the amplitude of the sine whose Welch peak is ``P_band`` (a sine ``A sin(2 pi f t)`` on a
+   frequency bin gives ``P = A^2 / (2 B_enbw)``, so ``A_band = A``; white noise of one-sided
+   density n0 alone gives ``sqrt(2 n0^2 B_enbw)``);
+6. its level ``20 log10(A_band / noise_floor_m_s2)`` [dB re the floor]; the amplitude rule fires
+   when it reaches ``amplitude_margin_db``.
 
 False alarms (:func:`false_alarm_rate`): the rule applied to records that hold no FIV by
 construction -- the measured records of constant-friction references, which have the same
@@ -26,24 +44,48 @@ sample), the Hann-window Welch estimate puts the tone at ``A^2 / 2 / (1.5 / T_se
 noise at ``n0^2``, so the expected prominence is ``10 log10(A^2 T_seg / (3 n0^2))`` (the
 median of the noise estimate sits slightly below its mean: a few tenths of a dB).
 
+The rig's noise floor (``noise_floor_m_s2``, default 0.1 m/s^2) is an **assumption**: the paper
+states no background level, and none was found for a stern-tube rig. It stands for what a
+housing accelerometer of such a rig records in the 1.1-1.6 kHz band without friction vibration,
+as the amplitude of one spectral line at the rule's resolution: the drive motor and its
+converter, the gearbox or belt, the hydraulic loading cylinder and the water-supply pump all put
+structure-borne vibration on the frame, and at these frequencies a machine frame's lines of the
+order of 0.01-1 m/s^2 (1e-3 to 0.1 g) are common, far above an accelerometer's own noise
+(the model's sensor, 1.5e-5 m/s^2/sqrt(Hz), gives 1.2e-4 m/s^2 at 0.05 s segments). 0.1 m/s^2 is
+the geometric middle of that range. The verdicts' sensitivity to it is explicit: a record is
+detected when ``A_band >= noise_floor_m_s2 * 10^(amplitude_margin_db / 20)`` (0.32 m/s^2 at the
+defaults), so every floor whose threshold lies between the largest band amplitude of the
+references and the smallest of the FIV records gives the same verdicts
+(:mod:`rotorbearing.case.false_alarm` reports both). The model itself has no background
+vibration but the sensor noise: the floor is not added to the signal, it is the level a band
+must exceed to be told from the rig's background.
+
 Defaults and why: 10 dB margin (a peak group an experimenter would call clearly visible:
 ten times the background power); segments of 0.05 s (20 Hz resolution, several averages
 in a 0.2 s record, peaks of a 1.1-1.6 kHz group still resolved); flanks of 400 Hz each side
-(0.7-1.1 and 1.6-2.0 kHz, inside the 2 kHz the paper's spectra show).
+(0.7-1.1 and 1.6-2.0 kHz, inside the 2 kHz the paper's spectra show); the amplitude rule's
+10 dB over the floor, the same "ten times the background power" as the prominence margin.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from rotorbearing._validation import ParameterError, check_real
+from rotorbearing._validation import ParameterError, check_choice, check_real
 from rotorbearing.analysis.bands import FRICTION_BAND_HZ
 
 __all__ = ["DetectionSettings", "Detection", "detect", "expected_tone_prominence_db", "welch_psd", "FalseAlarmRate",
-           "false_alarm_rate"]
+           "false_alarm_rate", "VERDICT_RULES", "RULES", "noise_equivalent_bandwidth_hz"]
+
+#: The two rules (names used in ``Detection.rules_fired`` and by the false-alarm study).
+RULES = ("prominence", "amplitude")
+
+#: Allowed ``DetectionSettings.verdict_rule``: one of the rules, both, or either.
+VERDICT_RULES = ("prominence", "amplitude", "both", "either")
 
 
 @dataclass(frozen=True)
@@ -59,7 +101,14 @@ class DetectionSettings:
     segment_s : float
         Welch segment length [s]; 0.05.
     margin_db : float
-        Prominence needed for "detected" [dB]; 10.
+        Prominence the prominence rule needs [dB], in [0, 100]; 10.
+    noise_floor_m_s2 : float
+        The rig's background in the band, as a spectral line's amplitude [m/s^2], in (0, 1e6];
+        0.1 (an assumption, module docstring).
+    amplitude_margin_db : float
+        Level over ``noise_floor_m_s2`` the amplitude rule needs [dB], in [0, 100]; 10.
+    verdict_rule : str
+        Which rule makes ``Detection.detected``: one of :data:`VERDICT_RULES`; ``"prominence"``.
     """
 
     band_lo_hz: float = FRICTION_BAND_HZ[0]
@@ -67,6 +116,9 @@ class DetectionSettings:
     flank_hz: float = 400.0
     segment_s: float = 0.05
     margin_db: float = 10.0
+    noise_floor_m_s2: float = 0.1
+    amplitude_margin_db: float = 10.0
+    verdict_rule: str = "prominence"
 
     def __post_init__(self):
         check_real("detection.band_lo_hz", self.band_lo_hz, 0.0, 1e6, lo_open=True)
@@ -74,6 +126,22 @@ class DetectionSettings:
         check_real("detection.flank_hz", self.flank_hz, 0.0, self.band_lo_hz, lo_open=True)
         check_real("detection.segment_s", self.segment_s, 0.0, 100.0, lo_open=True)
         check_real("detection.margin_db", self.margin_db, 0.0, 100.0)
+        check_real("detection.noise_floor_m_s2", self.noise_floor_m_s2, 0.0, 1e6, lo_open=True)
+        check_real("detection.amplitude_margin_db", self.amplitude_margin_db, 0.0, 100.0)
+        check_choice("detection.verdict_rule", self.verdict_rule, VERDICT_RULES)
+
+    @property
+    def amplitude_threshold_m_s2(self) -> float:
+        """Band amplitude at which the amplitude rule fires: ``noise_floor_m_s2 * 10^(amplitude_margin_db / 20)`` [m/s^2]."""
+        return self.noise_floor_m_s2 * 10.0 ** (self.amplitude_margin_db / 20.0)
+
+    def describe(self, rule=None) -> str:
+        """Text of ``rule`` (one of :data:`VERDICT_RULES`; default ``verdict_rule``) at its declared margin."""
+        rule = self.verdict_rule if rule is None else check_choice("rule", rule, VERDICT_RULES)
+        prom = f"band prominence >= {self.margin_db:g} dB"
+        amp = (f"band amplitude >= {self.amplitude_margin_db:g} dB over the {self.noise_floor_m_s2:g} m/s^2 floor "
+               f"({self.amplitude_threshold_m_s2:.3g} m/s^2)")
+        return {"prominence": prom, "amplitude": amp, "both": f"{prom} and {amp}", "either": f"{prom} or {amp}"}[rule]
 
 
 @dataclass(frozen=True)
@@ -83,6 +151,7 @@ class Detection:
     Attributes
     ----------
     detected : bool
+        The verdict of ``verdict_rule`` (:class:`DetectionSettings`).
     prominence_db : float
         ``10 log10(P_band / P_bg)`` [dB].
     peak_hz : float
@@ -93,6 +162,14 @@ class Detection:
         ``P_bg`` [(unit)^2/Hz].
     resolution_hz : float
         Frequency resolution of the estimate [Hz].
+    band_amplitude_m_s2 : float
+        ``A_band = sqrt(2 P_band B_enbw)`` [unit, m/s^2 for an acceleration].
+    amplitude_db : float
+        ``20 log10(A_band / noise_floor_m_s2)`` [dB re the floor].
+    prominence_fired, amplitude_fired : bool
+        Whether each rule reached its declared margin.
+    verdict_rule : str
+        The rule that made ``detected``.
     """
 
     detected: bool
@@ -101,6 +178,24 @@ class Detection:
     band_psd: float
     background_psd: float
     resolution_hz: float
+    band_amplitude_m_s2: float = math.nan
+    amplitude_db: float = math.nan
+    prominence_fired: bool = False
+    amplitude_fired: bool = False
+    verdict_rule: str = "prominence"
+
+    @property
+    def rules_fired(self) -> tuple:
+        """Names of the rules (:data:`RULES`) that fired, e.g. ``("prominence", "amplitude")``."""
+        return tuple(r for r, f in zip(RULES, (self.prominence_fired, self.amplitude_fired)) if f)
+
+    def fired(self, rule) -> bool:
+        """Verdict of ``rule`` (one of :data:`VERDICT_RULES`) on this record."""
+        check_choice("rule", rule, VERDICT_RULES)
+        flags = {"prominence": self.prominence_fired, "amplitude": self.amplitude_fired}
+        if rule in flags:
+            return bool(flags[rule])
+        return bool(all(flags.values()) if rule == "both" else any(flags.values()))
 
 
 def expected_tone_prominence_db(amplitude, noise_density, segment_s):
@@ -116,6 +211,15 @@ def expected_tone_prominence_db(amplitude, noise_density, segment_s):
         Welch segment length T_seg [s].
     """
     return 10.0 * math.log10(amplitude**2 * segment_s / (3.0 * noise_density**2))
+
+
+def noise_equivalent_bandwidth_hz(fs_hz, nseg) -> float:
+    """``fs sum(w^2) / (sum w)^2`` of the rule's Hann window of ``nseg`` samples at ``fs_hz`` [Hz]
+    (1.5 fs / nseg for scipy's periodic Hann window)."""
+    from scipy.signal import get_window
+
+    w = get_window("hann", int(nseg))
+    return float(fs_hz * np.sum(w**2) / np.sum(w) ** 2)
 
 
 def welch_psd(t_s, x, segment_s):
@@ -134,7 +238,7 @@ def welch_psd(t_s, x, segment_s):
 
 
 def detect(t_s, signal, settings=None) -> Detection:
-    """Apply the detection rule to a uniformly sampled record.
+    """Apply the detection rules to a uniformly sampled record.
 
     Parameters
     ----------
@@ -147,6 +251,7 @@ def detect(t_s, signal, settings=None) -> Detection:
     Returns
     -------
     Detection
+        Both rules' statistics and verdicts, ``detected`` by ``settings.verdict_rule``.
 
     Raises
     ------
@@ -175,8 +280,13 @@ def detect(t_s, signal, settings=None) -> Detection:
     bg = float(np.median(p[flank]))
     peak = float(p[i])
     prom = 10.0 * math.log10(peak / bg) if bg > 0.0 and peak > 0.0 else (math.inf if peak > 0.0 else -math.inf)
-    return Detection(detected=bool(prom >= s.margin_db), prominence_db=float(prom), peak_hz=float(f[i]),
-                     band_psd=peak, background_psd=bg, resolution_hz=float(f[1] - f[0]))
+    amp = math.sqrt(2.0 * peak * noise_equivalent_bandwidth_hz(fs, min(nseg, x.size)))
+    amp_db = 20.0 * math.log10(amp / s.noise_floor_m_s2) if amp > 0.0 else -math.inf
+    det = Detection(detected=False, prominence_db=float(prom), peak_hz=float(f[i]), band_psd=peak, background_psd=bg,
+                    resolution_hz=float(f[1] - f[0]), band_amplitude_m_s2=float(amp), amplitude_db=float(amp_db),
+                    prominence_fired=bool(prom >= s.margin_db), amplitude_fired=bool(amp_db >= s.amplitude_margin_db),
+                    verdict_rule=s.verdict_rule)
+    return dataclasses.replace(det, detected=det.fired(s.verdict_rule))
 
 
 @dataclass(frozen=True)
@@ -217,9 +327,9 @@ def false_alarm_rate(records, rule=None) -> FalseAlarmRate:
         constant-friction references (``reference_measured_t``, ``reference_measured_acceleration``
         of the cases' signals).
     rule : DetectionSettings, callable or None
-        The declared rule: DetectionSettings for :func:`detect` (default
-        :class:`DetectionSettings`), or a callable ``rule(t_s, signal) -> bool`` (e.g. an
-        amplitude-over-noise-floor rule).
+        The declared rule: DetectionSettings for the verdict of :func:`detect` (its
+        ``verdict_rule``; default :class:`DetectionSettings`), or a callable
+        ``rule(t_s, signal) -> bool``.
 
     Returns
     -------
@@ -243,7 +353,7 @@ def false_alarm_rate(records, rule=None) -> FalseAlarmRate:
 
     if rule is None or isinstance(rule, DetectionSettings):
         settings = DetectionSettings() if rule is None else rule
-        name = f"band prominence >= {settings.margin_db:g} dB ({settings})"
+        name = f"{settings.describe()} ({settings})"
 
         def fires(t, x):
             return detect(t, x, settings).detected
