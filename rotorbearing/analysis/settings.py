@@ -2,8 +2,9 @@
 
 Everything that turns a simulated run into verdicts, besides the model itself: the presence
 rule and its bands (:class:`~rotorbearing.analysis.fiv_metrics.FIVSettings`), the rig's sensor chain
-(:class:`~rotorbearing.analysis.sensor.SensorSettings`), the detection rule on the measured
-record (:class:`~rotorbearing.analysis.detection.DetectionSettings`) and the spectral statements
+(:class:`~rotorbearing.analysis.sensor.SensorSettings`), the two detection rules on the measured
+record, band prominence and band amplitude over the rig's noise floor, with their margins and the
+rule that makes the verdict (:class:`~rotorbearing.analysis.detection.DetectionSettings`) and the spectral statements
 (:class:`~rotorbearing.analysis.rig_spectrum.SpectrumSettings`). The record is part of a case
 specification (``rotorbearing.case.CaseSpec``), is declared in the preset files
 (``models/presets/*.toml``, table ``[analysis]``) and is stored with every case result, so that it
@@ -19,7 +20,8 @@ File layout (every key optional; the defaults are the records' defaults)::
     band_hz = [1100.0, 1600.0]       # friction band [Hz]
     lateral_max_hz = 800.0           # lateral-vibration region [Hz]
     [analysis.fiv]                   # presence_ratio, presence_floor
-    [analysis.detection]             # flank_hz, segment_s, margin_db
+    [analysis.detection]             # flank_hz, segment_s, margin_db (prominence rule),
+                                     # noise_floor_m_s2, amplitude_margin_db (amplitude rule), verdict_rule
     [analysis.sensor]                # noise_density, sample_rate_hz, cutoff_fraction, filter_order, seed,
                                      # filter_kind, stopband_db, stopband_fraction
     [analysis.spectrum]              # segment_s, peak_margin_db
