@@ -1,0 +1,127 @@
+"""False-alarm rate and detection power of both rules (rotorbearing.case.false_alarm).
+
+Rates known by construction: 2 s records at 10 kHz (99 Welch averages of 0.05 s) of three kinds,
+- quiet: white noise n0 = 1e-3 m/s^2/sqrt(Hz): prominence below 8 dB (tests/test_false_alarm.py) and
+  band amplitude about sqrt(2 n0^2 30 Hz) = 7.7e-3 m/s^2, 32 dB below the 0.316 m/s^2 threshold:
+  neither rule fires;
+- loud: white noise n0 = 0.05 (band amplitude 0.39 m/s^2 expected, about 2 dB over the threshold
+  and its largest-of-26-bins estimate higher still; prominence below 8 dB): the amplitude rule only;
+- toned: quiet noise plus a 5 m/s^2 tone at 1360 Hz (prominence 56 dB, amplitude 34 dB over the
+  floor): both rules;
+so each rate is k / n exactly, and its interval is the Wilson interval written out here:
+centre (p + z^2/2n) / (1 + z^2/n), half-width z / (1 + z^2/n) sqrt(p (1 - p) / n + z^2 / 4n^2).
+"""
+
+import math
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from rotorbearing._validation import ParameterError
+from rotorbearing.analysis.detection import DetectionSettings
+from rotorbearing.case.false_alarm import case_records, rule_rates
+
+FS = 10000.0
+T = np.arange(int(2.0 * FS)) / FS
+Z = 1.959963984540054
+
+
+def _wilson(k, n):
+    p = k / n
+    d = 1 + Z**2 / n
+    c = (p + Z**2 / (2 * n)) / d
+    h = Z / d * math.sqrt(p * (1 - p) / n + Z**2 / (4 * n * n))
+    return (0.0 if k == 0 else c - h, 1.0 if k == n else c + h)
+
+
+def _records(kinds, seed):
+    rng = np.random.default_rng(seed)
+    out = []
+    for kind in kinds:
+        n0 = 0.05 if kind == "loud" else 1e-3
+        x = n0 * math.sqrt(FS / 2) * rng.standard_normal(T.size)
+        if kind == "toned":
+            x = x + 5.0 * np.sin(2 * np.pi * 1360.0 * T + rng.uniform(0, 2 * np.pi))
+        out.append((T, x))
+    return out
+
+
+def _check(p, k, n):
+    assert (p.successes, p.trials) == (k, n)
+    assert p.estimate == pytest.approx(k / n, abs=1e-15)
+    assert p.ci95 == pytest.approx(_wilson(k, n), abs=1e-12)
+
+
+def test_rates_known_by_construction():
+    """References: 3 toned, 4 loud, 13 quiet -> false alarms 3/20 (prominence) and 7/20 (amplitude).
+    FIV records: 7 toned + 1 quiet with FIV present, 2 quiet without -> power 7/8, firing 7/10 for both
+    rules. Each with the closed-form Wilson interval; 3/20 has the interval 0.052-0.36 and 7/20
+    0.18-0.57, both wholly above 5 %: "no"."""
+    refs = _records(["toned"] * 3 + ["loud"] * 4 + ["quiet"] * 13, seed=1)
+    fivs = _records(["toned"] * 7 + ["quiet"] * 3, seed=2)
+    present = [True] * 8 + [False, None]
+    study = rule_rates(refs, fivs, DetectionSettings(), fiv_present=present)
+    prom, amp = study.rule("prominence"), study.rule("amplitude")
+    _check(prom.false_alarm, 3, 20)
+    _check(amp.false_alarm, 7, 20)
+    for r in (prom, amp):
+        _check(r.power, 7, 8)
+        _check(r.firing, 7, 10)
+    assert _wilson(3, 20)[0] == pytest.approx(0.0524, abs=1e-4)
+    assert prom.meets_requirement == amp.meets_requirement == "no"
+    assert len(amp.reference_values) == 20 and len(amp.fiv_values) == 8
+    # toned references stand ~34 dB over the floor: amplitude 5 m/s^2 within 0.1 dB
+    assert max(amp.reference_values) == pytest.approx(5.0, rel=0.012)
+    d = study.to_dict()
+    assert d["rules"]["amplitude"]["false_alarm"]["successes"] == 7
+    assert d["rules"]["prominence"]["reference_max"] == pytest.approx(max(prom.reference_values))
+
+
+@pytest.mark.parametrize("n, verdict", [(80, "yes"), (20, "undecided")])
+def test_requirement_needs_enough_references(n, verdict):
+    """0 false alarms of n: Wilson upper end z^2 / (n + z^2) = 0.0458 for n = 80 (meets 5 %: "yes") and
+    0.161 for n = 20 ("undecided"); 0 firings, so the interval is [0, z^2 / (n + z^2)]."""
+    study = rule_rates(_records(["quiet"] * n, seed=n), [], DetectionSettings())
+    for r in study.rules:
+        assert r.false_alarm.successes == 0
+        assert r.false_alarm.ci95[1] == pytest.approx(Z**2 / (n + Z**2), rel=1e-12)
+        assert r.meets_requirement == verdict
+        assert r.power is None and r.firing is None
+
+
+def test_declared_margins_are_used():
+    """The same loud records (amplitude ~12-14 dB over 0.1 m/s^2) fire at the declared 10 dB margin and
+    not at a declared 20 dB: the rates follow the settings, not a fixed threshold."""
+    refs = _records(["loud"] * 5, seed=4)
+    assert rule_rates(refs, [], DetectionSettings()).rule("amplitude").false_alarm.successes == 5
+    assert rule_rates(refs, [], DetectionSettings(amplitude_margin_db=20.0)).rule("amplitude").false_alarm.successes == 0
+
+
+def test_bad_input_is_refused():
+    """No reference record, fiv_present of the wrong length, settings of the wrong type, a requirement
+    outside [0, 1], an unknown rule name: each a ParameterError naming the parameter."""
+    refs = _records(["quiet"], seed=5)
+    with pytest.raises(ParameterError, match="reference_records"):
+        rule_rates([], refs)
+    with pytest.raises(ParameterError, match="fiv_present has 2 entries for 1"):
+        rule_rates(refs, refs, fiv_present=[True, False])
+    with pytest.raises(ParameterError, match="settings must be a DetectionSettings"):
+        rule_rates(refs, refs, {"margin_db": 10.0})
+    with pytest.raises(ParameterError, match=r"max_false_alarm = 1\.5"):
+        rule_rates(refs, refs, max_false_alarm=1.5)
+    with pytest.raises(ParameterError, match="rule must be one of"):
+        rule_rates(refs, []).rule("loudness")
+
+
+def test_case_records_take_the_measured_records_and_presence():
+    """Two results with both records, one failed run (no signals): 2 references, 2 FIV records, their
+    fiv_present flags in order."""
+    refs = _records(["quiet", "toned"], seed=6)
+    ok = [SimpleNamespace(signals={"reference_measured_t": t, "reference_measured_acceleration": x,
+                                   "measured_t": t, "measured_acceleration": x},
+                          summary=SimpleNamespace(fiv_present=p)) for (t, x), p in zip(refs, (True, False))]
+    failed = SimpleNamespace(signals=None, summary=SimpleNamespace(fiv_present=None))
+    r, f, present = case_records(ok + [failed])
+    assert len(r) == len(f) == 2 and present == [True, False]
+    assert r[1][1] is refs[1][1]
