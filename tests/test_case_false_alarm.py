@@ -95,7 +95,8 @@ def test_declared_margins_are_used():
     not at a declared 20 dB: the rates follow the settings, not a fixed threshold."""
     refs = _records(["loud"] * 5, seed=4)
     assert rule_rates(refs, [], DetectionSettings()).rule("amplitude").false_alarm.successes == 5
-    assert rule_rates(refs, [], DetectionSettings(amplitude_margin_db=20.0)).rule("amplitude").false_alarm.successes == 0
+    strict = DetectionSettings(amplitude_margin_db=20.0)
+    assert rule_rates(refs, [], strict).rule("amplitude").false_alarm.successes == 0
 
 
 def test_bad_input_is_refused():
@@ -125,3 +126,29 @@ def test_case_records_take_the_measured_records_and_presence():
     r, f, present = case_records(ok + [failed])
     assert len(r) == len(f) == 2 and present == [True, False]
     assert r[1][1] is refs[1][1]
+
+
+@pytest.mark.exudyn
+def test_measure_false_alarms_on_a_quick_ensemble():
+    """Quick preset, 0.2 MPa, 141 rpm, 2 realizations: every realization gives a reference and an FIV
+    record (2 trials each), the pooled counts are the case's, and the two kinds of record sit where the
+    physics puts them. Stave stick-slip of ~0.1 mm at ~1.2 kHz is (2 pi f)^2 x ~ 5e3 m/s^2 (the committed
+    campaign: 1.2e4 m/s^2 at this case), so the FIV band amplitude exceeds 100 m/s^2; the constant-friction
+    reference slides steadily (no negative slope) and only rings from the start-up, far below 1 m/s^2.
+    So the amplitude rule at its declared 0.316 m/s^2 fires on both FIV records and on neither reference."""
+    from rotorbearing.case.ensemble import EnsembleSettings
+    from rotorbearing.case.false_alarm import measure_false_alarms
+
+    study = measure_false_alarms("quick", [("0.2mpa", 141.0)], EnsembleSettings(realizations=2, base_seed=3))
+    (case,) = study.cases
+    assert (case["load_case"], case["speed_rpm"], case["realizations"]) == ("0.2mpa", 141.0, 2)
+    amp = study.rule("amplitude")
+    assert amp.false_alarm.trials == 2 and amp.power.trials == 2
+    for rule in ("prominence", "amplitude"):
+        r = study.rule(rule)
+        assert case[rule]["false_alarms"] == [r.false_alarm.successes, r.false_alarm.trials]
+        assert case[rule]["fired_with_fiv"] == [r.power.successes, r.power.trials]
+    assert max(amp.reference_values) < 1.0
+    assert min(amp.fiv_values) > 100.0
+    assert (amp.false_alarm.successes, amp.power.successes) == (0, 2)
+    assert study.settings.segment_s == 0.025  # the quick preset's declared rule

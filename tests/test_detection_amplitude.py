@@ -94,13 +94,17 @@ def test_threshold_and_description():
     assert s.describe() == "band prominence >= 10 dB"
 
 
+_MARGIN = r"detection\.amplitude_margin_db = "
+
+
 @pytest.mark.parametrize("kw, text", [
     ({"noise_floor_m_s2": 0.0}, r"detection\.noise_floor_m_s2 = 0(\.0)? is outside the allowed range \(0, 1e\+06\]"),
     ({"noise_floor_m_s2": -0.1}, r"detection\.noise_floor_m_s2 = -0\.1 is outside the allowed range \(0, 1e\+06\]"),
     ({"noise_floor_m_s2": math.inf}, r"detection\.noise_floor_m_s2"),
-    ({"amplitude_margin_db": -0.5}, r"detection\.amplitude_margin_db = -0\.5 is outside the allowed range \[0, 100\]"),
-    ({"amplitude_margin_db": 100.5}, r"detection\.amplitude_margin_db = 100\.5 is outside the allowed range \[0, 100\]"),
-    ({"verdict_rule": "all"}, r"detection\.verdict_rule = 'all' is not one of \['amplitude', 'both', 'either', 'prominence'\]"),
+    ({"amplitude_margin_db": -0.5}, _MARGIN + r"-0\.5 is outside the allowed range \[0, 100\]"),
+    ({"amplitude_margin_db": 100.5}, _MARGIN + r"100\.5 is outside the allowed range \[0, 100\]"),
+    ({"verdict_rule": "all"}, r"detection\.verdict_rule = 'all' is not one of "
+                              r"\['amplitude', 'both', 'either', 'prominence'\]"),
 ])
 def test_settings_refuse_bad_values_naming_field_value_and_range(kw, text):
     """Each new field names itself, the value and the allowed range (or choices) in the error."""

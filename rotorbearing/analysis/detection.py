@@ -132,7 +132,8 @@ class DetectionSettings:
 
     @property
     def amplitude_threshold_m_s2(self) -> float:
-        """Band amplitude at which the amplitude rule fires: ``noise_floor_m_s2 * 10^(amplitude_margin_db / 20)`` [m/s^2]."""
+        """Band amplitude at which the amplitude rule fires [m/s^2]:
+        ``noise_floor_m_s2 * 10^(amplitude_margin_db / 20)``."""
         return self.noise_floor_m_s2 * 10.0 ** (self.amplitude_margin_db / 20.0)
 
     def describe(self, rule=None) -> str:
