@@ -44,21 +44,23 @@ sample), the Hann-window Welch estimate puts the tone at ``A^2 / 2 / (1.5 / T_se
 noise at ``n0^2``, so the expected prominence is ``10 log10(A^2 T_seg / (3 n0^2))`` (the
 median of the noise estimate sits slightly below its mean: a few tenths of a dB).
 
-The rig's noise floor (``noise_floor_m_s2``, default 0.1 m/s^2) is an **assumption**: the paper
-states no background level, and none was found for a stern-tube rig. It stands for what a
-housing accelerometer of such a rig records in the 1.1-1.6 kHz band without friction vibration,
-as the amplitude of one spectral line at the rule's resolution: the drive motor and its
-converter, the gearbox or belt, the hydraulic loading cylinder and the water-supply pump all put
-structure-borne vibration on the frame, and at these frequencies a machine frame's lines of the
-order of 0.01-1 m/s^2 (1e-3 to 0.1 g) are common, far above an accelerometer's own noise
-(the model's sensor, 1.5e-5 m/s^2/sqrt(Hz), gives 1.2e-4 m/s^2 at 0.05 s segments). 0.1 m/s^2 is
-the geometric middle of that range. The verdicts' sensitivity to it is explicit: a record is
-detected when ``A_band >= noise_floor_m_s2 * 10^(amplitude_margin_db / 20)`` (0.32 m/s^2 at the
-defaults), so every floor whose threshold lies between the largest band amplitude of the
-references and the smallest of the FIV records gives the same verdicts
-(:mod:`rotorbearing.case.false_alarm` reports both). The model itself has no background
-vibration but the sensor noise: the floor is not added to the signal, it is the level a band
-must exceed to be told from the rig's background.
+The rig's noise floor (``noise_floor_m_s2``, default 0.1 m/s^2) is an **assumption**, not a
+sourced number: the paper states no background level, and none was found for a stern-tube rig.
+It stands for what a housing accelerometer of such a rig records in the 1.1-1.6 kHz band
+without friction vibration, as the amplitude of one spectral line at the rule's resolution. The
+drive motor and its converter, the gearbox or belt, the hydraulic loading and the water-supply
+pump all put structure-borne vibration on the frame; the value taken, 0.1 m/s^2 (about 0.01 g),
+is an order-of-magnitude judgement of such lines (taken as 0.01-1 m/s^2, its geometric middle),
+far above the accelerometer's own noise (the model's sensor, 1.5e-5 m/s^2/sqrt(Hz), gives
+1.2e-4 m/s^2 at 0.05 s segments). The sensitivity to it is explicit: a record is detected when
+``A_band >= noise_floor_m_s2 * 10^(amplitude_margin_db / 20)`` (0.32 m/s^2 at the defaults), so
+every floor whose threshold lies between the largest band amplitude of the references and the
+smallest of the FIV records gives the same verdicts; :mod:`rotorbearing.case.false_alarm` reports
+both. The model has no background vibration but the sensor noise: the floor is not added to the
+signal, it is the level a band must exceed to be told from the rig's background. When the
+measured signal is the stave's own acceleration (``stave_a``, a model without the housing), the
+floor is compared with a signal larger than a housing would see; the threshold window above is
+then the honest statement.
 
 Defaults and why: 10 dB margin (a peak group an experimenter would call clearly visible:
 ten times the background power); segments of 0.05 s (20 Hz resolution, several averages
