@@ -115,11 +115,18 @@ def enumerate_mutants(name, spec, workdir):
                 "line": mut.start_pos[0], "col": mut.start_pos[1],
                 "end_line": mut.end_pos[0], "end_col": mut.end_pos[1],
             })
-    lines = spec.get("lines")
-    if lines:
-        out = [m for m in out if lines[0] <= m["line"] <= lines[1]]
+    ranges = line_ranges(spec.get("lines"))
+    if ranges:
+        out = [m for m in out if any(a <= m["line"] <= b for a, b in ranges)]
     out.sort(key=lambda m: (m["line"], m["col"], m["operator"], m["occurrence"]))
     return out
+
+
+def line_ranges(lines):
+    """``lines`` of modules.toml as a list of (first, last) ranges: ``[a, b]`` or ``[[a, b], [c, d], ...]``."""
+    if not lines:
+        return []
+    return [tuple(r) for r in lines] if isinstance(lines[0], (list, tuple)) else [tuple(lines)]
 
 
 def run_one(m, command, timeout):
@@ -281,7 +288,7 @@ def markdown(report):
           f"{tot['accepted']} accepted (kept in the score as survivors) + {tot['open']} open.", ""]
     for name, e in report["modules"].items():
         s = e["summary"]
-        L += [f"## {name}", "", f"- file: `{e['path']}`" + (f", lines {e['lines'][0]}-{e['lines'][1]}" if e.get("lines") else ""),
+        L += [f"## {name}", "", f"- file: `{e['path']}`" + (", lines " + ", ".join(f"{a}-{b}" for a, b in line_ranges(e["lines"])) if e.get("lines") else ""),
               f"- test command: `{e['command']}`", f"- baseline (unmutated) run: {e['baseline_s']:.1f} s; "
               f"mean per mutant {s['mean_seconds']} s; sample seed {e['seed']}; run on {e['date']}"
               + (f" at commit {e['commit'][:10]}" if e.get("commit") else
