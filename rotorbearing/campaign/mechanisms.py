@@ -31,7 +31,6 @@ from rotorbearing.presets import load_cases_by_load
 __all__ = [
     "Hypothesis",
     "HYPOTHESES",
-    "QUICK_HYPOTHESES",
     "HERTZ_MINDLIN_BETA",
     "ROUGH_CONTACT_BETA",
     "check_hypotheses",
@@ -119,8 +118,11 @@ _LIST = (
                "housing, imposed spin. The reference every other hypothesis is compared with.", {}),
     Hypothesis("H1", "Hersey-scaled friction",
                "friction_law = best_hersey: Table 1 taken at 0.2 MPa and scaled by the Hersey number "
-               "eta v / p, mu(v, p) = mu_0.2MPa(v p_ref / p): the lightly loaded contact sits at a larger "
-               "Hersey number, further along the Stribeck curve, with slope mu_0.2MPa'(v p_ref / p) p_ref / p. "
+               "eta v / p, mu(v, p) = C(v) mu_0.2MPa(v p_ref / p), with C(v) chosen so that the force-weighted "
+               "mean over the segments' static pressures under the 0.2 MPa load case is Table 1 (the rig "
+               "measured torque / (R W), a bearing-level mean): the lightly loaded contact sits at a larger "
+               "Hersey number, further along the Stribeck curve. The reference and c + N dmu/dv are read at "
+               "the analysed segment's static pressure. "
                "Makes the load change the friction slope itself, the one way the load enters c + N dmu/dv "
                "other than through N.", _H1),
     Hypothesis("H2", f"load-stiffened staves, beta = {ROUGH_CONTACT_BETA:g}",
@@ -160,10 +162,6 @@ _LIST = (
 #: Name -> hypothesis, in the order of the report.
 HYPOTHESES = {h.name: h for h in _LIST}
 
-#: The hypotheses of ``--quick``: every single mechanism and the required combinations, without the
-#: H2 bracket (H2-mindlin). Measured on an idle 2-core machine: 7 hypotheses x 14 quick cases plus
-#: the 2 x 2 onset maps in about 80 s (3.0 min while another job shared the machine).
-QUICK_HYPOTHESES = ("H0", "H1", "H2", "H3", "H4", "H1+H2+H3", "all")
 
 
 def check_hypotheses(names) -> tuple:

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rotorbearing._validation import ParameterError, check_int, check_real
+from rotorbearing.fe.section import SolidCircularShaft, cowper_shear_coefficient
 
 __all__ = ["DOF_NAMES", "FeShaftParams", "PointSupport", "pinned_pinned", "dof_index"]
 
@@ -40,7 +41,7 @@ def dof_index(name):
 
 
 @dataclass(frozen=True)
-class FeShaftParams:
+class FeShaftParams(SolidCircularShaft):
     """Uniform solid shaft, meshed into Timoshenko beam elements.
 
     Parameters
@@ -117,37 +118,11 @@ class FeShaftParams:
         return cls(**{n: getattr(shaft, n) for n in names}, **kw)
 
     @property
-    def area_m2(self) -> float:
-        """Cross-section area A = pi D^2 / 4 [m^2]."""
-        return math.pi * self.diameter_m**2 / 4.0
-
-    @property
-    def second_moment_m4(self) -> float:
-        """Second moment of area I = pi D^4 / 64 [m^4]."""
-        return math.pi * self.diameter_m**4 / 64.0
-
-    @property
-    def polar_moment_m4(self) -> float:
-        """Polar moment J = 2 I [m^4]."""
-        return 2.0 * self.second_moment_m4
-
-    @property
-    def shear_modulus_pa(self) -> float:
-        """G = E / (2 (1 + nu)) [Pa]."""
-        return self.youngs_modulus_pa / (2.0 * (1.0 + self.poisson_ratio))
-
-    @property
     def effective_shear_coefficient(self) -> float:
         """k_s [-]: the given one, else Cowper's 6 (1 + nu) / (7 + 6 nu)."""
         if self.shear_coefficient is not None:
             return float(self.shear_coefficient)
-        nu = self.poisson_ratio
-        return 6.0 * (1.0 + nu) / (7.0 + 6.0 * nu)
-
-    @property
-    def mass_kg(self) -> float:
-        """Shaft mass rho A L [kg]."""
-        return self.density_kg_m3 * self.area_m2 * self.length_m
+        return cowper_shear_coefficient(self.poisson_ratio)
 
     def node_positions_m(self):
         """Axial node positions [m], ascending: the ends, the stations, equal elements between them."""

@@ -183,19 +183,17 @@ def linear_components(params, supports, *, n_elements=None, segment_stiffness_n_
     for the stern bearing), a tuned mass damper as itself.
     """
     from rotorbearing.multibody.build import model_components
-    from rotorbearing.multibody.registry import drive_component
-    from rotorbearing.multibody.registry import shaft_component
-    from rotorbearing.multibody.supports import Supports
+    from rotorbearing.multibody.registry import drive_component, shaft_component, supports_component
 
-    service = supports == "service"
-    drive = drive_component(params, None) if service else None
+    sup = supports_component(params, supports)
+    drive = drive_component(params, None) if sup.carries_bearings else None
     fixed = [shaft_component(params, n_elements=n_elements,
-                             omega0_rad_s=float(drive.speed.omega(0.0)) if drive else 0.0), Supports(params, supports)]
+                             omega0_rad_s=float(drive.speed.omega(0.0)) if drive else 0.0), sup]
     fixed += [drive] if drive else []
     instances = model_components(params, None, friction=False)[4:]  # after shaft, supports, drive, loads
     out = []
     for c in instances:
-        m = c.modal_component(supports)
+        m = c.modal_component(sup)
         if m is not None and c.name == "stern_bearing" and segment_stiffness_n_m is not None:
             m.stiffness_n_m = _check_segment_stiffness(params, segment_stiffness_n_m)
         if m is not None:
@@ -431,16 +429,7 @@ def compute_modes(
     fw = bw = tuple(bend[:n_modes])
     if speed_rpm > 0.0:
         fs, sh, sense = _whirl_modes(model, float(rpm_to_rad_s(speed_rpm)), und, n_basis)
-        lat = [i for i in range(len(fs)) if fs[i] >= rigid_tol_hz and int(np.argmax(sh[i])) == 1]
-        fwl, bwl = [], []
-        for j in range(0, min(2 * n_modes, len(lat) - len(lat) % 2), 2):
-            a, b = lat[j], lat[j + 1]
-            lo, hi = (a, b) if fs[a] <= fs[b] else (b, a)
-            if sense[lo] > 0 and sense[hi] < 0:  # forward below backward (not expected)
-                lo, hi = hi, lo
-            bwl.append(fs[lo])
-            fwl.append(fs[hi])
-        fw, bw = tuple(fwl), tuple(bwl)
+        fw, bw = _whirl_pairs(fs, sh, sense, rigid_tol_hz, n_modes)
         bend = [0.5 * (a + b) for a, b in zip(fw, bw)]
     return ModesResult(
         supports=supports,
@@ -457,6 +446,22 @@ def compute_modes(
         n_rigid=int(sum(k == "rigid" for k in kinds)),
         timing_s={"build": model.build_time_s, "eigen": time.perf_counter() - t0},
     )
+
+
+def _whirl_pairs(fs, shares, sense, rigid_tol_hz, n_modes):
+    """(forward, backward) whirl frequencies [Hz] of the first ``n_modes`` bending pairs of
+    :func:`_whirl_modes`' output: consecutive lateral (bending-dominated) modes above ``rigid_tol_hz``
+    taken two by two, the higher of a pair forward unless its whirl sense says otherwise."""
+    lat = [i for i in range(len(fs)) if fs[i] >= rigid_tol_hz and int(np.argmax(shares[i])) == 1]
+    fwl, bwl = [], []
+    for j in range(0, min(2 * n_modes, len(lat) - len(lat) % 2), 2):
+        a, b = lat[j], lat[j + 1]
+        lo, hi = (a, b) if fs[a] <= fs[b] else (b, a)
+        if sense[lo] > 0 and sense[hi] < 0:  # forward below backward (not expected)
+            lo, hi = hi, lo
+        bwl.append(fs[lo])
+        fwl.append(fs[hi])
+    return tuple(fwl), tuple(bwl)
 
 
 @dataclass(frozen=True)
