@@ -250,8 +250,10 @@ def test_stribeck_fit_keeps_mu1_positive():
 def test_slope_analysis_and_hersey_names_use_the_given_table():
     """slope_column_analysis analyses the table it is given: on synthetic rows mu = 0.1 + 0.3 / (1 + v) the
     forward difference at 22 rpm is (mu(27) - mu(22)) / 5 rpm (numpy). law_by_name("stribeck_hersey")
-    is the Hersey scaling of that table's Stribeck fit at 0.2 MPa: mu(v, p_ref) = mu_base(v) (HerseyScaled's
-    Notes), here against the Stribeck formula with the fitted coefficients."""
+    is the Hersey scaling of that table's Stribeck fit at 0.2 MPa, normalised to the bearing level: the
+    force-weighted mean of mu(v, p_i) over the static segment pressures p_i of the 0.2 MPa load case
+    (weights p_i, equal segment areas) is mu_base(v) (HerseyScaled's Notes), here against the Stribeck
+    formula with the fitted coefficients."""
     from rotorbearing.friction.fit import fit_stribeck
 
     t, v = _synthetic_table(lambda v: 0.1 + 0.3 / (1.0 + v))
@@ -261,7 +263,11 @@ def test_slope_analysis_and_hersey_names_use_the_given_table():
     base = fit_stribeck(t)
     assert h.p_ref_pa == 2e5
     ref = base.mu1 + (base.mu0 - base.mu1) * np.exp(-base.a * v)
-    np.testing.assert_allclose(h.mu(v, np.full(v.size, 2e5)), ref, rtol=1e-12)
+    from rotorbearing.friction.pressure import TABLE1_SEGMENT_PRESSURES_PA
+
+    p_i = np.array(TABLE1_SEGMENT_PRESSURES_PA)
+    mean = sum(pi * h.mu(v, np.full(v.size, pi)) for pi in p_i) / p_i.sum()
+    np.testing.assert_allclose(mean, ref, rtol=1e-12)
 
 
 def test_three_point_derivative_of_a_parabola_at_widely_spaced_speeds():
