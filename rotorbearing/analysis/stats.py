@@ -51,7 +51,7 @@ __all__ = [
     "range_verdict",
 ]
 
-#: Confidence level of every interval here (the issue's 95 %).
+#: Confidence level of every interval here (95 %).
 CONFIDENCE = 0.95
 
 

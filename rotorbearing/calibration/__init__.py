@@ -1,4 +1,4 @@
-"""Stave-level calibration to the rig's Table 1 (issue 15, section 1).
+"""Stave-level calibration to the rig's Table 1.
 
 - :mod:`~rotorbearing.calibration.liners`: liner presets (rubber, polymer, composite) as data
   (``models/liners.toml``) and the stave mass, stiffness and frequency they give.

@@ -4,8 +4,7 @@ Find the local law ``mu_local(v_rel) = mu1 + (mu0 - mu1) exp(-a v_rel)`` (the pa
 :class:`rotorbearing.friction.Stribeck`; mu0 is the law below the table's 0.20 m/s), the stave
 damping ratio and the stave's stiffness and mass within a liner preset's ranges, such that the
 stave-level mean :func:`~rotorbearing.calibration.stave_mean.mean_friction` at the belt speeds
-of Table 1's 7 rows of 22-141 rpm reproduces the measured coefficients within 0.02 absolute
-(issue 15, section 1).
+of Table 1's 7 rows of 22-141 rpm reproduces the measured coefficients within 0.02 absolute.
 
 Method: bounded nonlinear least squares (``scipy.optimize.least_squares``, trust-region
 reflective, finite-difference Jacobian) on the residuals ``mu_mean(v_i) - mu_table(v_i)``, in
@@ -40,7 +39,7 @@ PARAMETER_NAMES = ("mu0", "mu1", "a_s_m", "damping_ratio", "stiffness_n_m", "mas
 #: Parameters mapped logarithmically onto [0, 1].
 _LOG = (False, False, True, False, True, True)
 
-#: The constraint of issue 15: |mu_mean - Table 1| <= 0.02 at each of the 7 speeds [-].
+#: The calibration constraint: |mu_mean - Table 1| <= 0.02 at each of the 7 speeds [-].
 TABLE1_TOLERANCE = 0.02
 
 #: Record settings of the fits: 0.03 s transient and 0.05 s averaged (at least 10 whole cycles);

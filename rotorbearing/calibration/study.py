@@ -10,7 +10,7 @@ each Table 1 speed, the sampled set of parameters consistent with the data withi
 preset's frequency range against the 1.1-1.6 kHz band of Fig. 3 (a check of a prediction: the
 band is not a target of this fit), and the fitted model's mean at 196-489 rpm (Table 1's rising
 branch, not fitted: a prediction). Plus the baseline: the Table 1 Stribeck law itself on the
-model's default stave (the flat curve of issue 15, at the stave level).
+model's default stave (the flat bearing-level curve of the multibody model, at the stave level).
 """
 
 from __future__ import annotations

@@ -135,7 +135,7 @@ def bearing_friction_coefficient(result: CaseResult) -> float | None:
 
     ``mu_b = mean friction torque / (R x mean total normal force)`` over the record: the torque
     the journal's friction exerts over the journal radius R times the mean sum of the segment
-    normal forces (issue 15). None when the case did not complete.
+    normal forces, the rig's Table 1 quantity. None when the case did not complete.
     """
     s = result.summary
     if s.friction_torque_mean_n_m is None or s.normal_force_total is None:

@@ -1,6 +1,6 @@
 """False-alarm rate and detection power of the declared detection rules, measured on ensembles.
 
-Issue 15, section 5: each detection rule (:mod:`rotorbearing.analysis.detection`: band
+Each detection rule (:mod:`rotorbearing.analysis.detection`: band
 prominence, band amplitude over the rig's noise floor) is declared with its margin in the preset
 files before any study runs; this module measures, for each rule at its declared margin,
 
@@ -52,7 +52,7 @@ from rotorbearing.analysis.stats import Proportion, wilson_interval
 
 __all__ = ["RuleRates", "FalseAlarmStudy", "rule_rates", "case_records", "measure_false_alarms"]
 
-#: The requirement of issue 15: a declared rule's false-alarm rate is at most 5 %.
+#: The requirement on a declared rule: its false-alarm rate is at most 5 %.
 MAX_FALSE_ALARM = 0.05
 
 
