@@ -13,10 +13,10 @@ closed form or a published number. What each test protects:
   committed numbers: the presence rule (rotorbearing.analysis.fiv_metrics.fiv_present, FIVSettings) and the
   detection margin (rotorbearing.analysis.detection.DetectionSettings) applied to the committed band peaks
   and prominences must give the committed verdicts. A margin moved from 10 to 14 dB flips zero load at
-  22 rpm (10.36 dB) and fails here.
+  22 rpm (10.34 dB) and fails here.
 - ``test_rerun_of_one_case_reproduces_its_golden_verdicts``: one default-preset case (0.2 MPa, 87 rpm,
   about 13 s) recomputed from its record by the campaign's own case function: FIV present (band peak
-  ~9e8 x its reference) but not detected (0.02 dB against 10 dB) -- both verdicts far from their
+  ~9e8 x its reference) but not detected (0.03 dB against 10 dB) -- both verdicts far from their
   thresholds, so they hold on any machine; the static reaction (deterministic) to 1e-6 and the mean
   normal force to 0.5 % (across machines the chaotic window statistics differ by up to 6 % and the mean
   forces by < 0.05 %, results/README.md). Window statistics are not compared bit for bit.
@@ -76,7 +76,7 @@ def test_committed_verdicts_follow_the_current_rules():
     """Each committed verdict is what the code's rules give now from the committed numbers: fiv_present
     from the band peak and its constant-friction reference (fiv_present with the default FIVSettings),
     detected from the prominence at the default DetectionSettings margin. The closest call is zero load at
-    22 rpm, 0.36 dB above the 10 dB margin (golden detection_margin_db)."""
+    22 rpm, 0.34 dB above the 10 dB margin (golden detection_margin_db)."""
     from rotorbearing.analysis.detection import DetectionSettings
     from rotorbearing.analysis.fiv_metrics import FIVSettings, fiv_present
 
