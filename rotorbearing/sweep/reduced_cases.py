@@ -1,0 +1,271 @@
+"""The ``"reduced"`` sweep base model: the reduced 1-DOF model (paper eq 10, generalised),
+:class:`ReducedSweepParams` and its case function :func:`reduced_case`."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from rotorbearing._validation import ParameterError, check_choice, check_int, check_real
+from rotorbearing.io import dataclass_from_dict
+from rotorbearing.ranges import check_reduced
+from rotorbearing.reduced.model import PAPER_C0, PAPER_Q_S, PAPER_SPEED_M_S
+from rotorbearing.reduced.params import PAPER_PARAMETERS
+from rotorbearing.sweep.base_model import BaseModel, register_base_model
+
+__all__ = ["ReducedSweepParams", "reduced_case"]
+
+
+# --------------------------------------------------------------------------
+# Reduced model
+# --------------------------------------------------------------------------
+
+_REDUCED_UNITS = {
+    "amplitude": "m", "omega_rad_s": "rad/s", "speed_m_s": "m/s", "q_s": "s/m", "c0": "1",
+    "n0": "m", "k_b": "N/m", "mass_kg": "kg", "stiffness_n_m": "N/m", "damping_n_s_m": "N s/m",
+    "unilateral": "bool", "x0": "m, m/s", "t_end_s": "s", "method": "-", "samples_per_period": "1",
+    "max_wall_time_s": "s",
+}
+
+_REDUCED_RESULTS = {
+    "status": "-", "t_reached_s": "s", "x_end": "m", "xdot_end": "m/s", "max_abs_x_last_half": "m",
+    "regime": "-", "regime_period": "periods", "regime_source": "-", "regime_poincare": "-",
+    "floquet_max_modulus": "1", "rotation_number": "1", "dominant_frequency_hz": "Hz",
+}
+
+
+@dataclass(frozen=True)
+class ReducedSweepParams:
+    """One case of the reduced model ``m x'' + c x' + k x = N(t) [C0 + q_s (v - x')]``.
+
+    ``N = K_b (N0 + A sin(w t))``; with ``N0 = 0``, ``c = 0``, ``m = k = K_b = 1`` this is the
+    paper's eq (10). Defaults are the paper's Fig. 8 case.
+
+    Parameters
+    ----------
+    amplitude : float
+        ``A`` [m] ([0, 1e4]; paper 1 or 10).
+    omega_rad_s : float
+        ``w`` [rad/s] ((0, 1e4]; paper 10 or 100).
+    speed_m_s : float
+        Journal surface speed ``v`` [m/s] ((0, 1e3]; paper 0.83).
+    q_s, c0 : float
+        Friction slope [s/m] and intercept [-] (each in [-10, 10]; paper -0.000722545, 0.409).
+        The ranges of ``amplitude``, ``omega_rad_s``, ``speed_m_s``, ``q_s``, ``c0``, ``x0`` and
+        ``t_end_s`` are those of ``rotorbearing reduced`` (:data:`rotorbearing.ranges.REDUCED_RANGES`).
+    n0 : float
+        Mean normal displacement ``N0`` [m] (default 0; 1 is the paper's ``y_j = 1``).
+    k_b, mass_kg, stiffness_n_m, damping_n_s_m : float
+        ``K_b`` [N/m] (> 0), ``m`` [kg] (> 0), ``k`` [N/m] (>= 0), ``c`` [N s/m] (>= 0).
+    unilateral : bool
+        Clamp ``N >= 0``.
+    x0 : tuple of float
+        Initial ``(x, x')`` [m, m/s] (each in [-1e3, 1e3]; paper (0.1, 0.1)).
+    t_end_s : float
+        End time [s] ((0, 1e4] and >= one forcing period; paper 100).
+    method : {"reference", "ode45"}
+        Integrator preset of :class:`rotorbearing.reduced.params.ReducedSolverSettings`.
+    samples_per_period : int
+        Output samples per forcing period (8 to 1000).
+    max_wall_time_s : float
+        Wall-clock budget of the run [s] (> 0); past it the run fails and the case raises.
+    """
+
+    amplitude: float = 10.0  # Fig. 8: ten times the set's A = 1 (Fig. 7)
+    omega_rad_s: float = PAPER_PARAMETERS["omega_rad_s"]
+    speed_m_s: float = PAPER_SPEED_M_S
+    q_s: float = PAPER_Q_S
+    c0: float = PAPER_C0
+    n0: float = 0.0
+    k_b: float = PAPER_PARAMETERS["k_b"]
+    mass_kg: float = PAPER_PARAMETERS["mass_kg"]
+    stiffness_n_m: float = PAPER_PARAMETERS["stiffness_n_m"]
+    damping_n_s_m: float = PAPER_PARAMETERS["damping_n_s_m"]
+    unilateral: bool = False
+    x0: tuple = PAPER_PARAMETERS["x0"]
+    t_end_s: float = PAPER_PARAMETERS["t_end_s"]
+    method: str = "reference"
+    samples_per_period: int = 32
+    max_wall_time_s: float = 60.0
+
+    def __post_init__(self):
+        s = object.__setattr__
+        # the inputs that `rotorbearing reduced` also takes obey its ranges (rotorbearing.ranges)
+        for name in ("amplitude", "q_s", "c0", "omega_rad_s", "speed_m_s"):
+            s(self, name, check_reduced(name, getattr(self, name)))
+        s(self, "n0", check_real("n0", self.n0))
+        if not isinstance(self.unilateral, bool):
+            raise ParameterError(f"unilateral must be true or false, got {self.unilateral!r}")
+        if not isinstance(self.x0, (list, tuple)) or len(self.x0) != 2:
+            raise ParameterError(f"x0 must be a list of 2 numbers (x, x'), got {self.x0!r}")
+        s(self, "x0", tuple(check_reduced("x0", v, f"x0[{i}]") for i, v in enumerate(self.x0)))
+        s(self, "samples_per_period", check_int("samples_per_period", self.samples_per_period, lo=8, hi=1000))
+        period = 2.0 * math.pi / self.omega_rad_s
+        s(self, "t_end_s", check_reduced("t_end_s", self.t_end_s))
+        if self.t_end_s < period:
+            raise ParameterError(
+                f"t_end_s = {self.t_end_s:g} s is shorter than one forcing period 2 pi / omega_rad_s = {period:g} s"
+            )
+        n_samples = self.t_end_s / period * self.samples_per_period
+        if n_samples > 5e6:
+            raise ParameterError(
+                f"t_end_s = {self.t_end_s:g} s with {self.samples_per_period} samples per period of "
+                f"{period:g} s gives {n_samples:.3g} samples (> 5e6); shorten t_end_s"
+            )
+        self.build_system()      # validates k_b, mass, stiffness, damping
+        self.solver_settings()   # validates method, max_wall_time_s
+
+    @property
+    def period_s(self) -> float:
+        """Forcing period ``2 pi / w`` [s]."""
+        return 2.0 * math.pi / self.omega_rad_s
+
+    def build_system(self):
+        """The :class:`~rotorbearing.reduced.model.ReducedSystem` of this case."""
+        from rotorbearing.reduced.model import build_reduced
+        from rotorbearing.reduced.normal_force import PaperNormal, SineNormal
+        from rotorbearing.reduced.params import LinearizedFriction, OscillatorParams
+
+        if self.n0 == 0.0:
+            normal = PaperNormal(self.k_b, self.amplitude, self.omega_rad_s, unilateral=self.unilateral)
+        else:
+            normal = SineNormal(self.k_b * self.n0, self.k_b * self.amplitude, self.omega_rad_s,
+                                unilateral=self.unilateral)
+        return build_reduced(OscillatorParams(self.mass_kg, self.stiffness_n_m, self.damping_n_s_m),
+                             LinearizedFriction(self.c0, self.q_s), normal, self.speed_m_s)
+
+    def solver_settings(self):
+        """The :class:`~rotorbearing.reduced.params.ReducedSolverSettings` of this case."""
+        from rotorbearing.reduced.params import ReducedSolverSettings
+
+        check_choice("method", self.method, ("reference", "ode45"))
+        return ReducedSolverSettings(t_end_s=self.t_end_s, method=self.method,
+                              sample_dt_s=self.period_s / self.samples_per_period,
+                              max_wall_time_s=self.max_wall_time_s)
+
+
+_REDUCED_FIELDS = tuple(f.name for f in dataclasses.fields(ReducedSweepParams))
+_REDUCED_DEFAULTS: dict = {}
+
+
+def _fields_dict(obj, names):
+    """Shallow ``{name: value}`` of a flat dataclass (``dataclasses.asdict`` deep-copies, 10x slower)."""
+    return {n: getattr(obj, n) for n in names}
+
+
+def _reduced_validate(overrides, *, where, context=None):
+    if not _REDUCED_DEFAULTS:
+        _REDUCED_DEFAULTS.update(_fields_dict(ReducedSweepParams(), _REDUCED_FIELDS))
+    merged = {**_REDUCED_DEFAULTS, **overrides}
+    try:
+        p = dataclass_from_dict(ReducedSweepParams, merged, where=where)
+    except TypeError as exc:  # pragma: no cover - defensive
+        raise ParameterError(f"{where}: {exc}") from None
+    d = _fields_dict(p, _REDUCED_FIELDS)
+    d["x0"] = list(d["x0"])
+    return d
+
+
+def _reduced_names(context=None):
+    return {f.name for f in dataclasses.fields(ReducedSweepParams)}
+
+
+def _no_base_files(base_files):
+    if base_files:
+        raise ParameterError("base model 'reduced' takes its fixed values from [base], not base_files")
+    return None
+
+
+def _regime_poincare(t, x, xd, period, t_from):
+    """classify_regime on the stroboscopic points after ``t_from``; None with fewer than 30 points."""
+    from rotorbearing.analysis.classify import classify_regime
+    from rotorbearing.analysis.poincare import stroboscopic_sampled
+
+    keep = t >= t_from - 1e-12
+    if np.count_nonzero(keep) < 16:
+        return None
+    try:
+        _, pts = stroboscopic_sampled(t[keep], np.column_stack([x[keep], xd[keep]]), 0.0, period)
+        if pts.shape[0] < 30:   # fewer points cannot tell a closed curve from a cloud
+            return None
+        res = classify_regime(pts, t, np.column_stack([x, xd]), period=period)
+    except ParameterError:
+        return None
+    return res.regime if res.period is None else f"{res.regime}-{res.period}"
+
+
+def reduced_case(record, case_dir):
+    """Run one reduced-model case: simulation, Floquet regime, summary numbers.
+
+    Returns
+    -------
+    dict
+        ``status`` (of the simulation: success or divergent), ``t_reached_s``, the end
+        state ``x_end`` [m], ``xdot_end`` [m/s] (reference integrator by default),
+        ``max_abs_x_last_half`` [m] (over ``t >= t_reached / 2``), ``regime`` and
+        ``regime_period`` (from the Floquet multipliers of the linear periodic system by
+        the rules of :func:`rotorbearing.reduced.regime_map.classify_multipliers`; from
+        :func:`rotorbearing.analysis.classify.classify_regime` on the stroboscopic points
+        when the system is not linear and periodic), ``regime_source``, ``regime_poincare``
+        (classify_regime on the stroboscopic points of the second half, for comparison),
+        ``floquet_max_modulus``, ``rotation_number``, ``dominant_frequency_hz`` (largest
+        peak of the amplitude spectrum of x over the second half).
+
+    Raises
+    ------
+    RuntimeError
+        When the simulation fails (solver failure, wall-clock budget): the engine records
+        the case as an error and a later run retries it.
+    """
+    from rotorbearing.analysis.spectrum import dominant_frequency
+    from rotorbearing.reduced.floquet import floquet_analysis
+    from rotorbearing.analysis.classify import REGIMES
+    from rotorbearing.reduced.regime_map import classify_multipliers
+    from rotorbearing.reduced.solve import simulate_reduced
+
+    p = dataclass_from_dict(ReducedSweepParams, dict(record["params"]), where=f"case {record.get('case_id')}")
+    system = p.build_system()
+    res = simulate_reduced(system, p.x0, p.solver_settings())
+    if res.status == "failed":
+        raise RuntimeError(f"reduced simulation failed: {res.message}")
+    t, x, xd = res.t, res["x"], res["xdot"]
+    t_last = float(t[-1])
+    half = t >= 0.5 * t_last
+    out = {
+        "status": res.status,
+        "t_reached_s": t_last,
+        "x_end": float(x[-1]),
+        "xdot_end": float(xd[-1]),
+        "max_abs_x_last_half": float(np.max(np.abs(x[half]))),
+        "regime_poincare": _regime_poincare(t, x, xd, p.period_s, 0.5 * t_last),
+    }
+    if system.is_linear and system.period is not None:
+        fl = floquet_analysis(system)
+        forced = p.amplitude != 0.0 and float(system.friction.mu_relative(p.speed_m_s)) != 0.0
+        code, period, rho = classify_multipliers(fl.multipliers[None, :], forced)
+        regime = REGIMES[int(code[0])]
+        out.update(regime=regime, regime_period=int(period[0]) if regime == "periodic" else None,
+                   regime_source="floquet", floquet_max_modulus=fl.largest_modulus,
+                   rotation_number=float(rho[0]))
+    else:  # pragma: no cover - every reduced sweep case is linear and periodic today
+        rp = out["regime_poincare"] or "unknown"
+        name, _, k = rp.partition("-")
+        out.update(regime=name, regime_period=int(k) if k else None, regime_source="poincare",
+                   floquet_max_modulus=None, rotation_number=None)
+    if res.status == "divergent":
+        out["regime"], out["regime_period"] = "divergent", None
+    out["dominant_frequency_hz"] = dominant_frequency(t[half], x[half]) if np.count_nonzero(half) >= 16 else None
+    if record.get("options", {}).get("save_signals"):
+        res.save(Path(case_dir))
+    return out
+
+
+register_base_model(BaseModel(
+    name="reduced", case_fn=reduced_case, validate=_reduced_validate, parameter_names=_reduced_names,
+    make_context=_no_base_files, unit=lambda name: _REDUCED_UNITS.get(name, "-"),
+    result_units=dict(_REDUCED_RESULTS),
+))
