@@ -63,3 +63,29 @@ def test_failed_case_keeps_header_only():
     assert FIVCaseSummary.from_dict(d) == s
     assert s.to_row()["band_peak_m_s2"] is None
     assert ReplaySummary(status="failed").benettin_per_cycle is None
+
+
+@pytest.mark.exudyn
+def test_case_summary_reports_both_declared_detection_rules():
+    """The case summary carries the second declared rule (band amplitude over the rig's noise floor):
+    its amplitude in dB is 20 log10(band amplitude / noise_floor_m_s2) (the rule's definition, written out
+    here), the rules that fired are the ones whose declared margin the record reaches, and ``detected``
+    follows the declared verdict rule (prominence in the presets). Quick preset, 0.2 MPa, 87 rpm."""
+    import math
+
+    import rotorbearing as rb
+
+    spec = rb.CaseSpec.from_preset("quick", "0.2mpa", 87.0)
+    s = rb.run_case(spec).summary
+    det = spec.analysis.detection
+    assert s.detection_band_amplitude_m_s2 > 0.0
+    assert s.detection_amplitude_db == pytest.approx(
+        20.0 * math.log10(s.detection_band_amplitude_m_s2 / det.noise_floor_m_s2), abs=1e-9)
+    fired = {"prominence": s.detection_prominence_db >= det.margin_db,
+             "amplitude": s.detection_amplitude_db >= det.amplitude_margin_db}
+    assert set(s.detection_rules_fired) == {r for r, f in fired.items() if f}
+    assert s.detected == fired[det.verdict_rule]
+    assert s.reference_detection_band_amplitude_m_s2 is not None
+    row = s.to_row()
+    assert row["detection_band_amplitude_m_s2"] == s.detection_band_amplitude_m_s2
+    assert type(s).from_dict(s.to_dict()) == s

@@ -474,4 +474,8 @@ def _detection_fields(name, note, meas, meas_ref, margin_db):
         reference_detected=None if det_ref is None else bool(det_ref.detected),
         reference_detection_prominence_db=None if det_ref is None else float(det_ref.prominence_db),
         detection_rule=rule + (f"; {note}" if note else ""),
+        detection_band_amplitude_m_s2=float(det.band_amplitude_m_s2),
+        detection_amplitude_db=float(det.amplitude_db),
+        detection_rules_fired=tuple(det.rules_fired),
+        reference_detection_band_amplitude_m_s2=None if det_ref is None else float(det_ref.band_amplitude_m_s2),
     )

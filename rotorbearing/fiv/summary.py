@@ -39,6 +39,9 @@ SUMMARY_COLUMNS = (
     # the detection rule on the measured signal (trailing, so that older tables keep their columns)
     "detection_signal", "detected", "detection_prominence_db", "detection_peak_hz", "measured_band_peak_m_s2",
     "reference_detection_prominence_db",
+    # the second declared rule: band amplitude over the rig's stated noise floor
+    "detection_band_amplitude_m_s2", "detection_amplitude_db", "detection_rules_fired",
+    "reference_detection_band_amplitude_m_s2",
 )
 
 #: The three normal-force drives of the replays (:func:`rotorbearing.fiv.replay.replay_reduced`).
@@ -351,6 +354,16 @@ class FIVCaseSummary(_Record):
         The same rule on the constant-friction reference's measured record [-], [dB].
     detection_rule : str or None
         The detection with its numbers, or why it was not evaluated.
+    detection_band_amplitude_m_s2 : float or None
+        The friction band's amplitude in the measured record's Welch spectrum [m/s^2]
+        (``Detection.band_amplitude_m_s2``, the quantity of the amplitude rule).
+    detection_amplitude_db : float or None
+        That amplitude over the declared noise floor of the rig [dB].
+    detection_rules_fired : tuple of str or None
+        The declared rules that fired on the measured record (``"prominence"``, ``"amplitude"``);
+        ``detected`` follows the settings' ``verdict_rule``.
+    reference_detection_band_amplitude_m_s2 : float or None
+        The band amplitude of the constant-friction reference's measured record [m/s^2].
     """
 
     load_case: str = ""
@@ -399,12 +412,16 @@ class FIVCaseSummary(_Record):
     reference_detected: bool | None = None
     reference_detection_prominence_db: float | None = None
     detection_rule: str | None = None
+    detection_band_amplitude_m_s2: float | None = None
+    detection_amplitude_db: float | None = None
+    detection_rules_fired: tuple | None = None
+    reference_detection_band_amplitude_m_s2: float | None = None
 
     _KEYS = {"band_peak_m_s2": "band_peak", "band_rms_m_s2": "band_rms", "lateral_rms_m_s2": "lateral_rms",
              "reference_band_peak_m_s2": "reference_band_peak"}
     _NESTED = {"regime": lambda: StaveRegime, "normal_force_total": lambda: NormalForceStats,
                "normal_force_segment": lambda: NormalForceStats, "reduced": lambda: ReducedReplays}
-    _TUPLES = ("static_segment_forces_n", "band_hz", "lateral_peaks")
+    _TUPLES = ("static_segment_forces_n", "band_hz", "lateral_peaks", "detection_rules_fired")
     # a failed case has only the header fields (as before); preset only in the load comparison
     _OPTIONAL_KEYS = tuple(f for f in (
         "preset", "segment_index", "friction_slope_s_m", "stave_damping_n_s_m", "linear_damping_n_s_m",
@@ -413,7 +430,9 @@ class FIVCaseSummary(_Record):
         "normal_force_total", "normal_force_segment", "normal_force_min_segment_n", "orbit_amplitude_y_m",
         "orbit_amplitude_z_m", "orbit_mean_eccentricity_m", "friction_torque_mean_n_m", "drive_torque_mean_n_m",
         "reduced", "detection_signal", "detected", "detection_prominence_db", "detection_peak_hz",
-        "measured_band_peak_m_s2", "reference_detected", "reference_detection_prominence_db", "detection_rule"))
+        "measured_band_peak_m_s2", "reference_detected", "reference_detection_prominence_db", "detection_rule",
+        "detection_band_amplitude_m_s2", "detection_amplitude_db", "detection_rules_fired",
+        "reference_detection_band_amplitude_m_s2"))
 
     @property
     def completed(self) -> bool:
@@ -470,4 +489,9 @@ class FIVCaseSummary(_Record):
             "detection_peak_hz": self.detection_peak_hz,
             "measured_band_peak_m_s2": self.measured_band_peak_m_s2,
             "reference_detection_prominence_db": self.reference_detection_prominence_db,
+            "detection_band_amplitude_m_s2": self.detection_band_amplitude_m_s2,
+            "detection_amplitude_db": self.detection_amplitude_db,
+            "detection_rules_fired": (None if self.detection_rules_fired is None
+                                      else " ".join(self.detection_rules_fired) or "none"),
+            "reference_detection_band_amplitude_m_s2": self.reference_detection_band_amplitude_m_s2,
         }
