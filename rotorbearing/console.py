@@ -22,7 +22,7 @@ import tempfile
 from collections import Counter
 from contextlib import contextmanager
 
-__all__ = ["capture_console", "warning_lines", "warning_summary"]
+__all__ = ["capture_console", "warning_lines", "warning_summary", "report_run_warnings"]
 
 _WARNING = re.compile(r"warn", re.IGNORECASE)
 _DIGITS = re.compile(r"\d+")
@@ -140,3 +140,13 @@ def warning_summary(warnings_by_case: dict, where: str = "cases/<id>.log") -> st
     rest = f"; {others} other kind(s)" if others else ""
     return (f"{len(lines)} console warning line(s) from {n_cases} case(s): {n_top}x like {top!r}{rest}; "
             f"full console output in {where}")
+
+
+def report_run_warnings(result, label: str = "simulate") -> None:
+    """Print the one-line :func:`warning_summary` of a single run's captured console
+    (``result.info["console"]``) to stderr, prefixed by ``label``; nothing when it holds no warning."""
+    import sys
+
+    line = warning_summary({"run": warning_lines(result.info.get("console", ""))}, where='result.info["console"]')
+    if line:
+        print(f"{label}: {line}", file=sys.stderr)

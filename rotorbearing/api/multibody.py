@@ -86,16 +86,12 @@ def simulate(params, *, t_end_s=None, progress=False, max_wall_s=None):
     KeyboardInterrupt
         On Ctrl-C, even when it arrives inside Exudyn (which reports it as a solver failure).
     """
-    import sys
-
-    from rotorbearing.console import warning_lines, warning_summary
+    from rotorbearing.console import report_run_warnings
     from rotorbearing.multibody.simulate import simulate_multibody
 
     _check_params(params, "simulate")
     res = simulate_multibody(params, t_end_s=t_end_s, progress=progress, max_wall_s=max_wall_s)
-    line = warning_summary({"run": warning_lines(res.info.get("console", ""))}, where='result.info["console"]')
-    if line:
-        print(f"simulate: {line}", file=sys.stderr)
+    report_run_warnings(res, "simulate")
     return res
 
 

@@ -145,19 +145,15 @@ def case_spec_from_args(args):
 
 
 def run(args) -> int:
-    import sys
-
     from rotorbearing.case import run_case
-    from rotorbearing.console import warning_lines, warning_summary
+    from rotorbearing.console import report_run_warnings
     from rotorbearing.io import save_json, to_jsonable
 
     if args.store_solution and args.out is None:
         raise ParameterError("--store-solution needs --out DIR (the solution goes to DIR/solution/)")
     spec = case_spec_from_args(args)
     params, res = spec.params, run_case(spec, progress=not args.no_progress).run
-    line = warning_summary({"run": warning_lines(res.info.get("console", ""))}, where='result.info["console"]')
-    if line:
-        print(f"simulate: {line}", file=sys.stderr)
+    report_run_warnings(res, "simulate")
     summary = case_summary(params, res)
     if args.out is not None:
         if res.info.get("console"):
