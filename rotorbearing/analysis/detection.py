@@ -312,8 +312,7 @@ class FalseAlarmRate:
         """``"yes"`` when the whole interval is at most ``max_rate`` (e.g. the declared 0.05), ``"no"``
         when it lies wholly above, else ``"undecided"``."""
         check_real("max_rate", max_rate, 0.0, 1.0)
-        lo, hi = self.rate.ci95
-        return "yes" if hi <= max_rate else ("no" if lo > max_rate else "undecided")
+        return self.rate.at_most(max_rate)
 
     def to_dict(self) -> dict:
         """JSON-ready: the rate's ``successes`` (false alarms), ``trials``, ``estimate``, ``ci95`` and the rule."""
@@ -352,7 +351,7 @@ def false_alarm_rate(records, rule=None) -> FalseAlarmRate:
     >>> far.rate.successes, far.rate.trials, far.within(0.05)
     (0, 20, 'undecided')
     """
-    from rotorbearing.analysis.stats import Proportion, wilson_interval
+    from rotorbearing.analysis.stats import detection_probability
 
     if rule is None or isinstance(rule, DetectionSettings):
         settings = DetectionSettings() if rule is None else rule
@@ -367,5 +366,4 @@ def false_alarm_rate(records, rule=None) -> FalseAlarmRate:
     flags = [bool(fires(np.asarray(t, dtype=float), np.asarray(x, dtype=float))) for t, x in records]
     if not flags:
         raise ParameterError("records: no reference record given")
-    k, n = sum(flags), len(flags)
-    return FalseAlarmRate(rate=Proportion(k, n, k / n, wilson_interval(k, n)), rule=name)
+    return FalseAlarmRate(rate=detection_probability(flags), rule=name)

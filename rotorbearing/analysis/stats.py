@@ -133,6 +133,12 @@ class Proportion:
     estimate: float
     ci95: tuple
 
+    def at_most(self, max_rate: float) -> str:
+        """``"yes"`` when the whole interval is at most ``max_rate`` [-] (e.g. a declared 5 %
+        false-alarm rate), ``"no"`` when it lies wholly above, else ``"undecided"``."""
+        lo, hi = self.ci95
+        return "yes" if hi <= max_rate else ("no" if lo > max_rate else "undecided")
+
     def to_dict(self) -> dict:
         """JSON-ready: ``{"successes", "trials", "estimate", "ci95"}``."""
         return {"successes": self.successes, "trials": self.trials, "estimate": self.estimate,

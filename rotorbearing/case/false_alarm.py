@@ -48,7 +48,7 @@ import numpy as np
 
 from rotorbearing._validation import ParameterError, check_real
 from rotorbearing.analysis.detection import RULES, DetectionSettings, detect
-from rotorbearing.analysis.stats import Proportion, wilson_interval
+from rotorbearing.analysis.stats import Proportion, detection_probability
 
 __all__ = ["RuleRates", "FalseAlarmStudy", "rule_rates", "case_records", "measure_false_alarms"]
 
@@ -57,16 +57,9 @@ MAX_FALSE_ALARM = 0.05
 
 
 def _proportion(flags) -> Proportion | None:
+    """The share of records a rule fired on, with its interval; None without records."""
     flags = [bool(f) for f in flags]
-    if not flags:
-        return None
-    k, n = sum(flags), len(flags)
-    return Proportion(k, n, k / n, wilson_interval(k, n))
-
-
-def _requirement(rate: Proportion, max_rate: float) -> str:
-    lo, hi = rate.ci95
-    return "yes" if hi <= max_rate else ("no" if lo > max_rate else "undecided")
+    return detection_probability(flags) if flags else None
 
 
 @dataclass(frozen=True)
@@ -203,7 +196,7 @@ def rule_rates(reference_records, fiv_records, settings=None, *, fiv_present=Non
         rules.append(RuleRates(
             rule=rule, description=s.describe(rule), false_alarm=fa,
             power=_proportion(d.fired(rule) for d in with_fiv), firing=_proportion(d.fired(rule) for d in fiv),
-            meets_requirement=_requirement(fa, max_false_alarm),
+            meets_requirement=fa.at_most(max_false_alarm),
             reference_values=tuple(_statistic(d, rule) for d in ref),
             fiv_values=tuple(_statistic(d, rule) for d in with_fiv)))
     return FalseAlarmStudy(settings=s, max_false_alarm=float(max_false_alarm), rules=tuple(rules))
