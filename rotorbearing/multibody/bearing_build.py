@@ -138,7 +138,7 @@ STAVE_COUPLINGS = ("monolithic", "partitioned")
 
 
 def add_stern_bearing_at(mbs, params, segment_nodes, segment_offsets_m, law, *, friction=True, ground_marker=None,
-                         housing_node=None):
+                         housing_node=None, kernel_class=None):
     """Add the stern-bearing element for given shaft nodes at the segment centres.
 
     Everything that changes a result comes from ``params``: the contact law
@@ -166,6 +166,10 @@ def add_stern_bearing_at(mbs, params, segment_nodes, segment_offsets_m, law, *, 
         The housing's node (:mod:`rotorbearing.multibody.housing`): the bore moves with it
         and the segment and stave reactions act on it (partitioned coupling only). None:
         the bore is fixed to ground.
+    kernel_class : type, optional
+        The element's kernel class (default :class:`BearingKernel`, for Tait-Bryan rigid-body
+        nodes); a shaft kind with other nodes gives its own subclass, whose ``node_types``
+        names the Exudyn node types it accepts (the FE shaft's station nodes).
 
     Returns
     -------
@@ -176,7 +180,9 @@ def add_stern_bearing_at(mbs, params, segment_nodes, segment_offsets_m, law, *, 
     stave_coupling = params.solver.stave_coupling
     check_choice("solver.stave_coupling", stave_coupling, STAVE_COUPLINGS)
     partitioned = stave_coupling == "partitioned"
-    offs, shaft_nodes, kind, node_ref, seg_node_index = _segment_node_layout(mbs, segment_nodes, segment_offsets_m)
+    kernel_class = BearingKernel if kernel_class is None else kernel_class
+    offs, shaft_nodes, kind, node_ref, seg_node_index = _segment_node_layout(mbs, segment_nodes, segment_offsets_m,
+                                                                             kernel_class)
     n_seg = len(seg_node_index)
     area = params.segment_area_m2
     st = params.stave
@@ -189,11 +195,11 @@ def add_stern_bearing_at(mbs, params, segment_nodes, segment_offsets_m, law, *, 
     kernel_args = (len(shaft_nodes), n_staves, node_ref, seg_node_index, offs, seg_stave, bore, cp, law, friction)
     if partitioned:
         obj, ev, stepper = _add_partitioned_element(mbs, params, kernel_args, shaft_nodes, housing_node, area, law,
-                                                    friction, cp)
+                                                    friction, cp, kernel_class)
         stave_nodes, stave_sensors = [], {"x": [], "v": [], "a": []}
     else:
         obj, ev, stave_nodes, stave_sensors = _add_monolithic_element(mbs, params, kernel_args, shaft_nodes, n_staves,
-                                                                      area, ground_marker)
+                                                                      area, ground_marker, kernel_class)
         stepper = None
     return SternBearingSystem(
         object_number=obj,
@@ -217,7 +223,7 @@ def add_stern_bearing_at(mbs, params, segment_nodes, segment_offsets_m, law, *, 
     )
 
 
-def _segment_node_layout(mbs, segment_nodes, segment_offsets_m):
+def _segment_node_layout(mbs, segment_nodes, segment_offsets_m, kernel_class=BearingKernel):
     """The shaft nodes under the segments of :func:`add_stern_bearing_at`.
 
     Returns
@@ -236,11 +242,12 @@ def _segment_node_layout(mbs, segment_nodes, segment_offsets_m):
     seg_nodes = [int(n) for n in segment_nodes]
     offs = np.asarray(segment_offsets_m, dtype=float).reshape(len(seg_nodes), 3)
     shaft_nodes = sorted(set(seg_nodes))
+    node_kinds = getattr(kernel_class, "node_types", _NODE_KINDS)
     kinds = {mbs.GetNode(n)["nodeType"] for n in shaft_nodes}
-    if len(kinds) != 1 or next(iter(kinds)) not in _NODE_KINDS:
-        raise ValueError(f"the stern bearing kernels need shaft nodes of one type in {sorted(_NODE_KINDS)}, "
+    if len(kinds) != 1 or next(iter(kinds)) not in node_kinds:
+        raise ValueError(f"the stern bearing kernels need shaft nodes of one type in {sorted(node_kinds)}, "
                          f"got {sorted(kinds)}")
-    kind = _NODE_KINDS[next(iter(kinds))][0]
+    kind = node_kinds[next(iter(kinds))][0]
     node_ref = np.array([mbs.GetNodeParameter(n, "referenceCoordinates") for n in shaft_nodes], dtype=float)
     seg_node_index = np.array([shaft_nodes.index(n) for n in seg_nodes])
     return offs, shaft_nodes, kind, node_ref, seg_node_index
@@ -259,7 +266,8 @@ def _shaft_node_sensors(mbs, shaft_nodes):
     }
 
 
-def _add_partitioned_element(mbs, params, kernel_args, shaft_nodes, housing_node, area, law, friction, cp):
+def _add_partitioned_element(mbs, params, kernel_args, shaft_nodes, housing_node, area, law, friction, cp,
+                             kernel_class=BearingKernel):
     """:func:`add_stern_bearing_at`'s element, partitioned: a StaveSubstepper, not Exudyn, integrates the
     staves and shares its friction coefficients, velocities and reactions. -> (object, kernel, stepper)"""
     import exudyn.itemInterface as ei
@@ -271,7 +279,7 @@ def _add_partitioned_element(mbs, params, kernel_args, shaft_nodes, housing_node
     analytic_jacobian = params.solver.analytic_jacobian
     seg_stave = kernel_args[5]
     stave_mass, stave_k, stave_c = params.stave_modal()
-    ev = BearingKernel(*kernel_args, monolithic=False, segment_area_m2=area, housing=housing_node is not None,
+    ev = kernel_class(*kernel_args, monolithic=False, segment_area_m2=area, housing=housing_node is not None,
                        held_staves=hold_staves)
     stepper = StaveSubstepper(seg_stave, stave_mass, stave_k, stave_c, law, cp.v_reg_m_s, friction=friction,
                               held=hold_staves, segment_area_m2=area, tol_v_m_s=params.solver.stave_tol_v_m_s,
@@ -292,7 +300,8 @@ def _add_partitioned_element(mbs, params, kernel_args, shaft_nodes, housing_node
     return obj, ev, stepper
 
 
-def _add_monolithic_element(mbs, params, kernel_args, shaft_nodes, n_staves, area, ground_marker):
+def _add_monolithic_element(mbs, params, kernel_args, shaft_nodes, n_staves, area, ground_marker,
+                            kernel_class=BearingKernel):
     """:func:`add_stern_bearing_at`'s element, monolithic: one ODE2 node per stave in the element's matrices,
     held staves tied to ground, stave sensors. -> (object, kernel, stave nodes, stave sensors)"""
     import exudyn as exu
@@ -307,7 +316,7 @@ def _add_monolithic_element(mbs, params, kernel_args, shaft_nodes, n_staves, are
                                        initialCoordinates_t=[0.0], numberOfODE2Coordinates=1))
         for _ in range(n_staves)
     ]
-    ev = BearingKernel(*kernel_args, monolithic=True, segment_area_m2=area)
+    ev = kernel_class(*kernel_args, monolithic=True, segment_area_m2=area)
     n = ev.n
     M, K, D = np.zeros((n, n)), np.zeros((n, n)), np.zeros((n, n))
     for i in range(n_staves):
@@ -344,9 +353,15 @@ def add_stern_bearing(mbs, system, params, law, **kwargs):
 
     The segment centres come from ``params.segment_centres_m()``; the carrying nodes and
     offsets from :func:`rotorbearing.multibody.shaft.shaft_node_at`. Keyword arguments go
-    to :func:`add_stern_bearing_at`.
+    to :func:`add_stern_bearing_at`. A shaft whose handle has ``bearing_layout(x_m) -> (nodes,
+    offsets, kernel_class)`` (the FE shaft: one station node per segment centre) gives them itself.
     """
     from rotorbearing.multibody.shaft import shaft_node_at
+
+    layout = getattr(system, "bearing_layout", None)
+    if layout is not None:
+        nodes, offs, kernel_class = layout(params.segment_centres_m())
+        return add_stern_bearing_at(mbs, params, nodes, offs, law, kernel_class=kernel_class, **kwargs)
 
     nodes, offs = [], []
     for x in params.segment_centres_m():

@@ -90,8 +90,11 @@ def model_components(params, law=None, *, friction=True, speed_profile=None):
     drive = drive_component(params, speed_profile)
     parts = [component_class(rec).from_record(rec, params, law=law, friction=friction)
              for rec in params.component_records]
-    return (shaft_component(params, omega0_rad_s=float(drive.speed.omega(0.0))), supports_component(params), drive,
-            Loads(params), *housing_components(params), *parts)
+    shaft = shaft_component(params, omega0_rad_s=float(drive.speed.omega(0.0)))
+    fixed = (supports_component(params), drive, Loads(params))
+    if hasattr(shaft, "fixed_parts"):  # a shaft without rigid bodies (the FE shaft) brings its own
+        fixed = shaft.fixed_parts(fixed)
+    return (shaft, *fixed, *housing_components(params), *parts)
 
 
 def build_multibody(params, *, law=None, friction=True, speed_profile=None, extra=()) -> BuiltModel:

@@ -21,7 +21,7 @@ import numpy as np
 
 from rotorbearing.multibody.component import Component
 
-__all__ = ["GRAVITY_M_S2", "Loads", "bearing_load_distribution", "applied_load_n"]
+__all__ = ["GRAVITY_M_S2", "Loads", "bearing_load_distribution", "applied_load_n", "unbalance_force_yz_n"]
 
 #: Standard gravity [m/s^2], acting along -z.
 GRAVITY_M_S2 = 9.81
@@ -47,6 +47,15 @@ def bearing_load_distribution(params, system):
         if hi - lo > 1e-12:
             out.append((i, 0.5 * (lo + hi), F * (hi - lo) / (b1 - b0)))
     return out
+
+
+def unbalance_force_yz_n(unbalance_kg_m, phase_rad, profile, t_s):
+    """Inertia force (y, z) [N] of the unbalance ``m e`` [kg m] at time ``t_s`` [s] of the speed
+    ``profile`` (a SpeedProfile): ``m e (phi'^2 [cos p, sin p] + phi'' [sin p, -cos p])``,
+    ``p = phi(t) + phase_rad`` (module docstring)."""
+    w, a, phi = profile.omega(t_s), profile.alpha(t_s), profile.angle(t_s) + phase_rad
+    c, s = math.cos(phi), math.sin(phi)
+    return unbalance_kg_m * (w * w * c + a * s), unbalance_kg_m * (w * w * s - a * c)
 
 
 def applied_load_n(params):
@@ -89,9 +98,8 @@ class Loads(Component):
             me, ph, prof = lc.unbalance_kg_m, lc.unbalance_phase_rad, drive.speed
 
             def _unbalance(mbs_, t, load_vector, _p=prof):
-                w, a, phi = _p.omega(t), _p.alpha(t), _p.angle(t) + ph
-                c, s = math.cos(phi), math.sin(phi)
-                return [0.0, me * (w * w * c + a * s), me * (w * w * s - a * c)]
+                fy, fz = unbalance_force_yz_n(me, ph, _p, t)
+                return [0.0, fy, fz]
 
             mm = shaft_marker_at(mbs, chain, chain.length_m)
             loads["unbalance"] = (int(mbs.AddLoad(eii.LoadForceVector(markerNumber=mm,

@@ -60,6 +60,18 @@ class ShaftParams(SolidCircularShaft):
         drive coupling [s]; 1e-5 s, a loss factor of about 0.5 % at the 87 rpm
         torsional mode (~80 Hz) and 0.1 % at the first bending mode: steel with
         little joint damping.
+    kind : str
+        The shaft's representation, a registered shaft kind
+        (:mod:`rotorbearing.multibody.registry`): ``"rigid_body_chain"`` (default,
+        :mod:`rotorbearing.multibody.shaft`) or ``"fe"`` (Timoshenko finite elements in one
+        constant-matrix element, :mod:`rotorbearing.multibody.fe_shaft`).
+    fe_n_elements : int
+        ``kind = "fe"``: target number of finite elements, [2, 400] (the stations are added
+        as nodes); 40 (docs/fe_shaft.md: bending within 4e-4 of Timoshenko up to the fifth
+        pinned-pinned mode).
+    fe_modes : int
+        ``kind = "fe"``: fixed-interface modes of the Craig-Bampton reduction, [0, 400];
+        0 keeps the full mesh.
     """
 
     length_m: float = 5.0
@@ -69,8 +81,16 @@ class ShaftParams(SolidCircularShaft):
     poisson_ratio: float = 0.3
     n_elements: int = 20
     damping_s: float = 1e-5
+    kind: str = "rigid_body_chain"
+    fe_n_elements: int = 40
+    fe_modes: int = 0
 
     def __post_init__(self):
+        from rotorbearing.multibody.registry import KINDS
+
+        check_choice("shaft.kind", self.kind, tuple(k for k, e in KINDS.items() if e.role == "shaft"))
+        check_int("shaft.fe_n_elements", self.fe_n_elements, 2, 400)
+        check_int("shaft.fe_modes", self.fe_modes, 0, 400)
         check_real("shaft.damping_s", self.damping_s, 0.0, 1.0)
         check_real("shaft.length_m", self.length_m, 0.0, 100.0, lo_open=True)
         check_real("shaft.diameter_m", self.diameter_m, 0.0, 2.0, lo_open=True)

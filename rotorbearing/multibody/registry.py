@@ -47,6 +47,12 @@ key in ``[shaft]`` that picks it; its component must give the handle the other c
 :class:`~rotorbearing.multibody.shaft.ShaftSystem`, and markers at a station through
 :func:`~rotorbearing.multibody.shaft.shaft_marker_at`).
 
+The finite-element shaft is registered so, as ``"fe"`` (:mod:`rotorbearing.multibody.fe_shaft`):
+``[shaft] kind = "fe"`` picks it. A shaft kind whose nodes are not rigid bodies replaces the
+fixed parts that attach to bodies (supports, drive, loads) by its own through
+``fixed_parts(parts)``, and gives the bearings their segment nodes and kernel through the
+handle's ``bearing_layout`` (:func:`rotorbearing.multibody.bearing_build.add_stern_bearing`).
+
 Component classes are imported when a model is built (the loader), so that reading and
 validating parameters does not import Exudyn or compile kernels.
 """
@@ -141,6 +147,12 @@ def _rigid_body_chain():
     return ShaftChain
 
 
+def _fe_shaft():
+    from rotorbearing.multibody.fe_shaft import FeShaft
+
+    return FeShaft
+
+
 def _supports(arrangement):
     def load():
         from rotorbearing.multibody import supports
@@ -173,12 +185,13 @@ def _drive_train():
     return DriveTrain
 
 
-#: The shaft kind the model is built with (the only one so far).
+#: The shaft kind the model is built with unless ``shaft.kind`` says otherwise.
 DEFAULT_SHAFT_KIND = "rigid_body_chain"
 
 register_kind("contact_bearing", ContactBearingParams, _contact_bearing)
 register_kind("tuned_mass_damper", TunedMassDamperParams, _tuned_mass_damper)
 register_kind(DEFAULT_SHAFT_KIND, type(None), _rigid_body_chain, role="shaft")
+register_kind("fe", type(None), _fe_shaft, role="shaft")
 # drive kinds: the record is DriveParams, its ``model`` field the kind
 register_kind("imposed", type(None), _imposed_drive, role="drive")
 register_kind("train", type(None), _drive_train, role="drive")
@@ -191,8 +204,8 @@ register_kind("fixed_bore", type(None), _no_housing, role="housing")
 
 
 def shaft_component(params, *, n_elements=None, omega0_rad_s=0.0):
-    """The shaft component of ``params`` (the kind :data:`DEFAULT_SHAFT_KIND`)."""
-    cls = kind_of(DEFAULT_SHAFT_KIND, where="shaft", role="shaft").load_class()
+    """The shaft component of ``params``: the kind ``params.shaft.kind`` (default :data:`DEFAULT_SHAFT_KIND`)."""
+    cls = kind_of(getattr(params.shaft, "kind", DEFAULT_SHAFT_KIND), where="shaft.kind", role="shaft").load_class()
     return cls(params, n_elements, omega0_rad_s)
 
 

@@ -15,8 +15,7 @@ from __future__ import annotations
 import dataclasses
 
 from rotorbearing.multibody.loads import Loads
-from rotorbearing.multibody.registry import drive_component, supports_component
-from rotorbearing.multibody.shaft import ShaftChain
+from rotorbearing.multibody.registry import drive_component, shaft_component, supports_component
 
 __all__ = ["add_shaft_system"]
 
@@ -56,9 +55,11 @@ def add_shaft_system(mbs, params, *, supports=None, speed_profile=None, drive=Tr
     """
     sup = supports_component(params, supports)
     drv = drive_component(params, speed_profile) if drive else None
-    parts = [ShaftChain(params, n_elements, float(drv.speed.omega(0.0)) if drv else 0.0), sup]
-    parts += [drv] if drv else []
-    parts += [Loads(params)] if loads else []
+    shaft = shaft_component(params, n_elements=n_elements, omega0_rad_s=float(drv.speed.omega(0.0)) if drv else 0.0)
+    fixed = (sup, drv, Loads(params) if loads else None)
+    if hasattr(shaft, "fixed_parts"):  # a shaft without rigid bodies (the FE shaft) brings its own
+        fixed = shaft.fixed_parts(fixed)
+    parts = [shaft, *(c for c in fixed if c is not None)]
     ctx = _Handles()
     for c in parts:
         ctx.handles[c.name] = c.add(mbs, ctx)
