@@ -100,16 +100,13 @@ def _extra_load_n(mp):
 
 
 def _container(a, sparse):
-    """The matrix as given (dense numpy) or as an Exudyn MatrixContainer of sparse triplets (entries
-    below 1e-14 of the largest dropped)."""
+    """The matrix as given (dense numpy) or as an Exudyn MatrixContainer of sparse triplets
+    (:func:`rotorbearing.multibody.fe_shaft.matrix_container`)."""
     if not sparse:
         return a
-    import exudyn as exu
-    import scipy.sparse as sp
+    from rotorbearing.multibody.fe_shaft import matrix_container
 
-    mc = exu.MatrixContainer()
-    mc.SetWithSparseMatrix(sp.csr_matrix(np.where(np.abs(a) > 1e-14 * np.max(np.abs(a)), a, 0.0)))
-    return mc
+    return matrix_container(a)
 
 
 def add_generic_ode2(mbs, model, damping=None, force=None, sparse=False):
