@@ -196,6 +196,25 @@ def convergence(modes):
             "assessment": rows, "accepted": verdict, "markdown": cs.markdown(rows, runs)}
 
 
+def basis_against_full(runs, full_runs, step_s=2e-5):
+    """A reduced basis's ensemble at ``step_s`` against the full mesh's ensemble at ``step_s``, with
+    convergence_step's bounds (the full ensemble's scatter, 2 % on amplitude and mean forces, one FFT
+    bin, the band peak's scalloping): per load case and metric."""
+    if str(HERE) not in sys.path:
+        sys.path.insert(0, str(HERE))
+    import convergence_step as cs
+
+    ref = [dict(r, step_s=0.0) for r in full_runs if r["step_s"] == step_s]
+    red = [r for r in runs if r["step_s"] == step_s]
+    saved = cs.STEPS_S
+    cs.STEPS_S = (0.0, step_s)
+    try:
+        rows = cs.assess(ref + red)
+    finally:
+        cs.STEPS_S = saved
+    return {"step_s": step_s, "rows": rows, "all_within": all(r["ok"] for r in rows)}
+
+
 def _markdown(out):
     lines = [f"# FE shaft kind in the whole model: 0.2 MPa, {SPEED_RPM:g} rpm, {out['t_end_s']:g} s simulated", "",
              "| shaft | coordinates | step [s] | variant | CPU s/s | wall s/s | Newton/step | kernels s/s | "
@@ -210,18 +229,26 @@ def _markdown(out):
                      f"{r['wall_s_per_s']:.3f} | {r['newton_per_step']:.2f} | {ks:.3f} | {kus:.1f} | {ratio:.2f} |")
     for name, c in out.get("convergence", {}).items():
         lines += ["", f"## Step convergence, FE shaft {name} (accepted: {c['accepted']})", "", c["markdown"]]
+    for name, b in out.get("basis_vs_full", {}).items():
+        lines += ["", f"## {name} against the full mesh, both at {b['step_s']:g} s (all within: {b['all_within']})", "",
+                  "| load | metric | full mean | full scatter | deviation | bound | within |", "|---|---|---|---|---|---|---|"]
+        for r in b["rows"]:
+            if "deviation" in r:
+                lines.append(f"| {r['load_case']} | {r['metric']} | {r['reference_mean']:.4g} | "
+                             f"{100 * r['reference_scatter']:.2f} % | {100 * r['deviation']:+.2f} % | "
+                             f"{100 * r['bound']:.2f} % | {'yes' if r['ok'] else 'NO'} |")
     return "\n".join(lines) + "\n"
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--t-end", type=float, default=0.3, help="simulated time per timed run [s] (default 0.3)")
-    ap.add_argument("--steps", type=float, nargs="+", default=[2e-5, 1e-4, 2e-4])
+    ap.add_argument("--steps", type=float, nargs="+", default=[2e-5, 5e-5, 1e-4, 2e-4])
     ap.add_argument("--modes", type=int, nargs="+", default=[0, 20, 40], help="FE bases (0: full mesh)")
     ap.add_argument("--no-chain", action="store_true")
     ap.add_argument("--repeat", type=int, default=1)
     ap.add_argument("--convergence", action="store_true", help="run the step convergence study for the FE shaft")
-    ap.add_argument("--conv-modes", type=int, nargs="+", default=[0, 20])
+    ap.add_argument("--conv-modes", type=int, nargs="+", default=[0, 40])
     ap.add_argument("--out", type=Path, default=HERE / "fe_coupled.json")
     args = ap.parse_args(argv)
     if not args.t_end > 0.05 or args.repeat < 1:
@@ -241,6 +268,9 @@ def main(argv=None) -> int:
            "cpu_count": os.cpu_count(), "versions": versions(), "timing": best}
     if args.convergence:
         out["convergence"] = {("full" if m == 0 else f"cb{m}"): convergence(m) for m in args.conv_modes}
+        if "full" in out["convergence"]:
+            out["basis_vs_full"] = {name: basis_against_full(c["runs"], out["convergence"]["full"]["runs"])
+                                    for name, c in out["convergence"].items() if name != "full"}
     save_json(args.out, to_jsonable(out))
     md = _markdown(out)
     args.out.with_suffix(".md").write_text(md)

@@ -104,6 +104,16 @@ def test_bad_shaft_kind_and_options_name_the_parameter():
         ShaftParams(fe_n_elements=1)
 
 
+def test_drive_train_is_refused_with_the_fe_shaft():
+    """The drive train attaches to the chain's first body: with shaft.kind = "fe" the build says so."""
+    from rotorbearing.multibody.build import model_components
+
+    mp = _fe_params()
+    mp = dataclasses.replace(mp, drive=dataclasses.replace(mp.drive, model="train"))
+    with pytest.raises(ParameterError, match=r"drive.model = 'train'.*allowed: \['imposed'\]"):
+        model_components(mp)
+
+
 def _exact_segment_reactions(mp):
     """Closed-form segment and forward-support reactions [N] with every segment a spring k, offset -c."""
     k = mp.segment_stiffness_n_m

@@ -51,18 +51,18 @@ class FeStationKernel(BearingKernel):
         super().__init__(*args, **kwargs)
         if np.any(self.seg_off != 0.0):
             raise ValueError("FE station kernel: the segment centres must be station nodes (offset 0)")
-        self._masks = {}
+        self._mask = self._mask_of(self.n)
+
+    def _mask_of(self, n):
+        mask = np.ones(n)
+        for j in range(self.n_nodes):
+            mask[6 * j + 4: 6 * j + 6] = 0.0
+        return mask
 
     def _view(self, q):
         """``q`` with the stations' ``ry, rz`` (entries ``6 j + 4``, ``6 j + 5``) set to zero."""
         q = np.asarray(q, dtype=float)
-        n = q.shape[-1]
-        mask = self._masks.get(n)
-        if mask is None:
-            mask = np.ones(n)
-            for j in range(self.n_nodes):
-                mask[6 * j + 4: 6 * j + 6] = 0.0
-            self._masks[n] = mask
+        mask = self._mask if q.shape[-1] == self._mask.size else self._mask_of(q.shape[-1])
         return q * mask
 
     def force(self, q, q_t):
