@@ -34,7 +34,8 @@ is available (``drive.model = "train"`` attaches a coupling to the chain's first
 
 Sensors (``storeInternal``): ``"stations_q"`` and ``"stations_q_t"`` (the signal-station node's
 coordinates and velocities; ``"aft_angular_velocity"`` is the latter, its first column the time
-the simulation reads). Signals as the chain's: ``journal_y_mid``, ``journal_z_mid`` (at the
+the simulation reads), and ``"node<i>_q"``, ``"node<i>_q_t"`` of the segment node that holds the
+mid-bearing position when that is a segment centre (an odd number of segments). Signals as the chain's: ``journal_y_mid``, ``journal_z_mid`` (at the
 bearing's mid-length, relative to the bore offset [m]) and ``spin_rate`` (``rx'`` at x = L [rad/s]).
 """
 
@@ -45,7 +46,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rotorbearing._validation import ParameterError
-from rotorbearing.multibody.component import Component, interp_columns, stored
+from rotorbearing.multibody.component import Component, stored
 from rotorbearing.multibody.shaft import ShaftSystem
 
 __all__ = ["FeShaft", "FeShaftSystem", "matrix_container"]
@@ -118,6 +119,13 @@ class FeShaftSystem(ShaftSystem):
         if node != self.station_node:
             raise ParameterError(f"dof {dof!r} at {position_m:g} m is not a signal-station coordinate")
         return k
+
+    def signal_source(self, position_m, dof):
+        """``(sensor key, column)`` of ``dof`` at ``position_m``: the station node's ``"stations"`` sensors,
+        or a segment node's (``"node<i>"``, when the station is a segment centre), ``key + "_q"`` /
+        ``key + "_q_t"`` in ``sensors``."""
+        node, k = self._locate(position_m, dof)
+        return ("stations" if node == self.station_node else f"node{node}"), k
 
     def coordinate_marker(self, mbs, position_m, dof):
         """A MarkerNodeCoordinate on ``dof`` at ``position_m`` [m] (a coordinate of the layout)."""
@@ -197,25 +205,34 @@ class FeShaft(Component):
         n_seg = len(lay.segment_x_m)
         station = nodes[n_seg]
         ovt = exu.OutputVariableType
-        sensors = {key: int(mbs.AddSensor(eii.SensorNode(nodeNumber=station, outputVariableType=v, storeInternal=True,
-                                                         writeToFile=False)))
-                   for key, v in (("stations_q", ovt.Coordinates), ("stations_q_t", ovt.Coordinates_t))}
-        sensors["aft_angular_velocity"] = sensors["stations_q_t"]
         L = self.params.shaft.length_m
-        x_nodes = tuple(lay.model.node_x_m.tolist())
-        return FeShaftSystem(body_numbers=(), node_numbers=tuple(nodes), x_nodes_m=x_nodes,
-                             element_length_m=L / (self.n_elements or self.params.shaft.fe_n_elements),
-                             drive_object=None, sensors=sensors, length_m=L, ground_object=ground, layout=lay,
-                             object_number=obj, segment_nodes=tuple(nodes[:n_seg]), station_node=station,
-                             spin_rad_s=self.spin_rad_s)
+        h = FeShaftSystem(body_numbers=(), node_numbers=tuple(nodes), x_nodes_m=tuple(lay.model.node_x_m.tolist()),
+                          element_length_m=L / (self.n_elements or self.params.shaft.fe_n_elements),
+                          drive_object=None, sensors={}, length_m=L, ground_object=ground, layout=lay,
+                          object_number=obj, segment_nodes=tuple(nodes[:n_seg]), station_node=station,
+                          spin_rad_s=self.spin_rad_s)
+        # sensors of the nodes that hold the signals (the station node; a segment node when the
+        # bearing's mid-length is a segment centre)
+        sources = {"stations": station}
+        for dof in ("uy", "uz"):
+            key, _ = h.signal_source(self.params.bearing_centre_m, dof)
+            sources[key] = station if key == "stations" else int(key[4:])
+        for key, node in sources.items():
+            for suffix, v in (("_q", ovt.Coordinates), ("_q_t", ovt.Coordinates_t)):
+                h.sensors[key + suffix] = int(mbs.AddSensor(eii.SensorNode(
+                    nodeNumber=node, outputVariableType=v, storeInternal=True, writeToFile=False)))
+        h.sensors["aft_angular_velocity"] = h.sensors["stations_q_t"]
+        return h
 
     def signals(self, built, t, keep, ts):
         h, mbs = built.handles[self.name], built.mbs
         sb, xm, L = self.params.stern_bearing, self.params.bearing_centre_m, self.params.shaft.length_m
-        q = stored(mbs, h.sensors["stations_q"], keep)[:, 1:]
-        qt = stored(mbs, h.sensors["stations_q_t"], keep)[:, 1:]
-        mid = interp_columns(ts, t, q[:, [h.station_column(xm, "uy"), h.station_column(xm, "uz")]])
-        spin = np.interp(ts, t, qt[:, h.station_column(L, "rx")])
+        mid = []
+        for dof in ("uy", "uz"):
+            key, col = h.signal_source(xm, dof)
+            mid.append(np.interp(ts, t, stored(mbs, h.sensors[key + "_q"], keep)[:, 1 + col]))
+        mid = np.stack(mid, axis=1)
+        spin = np.interp(ts, t, stored(mbs, h.sensors["stations_q_t"], keep)[:, 1 + h.station_column(L, "rx")])
         return {"journal_y_mid": (mid[:, 0] - sb.bore_offset_y_m, "m"),
                 "journal_z_mid": (mid[:, 1] - sb.bore_offset_z_m, "m"),
                 "spin_rate": (spin, "rad/s")}
