@@ -20,7 +20,7 @@ Run as a script (not a test)::
      post-step hook, timed inside the run (``time.perf_counter`` around each call, the Python
      wrapper included; ``time.process_time``): the floor of this formulation.
 
-2. ``--convergence``: the method of ``benchmarks/convergence_step.py`` (ensemble of four members
+2. ``--convergence`` (``--report-only`` redoes the comparisons from a saved ``--out``): the method of ``benchmarks/convergence_step.py`` (ensemble of four members
    perturbed in tolerances and start time; every step's ensemble mean against the 2e-5 s ensemble,
    with that ensemble's scatter, 2 % on amplitude and mean forces, one FFT bin on frequencies, the
    Hann scalloping on the band peak) for the FE shaft (``--conv-modes``), at a reduced size: 0.2 MPa
@@ -196,7 +196,7 @@ def convergence(modes):
             "assessment": rows, "accepted": verdict, "markdown": cs.markdown(rows, runs)}
 
 
-def basis_against_full(runs, full_runs, step_s=2e-5):
+def basis_against_full(runs, full_runs, step_s=2e-5, reference_step_s=None):
     """A reduced basis's ensemble at ``step_s`` against the full mesh's ensemble at ``step_s``, with
     convergence_step's bounds (the full ensemble's scatter, 2 % on amplitude and mean forces, one FFT
     bin, the band peak's scalloping): per load case and metric."""
@@ -204,15 +204,24 @@ def basis_against_full(runs, full_runs, step_s=2e-5):
         sys.path.insert(0, str(HERE))
     import convergence_step as cs
 
-    ref = [dict(r, step_s=0.0) for r in full_runs if r["step_s"] == step_s]
+    ref_step = step_s if reference_step_s is None else reference_step_s
+    ref = [dict(r, step_s=0.0) for r in full_runs if r["step_s"] in (ref_step, 0.0)]
     red = [r for r in runs if r["step_s"] == step_s]
-    saved = cs.STEPS_S
-    cs.STEPS_S = (0.0, step_s)
+    saved = cs.STEPS_S, cs.CASES
+    cs.STEPS_S, cs.CASES = (0.0, step_s), [("0.2mpa", SPEED_RPM), ("zero-load", SPEED_RPM)]
     try:
         rows = cs.assess(ref + red)
     finally:
-        cs.STEPS_S = saved
+        cs.STEPS_S, cs.CASES = saved
     return {"step_s": step_s, "rows": rows, "all_within": all(r["ok"] for r in rows)}
+
+
+def fe_against_chain(full_runs, chain_json=HERE / "convergence_step.json", step_s=2e-5):
+    """The FE full mesh's ensemble at ``step_s`` against the rigid chain's (the committed
+    ``convergence_step.json``, same method and members, another run) with the chain ensemble's bounds."""
+    chain = [dict(r, step_s=0.0) for r in json.loads(Path(chain_json).read_text())["runs"]
+             if r["step_s"] == step_s and r["speed_rpm"] == SPEED_RPM]
+    return basis_against_full(full_runs, chain, step_s=step_s, reference_step_s=step_s)
 
 
 def _markdown(out):
@@ -230,14 +239,24 @@ def _markdown(out):
     for name, c in out.get("convergence", {}).items():
         lines += ["", f"## Step convergence, FE shaft {name} (accepted: {c['accepted']})", "", c["markdown"]]
     for name, b in out.get("basis_vs_full", {}).items():
-        lines += ["", f"## {name} against the full mesh, both at {b['step_s']:g} s (all within: {b['all_within']})", "",
-                  "| load | metric | full mean | full scatter | deviation | bound | within |", "|---|---|---|---|---|---|---|"]
+        title = name if "vs" in name else f"{name} against the full mesh"
+        lines += ["", f"## {title}, both at {b['step_s']:g} s (all within: {b['all_within']})", "",
+                  "| load | metric | reference mean | reference scatter | deviation | bound | within |", "|---|---|---|---|---|---|---|"]
         for r in b["rows"]:
             if "deviation" in r:
                 lines.append(f"| {r['load_case']} | {r['metric']} | {r['reference_mean']:.4g} | "
                              f"{100 * r['reference_scatter']:.2f} % | {100 * r['deviation']:+.2f} % | "
                              f"{100 * r['bound']:.2f} % | {'yes' if r['ok'] else 'NO'} |")
     return "\n".join(lines) + "\n"
+
+
+def _compare(out):
+    """The reduced bases against the full mesh and the full mesh against the chain (from the runs in ``out``)."""
+    if "full" in out.get("convergence", {}):
+        full = out["convergence"]["full"]["runs"]
+        out["basis_vs_full"] = {name: basis_against_full(c["runs"], full)
+                                for name, c in out["convergence"].items() if name != "full"}
+        out["basis_vs_full"]["full vs rigid chain"] = fe_against_chain(full)
 
 
 def main(argv=None) -> int:
@@ -250,7 +269,15 @@ def main(argv=None) -> int:
     ap.add_argument("--convergence", action="store_true", help="run the step convergence study for the FE shaft")
     ap.add_argument("--conv-modes", type=int, nargs="+", default=[0, 40])
     ap.add_argument("--out", type=Path, default=HERE / "fe_coupled.json")
+    ap.add_argument("--report-only", action="store_true", help="recompute the comparisons and the .md from --out")
     args = ap.parse_args(argv)
+    if args.report_only:
+        out = json.loads(args.out.read_text())
+        _compare(out)
+        save_json(args.out, to_jsonable(out))
+        args.out.with_suffix(".md").write_text(_markdown(out))
+        print(_markdown(out))
+        return 0
     if not args.t_end > 0.05 or args.repeat < 1:
         ap.error("--t-end > 0.05 s and --repeat >= 1 are required")
     shafts = [("fe", m) for m in args.modes] + ([] if args.no_chain else [("rigid_body_chain", 0)])
@@ -268,9 +295,7 @@ def main(argv=None) -> int:
            "cpu_count": os.cpu_count(), "versions": versions(), "timing": best}
     if args.convergence:
         out["convergence"] = {("full" if m == 0 else f"cb{m}"): convergence(m) for m in args.conv_modes}
-        if "full" in out["convergence"]:
-            out["basis_vs_full"] = {name: basis_against_full(c["runs"], out["convergence"]["full"]["runs"])
-                                    for name, c in out["convergence"].items() if name != "full"}
+        _compare(out)
     save_json(args.out, to_jsonable(out))
     md = _markdown(out)
     args.out.with_suffix(".md").write_text(md)
