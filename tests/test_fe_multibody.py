@@ -114,6 +114,14 @@ def test_drive_train_is_refused_with_the_fe_shaft():
         model_components(mp)
 
 
+def test_modes_of_the_component_list_refuse_the_fe_shaft():
+    """multibody.modes builds the chain's linear model (rigid-body nodes): with shaft.kind = "fe" it says so."""
+    from rotorbearing.multibody.modes import compute_modes
+
+    with pytest.raises(ParameterError, match=r"shaft.kind = 'fe'.*rigid_body_chain"):
+        compute_modes(_fe_params(), "pinned-pinned")
+
+
 def _exact_segment_reactions(mp):
     """Closed-form segment and forward-support reactions [N] with every segment a spring k, offset -c."""
     k = mp.segment_stiffness_n_m
