@@ -20,7 +20,8 @@ Run as a script (not a test)::
      post-step hook, timed inside the run (``time.perf_counter`` around each call, the Python
      wrapper included; ``time.process_time``): the floor of this formulation.
 
-2. ``--convergence`` (``--report-only`` redoes the comparisons from a saved ``--out``): the method of ``benchmarks/convergence_step.py`` (ensemble of four members
+2. ``--convergence`` (``--report-only`` redoes the comparisons from a saved ``--out``;
+   ``--convergence-only RPM ...`` runs only this study, at those speeds and ``--steps``): the method of ``benchmarks/convergence_step.py`` (ensemble of four members
    perturbed in tolerances and start time; every step's ensemble mean against the 2e-5 s ensemble,
    with that ensemble's scatter, 2 % on amplitude and mean forces, one FFT bin on frequencies, the
    Hann scalloping on the band peak) for the FE shaft (``--conv-modes``), at a reduced size: 0.2 MPa
@@ -179,14 +180,15 @@ def time_coupled(kind, modes, step_s, t_end_s, variant):
     return out
 
 
-def convergence(modes):
-    """convergence_step.py's method for the FE shaft with ``modes`` (0: full mesh), both loads, 87 rpm."""
+def convergence(modes, speeds_rpm=(SPEED_RPM,), steps_s=(2e-5, 5e-5, 1e-4, 2e-4)):
+    """convergence_step.py's method for the FE shaft with ``modes`` (0: full mesh), both loads at
+    ``speeds_rpm``, ``steps_s`` (the first the reference)."""
     if str(HERE) not in sys.path:
         sys.path.insert(0, str(HERE))
     import convergence_step as cs
 
-    cs.CASES = [("0.2mpa", SPEED_RPM), ("zero-load", SPEED_RPM)]
-    cs.STEPS_S = (2e-5, 5e-5, 1e-4, 2e-4)
+    cs.CASES = [(lc, float(n)) for lc in ("0.2mpa", "zero-load") for n in speeds_rpm]
+    cs.STEPS_S = tuple(steps_s)
     cs.MEMBERS = {k: {**v, "shaft": {"kind": "fe", "fe_modes": int(modes)}} for k, v in cs.MEMBERS.items()}
     jobs = [(lc, n, s, m) for lc, n in cs.CASES for s in cs.STEPS_S for m in cs.MEMBERS]
     runs = [cs.run_one(j) for j in jobs]
@@ -270,6 +272,8 @@ def main(argv=None) -> int:
     ap.add_argument("--conv-modes", type=int, nargs="+", default=[0, 40])
     ap.add_argument("--out", type=Path, default=HERE / "fe_coupled.json")
     ap.add_argument("--report-only", action="store_true", help="recompute the comparisons and the .md from --out")
+    ap.add_argument("--convergence-only", type=float, nargs="+", metavar="RPM",
+                    help="only the convergence study, at these speeds, steps --steps (first: reference), into --out")
     args = ap.parse_args(argv)
     if args.report_only:
         out = json.loads(args.out.read_text())
@@ -277,6 +281,15 @@ def main(argv=None) -> int:
         save_json(args.out, to_jsonable(out))
         args.out.with_suffix(".md").write_text(_markdown(out))
         print(_markdown(out))
+        return 0
+    if args.convergence_only:
+        out = {"versions": versions(), "convergence": {("full" if m == 0 else f"cb{m}"): convergence(
+            m, args.convergence_only, args.steps) for m in args.conv_modes}}
+        save_json(args.out, to_jsonable(out))
+        md = "\n".join(f"## Step convergence, FE shaft {k} (accepted: {c['accepted']})\n\n{c['markdown']}"
+                       for k, c in out["convergence"].items())
+        args.out.with_suffix(".md").write_text(md)
+        print(md)
         return 0
     if not args.t_end > 0.05 or args.repeat < 1:
         ap.error("--t-end > 0.05 s and --repeat >= 1 are required")
