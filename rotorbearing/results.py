@@ -70,6 +70,9 @@ class SimulationResult:
         Wall-clock time of the run [s].
     versions : dict
         Package versions.
+    final_state : RunState or None
+        The multibody run's final state (:mod:`rotorbearing.multibody.run_state`), from which a
+        following run may start; not saved, not part of equality.
     """
 
     t: np.ndarray
@@ -83,6 +86,7 @@ class SimulationResult:
     info: dict = field(default_factory=dict)
     wall_time_s: float = 0.0
     versions: dict = field(default_factory=versions)
+    final_state: object = field(default=None, repr=False, compare=False)
 
     @property
     def success(self) -> bool:
@@ -223,6 +227,7 @@ class SimulationResult:
         d = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
         d.pop("t")
         d.pop("signals")
+        d.pop("final_state")
         d["success"] = self.success
         return d
 

@@ -18,7 +18,8 @@ What varies per realization (:class:`EnsembleSettings`, :func:`realization_spec`
   ``operating.settle_s`` plus an offset uniform in ``[0, start_offset_max_s]`` (the simulated
   time grows by at most that much);
 - the unbalance phase ``load_case.unbalance_phase_rad``, uniform in [-pi, pi), when the load
-  case has an unbalance (``unbalance_kg_m > 0``; without one it has no effect and is kept).
+  case has an unbalance (``unbalance_kg_m > 0`` or a balance grade,
+  :func:`rotorbearing.multibody.loads.unbalance_kg_m`; without one it has no effect and is kept).
 
 A direct perturbation of the staves' initial displacements would need a parameter of the
 multibody model (the staves start at rest, or at their static friction deflection for a run
@@ -50,6 +51,7 @@ from rotorbearing.analysis.stats import detection_probability, mean_interval
 from rotorbearing.case.result import CaseResult
 from rotorbearing.case.run import run_case
 from rotorbearing.case.spec import CaseSpec
+from rotorbearing.multibody.loads import unbalance_kg_m
 
 __all__ = ["EnsembleSettings", "Realization", "EnsembleResult", "realization_seed", "realization_spec",
            "run_ensemble", "bearing_friction_coefficient", "ensemble_summary", "reference_records"]
@@ -123,7 +125,7 @@ def realization_spec(spec: CaseSpec, settings: EnsembleSettings, index: int) -> 
     op, lc = spec.params.operating, spec.params.load_case
     ramp = op.ramp_s * (1.0 + settings.ramp_jitter * (2.0 * u_ramp - 1.0))
     settle = op.settle_s + settings.start_offset_max_s * u_start
-    phase = -math.pi + 2.0 * math.pi * u_phase if lc.unbalance_kg_m > 0.0 else lc.unbalance_phase_rad
+    phase = -math.pi + 2.0 * math.pi * u_phase if unbalance_kg_m(spec.params) > 0.0 else lc.unbalance_phase_rad
     params = dataclasses.replace(
         spec.params, operating=dataclasses.replace(op, ramp_s=float(ramp), settle_s=float(settle)),
         load_case=dataclasses.replace(lc, unbalance_phase_rad=float(phase)))

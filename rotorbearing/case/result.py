@@ -41,6 +41,9 @@ class CaseResult:
         The model's run and its constant-friction reference, every recorded signal, when
         ``spec.outputs.keep_runs``; else None (and ``reference_run`` None without the reference).
         Neither saved nor part of equality.
+    final_state : RunState or None
+        The model run's final state (:mod:`rotorbearing.multibody.run_state`): where the next
+        speed of a run-down starts. Neither saved nor part of equality.
     """
 
     spec: CaseSpec
@@ -48,6 +51,7 @@ class CaseResult:
     signals: dict | None = field(default=None, repr=False, compare=False)
     run: object | None = field(default=None, repr=False, compare=False)
     reference_run: object | None = field(default=None, repr=False, compare=False)
+    final_state: object | None = field(default=None, repr=False, compare=False)
 
     def __getattr__(self, name):
         # only called for names that are not attributes of the result: the summary's fields

@@ -18,7 +18,7 @@ from rotorbearing.case.spec import CaseSpec
 __all__ = ["run_case"]
 
 
-def run_case(spec: CaseSpec, *, progress: bool = False) -> CaseResult:
+def run_case(spec: CaseSpec, *, progress: bool = False, initial_state=None) -> CaseResult:
     """Run ``spec``: the multibody run, its constant-friction reference (``spec.outputs.reference``), the FIV
     metrics, the measured record and its detection, and (``spec.replay.enabled``) the reduced replays.
 
@@ -27,6 +27,10 @@ def run_case(spec: CaseSpec, *, progress: bool = False) -> CaseResult:
     spec : CaseSpec
     progress : bool
         A progress bar for the model run (tqdm, stderr); changes nothing in the result.
+    initial_state : RunState, optional
+        Start the model run from this state instead of rest (a run-down,
+        :func:`rotorbearing.case.rundown.run_rundown`); the result's ``final_state`` is the state
+        it ends in.
 
     Returns
     -------
@@ -48,7 +52,7 @@ def run_case(spec: CaseSpec, *, progress: bool = False) -> CaseResult:
     a, r, o = spec.analysis, spec.replay, spec.outputs
     e = evaluate_fiv_runs(spec.params, replay=r.enabled, replay_rtol=r.rtol, replay_lyapunov=r.lyapunov,
                           settings=a.fiv, sensor_settings=a.sensor, detection_settings=a.detection,
-                          reference=o.reference, progress=progress)
+                          reference=o.reference, progress=progress, initial_state=initial_state)
     summary = e.summary if spec.preset is None else dataclasses.replace(e.summary, preset=spec.preset)
     runs = dict(run=e.run, reference_run=e.reference) if o.keep_runs else {}
-    return CaseResult(spec=spec, summary=summary, signals=e.signals, **runs)
+    return CaseResult(spec=spec, summary=summary, signals=e.signals, final_state=e.run.final_state, **runs)

@@ -311,7 +311,8 @@ def evaluate_fiv_case(params, *, replay=True, replay_rtol=None, replay_lyapunov=
 
 
 def evaluate_fiv_runs(params, *, replay=True, replay_rtol=None, replay_lyapunov=False, settings=None,
-                      sensor_settings=None, detection_settings=None, reference=True, progress=False) -> FIVEvaluation:
+                      sensor_settings=None, detection_settings=None, reference=True, progress=False,
+                      initial_state=None) -> FIVEvaluation:
     """:func:`evaluate_fiv_case`, optionally without the reference run, returning the runs too.
 
     Parameters
@@ -324,6 +325,9 @@ def evaluate_fiv_runs(params, *, replay=True, replay_rtol=None, replay_lyapunov=
         reference's band peak); the stave metrics, the measured record and its detection are kept.
     progress : bool
         A progress bar for the model run (tqdm, stderr).
+    initial_state : RunState, optional
+        The model run starts from it (a run-down's previous speed,
+        :func:`rotorbearing.case.rundown.run_rundown`); the reference run starts from rest.
 
     Returns
     -------
@@ -340,7 +344,7 @@ def evaluate_fiv_runs(params, *, replay=True, replay_rtol=None, replay_lyapunov=
     fiv_settings = FIVSettings() if settings is None else settings
     law = resolve_friction_law(params.friction_law, params.friction_table)
     v = _surface_speed_m_s(params)
-    res = simulate_multibody(params, law=law, progress=progress)
+    res = simulate_multibody(params, law=law, progress=progress, initial_state=initial_state)
     ref = reference_run(params, law, res) if reference else None
     head = _case_head(params, law, v, res, ref, fiv_settings)
     if not (res.success and res.t.size > 16 and (ref is None or (ref.success and ref.t.size > 16))):

@@ -301,6 +301,17 @@ class SternBearing(Component):
 
         return hook
 
+    def run_state(self, built):
+        """The partitioned staves' displacements [m] and velocities [m/s] (the monolithic staves are
+        Exudyn coordinates): what a following run starts from (:mod:`rotorbearing.multibody.run_state`)."""
+        stepper = built.handles[self.name].stave_stepper
+        return {} if stepper is None else {"stave_x": stepper.x.copy(), "stave_v": stepper.v.copy()}
+
+    def restore_run_state(self, built, state):
+        stepper = built.handles[self.name].stave_stepper
+        if stepper is not None:  # start() derives accelerations and friction coefficients from them
+            stepper.x[:], stepper.v[:] = state["stave_x"], state["stave_v"]
+
     def run_info(self, built):
         br = built.handles[self.name]
         info = {"user_function_calls": int(br.user_function.calls),

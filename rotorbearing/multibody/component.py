@@ -35,6 +35,10 @@ Methods (all but :meth:`Component.add` have defaults that do nothing):
     stored steps ``t`` (``keep`` masks the stored rows that ``t`` keeps).
 ``run_info(built)``
     Statistics of a finished run (dict).
+``run_state(built)`` / ``restore_run_state(built, state)``
+    The state the component keeps outside Exudyn's coordinates (name -> array; the
+    partitioned staves' displacements and velocities), and setting it as the initial state
+    of the next run (:mod:`rotorbearing.multibody.run_state`). Default: none.
 ``divergence_check(built, factor)``
     A check ``f(mbs, t) -> message or None`` that the time integration calls every 100
     steps (a bearing: its journal leaving ``factor`` clearances), or None.
@@ -144,6 +148,12 @@ class Component:
 
     def run_info(self, built):
         return {}
+
+    def run_state(self, built):
+        return {}
+
+    def restore_run_state(self, built, state):
+        return None
 
     @property
     def signal_prefix(self):

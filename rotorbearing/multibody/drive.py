@@ -21,11 +21,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rotorbearing._validation import ParameterError
+from rotorbearing._validation import ParameterError, check_real
 from rotorbearing.multibody.component import Component, stored
+from rotorbearing.multibody.shaft import SpeedProfile
 
-__all__ = ["DRIVE_SENSOR_SIGN", "DriveSystem", "ImposedSpeedDrive", "add_spin_hub", "drive_torque_n_m",
-           "reference_profile"]
+__all__ = ["DRIVE_SENSOR_SIGN", "ContinuedProfile", "DriveSystem", "ImposedSpeedDrive", "add_spin_hub",
+           "continued_profile", "drive_torque_n_m", "reference_profile"]
 
 #: Sign of the "drive_torque" sensor relative to the torque the drive delivers to the shaft
 #: about +x: measured -1 with exudyn 1.13.6 (during the start-up ramp without friction the
@@ -58,9 +59,76 @@ class DriveSystem:
     sensors: dict
 
 
+@dataclass(frozen=True)
+class ContinuedProfile(SpeedProfile):
+    """A speed profile that continues a previous run: from ``start_speed_rad_s`` and ``start_angle_rad``
+    at t = 0, the cosine transition over ``ramp_s`` to ``speed_rad_s``, then constant.
+
+    ``omega(t) = W0 + s r(t)``, ``angle(t) = phi0 + W0 t + s int_0^t r``, ``alpha = s r'``, with ``r``
+    the start-up ramp of :class:`~rotorbearing.multibody.shaft.SpeedProfile` to ``|W - W0|`` over
+    ``T`` (the one cosine formula) and ``s`` the sign of ``W - W0`` (negative in a run-down). A
+    SpeedProfile, so every drive accepts it.
+
+    Parameters
+    ----------
+    speed_rad_s : float
+        Final speed W [rad/s].
+    ramp_s : float
+        Transition time T [s] (0: the speed W from t = 0).
+    start_speed_rad_s : float
+        W0 [rad/s]: the speed reference at the end of the previous run.
+    start_angle_rad : float
+        phi0 [rad]: the reference angle at the end of the previous run, so that the drive
+        constraint, the controller's integral and the unbalance phase continue without a jump.
+
+    Examples
+    --------
+    >>> p = ContinuedProfile(2.0, 0.5, start_speed_rad_s=10.0, start_angle_rad=3.0)
+    >>> p.omega(0.0), p.omega(1.0), p.angle(0.0), round(p.angle(1.0), 12)
+    (10.0, 2.0, 3.0, 7.0)
+    """
+
+    start_speed_rad_s: float = 0.0
+    start_angle_rad: float = 0.0
+
+    def __post_init__(self):
+        super().__post_init__()
+        check_real("start_speed_rad_s", self.start_speed_rad_s, 0.0, 1e4)
+        check_real("start_angle_rad", self.start_angle_rad, -1e12, 1e12)
+
+    @property
+    def _step(self):
+        return SpeedProfile(abs(self.speed_rad_s - self.start_speed_rad_s), self.ramp_s)
+
+    @property
+    def _sign(self):
+        return 1.0 if self.speed_rad_s >= self.start_speed_rad_s else -1.0
+
+    def omega(self, t):
+        """Angular speed [rad/s] at time ``t`` [s]."""
+        return self.start_speed_rad_s + self._sign * self._step.omega(t)
+
+    def angle(self, t):
+        """Reference angle [rad] at time ``t`` [s] (``start_angle_rad`` at t = 0)."""
+        return self.start_angle_rad + self.start_speed_rad_s * t + self._sign * self._step.angle(t)
+
+    def alpha(self, t):
+        """Angular acceleration [rad/s^2] at time ``t`` [s]."""
+        return self._sign * self._step.alpha(t)
+
+
+def continued_profile(operating, start_speed_rad_s, start_angle_rad):
+    """The :class:`ContinuedProfile` of ``operating`` (OperatingParams): from the previous run's reference
+    speed and angle to ``operating.speed_rpm`` over ``operating.ramp_s``."""
+    from rotorbearing.units import rpm_to_rad_s
+
+    return ContinuedProfile(float(rpm_to_rad_s(operating.speed_rpm)), operating.ramp_s, start_speed_rad_s,
+                            start_angle_rad)
+
+
 def reference_profile(params, speed_profile=None):
     """The speed reference of a drive: ``speed_profile``, or the cosine ramp of ``params.operating``."""
-    from rotorbearing.multibody.shaft import SpeedProfile, speed_profile as default_profile
+    from rotorbearing.multibody.shaft import speed_profile as default_profile
 
     prof = default_profile(params.operating) if speed_profile is None else speed_profile
     if not isinstance(prof, SpeedProfile):

@@ -31,7 +31,7 @@ import numpy as np
 from rotorbearing.multibody.bearing_element import BearingKernel
 from rotorbearing.multibody.component import interp_columns, stored
 from rotorbearing.multibody.drive import DriveSystem, ImposedSpeedDrive
-from rotorbearing.multibody.loads import Loads, unbalance_force_yz_n
+from rotorbearing.multibody.loads import Loads, unbalance_force_yz_n, unbalance_kg_m
 from rotorbearing.multibody.supports import SupportSystem, Supports
 
 __all__ = ["FeStationKernel", "FeSupports", "FeImposedDrive", "FeLoads"]
@@ -154,8 +154,9 @@ class FeLoads(Loads):
         mbs.SetObjectParameter(h.object_number, "forceVector", [float(v) for v in h.layout.load_n])
         loads = {"force_vector": (int(h.object_number),)}
         drive = built.handles.get("drive")
-        if lc.unbalance_kg_m > 0.0 and drive is not None:
-            me, ph, prof = lc.unbalance_kg_m, lc.unbalance_phase_rad, drive.speed
+        me = unbalance_kg_m(self.params)  # the load case's, or its balance grade's
+        if me > 0.0 and drive is not None:
+            ph, prof = lc.unbalance_phase_rad, drive.speed
 
             def component(axis):
                 def load(mbs_, t, value, _p=prof):

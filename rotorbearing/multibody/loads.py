@@ -5,8 +5,9 @@
   over the stern bearing ``x in [aft_end - length, aft_end]``: every body that overlaps
   this interval gets the share ``F * overlap / length`` applied at the centre of its
   overlap (so resultant and moment of the uniform load are exact);
-- the unbalance ``params.load_case.unbalance_kg_m`` (m e) as a rotating force at the aft
-  end x = L, ``F = m e (phi'^2 [cos p, sin p] + phi'' [sin p, -cos p])`` in (y, z),
+- the unbalance :func:`unbalance_kg_m` (m e: ``load_case.unbalance_kg_m``, or the permissible
+  residual unbalance of the balance quality grade ``load_case.balance_grade_mm_s``,
+  :func:`grade_unbalance_kg_m`) as a rotating force at the aft end x = L, ``F = m e (phi'^2 [cos p, sin p] + phi'' [sin p, -cos p])`` in (y, z),
   ``p = phi(t) + unbalance_phase_rad``, where ``phi(t)`` is the imposed drive angle (the
   inertia force of an eccentric point mass; the twist between drive and aft end, about
   1e-4 rad at 200 N m, is neglected in its phase; the point mass itself is not added to
@@ -21,7 +22,8 @@ import numpy as np
 
 from rotorbearing.multibody.component import Component
 
-__all__ = ["GRAVITY_M_S2", "Loads", "bearing_load_distribution", "applied_load_n", "unbalance_force_yz_n"]
+__all__ = ["GRAVITY_M_S2", "Loads", "bearing_load_distribution", "applied_load_n", "grade_unbalance_kg_m",
+           "unbalance_force_yz_n", "unbalance_kg_m"]
 
 #: Standard gravity [m/s^2], acting along -z.
 GRAVITY_M_S2 = 9.81
@@ -56,6 +58,55 @@ def unbalance_force_yz_n(unbalance_kg_m, phase_rad, profile, t_s):
     w, a, phi = profile.omega(t_s), profile.alpha(t_s), profile.angle(t_s) + phase_rad
     c, s = math.cos(phi), math.sin(phi)
     return unbalance_kg_m * (w * w * c + a * s), unbalance_kg_m * (w * w * s - a * c)
+
+
+def grade_unbalance_kg_m(grade_mm_s, rotor_mass_kg, service_speed_rpm):
+    """Permissible residual unbalance of a balance quality grade (ISO 21940-11) [kg m].
+
+    Parameters
+    ----------
+    grade_mm_s : float
+        Balance quality grade G [mm/s] (>= 0): the product e_per Omega_max.
+    rotor_mass_kg : float
+        Rotor mass m [kg] (> 0).
+    service_speed_rpm : float
+        Maximum service speed n_max [rpm] (> 0), at which the grade is stated.
+
+    Returns
+    -------
+    float
+        ``U_per = e_per m``, ``e_per = G / Omega_max`` [kg m] (G converted to m/s,
+        ``Omega_max = 2 pi n_max / 60``).
+
+    Notes
+    -----
+    ISO 21940-11 (formerly ISO 1940-1), definition of the grade: ``G = e_per Omega``, so
+    ``U_per = 1000 G m / Omega`` with U in g mm, G in mm/s, m in kg, Omega in rad/s; here all in
+    SI. The unbalance of a rotor is a property of the rotor: it is stated once, at the maximum
+    service speed, and the same U rotates at every speed the shaft runs at.
+
+    Examples
+    --------
+    >>> round(grade_unbalance_kg_m(6.3, 1000.0, 60.0 / (2.0 * 3.141592653589793)), 9)  # Omega = 1 rad/s
+    6.3
+    """
+    from rotorbearing._validation import check_real
+    from rotorbearing.units import rpm_to_rad_s
+
+    check_real("balance_grade_mm_s", grade_mm_s, 0.0, 4000.0)
+    check_real("rotor_mass_kg", rotor_mass_kg, 0.0, 1e9, lo_open=True)
+    check_real("balance_speed_rpm", service_speed_rpm, 0.0, 2000.0, lo_open=True)
+    return 1e-3 * float(grade_mm_s) / float(rpm_to_rad_s(service_speed_rpm)) * float(rotor_mass_kg)
+
+
+def unbalance_kg_m(params):
+    """The unbalance m e of ``params`` [kg m]: ``load_case.unbalance_kg_m``, or with a balance
+    grade (``load_case.balance_grade_mm_s > 0``) :func:`grade_unbalance_kg_m` of the grade, the
+    shaft's mass and ``load_case.balance_speed_rpm`` (the two are exclusive, :class:`LoadCase`)."""
+    lc = params.load_case
+    if lc.balance_grade_mm_s > 0.0:
+        return grade_unbalance_kg_m(lc.balance_grade_mm_s, params.shaft.mass_kg, lc.balance_speed_rpm)
+    return float(lc.unbalance_kg_m)
 
 
 def applied_load_n(params):
@@ -94,8 +145,9 @@ class Loads(Component):
                 nums.append(int(mbs.AddLoad(eii.LoadForceVector(markerNumber=mm, loadVector=[0.0, 0.0, -f]))))
             loads["extra_load"] = tuple(nums)
         drive = built.handles.get("drive")
-        if lc.unbalance_kg_m > 0.0 and drive is not None:
-            me, ph, prof = lc.unbalance_kg_m, lc.unbalance_phase_rad, drive.speed
+        me = unbalance_kg_m(params)
+        if me > 0.0 and drive is not None:
+            ph, prof = lc.unbalance_phase_rad, drive.speed
 
             def _unbalance(mbs_, t, load_vector, _p=prof):
                 fy, fz = unbalance_force_yz_n(me, ph, _p, t)

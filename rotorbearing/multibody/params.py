@@ -164,6 +164,17 @@ class LoadCase:
         Unbalance m*e [kg m] at the aft end (rotates with the shaft).
     unbalance_phase_rad : float
         Angular position of the unbalance at t = 0 [rad].
+    balance_grade_mm_s : float
+        Balance quality grade G of ISO 21940-11 [mm/s], in [0, 4000]; 0 (default): none. With a
+        grade the unbalance is the grade's permissible residual unbalance
+        ``U = G m / Omega_max`` (:func:`rotorbearing.multibody.loads.grade_unbalance_kg_m`, shaft mass
+        m, ``balance_speed_rpm``) and ``unbalance_kg_m`` must stay 0 (one of the two). Which grade
+        fits a stern shaft: docs/rig_protocol.md.
+    balance_speed_rpm : float
+        Maximum service speed the grade refers to [rpm], in (0, 2000]; 489, the top speed of the
+        paper's Table 1 (ISO 21940-11 states the permissible unbalance at the maximum service
+        speed: the rotor's unbalance is a property of the rotor and does not change with the
+        speed it is run at).
     """
 
     name: str = "zero-load"
@@ -171,6 +182,8 @@ class LoadCase:
     gravity: bool = True
     unbalance_kg_m: float = 0.0
     unbalance_phase_rad: float = 0.0
+    balance_grade_mm_s: float = 0.0
+    balance_speed_rpm: float = 489.0
 
     def __post_init__(self):
         if not isinstance(self.name, str) or not self.name:
@@ -178,6 +191,11 @@ class LoadCase:
         check_real("load_case.bearing_pressure_pa", self.bearing_pressure_pa, 0.0, 50e6)
         check_real("load_case.unbalance_kg_m", self.unbalance_kg_m, 0.0, 100.0)
         check_real("load_case.unbalance_phase_rad", self.unbalance_phase_rad, -10.0, 10.0)
+        check_real("load_case.balance_grade_mm_s", self.balance_grade_mm_s, 0.0, 4000.0)
+        check_real("load_case.balance_speed_rpm", self.balance_speed_rpm, 0.0, 2000.0, lo_open=True)
+        if self.balance_grade_mm_s > 0.0 and self.unbalance_kg_m > 0.0:
+            raise ParameterError(f"load_case: give either unbalance_kg_m ({self.unbalance_kg_m!r}) or "
+                                 f"balance_grade_mm_s ({self.balance_grade_mm_s!r}), not both")
 
 
 @dataclass(frozen=True)
@@ -313,10 +331,15 @@ class MultibodyParams:
 
     def to_dict(self) -> dict:
         """Every parameter as nested tables (``dataclasses.asdict``); ``components`` (a list of
-        tables, each with its ``kind`` and ``name``) only when there are any."""
+        tables, each with its ``kind`` and ``name``) only when there are any; the load case's
+        ``balance_grade_mm_s`` and ``balance_speed_rpm`` only when either differs from its default."""
         import dataclasses
 
         out = dataclasses.asdict(self)
+        lc, lc0 = self.load_case, LoadCase()
+        if (lc.balance_grade_mm_s, lc.balance_speed_rpm) == (lc0.balance_grade_mm_s, lc0.balance_speed_rpm):
+            for key in ("balance_grade_mm_s", "balance_speed_rpm"):  # the stored specs and fingerprints of
+                out["load_case"].pop(key)  # cases without a grade stay those written before it existed
         if self.components:
             out["components"] = list(out["components"])
         else:

@@ -233,7 +233,7 @@ def _solver_info(mbs, timers):
 
 @interrupt_guard()
 def simulate_multibody(params, *, t_end_s=None, progress=False, law=None, max_wall_s=None, preload=True,
-                       extra_components=()):
+                       extra_components=(), initial_state=None):
     """Simulate the shaft in its stern bearing and return the sampled signals.
 
     Parameters
@@ -254,25 +254,35 @@ def simulate_multibody(params, *, t_end_s=None, progress=False, law=None, max_wa
         friction force steps onto them at t = 0.
     extra_components : sequence of Component
         Further parts of the model (:func:`rotorbearing.multibody.build.build_multibody`).
+    initial_state : RunState, optional
+        Start from this state (the final state of a previous run of the same model,
+        ``result.final_state``; :mod:`rotorbearing.multibody.run_state`) instead of the static
+        equilibrium at rest: the drive reference continues from the state's angle and speed to
+        ``operating.speed_rpm`` over ``ramp_s`` (:class:`~rotorbearing.multibody.drive.ContinuedProfile`)
+        and the staves are not preloaded. The static equilibrium is still solved (from the
+        state, as starting guess) for ``info["static"]``; ``settings["initial_state"]`` records
+        the hand-over.
 
     Returns
     -------
     SimulationResult
-        Signals listed in :data:`SIGNAL_UNITS`; ``info`` holds the static state,
+        Signals listed in :data:`SIGNAL_UNITS`; ``final_state`` the state at the end of a
+        successful run (None otherwise); ``info`` holds the static state,
         solver statistics, ``seconds_per_simulated_second`` and, when Exudyn printed
         anything, ``console`` (its output, captured from file descriptor 1 so that it does not
         mix with a progress bar or a notebook's output; :mod:`rotorbearing.console`).
     """
     with capture_console(fds=(1,)) as console:  # Exudyn prints to fd 1 from C++
         res = _simulate(params, t_end_s=t_end_s, progress=progress, law=law, max_wall_s=max_wall_s, preload=preload,
-                        extra_components=extra_components)
+                        extra_components=extra_components, initial_state=initial_state)
     if console.text:
         res.info["console"] = console.text
     return res
 
 
-def _simulate(params, *, t_end_s, progress, law, max_wall_s, preload, extra_components):
+def _simulate(params, *, t_end_s, progress, law, max_wall_s, preload, extra_components, initial_state=None):
     from rotorbearing.multibody.build import build_multibody
+    from rotorbearing.multibody.run_state import capture_run_state, restore_run_state
     from rotorbearing.multibody.static import equilibrate
 
     op = params.operating
@@ -289,13 +299,24 @@ def _simulate(params, *, t_end_s, progress, law, max_wall_s, preload, extra_comp
         "sample_rate_hz": op.sample_rate_hz,
         "sensor_period_s": params.solver.step_s,
     }
-    built = build_multibody(params, law=law, extra=extra_components)
+    profile = None
+    if initial_state is not None:
+        from rotorbearing.multibody.drive import continued_profile
+
+        profile = continued_profile(op, initial_state.drive_speed_rad_s, initial_state.drive_angle_rad)
+        settings["initial_state"] = {"from": "previous run", "drive_speed_rad_s": initial_state.drive_speed_rad_s,
+                                     "drive_angle_rad": initial_state.drive_angle_rad}
+    built = build_multibody(params, law=law, extra=extra_components, speed_profile=profile)
     settings["build"] = to_jsonable(built.options)
     built.mbs.Assemble()
+    if initial_state is not None:
+        restore_run_state(built, initial_state)  # the static solve's starting guess (spin angles continue)
     static = equilibrate(built)
     info = {"static": static.to_dict()}
+    if initial_state is not None:
+        restore_run_state(built, initial_state)
     for c in built.components:
-        info.update(c.before_run(built, preload=preload))
+        info.update(c.before_run(built, preload=preload and initial_state is None))
     if not static.converged:
         return SimulationResult(
             t=np.zeros(0), signals={}, units=dict(SIGNAL_UNITS), status=STATUS_FAILED,
@@ -322,6 +343,8 @@ def _simulate(params, *, t_end_s, progress, law, max_wall_s, preload, extra_comp
     status, message = run["status"], run["message"]
     if status == STATUS_SUCCESS and not all(np.all(np.isfinite(v)) for v in signals.values()):
         status, message = STATUS_DIVERGENT, "non-finite values in the recorded signals"
+    final = capture_run_state(built, float(built.mbs.systemData.GetTime())) if status == STATUS_SUCCESS else None
     return SimulationResult(
         t=ts, signals=signals, units=units, status=status, message=message, t_fail=run["t_fail"],
-        params=to_jsonable(params), settings=settings, info=info, wall_time_s=time.perf_counter() - wall0)
+        params=to_jsonable(params), settings=settings, info=info, wall_time_s=time.perf_counter() - wall0,
+        final_state=final)
