@@ -46,7 +46,11 @@ class SternBearingParams:
         Offset of the bore centre at the bearing's mid-length from the line of
         the forward support [m] (misalignment).
     bore_slope_y, bore_slope_z : float
-        Inclination of the bore axis [rad] (slope boring / misalignment).
+        Inclination of the bore axis [rad] (slope boring / misalignment). The straight
+        bore (0, the default) meets the static shaft at its sag slope, 0.25 mrad under
+        0.2 MPa and 0.41 mrad at zero load, at the 0.3 mrad alignment tolerance: the rig's
+        misaligned bearing. :func:`rotorbearing.multibody.alignment.misaligned_bore` sets
+        the bore for a chosen relative slope (0 = slope-bored); docs/rig_protocol.md.
     onset_m : float
         Contact onset smoothing depth delta [m]; 1 um, a few percent of the zero-load
         static penetration (0 = the plain law; see :mod:`rotorbearing.multibody.contact`).
