@@ -192,3 +192,37 @@ def test_aligned_bore_follows_the_sag_slope():
     assert shaft_slope_in_bearing(tilted)["slope_z"] == pytest.approx(3e-4, abs=2e-7)
     with pytest.raises(ParameterError, match="relative_slope_rad"):
         misaligned_bore(p, 0.5)
+
+
+@pytest.mark.exudyn
+def test_hand_over_with_drive_train_and_housing():
+    """The drive train (its controller integral is the reference angle minus the hub angle) and the bearing
+    housing (Exudyn coordinates) continue too: the first sample of the continued run equals the last of
+    the first run (round-off), motor speed and housing displacement and velocity included (its
+    acceleration is recomputed at the start from the forces: measured 2 % off, the staves' reaction on
+    the housing being predicted over the last step length, which a restart does not have)."""
+    from rotorbearing.multibody.simulate import simulate_multibody
+
+    over = dict(drive={"model": "train"}, housing={"enabled": True})
+    a = simulate_multibody(_params(141.0, 0.01, **over))
+    b = simulate_multibody(_params(141.0, 0.005, ramp_s=0.0, **over), initial_state=a.final_state)
+    assert a.success and b.success
+    names = [k for k in b.signals if k.startswith(("housing", "motor_speed", "journal", "stave_x", "spin_rate"))
+             and "_a_" not in k]  # accelerations are no state: recomputed at the start (module run_state)
+    assert "motor_speed" in names and any(k.startswith("housing") for k in names)
+    for name in names:
+        np.testing.assert_allclose(b[name][0], a[name][-1], rtol=1e-9, atol=1e-12, err_msg=name)
+
+
+@pytest.mark.exudyn
+def test_grade_is_the_same_model_as_its_unbalance():
+    """A balance grade is expressed through the existing unbalance: the run with G 16 and the run with
+    unbalance_kg_m = U(G 16) are the same computation (identical signals)."""
+    from rotorbearing.multibody.simulate import simulate_multibody
+
+    g = simulate_multibody(_params(141.0, 0.005, ramp_s=0.01, load_case={"balance_grade_mm_s": 16.0}))
+    u = unbalance_kg_m(preset_params("zero-load", 141.0, "default", {"load_case": {"balance_grade_mm_s": 16.0}}))
+    m = simulate_multibody(_params(141.0, 0.005, ramp_s=0.01, load_case={"unbalance_kg_m": u}))
+    assert u == pytest.approx(16e-3 / (489.0 * math.pi / 30.0) * 7850.0 * math.pi / 4 * 0.185**2 * 5.0, rel=1e-12)
+    for name in ("journal_y_mid", "journal_z_mid", "forward_bearing_force", "normal_force_total"):
+        np.testing.assert_array_equal(g[name], m[name], err_msg=name)

@@ -19,8 +19,11 @@ The next run restarts its clock at t = 0 (its record window keeps its meaning,
 ``[ramp_s + settle_s, ...]``): the model is autonomous but for the drive reference, which the
 continued profile shifts. Not handed over: the generalized-alpha algorithmic accelerations
 (Exudyn computes consistent initial accelerations at the start of each run) and the stave
-sub-stepper's step-size history (it restarts from the shaft step): both change the next steps
-at the level of the integration error, not the state.
+sub-stepper's step-size history (it restarts from the shaft step) and the last shaft step length
+over which the staves' reaction on a bearing housing is predicted (0 at a start): they change the
+next steps at the level of the integration error, not the state. Accelerations are no state: at
+the restart the housing's acceleration differs from the previous run's last one by about 2 %
+(measured, 141 rpm zero load), positions and velocities are continuous to round-off.
 """
 
 from __future__ import annotations
