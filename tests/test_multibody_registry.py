@@ -107,11 +107,14 @@ def test_second_bearing_placement_is_checked():
 
 
 def test_default_serialisation_is_unchanged_and_round_trips():
-    """The default model's to_dict has no 'components' key (the committed case files' layout); a model
-    with instances round-trips through to_dict / from_dict."""
+    """The default model's to_dict has no 'components' key and no balance-grade keys (the committed case
+    files' layout); a model with instances round-trips through to_dict / from_dict."""
     d = MultibodyParams().to_dict()
     assert "components" not in d
-    assert d == {k: v for k, v in dataclasses.asdict(MultibodyParams()).items() if k != "components"}
+    layout = {k: v for k, v in dataclasses.asdict(MultibodyParams()).items() if k != "components"}
+    for key in ("balance_grade_mm_s", "balance_speed_rpm"):  # written only when a grade is set
+        layout["load_case"].pop(key)
+    assert d == layout
     p = multibody_params_from_dict({"components": [TMD, {"kind": "contact_bearing", "name": "mid",
                                                          "bearing": {"aft_end_m": 2.8, "length_m": 0.3}}]})
     assert multibody_params_from_dict(p.to_dict()) == p
