@@ -127,7 +127,7 @@ def rundown():
     p196 = R(p196, operating=R(p196.operating, ramp_s=0.0, settle_s=0.0, record_s=0.1))
     a = simulate_multibody(p196)  # starts at speed, staves preloaded: the steady-sliding start
     p141 = specs[0].params
-    b = simulate_multibody(p141, initial_state=a.final_state)
+    b = simulate_multibody(R(p141, operating=R(p141.operating, start="previous")), initial_state=a.final_state)
     c = simulate_multibody(p141)
     out["coexistence_141"] = {"from_sliding_196": metrics(b, p141), "from_rest": metrics(c, p141),
                               "196_sliding_start": metrics(a, p196)}

@@ -114,6 +114,7 @@ def test_default_serialisation_is_unchanged_and_round_trips():
     layout = {k: v for k, v in dataclasses.asdict(MultibodyParams()).items() if k != "components"}
     for key in ("balance_grade_mm_s", "balance_speed_rpm"):  # written only when a grade is set
         layout["load_case"].pop(key)
+    layout["operating"].pop("start")  # written only for a run-down's continued case
     assert d == layout
     p = multibody_params_from_dict({"components": [TMD, {"kind": "contact_bearing", "name": "mid",
                                                          "bearing": {"aft_end_m": 2.8, "length_m": 0.3}}]})

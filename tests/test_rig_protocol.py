@@ -77,9 +77,9 @@ def test_continued_profile_is_continuous_and_integrates(w0, w1, ramp):
 
 
 # ---------------------------------------------------------------------------- hand-over (Exudyn)
-def _params(speed_rpm, record_s, *, ramp_s=0.05, step_s=2e-5, load="zero-load", **over):
+def _params(speed_rpm, record_s, *, ramp_s=0.05, step_s=2e-5, load="zero-load", start="rest", **over):
     p = preset_params(load, speed_rpm, "default", over)
-    return R(p, operating=R(p.operating, ramp_s=ramp_s, settle_s=0.0, record_s=record_s),
+    return R(p, operating=R(p.operating, ramp_s=ramp_s, settle_s=0.0, record_s=record_s, start=start),
              solver=R(p.solver, step_s=step_s))
 
 
@@ -94,23 +94,29 @@ def test_second_run_starts_in_the_first_runs_final_state():
     assert a.success and a.final_state is not None
     assert a.final_state.components["stern_bearing"]["stave_x"].shape == (6,)
     assert a.final_state.drive_speed_rad_s == pytest.approx(141.0 * math.pi / 30.0, rel=1e-12)
-    b = simulate_multibody(_params(141.0, 0.005, ramp_s=0.0), initial_state=a.final_state)
+    b = simulate_multibody(_params(141.0, 0.005, ramp_s=0.0, start="previous"), initial_state=a.final_state)
     assert b.success and b.settings["initial_state"]["from"] == "previous run" and b.t[0] == 0.0
     for name in ("journal_y_mid", "journal_z_mid", "eccentricity", "stave_x", "stave_v", "spin_rate",
                  "normal_force", "friction_torque"):
         np.testing.assert_allclose(b[name][0], a[name][-1], rtol=1e-9, atol=1e-15, err_msg=name)
-    c = simulate_multibody(_params(87.0, 0.02), initial_state=a.final_state)
+    c = simulate_multibody(_params(87.0, 0.02, start="previous"), initial_state=a.final_state)
     assert c.success and np.mean(c["spin_rate"]) == pytest.approx(87.0 * math.pi / 30.0, rel=0.02)
 
 
 @pytest.mark.exudyn
 def test_state_that_does_not_fit_is_refused():
+    """Another number of coordinates is refused, and so is a state without operating.start = "previous"
+    (or that start without a state): the stored parameters say how the record was reached."""
     from rotorbearing.multibody.simulate import simulate_multibody
 
     a = simulate_multibody(_params(141.0, 0.002, ramp_s=0.0))
     with pytest.raises(ParameterError, match="does not fit"):
-        simulate_multibody(_params(141.0, 0.002, ramp_s=0.0, stern_bearing={"n_segments": 4}),
+        simulate_multibody(_params(141.0, 0.002, ramp_s=0.0, start="previous", stern_bearing={"n_segments": 4}),
                            initial_state=a.final_state)
+    with pytest.raises(ParameterError, match="operating.start = 'rest' refuses"):
+        simulate_multibody(_params(141.0, 0.002, ramp_s=0.0), initial_state=a.final_state)
+    with pytest.raises(ParameterError, match="operating.start = 'previous' needs"):
+        simulate_multibody(_params(141.0, 0.002, ramp_s=0.0, start="previous"))
 
 
 @pytest.mark.exudyn
@@ -126,7 +132,7 @@ def test_run_in_two_pieces_equals_one_run():
 
     over = dict(stave={"held": True}, load_case={"balance_grade_mm_s": 16.0})
     a = simulate_multibody(_params(141.0, 0.02, **over))
-    b = simulate_multibody(_params(141.0, 0.02, ramp_s=0.0, **over), initial_state=a.final_state)
+    b = simulate_multibody(_params(141.0, 0.02, ramp_s=0.0, **over, start="previous"), initial_state=a.final_state)
     one = simulate_multibody(_params(141.0, 0.04, **over))
     half = simulate_multibody(_params(141.0, 0.04, step_s=1e-5, **over))
     n = len(a.t) - 1
@@ -150,6 +156,9 @@ def test_rundown_chains_the_cases():
     out = run_rundown(specs)
     assert out.started_from == ("rest", "previous") and out.speeds_rpm == (141.0, 87.0)
     first, second = out.results
+    assert [r.spec.params.operating.start for r in out] == ["rest", "previous"]
+    assert second.to_dict()["spec"]["params"]["operating"]["start"] == "previous"
+    assert "start" not in first.to_dict()["spec"]["params"]["operating"]
     handed = second.run.settings["initial_state"]
     assert handed["drive_angle_rad"] == first.final_state.drive_angle_rad
     assert handed["drive_speed_rad_s"] == pytest.approx(141.0 * math.pi / 30.0, rel=1e-12)
@@ -205,7 +214,7 @@ def test_hand_over_with_drive_train_and_housing():
 
     over = dict(drive={"model": "train"}, housing={"enabled": True})
     a = simulate_multibody(_params(141.0, 0.01, **over))
-    b = simulate_multibody(_params(141.0, 0.005, ramp_s=0.0, **over), initial_state=a.final_state)
+    b = simulate_multibody(_params(141.0, 0.005, ramp_s=0.0, **over, start="previous"), initial_state=a.final_state)
     assert a.success and b.success
     names = [k for k in b.signals if k.startswith(("housing", "motor_speed", "journal", "stave_x", "spin_rate"))
              and "_a_" not in k]  # accelerations are no state: recomputed at the start (module run_state)
@@ -226,3 +235,16 @@ def test_grade_is_the_same_model_as_its_unbalance():
     assert u == pytest.approx(16e-3 / (489.0 * math.pi / 30.0) * 7850.0 * math.pi / 4 * 0.185**2 * 5.0, rel=1e-12)
     for name in ("journal_y_mid", "journal_z_mid", "forward_bearing_force", "normal_force_total"):
         np.testing.assert_array_equal(g[name], m[name], err_msg=name)
+
+
+@pytest.mark.exudyn
+def test_hand_over_with_monolithic_staves():
+    """Monolithic staves are Exudyn coordinates (no Python state): they continue through the system state."""
+    from rotorbearing.multibody.simulate import simulate_multibody
+
+    over = dict(solver={"stave_coupling": "monolithic"})
+    a = simulate_multibody(_params(141.0, 0.005, ramp_s=0.01, **over))
+    assert a.success and a.final_state.components == {}
+    b = simulate_multibody(_params(141.0, 0.003, ramp_s=0.0, **over, start="previous"), initial_state=a.final_state)
+    for name in ("stave_x", "stave_v", "journal_y_mid", "journal_z_mid", "spin_rate"):
+        np.testing.assert_allclose(b[name][0], a[name][-1], rtol=1e-9, atol=1e-15, err_msg=name)

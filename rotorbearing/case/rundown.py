@@ -31,6 +31,7 @@ Example
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 from rotorbearing._validation import ParameterError, check_choice
@@ -54,6 +55,8 @@ class RundownResult:
     Attributes
     ----------
     results : tuple of CaseResult
+        Their specs have ``operating.start`` set to how each case was run (``"rest"`` or
+        ``"previous"``), so that a saved case says it; the chain itself is the list of specs.
     started_from : tuple of str
         Per case: ``"rest"``, ``"previous"`` (the previous case's final state) or ``"given"``
         (the ``initial_state`` passed in, first case only).
@@ -124,6 +127,9 @@ def run_rundown(specs, *, start="previous", initial_state=None, progress=False) 
     for k, spec in enumerate(specs):
         use = state if start == "previous" else None
         started.append("rest" if use is None else ("given" if k == 0 else "previous"))
+        op = spec.params.operating
+        spec = spec.replace(params=dataclasses.replace(spec.params, operating=dataclasses.replace(
+            op, start="rest" if use is None else "previous")))  # the stored spec says how it was reached
         result: CaseResult = run_case(spec, progress=progress, initial_state=use)
         results.append(result)
         state = result.final_state

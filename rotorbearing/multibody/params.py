@@ -332,7 +332,8 @@ class MultibodyParams:
     def to_dict(self) -> dict:
         """Every parameter as nested tables (``dataclasses.asdict``); ``components`` (a list of
         tables, each with its ``kind`` and ``name``) only when there are any; the load case's
-        ``balance_grade_mm_s`` and ``balance_speed_rpm`` only when either differs from its default."""
+        ``balance_grade_mm_s`` and ``balance_speed_rpm`` only when either differs from its default,
+        ``operating.start`` only when it is not ``"rest"``."""
         import dataclasses
 
         out = dataclasses.asdict(self)
@@ -340,6 +341,8 @@ class MultibodyParams:
         if (lc.balance_grade_mm_s, lc.balance_speed_rpm) == (lc0.balance_grade_mm_s, lc0.balance_speed_rpm):
             for key in ("balance_grade_mm_s", "balance_speed_rpm"):  # the stored specs and fingerprints of
                 out["load_case"].pop(key)  # cases without a grade stay those written before it existed
+        if self.operating.start == "rest":  # likewise for the cases started from rest
+            out["operating"].pop("start")
         if self.components:
             out["components"] = list(out["components"])
         else:

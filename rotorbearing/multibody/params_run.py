@@ -30,6 +30,13 @@ class OperatingParams:
         Length of the recorded window [s].
     sample_rate_hz : float
         Output sampling rate [Hz] (>= 10 kHz).
+    start : {"rest", "previous"}
+        Where the run starts: ``"rest"`` (default), the static equilibrium at rest, the speed
+        ramping up from 0 over ``ramp_s``; ``"previous"``, the final state of the previous run of
+        a run-down (:func:`rotorbearing.case.rundown.run_rundown`, which sets it), the speed going
+        from the previous one to ``speed_rpm`` over ``ramp_s``. A run with ``"previous"`` needs that
+        state (``simulate_multibody(..., initial_state=...)``) and one with ``"rest"`` refuses it,
+        so that the stored parameters say how the record was reached.
     """
 
     speed_rpm: float = 87.0
@@ -37,6 +44,7 @@ class OperatingParams:
     settle_s: float = 0.05
     record_s: float = 0.2
     sample_rate_hz: float = 20000.0
+    start: str = "rest"
 
     def __post_init__(self):
         check_real("operating.speed_rpm", self.speed_rpm, 0.0, 2000.0, lo_open=True)
@@ -44,6 +52,7 @@ class OperatingParams:
         check_real("operating.settle_s", self.settle_s, 0.0, 100.0)
         check_real("operating.record_s", self.record_s, 0.0, 1000.0, lo_open=True)
         check_real("operating.sample_rate_hz", self.sample_rate_hz, 10000.0, 1e7)
+        check_choice("operating.start", self.start, ("rest", "previous"))
 
 
 @dataclass(frozen=True)

@@ -255,7 +255,8 @@ def simulate_multibody(params, *, t_end_s=None, progress=False, law=None, max_wa
     extra_components : sequence of Component
         Further parts of the model (:func:`rotorbearing.multibody.build.build_multibody`).
     initial_state : RunState, optional
-        Start from this state (the final state of a previous run of the same model,
+        With ``operating.start = "previous"`` (and only then): start from this state (the final
+        state of a previous run of the same model,
         ``result.final_state``; :mod:`rotorbearing.multibody.run_state`) instead of the static
         equilibrium at rest: the drive reference continues from the state's angle and speed to
         ``operating.speed_rpm`` over ``ramp_s`` (:class:`~rotorbearing.multibody.drive.ContinuedProfile`)
@@ -299,6 +300,12 @@ def _simulate(params, *, t_end_s, progress, law, max_wall_s, preload, extra_comp
         "sample_rate_hz": op.sample_rate_hz,
         "sensor_period_s": params.solver.step_s,
     }
+    if (initial_state is not None) != (op.start == "previous"):
+        from rotorbearing._validation import ParameterError
+
+        raise ParameterError(f"operating.start = {op.start!r} " + (
+            "needs the previous run's final state (initial_state; a run-down: rotorbearing.case.rundown)"
+            if initial_state is None else "refuses an initial_state (set operating.start = \"previous\")"))
     profile = None
     if initial_state is not None:
         from rotorbearing.multibody.drive import continued_profile
