@@ -51,7 +51,7 @@ __all__ = [
 
 _SUFFIX_UNITS = (
     ("_kg_m3", "kg/m^3"), ("_kg_m", "kg m"), ("_n_s_m", "N s/m"), ("_n_m2", "N/m^2"), ("_n_m", "N/m"),
-    ("_m_s", "m/s"), ("_rad_s", "rad/s"), ("_rpm", "rpm"), ("_pa", "Pa"), ("_hz", "Hz"), ("_kg", "kg"),
+    ("_mm_s", "mm/s"), ("_m_s", "m/s"), ("_rad_s", "rad/s"), ("_rpm", "rpm"), ("_pa", "Pa"), ("_hz", "Hz"), ("_kg", "kg"),
     ("_rad", "rad"), ("_ratio_s", "s"), ("_m", "m"), ("_s", "s"),
 )
 
