@@ -224,14 +224,17 @@ def test_hand_over_with_drive_train_and_housing():
 
 
 @pytest.mark.exudyn
-def test_grade_is_the_same_model_as_its_unbalance():
+@pytest.mark.parametrize("shaft_kind", ["rigid_body_chain", "fe"])
+def test_grade_is_the_same_model_as_its_unbalance(shaft_kind):
     """A balance grade is expressed through the existing unbalance: the run with G 16 and the run with
-    unbalance_kg_m = U(G 16) are the same computation (identical signals)."""
+    unbalance_kg_m = U(G 16) are the same computation (identical signals), on either shaft kind."""
     from rotorbearing.multibody.simulate import simulate_multibody
 
-    g = simulate_multibody(_params(141.0, 0.005, ramp_s=0.01, load_case={"balance_grade_mm_s": 16.0}))
+    shaft = {"kind": shaft_kind}
+    g = simulate_multibody(_params(141.0, 0.005, ramp_s=0.01, shaft=shaft, load_case={"balance_grade_mm_s": 16.0}))
     u = unbalance_kg_m(preset_params("zero-load", 141.0, "default", {"load_case": {"balance_grade_mm_s": 16.0}}))
-    m = simulate_multibody(_params(141.0, 0.005, ramp_s=0.01, load_case={"unbalance_kg_m": u}))
+    m = simulate_multibody(_params(141.0, 0.005, ramp_s=0.01, shaft=shaft, load_case={"unbalance_kg_m": u}))
+    assert g.success and m.success
     assert u == pytest.approx(16e-3 / (489.0 * math.pi / 30.0) * 7850.0 * math.pi / 4 * 0.185**2 * 5.0, rel=1e-12)
     for name in ("journal_y_mid", "journal_z_mid", "forward_bearing_force", "normal_force_total"):
         np.testing.assert_array_equal(g[name], m[name], err_msg=name)
@@ -246,5 +249,18 @@ def test_hand_over_with_monolithic_staves():
     a = simulate_multibody(_params(141.0, 0.005, ramp_s=0.01, **over))
     assert a.success and a.final_state.components == {}
     b = simulate_multibody(_params(141.0, 0.003, ramp_s=0.0, **over, start="previous"), initial_state=a.final_state)
+    for name in ("stave_x", "stave_v", "journal_y_mid", "journal_z_mid", "spin_rate"):
+        np.testing.assert_allclose(b[name][0], a[name][-1], rtol=1e-9, atol=1e-15, err_msg=name)
+
+
+@pytest.mark.exudyn
+def test_hand_over_with_the_fe_shaft():
+    """The FE shaft kind (one ObjectGenericODE2) continues through the system state as the chain does."""
+    from rotorbearing.multibody.simulate import simulate_multibody
+
+    over = dict(shaft={"kind": "fe"})
+    a = simulate_multibody(_params(141.0, 0.005, ramp_s=0.01, **over))
+    b = simulate_multibody(_params(141.0, 0.003, ramp_s=0.0, start="previous", **over), initial_state=a.final_state)
+    assert a.success and b.success
     for name in ("stave_x", "stave_v", "journal_y_mid", "journal_z_mid", "spin_rate"):
         np.testing.assert_allclose(b[name][0], a[name][-1], rtol=1e-9, atol=1e-15, err_msg=name)
