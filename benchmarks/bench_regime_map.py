@@ -20,6 +20,9 @@ from rotorbearing.studies.regime_map_benchmark import run_benchmark  # noqa: E40
 
 
 def main(argv=None) -> int:
+    from dataclasses import replace
+
+    from rotorbearing.reduced.params import PAPER_PARAMETERS
     from rotorbearing.reduced.regime_map import MAP_ETA, RegimeMapParams
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -32,7 +35,8 @@ def main(argv=None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--json", metavar="FILE", help="also write the result as JSON")
     args = ap.parse_args(argv)
-    p = RegimeMapParams(n_a=args.n_a, n_omega=args.n_w, eta=args.eta, n0=args.n0, damping_n_s_m=args.damping)
+    p = RegimeMapParams(model=replace(PAPER_PARAMETERS, n0=args.n0, damping_n_s_m=args.damping),
+                        n_a=args.n_a, n_omega=args.n_w, eta=args.eta)
     res = run_benchmark(p, n_subset=args.subset, seed=args.seed)
     loop, grid = res["per_point_loop"], res["batched_grid"]
     print(f"grid {res['grid'][0]} x {res['grid'][1]} = {res['n_points']} points, subset {res['n_subset']}")

@@ -1,8 +1,8 @@
 """Allowed ranges of the reduced model's inputs: one table for the parameter records, the command line and sweeps.
 
 ``rotorbearing reduced --slope``, a sweep's ``q_s``, :class:`~rotorbearing.reduced.params.LinearizedFriction`'s
-``q_s`` and :class:`~rotorbearing.reduced.regime_map.RegimeMapParams`' ``q_s`` are the same quantity, so
-they obey the same range: :data:`REDUCED_RANGES` maps the parameter name to ``(lo, hi, lo_open)``
+``q_s`` and :class:`~rotorbearing.reduced.params.ReducedParams`' ``q_s`` (the record the sweep and the
+regime map build on) are the same quantity, so they obey the same range: :data:`REDUCED_RANGES` maps the parameter name to ``(lo, hi, lo_open)``
 (closed at ``hi``; ``hi`` None: unbounded), the records check with :func:`check_reduced`, and
 :data:`REDUCED_OPTIONS` maps each option of ``rotorbearing reduced`` to its parameter.
 """
@@ -28,6 +28,7 @@ REDUCED_RANGES = {
     "stiffness_n_m": (0.0, None, False),
     "damping_n_s_m": (0.0, None, False),
     "k_b": (0.0, None, True),
+    "n0": (None, None, False),         # mean normal displacement N0 [m]: any finite value
 }
 
 #: Option of ``rotorbearing reduced`` -> parameter name in :data:`REDUCED_RANGES`.

@@ -13,6 +13,7 @@ Expected values come from:
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -22,6 +23,7 @@ from rotorbearing.io import load_json
 from rotorbearing.reduced import LinearizedFriction, OscillatorParams, PaperNormal, SineNormal, build_reduced
 from rotorbearing.reduced.floquet import floquet_analysis
 from rotorbearing.reduced.magnus import monodromy_batch
+from rotorbearing.reduced.params import PAPER_PARAMETERS
 from rotorbearing.reduced.regime_map import (
     REGIMES,
     RegimeMapParams,
@@ -44,8 +46,8 @@ def _system(a, w, n0=0.0, c=0.0):
 def test_batched_multipliers_match_floquet_analysis(n0, c):
     """5 x 6 grid (A up to 2500, w 0.3-3.5) with and without a mean damping: the batched
     multipliers agree with per-point floquet_analysis within 1e-6 (relative to max(1, |mu|))."""
-    p = RegimeMapParams(a_max=2500.0, n_a=5, omega_min_rad_s=0.3, omega_max_rad_s=3.5, n_omega=6,
-                        n0=n0, damping_n_s_m=c)
+    p = RegimeMapParams(model=replace(PAPER_PARAMETERS, n0=n0, damping_n_s_m=c), a_max=2500.0, n_a=5,
+                        omega_min_rad_s=0.3, omega_max_rad_s=3.5, n_omega=6)
     rmap = compute_regime_map(p)
     ref = np.array([[floquet_analysis(_system(a, w, n0, c)).multipliers for w in rmap.omega_rad_s]
                     for a in rmap.amplitude])

@@ -34,9 +34,15 @@ __all__ = ["add_parser", "run", "case_from_args", "case_json", "LIMITS"]
 #: table (rotorbearing.ranges) bounds the reduced model's parameters in sweep specs.
 LIMITS = {option: REDUCED_RANGES[param] for option, param in REDUCED_OPTIONS.items()}
 
-DEFAULT_AMPLITUDE = PAPER_PARAMETERS["amplitude"]
-DEFAULT_OMEGA = PAPER_PARAMETERS["omega_rad_s"]
+DEFAULT_AMPLITUDE = PAPER_PARAMETERS.amplitude
+DEFAULT_OMEGA = PAPER_PARAMETERS.omega_rad_s
 _P = PAPER_PARAMETERS
+
+
+def _range(option) -> str:
+    """The allowed range of ``option`` as text (``"(0, 1e3]"``), from :data:`LIMITS`."""
+    lo, hi, lo_open = LIMITS[option]
+    return f"{'(' if lo_open else '['}{lo:g}, {'inf)' if hi is None else f'{hi:g}]'}"
 
 
 def add_parser(sub):
@@ -51,21 +57,22 @@ def add_parser(sub):
         ),
     )
     p.add_argument("--amplitude", type=float, default=None, metavar="A",
-                   help=f"amplitude A of y_j = A sin(w t) [-] (default {DEFAULT_AMPLITUDE:g}; range [0, 1e4])")
+                   help=f"amplitude A of y_j = A sin(w t) [-] (default {DEFAULT_AMPLITUDE:g}; "
+                        f"range {_range('--amplitude')})")
     p.add_argument("--omega", type=float, default=None, metavar="W",
                    help=f"angular frequency w of sin(w t) in --omega-unit (default {DEFAULT_OMEGA:g})")
     p.add_argument("--omega-unit", choices=OMEGA_UNITS, default="rad/s",
                    help="unit of --omega: rad/s (w is the argument of sin(w t), default) or Hz (w -> 2 pi w)")
-    p.add_argument("--speed", type=float, default=_P["speed_m_s"], metavar="V",
-                   help=f"journal surface speed v [m/s] (default {_P['speed_m_s']:g}; range (0, 1e3])")
-    p.add_argument("--slope", type=float, default=_P["q_s"], metavar="Q_S",
-                   help=f"friction slope q_s [s/m] (default {_P['q_s']!r}; range [-10, 10])")
-    p.add_argument("--c0", type=float, default=_P["c0"], metavar="C0",
-                   help=f"friction constant C0 [-] (default {_P['c0']!r}; range [-10, 10])")
-    p.add_argument("--x0", type=float, nargs=2, default=tuple(_P["x0"]), metavar=("X", "V"),
-                   help="initial state x(0), x'(0) (default {:g} {:g})".format(*_P["x0"]))
-    p.add_argument("--t-end", type=float, default=_P["t_end_s"], metavar="T",
-                   help=f"end time [s] (default {_P['t_end_s']:g}; range (0, 1e4])")
+    p.add_argument("--speed", type=float, default=_P.speed_m_s, metavar="V",
+                   help=f"journal surface speed v [m/s] (default {_P.speed_m_s:g}; range {_range('--speed')})")
+    p.add_argument("--slope", type=float, default=_P.q_s, metavar="Q_S",
+                   help=f"friction slope q_s [s/m] (default {_P.q_s!r}; range {_range('--slope')})")
+    p.add_argument("--c0", type=float, default=_P.c0, metavar="C0",
+                   help=f"friction constant C0 [-] (default {_P.c0!r}; range {_range('--c0')})")
+    p.add_argument("--x0", type=float, nargs=2, default=tuple(_P.x0), metavar=("X", "V"),
+                   help="initial state x(0), x'(0) (default {:g} {:g}; each in {})".format(*_P.x0, _range("--x0")))
+    p.add_argument("--t-end", type=float, default=_P.t_end_s, metavar="T",
+                   help=f"end time [s] (default {_P.t_end_s:g}; range {_range('--t-end')})")
     p.add_argument("--constant-normal", action="store_true",
                    help="y_j = 1 (the paper's Fig 6); not with --amplitude/--omega")
     p.add_argument("--json", action="store_true", help="print a JSON object instead of the text summary")

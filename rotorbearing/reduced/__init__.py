@@ -4,8 +4,9 @@
 linearised friction, ``m = k = K_b = 1``, ``c = 0`` and ``N = A sin(w t)`` it is the
 paper's eq (10). Modules:
 
-* :mod:`~rotorbearing.reduced.params` -- parameter dataclasses, solver settings, named cases
-  (``models/paper_reduced.toml``);
+* :mod:`~rotorbearing.reduced.params` -- the one parameter record :class:`ReducedParams` and the paper's
+  set :data:`PAPER_PARAMETERS` (declared in ``models/paper_reduced.toml``), named cases;
+* :mod:`~rotorbearing.reduced.settings` -- the solver settings;
 * :mod:`~rotorbearing.reduced.normal_force` -- normal-force histories N(t);
 * :mod:`~rotorbearing.reduced.model` -- ``build_reduced`` / ``paper_system``;
 * :mod:`~rotorbearing.reduced.solve` -- ``simulate_reduced``, ``compare_ode45_reference``;
@@ -32,9 +33,11 @@ from rotorbearing.reduced.normal_force import (  # noqa: F401
     SineNormal,
 )
 from rotorbearing.reduced.params import (  # noqa: F401
+    PAPER_PARAMETERS,
     LinearizedFriction,
     OscillatorParams,
     ReducedCase,
+    ReducedParams,
     ReducedOperatingPoint,
     ReducedSolverSettings,
     load_cases_toml,

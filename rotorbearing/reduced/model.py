@@ -37,6 +37,7 @@ from rotorbearing.reduced.params import (
     LinearizedFriction,
     OscillatorParams,
     ReducedOperatingPoint,
+    ReducedParams,
 )
 from rotorbearing.units import hz_to_rad_s
 
@@ -50,11 +51,6 @@ def _linearised_damping(c, n, dmu_dv):
         return linearised_damping(float(c), float(n), float(dmu_dv))
     return np.vectorize(linearised_damping, otypes=[float])(float(c), n, dmu_dv)
 
-#: Paper values (section 3.2 and Table 1): v [m/s], q_s [s/m], C0 [-], from the one named set
-#: :data:`rotorbearing.reduced.params.PAPER_PARAMETERS`.
-PAPER_SPEED_M_S = PAPER_PARAMETERS["speed_m_s"]
-PAPER_Q_S = PAPER_PARAMETERS["q_s"]
-PAPER_C0 = PAPER_PARAMETERS["c0"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -94,10 +90,26 @@ class ReducedSystem:
     # -- constructors: every declaration of a reduced model builds this record ----------------
     @classmethod
     def from_paper(cls, amplitude=None, omega_rad_s=None, speed_m_s=None, q_s=None, c0=None, *, omega_hz=None,
-                   k_b=1.0) -> "ReducedSystem":
+                   k_b=PAPER_PARAMETERS.k_b) -> "ReducedSystem":
         """The paper's eq (10) (see :func:`paper_system`, which it is)."""
         kw = {k: v for k, v in (("speed_m_s", speed_m_s), ("q_s", q_s), ("c0", c0)) if v is not None}
         return paper_system(amplitude, omega_rad_s, omega_hz=omega_hz, k_b=k_b, **kw)
+
+    @classmethod
+    def from_params(cls, params, amplitude=None, omega_rad_s=None) -> "ReducedSystem":
+        """The system of the reduced model's record (SI units): its oscillator, its linearised friction,
+        ``N = K_b (N0 + A sin(w t))`` (:meth:`~rotorbearing.reduced.params.ReducedParams.normal_force`) and its speed.
+
+        Parameters
+        ----------
+        params : ReducedParams
+        amplitude, omega_rad_s : float, optional
+            ``A`` [m] and ``w`` [rad/s] in place of the record's (a regime map's grid point).
+        """
+        if not isinstance(params, ReducedParams):
+            raise ParameterError(f"params must be a ReducedParams, got {type(params).__name__}")
+        return build_reduced(params.oscillator, params.friction_model(), params.normal_force(amplitude, omega_rad_s),
+                             params.speed_m_s)
 
     @classmethod
     def from_case(cls, case) -> "ReducedSystem":
@@ -366,6 +378,7 @@ def build_reduced(oscillator, friction, normal, speed_m_s, *, v_reg_m_s=1e-3,
     Parameters
     ----------
     oscillator : OscillatorParams
+        ``m``, ``k``, ``c``; a :class:`~rotorbearing.reduced.params.ReducedParams` gives its own.
     friction : LinearizedFriction or rotorbearing.friction.base.FrictionLaw
         A FrictionLaw gives ``mu(|v - x'|)`` signed by
         :func:`rotorbearing.friction.base.signed_coefficient`.
@@ -395,6 +408,7 @@ def build_reduced(oscillator, friction, normal, speed_m_s, *, v_reg_m_s=1e-3,
     """
     if not isinstance(oscillator, OscillatorParams):
         raise ParameterError(f"oscillator must be an OscillatorParams, got {type(oscillator).__name__}")
+    oscillator = oscillator if type(oscillator) is OscillatorParams else oscillator.oscillator  # m, k, c only
     if not isinstance(friction, (LinearizedFriction, FrictionLaw)):
         raise ParameterError(
             f"friction must be a LinearizedFriction or a FrictionLaw, got {type(friction).__name__}"
@@ -426,8 +440,8 @@ def build_case(case) -> ReducedSystem:
                          case.operating_point.speed_m_s, unit_system=case.unit_system, notes=notes)
 
 
-def paper_system(amplitude=None, omega_rad_s=None, speed_m_s=PAPER_SPEED_M_S, q_s=PAPER_Q_S,
-                 c0=PAPER_C0, *, omega_hz=None, k_b=1.0) -> ReducedSystem:
+def paper_system(amplitude=None, omega_rad_s=None, speed_m_s=PAPER_PARAMETERS.speed_m_s, q_s=PAPER_PARAMETERS.q_s,
+                 c0=PAPER_PARAMETERS.c0, *, omega_hz=None, k_b=PAPER_PARAMETERS.k_b) -> ReducedSystem:
     """The paper's eq (10): m = k = K_b = 1, c = 0, linearised friction.
 
     Parameters
@@ -442,7 +456,8 @@ def paper_system(amplitude=None, omega_rad_s=None, speed_m_s=PAPER_SPEED_M_S, q_
         Alternative to ``omega_rad_s``: the paper's "10 Hz" read as a frequency,
         converted with ``hz_to_rad_s``. Give at most one of the two.
     k_b : float
-        ``K_b`` (paper: 1).
+        ``K_b`` (paper: 1). The defaults, and m, k, c, are those of
+        :data:`rotorbearing.reduced.params.PAPER_PARAMETERS`.
 
     Returns
     -------
@@ -474,5 +489,5 @@ def paper_system(amplitude=None, omega_rad_s=None, speed_m_s=PAPER_SPEED_M_S, q_
         notes["omega_rad_s"] = omega
         notes["period_s"] = 2.0 * math.pi / omega
         normal = PaperNormal(k_b, amplitude, omega)
-    return build_reduced(OscillatorParams(1.0, 1.0, 0.0), LinearizedFriction(c0, q_s), normal,
+    return build_reduced(PAPER_PARAMETERS.oscillator, LinearizedFriction(c0, q_s), normal,
                          speed_m_s, unit_system="paper", notes=notes)

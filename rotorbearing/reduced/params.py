@@ -4,15 +4,17 @@ The reduced model is the paper's eq (7), generalised::
 
     m x'' + c x' + k x = N(t) * mu(v - x')
 
-with the bearing-slat mass ``m``, damping ``c`` and stiffness ``k`` in
-:class:`OscillatorParams`, the journal surface speed ``v`` in
-:class:`ReducedOperatingPoint`, a normal-force history ``N(t)``
-(:mod:`rotorbearing.reduced.normal_force`) and a friction coefficient ``mu`` --
-either the paper's linearised law :class:`LinearizedFriction` or any
+with the bearing-slat mass ``m``, damping ``c`` and stiffness ``k`` (:class:`OscillatorParams`), the
+journal surface speed ``v``, a normal-force history ``N(t)`` (:mod:`rotorbearing.reduced.normal_force`)
+and a friction coefficient ``mu`` -- either the paper's linearised law :class:`LinearizedFriction` or any
 :class:`rotorbearing.friction.base.FrictionLaw`.
 
-Named cases (the paper's Figs 6-9) live in ``models/paper_reduced.toml`` and are
-read by :func:`load_cases_toml`.
+:class:`ReducedParams` is the model's one parameter record (it extends :class:`OscillatorParams`; the
+sweep record extends it, the regime map holds one); :data:`PAPER_PARAMETERS` is the paper's set, read
+from its one declaration in ``models/paper_reduced.toml``. The same file holds the named cases (the
+paper's Figs 6-9), read by :func:`load_cases_toml` into :class:`ReducedCase` (the file's tables:
+``oscillator``, ``operating_point`` (:class:`ReducedOperatingPoint`), ``friction`` (:class:`FrictionSpec`),
+``normal`` (:class:`NormalSpec`)).
 """
 
 from __future__ import annotations
@@ -24,15 +26,17 @@ from types import MappingProxyType
 
 import numpy as np
 
-from rotorbearing._validation import ParameterError, check_choice, check_int, check_real
-from rotorbearing.friction.laws import PAPER_EQ8_COEFFICIENTS
+from rotorbearing._validation import ParameterError, check_choice, check_real
 from rotorbearing.io import dataclass_from_dict, read_toml
 from rotorbearing.ranges import check_reduced
 from rotorbearing.reduced.normal_force import ConstantNormal, PaperNormal, SineNormal
+from rotorbearing.reduced.paper_set import PAPER_CASES_FILE, PAPER_TABLE, paper_default, parameter_tables
+from rotorbearing.reduced.settings import ReducedSolverSettings
 from rotorbearing.units import hz_to_rad_s
 
 __all__ = [
     "OscillatorParams",
+    "ReducedParams",
     "ReducedOperatingPoint",
     "LinearizedFriction",
     "ReducedSolverSettings",
@@ -44,43 +48,32 @@ __all__ = [
     "OMEGA_UNITS",
     "PAPER_PARAMETERS",
     "PARAMETER_SETS",
+    "PAPER_CASES_FILE",
 ]
-
-#: The paper's parameter set of the reduced model, declared once (a named set as data, like pvlib's
-#: ``TEMPERATURE_MODEL_PARAMETERS``): eq (10) with m = k = K_b = 1, c = 0 (section 2.2), the
-#: linearised friction C0 + q_s v_rel with q_s = -0.000722545 s/m as quoted in section 3.2 (Table 1
-#: prints -0.0007225) and C0 = 0.409 (eq 8), v = 0.83 m/s, x(0) = (0.1, 0.1), 100 s, and the Fig 7
-#: modulation A = 1, w = 10. The defaults of :class:`FrictionSpec`, :func:`rotorbearing.reduced.model.paper_system`,
-#: :func:`rotorbearing.reduced.study.paper_case`, the oscillator, solver, regime-map and sweep records
-#: and ``rotorbearing reduced`` read it; the cases of ``models/paper_reduced.toml`` refer to it
-#: (``parameters = "paper"``) and state only their normal force.
-PAPER_PARAMETERS = MappingProxyType({
-    "speed_m_s": 0.83,
-    "q_s": -0.000722545,
-    "c0": PAPER_EQ8_COEFFICIENTS["c0"],  # the intercept of eq (8), declared in rotorbearing.friction.laws
-    "mass_kg": 1.0,
-    "stiffness_n_m": 1.0,
-    "damping_n_s_m": 0.0,
-    "k_b": 1.0,
-    "x0": (0.1, 0.1),
-    "t_end_s": 100.0,
-    "amplitude": 1.0,
-    "omega_rad_s": 10.0,
-})
 
 #: ``"SI"``: x [m], N [N]; ``"paper"``: the paper's unit system m = k = K_b = 1, dimensionless.
 UNIT_SYSTEMS = ("SI", "paper")
 #: Units accepted for an input angular frequency; Hz is converted with ``hz_to_rad_s``.
 OMEGA_UNITS = ("rad/s", "Hz")
 
-
 def _set(obj, name, value):
     object.__setattr__(obj, name, value)
 
 
+def _check_x0(value, label="x0") -> tuple:
+    """``value`` as the initial state ``(x [m], x' [m/s])``, each a real number inside the range of ``x0``."""
+    x0 = value.tolist() if isinstance(value, np.ndarray) else value
+    if not isinstance(x0, (list, tuple)) or len(x0) != 2:
+        raise ParameterError(f"{label} must be a list of 2 numbers (x, x'), got {value!r}")
+    return tuple(check_reduced("x0", v, f"{label}[{i}]") for i, v in enumerate(x0))
+
+
 @dataclass(frozen=True)
 class OscillatorParams:
-    """Mass, damping and stiffness of the bearing slat (paper eq 1).
+    """Mass, damping and stiffness of the bearing slat (paper eq 1): the mechanical part of every reduced model.
+
+    :class:`ReducedParams` (the reduced model's one parameter record) extends it; a system built
+    from other data (the multibody stave of the FIV replays) takes just this part.
 
     Parameters
     ----------
@@ -92,13 +85,122 @@ class OscillatorParams:
         Viscous damping ``c`` [N s/m], >= 0 (paper: 0, "very small ... ignored").
     """
 
-    mass_kg: float = PAPER_PARAMETERS["mass_kg"]
-    stiffness_n_m: float = PAPER_PARAMETERS["stiffness_n_m"]
-    damping_n_s_m: float = PAPER_PARAMETERS["damping_n_s_m"]
+    mass_kg: float = paper_default("mass_kg")
+    stiffness_n_m: float = paper_default("stiffness_n_m")
+    damping_n_s_m: float = paper_default("damping_n_s_m")
 
     def __post_init__(self):
         for name in ("mass_kg", "stiffness_n_m", "damping_n_s_m"):  # rotorbearing.ranges.REDUCED_RANGES
             _set(self, name, check_reduced(name, getattr(self, name)))
+
+    @property
+    def oscillator(self) -> "OscillatorParams":
+        """The mechanical part alone (``m``, ``k``, ``c``), what a built system keeps."""
+        return OscillatorParams(self.mass_kg, self.stiffness_n_m, self.damping_n_s_m)
+
+
+@dataclass(frozen=True)
+class ReducedParams(OscillatorParams):
+    """The reduced model's parameters, one record: ``m x'' + c x' + k x = N(t) [C0 + q_s (v - x')]``.
+
+    ``N = K_b (N0 + A sin(w t))``; with ``N0 = 0``, ``c = 0``, ``m = k = K_b = 1`` this is the paper's
+    eq (10). The defaults are the paper's set, declared once in ``models/paper_reduced.toml``
+    (``[parameters.paper]``, :data:`PAPER_PARAMETERS`). Every range is that of
+    :data:`rotorbearing.ranges.REDUCED_RANGES` (the ranges of ``rotorbearing reduced`` and of sweeps).
+    The sweep record (:class:`rotorbearing.sweep.reduced_cases.ReducedSweepParams`) adds the run
+    settings to it; the regime map (:class:`rotorbearing.reduced.regime_map.RegimeMapParams`) holds
+    one as its ``model``. :meth:`rotorbearing.reduced.model.ReducedSystem.from_params` builds its system.
+
+    Parameters
+    ----------
+    mass_kg, stiffness_n_m, damping_n_s_m : float
+        ``m`` [kg] (> 0), ``k`` [N/m] (>= 0), ``c`` [N s/m] (>= 0), see :class:`OscillatorParams`.
+    amplitude : float
+        ``A`` [m] of the normal motion, in [0, 1e4] (paper: 1, Fig 7; 10, Figs 8-9).
+    omega_rad_s : float
+        ``w`` [rad/s] of ``sin(w t)``, in (0, 1e4] (paper: 10; 100 in Fig 9).
+    speed_m_s : float
+        Journal surface speed ``v`` [m/s], in (0, 1e3] (paper: 0.83 m/s at 87 rpm).
+    q_s, c0 : float
+        Friction slope [s/m] and intercept [-] of ``mu = C0 + q_s v_rel`` (eq 6), each in [-10, 10]
+        (paper: -0.000722545, 0.409).
+    n0 : float
+        Mean normal displacement ``N0`` [m] (paper eq 10: 0; 1 is its ``y_j = 1``).
+    k_b : float
+        ``K_b`` [N/m], > 0 (paper: 1).
+    unilateral : bool
+        Clamp ``N >= 0`` (the paper does not).
+    x0 : tuple of float
+        Initial ``(x, x')`` [m, m/s], each in [-1e3, 1e3] (paper: (0.1, 0.1)).
+    t_end_s : float
+        End time [s], in (0, 1e4] (paper: 100).
+
+    Examples
+    --------
+    >>> p = ReducedParams(amplitude=10.0)
+    >>> round(p.c_mean, 9), p.period_s == 2 * math.pi / 10.0
+    (0.0, True)
+    """
+
+    amplitude: float = paper_default("amplitude")
+    omega_rad_s: float = paper_default("omega_rad_s")
+    speed_m_s: float = paper_default("speed_m_s")
+    q_s: float = paper_default("q_s")
+    c0: float = paper_default("c0")
+    n0: float = paper_default("n0")
+    k_b: float = paper_default("k_b")
+    unilateral: bool = paper_default("unilateral")
+    x0: tuple = tuple(paper_default("x0"))
+    t_end_s: float = paper_default("t_end_s")
+
+    def __post_init__(self):
+        super().__post_init__()
+        for name in ("amplitude", "omega_rad_s", "speed_m_s", "q_s", "c0", "n0", "k_b", "t_end_s"):
+            _set(self, name, check_reduced(name, getattr(self, name)))  # rotorbearing.ranges.REDUCED_RANGES
+        if not isinstance(self.unilateral, bool):
+            raise ParameterError(f"unilateral must be true or false, got {self.unilateral!r}")
+        _set(self, "x0", _check_x0(self.x0))
+
+    @property
+    def period_s(self) -> float:
+        """Forcing period ``2 pi / w`` [s]."""
+        return 2.0 * math.pi / self.omega_rad_s
+
+    @property
+    def natural_frequency_rad_s(self) -> float:
+        """``w_n = sqrt(k/m)`` [rad/s]."""
+        return math.sqrt(self.stiffness_n_m / self.mass_kg)
+
+    @property
+    def c_mean(self) -> float:
+        """Mean damping ``c + q_s K_b N0`` [N s/m] over a period (negative: friction pumps energy in)."""
+        from rotorbearing.kernels.oscillator import linearised_damping
+
+        return linearised_damping(self.damping_n_s_m, self.k_b * self.n0, self.q_s)  # at the mean N = K_b N0
+
+    def friction_model(self) -> "LinearizedFriction":
+        """The linearised friction ``C0 + q_s v_rel`` (eq 6)."""
+        return LinearizedFriction(self.c0, self.q_s)
+
+    def normal_force(self, amplitude=None, omega_rad_s=None):
+        """``N(t) = K_b (N0 + A sin(w t))`` [N]: the paper's ``K_b A sin(w t)`` when ``N0 = 0``.
+
+        ``amplitude`` [m] and ``omega_rad_s`` [rad/s] replace the record's (a regime map's grid point).
+        """
+        a = self.amplitude if amplitude is None else float(amplitude)
+        w = self.omega_rad_s if omega_rad_s is None else float(omega_rad_s)
+        if self.n0 == 0.0:
+            return PaperNormal(self.k_b, a, w, unilateral=self.unilateral)
+        return SineNormal(self.k_b * self.n0, self.k_b * a, w, unilateral=self.unilateral)
+
+
+#: The paper's parameter set of the reduced model (a named set, like pvlib's ``TEMPERATURE_MODEL_PARAMETERS``),
+#: read from its one declaration, ``[parameters.paper]`` of ``models/paper_reduced.toml`` (eq 10 with the
+#: values of sections 2.2 and 3.2, C0 from eq 8; the file says where each comes from). The defaults of
+#: :class:`ReducedParams` (and so of the sweep and regime-map records), of :class:`FrictionSpec`,
+#: :func:`rotorbearing.reduced.model.paper_system`, :func:`rotorbearing.reduced.study.paper_case` and
+#: ``rotorbearing reduced`` are its values.
+PAPER_PARAMETERS = dataclass_from_dict(ReducedParams, dict(PAPER_TABLE), where=f"{PAPER_CASES_FILE} [parameters.paper]")
 
 
 @dataclass(frozen=True)
@@ -157,113 +259,6 @@ class LinearizedFriction:
         return np.full(np.shape(v_rel_m_s), self.q_s)
 
 
-# Presets: "ode45" mirrors MATLAB's ode45 defaults (Dormand-Prince 5(4), RelTol 1e-3,
-# AbsTol 1e-6, MaxStep = |tspan|/10); "reference" is a tight DOP853 run.
-_PRESETS = {
-    "ode45": {"solver": "RK45", "rtol": 1e-3, "atol": 1e-6},
-    "reference": {"solver": "DOP853", "rtol": 1e-10, "atol": 1e-12},
-}
-
-
-@dataclass(frozen=True)
-class ReducedSolverSettings:
-    """Time integration settings of :func:`rotorbearing.reduced.solve.simulate_reduced`.
-
-    Parameters
-    ----------
-    t_end_s : float
-        End time [s] (start is 0), in (0, 1e4] (paper: 100 s; :data:`rotorbearing.ranges.REDUCED_RANGES`).
-    method : {"ode45", "reference"}
-        ``"ode45"``: scipy ``RK45`` (Dormand-Prince 5(4), the pair MATLAB's ode45 uses)
-        with MATLAB's default tolerances rtol 1e-3, atol 1e-6 and MaxStep
-        ``t_end/10``. ``"reference"``: ``DOP853`` with rtol 1e-10, atol 1e-12.
-    rtol, atol : float or None
-        Override the preset tolerances. rtol in [1e-13, 0.1], atol in (0, 1].
-    max_step : float or None
-        Largest step [s], > 0. None: ``t_end/10`` for ode45 (MATLAB's default),
-        unbounded for reference.
-    n_samples : int or None
-        Number of uniformly spaced output samples on ``[0, t_end]`` (>= 2).
-    sample_dt_s : float or None
-        Output sample spacing [s] (> 0, <= t_end); samples at ``k * sample_dt_s <= t_end``.
-        Give either this or ``n_samples``. When both are None, 10001 samples are used.
-    x_max : float
-        Divergence threshold: the run stops as "divergent" when ``|x|`` or ``|x'|``
-        exceeds it (> 0, default 1e6).
-    max_wall_time_s : float
-        Wall-clock budget [s] (> 0, default 300); past it the run stops as "failed".
-
-    Notes
-    -----
-    MATLAB measures the error in the max norm, scipy in the RMS norm, so the step
-    sequence of the ode45 preset is close to, not identical with, MATLAB's.
-    """
-
-    t_end_s: float = PAPER_PARAMETERS["t_end_s"]
-    method: str = "ode45"
-    rtol: float | None = None
-    atol: float | None = None
-    max_step: float | None = None
-    n_samples: int | None = None
-    sample_dt_s: float | None = None
-    x_max: float = 1e6
-    max_wall_time_s: float = 300.0
-
-    def __post_init__(self):
-        _set(self, "t_end_s", check_reduced("t_end_s", self.t_end_s))
-        check_choice("method", self.method, tuple(_PRESETS))
-        if self.rtol is not None:
-            _set(self, "rtol", check_real("rtol", self.rtol, lo=1e-13, hi=0.1))
-        if self.atol is not None:
-            _set(self, "atol", check_real("atol", self.atol, lo=0.0, hi=1.0, lo_open=True))
-        if self.max_step is not None:
-            _set(self, "max_step", check_real("max_step", self.max_step, lo=0.0, lo_open=True))
-        if self.n_samples is not None and self.sample_dt_s is not None:
-            raise ParameterError("give either n_samples or sample_dt_s, not both")
-        if self.n_samples is not None:
-            _set(self, "n_samples", check_int("n_samples", self.n_samples, lo=2, hi=100_000_000))
-        if self.sample_dt_s is not None:
-            _set(
-                self,
-                "sample_dt_s",
-                check_real("sample_dt_s", self.sample_dt_s, lo=0.0, hi=self.t_end_s, lo_open=True),
-            )
-        _set(self, "x_max", check_real("x_max", self.x_max, lo=0.0, lo_open=True))
-        _set(
-            self,
-            "max_wall_time_s",
-            check_real("max_wall_time_s", self.max_wall_time_s, lo=0.0, lo_open=True),
-        )
-
-    @property
-    def solver(self) -> str:
-        """The scipy ``solve_ivp`` method name (``"RK45"`` or ``"DOP853"``)."""
-        return _PRESETS[self.method]["solver"]
-
-    def resolved(self) -> dict:
-        """The effective ``solve_ivp`` options (preset values filled in)."""
-        p = _PRESETS[self.method]
-        if self.max_step is not None:
-            max_step = self.max_step
-        elif self.method == "ode45":
-            max_step = 0.1 * self.t_end_s
-        else:
-            max_step = math.inf
-        return {
-            "method": p["solver"],
-            "rtol": p["rtol"] if self.rtol is None else self.rtol,
-            "atol": p["atol"] if self.atol is None else self.atol,
-            "max_step": max_step,
-        }
-
-    def sample_times(self) -> np.ndarray:
-        """Uniform output times [s] on ``[0, t_end_s]``."""
-        if self.sample_dt_s is not None:
-            n = int(math.floor(self.t_end_s / self.sample_dt_s + 1e-9)) + 1
-            return np.arange(n) * self.sample_dt_s
-        return np.linspace(0.0, self.t_end_s, self.n_samples or 10001)
-
-
 @dataclass(frozen=True)
 class FrictionSpec:
     """Friction entry of a case file.
@@ -279,8 +274,8 @@ class FrictionSpec:
     """
 
     kind: str = "linearized"
-    c0: float = PAPER_PARAMETERS["c0"]
-    q_s: float = PAPER_PARAMETERS["q_s"]
+    c0: float = PAPER_PARAMETERS.c0
+    q_s: float = PAPER_PARAMETERS.q_s
 
     def __post_init__(self):
         check_choice("friction.kind", self.kind, ("linearized",))
@@ -405,8 +400,8 @@ class ReducedCase:
     operating_point: ReducedOperatingPoint
     friction: FrictionSpec
     normal: NormalSpec
-    x0: tuple = PAPER_PARAMETERS["x0"]
-    t_end_s: float = PAPER_PARAMETERS["t_end_s"]
+    x0: tuple = PAPER_PARAMETERS.x0
+    t_end_s: float = PAPER_PARAMETERS.t_end_s
     unit_system: str = "SI"
     description: str = ""
     source: str = ""
@@ -417,13 +412,7 @@ class ReducedCase:
                 raise ParameterError(f"{name} must be a string, got {getattr(self, name)!r}")
         if not self.name:
             raise ParameterError("name must not be empty")
-        try:
-            x0 = np.asarray(self.x0, dtype=float) if not isinstance(self.x0, str) else None
-        except (TypeError, ValueError):
-            x0 = None
-        if x0 is None or x0.shape != (2,) or not np.all(np.isfinite(x0)):
-            raise ParameterError(f"x0 must be two finite numbers (x, x'), got {self.x0!r}")
-        _set(self, "x0", tuple(check_reduced("x0", v, f"x0[{i}]") for i, v in enumerate(x0.tolist())))
+        _set(self, "x0", _check_x0(self.x0))
         _set(self, "t_end_s", check_reduced("t_end_s", self.t_end_s))
         check_choice("unit_system", self.unit_system, UNIT_SYSTEMS)
         for name, cls in (("oscillator", OscillatorParams), ("operating_point", ReducedOperatingPoint),
@@ -455,36 +444,44 @@ class ReducedCase:
         return d
 
 
-#: Named parameter sets a case file may refer to (``parameters = "paper"`` in a ``[cases.<name>]`` table).
+#: Named parameter sets a case file may refer to (``parameters = "paper"`` in a ``[cases.<name>]`` table);
+#: a file may declare more in its own ``[parameters.<name>]`` tables.
 PARAMETER_SETS = MappingProxyType({"paper": PAPER_PARAMETERS})
 
 
 def _case_defaults(ps, normal_kind) -> dict:
-    """The tables of a case that the named set ``ps`` fills (the case's own entries win): the initial
-    state, the end time, the oscillator, the speed, the linearised friction, and ``K_b``, ``A``, ``w`` of a
-    ``"paper"`` normal force."""
-    normal = {"k_b": ps["k_b"], "amplitude": ps["amplitude"], "omega": ps["omega_rad_s"], "omega_unit": "rad/s"} \
+    """The tables of a case that the named set ``ps`` (a :class:`ReducedParams`) fills (the case's own entries
+    win): the initial state, the end time, the oscillator, the speed, the linearised friction, and ``K_b``,
+    ``A``, ``w`` of a ``"paper"`` normal force."""
+    normal = {"k_b": ps.k_b, "amplitude": ps.amplitude, "omega": ps.omega_rad_s, "omega_unit": "rad/s"} \
         if normal_kind == "paper" else {}
-    return {"x0": list(ps["x0"]), "t_end_s": ps["t_end_s"],
-            "oscillator": {k: ps[k] for k in ("mass_kg", "stiffness_n_m", "damping_n_s_m")},
-            "operating_point": {"speed_m_s": ps["speed_m_s"]},
-            "friction": {"kind": "linearized", "c0": ps["c0"], "q_s": ps["q_s"]},
+    return {"x0": list(ps.x0), "t_end_s": ps.t_end_s,
+            "oscillator": {k: getattr(ps, k) for k in ("mass_kg", "stiffness_n_m", "damping_n_s_m")},
+            "operating_point": {"speed_m_s": ps.speed_m_s},
+            "friction": {"kind": "linearized", "c0": ps.c0, "q_s": ps.q_s},
             "normal": normal}
 
 
-def _with_parameter_set(table, where) -> dict:
-    """``table`` with the entries of its named set (``parameters = "<set>"``, :data:`PARAMETER_SETS`) filled in."""
+def _with_parameter_set(table, where, sets) -> dict:
+    """``table`` with the entries of its named set (``parameters = "<set>"``, one of ``sets``) filled in."""
     name = table.pop("parameters", None)
     if name is None:
         return table
-    check_choice(f"{where} parameters", name, tuple(PARAMETER_SETS))
+    check_choice(f"{where} parameters", name, tuple(sets))
     normal = table.get("normal", {})
-    defaults = _case_defaults(PARAMETER_SETS[name], normal.get("kind") if isinstance(normal, dict) else None)
+    defaults = _case_defaults(sets[name], normal.get("kind") if isinstance(normal, dict) else None)
     out = {**defaults, **table}
     for sub, values in defaults.items():
         if isinstance(values, dict) and isinstance(table.get(sub, {}), dict):
             out[sub] = {**values, **table.get(sub, {})}
     return out
+
+
+def _parameter_sets(path, data) -> dict:
+    """:data:`PARAMETER_SETS` and the ``[parameters.<name>]`` sets the file declares, as :class:`ReducedParams`."""
+    own = {name: dataclass_from_dict(ReducedParams, table, where=f"{path} [parameters.{name}]")
+           for name, table in parameter_tables(path, data).items()}
+    return {**PARAMETER_SETS, **own}
 
 
 _CASE_TABLES = {
@@ -520,9 +517,10 @@ def load_cases_toml(path) -> dict:
     """
     path = Path(path)
     data = read_toml(path)
-    unknown = sorted(set(data) - {"source", "cases"})
+    unknown = sorted(set(data) - {"source", "parameters", "cases"})
     if unknown:
-        raise ParameterError(f"{path}: unknown top-level table(s) {unknown}; allowed: ['cases', 'source']")
+        raise ParameterError(f"{path}: unknown top-level table(s) {unknown}; allowed: ['cases', 'parameters', 'source']")
+    sets = _parameter_sets(path, data)
     cases_raw = data.get("cases")
     if not isinstance(cases_raw, dict) or not cases_raw:
         raise ParameterError(f"{path}: no [cases.<name>] tables")
@@ -531,7 +529,7 @@ def load_cases_toml(path) -> dict:
         where = f"{path} [cases.{name}]"
         if not isinstance(table, dict):
             raise ParameterError(f"{where}: expected a table")
-        table = _with_parameter_set(dict(table), where)
+        table = _with_parameter_set(dict(table), where, sets)
         kwargs = {"name": name}
         for sub, cls in _CASE_TABLES.items():
             if sub not in table:

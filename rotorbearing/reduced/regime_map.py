@@ -50,12 +50,9 @@ import numpy as np
 
 from rotorbearing._validation import ParameterError, check_int, check_real
 from rotorbearing.analysis.classify import REGIMES
-from rotorbearing.kernels.oscillator import linearised_damping
 from rotorbearing.reduced.floquet import multipliers_from_monodromy
 from rotorbearing.reduced.magnus import monodromy_batch
-from rotorbearing.ranges import check_reduced
-from rotorbearing.reduced.model import PAPER_C0, PAPER_Q_S, PAPER_SPEED_M_S
-from rotorbearing.reduced.params import PAPER_PARAMETERS
+from rotorbearing.reduced.params import PAPER_PARAMETERS, ReducedParams
 
 __all__ = [
     "REGIMES",
@@ -85,12 +82,25 @@ MAP_ETA = 0.07
 # --------------------------------------------------------------------------
 
 
+#: The fields of :class:`~rotorbearing.reduced.params.ReducedParams` a map reads (the grid replaces ``A`` and
+#: ``w``; the initial state, the end time and ``unilateral`` do not enter the monodromy), in the order the
+#: saved summaries list them.
+MODEL_FIELDS = ("q_s", "k_b", "n0", "damping_n_s_m", "mass_kg", "stiffness_n_m", "c0", "speed_m_s")
+
+
 @dataclass(frozen=True)
 class RegimeMapParams:
     """Grid and model of the A-w regime map.
 
     Parameters
     ----------
+    model : ReducedParams
+        The reduced model (default :data:`~rotorbearing.reduced.params.PAPER_PARAMETERS`, the paper's
+        set): ``q_s`` [s/m], ``K_b`` [N/m], ``N0`` [m] of ``N = K_b (N0 + A sin(w t))`` (0: the paper's
+        eq 10; 1 is its ``y_j = 1`` baseline, a mean negative damping ``q_s K_b N0``), ``c``, ``m``, ``k``
+        (the map needs ``k > 0``), and ``C0``, ``v``, which only decide whether the forcing
+        ``N (C0 + q_s v)`` vanishes (regime "decaying"). Its ``amplitude``, ``omega_rad_s``, ``x0``,
+        ``t_end_s`` and ``unilateral`` are not used: the grid gives ``A`` and ``w``.
     a_max : float
         Largest amplitude ``A`` [m] of ``y_j = A sin(w t)`` (> 0; default 2500, so that
         ``|q_s| K_b A`` reaches 1.8 with the paper's ``q_s``). The grid starts at 0.
@@ -101,22 +111,6 @@ class RegimeMapParams:
         four tongues at ``w = 2, 1, 2/3, 1/2`` for ``w_n = 1``).
     n_omega : int
         Number of frequencies (>= 2; default 200).
-    q_s : float
-        Friction slope [s/m] (paper Table 1: -0.000722545). ``q_s``, ``k_b``, ``damping_n_s_m``,
-        ``mass_kg``, ``stiffness_n_m``, ``c0`` and ``speed_m_s`` obey the ranges of
-        :data:`rotorbearing.ranges.REDUCED_RANGES` (those of ``rotorbearing reduced`` and of sweeps),
-        and the map needs ``k > 0``.
-    k_b : float
-        Contact stiffness ``K_b`` [N/m] (> 0; paper: 1).
-    n0 : float
-        Mean normal displacement ``N0`` [m] of ``N = K_b (N0 + A sin(w t))`` (default 0,
-        the paper's eq 10; 1 is its ``y_j = 1`` baseline, a mean negative damping
-        ``q_s K_b N0``).
-    damping_n_s_m, mass_kg, stiffness_n_m : float
-        ``c`` [N s/m] (>= 0), ``m`` [kg] (> 0), ``k`` [N/m] (> 0); paper: 0, 1, 1.
-    c0, speed_m_s : float
-        ``C0`` [-] and ``v`` [m/s] (> 0): only decide whether the forcing
-        ``N (C0 + q_s v)`` vanishes (regime "decaying").
     tol : float
         Unit-circle tolerance on ``|mu|`` (default 1e-6, above the integration error).
     rotation_tol : float
@@ -125,21 +119,21 @@ class RegimeMapParams:
         Largest ``q`` of a rational rotation number (default 12).
     eta : float
         Step bound of the Magnus integrator (see :func:`rotorbearing.reduced.magnus.monodromy_batch`).
+
+    Examples
+    --------
+    >>> from dataclasses import replace
+    >>> p = RegimeMapParams(model=replace(PAPER_PARAMETERS, n0=1.0), n_a=10, n_omega=10)
+    >>> p.model.c_mean == p.model.q_s   # c + q_s K_b N0 with c = 0, K_b = N0 = 1
+    True
     """
 
+    model: ReducedParams = PAPER_PARAMETERS
     a_max: float = 2500.0
     n_a: int = 200
     omega_min_rad_s: float = 0.25
     omega_max_rad_s: float = 4.0
     n_omega: int = 200
-    q_s: float = PAPER_Q_S
-    k_b: float = PAPER_PARAMETERS["k_b"]
-    n0: float = 0.0
-    damping_n_s_m: float = PAPER_PARAMETERS["damping_n_s_m"]
-    mass_kg: float = PAPER_PARAMETERS["mass_kg"]
-    stiffness_n_m: float = PAPER_PARAMETERS["stiffness_n_m"]
-    c0: float = PAPER_C0
-    speed_m_s: float = PAPER_SPEED_M_S
     tol: float = 1e-6
     rotation_tol: float = 1e-6
     max_denominator: int = 12
@@ -147,31 +141,27 @@ class RegimeMapParams:
 
     def __post_init__(self):
         s = object.__setattr__
+        if not isinstance(self.model, ReducedParams):
+            raise ParameterError(f"model must be a ReducedParams, got {type(self.model).__name__}")
+        if self.model.stiffness_n_m == 0.0:  # the map's frequency axis is read against w_n = sqrt(k/m)
+            raise ParameterError("stiffness_n_m = 0 has no natural frequency: the regime map needs k > 0")
         s(self, "a_max", check_real("a_max", self.a_max, lo=0.0, lo_open=True))
         s(self, "n_a", check_int("n_a", self.n_a, lo=2, hi=20000))
         s(self, "omega_min_rad_s", check_real("omega_min_rad_s", self.omega_min_rad_s, lo=0.0, lo_open=True))
         s(self, "omega_max_rad_s", check_real("omega_max_rad_s", self.omega_max_rad_s,
                                               lo=self.omega_min_rad_s, lo_open=True))
         s(self, "n_omega", check_int("n_omega", self.n_omega, lo=2, hi=20000))
-        for name in ("q_s", "k_b", "damping_n_s_m", "mass_kg", "stiffness_n_m", "c0", "speed_m_s"):
-            s(self, name, check_reduced(name, getattr(self, name)))  # rotorbearing.ranges.REDUCED_RANGES
-        if self.stiffness_n_m == 0.0:  # the map's frequency axis is read against w_n = sqrt(k/m)
-            raise ParameterError("stiffness_n_m = 0 has no natural frequency: the regime map needs k > 0")
-        s(self, "n0", check_real("n0", self.n0))
         s(self, "tol", check_real("tol", self.tol, lo=0.0, hi=0.1))
         s(self, "rotation_tol", check_real("rotation_tol", self.rotation_tol, lo=0.0, hi=0.1))
         s(self, "max_denominator", check_int("max_denominator", self.max_denominator, lo=1, hi=1000))
         s(self, "eta", check_real("eta", self.eta, lo=0.0, hi=0.5, lo_open=True))
 
-    @property
-    def c_mean(self) -> float:
-        """Mean damping ``c + q_s K_b N0`` [N s/m] (negative: friction pumps energy in)."""
-        return linearised_damping(self.damping_n_s_m, self.k_b * self.n0, self.q_s)  # at the mean N = K_b N0
-
-    @property
-    def natural_frequency_rad_s(self) -> float:
-        """``w_n = sqrt(k/m)`` [rad/s]."""
-        return math.sqrt(self.stiffness_n_m / self.mass_kg)
+    def flat(self) -> dict:
+        """The map's model fields (:data:`MODEL_FIELDS`) and grid settings as one plain dict (saved summaries)."""
+        grid = {f: getattr(self, f) for f in self.__dataclass_fields__ if f != "model"}
+        model = {f: getattr(self.model, f) for f in MODEL_FIELDS}
+        keys = ("a_max", "n_a", "omega_min_rad_s", "omega_max_rad_s", "n_omega")
+        return {**{k: grid.pop(k) for k in keys}, **model, **grid}
 
     def amplitudes(self) -> np.ndarray:
         """Grid of ``A`` [m], shape (n_a,)."""
@@ -360,7 +350,7 @@ class RegimeMap:
 
     def summary(self) -> dict:
         """Plain-data summary: grid, model, regime fractions, tongue areas and edges."""
-        p = self.params
+        g, p = self.params, self.params.model
         n = self.regime.size
         fractions = {name: float(np.count_nonzero(self.regime == REGIMES.index(name))) / n for name in MAP_REGIMES}
         tongues = {}
@@ -379,10 +369,10 @@ class RegimeMap:
         dw = float(self.omega_rad_s[1] - self.omega_rad_s[0])
         return {
             "equation": "m x'' + [c + q_s K_b N0 + q_s K_b A sin(w t)] x' + k x = K_b (N0 + A sin(w t)) (C0 + q_s v)",
-            "params": {k_: getattr(p, k_) for k_ in p.__dataclass_fields__},
+            "params": self.params.flat(),
             "c_mean_n_s_m": p.c_mean,
-            "grid": {"n_a": p.n_a, "n_omega": p.n_omega, "a_range_m": [0.0, p.a_max],
-                     "omega_range_rad_s": [p.omega_min_rad_s, p.omega_max_rad_s],
+            "grid": {"n_a": g.n_a, "n_omega": g.n_omega, "a_range_m": [0.0, g.a_max],
+                     "omega_range_rad_s": [g.omega_min_rad_s, g.omega_max_rad_s],
                      "q_s_times_a_range_n_s_m": [float(self.q_s_times_a[0]), float(self.q_s_times_a[-1])]},
             "regimes": list(REGIMES),
             "regime_fractions": fractions,
@@ -417,17 +407,18 @@ def compute_regime_map(params=None) -> RegimeMap:
     p = RegimeMapParams() if params is None else params
     if not isinstance(p, RegimeMapParams):
         raise ParameterError(f"params must be a RegimeMapParams, got {type(p).__name__}")
+    m = p.model
     a = p.amplitudes()
     w = p.omegas()
-    qa = p.q_s * p.k_b * a
-    phi = monodromy_batch(qa[:, None], w[None, :], p.c_mean, p.stiffness_n_m, p.mass_kg, eta=p.eta)
+    qa = m.q_s * m.k_b * a
+    phi = monodromy_batch(qa[:, None], w[None, :], m.c_mean, m.stiffness_n_m, m.mass_kg, eta=p.eta)
     mu, real = multipliers_2x2(phi)
-    forcing_amp = p.c0 + p.q_s * p.speed_m_s
+    forcing_amp = float(m.friction_model().mu_relative(m.speed_m_s))  # C0 + q_s v
     forced = (a[:, None] != 0.0) & (forcing_amp != 0.0) & np.ones((1, w.size), dtype=bool)
     code, period, rho = classify_multipliers(mu, forced, tol=p.tol, rotation_tol=p.rotation_tol,
                                              max_denominator=p.max_denominator)
     mod = np.abs(mu[..., 0])
-    tongue = tongue_index(mu, real, w[None, :], p.natural_frequency_rad_s, tol=p.tol)
+    tongue = tongue_index(mu, real, w[None, :], m.natural_frequency_rad_s, tol=p.tol)
     return RegimeMap(
         params=p, amplitude=a, omega_rad_s=w, q_s_times_a=qa, multipliers=mu, largest_modulus=mod,
         rotation_number=rho, stable=mod <= 1.0 + p.tol, regime=code, period=period, tongue=tongue,

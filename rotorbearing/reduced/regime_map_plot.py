@@ -16,7 +16,7 @@ _REGIME_COLOURS = ("#4c72b0", "#55a868", "#dddddd", "#c44e52")
 
 
 def _decorate(ax, rmap, label_tongues=True):
-    p = rmap.params
+    p = rmap.params.model
     ax.set_xlabel("w [rad/s]")
     ax.set_ylabel(f"A [m]  (K_b = {p.k_b:g} N/m)")
     qk = abs(p.q_s * p.k_b)
@@ -57,7 +57,7 @@ def plot_largest_modulus(rmap, ax=None, *, vmax=None):
         ax.contour(rmap.omega_rad_s, rmap.amplitude, rmap.stable.astype(float), levels=[0.5],
                    colors="tab:cyan", linewidths=0.8)
     _decorate(ax, rmap)
-    ax.set_title(f"largest Floquet multiplier, c_mean = {rmap.params.c_mean:g} N s/m")
+    ax.set_title(f"largest Floquet multiplier, c_mean = {rmap.params.model.c_mean:g} N s/m")
     return fig
 
 

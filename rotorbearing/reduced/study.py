@@ -53,7 +53,6 @@ from rotorbearing.reduced.model import build_case
 from rotorbearing.reduced.params import (
     FrictionSpec,
     NormalSpec,
-    OscillatorParams,
     PAPER_PARAMETERS,
     ReducedCase,
     ReducedOperatingPoint,
@@ -124,9 +123,9 @@ class StudySettings:
         return period_s / k, k
 
 
-def paper_case(*, amplitude=PAPER_PARAMETERS["amplitude"], omega=PAPER_PARAMETERS["omega_rad_s"], omega_unit="rad/s",
-               speed_m_s=PAPER_PARAMETERS["speed_m_s"], q_s=PAPER_PARAMETERS["q_s"], c0=PAPER_PARAMETERS["c0"],
-               x0=PAPER_PARAMETERS["x0"], t_end_s=PAPER_PARAMETERS["t_end_s"], constant_normal=False,
+def paper_case(*, amplitude=PAPER_PARAMETERS.amplitude, omega=PAPER_PARAMETERS.omega_rad_s, omega_unit="rad/s",
+               speed_m_s=PAPER_PARAMETERS.speed_m_s, q_s=PAPER_PARAMETERS.q_s, c0=PAPER_PARAMETERS.c0,
+               x0=PAPER_PARAMETERS.x0, t_end_s=PAPER_PARAMETERS.t_end_s, constant_normal=False,
                name="cli") -> ReducedCase:
     """A :class:`ReducedCase` of the paper's eq (10) (m = k = K_b = 1, c = 0, paper units).
 
@@ -157,12 +156,11 @@ def paper_case(*, amplitude=PAPER_PARAMETERS["amplitude"], omega=PAPER_PARAMETER
         normal = NormalSpec(kind="constant", n0_n=1.0)
         desc = "y_j = 1 (constant unit normal motion)"
     else:
-        normal = NormalSpec(kind="paper", k_b=PAPER_PARAMETERS["k_b"], amplitude=amplitude, omega=omega,
+        normal = NormalSpec(kind="paper", k_b=PAPER_PARAMETERS.k_b, amplitude=amplitude, omega=omega,
                             omega_unit=omega_unit)
         desc = f"y_j = A sin(w t), A = {amplitude:g}, w = {omega:g} {omega_unit}"
-    osc = OscillatorParams(PAPER_PARAMETERS["mass_kg"], PAPER_PARAMETERS["stiffness_n_m"], PAPER_PARAMETERS["damping_n_s_m"])
     return ReducedCase(
-        name=name, oscillator=osc, operating_point=ReducedOperatingPoint(speed_m_s),
+        name=name, oscillator=PAPER_PARAMETERS.oscillator, operating_point=ReducedOperatingPoint(speed_m_s),
         friction=FrictionSpec(kind="linearized", c0=c0, q_s=q_s), normal=normal, x0=tuple(x0),
         t_end_s=t_end_s, unit_system="paper", description=desc, source="rotorbearing reduced (paper eq 10)",
     )

@@ -489,18 +489,23 @@ def _timing_lines(main, alt, other, meta):
 # main
 # --------------------------------------------------------------------------
 
-def _resonance_check() -> dict:
-    """Largest Floquet modulus of eq (10) with A = 10 in and just outside the principal parametric resonance."""
+def _resonance_check(amplitude) -> dict:
+    """Largest Floquet modulus of eq (10) with ``A = amplitude`` (the paper's Figs 8-9: 10) at the centre of the
+    principal parametric resonance, ``w = 2 w_n = 2`` rad/s, just outside it (``w + 0.01``), and the tongue's
+    edges on a grid of +-0.01 rad/s around the centre."""
     import numpy as np
 
     from rotorbearing.reduced.floquet import floquet_analysis, monodromy_batch, multipliers_from_monodromy
-    from rotorbearing.reduced.model import PAPER_Q_S, paper_system
+    from rotorbearing.reduced.model import paper_system
+    from rotorbearing.reduced.params import PAPER_PARAMETERS as P
 
-    w = np.linspace(1.99, 2.01, 4001)
-    mod = np.abs(multipliers_from_monodromy(monodromy_batch(np.full_like(w, PAPER_Q_S * 10.0), w)))[:, 0]
+    centre = 2.0 * P.natural_frequency_rad_s
+    w = np.linspace(centre - 0.01, centre + 0.01, 4001)
+    mod = np.abs(multipliers_from_monodromy(monodromy_batch(np.full_like(w, P.q_s * amplitude), w)))[:, 0]
     inside = w[mod > 1.0 + 1e-9]
-    return {"w2_A10": floquet_analysis(paper_system(10.0, 2.0)).largest_modulus,
-            "w2.01_A10": floquet_analysis(paper_system(10.0, 2.01)).largest_modulus,
+    return {"amplitude": amplitude, "centre_rad_s": centre, "outside_rad_s": centre + 0.01,
+            "w2_A10": floquet_analysis(paper_system(amplitude, centre)).largest_modulus,
+            "w2.01_A10": floquet_analysis(paper_system(amplitude, centre + 0.01)).largest_modulus,
             "tongue_rad_s": [float(inside.min()), float(inside.max())] if inside.size else [None, None]}
 
 
@@ -560,7 +565,7 @@ def main(argv=None) -> int:
     ver = versions()
     meta = {"quick": bool(args.quick), "omega_unit": unit, "omega_unit_alt": other,
             "t_end_s": cases["fig6"].t_end_s, "wall_time_s": time.perf_counter() - t_start,
-            "resonance": _resonance_check()}
+            "resonance": _resonance_check(cases["fig9"].normal.amplitude)}
     summary = {
         "study": "paper-reduced: the paper's Figs 6-9 (eq 10)",
         "cases_file": str(CASES_TOML.relative_to(MODELS_DIR.parent)),

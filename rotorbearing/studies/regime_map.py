@@ -31,9 +31,10 @@ import time
 from rotorbearing.argparsing import ArgumentParser, check_count, check_out_dir
 
 def build_parser():
+    from rotorbearing.reduced.params import PAPER_PARAMETERS
     from rotorbearing.reduced.regime_map import MAP_ETA, RegimeMapParams
 
-    d = RegimeMapParams()
+    d, m = RegimeMapParams(), PAPER_PARAMETERS
     ap = ArgumentParser(prog="rotorbearing run regime-map",
                                  description="Floquet regime map of the reduced model over A and w.")
     ap.add_argument("--out", default="results/regime_map", help="output folder (default results/regime_map)")
@@ -43,9 +44,11 @@ def build_parser():
     ap.add_argument("--a-max", type=float, default=d.a_max, help=f"largest A [m] (default {d.a_max:g})")
     ap.add_argument("--w-min", type=float, default=d.omega_min_rad_s, help="smallest w [rad/s]")
     ap.add_argument("--w-max", type=float, default=d.omega_max_rad_s, help="largest w [rad/s]")
-    ap.add_argument("--n0", type=float, default=0.0, help="mean normal displacement N0 [m] (paper y_j = 1 baseline: 1)")
-    ap.add_argument("--damping", type=float, default=0.0, help="structural damping c [N s/m]")
-    ap.add_argument("--q-s", type=float, default=d.q_s, help=f"friction slope q_s [s/m] (default {d.q_s:g})")
+    ap.add_argument("--n0", type=float, default=m.n0,
+                    help=f"mean normal displacement N0 [m] (default {m.n0:g}; paper y_j = 1 baseline: 1)")
+    ap.add_argument("--damping", type=float, default=m.damping_n_s_m,
+                    help=f"structural damping c [N s/m] (default {m.damping_n_s_m:g})")
+    ap.add_argument("--q-s", type=float, default=m.q_s, help=f"friction slope q_s [s/m] (default {m.q_s:g})")
     ap.add_argument("--eta", type=float, default=MAP_ETA, help=f"Magnus step bound (default {MAP_ETA})")
     ap.add_argument("--subset", type=int, default=None, help="benchmark subset size (>= 1; default 400; quick 40)")
     ap.add_argument("--no-benchmark", action="store_true", help="skip the per-point solve_ivp comparison")
@@ -55,7 +58,10 @@ def build_parser():
 def main(argv=None) -> int:
     import numpy as np
 
+    from dataclasses import replace
+
     from rotorbearing.io import save_figure, save_json, save_npz, versions
+    from rotorbearing.reduced.params import PAPER_PARAMETERS
     from rotorbearing.reduced.regime_map import RegimeMapParams, compute_regime_map
     from rotorbearing.reduced.regime_map_plot import plot_regime_map
     from rotorbearing.studies.quick import quick_settings
@@ -65,10 +71,10 @@ def main(argv=None) -> int:
     n_def = quick.get("n_grid", 200)
     n_a, n_w = check_count("--n-a", args.n_a, lo=2), check_count("--n-w", args.n_w, lo=2)
     subset = check_count("--subset", args.subset)
+    model = replace(PAPER_PARAMETERS, q_s=args.q_s, n0=args.n0, damping_n_s_m=args.damping)
     params = RegimeMapParams(
-        a_max=args.a_max, n_a=n_def if n_a is None else n_a, omega_min_rad_s=args.w_min,
-        omega_max_rad_s=args.w_max, n_omega=n_def if n_w is None else n_w, q_s=args.q_s, n0=args.n0,
-        damping_n_s_m=args.damping, eta=args.eta,
+        model=model, a_max=args.a_max, n_a=n_def if n_a is None else n_a, omega_min_rad_s=args.w_min,
+        omega_max_rad_s=args.w_max, n_omega=n_def if n_w is None else n_w, eta=args.eta,
     )
     out = check_out_dir(args.out)
     t0 = time.perf_counter()

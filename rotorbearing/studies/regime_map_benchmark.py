@@ -34,15 +34,10 @@ TARGET_ERROR = 1e-6
 
 
 def point_system(p, amplitude, omega):
-    """The reduced system of one map point (mean normal force N0, sine modulation)."""
-    from rotorbearing.reduced import LinearizedFriction, OscillatorParams, PaperNormal, SineNormal, build_reduced
+    """The reduced system of one map point: the map's model with ``A`` [m] and ``w`` [rad/s] of the point."""
+    from rotorbearing.reduced.model import ReducedSystem
 
-    if p.n0 == 0.0:
-        normal = PaperNormal(p.k_b, float(amplitude), float(omega))
-    else:
-        normal = SineNormal(p.k_b * p.n0, p.k_b * float(amplitude), float(omega))
-    return build_reduced(OscillatorParams(p.mass_kg, p.stiffness_n_m, p.damping_n_s_m),
-                         LinearizedFriction(p.c0, p.q_s), normal, p.speed_m_s)
+    return ReducedSystem.from_params(p.model, float(amplitude), float(omega))
 
 
 def per_point_multipliers(p, amplitudes, omegas, rtol, atol):
@@ -81,7 +76,8 @@ def run_benchmark(params=None, *, n_subset=400, seed=0, repeat=3, target=TARGET_
 
     p = RegimeMapParams() if params is None else params
     a, w = p.amplitudes(), p.omegas()
-    qa_grid = (p.q_s * p.k_b * a)[:, None] * np.ones((1, w.size))
+    m = p.model
+    qa_grid = (m.q_s * m.k_b * a)[:, None] * np.ones((1, w.size))
     w_grid = np.ones((a.size, 1)) * w[None, :]
     n_grid = qa_grid.size
     rng = np.random.default_rng(seed)
@@ -95,7 +91,7 @@ def run_benchmark(params=None, *, n_subset=400, seed=0, repeat=3, target=TARGET_
         best, phi = math.inf, None
         for _ in range(repeat):
             t0 = time.perf_counter()
-            phi = fn(qa_grid, w_grid, p.c_mean, p.stiffness_n_m, p.mass_kg, eta=p.eta)
+            phi = fn(qa_grid, w_grid, m.c_mean, m.stiffness_n_m, m.mass_kg, eta=p.eta)
             best = min(best, time.perf_counter() - t0)
         err = multiplier_error(multipliers_from_monodromy(phi.reshape(-1, 2, 2)[sub]), mu_ref)
         return best, float(err.max())
@@ -124,8 +120,8 @@ def run_benchmark(params=None, *, n_subset=400, seed=0, repeat=3, target=TARGET_
         "batched_grid": {
             "method": "rotorbearing.reduced.magnus.monodromy_batch",
             "eta": p.eta,
-            "c_mean_n_s_m": p.c_mean,
-            "half_period_symmetry": p.c_mean == 0.0,
+            "c_mean_n_s_m": m.c_mean,
+            "half_period_symmetry": m.c_mean == 0.0,
             "grid_time_s": t_grid,
             "max_error_on_subset": err_grid,
             "accuracy_ok": err_grid <= target,

@@ -4,17 +4,14 @@
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from rotorbearing._validation import ParameterError, check_choice, check_int, check_real
+from rotorbearing._validation import ParameterError, check_choice, check_int
 from rotorbearing.io import dataclass_from_dict
-from rotorbearing.ranges import check_reduced
-from rotorbearing.reduced.model import PAPER_C0, PAPER_Q_S, PAPER_SPEED_M_S
-from rotorbearing.reduced.params import PAPER_PARAMETERS
+from rotorbearing.reduced.params import ReducedParams
 from rotorbearing.sweep.base_model import BaseModel, register_base_model
 
 __all__ = ["ReducedSweepParams", "reduced_case"]
@@ -39,32 +36,19 @@ _REDUCED_RESULTS = {
 
 
 @dataclass(frozen=True)
-class ReducedSweepParams:
-    """One case of the reduced model ``m x'' + c x' + k x = N(t) [C0 + q_s (v - x')]``.
+class ReducedSweepParams(ReducedParams):
+    """One case of the reduced model: the model's one record plus the settings of its run.
 
-    ``N = K_b (N0 + A sin(w t))``; with ``N0 = 0``, ``c = 0``, ``m = k = K_b = 1`` this is the
-    paper's eq (10). Defaults are the paper's Fig. 8 case.
+    The model fields (``amplitude``, ``omega_rad_s``, ``speed_m_s``, ``q_s``, ``c0``, ``n0``, ``k_b``,
+    ``mass_kg``, ``stiffness_n_m``, ``damping_n_s_m``, ``unilateral``, ``x0``, ``t_end_s``), their
+    ranges (:data:`rotorbearing.ranges.REDUCED_RANGES`, those of ``rotorbearing reduced``) and their
+    defaults are those of :class:`rotorbearing.reduced.params.ReducedParams` (the paper's set), except
+    ``amplitude = 10``: the defaults are the paper's Fig. 8 case.
 
     Parameters
     ----------
     amplitude : float
-        ``A`` [m] ([0, 1e4]; paper 1 or 10).
-    omega_rad_s : float
-        ``w`` [rad/s] ((0, 1e4]; paper 10 or 100).
-    speed_m_s : float
-        Journal surface speed ``v`` [m/s] ((0, 1e3]; paper 0.83).
-    q_s, c0 : float
-        Friction slope [s/m] and intercept [-] (each in [-10, 10]; paper -0.000722545, 0.409).
-        The ranges of ``amplitude``, ``omega_rad_s``, ``speed_m_s``, ``q_s``, ``c0``, ``x0`` and
-        ``t_end_s`` are those of ``rotorbearing reduced`` (:data:`rotorbearing.ranges.REDUCED_RANGES`).
-    n0 : float
-        Mean normal displacement ``N0`` [m] (default 0; 1 is the paper's ``y_j = 1``).
-    k_b, mass_kg, stiffness_n_m, damping_n_s_m : float
-        ``K_b`` [N/m] (> 0), ``m`` [kg] (> 0), ``k`` [N/m] (>= 0), ``c`` [N s/m] (>= 0).
-    unilateral : bool
-        Clamp ``N >= 0``.
-    x0 : tuple of float
-        Initial ``(x, x')`` [m, m/s] (each in [-1e3, 1e3]; paper (0.1, 0.1)).
+        ``A`` [m] ([0, 1e4]; default 10, Fig. 8).
     t_end_s : float
         End time [s] ((0, 1e4] and >= one forcing period; paper 100).
     method : {"reference", "ode45"}
@@ -76,36 +60,15 @@ class ReducedSweepParams:
     """
 
     amplitude: float = 10.0  # Fig. 8: ten times the set's A = 1 (Fig. 7)
-    omega_rad_s: float = PAPER_PARAMETERS["omega_rad_s"]
-    speed_m_s: float = PAPER_SPEED_M_S
-    q_s: float = PAPER_Q_S
-    c0: float = PAPER_C0
-    n0: float = 0.0
-    k_b: float = PAPER_PARAMETERS["k_b"]
-    mass_kg: float = PAPER_PARAMETERS["mass_kg"]
-    stiffness_n_m: float = PAPER_PARAMETERS["stiffness_n_m"]
-    damping_n_s_m: float = PAPER_PARAMETERS["damping_n_s_m"]
-    unilateral: bool = False
-    x0: tuple = PAPER_PARAMETERS["x0"]
-    t_end_s: float = PAPER_PARAMETERS["t_end_s"]
     method: str = "reference"
     samples_per_period: int = 32
     max_wall_time_s: float = 60.0
 
     def __post_init__(self):
+        super().__post_init__()  # the model's fields, ranges of rotorbearing.ranges
         s = object.__setattr__
-        # the inputs that `rotorbearing reduced` also takes obey its ranges (rotorbearing.ranges)
-        for name in ("amplitude", "q_s", "c0", "omega_rad_s", "speed_m_s"):
-            s(self, name, check_reduced(name, getattr(self, name)))
-        s(self, "n0", check_real("n0", self.n0))
-        if not isinstance(self.unilateral, bool):
-            raise ParameterError(f"unilateral must be true or false, got {self.unilateral!r}")
-        if not isinstance(self.x0, (list, tuple)) or len(self.x0) != 2:
-            raise ParameterError(f"x0 must be a list of 2 numbers (x, x'), got {self.x0!r}")
-        s(self, "x0", tuple(check_reduced("x0", v, f"x0[{i}]") for i, v in enumerate(self.x0)))
         s(self, "samples_per_period", check_int("samples_per_period", self.samples_per_period, lo=8, hi=1000))
-        period = 2.0 * math.pi / self.omega_rad_s
-        s(self, "t_end_s", check_reduced("t_end_s", self.t_end_s))
+        period = self.period_s
         if self.t_end_s < period:
             raise ParameterError(
                 f"t_end_s = {self.t_end_s:g} s is shorter than one forcing period 2 pi / omega_rad_s = {period:g} s"
@@ -116,27 +79,7 @@ class ReducedSweepParams:
                 f"t_end_s = {self.t_end_s:g} s with {self.samples_per_period} samples per period of "
                 f"{period:g} s gives {n_samples:.3g} samples (> 5e6); shorten t_end_s"
             )
-        self.build_system()      # validates k_b, mass, stiffness, damping
         self.solver_settings()   # validates method, max_wall_time_s
-
-    @property
-    def period_s(self) -> float:
-        """Forcing period ``2 pi / w`` [s]."""
-        return 2.0 * math.pi / self.omega_rad_s
-
-    def build_system(self):
-        """The :class:`~rotorbearing.reduced.model.ReducedSystem` of this case."""
-        from rotorbearing.reduced.model import build_reduced
-        from rotorbearing.reduced.normal_force import PaperNormal, SineNormal
-        from rotorbearing.reduced.params import LinearizedFriction, OscillatorParams
-
-        if self.n0 == 0.0:
-            normal = PaperNormal(self.k_b, self.amplitude, self.omega_rad_s, unilateral=self.unilateral)
-        else:
-            normal = SineNormal(self.k_b * self.n0, self.k_b * self.amplitude, self.omega_rad_s,
-                                unilateral=self.unilateral)
-        return build_reduced(OscillatorParams(self.mass_kg, self.stiffness_n_m, self.damping_n_s_m),
-                             LinearizedFriction(self.c0, self.q_s), normal, self.speed_m_s)
 
     def solver_settings(self):
         """The :class:`~rotorbearing.reduced.params.ReducedSolverSettings` of this case."""
@@ -144,8 +87,8 @@ class ReducedSweepParams:
 
         check_choice("method", self.method, ("reference", "ode45"))
         return ReducedSolverSettings(t_end_s=self.t_end_s, method=self.method,
-                              sample_dt_s=self.period_s / self.samples_per_period,
-                              max_wall_time_s=self.max_wall_time_s)
+                                     sample_dt_s=self.period_s / self.samples_per_period,
+                                     max_wall_time_s=self.max_wall_time_s)
 
 
 _REDUCED_FIELDS = tuple(f.name for f in dataclasses.fields(ReducedSweepParams))
@@ -228,7 +171,9 @@ def reduced_case(record, case_dir):
     from rotorbearing.reduced.solve import simulate_reduced
 
     p = dataclass_from_dict(ReducedSweepParams, dict(record["params"]), where=f"case {record.get('case_id')}")
-    system = p.build_system()
+    from rotorbearing.reduced.model import ReducedSystem
+
+    system = ReducedSystem.from_params(p)
     res = simulate_reduced(system, p.x0, p.solver_settings())
     if res.status == "failed":
         raise RuntimeError(f"reduced simulation failed: {res.message}")
