@@ -221,3 +221,20 @@ def test_preload_uses_load_dependent_stiffness():
     m = p.stave_modal()[0]
     scale = np.abs(res["friction_force"][0]).max() / m
     assert np.abs(res["stave_a"][0]).max() < 0.01 * scale
+
+
+@pytest.mark.parametrize("beta", [0.0, 0.5, 1.0])
+def test_stiffness_factors_follow_the_documented_law(beta):
+    """StaveSubstepper.stiffness_factors (the compiled factor of the sub-stepper) against k(p) / k_ref =
+    (max(p, 0.01 p_ref) / p_ref)^beta written out here with numpy, p = the stave's segment forces over
+    (n_k area): two segments on stave 0, one on stave 1, none on stave 2 (p = 0, the floor), one on stave 3
+    out of contact; to 1e-14 (the same arithmetic)."""
+    from rotorbearing.multibody.staves import StaveSubstepper
+
+    p_ref = 0.2e6
+    st = StaveSubstepper([0, 0, 1, 3], 0.25, 1.8e7, 85.0, CONSTANT_MU, 1e-2, segment_area_m2=AREA,
+                         stiffness_pressure_exponent=beta, reference_pressure_pa=p_ref)
+    fn = np.array([0.4, 0.8, 2.5, 0.0]) * p_ref * AREA
+    p = np.array([(fn[0] + fn[1]) / 2, fn[2], 0.0, fn[3]]) / AREA
+    want = (np.maximum(p, 0.01 * p_ref) / p_ref) ** beta
+    np.testing.assert_allclose(st.stiffness_factors(fn), want, rtol=1e-14)

@@ -24,7 +24,8 @@ from numba import njit
 
 from rotorbearing.kernels.friction import contact_pressure, signed_mu, sliding_speed
 
-__all__ = ["PRESSURE_FLOOR_FRACTION", "stiffness_factor", "stave_force", "advance_staves", "update_outputs"]
+__all__ = ["PRESSURE_FLOOR_FRACTION", "stiffness_factor", "stave_factors", "stave_force", "advance_staves",
+           "update_outputs"]
 
 #: Floor of the stave pressure in the load-dependent stiffness, as a fraction of p_ref [-]:
 #: a stave out of contact (p = 0) keeps k_ref * 0.01^beta (beta = 1: 1 % of k_ref, a tenth
@@ -54,6 +55,22 @@ def _stave_factor(s, k, ptr, idx, fn0, dfn, area, beta, p_ref):
         i = idx[jj]
         f += fn0[i] + s * dfn[i]
     return stiffness_factor(f / ((ptr[k + 1] - ptr[k]) * area), beta, p_ref)
+
+
+@njit(cache=True)
+def stave_factors(fn, ptr, idx, area, beta, p_ref, out):
+    """k / k_ref of every stave at the segment normal forces ``fn`` [N], into ``out`` (n_staves,).
+
+    The factor the sub-stepper uses (:func:`_stave_factor` at the step's start), for the Python side
+    (:meth:`rotorbearing.multibody.staves.StaveSubstepper.stiffness_factors`); a stave without a segment
+    has pressure 0 (the floor).
+    """
+    for k in range(out.shape[0]):
+        if ptr[k + 1] == ptr[k]:
+            out[k] = stiffness_factor(0.0, beta, p_ref)
+        else:
+            out[k] = _stave_factor(0.0, k, ptr, idx, fn, fn, area, beta, p_ref)
+    return out
 
 
 @njit(cache=True)

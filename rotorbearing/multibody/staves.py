@@ -45,7 +45,7 @@ import numpy as np
 
 from rotorbearing._validation import check_real
 from rotorbearing.kernels.friction import NO_FRICTION
-from rotorbearing.kernels.staves import advance_staves, stiffness_factor, update_outputs
+from rotorbearing.kernels.staves import advance_staves, stave_factors, update_outputs
 
 __all__ = ["DEFAULT_TOL_V_M_S", "StaveSubstepper"]
 
@@ -129,7 +129,6 @@ class StaveSubstepper:
         #: Keep ``reaction`` current after every step (set when a bearing housing reads it).
         self.track_reaction = False
         self._h_last = 0.0
-        self._n_on = np.maximum(np.bincount(seg, minlength=n), 1)
         self.t = None
         self._fn = self._w = None
         self._stats = np.zeros(3, dtype=np.int64)
@@ -163,12 +162,12 @@ class StaveSubstepper:
 
     def stiffness_factors(self, fn):
         """k(p) / k_ref of every stave at the segment normal forces ``fn`` [N]: its pressure
-        sum_i F_n,i / (n_k area) through :func:`rotorbearing.kernels.staves.stiffness_factor`
-        (ones when beta = 0)."""
+        sum_i F_n,i / (n_k area) through the sub-stepper's own compiled factor,
+        :func:`rotorbearing.kernels.staves.stave_factors` (ones when beta = 0)."""
         if self.beta == 0.0:
             return np.ones(self.n_staves)
-        p = np.bincount(self.segment_stave, weights=fn, minlength=self.n_staves) / (self._n_on * self._area)
-        return np.array([stiffness_factor(pk, self.beta, self.p_ref) for pk in p])
+        fn = np.ascontiguousarray(fn, dtype=float)
+        return stave_factors(fn, self._ptr, self._idx, self._area, self.beta, self.p_ref, np.empty(self.n_staves))
 
     def _update_reaction(self, fn):
         """The staves' spring and damper forces on the bearing housing, k(p) x + c(p) v [N] (in place), at
