@@ -566,3 +566,32 @@ def test_stave_substepper_matches_reference_through_stick_slip():
         assert np.abs(v[:, 0] - vr).max() < ev_max * np.abs(vr).max()
         assert ex[tg > 0.005].max() < 1.5 * ex[tg <= 0.005].max()
         assert st.stats["substeps"] > len(tg)  # sub-steps at the transitions
+
+
+@pytest.mark.parametrize("exponent", [1.0, 1.5])
+def test_static_tangent_stiffness_is_the_derivative_of_the_force(exponent):
+    """contact_stiffness_n_m (the static linearisation's segment stiffness) against a central finite
+    difference of the kernel's force normal_force(d, 0) at rest, h = 1e-12 m: inside the onset smoothing
+    (d = 0.2, 0.5, 0.9 delta, where s'(d/delta) k d^p adds to s k p d^(p-1)), beyond it (2 delta, 50 delta)
+    and out of contact (0). The force is a polynomial of degree <= 4 in d inside the onset, so the central
+    difference is exact up to rounding: rtol 1e-6. At d = delta / 5 the smoothed law's stiffness is
+    (s'(0.2) 0.2 + p s(0.2)) k d^(p-1) = (0.192 + 0.104 p) k d^(p-1), not the unsmoothed p k d^(p-1)
+    (checked too, so the test fails on a formula that ignores the onset)."""
+    from dataclasses import replace
+    from types import SimpleNamespace
+
+    from rotorbearing.multibody.static import contact_stiffness_n_m
+
+    base = MultibodyParams()
+    params = replace(base, stern_bearing=replace(base.stern_bearing, liner_exponent=exponent))
+    cp = contact_law_params(params)
+    assert cp.exponent == exponent and cp.onset_m > 0.0
+    d = np.array([0.2, 0.5, 0.9, 2.0, 50.0]) * cp.onset_m
+    result = SimpleNamespace(eccentricity_m=np.concatenate([cp.clearance_m + d, [cp.clearance_m - 1e-6]]))
+    got = np.array(contact_stiffness_n_m(result, params))
+    h = 1e-12
+    fd = (normal_force(d + h, 0.0, cp) - normal_force(d - h, 0.0, cp)) / (2.0 * h)
+    np.testing.assert_allclose(got[:-1], fd, rtol=1e-6)
+    assert got[-1] == 0.0
+    no_smoothing = exponent * cp.stiffness_n_m * d ** (exponent - 1.0)
+    assert got[0] / no_smoothing[0] == pytest.approx((0.192 + 0.104 * exponent) / exponent, rel=1e-9)

@@ -54,7 +54,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rotorbearing._validation import check_real
-from rotorbearing.kernels.contact import CPAR_FIELDS, contact_array, normal_law_array
+from rotorbearing.kernels.contact import CPAR_FIELDS, contact_array, normal_law, normal_law_array
 from rotorbearing.kernels.friction import NO_FRICTION
 
 __all__ = [
@@ -165,6 +165,30 @@ def normal_force(d_m, d_dot_m_s, cp: ContactLawParams):
     f = normal_law_array(np.ascontiguousarray(d.ravel()), np.ascontiguousarray(dd.ravel()), cp.stiffness_n_m,
                          cp.exponent, cp.damping_n_s_m, cp.onset_m)
     return float(f[0]) if d.ndim == 0 else f.reshape(d.shape)
+
+
+def normal_stiffness_n_m(d_m, cp: ContactLawParams):
+    """Tangent normal stiffness ``dF_n/dd`` of a segment at rest (``d_dot = 0``) [N/m].
+
+    The derivative the compiled law returns (:func:`rotorbearing.kernels.contact.normal_law`), onset smoothing
+    included: ``s'(d/delta) k d^p + s(d/delta) p k d^(p-1)`` for ``0 < d < delta``, ``p k d^(p-1)`` deeper,
+    0 out of contact.
+
+    Parameters
+    ----------
+    d_m : array_like
+        Penetration ``e - c`` [m].
+    cp : ContactLawParams
+
+    Returns
+    -------
+    float or ndarray
+        [N/m], the shape of ``d_m``.
+    """
+    d = np.asarray(d_m, dtype=float)
+    k = np.array([normal_law(float(di), 0.0, cp.stiffness_n_m, cp.exponent, cp.damping_n_s_m, cp.onset_m)[1]
+                  for di in d.ravel()])
+    return float(k[0]) if d.ndim == 0 else k.reshape(d.shape)
 
 
 @dataclass(frozen=True)

@@ -243,17 +243,17 @@ def solve_static(params) -> StaticResult:
 def contact_stiffness_n_m(result, params):
     """Tangent radial stiffness of each segment's liner at a static equilibrium [N/m].
 
-    ``dF/dd = p k d**(p-1)`` for a segment in contact (penetration ``d = e - c > 0``), 0 for
-    one that has lifted off: the stern bearing linearised about its static contact.
+    ``dF_n/dd`` of the contact law at rest (:func:`rotorbearing.multibody.contact.normal_stiffness_n_m`, the
+    compiled law's own derivative, onset smoothing included) at each segment's penetration ``d = e - c``;
+    0 for one that has lifted off: the stern bearing linearised about its static contact.
 
     Parameters
     ----------
     result : StaticResult
     params : MultibodyParams
     """
-    sb = params.stern_bearing
-    k = params.segment_stiffness_n_m
-    d = np.asarray(result.eccentricity_m, dtype=float) - sb.clearance_m
-    p = sb.liner_exponent
-    return [float(p * k * di ** (p - 1.0)) if di > 0.0 else 0.0 for di in d]
+    from rotorbearing.multibody.contact import contact_law_params, normal_stiffness_n_m
 
+    cp = contact_law_params(params)
+    d = np.asarray(result.eccentricity_m, dtype=float) - cp.clearance_m
+    return [float(k) for k in np.atleast_1d(normal_stiffness_n_m(d, cp))]
