@@ -6,8 +6,9 @@
 * :func:`check_count` rejects 0 and negatives for options that count something (no silent
   replacement of 0 by a default).
 * :func:`check_out_dir` checks an output folder before anything is computed: not a file,
-  creatable, and writable (a probe file is created and removed, which also catches a
-  read-only file system for root, who passes every permission check).
+  creatable, and writable (a probe file is created and removed by
+  :func:`rotorbearing.kernels.probe_writable`, which also catches a read-only file system for root,
+  who passes every permission check).
 """
 
 from __future__ import annotations
@@ -16,7 +17,6 @@ import argparse
 import errno
 import os
 import re
-import tempfile
 from pathlib import Path
 
 from rotorbearing._validation import ParameterError, check_int
@@ -83,11 +83,10 @@ def check_out_dir(path, option: str = "--out") -> Path:
         raise ParameterError(f"{option} {out} cannot be created: {anc} is a file, not a folder")
     if anc.exists() and not os.access(anc, os.W_OK | os.X_OK):
         raise ParameterError(f"{option} {out} cannot be written: {anc} is not writable")
+    from rotorbearing.kernels import probe_writable  # the package's one write probe (also the numba cache's)
+
     try:
-        out.mkdir(parents=True, exist_ok=True)
-        fd, probe = tempfile.mkstemp(dir=out, prefix=".write-probe-")
-        os.close(fd)
-        os.unlink(probe)
+        probe_writable(out)
     except OSError as exc:
         for d in missing:  # innermost first
             try:

@@ -40,20 +40,36 @@ import tempfile
 import time
 from pathlib import Path
 
-__all__ = ["cache_dir", "warm_up", "warm_up_oscillator"]
+__all__ = ["cache_dir", "probe_writable", "warm_up", "warm_up_oscillator"]
 
 
 def _warn(message):
     print(f"rotorbearing: warning: {message}", file=sys.stderr, flush=True)
 
 
+def probe_writable(folder) -> None:
+    """Create ``folder`` (and its parents) and write and remove a probe file in it.
+
+    The one write probe of the package: the numba cache folder (:func:`cache_dir`) and every ``--out``
+    folder (:func:`rotorbearing.argparsing.check_out_dir`) are tested with it. Writing a file, not
+    ``os.access``, is the test because a read-only file system passes ``os.access`` for root.
+
+    Raises
+    ------
+    OSError
+        When the folder cannot be created or the file not written (its ``errno`` says why).
+    """
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    fd, probe = tempfile.mkstemp(dir=folder, prefix=".write-probe-")
+    os.close(fd)
+    os.unlink(probe)
+
+
 def _writable(folder: Path) -> str | None:
-    """None when ``folder`` can be created and a file written in it, else the reason."""
+    """None when ``folder`` can be created and a file written in it (:func:`probe_writable`), else the reason."""
     try:
-        folder.mkdir(parents=True, exist_ok=True)
-        fd, probe = tempfile.mkstemp(dir=folder, prefix=".write-probe-")
-        os.close(fd)
-        os.unlink(probe)
+        probe_writable(folder)
     except OSError as exc:
         return exc.strerror or str(exc)
     return None
