@@ -86,3 +86,19 @@ def test_report_mentions_each_figure_and_embeds_images(quick_run):
         for k in KINDS:
             assert f"]({c}_{k}.png)" in text
     assert "conclusion 1" in text and "rad/s vs Hz" in text and "ode45 artefact" in text
+
+
+def test_report_reads_its_numbers_from_the_run(quick_run):
+    """report.md states the run's own values, not numbers typed into its text: the quick run's 20 s (not the
+    paper's 100 s) in the Fig 6 verdict, the resonance check of summary.json (A, the tongue's centre 2 w_n and
+    max|mu| there), and the paper's v, q_s, C0 (section 3.2, the constants above) in the equation line."""
+    _, out = quick_run
+    report = (out / "report.md").read_text()
+    s = json.loads((out / "summary.json").read_text())
+    assert s["settings"]["t_end_s"] == 20.0
+    assert "over 20 s the growth is small" in report and "over 100 s" not in report
+    res = s["settings"]["resonance"]
+    assert (res["amplitude"], res["centre_rad_s"], res["outside_rad_s"]) == (10.0, 2.0, 2.01)
+    assert f"(A = 10: max|mu| = {res['w2_A10']:.5f} at w = 2 rad/s, but {res['w2.01_A10']:.12f}" in report
+    assert f"v = {V:g} m/s, q_s = {Q_S!r} s/m, C0 = {C0!r}, x(0) = (0.1, 0.1)" in report
+    assert "rtol 1e-3, atol 1e-6, MaxStep t_end/10" in report and "(rtol 1e-10, atol 1e-12)" in report

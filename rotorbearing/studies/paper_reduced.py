@@ -7,7 +7,8 @@ DOP853 reference (rtol 1e-10) -- then investigates how ode45 and the Poincare sa
 make Fig 9 look fractal, and repeats Figs 7-9 with w read in the other unit (Hz instead of
 rad/s, or back). Writes into ``--out`` (default ``results/paper_reduced``): four PNGs per case
 (time, phase, Poincare, spectrum), ``artefact_fig9.png``, ``omega_unit_check.png``,
-``summary.json`` and ``report.md`` (the paper's statements with verdicts and numbers).
+``summary.json`` and ``report.md`` (the paper's statements with verdicts and numbers, written by
+:mod:`rotorbearing.studies.paper_reduced_report`).
 
 Usage: ``rotorbearing run paper-reduced [--out DIR] [--quick] [--omega-unit rad/s|Hz]``
 or ``python scenarios/paper_reduced_cases.py ...``. ``--quick`` runs 20 s instead of 100 s.
@@ -15,7 +16,6 @@ or ``python scenarios/paper_reduced_cases.py ...``. ``--quick`` runs 20 s instea
 
 from __future__ import annotations
 
-import math
 import sys
 import time
 from dataclasses import replace
@@ -24,40 +24,16 @@ from pathlib import Path
 from rotorbearing.argparsing import ArgumentParser, check_out_dir
 from rotorbearing.io import atomic_write_text, save_figure, save_json, to_jsonable, versions
 from rotorbearing.presets import MODELS_DIR, model_path
-from rotorbearing.reduced.params import OMEGA_UNITS, load_cases_toml
+from rotorbearing.reduced.params import OMEGA_UNITS, PAPER_PARAMETERS, load_cases_toml
 from rotorbearing.reduced.ode45_artefact import ode45_artefact_study
 from rotorbearing.reduced import study as reduced_study
 from rotorbearing.reduced.study import with_omega_unit
 from rotorbearing.studies import RESULTS_DIR
+from rotorbearing.studies.paper_reduced_report import PLOT_KINDS, _g, _regime, _wn, ca_w, render_report
 from rotorbearing.studies.quick import quick_settings
 
 CASES_TOML = model_path("paper_reduced.toml")
 QUICK_T_END_S = quick_settings("paper_reduced")["t_end_s"]  # models/studies/quick.toml
-PLOT_KINDS = ("time", "phase", "poincare", "spectrum")
-FIG = {"fig6": 6, "fig7": 7, "fig8": 8, "fig9": 9}
-
-QUOTES = {
-    "fig6": ("From the figure, it can be seen that after 100 s passes on, the motion form of the unit mass block "
-             "is still stable, and the phase point on the phase trajectory is always on the stable limit ring. "
-             "The Poincare map also shows that the motion of the block belongs to the periodic motion."),
-    "fig7": ("Still, the phase trajectory shows that the lateral vibration periodic response of the journal indeed "
-             "affects the friction-induced vibration of the unit mass block of the bearing slat, and the motion of "
-             "the block becomes more complex, with the periodic effect on the trajectory. Besides, the Poincare map "
-             "shows that the motion becomes the quasi-periodic state, and this phenomenon indicates that the motion "
-             "is no longer stable."),
-    "fig8": ("With the amplitude A increasing, the vibration displacement of the block also increases accordingly, "
-             "and the phase trajectory and the Poincare map show the same form as the amplitude A is 0, only with "
-             "bigger value. It means that the variation of the amplitude of lateral vibration response makes the "
-             "motion of friction-induced vibration of the block more complex and bigger, but no affections on the "
-             "form of it."),
-    "fig9": ("From this figure, it can be seen that the vibration displacement of the block is still stable, but "
-             "the phase trajectory shows that the mass block is in a more complex motion on a loop, and the "
-             "Poincare map also presents that the motion has fractal characteristics of the chaotic state."),
-}
-CONCLUSION_1 = ("1) The lateral vibration of the stern shaft journal will aggravate the amplitude of the stern "
-                "bearing's friction-induced vibration, with the tendency to periodize and even chaos the motion of "
-                "the friction-induced vibration. This trend will make it impossible to maintain a steady-state of "
-                "friction-induced vibration, and the friction-induced vibration will also not be detected anymore.")
 
 
 def _log(msg):
@@ -67,7 +43,7 @@ def _log(msg):
 def parse_args(argv):
     p = ArgumentParser(prog="rotorbearing run paper-reduced", description=__doc__.split("\n\n")[0])
     p.add_argument("--out", type=Path, default=RESULTS_DIR / "paper_reduced", help="output folder")
-    p.add_argument("--quick", action="store_true", help=f"t_end = {QUICK_T_END_S:g} s instead of 100 s (tests)")
+    p.add_argument("--quick", action="store_true", help=f"t_end = {QUICK_T_END_S:g} s instead of {PAPER_PARAMETERS.t_end_s:g} s (tests)")
     p.add_argument("--omega-unit", choices=OMEGA_UNITS, default="rad/s",
                    help="unit of the quoted w = 10, 100 for the main run (default rad/s: w is the argument of "
                         "sin(w t)); the other unit is run as the alternative reading")
@@ -77,21 +53,6 @@ def parse_args(argv):
 # --------------------------------------------------------------------------
 # verdicts: each returns (verdict, [evidence lines])
 # --------------------------------------------------------------------------
-
-def _g(x, fmt=".4g"):
-    return "n/a" if x is None or (isinstance(x, float) and not math.isfinite(x)) else format(x, fmt)
-
-
-def ca_w(ca):
-    """Forcing angular frequency [rad/s] of a case."""
-    return ca.inputs()["omega_rad_s"]
-
-
-def _regime(ca):
-    if ca.regime is None:
-        return "not classified"
-    return ca.regime.regime + (f" (period {ca.regime.period})" if ca.regime.period else "")
-
 
 def _cmp_line(ca):
     c = ca.comparison
@@ -123,8 +84,8 @@ def verdict_fig6(ca):
     ]
     if sigma > 0:
         verdict = "does not hold"
-        ev.append("What holds: over 100 s the growth is small (a few %), so the orbit looks closed and the "
-                  "Poincare points look like one point; but the motion is unstable (an unstable focus), not a "
+        ev.append(f"What holds: over {ca.case.t_end_s:g} s the growth is small (a few %), so the orbit looks closed "
+                  "and the Poincare points look like one point; but the motion is unstable (an unstable focus), not a "
                   "stable limit cycle.")
     elif sigma < 0:
         verdict = "does not hold"
@@ -176,7 +137,8 @@ def verdict_fig7(ca, fig6):
     ev = [
         "The sine normal force has zero mean, so the negative damping q_s A sin(wt) averages to zero over a period: "
         + _mu_line(ca),
-        f"The motion is the free oscillation (1 rad/s) plus the forced response at w = {ca.inputs()['omega_rad_s']:g} "
+        f"The motion is the free oscillation ({_wn(ca):g} rad/s) plus the forced response at w = "
+        f"{ca.inputs()['omega_rad_s']:g} "
         f"rad/s (periodic orbit y*(0) = ({lin['periodic_orbit_y0'][0]:.3g}, {lin['periodic_orbit_y0'][1]:.4g}))"
         + (f"; the rotation number differs from {rat[0]}/{rat[1]} by only {rat[2]:.2g}, so within the record the "
            f"Poincare map is {rat[1]} points (period-{rat[1]}), not a closed curve." if rat else "."),
@@ -186,7 +148,7 @@ def verdict_fig7(ca, fig6):
         f"amplitude of the stroboscopic points is constant to {_g(lin.get('invariant_spread_reference'), '.1e')}).",
         _cmp_line(ca),
         f"'More complex, periodic effect on the trajectory': holds (a {ca.inputs()['omega_rad_s']:g} rad/s ripple on the "
-        f"1 rad/s loop). 'Quasi-periodic': {quasi}. 'No longer stable': "
+        f"{_wn(ca):g} rad/s loop). 'Quasi-periodic': {quasi}. 'No longer stable': "
         + ("holds." if unstable else "does not hold: |mu| = 1, bounded; the motion is neutrally stable and, unlike "
            "Fig 6, does not grow."),
     ]
@@ -202,7 +164,8 @@ def verdict_fig8(ca, fig7):
     bigger = a8["x_ptp"] > a7["x_ptp"]
     y7, y8 = fig7.linear["periodic_orbit_y0"], ca.linear["periodic_orbit_y0"]
     ev = [
-        f"Peak-to-peak displacement {a7['x_ptp']:.4g} (Fig 7, A = 1) -> {a8['x_ptp']:.4g} (Fig 8, A = 10): x "
+        f"Peak-to-peak displacement {a7['x_ptp']:.4g} (Fig 7, A = {fig7.inputs()['amplitude']:g}) -> {a8['x_ptp']:.4g} "
+        f"(Fig 8, A = {ca.inputs()['amplitude']:g}): x "
         f"{a8['x_ptp'] / a7['x_ptp']:.3g}; velocity {a7['xdot_ptp']:.4g} -> {a8['xdot_ptp']:.4g}.",
         f"The growth is not proportional to A: only the forced part scales with A (initial velocity of the periodic "
         f"orbit y*'(0) = {y7[1]:.4g} -> {y8[1]:.4g}, x {y8[1] / y7[1]:.4g}); the free oscillation is set by x(0) - y*(0) "
@@ -211,7 +174,7 @@ def verdict_fig8(ca, fig7):
         "Fig 8: " + _mu_line(ca),
         "Fig 8: " + _poincare_line(ca),
         f"Regimes: Fig 7 {_regime(fig7)}, Fig 8 {_regime(ca)}: the same form. (The paper's 'as the amplitude A is "
-        f"0' must mean Fig 7, A = 1.)",
+        f"0' must mean Fig 7, A = {fig7.inputs()['amplitude']:g}.)",
         _cmp_line(ca),
     ]
     verdict = "holds" if (same and bigger) else ("partly" if (same or bigger) else "does not hold")
@@ -228,8 +191,8 @@ def verdict_fig9(ca, art, art_alt=None):
         "monodromy matrix, whose multipliers are on the unit circle). " + _mu_line(ca),
         _poincare_line(ca),
         f"Classifier: {_regime(ca)} ("
-        + (f"rotation number {rat[0]}/{rat[1]} + {rat[2]:.1g}: the {rat[1]} points are the 1 rad/s free oscillation "
-           f"seen once per forcing period" if rat else "the points fill one closed invariant curve")
+        + (f"rotation number {rat[0]}/{rat[1]} + {rat[2]:.1g}: the {rat[1]} points are the {_wn(ca):g} rad/s free "
+           f"oscillation seen once per forcing period" if rat else "the points fill one closed invariant curve")
         + "; one invariant ellipse, no fractal structure).",
         _cmp_line(ca),
     ]
@@ -247,242 +210,6 @@ def verdict_fig9(ca, art, art_alt=None):
     ev.append(f"'Displacement still stable' and 'a more complex motion on a loop' hold (bounded; a "
               f"{ca_w(ca):.4g} rad/s ripple on the loop); 'fractal, chaotic' does not.")
     return ("holds" if chaotic else "does not hold"), ev
-
-
-# --------------------------------------------------------------------------
-# report
-# --------------------------------------------------------------------------
-
-def _img(name, kind, label):
-    return f"![{label}]({name}_{kind}.png)"
-
-
-def _artefact_table(arts):
-    names = ("reference_t=nT", "ode45_t=nT", "ode45_nearest_output", "ode45_every_output", "reference_t=n/w",
-             "ode45_t=n/w")
-    lines = ["| case | point set | points | distinct | recurrence period | closed curve | corr. dim | "
-             "invariant spread | K (0-1) |", "|---|---|---|---|---|---|---|---|---|"]
-    for case, art in arts.items():
-        for n in names:
-            m = art["metrics"][n]
-            lines.append(f"| {case} | {n} | {m['n_points']} | {m['n_clusters']} | {m['period']} | "
-                         f"{m['closed_curve']} | {_g(m['correlation_dimension'], '.2f')} | "
-                         f"{_g(m.get('invariant_spread'), '.2g')} | {_g(m['k01'], '.2f')} |")
-    return "\n".join(lines)
-
-
-def _omega_table(main, alt, unit, other):
-    lines = ["| case | reading | w [rad/s] | rotation number | max abs(mu) - 1 | lambda [1/s] | K | regime | "
-             "x peak-to-peak | ode45 end error |", "|---|---|---|---|---|---|---|---|---|---|"]
-    for name in alt:
-        for tag, ca in ((unit, main[name]), (other, alt[name])):
-            lin = ca.linear
-            lines.append(
-                f"| {name} | {ca.inputs()['omega_input']:g} {tag} | {ca.inputs()['omega_rad_s']:.5g} | "
-                f"{lin['rotation_number']:.6g} | {lin['largest_modulus'] - 1:.1e} | {ca.lyapunov_1_s:.1e} | "
-                f"{_g(ca.k01, '.2f')} | {_regime(ca)} | {ca.amplitudes()['x_ptp']:.4g} | "
-                f"{100 * ca.comparison['rel_error_end']:.3g} % |")
-    return "\n".join(lines)
-
-
-def _artefact_findings(art, ca) -> str:
-    """Numbered findings for one artefact study, phrased from its numbers."""
-    m = art["metrics"]
-    ref, tol = m["reference_t=nT"], m["ode45_t=nT"]
-    txt = (f"ode45 took {art['ode45_steps']} steps ({art['ode45_nfev']} evaluations); its output points are "
-           f"{art['mean_output_spacing_s']:.3g} s apart on average ({art['forcing_phase_per_output_rad']:.2f} rad of "
-           f"forcing phase), so the output point nearest nT misses it by up to {art['max_nearest_time_error_s']:.3g} s. ")
-    head = (f"the ode45 map at t = nT has {tol['n_clusters']} distinct points against {ref['n_clusters']}, invariant "
-            f"spread {100 * tol['invariant_spread']:.3g} % (reference {ref['invariant_spread']:.1e}), correlation "
-            f"dimension {_g(tol['correlation_dimension'], '.2f')} against {_g(ref['correlation_dimension'], '.2f')}")
-    if tol["invariant_spread"] < 0.1:
-        txt += (f"(1) The loose tolerance alone does not make the map fractal: {head} -- still a thin ring, the points "
-                f"smeared along it by the phase drift. ")
-    else:
-        txt += (f"(1) The loose tolerance alone breaks the map: {head} -- nested rings between which the points jump, "
-                f"from the rtol 1e-3 amplitude error (end-state error {100 * ca.comparison['rel_error_end']:.3g} %). ")
-    ev, r_alt, o_alt = m["ode45_every_output"], m["reference_t=n/w"], m["ode45_t=n/w"]
-    txt += (f"(2) Points not synchronous with the forcing: every ode45 output point gives correlation dimension "
-            f"{_g(ev['correlation_dimension'], '.2f')}, every 1/w = {art['alt_period_s']:.3g} s gives "
-            f"{_g(o_alt['correlation_dimension'], '.2f')} (ode45) and {_g(r_alt['correlation_dimension'], '.2f')} "
-            f"(reference)")
-    if (r_alt["correlation_dimension"] or 0) > 1.2:
-        txt += (" -- a 2-D band around the loop even with the reference solution: the sampling, not the integrator, "
-                f"makes it (the {ca_w(ca):.4g} rad/s ripple, forced velocity amplitude "
-                f"{abs(ca.linear['periodic_orbit_y0'][1]):.3g}, seen at unrelated forcing phases).")
-    else:
-        txt += "."
-    return txt
-
-
-def _artefact_conclusion(by_unit) -> str:
-    """Which mechanism can explain a 'fractal' Fig 9 under each reading of w."""
-    out = []
-    for tag, (art, _) in by_unit.items():
-        if art is None:
-            continue
-        m = art["metrics"]
-        if m["ode45_t=nT"]["invariant_spread"] >= 0.1:
-            out.append(f"if the paper's sin(wt) had w in {tag}, ode45's tolerance alone produces a broken, "
-                       "multi-ring map")
-        elif (m["reference_t=n/w"]["correlation_dimension"] or 0) > 1.2:
-            out.append(f"if w was in {tag}, only a Poincare sampling not synchronous with the forcing produces a "
-                       "fractal-looking band")
-    if not out:
-        return ""
-    text = "; ".join(out)
-    return text[0].upper() + text[1:] + ". Either way the structure belongs to the numerics, not to eq (10)."
-
-
-def render_report(main, verdicts, arts, alt, meta) -> str:
-    """The study's report.md: introduction, one section per figure, the ode45 artefact, the w reading,
-    the verdict on the paper's conclusion 1 and the timings."""
-    unit, other = meta["omega_unit"], meta["omega_unit_alt"]
-    L = _intro_lines(meta, unit)
-    L += _case_lines(main, verdicts)
-    L += _artefact_lines(main, arts, alt, unit, other)
-    L += _omega_lines(main, alt, unit, other)
-    L += _conclusion_lines(main, meta)
-    L += _timing_lines(main, alt, other, meta)
-    return "\n".join(L) + "\n"
-
-
-def _intro_lines(meta, unit):
-    """Title, how the report was made and what was integrated."""
-    L = ["# The paper's reduced model, Figs 6-9: what eq (10) actually does", ""]
-    L.append(f"Generated by `rotorbearing run paper-reduced{' --quick' if meta['quick'] else ''}"
-             f"{'' if unit == 'rad/s' else ' --omega-unit Hz'}` (t_end = {meta['t_end_s']:g} s"
-             f"{'; QUICK RUN, the paper uses 100 s' if meta['quick'] else ''}; w read in {unit} for the main cases). "
-             "Paper units: m = k = K_b = 1, so x_b is dimensionless ([-]), t is in s and dx_b/dt in 1/s.")
-    L += ["", "Equation (10): x'' + q_s y_j x' + x = y_j (C0 + q_s v), v = 0.83 m/s, q_s = -0.000722545 s/m, "
-          "C0 = 0.409, x(0) = (0.1, 0.1). Each case is integrated twice: with the paper's integrator (scipy RK45 at "
-          "MATLAB ode45's defaults: rtol 1e-3, atol 1e-6, MaxStep t_end/10) and with a DOP853 reference (rtol 1e-10, "
-          "atol 1e-12). Both are drawn in every figure. The Lyapunov exponent is exact for a linear system, "
-          "ln max|mu| / T from the Floquet multipliers (max Re of the eigenvalues for y_j = 1), instead of a "
-          "trajectory estimate; the 0-1 test runs on the stroboscopic series of x.", ""]
-    return L
-
-
-def _case_lines(main, verdicts):
-    """One section per figure: the paper's words, the verdict, its evidence and the plots."""
-    L = []
-    for name, ca in main.items():
-        verdict, ev = verdicts[name]
-        L.append(f"## Fig {FIG[name]}: {ca.case.description}")
-        L += ["", f"> {QUOTES[name]}", "", f"**Verdict: {verdict}.**", ""]
-        L += [f"- {e}" for e in ev]
-        L += ["", " ".join(_img(name, k, f"Fig {FIG[name]} {k}") for k in PLOT_KINDS[:2]), "",
-              " ".join(_img(name, k, f"Fig {FIG[name]} {k}") for k in PLOT_KINDS[2:]), ""]
-    return L
-
-
-def _artefact_lines(main, arts, alt, unit, other):
-    """Where a 'fractal' Poincare map of Fig 9 can come from: the point sets compared."""
-    L = []
-    L += ["## The ode45 artefact: where a 'fractal' Poincare map of Fig 9 can come from", ""]
-    if arts:
-        L.append("A linear equation cannot produce a chaotic (fractal) Poincare map, so the question is how the paper's "
-                 "figure was made. Six point sets of each sine case are compared: the correct stroboscopic map "
-                 "(t = nT, T = 2 pi / w) from the reference and from ode45's dense output; the ode45 output point "
-                 "nearest each nT (what picking samples from `[t, y] = ode45(...)` gives); (x, x') at every ode45 "
-                 "output point (Refine 4, i.e. the trajectory drawn as dots); and sampling every 1/w s (w read as a "
-                 "frequency for the sampling while the equation has sin(wt)), from both solvers. 'invariant spread' is "
-                 "the relative spread of the conserved quadratic form of the exact stroboscopic map (0 when all "
-                 "points are on one invariant ellipse).")
-        L += ["", _artefact_table(arts), ""]
-        ks = [m["k01"] for a in arts.values() for m in a["metrics"].values() if m["k01"] is not None]
-        by_unit = {unit: (arts.get("fig9"), main["fig9"]), other: (arts.get(alt["fig9"].name), alt["fig9"])}
-        for tag in ("rad/s", "Hz"):
-            art, ca = by_unit.get(tag, (None, None))
-            if art is None:
-                continue
-            L += [f"Findings, {ca.name} (w read in {tag}: {ca_w(ca):.4g} rad/s): " + _artefact_findings(art, ca), "",
-                  f"![ode45 artefact, {ca.name}](artefact_{ca.name}.png)", ""]
-        d7 = arts["fig7"]["metrics"]["ode45_every_output"]["correlation_dimension"]
-        d9 = arts["fig9"]["metrics"]["ode45_every_output"]["correlation_dimension"]
-        L.append(
-            f"Fig 7 against Fig 9 ({unit} reading): drawn at every ode45 output point, the Fig 7 trajectory "
-            f"({ca_w(main['fig7']):.4g} rad/s ripple, {ca_w(main['fig7']):.0f} ripples per 2 pi s loop) has correlation "
-            f"dimension {_g(d7, '.2f')}, the Fig 9 one ({ca_w(main['fig9']):.4g} rad/s) {_g(d9, '.2f')}"
-            + (", consistent with the paper calling Fig 7 'quasi-periodic' and only Fig 9 'fractal'" if d7 < 1.2 < d9
-               else "")
-            + f". K of the 0-1 test is at most {max(ks) if ks else float('nan'):.3f} for every set in the table: none "
-              "is chaotic. " + _artefact_conclusion(by_unit)
-            + " The paper's figures themselves were not available to compare. (scipy's RK45 measures the error in "
-              "the RMS norm, MATLAB's ode45 in the max norm, so the step sequence is close to, not identical with, "
-              "the paper's.)")
-        L.append("")
-    return L
-
-
-def _omega_lines(main, alt, unit, other):
-    """The 'rad/s vs Hz' reading of w: both readings compared."""
-    L = []
-    L += ["## The 'rad/s vs Hz' reading of w", "",
-          f"The paper writes y_j = A sin(wt) with w = 10 and calls it '10 Hz' (and '100 Hz'). The main cases read w "
-          f"in {unit}; the alternative reading ({other}) is run below.", "", _omega_table(main, alt, unit, other), ""]
-    both = list(main.values())[1:] + list(alt.values())
-    dmu = max(abs(ca.linear["largest_modulus"] - 1.0) for ca in both)
-    lam = max(abs(ca.lyapunov_1_s) for ca in both)
-    kk = [ca.k01 for ca in both if ca.k01 is not None]
-    chaotic = [ca.name for ca in both if ca.regime and ca.regime.regime == "chaotic"]
-    L.append(
-        f"Under both readings every sine case keeps max| |mu| - 1 | <= {dmu:.1e}, an exact Lyapunov exponent "
-        f"|lambda| <= {lam:.1e} 1/s" + (f", K <= {max(kk):.3f}" if kk else "") + " and bounded motion; "
-        + ("no case is chaotic. " if not chaotic else f"chaotic: {chaotic}. ")
-        + "What changes: with w = 2 pi x 10 and 2 pi x 100 rad/s the rotation numbers 1/(2 pi x 10) and "
-          "1/(2 pi x 100) are not close to 1/10 and 1/100, so the stroboscopic sets become closed invariant "
-          "curves (quasi-periodic) instead of 10- and 100-point sets; the forced ripple shrinks with 1/(w^2 - 1); and "
-          "ode45's error grows with w (last column). The Hz reading makes Fig 7 literally quasi-periodic, as the "
-          "paper says, but not unstable: qualitatively (stability, regularity) nothing changes.")
-    L += ["", "![Poincare maps, alternative w reading](omega_unit_check.png)", ""]
-    return L
-
-
-def _conclusion_lines(main, meta):
-    """What eq (10) says about the paper's conclusion 1."""
-    L = []
-    f6, f7, f8, f9 = (main[n] for n in ("fig6", "fig7", "fig8", "fig9"))
-    half = {n: 0.5 * ca.amplitudes()["x_ptp"] for n, ca in main.items()}
-    L += ["## What this means for the paper's conclusion 1", "", f"> {CONCLUSION_1}", ""]
-    L.append(
-        f"In eq (10) the lateral vibration enters only through y_j. With y_j = 1 (Fig 6) the negative slope q_s gives "
-        f"negative damping and a slowly growing oscillation (Re lambda = {f6.linear['growth_rate_1_s']:.3g} 1/s, "
-        f"{100 * f6.linear['growth_over_record_theory']:+.1f} % in {meta['t_end_s']:g} s) -- the classic friction-"
-        f"induced instability. With y_j = A sin(wt) the normal force, and with it the negative damping, has zero "
-        f"mean: det of the monodromy matrix is exactly 1 and the multipliers sit on the unit circle "
-        f"(|mu| - 1 = {f7.linear['modulus_minus_one'][0]:.0e}, {f8.linear['modulus_minus_one'][0]:.0e}, "
-        f"{f9.linear['modulus_minus_one'][0]:.0e}), so the oscillation neither grows nor decays. The amplitude is "
-        f"not 'aggravated' in general: with the same x(0) the half peak-to-peak displacement is "
-        f"{half['fig6']:.3g} (Fig 6), {half['fig7']:.3g} (Fig 7), {half['fig8']:.3g} (Fig 8), {half['fig9']:.3g} "
-        f"(Fig 9); it is set by how far x(0) lies from the equilibrium or periodic orbit, and the forced part scales "
-        f"with A (C0 + q_s v)/(w^2 - 1). The motion becomes two-frequency (free + forced), periodic or quasi-"
-        f"periodic, never chaotic (linear equation; exact Lyapunov exponent 0; K = 0). 'Impossible to maintain a "
-        f"steady state' is, if anything, reversed: the y_j = 1 case is the one that grows. A sine y_j can destabilise "
-        f"eq (10) only by parametric resonance (det = 1, so |mu| > 1 needs a real pair of multipliers); the principal "
-        f"tongue is at twice the natural frequency (A = 10: max|mu| = "
-        f"{meta['resonance']['w2_A10']:.5f} at w = 2 rad/s, but {meta['resonance']['w2.01_A10']:.12f} already at "
-        f"w = 2.01 rad/s: |mu| > 1 only for w in [{meta['resonance']['tongue_rad_s'][0]:.5f}, "
-        f"{meta['resonance']['tongue_rad_s'][1]:.5f}] rad/s, a width of about |q_s A| = "
-        f"{abs(f9.case.friction.q_s) * 10:.5f}; the tongues near 2/n rad/s are narrower still); the paper's w = 10 "
-        f"and 100 are far from them. "
-        f"Conclusion 1 is therefore "
-        f"not supported by eq (10); the figures that suggest it are explained by the short record (Fig 6), the "
-        f"near-rational frequency ratio (Figs 7-8) and the Poincare sampling (Fig 9). Note also that y_j = A sin(wt) "
-        f"makes the normal force negative (pulling) half of the time; a mean load plus vibration, "
-        f"y_j = 1 + A sin(wt), would be the physically meaningful input (not evaluated here).")
-    return L
-
-
-def _timing_lines(main, alt, other, meta):
-    """Wall times of every case and of the whole study."""
-    L = ["", "## Timings", ""]
-    for name, ca in {**main, **{f"{k} ({other})": v for k, v in alt.items()}}.items():
-        t = ca.timings_s
-        L.append(f"- {name}: reference {t['simulate_reference_s']:.2f} s, ode45 {t['simulate_ode45_s']:.2f} s, "
-                 f"analysis total {t['total_s']:.2f} s")
-    L.append(f"- whole study: {meta['wall_time_s']:.1f} s")
-    return L
 
 
 # --------------------------------------------------------------------------
