@@ -137,3 +137,16 @@ def test_spec_obeys_the_cli_types(tmp_path):
         spec = _write(tmp_path, f'base_model = "reduced"\n[grid]\n{text}\n')
         with pytest.raises(ParameterError, match=pattern):
             load_spec(spec)
+
+
+def test_reduced_case_ids_are_stable():
+    """Golden regression (labelled as such): the case ids of models/sweeps/reduced_example.toml are those
+    main gave at f1240f0, before the sweep record extended ReducedParams; the ids hash the parameter names in
+    record order, so the validated record keeps the old order and an existing sweep folder resumes its cases."""
+    from rotorbearing.sweep.reduced_cases import _REDUCED_FIELDS, _reduced_validate
+    from rotorbearing.presets import model_path
+
+    assert tuple(_reduced_validate({}, where="t")) == _REDUCED_FIELDS
+    ids = [r["case_id"] for r in load_spec(model_path("sweeps", "reduced_example.toml")).records]
+    assert ids == ["c0000-4b8f6282", "c0001-8742dfc7", "c0002-72ecb981", "c0003-f6f57d0c", "c0004-cf51efb9",
+                   "c0005-8a75523a"]

@@ -91,7 +91,12 @@ class ReducedSweepParams(ReducedParams):
                                      max_wall_time_s=self.max_wall_time_s)
 
 
-_REDUCED_FIELDS = tuple(f.name for f in dataclasses.fields(ReducedSweepParams))
+#: The parameter names of a reduced sweep record in the order its case ids hash them (rotorbearing.sweep.spec
+#: hashes the names and values in record order): the order the sweep record declared them before it extended
+#: ReducedParams (whose inherited m, k, c come first), so the ids of existing sweeps stay the same.
+_REDUCED_FIELDS = ("amplitude", "omega_rad_s", "speed_m_s", "q_s", "c0", "n0", "k_b", "mass_kg", "stiffness_n_m",
+                   "damping_n_s_m", "unilateral", "x0", "t_end_s", "method", "samples_per_period", "max_wall_time_s")
+assert set(_REDUCED_FIELDS) == {f.name for f in dataclasses.fields(ReducedSweepParams)}
 _REDUCED_DEFAULTS: dict = {}
 
 
