@@ -20,12 +20,13 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 from rotorbearing.kernels.friction import contact_pressure, signed_mu, sliding_speed
 
-__all__ = ["PRESSURE_FLOOR_FRACTION", "stiffness_factor", "stave_factors", "stave_force", "advance_staves",
-           "update_outputs"]
+__all__ = ["PRESSURE_FLOOR_FRACTION", "stiffness_factor", "stave_coefficients", "stave_factors", "stave_force",
+           "advance_staves", "update_outputs"]
 
 #: Floor of the stave pressure in the load-dependent stiffness, as a fraction of p_ref [-]:
 #: a stave out of contact (p = 0) keeps k_ref * 0.01^beta (beta = 1: 1 % of k_ref, a tenth
@@ -43,6 +44,13 @@ def stiffness_factor(p, beta, p_ref):
     if beta == 0.0:
         return 1.0
     return (max(p, PRESSURE_FLOOR_FRACTION * p_ref) / p_ref) ** beta
+
+
+@njit(cache=True)
+def stave_coefficients(kk, c, r):
+    """Stiffness and damping of a stave at the factor ``r = k / k_ref`` (:func:`stiffness_factor`):
+    ``(k_ref r, c_ref sqrt(r))`` [N/m, N s/m], the damping ratio held. ``r`` may be a float or an array."""
+    return kk * r, c * np.sqrt(r)
 
 
 @njit(cache=True)
@@ -112,7 +120,8 @@ def _record(rec, cursor, t_rec0, fs, n_rec, t_a, t_b, k, x, v, a, x1, v1, a1, H,
             rec[n, 0, k], rec[n, 1, k], rec[n, 2, k] = xs, vs, (f - c * vs - kk * xs) / m
         else:
             r = _stave_factor(s, k, ptr, idx, fn0, dfn, area, beta, p_ref)
-            rec[n, 0, k], rec[n, 1, k], rec[n, 2, k] = xs, vs, (f - c * math.sqrt(r) * vs - kk * r * xs) / m
+            kr, cr = stave_coefficients(kk, c, r)
+            rec[n, 0, k], rec[n, 1, k], rec[n, 2, k] = xs, vs, (f - cr * vs - kr * xs) / m
         n += 1
     cursor[k] = n
 
@@ -182,7 +191,7 @@ def advance_staves(t0, H, fn0, fn1, w0, w1, ptr, idx, x, v, a, a_prev, dt_prev, 
         ap, dtp = a_prev[k], dt_prev[k]
         dt = H if math.isnan(dt_next[k]) else min(dt_next[k], H)
         r0 = _stave_factor(0.0, k, ptr, idx, fn0, dfn, area, beta, p_ref)
-        k0, c0 = kk * r0, c * math.sqrt(r0)  # beta = 0: kk, c exactly (r0 = 1)
+        k0, c0 = stave_coefficients(kk, c, r0)  # beta = 0: kk, c exactly (r0 = 1)
         f0 = m * ak + c0 * vk + k0 * xk
         tau = 0.0
         while H - tau > eps:
@@ -199,7 +208,7 @@ def advance_staves(t0, H, fn0, fn1, w0, w1, ptr, idx, x, v, a, a_prev, dt_prev, 
                 v1 = vk + dt * (f0 - c * vk - kk * xk) / m
             else:
                 r1 = _stave_factor(s1, k, ptr, idx, fn0, dfn, area, beta, p_ref)
-                k1, c1 = kk * r1, c * math.sqrt(r1)
+                k1, c1 = stave_coefficients(kk, c, r1)
                 A = m + h * (c1 + h * k1)
                 b = m * vk + h * (f0 - c0 * vk - k0 * xk - k1 * xk - k1 * h * vk)
                 v1 = vk + dt * (f0 - c0 * vk - k0 * xk) / m
@@ -256,4 +265,5 @@ def update_outputs(fn, w, ptr, idx, x, v, a, mu_seg, m, c, kk, code, coef, inv, 
                 a[k] = (f - c * vk - kk * x[k]) / m
             else:
                 r = _stave_factor(0.0, k, ptr, idx, fn, fn, area, beta, p_ref)
-                a[k] = (f - c * math.sqrt(r) * vk - kk * r * x[k]) / m
+                kr, cr = stave_coefficients(kk, c, r)
+                a[k] = (f - cr * vk - kr * x[k]) / m

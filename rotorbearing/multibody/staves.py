@@ -45,7 +45,7 @@ import numpy as np
 
 from rotorbearing._validation import check_real
 from rotorbearing.kernels.friction import NO_FRICTION
-from rotorbearing.kernels.staves import advance_staves, stave_factors, update_outputs
+from rotorbearing.kernels.staves import advance_staves, stave_coefficients, stave_factors, update_outputs
 
 __all__ = ["DEFAULT_TOL_V_M_S", "StaveSubstepper"]
 
@@ -178,8 +178,8 @@ class StaveSubstepper:
             np.multiply(self.k, self.x + H * self.v, out=self.reaction)
             self.reaction += self.c * (self.v + H * self.a)
         else:
-            r = self.stiffness_factors(fn)
-            self.reaction[:] = self.k * r * (self.x + H * self.v) + self.c * np.sqrt(r) * (self.v + H * self.a)
+            k_p, c_p = stave_coefficients(self.k, self.c, self.stiffness_factors(fn))
+            self.reaction[:] = k_p * (self.x + H * self.v) + c_p * (self.v + H * self.a)
 
     def start(self, t, fn, w):
         """Set the shaft inputs at the start time; record the state if a sample falls there.
