@@ -58,14 +58,14 @@ def test_multibody_validation_matches_multibody_params_from_dict():
     """The memoised section building of the sweep gives exactly the parameters of
     multibody_params_from_dict (the steps are the same; this guards against divergence)."""
     from rotorbearing.multibody.params import multibody_params_from_dict
-    from rotorbearing.sweep.cases import _flat_params
+    from rotorbearing.sweep.cases import _flat_params, _omit_unused_later_fields
 
     model = BASE_MODELS["multibody"]
     for speed in (22.0, 87.0, 141.0):
         for zeta in (0.01, 0.3):
             ov = {"operating.speed_rpm": speed, "stave.damping_ratio": zeta, "shaft.n_elements": 10,
                   "friction_law": "pchip"}
-            direct = _flat_params(multibody_params_from_dict(unflatten(ov)))
+            direct = _omit_unused_later_fields(_flat_params(multibody_params_from_dict(unflatten(ov))))
             assert model.validate(ov, where="t") == direct
 
 
@@ -150,3 +150,23 @@ def test_reduced_case_ids_are_stable():
     ids = [r["case_id"] for r in load_spec(model_path("sweeps", "reduced_example.toml")).records]
     assert ids == ["c0000-4b8f6282", "c0001-8742dfc7", "c0002-72ecb981", "c0003-f6f57d0c", "c0004-cf51efb9",
                    "c0005-8a75523a"]
+
+
+def test_fields_added_later_enter_a_record_only_when_used():
+    """A group of LATER_FIELDS (the FE shaft's kind and mesh, the balance grade, the run's start)
+    is left out of a sweep record and of MultibodyParams.to_dict while all its fields keep their
+    defaults, so case ids and stored specs written before the fields existed stay the same;
+    a record that sets one keeps the whole group, and the worker rebuilds the same parameters."""
+    from rotorbearing.multibody.params import LATER_FIELDS, MultibodyParams, multibody_params_from_dict
+
+    model = BASE_MODELS["multibody"]
+    plain = model.validate({"operating.speed_rpm": 87.0}, where="t")
+    for section, names in LATER_FIELDS.items():
+        assert not any(f"{section}.{n}" in plain for n in names)
+        assert not any(n in MultibodyParams().to_dict()[section] for n in names)
+    used = model.validate({"operating.speed_rpm": 87.0, "shaft.fe_modes": 20}, where="t")
+    assert used["shaft.fe_modes"] == 20 and used["shaft.kind"] == "rigid_body_chain" and "shaft.fe_n_elements" in used
+    assert "load_case.balance_grade_mm_s" not in used
+    rebuilt = multibody_params_from_dict(unflatten(plain))
+    assert rebuilt == multibody_params_from_dict(unflatten({"operating.speed_rpm": 87.0}))
+    assert multibody_params_from_dict(MultibodyParams().to_dict()) == MultibodyParams()

@@ -30,6 +30,8 @@ __all__ = [
     "DriveParams",
     "MultibodySolverSettings",
     "MultibodyParams",
+    "LATER_FIELDS",
+    "omit_unused_later_fields",
     "multibody_params_from_dict",
     "load_multibody_params",
     "read_load_case",
@@ -198,6 +200,28 @@ class LoadCase:
                                  f"balance_grade_mm_s ({self.balance_grade_mm_s!r}), not both")
 
 
+#: Fields added after results were first stored, by section: a group is written by
+#: :meth:`MultibodyParams.to_dict` only when one of its fields differs from its default, so the
+#: stored specs and the case fingerprints of the records that do not use it are unchanged.
+LATER_FIELDS = {
+    "shaft": ("kind", "fe_n_elements", "fe_modes"),
+    "load_case": ("balance_grade_mm_s", "balance_speed_rpm"),
+    "operating": ("start",),
+}
+
+
+def omit_unused_later_fields(params, tables: dict) -> dict:
+    """``tables`` (``dataclasses.asdict`` of ``params``) without each group of :data:`LATER_FIELDS`
+    whose fields all keep their defaults: the stored specs and fingerprints of cases that do not
+    use a field added later stay those written before it existed (the readers fill the defaults)."""
+    for section, names in LATER_FIELDS.items():
+        table, default = getattr(params, section), type(getattr(params, section))()
+        if all(getattr(table, n) == getattr(default, n) for n in names):
+            for n in names:
+                tables[section].pop(n)
+    return tables
+
+
 @dataclass(frozen=True)
 class MultibodyParams:
     """All parameters of one multibody case, with cross-component checks.
@@ -331,18 +355,11 @@ class MultibodyParams:
 
     def to_dict(self) -> dict:
         """Every parameter as nested tables (``dataclasses.asdict``); ``components`` (a list of
-        tables, each with its ``kind`` and ``name``) only when there are any; the load case's
-        ``balance_grade_mm_s`` and ``balance_speed_rpm`` only when either differs from its default,
-        ``operating.start`` only when it is not ``"rest"``."""
+        tables, each with its ``kind`` and ``name``) only when there are any; each group of
+        :data:`LATER_FIELDS` only when one of its fields differs from its default."""
         import dataclasses
 
-        out = dataclasses.asdict(self)
-        lc, lc0 = self.load_case, LoadCase()
-        if (lc.balance_grade_mm_s, lc.balance_speed_rpm) == (lc0.balance_grade_mm_s, lc0.balance_speed_rpm):
-            for key in ("balance_grade_mm_s", "balance_speed_rpm"):  # the stored specs and fingerprints of
-                out["load_case"].pop(key)  # cases without a grade stay those written before it existed
-        if self.operating.start == "rest":  # likewise for the cases started from rest
-            out["operating"].pop("start")
+        out = omit_unused_later_fields(self, dataclasses.asdict(self))
         if self.components:
             out["components"] = list(out["components"])
         else:

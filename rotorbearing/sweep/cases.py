@@ -183,7 +183,31 @@ def _multibody_validate(overrides, *, where, context=None):
         flat["friction_table"] = params.friction_table
     if isinstance(params.friction_law, str):
         check_choice("friction_law", params.friction_law, friction_law_names())
+    return _omit_unused_later_fields(flat)
+
+
+def _omit_unused_later_fields(flat):
+    """``flat`` without each group of :data:`~rotorbearing.multibody.params.LATER_FIELDS` whose
+    fields all keep their defaults (as :meth:`MultibodyParams.to_dict` writes them), so that the
+    records and case ids of sweeps that do not use a field added later stay those written before;
+    a worker rebuilding the record fills them with the same defaults."""
+    from rotorbearing.multibody.params import LATER_FIELDS
+
+    for section, names in LATER_FIELDS.items():
+        keys = [f"{section}.{n}" for n in names]
+        if any(k not in flat for k in keys):
+            continue
+        default = type(getattr(_default_multibody_params(), section))()
+        if all(flat[k] == getattr(default, n) for k, n in zip(keys, names)):
+            for k in keys:
+                del flat[k]
     return flat
+
+
+def _default_multibody_params():
+    from rotorbearing.multibody.params import MultibodyParams
+
+    return _default_multibody(MultibodyParams)
 
 
 _DEFAULT_MULTIBODY: list = []
