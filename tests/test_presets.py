@@ -49,7 +49,7 @@ def test_preset_files_are_the_old_dicts_value_by_value():
     from rotorbearing.analysis.detection import DetectionSettings
     from rotorbearing.analysis.settings import AnalysisSettings
 
-    assert presets_mod.preset_names() == ("default", "quick")
+    assert presets_mod.preset_names() == ("calibrated", "default", "quick")
     for name, old in OLD_PRESETS.items():
         got = lc_mod.campaign_preset(name)
         _same(got["params"], old["params"], f"{name}.params")

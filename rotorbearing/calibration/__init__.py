@@ -8,6 +8,10 @@
   and material within a preset) whose ``mu_mean`` reproduces Table 1 (scipy least squares), and
   the set of parameters consistent with the data.
 - :mod:`~rotorbearing.calibration.study`: the scenario-free study (docs/calibration.md).
+- :mod:`~rotorbearing.calibration.joint`: the joint calibration, Table 1 at the bearing level (the
+  force-weighted stave means at the multibody model's segment forces) and the Fig. 3 band at 87 rpm.
+- :mod:`~rotorbearing.calibration.record`: the calibrated set as data (``models/calibration.toml``)
+  and the ``calibration`` entry of a summary; :mod:`~rotorbearing.calibration.plot` its figure.
 
 Layer: with ``fiv`` and ``viewer`` (it uses the multibody stave sub-stepper and the friction laws).
 """
@@ -39,3 +43,5 @@ from rotorbearing.calibration.inverse import (  # noqa: F401
     table1_targets,
 )
 from rotorbearing.calibration.study import CalibrationStudy, calibration_study  # noqa: F401
+from rotorbearing.calibration.joint import BearingMean, JointFit, bearing_mean, fit_joint, joint_residuals  # noqa: F401
+from rotorbearing.calibration.record import CalibrationRecord, calibration_summary, load_calibration  # noqa: F401

@@ -1,0 +1,159 @@
+"""The joint calibration (rotorbearing.calibration.joint, .record, models/calibration.toml, the calibrated preset).
+
+Where each expected value comes from:
+
+- steady sliding: a stave whose steady sliding is stable comes to rest at ``x = N mu(v) / k``, so
+  every stave mean, and their force-weighted mean eq. (1), is the local law ``mu(v)`` (closed form),
+  and its band frequency falls back to ``sqrt(k / m) / (2 pi)`` (closed form);
+- the force weighting: eq. (1) by hand from the single-stave means of
+  :func:`~rotorbearing.calibration.stave_mean.mean_friction` (tested in test_calibration.py);
+- the band residual: its definition, 0 inside 1.1-1.6 kHz and 0.02 per 250 Hz outside (closed form);
+- the calibrated set against Table 1, the published values (models/table1_friction.csv), at the
+  tolerance the issue sets (0.02); the stave-level miss at 22 rpm is the documented finding
+  (docs/calibration.md: -0.027), checked to lie between -0.035 and -0.02;
+- the preset against the record: the two files are written separately and must agree, k = m (2 pi f)^2.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+
+import numpy as np
+import pytest
+
+from rotorbearing._validation import ParameterError
+from rotorbearing.calibration import RecordSettings, StaveOscillator, mean_friction
+from rotorbearing.calibration.inverse import TABLE1_TOLERANCE, table1_targets
+from rotorbearing.calibration.joint import BAND_SCALE_HZ, _band_residual, band_frequency_hz, bearing_mean, joint_residuals
+from rotorbearing.calibration.record import calibration_summary, load_calibration, record_theta
+from rotorbearing.friction import Stribeck
+from rotorbearing.presets import model_path, preset_path
+
+pytestmark = pytest.mark.validation
+
+
+def test_bearing_mean_in_steady_sliding_is_the_law():
+    """Stable steady sliding (damping ratio 2): eq. (1) over unequal forces = mu(v), and f = f_n (closed forms)."""
+    theta = [0.3, 0.1, 1.0, 2.0, 1.8e7, 0.25]
+    law = Stribeck(mu0=0.3, mu1=0.1, a=1.0)
+    for v in (0.3, 1.2):
+        b = bearing_mean(theta, v, forces_n=(1000.0, 3000.0, 8000.0))
+        assert b.mu_b == pytest.approx(float(law.mu(v)), abs=1e-6)
+        assert b.stick_fraction == 0.0
+        f = band_frequency_hz(theta, b.staves[2], 8000.0)
+        assert f == pytest.approx(math.sqrt(1.8e7 / 0.25) / (2.0 * math.pi), rel=1e-12)
+
+
+def test_bearing_mean_is_the_force_weighted_stave_mean():
+    """Eq. (1) by hand from two single-stave means (stick-slip, Table 1 Stribeck law, default stave)."""
+    theta = [0.633, 0.112, 3.18, 0.02, 0.25 * (2 * math.pi * 1350.0) ** 2, 0.25]
+    law = Stribeck(mu0=0.633, mu1=0.112, a=3.18)
+    forces = (2000.0, 6000.0)
+    b = bearing_mean(theta, 0.4, forces_n=forces)
+    single = [mean_friction(law, 0.4, StaveOscillator(mass_kg=0.25, stiffness_n_m=theta[4], damping_ratio=0.02,
+                                                      normal_force_n=n), RecordSettings(transient_s=0.03,
+                                                                                        record_s=0.05)).mu_mean
+              for n in forces]
+    assert b.mu_b == pytest.approx((2000.0 * single[0] + 6000.0 * single[1]) / 8000.0, abs=1e-12)
+    assert abs(single[0] - single[1]) > 1e-3  # the force matters in stick-slip: one stave is not the bearing
+
+
+def test_band_residual_zero_inside_and_linear_outside():
+    """0 inside the band; TABLE1_TOLERANCE at BAND_SCALE_HZ = 250 Hz outside on either side (definition)."""
+    band = (1100.0, 1600.0)
+    assert BAND_SCALE_HZ == 250.0
+    assert _band_residual(1350.0, band) == 0.0 and _band_residual(1600.0, band) == 0.0
+    assert _band_residual(1850.0, band) == pytest.approx(TABLE1_TOLERANCE)
+    assert _band_residual(975.0, band) == pytest.approx(TABLE1_TOLERANCE / 2.0)
+
+
+def test_calibrated_set_against_table1_at_stave_level():
+    """The record's set, eq. (1) at the multibody segment forces: within 0.02 of Table 1 (published) at
+    27-141 rpm; at 22 rpm the documented miss (-0.027, between -0.035 and -0.02); the band frequency
+    within 100 Hz of the band's top (documented 1617 Hz); and the residuals the record states (to 2e-3)."""
+    rec = load_calibration()
+    v, mu = table1_targets()
+    res, means, f_hz = joint_residuals(record_theta(rec), v, mu)
+    table = res[:-1]
+    assert np.all(np.abs(table[1:]) <= TABLE1_TOLERANCE), table
+    assert -0.035 < table[0] < -TABLE1_TOLERANCE
+    assert 1100.0 <= f_hz <= 1700.0
+    np.testing.assert_allclose(table, rec.residuals["stave_level"], atol=2e-3)
+    assert all(m.stick_fraction > 0.1 for m in means)  # stick-slip at every speed, staves free
+
+
+def _toml(path):
+    with open(path, "rb") as f:
+        return tomllib.load(f)
+
+
+def test_preset_carries_the_record():
+    """models/presets/calibrated.toml against models/calibration.toml: law, stave (k = m (2 pi f)^2),
+    drive train, the calibration's sub-step tolerance (RecordSettings().tol_v_m_s)."""
+    rec = load_calibration()
+    p = _toml(preset_path(rec.preset))["params"]
+    v = {n: q.value for n, q in rec.parameters.items()}
+    law = p["friction_law"]
+    assert (law["kind"], law["mu0"], law["mu1"], law["a_s_m"]) == ("stribeck", v["mu0"], v["mu1"], v["a_s_m"])
+    st = p["stave"]
+    assert st["mass_kg"] == v["mass_kg"] and st["damping_ratio"] == v["damping_ratio"]
+    assert st["mass_kg"] * (2.0 * math.pi * st["natural_frequency_hz"]) ** 2 == pytest.approx(v["stiffness_n_m"],
+                                                                                             rel=1e-12)
+    assert p["drive"]["model"] == "train"
+    assert p["solver"]["stave_tol_v_m_s"] == RecordSettings().tol_v_m_s
+    assert rec.residuals["table1"] == pytest.approx(list(table1_targets()[1]), abs=1e-12)
+
+
+def test_calibration_summary_entry():
+    """The summary entry: every identified parameter with value inside its range and a source; the residuals."""
+    e = calibration_summary()
+    assert set(e["parameters"]) == {"mu0", "mu1", "a_s_m", "damping_ratio", "stiffness_n_m", "mass_kg"}
+    for q in e["parameters"].values():
+        assert q["range"][0] <= q["value"] <= q["range"][1] and q["source"]
+    r = e["table1_residuals"]
+    assert len(r["stave_level"]) == len(r["speeds_rpm"]) == 7
+    assert all(abs(x) <= TABLE1_TOLERANCE for x in r["multibody"])
+
+
+def _write(tmp_path, text):
+    path = tmp_path / "c.toml"
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def test_record_bad_input_names_the_key(tmp_path):
+    """Unknown key, value outside its range, residual lengths: ParameterError naming them."""
+    base = model_path("calibration.toml").read_text(encoding="utf-8")
+    with pytest.raises(ParameterError, match="unknown key"):
+        load_calibration(_write(tmp_path, base + "\nextra = 1\n"))
+    with pytest.raises(ParameterError, match="mu1: value 0.01 outside"):
+        load_calibration(_write(tmp_path, base.replace("range = [0.01, 0.5]", "range = [0.02, 0.5]")))
+    with pytest.raises(ParameterError, match="stave_level has 6 entries"):
+        load_calibration(_write(tmp_path, base.replace("stave_level = [-0.0273, ", "stave_level = [")))
+    with pytest.raises(ParameterError, match="band speed"):
+        joint_residuals(record_theta(load_calibration()), [0.2, 0.3], [0.4, 0.3])
+    with pytest.raises(ParameterError, match="forces_n"):
+        bearing_mean(record_theta(load_calibration()), 0.5, forces_n=(100.0, -1.0))
+
+
+@pytest.mark.exudyn
+def test_calibration_scenario_multibody_mu_b_at_22_rpm(tmp_path):
+    """scenarios/calibration_multibody.py at 22 rpm (one multibody case, 0.2 s record, about 20 s): the
+    calibrated preset's mu_b (staves free, drive train) within 0.02 of Table 1's 0.391 (published), the
+    speed where the stave level misses; the summary and the figure are written."""
+    import importlib.util
+    import json
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "scenarios" / "calibration_multibody.py"
+    spec = importlib.util.spec_from_file_location("calibration_multibody", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    assert mod.main(["--speeds", "22", "--out", str(tmp_path)]) == 0
+    s = json.loads((tmp_path / "summary.json").read_text())
+    (p,) = s["points"]
+    assert p["success"] and p["stave_tol_v_m_s"] == RecordSettings().tol_v_m_s
+    assert abs(p["multibody_mu_b"] - 0.391) <= TABLE1_TOLERANCE
+    assert 0.1 < p["stick_fraction"] < 0.9  # the staves stick-slip, as the stave level predicts
+    assert (tmp_path / "mu_b_vs_table1.png").stat().st_size > 10000
