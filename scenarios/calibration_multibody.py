@@ -1,18 +1,21 @@
 """Multibody check of the calibration: mu_b of the calibrated preset at Table 1's speeds.
 
-For each speed, one case of the ``calibrated`` preset (``models/presets/calibrated.toml``: the set of
-``models/calibration.toml``, the drive train, staves free, the calibration's sub-step tolerance) under
-the 0.2 MPa load case, run through :func:`rotorbearing.case.run_case` without the constant-friction
-reference and without replays. Measured: the bearing-level coefficient
+For each speed, an ensemble (:func:`rotorbearing.case.ensemble.run_ensemble`: start-up ramp and record
+start drawn per realization, seeded) of the ``calibrated`` preset (``models/presets/calibrated.toml``: the
+set of ``models/calibration.toml``, the drive train, staves free, the calibration's sub-step tolerance)
+under the 0.2 MPa load case, each realization run through :func:`rotorbearing.case.run_case` without the
+constant-friction reference and without replays. Measured: the bearing-level coefficient
 ``mu_b = mean friction torque / (R x mean total normal force)`` over the record
-(:func:`rotorbearing.case.ensemble.bearing_friction_coefficient`), the analysed stave's amplitude and
-dominant frequency, and the stick fraction (time share of ``|sliding speed| < v_reg``, weighted by the
-segments' normal forces). Beside it the stave-level prediction, eq. (1) of
-:mod:`rotorbearing.calibration.joint`, at the same speeds and at Table 1's rows above 141 rpm.
+(:func:`rotorbearing.case.ensemble.bearing_friction_coefficient`) as the ensemble mean with its 95 %
+interval, per realization its value over the record's four quarters (its drift), the analysed stave's
+amplitude and dominant frequency, the stick fraction (time share of ``|sliding speed| < v_reg``, weighted
+by the segments' normal forces) and the mean spin rate over the nominal. Beside it the stave-level
+prediction, eq. (1) of :mod:`rotorbearing.calibration.joint`, at the same speeds and at Table 1's rows
+above 141 rpm.
 
 Writes ``summary.json`` and ``mu_b_vs_table1.png`` into ``--out`` (default
-``results/calibration_multibody``). ``--quick``: 87 rpm only, a 0.05 s record. About 20-40 s of CPU
-per case with the default preset's record (0.2 s).
+``results/calibration_multibody``). ``--quick``: 87 rpm only, one realization, a 0.05 s record. About
+6 s of CPU per realization with the preset's 0.2 s record (measured on the shared 2-core machine).
 """
 
 from __future__ import annotations
@@ -27,8 +30,8 @@ import numpy as np
 from rotorbearing.calibration.joint import bearing_mean
 from rotorbearing.calibration.plot import plot_mu_b_against_table1
 from rotorbearing.calibration.record import load_calibration, record_theta
-from rotorbearing.case import CaseOutputs, CaseSpec, run_case
-from rotorbearing.case.ensemble import bearing_friction_coefficient
+from rotorbearing.case import CaseOutputs, CaseSpec
+from rotorbearing.case.ensemble import EnsembleSettings, bearing_friction_coefficient, ensemble_summary, run_ensemble
 from rotorbearing.friction import load_table1
 from rotorbearing.io import save_figure, save_json
 from rotorbearing.units import rpm_to_surface_speed
@@ -43,33 +46,56 @@ def stick_fraction(run, v_reg_m_s) -> float:
     return float(np.sum(n * (s < v_reg_m_s)) / np.sum(n))
 
 
-def half_record_mu_b(run, radius_m) -> tuple:
-    """mu_b over the first and the second half of the record [-] (a measure of its convergence)."""
-    tq = np.asarray(run.signals["friction_torque"])
-    n = np.asarray(run.signals["normal_force_total"])
-    h = len(tq) // 2
-    return tuple(float(np.mean(tq[s]) / (radius_m * np.mean(n[s]))) for s in (slice(0, h), slice(h, None)))
+def window_mu_b(run, radius_m, n_windows=4) -> list:
+    """mu_b over ``n_windows`` consecutive equal windows of the record [-] (its drift and convergence)."""
+    tq = np.array_split(np.asarray(run.signals["friction_torque"]), n_windows)
+    n = np.array_split(np.asarray(run.signals["normal_force_total"]), n_windows)
+    return [float(np.mean(a) / (radius_m * np.mean(b))) for a, b in zip(tq, n)]
 
 
-def multibody_point(speed_rpm, preset, overrides=None) -> dict:
-    """One calibrated multibody case at ``speed_rpm`` [rpm] under 0.2 MPa: mu_b, regime, CPU time [s]."""
+def spin_ratio(run, speed_rpm) -> float:
+    """Mean spin rate of the aft shaft segment over the nominal ``2 pi n / 60`` [-]."""
+    return float(np.mean(run.signals["spin_rate"]) / (2.0 * np.pi * speed_rpm / 60.0))
+
+
+def _realization(r, spec) -> dict:
+    """The measured quantities of one realization (a CaseResult that kept its run)."""
+    s = r.summary
+    out = {"success": bool(r.success), "status": s.status, "mu_b": bearing_friction_coefficient(r),
+           "stave_amplitude_um": None if s.stave_amplitude_m is None else 1e6 * s.stave_amplitude_m,
+           "stave_dominant_hz": s.stave_dominant_hz, "detected": s.detected,
+           "stick_fraction": None, "mu_b_quarters": None, "spin_ratio": None}
+    if r.success and r.run is not None:
+        out["stick_fraction"] = stick_fraction(r.run, spec.params.solver.friction_v_reg_m_s)
+        out["mu_b_quarters"] = window_mu_b(r.run, spec.params.shaft.radius_m)
+        out["spin_ratio"] = spin_ratio(r.run, spec.speed_rpm)
+    return out
+
+
+def _mean(values):
+    v = [x for x in values if x is not None]
+    return float(np.mean(v)) if v else None
+
+
+def multibody_point(speed_rpm, preset, overrides=None, realizations=4, seed=0) -> dict:
+    """An ensemble of the calibrated multibody case at ``speed_rpm`` [rpm] under 0.2 MPa
+    (:func:`rotorbearing.case.ensemble.run_ensemble`, its default variations): mu_b as mean with
+    its 95 % interval, the regime (means over the realizations) and the CPU time [s]."""
     spec = CaseSpec.from_preset(preset, "0.2mpa", speed_rpm, overrides,
                                 outputs=CaseOutputs(reference=False, keep_runs=True))
     t0 = time.process_time()
-    r = run_case(spec)
+    ens = run_ensemble(spec, EnsembleSettings(realizations=realizations, base_seed=seed))
     cpu_s = time.process_time() - t0
-    s = r.summary
-    out = {"speed_rpm": float(speed_rpm), "success": bool(r.success), "status": s.status, "cpu_s": round(cpu_s, 1),
-           "multibody_mu_b": bearing_friction_coefficient(r),
-           "stave_amplitude_um": None if s.stave_amplitude_m is None else 1e6 * s.stave_amplitude_m,
-           "stave_dominant_hz": s.stave_dominant_hz, "fiv_present": s.fiv_present,
-           "detection_peak_hz": s.detection_peak_hz, "detected": s.detected,
-           "stick_fraction": None, "record_s": spec.params.operating.record_s,
-           "stave_tol_v_m_s": spec.params.solver.stave_tol_v_m_s}
-    if r.success and r.run is not None:
-        out["stick_fraction"] = stick_fraction(r.run, spec.params.solver.friction_v_reg_m_s)
-        out["multibody_mu_b_halves"] = half_record_mu_b(r.run, spec.params.shaft.radius_m)
-    return out
+    reals = [_realization(r, spec) for r in ens.results]
+    stats = ensemble_summary(ens.results)
+    mu = stats["bearing_friction_coefficient"] or {}
+    return {"speed_rpm": float(speed_rpm), "realizations": realizations, "completed": stats["completed"],
+            "cpu_s": round(cpu_s, 1), "multibody_mu_b": mu.get("mean"), "multibody_mu_b_ci95": mu.get("ci95"),
+            "stave_amplitude_um": _mean([x["stave_amplitude_um"] for x in reals]),
+            "stave_dominant_hz": _mean([x["stave_dominant_hz"] for x in reals]),
+            "stick_fraction": _mean([x["stick_fraction"] for x in reals]),
+            "detection_probability": stats["detection_probability"], "record_s": spec.params.operating.record_s,
+            "stave_tol_v_m_s": spec.params.solver.stave_tol_v_m_s, "per_realization": reals}
 
 
 def stave_level_point(theta, speed_rpm) -> dict:
@@ -78,7 +104,7 @@ def stave_level_point(theta, speed_rpm) -> dict:
     return {"stave_level_mu_b": b.mu_b, "stave_level_stick_fraction": b.stick_fraction}
 
 
-def run(speeds_rpm, out_dir, overrides=None) -> dict:
+def run(speeds_rpm, out_dir, overrides=None, realizations=4) -> dict:
     """All points, the summary and the figure (module docstring)."""
     rec = load_calibration()
     theta = record_theta(rec)
@@ -91,7 +117,7 @@ def run(speeds_rpm, out_dir, overrides=None) -> dict:
     for n in speeds_rpm:
         row = {"speed_rpm": float(n), "table1": tab.get(float(n))}
         row.update(stave_level_point(theta, n))
-        row.update(multibody_point(n, rec.preset, overrides))
+        row.update(multibody_point(n, rec.preset, overrides, realizations))
         for key in ("stave_level_mu_b", "multibody_mu_b"):
             mu = row[key]
             row[key.replace("mu_b", "residual")] = None if mu is None or row["table1"] is None else mu - row["table1"]
@@ -100,7 +126,8 @@ def run(speeds_rpm, out_dir, overrides=None) -> dict:
               f"multibody {row['multibody_mu_b']}  cpu {row['cpu_s']} s", flush=True)
     above = [{"speed_rpm": float(n), "table1": tab[float(n)], **stave_level_point(theta, n)}
              for n in sorted(tab) if n > max(FIT_SPEEDS_RPM)]
-    summary = {"preset": rec.preset, "load_case": "0.2mpa", "overrides": overrides or {}, "points": rows,
+    summary = {"preset": rec.preset, "load_case": "0.2mpa", "overrides": overrides or {},
+               "realizations": realizations, "points": rows,
                "stave_level_above_141_rpm": above, "calibration": rec.to_dict()}
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -114,13 +141,19 @@ def main(argv=None) -> int:
     ap.add_argument("--quick", action="store_true", help="87 rpm only, 0.05 s record")
     ap.add_argument("--speeds", type=float, nargs="+", help="speeds [rpm] (default Table 1's 22-141 rpm)")
     ap.add_argument("--stave-hz", type=float, help="override the preset's stave natural frequency [Hz]")
+    ap.add_argument("--settle-s", type=float, help="override the preset's settling time after the ramp [s]")
+    ap.add_argument("--record-s", type=float, help="override the preset's record length [s]")
+    ap.add_argument("--realizations", type=int, default=None, help="ensemble size per speed (default 4; --quick 1)")
     ap.add_argument("--out", default="results/calibration_multibody", help="output folder")
     args = ap.parse_args(argv)
     speeds = args.speeds or ((87.0,) if args.quick else FIT_SPEEDS_RPM)
     overrides = {"operating": {"record_s": 0.05}} if args.quick else {}
+    for key, value in (("settle_s", args.settle_s), ("record_s", args.record_s)):
+        if value:
+            overrides.setdefault("operating", {})[key] = value
     if args.stave_hz:
         overrides["stave"] = {"natural_frequency_hz": args.stave_hz}
-    run(speeds, args.out, overrides)
+    run(speeds, args.out, overrides, args.realizations or (1 if args.quick else 4))
     return 0
 
 

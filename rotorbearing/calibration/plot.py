@@ -20,8 +20,9 @@ def plot_mu_b_against_table1(rows, *, ax=None, tolerance=0.02):
     ----------
     rows : sequence of dict
         One per speed with ``speed_rpm`` [rpm], ``table1`` [-], ``stave_level_mu_b`` [-],
-        ``multibody_mu_b`` [-] (None if not run), ``stave_amplitude_um`` [um] (multibody, analysed
-        stave) and ``stick_fraction`` [-] (multibody, force-weighted over the segments), None allowed.
+        ``multibody_mu_b`` [-] (None if not run), optionally ``multibody_mu_b_ci95`` ([lo, hi] [-]),
+        ``stave_amplitude_um`` [um] (multibody, analysed stave) and ``stick_fraction`` [-] (multibody,
+        force-weighted over the segments), None allowed.
     ax : matplotlib Axes, optional
         The top axes; the regime panel is added below it in a new figure when None.
     tolerance : float
@@ -42,8 +43,12 @@ def plot_mu_b_against_table1(rows, *, ax=None, tolerance=0.02):
     ax.plot(n, tab, "ko-", label="Table 1 (rig, 0.2 MPa)")
     ax.plot(n, _finite([r["stave_level_mu_b"] for r in rows]), "s--", color="tab:blue",
             label="stave level, eq. (1) of calibration.joint")
-    ax.plot(n, _finite([r["multibody_mu_b"] for r in rows]), "D-", color="tab:red",
-            label="multibody $\\mu_b$ (staves free, drive train)")
+    mb = _finite([r["multibody_mu_b"] for r in rows])
+    ci = [r.get("multibody_mu_b_ci95") or (None, None) for r in rows]
+    lo, hi = _finite([c[0] for c in ci]), _finite([c[1] for c in ci])
+    yerr = np.vstack([np.where(np.isfinite(lo), mb - lo, 0.0), np.where(np.isfinite(hi), hi - mb, 0.0)])
+    ax.errorbar(n, mb, yerr=yerr, fmt="D-", color="tab:red", capsize=3,
+                label="multibody $\\mu_b$ (staves free, drive train; 95 % interval)")
     ax.set_ylabel("bearing friction coefficient $\\mu_b$ [-]")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)

@@ -27,8 +27,8 @@ CALIBRATION_FILE = "calibration.toml"
 
 _TOP_KEYS = ("preset", "description", "method", "targets", "finding", "parameters", "residuals")
 _PARAM_KEYS = ("value", "range", "source")
-_RESIDUAL_KEYS = ("speeds_rpm", "table1", "stave_level", "multibody", "stave_level_settings", "multibody_settings",
-                  "band_frequency_hz", "band_hz")
+_RESIDUAL_KEYS = ("speeds_rpm", "table1", "stave_level", "multibody", "multibody_ci95", "stave_level_settings",
+                  "multibody_settings", "band_frequency_hz", "band_hz")
 
 
 @dataclass(frozen=True)
@@ -87,7 +87,7 @@ def _check_keys(where, table, allowed, required=()):
 def _check_residuals(res, where):
     _check_keys(where, res, _RESIDUAL_KEYS, ("speeds_rpm", "table1", "stave_level"))
     n = len(res["speeds_rpm"])
-    for key in ("table1", "stave_level", "multibody"):
+    for key in ("table1", "stave_level", "multibody", "multibody_ci95"):
         if key in res and len(res[key]) != n:
             raise ParameterError(f"{where}.{key} has {len(res[key])} entries, speeds_rpm has {n}")
 
