@@ -56,8 +56,8 @@ from rotorbearing.calibration.stave_mean import _STEADY_FRACTION, mean_friction
 from rotorbearing.friction.pressure import TABLE1_SEGMENT_FORCES_N
 from rotorbearing.units import rpm_to_surface_speed
 
-__all__ = ["BAND_SPEED_RPM", "BAND_SCALE_HZ", "BearingMean", "bearing_mean", "band_frequency_hz",
-           "joint_residuals", "JointFit", "fit_joint"]
+__all__ = ["BAND_SPEED_RPM", "BAND_SCALE_HZ", "JOINT_STARTS", "BearingMean", "bearing_mean", "band_frequency_hz",
+           "joint_residuals", "JointFit", "fit_joint", "run_joint_calibration"]
 
 #: Speed of the band target (Fig. 3): 87 rpm [rpm].
 BAND_SPEED_RPM = 87.0
@@ -271,3 +271,31 @@ def fit_joint(bounds: CalibrationBounds, starts, *, forces_n=None, settings=FIT_
             best = (theta, cost)
     out = _evaluate(best[0], speeds, targets, forces_n, settings, band_hz, count[0], log)
     return out
+
+
+#: The starts of the run recorded in models/calibration.toml: the single-stave polymer solution of
+#: docs/calibration.md (mu0 0.802, mu1 0.011, a 1.404, zeta 0.027, k 4.85e7, m 0.227) and a point with a
+#: higher static coefficient and a softer, lighter stave.
+JOINT_STARTS = ((0.802, 0.011, 1.404, 0.027, 4.85e7, 0.227), (1.0, 0.011, 1.0, 0.03, 3.0e7, 0.2))
+
+
+def run_joint_calibration(preset="polymer", *, starts=JOINT_STARTS, max_nfev=20, settings=FIT_SETTINGS) -> JointFit:
+    """The joint calibration as recorded in ``models/calibration.toml``: :func:`fit_joint` over a liner
+    preset's ranges (``models/liners.toml``) from :data:`JOINT_STARTS`, 20 evaluations per start
+    (measured: 172 evaluations, 258 s of CPU on the shared 2-core machine).
+
+    Parameters
+    ----------
+    preset : str
+        Liner preset name (``"polymer"``: the only preset whose frequency range reaches the band;
+        rubber rings at 141-729 Hz, composite at >= 3.75 kHz).
+    starts, max_nfev, settings
+        Of :func:`fit_joint`.
+    """
+    from rotorbearing.calibration.liners import load_liners
+
+    geometry, presets = load_liners()
+    if preset not in presets:
+        raise ParameterError(f"preset = {preset!r} is not one of {sorted(presets)}")
+    return fit_joint(CalibrationBounds.from_preset(presets[preset], geometry), starts, max_nfev=max_nfev,
+                     settings=settings)
