@@ -169,3 +169,22 @@ def test_calibration_scenario_multibody_mu_b_at_87_rpm(tmp_path):
     q = p["per_realization"][0]["mu_b_quarters"]
     assert max(q) - min(q) < 0.01  # stationary over the record at 87 rpm
     assert (tmp_path / "mu_b_vs_table1.png").stat().st_size > 10000
+
+
+def test_fit_joint_bad_input_and_fixed_point():
+    """fit_joint: bad starts and band raise ParameterError naming them; with every parameter fixed (degenerate
+    bounds) it returns that point, whose residuals are joint_residuals' own at it (no optimisation)."""
+    from rotorbearing.calibration.inverse import PARAMETER_NAMES, CalibrationBounds
+    from rotorbearing.calibration.joint import fit_joint
+
+    theta = record_theta(load_calibration())
+    fixed = CalibrationBounds(**{n: (x, x) for n, x in zip(PARAMETER_NAMES, theta)})
+    with pytest.raises(ParameterError, match="starts"):
+        fit_joint(fixed, [theta[:3]])
+    with pytest.raises(ParameterError, match="band_hz"):
+        fit_joint(fixed, [theta], band_hz=(1600.0, 1100.0))
+    fit = fit_joint(fixed, [theta])
+    v, mu = table1_targets()
+    res, _, f_hz = joint_residuals(theta, v, mu)
+    np.testing.assert_allclose(fit.residuals, res[:-1], atol=1e-12)
+    assert fit.band_frequency_hz == pytest.approx(f_hz) and not fit.meets_targets and not fit.in_band
