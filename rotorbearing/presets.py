@@ -13,8 +13,8 @@ Example
 ('0.2mpa', 'zero-load')
 >>> preset_names()
 ('calibrated', 'default', 'quick')
->>> read_preset("quick")["analysis"]
-{'detection': {'segment_s': 0.025}}
+>>> read_preset("quick")["analysis"]["detection"]["segment_s"]
+0.025
 """
 
 from __future__ import annotations

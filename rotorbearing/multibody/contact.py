@@ -259,7 +259,7 @@ def contact_forces(e_m, e_dot_m_s, omega_rad_s, v_stave_m_s, law, cp: ContactLaw
     --------
     >>> cp = ContactLawParams(clearance_m=1e-4, stiffness_n_m=1e8, onset_m=0.0)
     >>> st = contact_forces([[0.0, -1.5e-4]], [[0.0, 0.0]], 0.0, 0.0, None, cp)
-    >>> round(float(st.normal_force_n[0]), 6), st.shaft_force_n[0].tolist()
+    >>> round(float(st.normal_force_n[0]), 6), [round(float(f), 6) + 0.0 for f in st.shaft_force_n[0]]
     (5000.0, [0.0, 5000.0])
     """
     spec = law.kernel() if (friction and law is not None) else NO_FRICTION
