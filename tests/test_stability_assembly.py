@@ -1,0 +1,147 @@
+"""Validation of the numpy-assembled linear model (:mod:`rotorbearing.stability.assembly`).
+
+References (none is the code under test):
+
+* The Exudyn linearisation of the monolithic multibody model
+  (:func:`rotorbearing.stability.linearise.linearise_steady_sliding`, itself validated against
+  the nonlinear time domain in tests/test_stability.py) at 87 rpm, zero load and 0.2 MPa. The
+  shafts differ (a 20-body rigid chain with lumped inertia there, 40 Timoshenko elements here):
+  the stave modes must agree within 1 % (measured 7e-4 of |lambda|, growth rates within 0.9 %),
+  the bending and torsion modes below 200 Hz within the shaft-model difference, measured 1e-3
+  of |lambda| (the 160 Hz torsion mode), asserted at 1 % (the axial mode, 138.7 Hz there, is
+  not in the assembled model: nothing couples it).
+* The reduced basis against a refined one (80 elements, 60 fixed-interface modes): every
+  underdamped (zeta < 0.2) eigenvalue below 1.6 kHz within 1 % (measured 3.6e-3).
+* Stave-only onset: with the stave rows and columns decoupled, each stave is the 1-DOF
+  oscillator ``m x'' + (c + N dmu/dv) x' + k x = 0``, closed-form roots with ``dmu/dv`` of the
+  Table 1 fit's Stribeck form written out by hand.
+* Static equilibrium: the segments' and the forward support's forces on the shaft balance the
+  weight ``rho A L g`` plus the bearing load ``p D L_b`` (closed form), to the Craig-Bampton
+  basis's static error at the (interior) forward support station, 1e-4.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from rotorbearing._validation import ParameterError
+from rotorbearing.friction.fit import best_law
+from rotorbearing.multibody.params import MultibodyParams, load_multibody_params
+from rotorbearing.presets import load_case_path
+from rotorbearing.stability.assembly import AssemblySettings, assemble_linear_model, reduced_shaft
+
+def case_params(name):
+    return load_multibody_params(load_case_path(name), base=MultibodyParams())
+
+
+def match(ref, lam):
+    """Relative distance |lam_j - ref_i| / |ref_i| to the nearest eigenvalue, per reference."""
+    return np.min(np.abs(ref[:, None] - lam[None, :]), axis=1) / np.abs(ref)
+
+
+@pytest.mark.validation
+@pytest.mark.exudyn
+@pytest.mark.parametrize("case", ["zero-load", "0.2mpa"])
+def test_against_exudyn_linearisation(case):
+    """Stave modes within 1 % (eigenvalue and growth rate), shaft modes < 200 Hz within 1 % of the
+    Exudyn linearisation of the multibody model at 87 rpm (module docstring)."""
+    from rotorbearing.analysis.complex_modes import complex_modes
+    from rotorbearing.stability.linearise import linearise_steady_sliding
+
+    p = case_params(case)
+    lin = linearise_steady_sliding(p, 87.0)
+    ref = complex_modes(lin.mass, lin.damping, lin.stiffness, groups=lin.groups, basis=lin.basis,
+                        shape_mass=lin.mass_full, classify=False)
+    lam = assemble_linear_model(p, 87.0).eigenvalues()
+    stave = np.array([ref.location(j) == "stave" and ref.frequency_hz[j] > 0 for j in range(ref.n_modes)])
+    lam_st = ref.eigenvalue_1_s[stave]
+    assert lam_st.size == 6  # one underdamped mode per stave (unloaded ones at -c/2m)
+    assert np.max(match(lam_st, lam)) < 1e-2
+    near = lam[np.argmin(np.abs(lam_st[:, None] - lam[None, :]), axis=1)]
+    np.testing.assert_allclose(near.real, lam_st.real, rtol=1e-2)
+    lateral = np.array([ref.location(j) in ("shaft bending", "torsion") for j in range(ref.n_modes)])
+    shaft = ref.eigenvalue_1_s[lateral & (ref.frequency_hz > 1.0) & (ref.frequency_hz < 200.0)]
+    assert shaft.size >= 8
+    assert np.max(match(shaft, lam)) < 1e-2
+    np.testing.assert_allclose(assemble_linear_model(p, 87.0).state.normal_force_n, lin.segment_normal_force_n,
+                               rtol=1e-2, atol=20.0)
+
+
+@pytest.mark.validation
+def test_basis_converged():
+    """Default basis (40 elements, 24 modes) against 80 elements and 60 modes: the underdamped
+    eigenvalues below 1.6 kHz within 1 % at both loads (module docstring)."""
+    for case in ("zero-load", "0.2mpa"):
+        p = case_params(case)
+        fine = assemble_linear_model(p, 87.0, AssemblySettings(n_elements=80, n_modes=60)).eigenvalues()
+        zeta = -fine.real / np.abs(fine)
+        fine = fine[(fine.imag > 0) & (fine.imag < 2.0 * math.pi * 1600.0) & (zeta < 0.2)]
+        lam = assemble_linear_model(p, 87.0).eigenvalues()
+        assert fine.size >= 30
+        assert np.max(match(fine, lam)) < 1e-2
+
+
+@pytest.mark.validation
+@pytest.mark.parametrize("speed_rpm", [22.0, 141.0])
+def test_decoupled_staves_closed_form(speed_rpm):
+    """With the stave rows and columns cut from the rest, every loaded stave's eigenvalue is the
+    1-DOF root with c + N dmu/dv, dmu/dv of the Stribeck fit by hand (module docstring)."""
+    p = case_params("0.2mpa")
+    m = assemble_linear_model(p, speed_rpm)
+    st = m.stave_index
+    law = best_law()
+    v = speed_rpm * 2.0 * math.pi / 60.0 * p.shaft.radius_m
+    slope = -law.a * (law.mu0 - law.mu1) * math.exp(-law.a * v) + law.b
+    for k, i in enumerate(st):
+        N = m.state.normal_force_n[m.segment_stave == k].sum()
+        c = m.stave_damping_n_s_m + N * slope
+        disc = np.sqrt(complex(c * c - 4.0 * m.stave_mass_kg * m.stave_stiffness_n_m))
+        roots = np.sort_complex((-c + np.array([disc, -disc])) / (2.0 * m.stave_mass_kg))
+        lam = np.sort_complex(np.linalg.eigvals(np.array([[0.0, 1.0], [-m.stiffness[i, i] / m.mass[i, i],
+                                                                      -m.damping[i, i] / m.mass[i, i]]])))
+        assert np.max(np.abs(lam - roots)) < 1e-8 * np.max(np.abs(roots))
+
+
+@pytest.mark.validation
+@pytest.mark.parametrize("case", ["zero-load", "0.2mpa"])
+def test_static_force_balance(case):
+    """Segment forces + forward support force = weight + bearing load (closed form), to 5e-4."""
+    p = case_params(case)
+    basis = reduced_shaft(p)
+    m = assemble_linear_model(p, 54.0, basis=basis)
+    red = basis.model
+    u = red.basis @ m.state.q
+    fz_fwd = -p.forward_support.stiffness_n_m * u[red.mesh_dof(p.forward_support.position_m, "uz")]
+    r = red.stiffness @ m.state.q - basis.load_n  # = the segments' forces at the segment DOFs
+    total = p.shaft.density_kg_m3 * p.shaft.area_m2 * p.shaft.length_m * 9.81 + p.extra_load_n
+    assert m.static_converged
+    # 1e-4 measured: the forward support is an interior station, its static displacement the
+    # truncated modal response of the Craig-Bampton basis (the boundary response is exact)
+    assert abs(fz_fwd + r[basis.seg_uz].sum() - total) < 5e-4 * total
+    assert abs(r[basis.seg_uz].sum() - m.state.normal_force_n.sum()) < 0.02 * total  # mostly vertical normals
+
+
+@pytest.mark.parametrize("field,section,value,match_text", [
+    ("enabled", "housing", True, "housing.enabled"),
+    ("stiffness_pressure_exponent", "stave", 0.5, "stave.stiffness_pressure_exponent"),
+])
+def test_refuses_unsupported(field, section, value, match_text):
+    """A model the assembly cannot carry is refused, naming the field."""
+    p = MultibodyParams()
+    rec = dataclasses.replace(getattr(p, section), **{field: value})
+    kw = {section: rec}
+    if section in ("housing", "stave"):
+        kw["solver"] = dataclasses.replace(p.solver, stave_coupling="partitioned")
+    with pytest.raises(ParameterError, match=match_text):
+        assemble_linear_model(dataclasses.replace(p, **kw), 87.0)
+
+
+def test_bad_settings():
+    with pytest.raises(ParameterError, match="assembly.n_modes"):
+        AssemblySettings(n_modes=-1)
+    with pytest.raises(ParameterError, match="speed_rpm"):
+        assemble_linear_model(MultibodyParams(), 0.0)
