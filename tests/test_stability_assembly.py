@@ -98,8 +98,8 @@ def test_decoupled_staves_closed_form(speed_rpm):
     slope = -law.a * (law.mu0 - law.mu1) * math.exp(-law.a * v) + law.b
     for k, i in enumerate(st):
         N = m.state.normal_force_n[m.segment_stave == k].sum()
-        c = m.stave_damping_n_s_m + N * slope
-        disc = np.sqrt(complex(c * c - 4.0 * m.stave_mass_kg * m.stave_stiffness_n_m))
+        c = m.stave_damping_n_s_m[k] + N * slope
+        disc = np.sqrt(complex(c * c - 4.0 * m.stave_mass_kg * m.stave_stiffness_n_m[k]))
         roots = np.sort_complex((-c + np.array([disc, -disc])) / (2.0 * m.stave_mass_kg))
         lam = np.sort_complex(np.linalg.eigvals(np.array([[0.0, 1.0], [-m.stiffness[i, i] / m.mass[i, i],
                                                                       -m.damping[i, i] / m.mass[i, i]]])))
@@ -127,14 +127,14 @@ def test_static_force_balance(case):
 
 @pytest.mark.parametrize("field,section,value,match_text", [
     ("enabled", "housing", True, "housing.enabled"),
-    ("stiffness_pressure_exponent", "stave", 0.5, "stave.stiffness_pressure_exponent"),
+    ("model", "drive", "train", "drive.model"),
 ])
 def test_refuses_unsupported(field, section, value, match_text):
     """A model the assembly cannot carry is refused, naming the field."""
     p = MultibodyParams()
     rec = dataclasses.replace(getattr(p, section), **{field: value})
     kw = {section: rec}
-    if section in ("housing", "stave"):
+    if section == "housing":
         kw["solver"] = dataclasses.replace(p.solver, stave_coupling="partitioned")
     with pytest.raises(ParameterError, match=match_text):
         assemble_linear_model(dataclasses.replace(p, **kw), 87.0)
@@ -145,3 +145,34 @@ def test_bad_settings():
         AssemblySettings(n_modes=-1)
     with pytest.raises(ParameterError, match="speed_rpm"):
         assemble_linear_model(MultibodyParams(), 0.0)
+
+
+@pytest.mark.validation
+def test_pressure_dependent_stave_stiffness_by_hand():
+    """beta = 0.5 at 0.2 MPa, 54 rpm: each stave's stiffness is ``k_ref (p / p_ref)^beta`` and its
+    extra coupling to its segment's vertical displacement is ``d(k(p) x0)/du_z`` with
+    ``x0 = mu F_n / k(p)``, ``p = F_n / A`` and the linear liner law ``dF_n/du_z = k_c n_z``, all by
+    hand (closed form of the partitioned staves' law, StaveParams docstring)."""
+    p0 = case_params("0.2mpa")
+    beta = 0.5
+    p = dataclasses.replace(p0, stave=dataclasses.replace(p0.stave, stiffness_pressure_exponent=beta),
+                            solver=dataclasses.replace(p0.solver, stave_coupling="partitioned"))
+    m, m0 = assemble_linear_model(p, 54.0), assemble_linear_model(p0, 54.0)
+    basis = reduced_shaft(p)
+    _, k_ref, c_ref = p.stave_modal()
+    A, p_ref, k_c = p.segment_area_m2, p.stave.reference_pressure_pa, p.segment_stiffness_n_m
+    st = m.state
+    for i, row in enumerate(m.stave_index):
+        fn, mu = st.normal_force_n[i], st.friction_coefficient[i]
+        pr = fn / A
+        k = k_ref * (pr / p_ref) ** beta
+        assert m.stiffness[row, row] == pytest.approx(k, rel=1e-12)
+        assert m.damping[row, row] - m0.damping[row, row] == pytest.approx(
+            c_ref * ((pr / p_ref) ** (beta / 2) - 1.0), rel=1e-6, abs=1e-6)
+        x0 = mu * fn / k
+        e = st.q[[basis.seg_uy[i], basis.seg_uz[i]]]  # bore centre at the origin (no misalignment)
+        nz = e[1] / np.hypot(*e)
+        by_hand = k_ref * beta * (pr / p_ref) ** beta / pr * x0 * k_c * nz / A
+        col = basis.seg_uz[i]
+        # same static state (the staves rest), so the difference to beta = 0 is the new term alone
+        assert m.stiffness[row, col] - m0.stiffness[row, col] == pytest.approx(by_hand, rel=1e-5)

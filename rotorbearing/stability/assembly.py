@@ -23,13 +23,18 @@ parameter point costs milliseconds instead of seconds:
   :func:`rotorbearing.kernels.bearing._segment_force_derivatives` (the bearing element's own
   formula: normal stiffness ``dF_n/dd``, contact damping, the non-symmetric ``mu dN/dq`` and
   ``N dmu/dv`` on the journal's lateral, torsional and stave velocities);
-* **staves**: one mass-spring-damper per segment (or one lumped) driven by the friction force.
+* **staves**: one mass-spring-damper per segment (or one lumped) driven by the friction force
+  (``stave.held``: staves removed, i.e. held at rest).
 
 ``M q'' + C q' + K q = 0`` in the coordinates ``[shaft (reduced), staves]``; the complex modes
 are those of :func:`rotorbearing.analysis.complex_modes.complex_modes`.
 
-Bore offsets and slopes (misalignment) enter through every segment's bore centre. Not covered
-(ParameterError): the bearing housing, a pressure-dependent stave stiffness, the drive train
+Bore offsets and slopes (misalignment) enter through every segment's bore centre. A
+pressure-dependent stave stiffness (``stave.stiffness_pressure_exponent`` beta > 0, the
+partitioned staves' ``k(p) = k_ref (p / p_ref)^beta``, damping ratio held) is taken at each
+stave's static pressure, with the term ``x0 dk/dp dp/dq`` of its sliding deflection ``x0``
+(which the Exudyn linearisation cannot carry: its monolithic staves refuse beta). Not covered
+(ParameterError): the bearing housing, the drive train
 (``drive.model = "train"``), the validation supports, further components.
 
 Validation (tests/test_stability_assembly.py): against the Exudyn linearisation at 87 rpm, zero
@@ -119,9 +124,6 @@ def _check_supported(params):
     if params.housing.enabled:
         raise ParameterError("housing.enabled = true: the assembled linear model has no bearing housing yet; "
                              "set housing.enabled = false")
-    if params.stave.stiffness_pressure_exponent != 0.0:
-        raise ParameterError(f"stave.stiffness_pressure_exponent = {params.stave.stiffness_pressure_exponent:g}: "
-                             "the assembled model needs 0 (constant stave stiffness)")
     if params.forward_support.arrangement != "service":
         raise ParameterError(f"forward_support.arrangement = {params.forward_support.arrangement!r}: the assembled "
                              "model needs \"service\"")
@@ -204,6 +206,10 @@ class SteadySliding:
         F_n [N], the signed regularised mu [-] and its slope d mu / d v [s/m] at ``Omega R``.
     derivatives : ndarray (n_seg, 3, 6)
         d(fy, fz, ff) / d(ey, ez, edy, edz, Omega, v_stave) of every segment (kernel).
+    normal_derivatives : ndarray (n_seg, 4)
+        d F_n / d(ey, ez, edy, edz) at rest, ``(dF/dd n, dF/dd_dot n)`` of the kernel's normal law.
+    friction_force_n : ndarray (n_seg,)
+        ``mu F_n`` [N].
     converged : bool
     iterations : int
     """
@@ -213,19 +219,21 @@ class SteadySliding:
     friction_coefficient: np.ndarray
     friction_slope_s_m: np.ndarray
     derivatives: np.ndarray
+    normal_derivatives: np.ndarray
+    friction_force_n: np.ndarray
     converged: bool
     iterations: int
 
 
 def _segments(q, basis, bore, cpar, spec, omega, friction):
-    """Forces (n_seg, 3) = (fy, fz, ff), their derivatives (n_seg, 3, 6), F_n, mu, dmu/dv at rest."""
+    """Forces (n_seg, 3) = (fy, fz, ff), their derivatives (n_seg, 3, 6), F_n, mu, dmu/dv, dF_n rows at rest."""
     from rotorbearing.kernels.bearing import _segment_force_derivatives
     from rotorbearing.kernels.contact import contact_point, surface_speed
     from rotorbearing.kernels.friction import contact_pressure, signed_mu, sliding_speed
 
     n = bore.shape[0]
     forces, der = np.zeros((n, 3)), np.zeros((n, 3, 6))
-    fn_all, mu_all, dmu_all = np.zeros(n), np.zeros(n), np.zeros(n)
+    fn_all, mu_all, dmu_all, dfn = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros((n, 4))
     ey_all = q[basis.seg_uy] - bore[:, 0]
     ez_all = q[basis.seg_uz] - bore[:, 1]
     v = sliding_speed(surface_speed(omega, cpar[5], 0.0), 0.0)
@@ -237,7 +245,8 @@ def _segments(q, basis, bore, cpar, spec, omega, friction):
         if fn > 0.0 or fdd > 0.0:
             der[i] = _segment_force_derivatives(em, ny, nz, fn, fdd, fdv, 0.0, 0.0, mu, cpar, False, False, 0.0)[:3]
         fn_all[i], mu_all[i], dmu_all[i] = fn, mu[0], mu[1]
-    return forces, der, fn_all, mu_all, dmu_all
+        dfn[i] = (fdd * ny, fdd * nz, fdv * ny, fdv * nz)  # the normal law along n = e / |e| (rates 0)
+    return forces, der, fn_all, mu_all, dmu_all, dfn
 
 
 @lru_cache(maxsize=16)
@@ -256,7 +265,7 @@ def _contact_tables(params):
     return np.ascontiguousarray(bore_centres_m(params)), cpar, _law_kernel(params.friction_law, params.friction_table)
 
 
-def steady_sliding(params, speed_rpm, settings=None, *, basis=None, friction=True) -> SteadySliding:
+def steady_sliding(params, speed_rpm, settings=None, *, basis=None, friction=True, q0=None) -> SteadySliding:
     """Static equilibrium of the reduced shaft on its contact segments while sliding at ``speed_rpm``.
 
     Damped Newton on ``K q - f - Q_contact(q) = 0`` from the shaft resting on every segment (the
@@ -273,6 +282,9 @@ def steady_sliding(params, speed_rpm, settings=None, *, basis=None, friction=Tru
         From :func:`reduced_shaft` (computed if None).
     friction : bool
         False: frictionless contact.
+    q0 : ndarray, optional
+        Start of the Newton iteration (e.g. the state at a neighbouring speed); default the shaft
+        resting on every segment.
 
     Returns
     -------
@@ -291,8 +303,11 @@ def steady_sliding(params, speed_rpm, settings=None, *, basis=None, friction=Tru
     target = np.zeros(K.shape[0])
     k_start[basis.seg_uz, basis.seg_uz] = cpar[1]
     target[basis.seg_uz] = cpar[1] * (bore[:, 1] - cpar[0])
-    q = np.linalg.solve(K + k_start, f + target)  # resting on linear springs at the bore bottom
-    q[basis.seg_uz] = np.minimum(q[basis.seg_uz], bore[:, 1] - cpar[0] - pen)
+    if q0 is None:
+        q = np.linalg.solve(K + k_start, f + target)  # resting on linear springs at the bore bottom
+        q[basis.seg_uz] = np.minimum(q[basis.seg_uz], bore[:, 1] - cpar[0] - pen)
+    else:
+        q = np.array(q0, dtype=float)
 
     def residual(x):
         forces, der, *_ = _segments(x, basis, bore, cpar, spec, omega, friction)
@@ -321,8 +336,9 @@ def steady_sliding(params, speed_rpm, settings=None, *, basis=None, friction=Tru
         if np.max(np.abs(r)) < settings.newton_tol_n:
             ok = True
             break
-    _, der, fn, mu, dmu = _segments(q, basis, bore, cpar, spec, omega, friction)
+    forces, der, fn, mu, dmu, dfn = _segments(q, basis, bore, cpar, spec, omega, friction)
     return SteadySliding(q=q, normal_force_n=fn, friction_coefficient=mu, friction_slope_s_m=dmu, derivatives=der,
+                         normal_derivatives=dfn, friction_force_n=forces[:, 2],
                          converged=ok, iterations=it)
 
 
@@ -343,7 +359,9 @@ class AssembledModel:
         Shape-coordinate indices of "stave", "shaft bending", "torsion", "axial".
     stave_index : ndarray of int
         Index in ``q`` of every stave.
-    stave_mass_kg, stave_stiffness_n_m, stave_damping_n_s_m : float
+    stave_mass_kg : float
+    stave_stiffness_n_m, stave_damping_n_s_m : ndarray (n_staves,)
+        k(p) and c(p) of every stave at its static pressure (k_ref, c_ref for beta = 0).
     state : SteadySliding
     segment_stave : ndarray of int
         Stave under every segment.
@@ -359,8 +377,8 @@ class AssembledModel:
     groups: dict
     stave_index: np.ndarray
     stave_mass_kg: float
-    stave_stiffness_n_m: float
-    stave_damping_n_s_m: float
+    stave_stiffness_n_m: np.ndarray
+    stave_damping_n_s_m: np.ndarray
     state: SteadySliding
     segment_stave: np.ndarray
 
@@ -387,7 +405,7 @@ class AssembledModel:
     def stave_only_damping_n_s_m(self):
         """``c + sum N dmu/dv`` of every stave at its segments' steady state [N s/m]."""
         fn = self.state.normal_force_n
-        n_st = self.stave_index.size
+        n_st = self.stave_damping_n_s_m.size
         fs = np.bincount(self.segment_stave, weights=fn * self.state.friction_slope_s_m, minlength=n_st)
         return self.stave_damping_n_s_m + fs
 
@@ -408,6 +426,32 @@ def _contact_matrices(basis, state, stave_col, R, n):
             for col, c in ins_v:
                 Cc[row, col] -= w * D[i, r, c]
     return Kc, Cc
+
+
+def _stave_terms(params, state, seg_stave, n_st):
+    """Stiffness k(p) [N/m] and damping c(p) [N s/m] of every stave at its static pressure, and the
+    gain d(k(p) x0)/dF_n [-] of each of its segments' normal forces (0 for beta = 0).
+
+    ``p = sum F_n / (n_k area)`` and ``k(p) = k_ref r(p)``, ``c = c_ref sqrt(r)`` with ``r`` the kernel's
+    :func:`rotorbearing.kernels.staves.stiffness_factor` (as the stave sub-stepper); ``x0 = sum mu F_n / k``
+    is the stave's sliding deflection; ``dr/dp`` by a central difference of the kernel's law.
+    """
+    from rotorbearing.kernels.staves import stiffness_factor
+
+    _, k_ref, c_ref = params.stave_modal()
+    beta, p_ref = params.stave.stiffness_pressure_exponent, params.stave.reference_pressure_pa
+    n_on = np.bincount(seg_stave, minlength=n_st)
+    area = n_on * params.segment_area_m2
+    p = np.bincount(seg_stave, weights=state.normal_force_n, minlength=n_st) / area
+    r = np.array([stiffness_factor(float(x), beta, p_ref) for x in p])
+    k, c = k_ref * r, c_ref * np.sqrt(r)
+    if beta == 0.0:
+        return k, c, np.zeros(n_st)
+    h = 1e-6 * np.maximum(p, p_ref)
+    dr = np.array([(stiffness_factor(float(x + d), beta, p_ref) - stiffness_factor(float(x - d), beta, p_ref))
+                   / (2.0 * d) for x, d in zip(p, h)])
+    x0 = np.bincount(seg_stave, weights=state.friction_force_n, minlength=n_st) / k
+    return k, c, x0 * k_ref * dr / area
 
 
 def assemble_linear_model(params, speed_rpm, settings=None, *, basis=None) -> AssembledModel:
@@ -445,7 +489,8 @@ def assemble_linear_model(params, speed_rpm, settings=None, *, basis=None) -> As
     seg_stave = np.zeros(n_seg, dtype=int) if params.stave.lumped else np.arange(n_seg)
     n_st = int(seg_stave.max()) + 1
     n = ns + n_st
-    m_st, k_st, c_st = params.stave_modal()
+    m_st = params.stave_modal()[0]
+    k_st, c_st, gain = _stave_terms(params, state, seg_stave, n_st)
     M, C, K = np.zeros((n, n)), np.zeros((n, n)), np.zeros((n, n))
     M[:ns, :ns], C[:ns, :ns], K[:ns, :ns] = red.mass, red.damping + omega * red.gyroscopic, red.stiffness
     st = ns + np.arange(n_st)
@@ -453,6 +498,13 @@ def assemble_linear_model(params, speed_rpm, settings=None, *, basis=None) -> As
     Kc, Cc = _contact_matrices(basis, state, ns + seg_stave, params.shaft.radius_m, n)
     K += Kc
     C += Cc
+    if np.any(gain != 0.0):  # k(p) x0 moves with the segments' normal forces
+        g = gain[seg_stave][:, None] * state.normal_derivatives
+        rows = ns + seg_stave
+        np.add.at(K, (rows, basis.seg_uy), g[:, 0])
+        np.add.at(K, (rows, basis.seg_uz), g[:, 1])
+        np.add.at(C, (rows, basis.seg_uy), g[:, 2])
+        np.add.at(C, (rows, basis.seg_uz), g[:, 3])
     if params.stave.held:
         keep = np.arange(ns)
         M, C, K = M[np.ix_(keep, keep)], C[np.ix_(keep, keep)], K[np.ix_(keep, keep)]
@@ -470,4 +522,4 @@ def assemble_linear_model(params, speed_rpm, settings=None, *, basis=None) -> As
     return AssembledModel(
         speed_rpm=float(speed_rpm), spin_rad_s=omega, mass=M, damping=C, stiffness=K, basis=shape_basis,
         mass_full=mass_full, groups=groups, stave_index=st, stave_mass_kg=float(m_st),
-        stave_stiffness_n_m=float(k_st), stave_damping_n_s_m=float(c_st), state=state, segment_stave=seg_stave)
+        stave_stiffness_n_m=k_st, stave_damping_n_s_m=c_st, state=state, segment_stave=seg_stave)
