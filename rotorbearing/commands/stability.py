@@ -10,6 +10,13 @@ damping ratio, where the energy sits, mechanism) and the stave-only criterion
 "stave_only_unstable", "whole_model_unstable", ...}]). ``--out DIR`` writes
 ``DIR/stability.json`` and ``DIR/eigenvalues.png`` (growth rate and frequency against speed).
 ``--load-case`` may be given more than once (one colour each in the figure).
+
+``rotorbearing stability --map stave.damping_ratio --values 0.01 0.05 0.1 --load-case zero-load
+--load-case 0.2mpa`` maps the stability of the numpy-assembled linear model
+(:mod:`rotorbearing.stability.assembly`, milliseconds a point) over the speeds x the values of
+any numeric parameter ``section.field``: per load case and value, the stave-mode onset speed and
+the speeds with an unstable mode; ``--out DIR`` writes ``DIR/stability_map.json`` and
+``DIR/stability_map.png``.
 """
 
 from __future__ import annotations
@@ -38,6 +45,10 @@ def add_parser(sub):
     p.add_argument("--n-modes", type=int, default=8, help="least stable modes listed per speed (default 8)")
     p.add_argument("--json", action="store_true", help="print a JSON object instead of the table")
     p.add_argument("--out", type=Path, default=None, help="write stability.json and eigenvalues.png to this folder")
+    p.add_argument("--map", default=None, metavar="SECTION.FIELD",
+                   help="map the assembled linear model over --speeds x --values of this parameter (e.g. "
+                        "stave.damping_ratio); seconds instead of minutes")
+    p.add_argument("--values", type=float, nargs="+", default=None, help="values of the --map parameter (SI)")
     p.set_defaults(func=run)
 
 
@@ -59,6 +70,45 @@ def _table(summary) -> str:
     return "\n".join(lines)
 
 
+def _map_table(maps) -> str:
+    lines = []
+    for m in maps:
+        lines.append(f"load case {m.load_case}: {m.parameter} x speeds {m.speeds_rpm.tolist()} rpm "
+                     f"({m.seconds_per_point * 1e3:.1f} ms a point)")
+        lines.append(f"{'value':>12} {'stave onset [rpm]':>18}  {'stave modes unstable at [rpm]':<34} any mode")
+        for v, onset, row, row_st in zip(m.values, m.onset_speed_rpm(), m.unstable, m.stave_unstable):
+            sp = " ".join(f"{s:g}" for s, u in zip(m.speeds_rpm, row) if u)
+            st = " ".join(f"{s:g}" for s, u in zip(m.speeds_rpm, row_st) if u)
+            lines.append(f"{v:12.5g} {onset:18.1f}  {st or '-':<34} {sp or '-'}")
+        lines.append("")
+    return "\n".join(lines)
+
+
+def run_map(args, cases, paths, base) -> int:
+    """``--map``: the stability map of every load case (module docstring)."""
+    from rotorbearing._validation import ParameterError
+    from rotorbearing.io import save_figure, save_json
+    from rotorbearing.multibody.params import load_multibody_params
+    from rotorbearing.stability.map_plot import plot_maps
+    from rotorbearing.stability.maps import stability_map
+
+    if not args.values:
+        raise ParameterError("--map needs --values (one or more values of the parameter)")
+    speeds = sorted(set(args.speeds))
+    maps = [stability_map(load_multibody_params(path, base=base), speeds, args.map, args.values, load_case=case)
+            for case, path in zip(cases, paths)]
+    summary = {"maps": [m.to_dict() for m in maps]}
+    if args.json:
+        json.dump(summary, sys.stdout, indent=2, default=float)
+        sys.stdout.write("\n")
+    else:
+        print(_map_table(maps))
+    if args.out is not None:
+        save_json(args.out / "stability_map.json", summary)
+        save_figure(plot_maps(maps), args.out / "stability_map.png")
+    return 0 if all(bool(m.data["converged"].all()) for m in maps) else 1
+
+
 def run(args) -> int:
     from rotorbearing.argparsing import check_out_dir
     from rotorbearing.commands.static import load_case_path
@@ -73,6 +123,8 @@ def run(args) -> int:
     base = load_multibody_params(*args.params) if args.params else MultibodyParams()
     if args.out is not None:
         check_out_dir(args.out)
+    if args.map is not None:
+        return run_map(args, cases, paths, base)
     scans = [stability_scan(load_multibody_params(path, base=base), speeds, load_case=case)
              for case, path in zip(cases, paths)]
     summary = {"scans": [s.to_dict(n_modes) for s in scans]}

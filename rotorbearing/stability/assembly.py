@@ -454,7 +454,7 @@ def _stave_terms(params, state, seg_stave, n_st):
     return k, c, x0 * k_ref * dr / area
 
 
-def assemble_linear_model(params, speed_rpm, settings=None, *, basis=None) -> AssembledModel:
+def assemble_linear_model(params, speed_rpm, settings=None, *, basis=None, q0=None) -> AssembledModel:
     """The assembled linear model of ``params`` about steady sliding at ``speed_rpm`` (module docstring).
 
     Parameters
@@ -467,6 +467,8 @@ def assemble_linear_model(params, speed_rpm, settings=None, *, basis=None) -> As
     settings : AssemblySettings, optional
     basis : ShaftBasis, optional
         From :func:`reduced_shaft` (cached per shaft, support and load).
+    q0 : ndarray, optional
+        Start of the static Newton iteration (:func:`steady_sliding`).
 
     Returns
     -------
@@ -481,7 +483,7 @@ def assemble_linear_model(params, speed_rpm, settings=None, *, basis=None) -> As
     """
     settings = AssemblySettings() if settings is None else settings
     basis = reduced_shaft(params, settings) if basis is None else basis
-    state = steady_sliding(params, speed_rpm, settings, basis=basis)
+    state = steady_sliding(params, speed_rpm, settings, basis=basis, q0=q0)
     omega = float(rpm_to_rad_s(speed_rpm))
     red = basis.model
     ns = red.n_coordinates

@@ -134,8 +134,8 @@ class StabilityMap:
     data : dict of str -> ndarray (n_values, n_speeds)
         :data:`POINT_FIELDS`.
     unstable_tol_1_s : float
-    wall_s : float
-        Wall time of the whole map [s].
+    wall_s, cpu_s : float
+        Wall and process CPU time of the whole map [s].
     settings : dict
         The assembly settings used.
     """
@@ -147,6 +147,7 @@ class StabilityMap:
     data: dict
     unstable_tol_1_s: float = UNSTABLE_TOL_1_S
     wall_s: float = 0.0
+    cpu_s: float = 0.0
     settings: dict = field(default_factory=dict)
 
     @property
@@ -175,7 +176,8 @@ class StabilityMap:
         return {"load_case": self.load_case, "parameter": self.parameter, "values": self.values.tolist(),
                 "speeds_rpm": self.speeds_rpm.tolist(), "unstable_tol_1_s": self.unstable_tol_1_s, "data": d,
                 "stave_onset_speed_rpm": self.onset_speed_rpm().tolist(),
-                "wall_s": self.wall_s, "seconds_per_point": self.seconds_per_point, "settings": self.settings}
+                "wall_s": self.wall_s, "cpu_s": self.cpu_s, "seconds_per_point": self.seconds_per_point,
+                "settings": self.settings}
 
 
 def stability_map(params, speeds_rpm, parameter, values, *, settings=None, load_case="",
@@ -219,14 +221,17 @@ def stability_map(params, speeds_rpm, parameter, values, *, settings=None, load_
     vals = np.atleast_1d(np.asarray(values, dtype=float))
     if vals.size == 0:
         raise ParameterError("values is empty: give at least one parameter value")
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     out = {k: np.empty((vals.size, speeds.size), dtype=bool if k == "converged" else float) for k in POINT_FIELDS}
     for i, v in enumerate(vals):
         p = with_parameter(params, parameter, v)
         basis = reduced_shaft(p, settings)
+        q0 = None
         for j, s in enumerate(speeds):
-            res = point_stability(assemble_linear_model(p, s, settings, basis=basis))
+            model = assemble_linear_model(p, s, settings, basis=basis, q0=q0)
+            q0 = model.state.q if model.static_converged else None  # warm start at the next speed
+            res = point_stability(model)
             for k, x in zip(POINT_FIELDS, res):
                 out[k][i, j] = x
     return StabilityMap(load_case=load_case, parameter=str(parameter), values=vals, speeds_rpm=speeds, data=out,
-                        unstable_tol_1_s=tol, wall_s=time.perf_counter() - t0, settings=dataclasses.asdict(settings))
+                        unstable_tol_1_s=tol, wall_s=time.perf_counter() - t0, cpu_s=time.process_time() - c0, settings=dataclasses.asdict(settings))
