@@ -11,7 +11,7 @@ References (none is the code under test):
   of |lambda| (the 160 Hz torsion mode), asserted at 1 % (the axial mode, 138.7 Hz there, is
   not in the assembled model: nothing couples it).
 * The reduced basis against a refined one (80 elements, 60 fixed-interface modes): every
-  underdamped (zeta < 0.2) eigenvalue below 1.6 kHz within 1 % (measured 3.6e-3).
+  underdamped (zeta < 0.2) eigenvalue below 1.6 kHz within 1 % (measured 8.5e-3).
 * Stave-only onset: with the stave rows and columns decoupled, each stave is the 1-DOF
   oscillator ``m x'' + (c + N dmu/dv) x' + k x = 0``, closed-form roots with ``dmu/dv`` of the
   Table 1 fit's Stribeck form written out by hand.
@@ -73,7 +73,7 @@ def test_against_exudyn_linearisation(case):
 
 @pytest.mark.validation
 def test_basis_converged():
-    """Default basis (40 elements, 24 modes) against 80 elements and 60 modes: the underdamped
+    """Default basis (40 elements, 28 modes) against 80 elements and 60 modes: the underdamped
     eigenvalues below 1.6 kHz within 1 % at both loads (module docstring)."""
     for case in ("zero-load", "0.2mpa"):
         p = case_params(case)

@@ -11,8 +11,9 @@ parameter point costs milliseconds instead of seconds:
   ``Omega G``; reduced (:func:`rotorbearing.fe.reduction.craig_bampton`) to ``uy, uz, rx`` at
   every segment centre plus ``n_modes`` fixed-interface modes; the axial DOFs are dropped (no
   term couples them to the rest);
-* **forward support**: springs and dampers ``k, c`` in y and z, axial ``k_ax`` with
-  ``shaft.damping_s k_ax`` (as :mod:`rotorbearing.multibody.supports`);
+* **forward support**: springs and dampers ``k, c`` in y and z (as
+  :mod:`rotorbearing.multibody.supports`), on boundary coordinates of the basis, so that the
+  basis does not depend on them (the axial spring goes with the axial DOFs, see below);
 * **drive** (imposed speed): the torsion angle held at x = 0 (the chain's hub is prescribed and
   drives segment 0 through the half segment ``2 G J / l``, the continuum's clamped end);
 * **loads**: self weight and the load case's bearing load, uniform over the bearing length;
@@ -40,7 +41,8 @@ stave's static pressure, with the term ``x0 dk/dp dp/dq`` of its sliding deflect
 Validation (tests/test_stability_assembly.py): against the Exudyn linearisation at 87 rpm, zero
 load and 0.2 MPa, the stave modes within 7e-4 of |lambda| (growth rates within 0.9 %), the
 shaft modes below 200 Hz within 4.7e-3 (rigid chain against Timoshenko elements); the segment
-normal forces within 0.7 %.
+normal forces within 0.7 %; the basis converged (every underdamped eigenvalue below 1.6 kHz within
+8.5e-3 of 80 elements and 60 modes).
 """
 
 from __future__ import annotations
@@ -72,9 +74,11 @@ class AssemblySettings:
         Target number of FE elements along the shaft, [4, 400]; 40 (bending frequencies within
         4e-4 of the Timoshenko closed form for the first five modes, docs/fe_shaft.md).
     n_modes : int
-        Fixed-interface modes of the Craig-Bampton basis, [0, 200]; 24: every underdamped
-        eigenvalue (zeta < 0.2) below 1.6 kHz within 3.6e-3 of 80 elements and 60 modes at 87 rpm,
-        both loads (16 modes: 6e-3 below 500 Hz but 0.2 at 1.1 kHz; tests/test_stability_assembly.py).
+        Fixed-interface modes of the Craig-Bampton basis, [0, 200]; 28: every underdamped
+        eigenvalue (zeta < 0.2) below 1.6 kHz within 8.5e-3 of 80 elements and 60 modes at 87 rpm,
+        both loads, the stave modes within 2.4e-3 (22 and 87 rpm); 12 modes keep the stave modes
+        within 1.1e-2 at 22 rpm and 2e-4 at 87 rpm, where the onset is decided
+        (tests/test_stability_assembly.py).
     newton_tol_n : float
         Absolute residual [N] of the static equilibrium, (0, 1]; 1e-6 N.
     max_newton : int
@@ -82,7 +86,7 @@ class AssemblySettings:
     """
 
     n_elements: int = 40
-    n_modes: int = 24
+    n_modes: int = 28
     newton_tol_n: float = 1e-6
     max_newton: int = 100
 
@@ -135,7 +139,8 @@ def _check_supported(params):
 
 
 def reduced_shaft(params, settings=None) -> ShaftBasis:
-    """The Craig-Bampton reduced FE shaft of ``params`` (cached by shaft, support, bearing and load).
+    """The Craig-Bampton reduced FE shaft of ``params`` and its static load (the reduction cached by shaft,
+    support and bearing layout).
 
     Parameters
     ----------
@@ -148,39 +153,46 @@ def reduced_shaft(params, settings=None) -> ShaftBasis:
     """
     settings = AssemblySettings() if settings is None else settings
     _check_supported(params)
-    key = (params.shaft, params.forward_support, params.stern_bearing.length_m, params.bearing_aft_end_m,
-           params.stern_bearing.n_segments, float(params.extra_load_n), bool(params.load_case.gravity), settings)
-    return _reduced_shaft_cached(key)
+    fwd = params.forward_support
+    key = (params.shaft, fwd.position_m, params.stern_bearing.length_m, params.bearing_aft_end_m,
+           params.stern_bearing.n_segments, settings)
+    red, idx, groups, f_weight, f_bearing = _reduced_shaft_cached(key)
+    # the forward support's springs and dampers act on its boundary coordinates (not in the cached basis)
+    K, C = red.stiffness.copy(), red.damping.copy()
+    for i in idx["fwd"]:
+        K[i, i] += fwd.stiffness_n_m
+        C[i, i] += fwd.damping_n_s_m
+    red = dataclasses.replace(red, stiffness=K, damping=C)
+    f = (f_weight if params.load_case.gravity else 0.0) + params.extra_load_n * f_bearing
+    return ShaftBasis(model=red, seg_uy=idx["uy"], seg_uz=idx["uz"], seg_rx=idx["rx"], load_n=f, groups=groups)
 
 
-@lru_cache(maxsize=32)
+@lru_cache(maxsize=8)
 def _reduced_shaft_cached(key):
+    """Reduced model without the forward support's lateral springs, coordinate indices, groups, and the
+    reduced load vectors of the weight [N] and of a unit bearing load [N/N], for one shaft and layout.
+
+    The forward support station's ``uy, uz`` are boundary coordinates, so the basis does not depend on
+    the support's stiffness and damping (added by :func:`reduced_shaft`)."""
     from rotorbearing.fe import FeShaftParams, PointSupport, build_fe_shaft
     from rotorbearing.fe.reduction import craig_bampton
 
-    shaft, fwd, b_len, b_aft, n_seg, extra_n, gravity, settings = key
-    L = shaft.length_m
-    seg = b_aft - b_len + (np.arange(n_seg) + 0.5) * b_len / n_seg
-    stations = tuple(sorted({fwd.position_m, b_aft - b_len, b_aft, *map(float, seg)}))
+    shaft, x_fwd, b_len, b_aft, n_seg, settings = key
+    seg = [float(x) for x in b_aft - b_len + (np.arange(n_seg) + 0.5) * b_len / n_seg]
+    stations = tuple(sorted({x_fwd, b_aft - b_len, b_aft, *seg}))
     fp = FeShaftParams.from_shaft(shaft, n_elements=settings.n_elements, station_positions_m=stations)
-    k, c, kax = fwd.stiffness_n_m, fwd.damping_n_s_m, fwd.axial_stiffness_n_m
-    supports = (PointSupport(fwd.position_m, stiffness=(kax, k, k, 0.0, 0.0, 0.0),
-                             damping=(shaft.damping_s * kax, c, c, 0.0, 0.0, 0.0), name="forward"),
-                PointSupport(0.0, fixed=("rx",), name="drive"))
-    full = build_fe_shaft(fp, supports)
-    beta_k = shaft.damping_s * (full.basis.T @ full.mesh_stiffness @ full.basis)  # section damping, no supports
+    full = build_fe_shaft(fp, (PointSupport(0.0, fixed=("rx",), name="drive"),))  # axial: dropped below
+    beta_k = shaft.damping_s * (full.basis.T @ full.mesh_stiffness @ full.basis)  # the section damping
     full = _without_axial(dataclasses.replace(full, damping=full.damping + beta_k))
-    red = craig_bampton(full, list(map(float, seg)), settings.n_modes, dofs=("uy", "uz", "rx"))
-    f = red.line_load(q_z_n_m=-(shaft.mass_kg / L) * GRAVITY_M_S2 if gravity else 0.0)
-    if extra_n:
-        f = f + red.line_load(q_z_n_m=-extra_n / b_len, x0_m=b_aft - b_len, x1_m=b_aft)
-    idx = {d: np.array([red.coordinate(float(x), d) for x in seg]) for d in ("uy", "uz", "rx")}
-    nd = red.basis.shape[0]
-    dof = np.arange(nd) % 6
+    red = craig_bampton(full, [*seg, x_fwd], settings.n_modes, dofs=[("uy", "uz", "rx")] * n_seg + [("uy", "uz")])
+    idx = {d: np.array([red.coordinate(x, d) for x in seg]) for d in ("uy", "uz", "rx")}
+    idx["fwd"] = np.array([red.coordinate(x_fwd, d) for d in ("uy", "uz")])
+    dof = np.arange(red.basis.shape[0]) % 6
     groups = {"axial": np.flatnonzero(dof == 0), "torsion": np.flatnonzero(dof == 3),
               "shaft bending": np.flatnonzero((dof == 1) | (dof == 2) | (dof == 4) | (dof == 5))}
-    return ShaftBasis(model=red, seg_uy=idx["uy"], seg_uz=idx["uz"], seg_rx=idx["rx"], load_n=red.basis.T @ f,
-                      groups=groups)
+    f_weight = red.basis.T @ red.line_load(q_z_n_m=-(shaft.mass_kg / shaft.length_m) * GRAVITY_M_S2)
+    f_bearing = red.basis.T @ red.line_load(q_z_n_m=-1.0 / b_len, x0_m=b_aft - b_len, x1_m=b_aft)
+    return red, idx, groups, f_weight, f_bearing
 
 
 def _without_axial(model):
