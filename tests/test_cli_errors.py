@@ -42,6 +42,7 @@ WRITERS = {
     "fiv-onset-map": ["run", "fiv-onset-map", "--quick", "--no-progress"],
     "load-modulation-map": ["run", "load-modulation-map", "--quick"],
     "load-mechanisms": ["run", "load-mechanisms", "--quick", "--no-progress"],
+    "plausible-space": ["run", "plausible-space", "--quick", "--no-progress"],
 }
 
 

@@ -16,6 +16,7 @@ committed results live).
 ``load-modulation-map``    :mod:`rotorbearing.studies.load_modulation_map`
 ``rig-signal``             :mod:`rotorbearing.studies.rig_signal`
 ``load-mechanisms``        :mod:`rotorbearing.studies.load_mechanisms`
+``plausible-space``        :mod:`rotorbearing.studies.plausible_space`
 =========================  ==========================================================
 """
 
@@ -40,6 +41,7 @@ STUDIES = {
     "load-modulation-map": "rotorbearing.studies.load_modulation_map",
     "rig-signal": "rotorbearing.studies.rig_signal",
     "load-mechanisms": "rotorbearing.studies.load_mechanisms",
+    "plausible-space": "rotorbearing.studies.plausible_space",
 }
 
 
