@@ -129,3 +129,21 @@ def test_one_real_point_matches_the_map():
         onset = m.onset_speed_rpm()[0]
         assert res[lc]["stave_onset_rpm"] == pytest.approx(SPEEDS_RPM[0] if np.isnan(onset) else onset, rel=1e-9)
         assert res[lc]["converged"]
+
+
+def test_chunk_case_equals_point():
+    """The engine's chunk case returns evaluate_point's verdicts row by row (same basis settings)."""
+    from rotorbearing.stability.assembly import AssemblySettings
+    from rotorbearing.stability.plausible import evaluate_chunk
+
+    row = [0.5] * len(NAMES)
+    rec = {"case_id": "c", "names": NAMES, "rows": [row], "speeds_rpm": list(SPEEDS_RPM),
+           "load_cases": list(LOAD_CASES), "n_elements": 40, "n_modes": 12}
+    out = evaluate_chunk(rec)
+    bases = {lc: load_multibody_params(load_case_path(lc), base=MultibodyParams()) for lc in LOAD_CASES}
+    ref = evaluate_point(bases, {q.name: q.value(0.5) for q in PLAUSIBLE_SPACE}, SPEEDS_RPM,
+                         AssemblySettings(n_elements=40, n_modes=12))
+    assert out["n_points"] == 1 and out["cpu_s"] > 0.0
+    for lc in LOAD_CASES:
+        assert out["results"][lc]["stave_mask"] == [ref[lc]["stave_mask"]]
+        assert out["results"][lc]["stave_onset_rpm"] == [ref[lc]["stave_onset_rpm"]]
