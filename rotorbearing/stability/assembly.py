@@ -39,9 +39,9 @@ stave's static pressure, with the term ``x0 dk/dp dp/dq`` of its sliding deflect
 (``drive.model = "train"``), the validation supports, further components.
 
 Validation (tests/test_stability_assembly.py): against the Exudyn linearisation at 87 rpm, zero
-load and 0.2 MPa, the stave modes within 7e-4 of |lambda| (growth rates within 0.9 %), the
-shaft modes below 200 Hz within 4.7e-3 (rigid chain against Timoshenko elements); the segment
-normal forces within 0.7 %; the basis converged (every underdamped eigenvalue below 1.6 kHz within
+load and 0.2 MPa, the stave modes within 7.7e-4 of |lambda| (growth rates within 0.9 %), the
+bending and torsion modes below 200 Hz within 3.5e-4 (rigid chain against Timoshenko elements);
+the segment normal forces within 0.72 %; the basis converged (every underdamped eigenvalue below 1.6 kHz within
 8.5e-3 of 80 elements and 60 modes).
 """
 
