@@ -126,7 +126,7 @@ def test_static_force_balance(case):
 
 
 @pytest.mark.parametrize("field,section,value,match_text", [
-    ("enabled", "housing", True, "housing.enabled"),
+    ("arrangement", "forward_support", "pinned-pinned", "forward_support.arrangement"),
     ("model", "drive", "train", "drive.model"),
 ])
 def test_refuses_unsupported(field, section, value, match_text):
@@ -134,8 +134,6 @@ def test_refuses_unsupported(field, section, value, match_text):
     p = MultibodyParams()
     rec = dataclasses.replace(getattr(p, section), **{field: value})
     kw = {section: rec}
-    if section == "housing":
-        kw["solver"] = dataclasses.replace(p.solver, stave_coupling="partitioned")
     with pytest.raises(ParameterError, match=match_text):
         assemble_linear_model(dataclasses.replace(p, **kw), 87.0)
 
@@ -176,3 +174,60 @@ def test_pressure_dependent_stave_stiffness_by_hand():
         col = basis.seg_uz[i]
         # same static state (the staves rest), so the difference to beta = 0 is the new term alone
         assert m.stiffness[row, col] - m0.stiffness[row, col] == pytest.approx(by_hand, rel=1e-5)
+
+
+def housing_params(case="0.2mpa", **housing):
+    p = case_params(case)
+    return dataclasses.replace(p, housing=dataclasses.replace(p.housing, enabled=True, **housing),
+                               solver=dataclasses.replace(p.solver, stave_coupling="partitioned"))
+
+
+@pytest.mark.validation
+def test_stiff_housing_is_the_fixed_bore():
+    """A housing mount 1e4 times stiffer than the default is a fixed bore (the limit the multibody
+    housing is tested with): every eigenvalue below 2 kHz within 1e-3 of the model without housing."""
+    p = housing_params(stiffness_y_n_m=5e12, stiffness_z_n_m=5e12)
+    lam_h = assemble_linear_model(p, 87.0).eigenvalues()
+    ref = assemble_linear_model(case_params("0.2mpa"), 87.0).eigenvalues()
+    ref = ref[np.abs(ref) < 2.0 * math.pi * 2000.0]
+    assert np.max(match(ref, lam_h)) < 1e-3
+
+
+@pytest.mark.validation
+def test_housing_rows_by_finite_difference():
+    """Default housing, 0.2 MPa, 54 rpm: the housing's stiffness rows against a central difference of
+    ``sum F_n n + g t`` over the segment displacements (g held: the stave does not move), with the
+    normal law and normal direction of the contact kernel evaluated by hand; the stave column is
+    ``-t k`` (closed form); and the static housing displacement balances the segments' force."""
+    from rotorbearing.kernels.contact import contact_point
+    from rotorbearing.multibody.contact import contact_law_params
+
+    p = housing_params()
+    m = assemble_linear_model(p, 54.0)
+    basis = reduced_shaft(p)
+    st = m.state
+    cpar = contact_law_params(p).as_array(area_m2=p.segment_area_m2)
+    ns = basis.model.n_coordinates
+    hy, hz = ns + 6, ns + 7
+    g0 = st.friction_force_n
+
+    def bore_force(i, dy, dz):
+        ey = st.q[basis.seg_uy[i]] + dy - st.housing_m[0]
+        ez = st.q[basis.seg_uz[i]] + dz - st.housing_m[1]
+        _, ny, nz, _, fn, _, _, _ = contact_point(ey, ez, 0.0, 0.0, cpar)
+        return np.array([fn * ny - g0[i] * nz, fn * nz + g0[i] * ny])
+
+    h = 1e-9
+    for i in range(6):
+        if st.normal_force_n[i] <= 0.0:
+            continue
+        for col, (dy, dz) in ((basis.seg_uy[i], (h, 0.0)), (basis.seg_uz[i], (0.0, h))):
+            fd = (bore_force(i, dy, dz) - bore_force(i, -dy, -dz)) / (2 * h)
+            np.testing.assert_allclose(-m.stiffness[[hy, hz], col], fd, rtol=1e-4, atol=1e-3 * abs(fd).max())
+        ny, nz = st.normal_yz[i]
+        k = m.stave_stiffness_n_m[i]
+        np.testing.assert_allclose(m.stiffness[[hy, hz], m.stave_index[i]], [nz * k, -ny * k], rtol=1e-12)
+    on_bore = np.array([st.normal_force_n * st.normal_yz[:, 0] - g0 * st.normal_yz[:, 1],
+                        st.normal_force_n * st.normal_yz[:, 1] + g0 * st.normal_yz[:, 0]]).sum(axis=1)
+    np.testing.assert_allclose(np.array(p.housing.stiffness_yz_n_m) * st.housing_m, on_bore, rtol=1e-6, atol=1e-3)
+    assert st.converged and st.housing_m[1] < -2e-5  # the loaded bore sags (about 27 kN / 5e8 N/m)

@@ -25,18 +25,22 @@ parameter point costs milliseconds instead of seconds:
   formula: normal stiffness ``dF_n/dd``, contact damping, the non-symmetric ``mu dN/dq`` and
   ``N dmu/dv`` on the journal's lateral, torsional and stave velocities);
 * **staves**: one mass-spring-damper per segment (or one lumped) driven by the friction force
-  (``stave.held``: staves removed, i.e. held at rest).
+  (``stave.held``: staves removed, i.e. held at rest);
+* **housing** (``housing.enabled``, :mod:`rotorbearing.multibody.housing`): a mass on springs and
+  dampers in y and z carrying the bore; the eccentricities are relative to it, it is solved for in
+  the static state, and it receives every segment's ``F_n n + g t`` (the kernel's housing rows)
+  with ``g = k x + c x'`` of the stave (``mu F_n`` for held staves).
 
-``M q'' + C q' + K q = 0`` in the coordinates ``[shaft (reduced), staves]``; the complex modes
-are those of :func:`rotorbearing.analysis.complex_modes.complex_modes`.
+``M q'' + C q' + K q = 0`` in the coordinates ``[shaft (reduced), staves, housing]``; the complex
+modes are those of :func:`rotorbearing.analysis.complex_modes.complex_modes`.
 
 Bore offsets and slopes (misalignment) enter through every segment's bore centre. A
 pressure-dependent stave stiffness (``stave.stiffness_pressure_exponent`` beta > 0, the
 partitioned staves' ``k(p) = k_ref (p / p_ref)^beta``, damping ratio held) is taken at each
 stave's static pressure, with the term ``x0 dk/dp dp/dq`` of its sliding deflection ``x0``
-(which the Exudyn linearisation cannot carry: its monolithic staves refuse beta). Not covered
-(ParameterError): the bearing housing, the drive train
-(``drive.model = "train"``), the validation supports, further components.
+(which the Exudyn linearisation cannot carry: its monolithic staves refuse beta, and the housing).
+Not covered (ParameterError): the drive train (``drive.model = "train"``), the validation supports,
+further components.
 
 Validation (tests/test_stability_assembly.py): against the Exudyn linearisation at 87 rpm, zero
 load and 0.2 MPa, the stave modes within 7.7e-4 of |lambda| (growth rates within 0.9 %), the
@@ -67,13 +71,14 @@ class AssembledModel:
     ----------
     speed_rpm, spin_rad_s : float
     mass, damping, stiffness : ndarray (n, n)
-        SI; coordinates ``[reduced shaft, staves]``; damping and stiffness non-symmetric.
+        SI; coordinates ``[reduced shaft, staves, housing (y, z) if enabled]``; damping and
+        stiffness non-symmetric.
     basis : ndarray (n_full, n)
-        Shape coordinates ``[mesh DOFs (6 per node), staves] = basis @ q``.
+        Shape coordinates ``[mesh DOFs (6 per node), staves, housing] = basis @ q``.
     mass_full : ndarray (n_full, n_full)
         Mass in the shape coordinates (energy shares).
     groups : dict of str -> ndarray
-        Shape-coordinate indices of "stave", "shaft bending", "torsion", "axial".
+        Shape-coordinate indices of "stave", "shaft bending", "torsion", "axial" (and "housing").
     stave_index : ndarray of int
         Index in ``q`` of every stave.
     stave_mass_kg : float
@@ -127,22 +132,59 @@ class AssembledModel:
         return self.stave_damping_n_s_m + fs
 
 
-def _contact_matrices(basis, state, stave_col, R, n):
-    """``-dQ/dq`` and ``-dQ/dq'`` of the segments (module docstring), (n, n) each."""
+def _segment_io(basis, i, stave_col, hcol):
+    """Inputs and outputs of segment ``i``: ``outs`` (row, weight, derivative row), ``ins_q`` / ``ins_v``
+    (column, derivative column, sign) of ``(ey, ez)`` / ``(edy, edz, Omega, v_stave)``."""
+    uy, uz, rx = basis.seg_uy[i], basis.seg_uz[i], basis.seg_rx[i]
+    outs = [(uy, 1.0, 0), (uz, 1.0, 1), (rx, None, 2), (stave_col[i], 1.0, 2)]
+    # e = p - bore - h: ey, ez <- uy, uz (and -h); rates likewise; Omega <- Omega + rx'; v_stave <- the stave
+    ins_q = [(uy, 0, 1.0), (uz, 1, 1.0)]
+    ins_v = [(uy, 2, 1.0), (uz, 3, 1.0), (rx, 4, 1.0), (stave_col[i], 5, 1.0)]
+    if hcol is not None:
+        outs += [(hcol[0], 1.0, 3), (hcol[1], 1.0, 4)]
+        ins_q += [(hcol[0], 0, -1.0), (hcol[1], 1, -1.0)]
+        ins_v += [(hcol[0], 2, -1.0), (hcol[1], 3, -1.0)]
+    return outs, ins_q, ins_v
+
+
+def _contact_matrices(basis, state, stave_col, R, n, hcol=None):
+    """``-dQ/dq`` and ``-dQ/dq'`` of the segments (module docstring), (n, n) each; ``hcol``: the housing's
+    two coordinates (its rows are the segments' force on the bore, the stave reaction held)."""
     Kc, Cc = np.zeros((n, n)), np.zeros((n, n))
     D = state.derivatives
     for i in range(D.shape[0]):
-        out = ((basis.seg_uy[i], 1.0, 0), (basis.seg_uz[i], 1.0, 1), (basis.seg_rx[i], -R, 2),
-               (stave_col[i], 1.0, 2))
-        # inputs: ey, ez <- uy, uz; edy, edz <- uy', uz'; Omega <- Omega + rx'; v_stave <- the stave's rate
-        ins_q = ((basis.seg_uy[i], 0), (basis.seg_uz[i], 1))
-        ins_v = ((basis.seg_uy[i], 2), (basis.seg_uz[i], 3), (basis.seg_rx[i], 4), (stave_col[i], 5))
-        for row, w, r in out:
-            for col, c in ins_q:
-                Kc[row, col] -= w * D[i, r, c]
-            for col, c in ins_v:
-                Cc[row, col] -= w * D[i, r, c]
+        outs, ins_q, ins_v = _segment_io(basis, i, stave_col, hcol)
+        for row, w, r in outs:
+            w = -R if w is None else w  # the friction torque about x, -R ff
+            for col, c, sign in ins_q:
+                Kc[row, col] -= w * sign * D[i, r, c]
+            for col, c, sign in ins_v:
+                Cc[row, col] -= w * sign * D[i, r, c]
     return Kc, Cc
+
+
+def _stave_reaction_terms(K, C, basis, state, stave_col, gain, k_st, c_st, hcol, seg_stave):
+    """Rows of ``k(p) x0`` moving with F_n (beta > 0), and the housing's ``g t`` with g = k x + c v (in place)."""
+    dfn = state.normal_derivatives
+    for i in range(dfn.shape[0]):
+        _, ins_q, ins_v = _segment_io(basis, i, stave_col, hcol)
+        rows = [(stave_col[i], 1.0)]
+        if hcol is not None:  # the stave's reaction on the bore along t = (-n_z, n_y), on the right-hand side
+            ny, nz = state.normal_yz[i]
+            k, j = seg_stave[i], stave_col[i]
+            for hc, t in zip(hcol, (-nz, ny)):
+                K[hc, j] -= t * k_st[k]
+                C[hc, j] -= t * c_st[k]
+                rows.append((hc, -t))
+        g = gain[seg_stave[i]]
+        if g == 0.0:
+            continue
+        for row, w in rows:
+            for col, c, sign in ins_q:
+                K[row, col] += w * g * sign * dfn[i, c]
+            for col, c, sign in ins_v:
+                if c < 4:
+                    C[row, col] += w * g * sign * dfn[i, c]
 
 
 def _stave_terms(params, state, seg_stave, n_st):
@@ -177,8 +219,7 @@ def assemble_linear_model(params, speed_rpm, settings=None, *, basis=None, q0=No
     Parameters
     ----------
     params : MultibodyParams
-        The model (contact stern bearing, no housing, constant stave stiffness, imposed drive,
-        service supports).
+        The model (contact stern bearing, imposed drive, service supports, no further components).
     speed_rpm : float
         Shaft speed [rpm], (0, 2000].
     settings : AssemblySettings, optional
@@ -202,32 +243,32 @@ def assemble_linear_model(params, speed_rpm, settings=None, *, basis=None, q0=No
     basis = reduced_shaft(params, settings) if basis is None else basis
     state = steady_sliding(params, speed_rpm, settings, basis=basis, q0=q0)
     omega = float(rpm_to_rad_s(speed_rpm))
-    red = basis.model
+    red, hs = basis.model, params.housing.enabled
     ns = red.n_coordinates
     n_seg = state.normal_force_n.size
     seg_stave = np.zeros(n_seg, dtype=int) if params.stave.lumped else np.arange(n_seg)
     n_st = int(seg_stave.max()) + 1
-    n = ns + n_st
+    n = ns + n_st + (2 if hs else 0)
+    hcol = (ns + n_st, ns + n_st + 1) if hs else None
     m_st = params.stave_modal()[0]
     k_st, c_st, gain = _stave_terms(params, state, seg_stave, n_st)
     M, C, K = np.zeros((n, n)), np.zeros((n, n)), np.zeros((n, n))
     M[:ns, :ns], C[:ns, :ns], K[:ns, :ns] = red.mass, red.damping + omega * red.gyroscopic, red.stiffness
     st = ns + np.arange(n_st)
     M[st, st], C[st, st], K[st, st] = m_st, c_st, k_st
-    Kc, Cc = _contact_matrices(basis, state, ns + seg_stave, params.shaft.radius_m, n)
+    if hs:
+        hc = np.array(hcol)
+        M[hc, hc], C[hc, hc], K[hc, hc] = params.housing.mass_kg, params.housing.damping_yz_n_s_m, \
+            params.housing.stiffness_yz_n_m
+    Kc, Cc = _contact_matrices(basis, state, ns + seg_stave, params.shaft.radius_m, n, hcol)
     K += Kc
     C += Cc
-    if np.any(gain != 0.0):  # k(p) x0 moves with the segments' normal forces
-        g = gain[seg_stave][:, None] * state.normal_derivatives
-        rows = ns + seg_stave
-        np.add.at(K, (rows, basis.seg_uy), g[:, 0])
-        np.add.at(K, (rows, basis.seg_uz), g[:, 1])
-        np.add.at(C, (rows, basis.seg_uy), g[:, 2])
-        np.add.at(C, (rows, basis.seg_uz), g[:, 3])
-    if params.stave.held:
-        keep = np.arange(ns)
-        M, C, K = M[np.ix_(keep, keep)], C[np.ix_(keep, keep)], K[np.ix_(keep, keep)]
-        st = np.zeros(0, dtype=int)
+    if not params.stave.held:
+        _stave_reaction_terms(K, C, basis, state, ns + seg_stave, gain, k_st, c_st, hcol, seg_stave)
+    keep = np.arange(n) if not params.stave.held else np.setdiff1d(np.arange(n), st)
+    M, C, K = M[np.ix_(keep, keep)], C[np.ix_(keep, keep)], K[np.ix_(keep, keep)]
+    n_st_kept = n_st if not params.stave.held else 0
+    st = st if not params.stave.held else np.zeros(0, dtype=int)
     nd = red.basis.shape[0]
     n_keep = M.shape[0]
     shape_basis = np.zeros((nd + n_keep - ns, n_keep))
@@ -235,9 +276,11 @@ def assemble_linear_model(params, speed_rpm, settings=None, *, basis=None, q0=No
     shape_basis[nd:, ns:] = np.eye(n_keep - ns)
     mass_full = np.zeros((shape_basis.shape[0],) * 2)
     mass_full[:nd, :nd] = red.mesh_mass
-    mass_full[nd:, nd:] = m_st * np.eye(n_keep - ns)
+    mass_full[nd:, nd:] = np.diag(np.diag(M)[ns:])
     groups = dict(basis.groups)
-    groups["stave"] = nd + np.arange(n_keep - ns)
+    groups["stave"] = nd + np.arange(n_st_kept)
+    if hs:
+        groups["housing"] = nd + n_st_kept + np.arange(2)
     return AssembledModel(
         speed_rpm=float(speed_rpm), spin_rad_s=omega, mass=M, damping=C, stiffness=K, basis=shape_basis,
         mass_full=mass_full, groups=groups, stave_index=st, stave_mass_kg=float(m_st),

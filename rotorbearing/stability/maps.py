@@ -229,7 +229,7 @@ def stability_map(params, speeds_rpm, parameter, values, *, settings=None, load_
         q0 = None
         for j, s in enumerate(speeds):
             model = assemble_linear_model(p, s, settings, basis=basis, q0=q0)
-            q0 = model.state.q if model.static_converged else None  # warm start at the next speed
+            q0 = model.state.x if model.static_converged else None  # warm start at the next speed
             res = point_stability(model)
             for k, x in zip(POINT_FIELDS, res):
                 out[k][i, j] = x

@@ -192,7 +192,7 @@ def evaluate_point(bases, values, speeds_rpm=SPEEDS_RPM, settings=None, space=PL
         rows, q0 = [], None
         for s in speeds:
             m = assemble_linear_model(p, float(s), settings, basis=basis, q0=q0)
-            q0 = m.state.q if m.static_converged else None
+            q0 = m.state.x if m.static_converged else None
             rows.append(point_stability(m))
         stave = np.array([r[1] for r in rows])
         anyg = np.array([r[0] for r in rows])

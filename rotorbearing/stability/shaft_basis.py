@@ -85,9 +85,6 @@ def _check_supported(params):
     if params.stern_bearing.model != "contact":
         raise ParameterError(f"stern_bearing.model = {params.stern_bearing.model!r}: the assembled model needs "
                              "the contact bearing (\"contact\")")
-    if params.housing.enabled:
-        raise ParameterError("housing.enabled = true: the assembled linear model has no bearing housing yet; "
-                             "set housing.enabled = false")
     if params.forward_support.arrangement != "service":
         raise ParameterError(f"forward_support.arrangement = {params.forward_support.arrangement!r}: the assembled "
                              "model needs \"service\"")
