@@ -57,7 +57,7 @@ OUTPUTS = ("onset_zero_load_rpm", "onset_0.2mpa_rpm", "n_unstable_zero_load", "n
 
 def parse_args(argv):
     p = ArgumentParser(prog="rotorbearing run plausible-space", description=__doc__.splitlines()[0])
-    p.add_argument("--quick", action="store_true", help="Morris r = 4, Sobol N = 16 (about 270 points)")
+    p.add_argument("--quick", action="store_true", help="Morris r = 4, Sobol N = 16 (256 points, about a minute)")
     p.add_argument("--out", type=Path, default=None, help=f"output folder (default {DEFAULT_OUT})")
     p.add_argument("--workers", type=int, default=None, help="worker processes (>= 1; default: all cores)")
     p.add_argument("--executor", choices=("processes", "serial", "dask"), default="processes")
