@@ -207,9 +207,9 @@ def stability_map(params, speeds_rpm, parameter, values, *, settings=None, load_
     Examples
     --------
     >>> from rotorbearing.multibody.params import MultibodyParams
-    >>> m = stability_map(MultibodyParams(), [22.0, 141.0], "stave.damping_ratio", [0.02, 0.5])
-    >>> m.stave_unstable.tolist()
-    [[True, True], [False, False]]
+    >>> m = stability_map(MultibodyParams(), [22.0, 141.0], "stave.damping_ratio", [0.02, 1.0])
+    >>> m.stave_unstable.tolist()  # zero load: zeta_crit is 0.74 at 22 rpm, below 0.02 at 141 rpm
+    [[True, False], [False, False]]
     """
     from rotorbearing.stability.assembly import AssemblySettings, assemble_linear_model, reduced_shaft
 
