@@ -8,7 +8,8 @@ References (none is the code under test):
   shafts differ (a 20-body rigid chain with lumped inertia there, 40 Timoshenko elements here):
   the stave modes must agree within 1 % (measured 7.7e-4 of |lambda|, growth rates within 0.9 %),
   the bending and torsion modes below 200 Hz within the shaft-model difference, measured 3.5e-4
-  of |lambda| (the 160 Hz torsion mode), asserted at 1 % (the axial mode, 138.7 Hz there, is
+  of |lambda| (the 160 Hz torsion mode; the shaft alone, pinned-pinned, differs by up to 9.7e-4
+  below 200 Hz, docs/fe_shaft.md), asserted at 1 % (the axial mode, 138.7 Hz there, is
   not in the assembled model: nothing couples it).
 * The reduced basis against a refined one (80 elements, 60 fixed-interface modes): every
   underdamped (zeta < 0.2) eigenvalue below 1.6 kHz within 1 % (measured 8.5e-3).
