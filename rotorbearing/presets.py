@@ -12,7 +12,7 @@ Example
 >>> load_case_names()
 ('0.2mpa', 'zero-load')
 >>> preset_names()
-('default', 'quick')
+('default', 'full', 'quick')
 >>> read_preset("quick")["analysis"]
 {'detection': {'segment_s': 0.025}}
 """
@@ -44,6 +44,8 @@ PRESET_KEYS = {
     "params": None,
     "replay": ("rtol", "lyapunov"),
     "analysis": None,
+    # the seeded realizations of each case (rotorbearing.case.ensemble.EnsembleSettings, checked there)
+    "ensemble": ("realizations", "base_seed", "ramp_jitter", "start_offset_max_s"),
 }
 
 

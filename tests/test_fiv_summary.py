@@ -19,7 +19,10 @@ RESULTS = Path(__file__).resolve().parents[1] / "results" / "load_comparison"
 
 
 def _cases():
-    return json.loads((RESULTS / "summary.json").read_text())["cases"]
+    """The committed case files: summary.json's ``realization_cases`` (every realization of the ensemble
+    campaign), or its ``cases`` in a file written before ensembles."""
+    data = json.loads((RESULTS / "summary.json").read_text())
+    return data.get("realization_cases", data["cases"])
 
 
 def test_case_files_round_trip():
@@ -38,12 +41,13 @@ def test_rows_reproduce_committed_summary_csv():
     outcomes = [CaseOutcome(cid, "cached", d, None, 0.0) for cid, d in _cases().items()]
     text = summary_csv(summary_rows(outcomes))
     assert text == (RESULTS / "summary.csv").read_text()
-    assert text.splitlines()[0].split(",") == list(SUMMARY_COLUMNS)
+    assert text.splitlines()[0].split(",")[:len(SUMMARY_COLUMNS)] == list(SUMMARY_COLUMNS)
 
 
 def test_typed_fields_carry_units():
     """The typed view of the 87 rpm zero-load case: the numbers of its case file under unit-named fields."""
-    d = _cases()["zero-load_87rpm"]
+    cases = _cases()
+    d = cases.get("zero-load_87rpm_r0", cases.get("zero-load_87rpm"))
     s = FIVCaseSummary.from_dict(d)
     assert s.band_peak_m_s2 == d["band_peak"]
     assert s.normal_force_segment.sine_fit.amplitude_n == d["normal_force_segment"]["sine_fit"]["amplitude"]

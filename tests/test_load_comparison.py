@@ -1,6 +1,6 @@
 """The load-comparison campaign: files, consistency with statics, replay, resume.
 
-The quick preset runs all 14 cases (7 speeds x 2 load cases) on a coarse model; the
+The quick preset runs all 14 cases (7 speeds x 2 load cases, here 2 realizations each) on a coarse model; the
 expected values are the static reactions of each load case (the time-mean normal force
 of a stationary run must equal the static bearing reaction) and the reduced model's own
 direct solution (a replayed signal must reproduce it).
@@ -26,7 +26,7 @@ def _scenario():
 @pytest.fixture(scope="module")
 def quick_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("load_comparison_quick")
-    rc = _scenario().main(["--quick", "--out", str(out), "--no-progress", "--workers", "2"])
+    rc = _scenario().main(["--quick", "--out", str(out), "--no-progress", "--workers", "2", "--realizations", "2"])
     return out, rc
 
 
@@ -45,14 +45,15 @@ def test_quick_campaign_writes_every_file(quick_run):
 
 
 def test_summary_has_all_cases_and_static_mean_force(quick_run):
-    """Both load cases at all seven speeds; the time-mean total normal force of every case equals the
+    """Both load cases at all seven speeds, two realizations each (one row per realization, indices 0 and 1);
+    the time-mean total normal force of every realization equals the
     static stern-bearing reaction of its load case within 3 % (the friction forces' vertical components
     and the stick-slip asymmetry shift the dynamic mean slightly; measured below 1 %)."""
     out, _ = quick_run
     with open(out / "summary.csv") as fh:
         rows = list(csv.DictReader(fh))
-    got = {(r["load_case"], float(r["speed_rpm"])) for r in rows}
-    assert got == {(lc, n) for lc in LOAD_CASES for n in SPEEDS_RPM}
+    got = sorted((r["load_case"], float(r["speed_rpm"]), r["realization"]) for r in rows)
+    assert got == sorted((lc, n, i) for lc in LOAD_CASES for n in SPEEDS_RPM for i in ("0", "1"))
     for r in rows:
         assert r["status"] == "success", r
         assert float(r["normal_force_mean_n"]) == pytest.approx(float(r["static_stern_bearing_force_n"]), rel=0.03)
@@ -62,16 +63,18 @@ def test_summary_has_all_cases_and_static_mean_force(quick_run):
 
 
 def test_resume_recomputes_only_missing(quick_run, tmp_path):
-    """Removing one finished case and re-running recomputes that case alone (the others are cached)."""
+    """Removing one finished realization and re-running recomputes that realization alone (the others are
+    cached)."""
     out, _ = quick_run
-    (out / "cases" / "zero-load_141rpm.json").unlink()
+    (out / "cases" / "zero-load_141rpm_r1.json").unlink()
     mod = _scenario()
-    rc = mod.main(["--quick", "--out", str(out), "--no-progress", "--workers", "1"])
+    rc = mod.main(["--quick", "--out", str(out), "--no-progress", "--workers", "1", "--realizations", "2"])
     assert rc == 0
     summary = json.loads((out / "summary.json").read_text())
     assert set(summary["cases"]) == {f"{lc}_{n:g}rpm" for lc in LOAD_CASES for n in SPEEDS_RPM}
     report = (out / "report.md").read_text()
-    assert "cases run now / found from earlier runs: 1 / 13" in report
+    assert "realizations run now / found from earlier runs: 1 / 27" in report
+    assert summary["cases"]["zero-load_141rpm"]["completed"] == 2
 
 
 def test_replay_of_synthetic_signal_matches_direct_run():

@@ -73,10 +73,15 @@ def test_hypotheses_are_documented_override_sets():
 
 
 def test_records_are_prefixed_and_validated():
-    """Two hypotheses x 2 loads x 1 speed: 4 records with distinct ids carrying their overrides."""
-    recs = mechanism_records(["H0", "H2"], "quick", [33.0])
-    assert [r["case_id"] for r in recs] == ["H0_zero-load_33rpm", "H0_0.2mpa_33rpm", "H2_zero-load_33rpm",
-                                            "H2_0.2mpa_33rpm"]
+    """Two hypotheses x 2 loads x 1 speed x 1 realization: 4 records with distinct ids carrying their
+    overrides; with 2 realizations 8, each case's two sharing its prefixed ensemble id."""
+    from rotorbearing.case.ensemble import EnsembleSettings
+
+    recs = mechanism_records(["H0", "H2"], "quick", [33.0], ensemble=EnsembleSettings(realizations=1))
+    assert [r["case_id"] for r in recs] == ["H0_zero-load_33rpm_r0", "H0_0.2mpa_33rpm_r0", "H2_zero-load_33rpm_r0",
+                                            "H2_0.2mpa_33rpm_r0"]
+    two = mechanism_records(["H0", "H2"], "quick", [33.0], ensemble=EnsembleSettings(realizations=2))
+    assert [r["ensemble_id"] for r in two[:2]] == ["H0_zero-load_33rpm"] * 2 and len(two) == 8
     assert "overrides" not in recs[0]
     assert recs[2]["overrides"] == {"stave": {"stiffness_pressure_exponent": 1.0}}
     assert recs[2]["params"]["stave"]["stiffness_pressure_exponent"] == 1.0
@@ -92,27 +97,38 @@ def _summary(load, n, fiv, detected, signal="stave_a"):
                           measured_band_peak_m_s2=10.0 if detected else 1.0, detection_prominence_db=20.0)
 
 
-def _paper_like():
-    """FIV everywhere at stave level; detected everywhere at zero load but only above 43 rpm under load."""
-    out = [_summary("zero-load", n, True, True, "housing_a_y") for n in ALL]
-    out += [_summary("0.2mpa", n, True, n > 43.0, "housing_a_y") for n in ALL]
+def _paper_like(n_real=4, mixed=()):
+    """FIV everywhere at stave level; detected everywhere at zero load but only above 43 rpm under load,
+    ``n_real`` identical realizations per case; at the loaded speeds in ``mixed`` half of them detected."""
+    out = [_summary("zero-load", n, True, True, "housing_a_y") for n in ALL for _ in range(n_real)]
+    out += [_summary("0.2mpa", n, True, n > 43.0 or (n in mixed and i % 2 == 0), "housing_a_y")
+            for n in ALL for i in range(n_real)]
     return out
 
 
 def test_hypothesis_result_judges_by_the_hypothesis():
-    """On the same cases H0 (stave level: equal sets) does not compress, H3 (detected: the paper's
-    pattern) does, with the low-speed pattern."""
+    """Ensembles of 4 identical realizations (Wilson: 4/4 -> [0.51, 1], wholly above 1/2; 0/4 -> [0, 0.49]):
+    H0 (stave level: equal sets) does not compress ("no"), H3 (detected: the paper's pattern) does
+    ("yes"), with the low-speed pattern. With 8 realizations and half of them detected under load at 22
+    rpm (4/8 -> [0.22, 0.78]) the loaded set may hold 22 rpm or not: still a strict subset either way
+    ("yes"), but the low-speed pattern is undecided. A single record per case decides nothing."""
     cases = _paper_like()
     r0 = hypothesis_result(HYPOTHESES["H0"], cases)
     r3 = hypothesis_result(HYPOTHESES["H3"], cases)
     assert r0["zero-load"]["fiv_speeds_rpm"] == ALL and r0["0.2mpa"]["fiv_speeds_rpm"] == ALL
-    assert r0["compresses_range"] is False
+    assert r0["compresses_range"] == "no" and r0["realizations"] == 4
     assert r3["0.2mpa"]["detected_speeds_rpm"] == [54.0, 87.0, 141.0]
-    assert r3["compresses_range"] is True and r3["loses_low_speeds"] is True
+    assert r3["compresses_range"] == "yes" and r3["loses_low_speeds"] == "yes"
     assert r3["detection_signals"] == ["housing_a_y"]
+    assert r3["probabilities"]["0.2mpa"]["22"]["detected"]["ci95"][1] == pytest.approx(0.4899, abs=1e-4)
+    mixed = hypothesis_result(HYPOTHESES["H3"], _paper_like(8, mixed=(22.0,)))
+    assert mixed["0.2mpa"]["detected_possible_rpm"] == [22.0, 54.0, 87.0, 141.0]
+    assert mixed["compresses_range"] == "yes" and mixed["loses_low_speeds"] == "undecided"
+    single = hypothesis_result(HYPOTHESES["H3"], _paper_like(1))
+    assert single["compresses_range"] == "undecided" and single["0.2mpa"]["detected_speeds_rpm"] == []
     # a failed case (verdicts None) counts as not present
     sets = speed_sets(cases + [FIVCaseSummary(load_case="0.2mpa", speed_rpm=200.0, status="failed")])
-    assert 200.0 not in sets["0.2mpa"]["fiv_speeds_rpm"]
+    assert 200.0 not in sets["0.2mpa"]["fiv_speeds_rpm"] + sets["0.2mpa"]["fiv_possible_rpm"]
 
 
 def fake_case(record, case_dir):
@@ -125,8 +141,9 @@ def fake_case(record, case_dir):
 
 def test_summary_json_structure_and_report(tmp_path, monkeypatch):
     """The scenario on synthetic cases (serial executor, no onset maps): summary.json has exactly the
-    required per-hypothesis keys, compresses_range true only where the hypothesis is judged by detection,
-    and the report holds the verdict table."""
+    required per-hypothesis keys, compresses_range "yes" only where the hypothesis is judged by detection
+    ("no" elsewhere; the quick preset's 4 realizations per case, all alike), and the report holds the
+    verdict table."""
     mod = load_scenario("load-mechanisms")
     monkeypatch.setattr(mod, "load_comparison_case", fake_case)
     rc = mod.main(["--quick", "--out", str(tmp_path), "--executor", "serial", "--no-onset-maps", "--no-progress",
@@ -137,10 +154,11 @@ def test_summary_json_structure_and_report(tmp_path, monkeypatch):
     for name, h in data["hypotheses"].items():
         assert {"zero-load", "0.2mpa", "compresses_range", "description", "overrides"} <= set(h), name
         for lc in ("zero-load", "0.2mpa"):
-            assert set(h[lc]) == {"fiv_speeds_rpm", "detected_speeds_rpm"}
+            assert set(h[lc]) == {"fiv_speeds_rpm", "detected_speeds_rpm", "fiv_possible_rpm",
+                                  "detected_possible_rpm"}
         assert h["zero-load"]["fiv_speeds_rpm"] == ALL
     assert {n: h["compresses_range"] for n, h in data["hypotheses"].items()} == {
-        "H0": False, "H3": True, "H1+H2+H3": True}
+        "H0": "no", "H3": "yes", "H1+H2+H3": "yes"}
     assert data["hypotheses"]["H3"]["overrides"] == {"housing": {"enabled": True}}
     report = (tmp_path / "report.md").read_text()
     assert "| H3 | detected | 22, 27, 33, 43, 54, 87, 141 | 22, 27, 33, 43, 54, 87, 141 | " \
@@ -177,19 +195,23 @@ def test_onset_map_load_case_is_a_parameter():
 
 @pytest.mark.exudyn
 def test_tiny_real_run(tmp_path):
-    """Quick preset, 33 rpm, H0 and H2 (4 real cases, about 10 s on 2 cores): every case succeeds and is
-    judged, the stave signal is measured (no housing), and each hypothesis's stave carries its own beta
-    (its FIV verdict at stave level agrees with the load comparison's at 33 rpm for H0: present under
-    both loads, results/load_comparison/report.md)."""
+    """Quick preset, 33 rpm, H0 and H2 (4 real cases x 2 realizations, about 20 s of CPU): every case
+    succeeds and is judged, the stave signal is measured (no housing), and each hypothesis's stave carries
+    its own beta (its FIV verdict at stave level agrees with the load comparison's at 33 rpm for H0:
+    present under both loads, results/load_comparison/report.md; two realizations decide nothing against
+    1/2 -- Wilson 2/2 is [0.34, 1] -- so 33 rpm is a possible speed under both loads and the verdict
+    "undecided")."""
     mod = load_scenario("load-mechanisms")
     rc = mod.main(["--quick", "--out", str(tmp_path), "--no-onset-maps", "--no-progress", "--workers", "2",
-                   "--hypotheses", "H0", "H2", "--speeds", "33"])
+                   "--hypotheses", "H0", "H2", "--speeds", "33", "--realizations", "2"])
     assert rc == 0
     data = json.loads((tmp_path / "summary.json").read_text())
     h0 = data["hypotheses"]["H0"]
-    assert h0["zero-load"]["fiv_speeds_rpm"] == [33.0] and h0["0.2mpa"]["fiv_speeds_rpm"] == [33.0]
-    assert h0["compresses_range"] is False
-    for cid in ("H0_zero-load_33rpm", "H2_0.2mpa_33rpm"):
+    assert h0["zero-load"]["fiv_possible_rpm"] == [33.0] and h0["0.2mpa"]["fiv_possible_rpm"] == [33.0]
+    assert h0["probabilities"]["zero-load"]["33"]["fiv_present"]["successes"] == 2
+    assert h0["probabilities"]["0.2mpa"]["33"]["fiv_present"]["successes"] == 2
+    assert h0["compresses_range"] == "undecided"
+    for cid in ("H0_zero-load_33rpm_r0", "H2_0.2mpa_33rpm_r1"):
         case = json.loads((tmp_path / "cases" / f"{cid}.json").read_text())["summary"]
         assert case["detection_signal"] == "stave_a"
         # the verdict is the documented rule at its 10 dB margin (rotorbearing.analysis.detection), for the
@@ -205,11 +227,13 @@ def test_margin_sensitivity_recomputes_the_detected_sets_from_prominences():
     above 43 rpm, a strict subset with the low-speed pattern; <= 5 dB: equal sets (no compression); 21-30 dB:
     the loaded set is empty, a strict subset but with no loaded FIV left, which still 'compresses' and loses
     the low speeds by the definitions; above 30 dB: both empty (no). The reference count at a margin is the
-    number of references at or above it (the 12 dB one up to 12 dB, the 2 dB ones never in 3-32 dB)."""
+    number of references at or above it (the 12 dB one up to 12 dB, the 2 dB ones never in 3-32 dB).
+    Every case is an ensemble of 4 identical realizations (4/4 and 0/4 are decided against 1/2); the failed
+    200 rpm case has no zero-load counterpart and is not compared."""
     from rotorbearing.campaign.mechanisms_report import margin_sensitivity
 
     cases = []
-    for n in ALL:
+    for n in [v for v in ALL for _ in range(4)]:
         cases.append(FIVCaseSummary(load_case="zero-load", speed_rpm=n, status="success", detection_prominence_db=30.0,
                                     reference_detection_prominence_db=12.0 if n == 22.0 else 2.0))
         cases.append(FIVCaseSummary(load_case="0.2mpa", speed_rpm=n, status="success",
@@ -219,8 +243,8 @@ def test_margin_sensitivity_recomputes_the_detected_sets_from_prominences():
     ms = margin_sensitivity(cases, margins_db=[float(m) for m in range(3, 33)])
     assert ms["compresses_range_at_db"] == [float(m) for m in range(6, 31)]
     assert ms["loses_low_speeds_at_db"] == [float(m) for m in range(6, 31)]
-    assert ms["reference_detected_at_db"]["12"] == 1 and ms["reference_detected_at_db"]["13"] == 0
-    assert ms["reference_detected_at_db"]["3"] == 1
+    assert ms["reference_detected_at_db"]["12"] == 4 and ms["reference_detected_at_db"]["13"] == 0
+    assert ms["reference_detected_at_db"]["3"] == 4
 
 
 def test_report_reads_light_and_loaded_cases_from_the_load_case_files():

@@ -49,7 +49,7 @@ def test_preset_files_are_the_old_dicts_value_by_value():
     from rotorbearing.analysis.detection import DetectionSettings
     from rotorbearing.analysis.settings import AnalysisSettings
 
-    assert presets_mod.preset_names() == ("default", "quick")
+    assert presets_mod.preset_names() == ("default", "full", "quick")
     for name, old in OLD_PRESETS.items():
         got = lc_mod.campaign_preset(name)
         _same(got["params"], old["params"], f"{name}.params")
@@ -93,6 +93,7 @@ def preset_dir(tmp_path, monkeypatch):
     ("[analysis]\nband = [1000.0, 1500.0]\n", "band"),
     ("[analysis.fiv]\nband_lo_hz = 1000.0\n", "band_lo_hz"),
     ("[analysis.sensr]\nseed = 1\n", "sensr"),
+    ("[ensemble]\nrealisations = 4\n", "realisations"),
 ])
 def test_unknown_key_is_an_error_naming_key_and_file(preset_dir, text, key):
     (preset_dir / "mine.toml").write_text(text)
@@ -148,3 +149,30 @@ def test_quick_settings_file_is_complete_and_strict(tmp_path):
         quick._read(str(bad))
     with pytest.raises(ParameterError, match="study = 'nope'"):
         quick.quick_settings("nope")
+
+
+def test_full_preset_is_the_default_with_a_larger_ensemble():
+    """models/presets/full.toml repeats default.toml's model, replay and analysis tables (a preset file is
+    read alone): they must be equal value by value, so that `full` differs only in its ensemble."""
+    from rotorbearing.case.ensemble import preset_ensemble
+
+    d, f = presets_mod.read_preset("default"), presets_mod.read_preset("full")
+    for table in ("params", "replay", "analysis"):
+        _same(f[table], d[table], f"full.{table}")
+    a, b = preset_ensemble("default"), preset_ensemble("full")
+    assert (a.base_seed, a.ramp_jitter, a.start_offset_max_s) == (b.base_seed, b.ramp_jitter, b.start_offset_max_s)
+    assert b.realizations > a.realizations
+
+
+@pytest.mark.parametrize("text, match", [
+    ("[ensemble]\nrealizations = 0\n", "ensemble.realizations"),
+    ("[ensemble]\nrealizations = 2.5\n", "ensemble.realizations"),
+    ("[ensemble]\nramp_jitter = 0.9\n", "ensemble.ramp_jitter"),
+    ("[ensemble]\nbase_seed = -3\n", "ensemble.base_seed"),
+])
+def test_bad_ensemble_value_names_the_field(preset_dir, text, match):
+    from rotorbearing.case.ensemble import preset_ensemble
+
+    (preset_dir / "mine.toml").write_text(text)
+    with pytest.raises(ParameterError, match=match):
+        preset_ensemble("mine")

@@ -38,6 +38,8 @@ __all__ = [
     "loses_low_speeds",
     "mechanism_records",
     "speed_sets",
+    "speed_probabilities",
+    "ensemble_range_verdict",
     "judged_speeds",
     "PAPER_LOW_SPEED_LIMIT_RPM",
 ]
@@ -225,28 +227,77 @@ def loses_low_speeds(zero_load_speeds_rpm, loaded_speeds_rpm, limit_rpm=PAPER_LO
     return compresses_range(z, p) and any(v <= limit_rpm for v in z) and not any(v <= limit_rpm for v in p)
 
 
-def speed_sets(summaries, load_cases=None) -> dict:
-    """Load case -> {"fiv_speeds_rpm": [...], "detected_speeds_rpm": [...]} from case summaries.
+def speed_probabilities(summaries, flag="fiv_present") -> dict:
+    """Load case -> speed [rpm] -> the ensemble's probability of ``flag`` (a Proportion, None when nothing was judged).
 
     Parameters
     ----------
     summaries : iterable of FIVCaseSummary
-        One hypothesis's cases; a case counts where its verdict is True (None -- a failed run or
-        an unjudged record -- counts as not present).
+        Every realization of one hypothesis's cases (a single record is an ensemble of one).
+    flag : str or callable
+        ``"fiv_present"``, ``"detected"``, or ``flag(summary) -> bool or None``; None (a failed run,
+        an unjudged record) is left out of both k and n
+        (:func:`rotorbearing.analysis.stats.detection_probability`).
+    """
+    from rotorbearing.analysis.stats import detection_probability
+
+    get = flag if callable(flag) else (lambda s: getattr(s, flag))
+    flags = {}
+    for s in summaries:
+        flags.setdefault(s.load_case, {}).setdefault(float(s.speed_rpm), []).append(get(s))
+    return {lc: {n: (detection_probability(v) if any(f is not None for f in v) else None)
+                 for n, v in sorted(by.items())} for lc, by in flags.items()}
+
+
+def speed_sets(summaries, load_cases=None, threshold=0.5) -> dict:
+    """Load case -> the speeds [rpm] with FIV and detected, from the ensembles of case summaries.
+
+    A speed is in ``fiv_speeds_rpm`` / ``detected_speeds_rpm`` when the Wilson interval of its
+    probability lies wholly above ``threshold`` (present for sure), and in ``fiv_possible_rpm`` /
+    ``detected_possible_rpm`` when the interval is not wholly below it (the membership rule of
+    :func:`rotorbearing.analysis.stats.range_verdict`). An ensemble of one record decides nothing
+    (its interval always contains 1/2): sure sets empty, possible sets every judged speed.
+
+    Parameters
+    ----------
+    summaries : iterable of FIVCaseSummary
+        One hypothesis's realizations; a verdict None (a failed run or an unjudged record) is not counted.
     load_cases : tuple of str, optional
         Keys always present in the result (empty lists when a load had no case); default the
         load cases of ``models/load_cases/``, lightest first.
+    threshold : float
+        In (0, 1) (default 1/2: present in most realizations).
     """
+    summaries = list(summaries)
     if load_cases is None:
         load_cases = load_cases_by_load()
-    out = {lc: {"fiv_speeds_rpm": [], "detected_speeds_rpm": []} for lc in load_cases}
-    for s in summaries:
-        d = out.setdefault(s.load_case, {"fiv_speeds_rpm": [], "detected_speeds_rpm": []})
-        if s.fiv_present:
-            d["fiv_speeds_rpm"].append(float(s.speed_rpm))
-        if s.detected:
-            d["detected_speeds_rpm"].append(float(s.speed_rpm))
-    return {lc: {k: sorted(v) for k, v in d.items()} for lc, d in out.items()}
+    keys = ("fiv_speeds_rpm", "detected_speeds_rpm", "fiv_possible_rpm", "detected_possible_rpm")
+    out = {lc: {k: [] for k in keys} for lc in load_cases}
+    for flag, sure, poss in (("fiv_present", keys[0], keys[2]), ("detected", keys[1], keys[3])):
+        for lc, by in speed_probabilities(summaries, flag).items():
+            d = out.setdefault(lc, {k: [] for k in keys})
+            d[sure] = [n for n, p in by.items() if p is not None and p.ci95[0] > threshold]
+            d[poss] = [n for n, p in by.items() if p is not None and p.ci95[1] >= threshold]
+    return out
+
+
+def ensemble_range_verdict(summaries, flag, rule=None, light=None, loaded=None, threshold=0.5):
+    """Does the ``loaded`` load compress ``light``'s range: :func:`rotorbearing.analysis.stats.range_verdict`
+    on the ensembles' probabilities of ``flag`` (see :func:`speed_probabilities`), over the speeds both
+    loads have judged. ``rule`` is the monotone set rule (default :func:`compresses_range`; also
+    :func:`loses_low_speeds`). Returns the RangeVerdict, or None when no speed is judged under both loads.
+    """
+    from rotorbearing.analysis.stats import range_verdict
+
+    lcs = load_cases_by_load()
+    light, loaded = light or lcs[0], loaded or lcs[-1]
+    probs = speed_probabilities(summaries, flag)
+    a, b = probs.get(loaded, {}), probs.get(light, {})
+    speeds = [n for n in sorted(set(a) & set(b)) if a[n] is not None and b[n] is not None]
+    if not speeds:
+        return None
+    return range_verdict(speeds, [a[n] for n in speeds], [b[n] for n in speeds], rule or compresses_range,
+                         threshold=threshold)
 
 
 def judged_speeds(hypothesis, sets) -> dict:
@@ -254,13 +305,15 @@ def judged_speeds(hypothesis, sets) -> dict:
     return {lc: d[hypothesis.judged_by] for lc, d in sets.items()}
 
 
-def mechanism_records(names, preset="default", speeds_rpm=None, load_cases=None):
+def mechanism_records(names, preset="default", speeds_rpm=None, load_cases=None, ensemble=None):
     """Campaign records of the hypotheses, each case id prefixed by its hypothesis (validated before anything runs).
 
     Each record is a load-comparison record
     (:func:`~rotorbearing.campaign.load_comparison.campaign_records`) with the hypothesis's
     overrides and a ``hypothesis`` entry, so that the load comparison's case function runs it and
-    the sweep engine's fingerprint sees the overrides.
+    the sweep engine's fingerprint sees the overrides; one record per realization of each case
+    (``ensemble``: :class:`~rotorbearing.case.ensemble.EnsembleSettings`, default the preset's),
+    case and ensemble ids prefixed by the hypothesis.
 
     Returns
     -------
@@ -273,8 +326,9 @@ def mechanism_records(names, preset="default", speeds_rpm=None, load_cases=None)
         h = HYPOTHESES[name]
         for rec in campaign_records(preset, SPEEDS_RPM if speeds_rpm is None else speeds_rpm,
                                     tuple(LOAD_CASES) if load_cases is None else load_cases,
-                                    overrides=h.overrides_copy() or None):
+                                    overrides=h.overrides_copy() or None, ensemble=ensemble):
             rec["case_id"] = f"{name}_{rec['case_id']}"
+            rec["ensemble_id"] = f"{name}_{rec['ensemble_id']}"
             rec["hypothesis"] = name
             records.append(rec)
     return records

@@ -30,7 +30,8 @@ def plot_fig11_analog(summaries, title="", ax=None, legend=True):
     Parameters
     ----------
     summaries : list of FIVCaseSummary
-        One hypothesis's cases; ``measured_band_peak_m_s2`` [m/s^2] is drawn.
+        One hypothesis's cases (every realization); ``measured_band_peak_m_s2`` [m/s^2] is drawn,
+        a marker per realization and a line through the median per speed.
     title : str
     ax : matplotlib Axes or None
     legend : bool
@@ -53,7 +54,9 @@ def plot_fig11_analog(summaries, title="", ax=None, legend=True):
         peak = np.maximum(np.array([r.measured_band_peak_m_s2 for r in rs]), 1e-12)
         det = np.array([bool(r.detected) for r in rs])
         fiv = np.array([bool(r.fiv_present) for r in rs])
-        ax.plot(n, peak, "-", color=st["color"], label=lcs.label(lc, short=True))
+        speeds = np.unique(n)  # every realization is a marker; the line joins the medians per speed
+        ax.plot(speeds, [np.median(peak[n == v]) for v in speeds], "-", color=st["color"],
+                label=lcs.label(lc, short=True))
         ax.plot(n[det], peak[det], st["marker"], color=st["color"], ls="none")
         ax.plot(n[~det], peak[~det], st["marker"], mfc="white", color=st["color"], ls="none")
         ax.plot(n[fiv], peak[fiv], "+", color="k", ms=9, ls="none")

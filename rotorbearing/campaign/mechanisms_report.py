@@ -5,9 +5,10 @@ from __future__ import annotations
 from rotorbearing.campaign.mechanisms import (
     HYPOTHESES,
     PAPER_LOW_SPEED_LIMIT_RPM,
-    compresses_range,
+    ensemble_range_verdict,
     judged_speeds,
     loses_low_speeds,
+    speed_probabilities,
     speed_sets,
 )
 from rotorbearing.campaign.load_case_style import label
@@ -30,23 +31,39 @@ RANGE_DEFINITION = (
     "which FIV is judged present: for a hypothesis with the housing (H3 and the combinations containing it) "
     "the speeds where the detection rule fires on the measured housing signal (`detected`), for the others "
     "the speeds with stave-level FIV (`fiv_present`: the stave's 1.1-1.6 kHz band peak at least 10x that of "
-    "the constant-friction reference and at least 1 m/s^2). A case that failed or could not be judged counts "
-    "as not present. `compresses_range` is true iff the 0.2 MPa set is a strict subset of the zero-load set "
-    "(every loaded FIV speed also has FIV at zero load, and at least one zero-load FIV speed has none under "
-    "load). The paper's own observation is the stronger pattern `loses_low_speeds`: compressed, with no FIV "
-    f"under load at or below {PAPER_LOW_SPEED_LIMIT_RPM:g} rpm while the zero-load set has some there.")
+    "the constant-friction reference and at least 1 m/s^2). Every case is an ensemble of seeded realizations: "
+    "a speed is in the set *for sure* when the Wilson 95 % interval of its probability (k of n realizations) "
+    "lies wholly above 1/2, *possibly* when the interval is not wholly below 1/2; a realization that failed or "
+    "could not be judged is not counted. `compresses_range` is \"yes\" when the 0.2 MPa set is a strict subset "
+    "of the zero-load set however the undecided speeds fall (every possible loaded speed among the sure "
+    "zero-load ones, and a sure zero-load speed not possible under load), \"no\" when it is not however they "
+    "fall, \"undecided\" otherwise (rotorbearing.analysis.stats.range_verdict), at the declared detection "
+    "margin. The paper's own observation is the stronger pattern `loses_low_speeds` (same three values): "
+    f"compressed, with no FIV under load at or below {PAPER_LOW_SPEED_LIMIT_RPM:g} rpm while the zero-load "
+    "set has some there.")
 
 
 def hypothesis_result(hypothesis, summaries) -> dict:
     """The summary.json entry of one hypothesis from its case summaries (FIVCaseSummary list)."""
+    summaries = list(summaries)
     sets = speed_sets(summaries)
     judged = judged_speeds(hypothesis, sets)
+    flag = "detected" if hypothesis.uses_housing else "fiv_present"
     signals = sorted({s.detection_signal for s in summaries if s.detection_signal})
     fallback = sum(1 for s in summaries if s.detection_rule and "no housing_a_y" in s.detection_rule)
+    comp = ensemble_range_verdict(summaries, flag)
+    low = ensemble_range_verdict(summaries, flag, loses_low_speeds)
+    probs = {lc: {f"{n:g}": {k: (None if p is None else p.to_dict()) for k, p in
+                             (("fiv_present", by.get(n)), ("detected", det.get(lc, {}).get(n)))}
+                  for n in by} for lc, by in speed_probabilities(summaries, "fiv_present").items()
+             for det in [speed_probabilities(summaries, "detected")]}
     return {
         **sets,
-        "compresses_range": compresses_range(judged[LIGHT], judged[LOADED]),
-        "loses_low_speeds": loses_low_speeds(judged[LIGHT], judged[LOADED]),
+        "compresses_range": "undecided" if comp is None else comp.verdict,
+        "loses_low_speeds": "undecided" if low is None else low.verdict,
+        "range_verdict": None if comp is None else comp.to_dict(),
+        "probabilities": probs,
+        "realizations": max((len(v) for v in _by_case(summaries).values()), default=0),
         "judged_by": hypothesis.judged_by,
         "judged_speeds_rpm": judged,
         "title": hypothesis.title,
@@ -60,24 +77,36 @@ def hypothesis_result(hypothesis, summaries) -> dict:
     }
 
 
-def margin_sensitivity(summaries, margins_db=MARGINS_DB) -> dict:
-    """The detected speed sets' verdicts if the detection margin were another value (pure, no reruns).
+def _by_case(summaries):
+    out = {}
+    for s in summaries:
+        out.setdefault((s.load_case, float(s.speed_rpm)), []).append(s)
+    return out
 
-    A case counts as detected at margin m when its recorded band prominence is >= m [dB] (a failed
-    or unjudged case never). Returns ``compresses_range_at_db`` and ``loses_low_speeds_at_db``:
-    the margins at which the two loads' detected sets compress the range / show the paper's
-    low-speed pattern, and ``reference_detected_at_db``: margin -> how many constant-friction
-    references the rule would fire on there.
+
+def margin_sensitivity(summaries, margins_db=MARGINS_DB) -> dict:
+    """The detected ranges' verdicts if the detection margin were another value (pure, no reruns; a
+    sensitivity only: the verdicts of the study are at the declared margin).
+
+    A realization counts as detected at margin m when its recorded band prominence is >= m [dB] (a
+    failed or unjudged one is not counted); the ensembles' verdicts at m are those of
+    :func:`~rotorbearing.campaign.mechanisms.ensemble_range_verdict`. Returns
+    ``compresses_range_at_db`` and ``loses_low_speeds_at_db``: the margins at which the verdict is
+    "yes", and ``reference_detected_at_db``: margin -> how many constant-friction references (of
+    every realization) the rule would fire on there.
     """
+    from rotorbearing.campaign.mechanisms import compresses_range
+
+    summaries = list(summaries)
     out = {"compresses_range_at_db": [], "loses_low_speeds_at_db": [], "reference_detected_at_db": {}}
     for m in margins_db:
-        sets = {lc: sorted(s.speed_rpm for s in summaries if s.load_case == lc
-                           and s.detection_prominence_db is not None and s.detection_prominence_db >= m)
-                for lc in LOAD_CASES}
-        if compresses_range(sets[LIGHT], sets[LOADED]):
-            out["compresses_range_at_db"].append(float(m))
-        if loses_low_speeds(sets[LIGHT], sets[LOADED]):
-            out["loses_low_speeds_at_db"].append(float(m))
+        def flag(s, m=m):
+            return None if s.detection_prominence_db is None else s.detection_prominence_db >= m
+
+        for key, rule in (("compresses_range_at_db", compresses_range), ("loses_low_speeds_at_db", loses_low_speeds)):
+            v = ensemble_range_verdict(summaries, flag, rule)
+            if v is not None and v.verdict == "yes":
+                out[key].append(float(m))
         out["reference_detected_at_db"][f"{m:g}"] = sum(
             1 for s in summaries
             if s.reference_detection_prominence_db is not None and s.reference_detection_prominence_db >= m)
@@ -120,8 +149,10 @@ def _speeds(v):
     return ", ".join(f"{x:g}" for x in v) if v else "none"
 
 
-def _yes(b):
-    return "**yes**" if b else "no"
+def _yes(v):
+    """A verdict cell: "yes", "no" or "undecided" (a bool of an older file read as yes / no)."""
+    v = ("yes" if v else "no") if isinstance(v, bool) else str(v)
+    return "**yes**" if v == "yes" else v
 
 
 def _damping_by_speed(summaries):
@@ -199,21 +230,21 @@ def _reasoning(name, res, summaries):
         rel = f"a wider range under load: {_speeds(sorted(p))} rpm against {_speeds(sorted(z))} rpm at zero load"
     else:
         rel = f"ranges that differ without containment: zero load {_speeds(sorted(z))}, 0.2 MPa {_speeds(sorted(p))}"
-    text = f"**{name}** ({h.title}), judged by {what}: {rel}."
-    if res["compresses_range"]:
-        text += (" The paper's low-speed pattern " + ("holds." if res["loses_low_speeds"] else
-                                                      "does not hold (the loss is not at <= 43 rpm)."))
+    text = (f"**{name}** ({h.title}), judged by {what} over ensembles of {res.get('realizations', 1)} "
+            f"realizations (speeds present for sure): {rel}; compresses the range: {res['compresses_range']}.")
+    if res["compresses_range"] == "yes":
+        text += (" The paper's low-speed pattern: " + res["loses_low_speeds"] + ".")
     # stave level against detection, when they disagree
     for lc in LOAD_CASES:
         f, d = set(res[lc]["fiv_speeds_rpm"]), set(res[lc]["detected_speeds_rpm"])
         if f != d:
             text += (f" At {lc}, stave-level FIV at {_speeds(sorted(f))} rpm, detected at {_speeds(sorted(d))} rpm.")
-    ref_det = sorted({(s.load_case, s.speed_rpm) for s in summaries if s.reference_detected})
+    ref_det = [s for s in summaries if s.reference_detected]
     if ref_det:
         text += (f" The detection rule also fires on the constant-friction reference in {len(ref_det)} of "
-                 f"{len(summaries)} cases (see the caveat below).")
-    sub = [f"{s.load_case} {s.speed_rpm:g} rpm" for s in sorted(summaries, key=lambda s: (s.load_case, s.speed_rpm))
-           if s.fiv_present and s.linear_damping_n_s_m is not None and s.linear_damping_n_s_m > 0.0]
+                 f"{len(summaries)} realizations (see the caveat below).")
+    sub = sorted({f"{s.load_case} {s.speed_rpm:g} rpm" for s in summaries
+                  if s.fiv_present and s.linear_damping_n_s_m is not None and s.linear_damping_n_s_m > 0.0})
     if sub:
         text += (" Stave-level FIV although steady sliding is linearly stable (interpretation: subcritical, the "
                  "start-up reaches a coexisting stick-slip cycle): " + ", ".join(sub) + ".")
@@ -232,16 +263,19 @@ def _prominence_table(summaries_by_hypothesis):
     lines = ["| hypothesis | load | " + " | ".join(f"{n:g} rpm" for n in speeds) + " |",
              "|---|---|" + "---|" * len(speeds)]
 
-    def cell(s):
-        if s is None or s.detection_prominence_db is None:
+    def cell(group):
+        vals = [s.detection_prominence_db for s in group or () if s.detection_prominence_db is not None]
+        if not vals:
             return "-"
-        ref = s.reference_detection_prominence_db
-        mark = "**" if s.detected else ""
-        return f"{mark}{s.detection_prominence_db:.0f}{mark} ({'-' if ref is None else f'{ref:.0f}'})"
+        refs = [s.reference_detection_prominence_db for s in group if s.reference_detection_prominence_db is not None]
+        k = sum(1 for s in group if s.detected)
+        mark = "**" if 2 * k > len(group) else ""
+        ref = f"{sum(refs) / len(refs):.0f}" if refs else "-"
+        return f"{mark}{sum(vals) / len(vals):.0f}{mark} ({ref}; {k}/{len(group)})"
 
     for name, ss in summaries_by_hypothesis.items():
         for lc in LOAD_CASES:
-            by_n = {s.speed_rpm: s for s in ss if s.load_case == lc}
+            by_n = {n: g for (c, n), g in _by_case(ss).items() if c == lc}
             lines.append(f"| {name} | {lc} | " + " | ".join(cell(by_n.get(n)) for n in speeds) + " |")
     return lines
 
@@ -324,7 +358,8 @@ def _verdict_lines(results, summaries_by_hypothesis):
                      f"{_speeds(r[LIGHT]['detected_speeds_rpm'])} | "
                      f"{_speeds(r[LOADED]['detected_speeds_rpm'])} | {_yes(r['compresses_range'])} | "
                      f"{_yes(r['loses_low_speeds'])} |")
-    n_comp = [n for n, r in results.items() if r["compresses_range"]]
+    n_comp = [n for n, r in results.items() if r["compresses_range"] == "yes"]
+    n_und = [n for n, r in results.items() if r["compresses_range"] == "undecided"]
     same = [n for n, r in results.items() if r[LIGHT]["fiv_speeds_rpm"] == r[LOADED]["fiv_speeds_rpm"]]
     every = [s for ss in summaries_by_hypothesis.values() for s in ss if s.reference_detected is not None]
     ref_hits = sum(1 for s in every if s.reference_detected)
@@ -336,8 +371,9 @@ def _verdict_lines(results, summaries_by_hypothesis):
             fragile.append(f"{name} compresses at margins {_margins(ms['compresses_range_at_db'])} dB"
                            + (f" and shows the paper's low-speed pattern at {_margins(ms['loses_low_speeds_at_db'])} dB"
                               if ms["loses_low_speeds_at_db"] else ""))
-    lines += ["", ("Hypotheses that compress the range: " + ", ".join(n_comp) + ".") if n_comp else
-              "No hypothesis compresses the range.",
+    lines += ["", (("Hypotheses that compress the range: " + ", ".join(n_comp) + ".") if n_comp else
+                   "No hypothesis compresses the range for sure.")
+              + (f" Undecided (the intervals allow either): {', '.join(n_und)}." if n_und else ""),
               *(["", "That is at the rule's 10 dB margin, fixed before the study. The verdicts of the hypotheses judged by "
                  "detection depend on that margin (section *Sensitivity to the detection margin*): "
                  + "; ".join(fragile) + "."] if fragile else []),
@@ -382,8 +418,9 @@ def _reasoning_lines(results, summaries_by_hypothesis, figures):
         "bury the latter; the model has only the accelerometer noise. References detected here: "
         + (", ".join(f"{lc} {n:g} rpm ({k}x)" for (lc, n), k in sorted(_ref_detected(summaries_by_hypothesis).items()))
            or "none") + ". The numbers: band prominence of the "
-        "measured record over its flanks [dB], the run and, in brackets, its constant-friction reference; bold "
-        "where the run is detected (>= 10 dB):",
+        "measured record over its flanks [dB], mean over the realizations of the run and, in brackets, of its "
+        "constant-friction reference, with the number of realizations detected (k/n); bold where most realizations "
+        "are detected (>= 10 dB):",
         "",
         *_prominence_table(summaries_by_hypothesis),
         "",

@@ -15,7 +15,7 @@ from rotorbearing.analysis.spectrum import amplitude_spectrum
 from rotorbearing.campaign import load_case_style as lcs
 from rotorbearing.plotting import new_axes
 
-__all__ = ["plot_band_peak_vs_speed", "plot_case_spectrum", "plot_case_time_history", "plot_case_orbit",
+__all__ = ["plot_band_peak_vs_speed", "plot_fig11_ensemble", "plot_case_spectrum", "plot_case_time_history", "plot_case_orbit",
            "plot_reduced_comparison"]
 
 
@@ -61,6 +61,58 @@ def plot_band_peak_vs_speed(rows, ax=None):
     ax.set_title("Friction-band (1.1-1.6 kHz) peak; filled = FIV present")
     ax.legend(fontsize=7)
     ax.grid(True, which="both", alpha=0.3)
+    return fig
+
+
+def _errorbars(entries, key):
+    """Speeds [rpm], values and (lower, upper) error lengths of a statistic over the cases of one load."""
+    es = sorted((e for e in entries if e.get(key)), key=lambda e: e["speed_rpm"])
+    n = np.array([e["speed_rpm"] for e in es])
+    mid = np.array([e[key]["mean" if "mean" in e[key] else "estimate"] for e in es], dtype=float)
+    ci = np.array([e[key]["ci95"] if e[key].get("ci95") is not None else [m, m] for e, m in zip(es, mid)],
+                  dtype=float).reshape(-1, 2)
+    return n, mid, np.vstack([mid - ci[:, 0], ci[:, 1] - mid]).clip(min=0.0)
+
+
+def plot_fig11_ensemble(entries, threshold=0.5):
+    """The paper's Fig 11 from the ensembles: band amplitude and detection probability against speed, per load.
+
+    Parameters
+    ----------
+    entries : iterable of dict
+        The campaign's per-case entries (:func:`rotorbearing.campaign.ensembles.case_entries`
+        values): ``load_case``, ``speed_rpm``, ``detection_band_amplitude_m_s2`` (mean, ci95) and
+        ``detection_probability`` (estimate, ci95).
+    threshold : float
+        The detection threshold on the probability, drawn as a line [-].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Left: band amplitude of the measured record [m/s^2], ensemble mean with its 95 % interval
+        (log scale); right: detection probability with its Wilson interval.
+    """
+    entries = list(entries)
+    fig, (ax_a, ax_p) = plt.subplots(1, 2, figsize=(11.0, 4.2))
+    for lc in dict.fromkeys(e["load_case"] for e in entries):
+        st = lcs.style(lc)
+        mine = [e for e in entries if e["load_case"] == lc]
+        for ax, key in ((ax_a, "detection_band_amplitude_m_s2"), (ax_p, "detection_probability")):
+            n, mid, err = _errorbars(mine, key)
+            if n.size:
+                ax.errorbar(n, mid, yerr=err, marker=st["marker"], color=st["color"], capsize=3, label=lcs.label(lc))
+    ax_a.set_yscale("log")
+    ax_a.set_ylabel("band amplitude of the measured acceleration [m/s^2]")
+    ax_a.set_title("Band amplitude (1.1-1.6 kHz): mean, 95 % interval")
+    ax_p.axhline(threshold, color="0.5", ls=":", lw=1.0, label=f"threshold {threshold:g}")
+    ax_p.set_ylim(-0.03, 1.03)
+    ax_p.set_ylabel("detection probability [-]")
+    ax_p.set_title("Detection probability: k/n, Wilson 95 % interval")
+    for ax in (ax_a, ax_p):
+        ax.set_xlabel("shaft speed n [rpm]")
+        ax.grid(True, which="both", alpha=0.3)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=7)
     return fig
 
 

@@ -8,7 +8,13 @@ import io
 from rotorbearing.campaign.mechanisms import compresses_range
 from rotorbearing.fiv.summary import SUMMARY_COLUMNS, FIVCaseSummary
 
-__all__ = ["SUMMARY_COLUMNS", "summary_rows", "summary_csv", "fiv_speed_ranges", "report_markdown"]
+__all__ = ["SUMMARY_COLUMNS", "REALIZATION_COLUMNS", "summary_rows", "summary_csv", "fiv_speed_ranges",
+           "report_markdown", "first_realization_rows"]
+
+#: Trailing columns of summary.csv when the cases are ensembles: the case (load case x speed) a
+#: row belongs to and the realization's index and seed (:mod:`rotorbearing.case.ensemble`). A
+#: table of single records (written before ensembles) has none of them and still reads.
+REALIZATION_COLUMNS = ("ensemble_id", "realization", "realization_seed")
 
 #: Where the load-comparison verdict on the load's effect points for the candidate mechanisms.
 MECHANISMS_POINTER = ("Which mechanisms could make the load compress the range (pressure-dependent friction, "
@@ -17,10 +23,12 @@ MECHANISMS_POINTER = ("Which mechanisms could make the load compress the range (
 
 
 def summary_rows(outcomes):
-    """Flatten case summaries (CaseOutcome list) into rows with :data:`SUMMARY_COLUMNS`.
+    """Flatten case summaries (CaseOutcome list) into rows with :data:`SUMMARY_COLUMNS`, one per realization.
 
     Each summary (a case file's dict) is read back as a
-    :class:`~rotorbearing.fiv.summary.FIVCaseSummary`, whose ``to_row()`` is the row.
+    :class:`~rotorbearing.fiv.summary.FIVCaseSummary`, whose ``to_row()`` is the row; a
+    realization's case file adds :data:`REALIZATION_COLUMNS` (its case's ensemble id, its index
+    and seed). Sorted by load case, speed and realization.
     """
     rows = []
     for o in outcomes:
@@ -28,9 +36,20 @@ def summary_rows(outcomes):
         if not s:
             rows.append({"load_case": o.case_id, "status": f"error: {str(o.error).splitlines()[0]}"})
             continue
-        rows.append(FIVCaseSummary.from_dict(s).to_row())
-    rows.sort(key=lambda r: (str(r.get("load_case")), r.get("speed_rpm") or 0.0))
+        row = FIVCaseSummary.from_dict(s).to_row()
+        draw = s.get("realization")
+        if isinstance(draw, dict):
+            row.update({"ensemble_id": f"{row['load_case']}_{float(row['speed_rpm']):g}rpm",
+                        "realization": draw.get("index"), "realization_seed": draw.get("seed")})
+        rows.append(row)
+    rows.sort(key=lambda r: (str(r.get("load_case")), r.get("speed_rpm") or 0.0, r.get("realization") or 0))
     return rows
+
+
+def first_realization_rows(rows):
+    """The rows of each case's first realization (index 0, or the single record of a table without
+    realizations): the representative record shown in the report's per-case tables."""
+    return [r for r in rows if not r.get("realization")]
 
 
 def _fmt(v):
@@ -44,12 +63,14 @@ def _fmt(v):
 
 
 def summary_csv(rows):
-    """CSV text of the rows (every column of :data:`SUMMARY_COLUMNS`)."""
+    """CSV text of the rows (every column of :data:`SUMMARY_COLUMNS`, then :data:`REALIZATION_COLUMNS` when
+    a row has a realization: a table of single records keeps the columns it always had)."""
+    cols = SUMMARY_COLUMNS + (REALIZATION_COLUMNS if any("realization" in r for r in rows) else ())
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
-    w.writerow(SUMMARY_COLUMNS)
+    w.writerow(cols)
     for r in rows:
-        w.writerow([_fmt(r.get(c)) for c in SUMMARY_COLUMNS])
+        w.writerow([_fmt(r.get(c)) for c in cols])
     return buf.getvalue()
 
 
@@ -165,8 +186,13 @@ def _verdict_normal(diffs, n_same, max_rel, rows):
     return verdict + " " + " ".join(parts)
 
 
-def report_markdown(rows, *, setup, figures, timing, preset):
+def report_markdown(rows, *, setup, figures, timing, preset, ensemble=None):
     """The campaign report (markdown) with a claim-by-claim verdict computed from ``rows``.
+
+    With ``ensemble`` (the study's ensemble block: per-case statistics, detected speeds, range
+    verdicts, the Fig 11 trend; :mod:`rotorbearing.campaign.ensemble_report`), the verdict on the
+    load is the ensembles' yes / no / undecided, and the per-case tables show each case's first
+    realization (every realization is a row of ``summary.csv``).
 
     Parameters
     ----------
@@ -180,11 +206,16 @@ def report_markdown(rows, *, setup, figures, timing, preset):
         Wall times of the campaign.
     preset : str
     """
-    ok = [r for r in rows if r.get("status") == "success"]
+    from rotorbearing.campaign.ensemble_report import ensemble_lines, fig11_lines
+
+    ok = [r for r in first_realization_rows(rows) if r.get("status") == "success"]
     ranges = fiv_speed_ranges(ok)
-    lines = _setup_and_cases_lines(ok, len(rows), setup, figures, ranges, preset)
+    lines = _setup_and_cases_lines(ok, len(rows), setup, figures, ranges, preset, ensemble is not None)
+    if ensemble is not None:
+        lines += ensemble_lines(ensemble)
+        lines += fig11_lines(ensemble["fig11"], figures["fig11_ensemble"])
     lines += _reduced_lines(ok, figures)
-    lines += _paper_verdict_lines(ok, ranges)
+    lines += _paper_verdict_lines(ok, ranges, None if ensemble is None else ensemble["range_verdict"])
     lines += [
         "## Timing",
         "",
@@ -211,13 +242,16 @@ def _normal_vibration_diffs(ok):
     return diffs, n_same, max_rel
 
 
-def _setup_and_cases_lines(ok, n_rows, setup, figures, ranges, preset):
+def _setup_and_cases_lines(ok, n_rows, setup, figures, ranges, preset, ensembles=False):
     """Title, set-up table, FIV rule, Fig 11 and the cases' tables."""
+    first = (" The per-case tables below show the first realization of each case (`realization` 0 in "
+             "`summary.csv`); the ensemble statistics are in the next sections.") if ensembles else ""
     return [
         "# Load comparison: zero load against 0.2 MPa, multibody model against the reduced model",
         "",
-        f"Preset `{preset}`; {len(ok)} of {n_rows} cases succeeded. Generated by "
-        "`rotorbearing run load-comparison`; every number below is computed from `summary.csv`.",
+        f"Preset `{preset}`; {len(ok)} cases shown, {n_rows} records (realizations) in `summary.csv`. Generated by "
+        "`rotorbearing run load-comparison`; every number below is computed from `summary.csv` and "
+        "`summary.json`." + first,
         "",
         "## Set-up",
         "",
@@ -234,7 +268,8 @@ def _setup_and_cases_lines(ok, n_rows, setup, figures, ranges, preset):
         "",
         f"![band peak against speed]({figures['fig11']})",
         "",
-        "Speeds with FIV: " + "; ".join(f"{k}: {v if v else 'none'}" for k, v in sorted(ranges.items())) + ".",
+        ("Speeds with FIV in the first realization: " if ensembles else "Speeds with FIV: ")
+        + "; ".join(f"{k}: {v if v else 'none'}" for k, v in sorted(ranges.items())) + ".",
         "",
         "## Cases",
         "",
@@ -287,9 +322,21 @@ def _reduced_lines(ok, figures):
     ]
 
 
-def _paper_verdict_lines(ok, ranges):
+def _load_verdict_text(ranges, range_verdicts):
+    """Verdict 1: from the ensembles (yes / no / undecided by both rules) or, without, from one record's sets."""
+    from rotorbearing.campaign.ensemble_report import range_verdict_text
+
+    if range_verdicts is None:
+        v_load, why_load = _verdict_load(ranges)
+        return f"Verdict: {v_load}. In the model, {why_load}. "
+    return ("Verdict from the ensembles (yes: the 0.2 MPa set is a strict subset of the zero-load set however "
+            "the undecided speeds fall; no: it is not, however they fall; undecided otherwise). "
+            + range_verdict_text(range_verdicts.get("detected"), "the detection rule (what the rig measured)") + " "
+            + range_verdict_text(range_verdicts.get("fiv_present"), "the stave-level presence rule") + " ")
+
+
+def _paper_verdict_lines(ok, ranges, range_verdicts=None):
     """The verdicts on the paper's two conclusions and the multibody model's regimes."""
-    v_load, why_load = _verdict_load(ranges)
     diffs, n_same, max_rel = _normal_vibration_diffs(ok)
     regimes = {}
     for r in ok:
@@ -298,7 +345,7 @@ def _paper_verdict_lines(ok, ranges):
         "## Verdicts on the paper's conclusions",
         "",
         "**1. \"The increase of load compresses the speed range where the friction-induced vibration occurs.\"**",
-        f"Verdict: {v_load}. In the model, {why_load}. " + _damping_note(ok)
+        _load_verdict_text(ranges, range_verdicts) + _damping_note(ok)
         + " " + MECHANISMS_POINTER,
         "",
         "**2. \"The normal vibration makes the friction-induced vibration quasi-periodic or chaotic and harder to "

@@ -52,7 +52,8 @@ from rotorbearing.case.run import run_case
 from rotorbearing.case.spec import CaseSpec
 
 __all__ = ["EnsembleSettings", "Realization", "EnsembleResult", "realization_seed", "realization_spec",
-           "run_ensemble", "bearing_friction_coefficient", "ensemble_summary", "reference_records"]
+           "run_ensemble", "bearing_friction_coefficient", "ensemble_summary", "reference_records",
+           "preset_ensemble", "realization_record", "realization_from_record"]
 
 
 @dataclass(frozen=True)
@@ -130,6 +131,71 @@ def realization_spec(spec: CaseSpec, settings: EnsembleSettings, index: int) -> 
     return spec.replace(params=params), Realization(int(index), seed, float(ramp), float(settle), float(phase))
 
 
+def preset_ensemble(name: str) -> EnsembleSettings:
+    """The ensemble settings of preset ``name``: its ``[ensemble]`` table, validated.
+
+    ``models/presets/<name>.toml`` declares ``realizations``, ``base_seed``, ``ramp_jitter`` and
+    ``start_offset_max_s`` (the fields of :class:`EnsembleSettings`); a missing key takes the
+    field's default, an unknown one is an error naming the file.
+
+    Raises
+    ------
+    ParameterError
+        Unknown preset, unknown key or a value out of range (naming the file and the field).
+
+    Examples
+    --------
+    >>> preset_ensemble("quick").realizations >= 1
+    True
+    """
+    from rotorbearing.io import dataclass_from_dict
+    from rotorbearing.presets import preset_path, read_preset
+
+    table = read_preset(name).get("ensemble", {})
+    return dataclass_from_dict(EnsembleSettings, dict(table), where=f"{preset_path(name)} [ensemble]")
+
+
+def realization_record(settings: EnsembleSettings, index: int) -> dict:
+    """What a case record holds of realization ``index`` of ``settings`` (JSON-ready).
+
+    ``{"index", "seed", "base_seed", "ramp_jitter", "start_offset_max_s"}``: everything the
+    realization's draws depend on (not the ensemble size, so that a larger ensemble reuses the
+    cached realizations of a smaller one), the seed written out so that a cached case file says
+    which draw it holds and its fingerprint changes with it.
+    """
+    if isinstance(index, bool) or not isinstance(index, (int, np.integer)) or not 0 <= index < settings.realizations:
+        raise ParameterError(f"realization index must be a whole number in [0, {settings.realizations - 1}], "
+                             f"got {index!r}")
+    return {"index": int(index), "seed": realization_seed(settings.base_seed, index),
+            "base_seed": int(settings.base_seed), "ramp_jitter": float(settings.ramp_jitter),
+            "start_offset_max_s": float(settings.start_offset_max_s)}
+
+
+def realization_from_record(spec: CaseSpec, record: dict, *, where: str = "realization") -> tuple[CaseSpec, Realization]:
+    """Inverse of :func:`realization_record` applied to ``spec``: the realization's spec and draws.
+
+    Raises
+    ------
+    ParameterError
+        A missing or unknown key, a bad value, or a ``seed`` that is not the one of
+        ``(base_seed, index)`` (a record edited by hand or written by other code).
+    """
+    keys = {"index", "seed", "base_seed", "ramp_jitter", "start_offset_max_s"}
+    if not isinstance(record, dict) or set(record) != keys:
+        got = sorted(record) if isinstance(record, dict) else type(record).__name__
+        raise ParameterError(f"{where}: expected the keys {sorted(keys)}, got {got}")
+    index = record["index"]
+    if isinstance(index, bool) or not isinstance(index, (int, np.integer)) or index < 0:
+        raise ParameterError(f"{where}.index must be a whole number >= 0, got {index!r}")
+    settings = EnsembleSettings(realizations=int(index) + 1, base_seed=record["base_seed"],
+                                ramp_jitter=record["ramp_jitter"], start_offset_max_s=record["start_offset_max_s"])
+    expected = realization_seed(settings.base_seed, index)
+    if record["seed"] != expected:
+        raise ParameterError(f"{where}.seed = {record['seed']!r} is not the seed of base_seed "
+                             f"{settings.base_seed}, index {index} ({expected})")
+    return realization_spec(spec, settings, int(index))
+
+
 def bearing_friction_coefficient(result: CaseResult) -> float | None:
     """Bearing-level friction coefficient of a case, as the rig measured Table 1 [-].
 
@@ -166,7 +232,9 @@ def ensemble_summary(results) -> dict:
         ``reference_detection_probability`` (the rule on the constant-friction references,
         a false-alarm estimate), and as ``mean``, ``ci95``, ``std``, ``n`` (Student t):
         ``band_peak_m_s2`` (stave band peak), ``measured_band_peak_m_s2``,
-        ``detection_prominence_db`` and ``bearing_friction_coefficient``. An entry is None
+        ``detection_prominence_db``, ``detection_band_amplitude_m_s2`` (the amplitude rule's band
+        amplitude of the measured record, the quantity of the paper's Fig 11) and
+        ``bearing_friction_coefficient``. An entry is None
         when no realization provides it.
     """
     results = list(results)
@@ -180,6 +248,7 @@ def ensemble_summary(results) -> dict:
         "band_peak_m_s2": _mean_dict([x.band_peak_m_s2 for x in s]),
         "measured_band_peak_m_s2": _mean_dict([x.measured_band_peak_m_s2 for x in s]),
         "detection_prominence_db": _mean_dict([x.detection_prominence_db for x in s]),
+        "detection_band_amplitude_m_s2": _mean_dict([x.detection_band_amplitude_m_s2 for x in s]),
         "bearing_friction_coefficient": _mean_dict([bearing_friction_coefficient(r) for r in results]),
     }
 

@@ -1,9 +1,13 @@
 """Zero load against 0.2 MPa over speed, and the multibody model against the reduced model.
 
-Run with ``rotorbearing run load-comparison [--quick] [--out DIR] [--workers N]``.
-Every case (load case x speed) is run on local worker processes by the sweep
-engine, saved atomically as it finishes (an interrupted campaign resumes), and
-then collected into summary.csv, summary.json, figures and report.md.
+Run with ``rotorbearing run load-comparison [--quick] [--out DIR] [--workers N] [--realizations N]``.
+Every case (load case x speed) is an ensemble of seeded realizations (the preset's ``[ensemble]``
+table, or ``--realizations``); every realization is run on local worker processes by the sweep
+engine, saved atomically as it finishes (an interrupted campaign resumes; a cached realization is
+reused only for the same record, its index and seed included), and then collected into
+summary.csv (one row per realization), summary.json (per case the ensemble statistics, per load
+the detected speeds with their probabilities, the range verdict yes / no / undecided, the Fig 11
+trend), figures and report.md.
 """
 
 from __future__ import annotations
@@ -14,18 +18,27 @@ from pathlib import Path
 
 import numpy as np
 
+from rotorbearing._validation import ParameterError
 from rotorbearing.argparsing import ArgumentParser, check_count, check_out_dir
-from rotorbearing.campaign.load_comparison import LOAD_CASES, SPEEDS_RPM, campaign_params, campaign_records
-from rotorbearing.campaign.load_comparison import load_comparison_case
+from rotorbearing.campaign.ensembles import (
+    band_amplitude_trend,
+    case_entries,
+    group_results,
+    load_range_verdicts,
+    speed_verdicts,
+)
+from rotorbearing.campaign.load_comparison import LOAD_CASES, SPEEDS_RPM, campaign_ensemble, campaign_params
+from rotorbearing.campaign.load_comparison import campaign_records, load_comparison_case
 from rotorbearing.fiv.summary import FIVCaseSummary
 from rotorbearing.campaign.plot import (
     plot_band_peak_vs_speed,
     plot_case_orbit,
     plot_case_spectrum,
     plot_case_time_history,
+    plot_fig11_ensemble,
     plot_reduced_comparison,
 )
-from rotorbearing.campaign.report import fiv_speed_ranges, report_markdown, summary_csv, summary_rows
+from rotorbearing.campaign.report import first_realization_rows, report_markdown, summary_csv, summary_rows
 from rotorbearing.faults import IGNORE_FREE_SPACE_OPTION
 from rotorbearing.io import atomic_write_text, save_figure, save_json, versions
 from rotorbearing.sweep import run_cases
@@ -42,6 +55,12 @@ KEY_SPEED_RPM = 87.0
 def parse_args(argv):
     p = ArgumentParser(prog="rotorbearing run load-comparison", description=__doc__.splitlines()[0])
     p.add_argument("--quick", action="store_true", help="short windows and a coarse model (tests, first look)")
+    p.add_argument("--preset", default=None, choices=("default", "full", "quick"),
+                   help="preset (models/presets/<name>.toml; default: default, or quick with --quick)")
+    p.add_argument("--realizations", type=int, default=None,
+                   help="realizations per case (>= 1; default: the preset's [ensemble] realizations)")
+    p.add_argument("--base-seed", type=int, default=None,
+                   help="seed of the ensembles (>= 0; default: the preset's [ensemble] base_seed)")
     p.add_argument("--out", type=Path, default=None, help=f"output folder (default {DEFAULT_OUT})")
     p.add_argument("--workers", type=int, default=None, help="worker processes (>= 1; default: all cores)")
     p.add_argument("--executor", choices=("serial", "processes", "dask"), default="processes")
@@ -83,18 +102,20 @@ def _setup_table(params):
     ]
 
 
-def _case_figures(out, outcomes, params_by_case):
+def _case_figures(out, groups, params_by_case):
+    """Spectrum, time history and orbit of each case's first realization with signals, named by the case."""
     figs = {}
     fig_dir = out / "figures"
-    for o in outcomes:
-        npz = out / "cases" / o.case_id / "signals.npz"
-        if not o.summary or not npz.exists():
+    for eid, g in groups.items():
+        cid = next((c for c in g["case_ids"] if (out / "cases" / c / "signals.npz").exists()), None)
+        if cid is None:
             continue
-        s = FIVCaseSummary.from_dict(o.summary)
+        npz = out / "cases" / cid / "signals.npz"
+        s = next(r.summary for c, r in zip(g["case_ids"], g["results"]) if c == cid)
         with np.load(npz) as d:
             data = {k: d[k] for k in d.files}
         title = f"{s.load_case}, {s.speed_rpm:g} rpm"
-        p = params_by_case[o.case_id]
+        p = params_by_case[eid]
         sub = "" if s.speed_rpm == KEY_SPEED_RPM else "cases/"
         for kind, fig in (
             ("spectrum", plot_case_spectrum(data, f"Bearing acceleration spectrum, {title}",
@@ -103,9 +124,9 @@ def _case_figures(out, outcomes, params_by_case):
             ("orbit", plot_case_orbit(data, f"Journal orbit at mid-bearing, {title}",
                                       clearance_m=p.stern_bearing.clearance_m)),
         ):
-            path = fig_dir / f"{sub}{kind}_{o.case_id}.png"
+            path = fig_dir / f"{sub}{kind}_{eid}.png"
             save_figure(fig, path)
-            figs[f"{kind}_{o.case_id}"] = str(path.relative_to(out))
+            figs[f"{kind}_{eid}"] = str(path.relative_to(out))
     return figs
 
 
@@ -118,48 +139,80 @@ def _figure_bytes(records) -> float:
 
 def main(argv=None) -> int:
     args = parse_args(argv)
-    preset = "quick" if args.quick else "default"
-    out = args.out or (DEFAULT_OUT.parent / "load_comparison_quick" if args.quick else DEFAULT_OUT)
+    preset = args.preset or ("quick" if args.quick else "default")
+    if args.quick and preset != "quick":
+        raise ParameterError(f"--quick runs the quick preset; got --preset {preset}")
+    default_out = {"quick": DEFAULT_OUT.parent / "load_comparison_quick",
+                   "full": DEFAULT_OUT.parent / "load_comparison_full"}.get(preset, DEFAULT_OUT)
+    out = args.out or default_out
     workers = check_count("--workers", args.workers)
-    records = campaign_records(preset, args.speeds, args.load_cases)
+    realizations = None if args.realizations is None else check_count("--realizations", args.realizations)
+    ensemble = campaign_ensemble(preset, realizations, args.base_seed)
+    records = campaign_records(preset, args.speeds, args.load_cases, ensemble=ensemble)
     if args.scheduler is not None:
         check_scheduler_address(args.scheduler)  # before anything is written
     out = check_out_dir(out)
     with out_dir_lock(out):
-        return _run(args, preset, out, workers, records)
+        return _run(args, preset, out, workers, records, ensemble)
 
 
-def _run(args, preset, out, workers, records):
+def _ensemble_block(records, outcomes, ensemble):
+    """The ensembles of the campaign: groups of results and the summary.json block (pure)."""
+    import dataclasses
+
+    groups = group_results(records, outcomes)
+    entries = case_entries(groups)
+    return groups, {"settings": dataclasses.asdict(ensemble), "cases": entries,
+                    "detected_speeds": speed_verdicts(entries, "detected"),
+                    "fiv_speeds": speed_verdicts(entries, "fiv_present"),
+                    "range_verdict": load_range_verdicts(entries),
+                    "fig11": band_amplitude_trend(groups, entries)}
+
+
+def _run(args, preset, out, workers, records, ensemble):
     t0 = time.perf_counter()
     outcomes = run_cases(load_comparison_case, records, out, executor=args.executor, workers=workers,
                          scheduler=args.scheduler, progress=not args.no_progress, desc="load comparison",
                          check_space=not args.ignore_free_space, extra_output_bytes=_figure_bytes(records))
     t_cases = time.perf_counter() - t0
     rows = summary_rows(outcomes)
-    params_by_case = {r["case_id"]: campaign_params(r["load_case"], r["speed_rpm"], preset) for r in records}
+    groups, block = _ensemble_block(records, outcomes, ensemble)
+    params_by_case = {r["ensemble_id"]: campaign_params(r["load_case"], r["speed_rpm"], preset) for r in records}
     atomic_write_text(out / "summary.csv", summary_csv(rows))
     save_json(out / "summary.json", {
         "preset": preset,
-        "cases": {o.case_id: o.summary for o in outcomes},
+        "ensemble": block["settings"],
+        "cases": block["cases"],
+        "detected_speeds": block["detected_speeds"],
+        "fiv_speeds": block["fiv_speeds"],
+        "range_verdict": block["range_verdict"],
+        "fig11": block["fig11"],
+        "realization_cases": {o.case_id: o.summary for o in outcomes if o.summary},
         "errors": {o.case_id: o.error for o in outcomes if not o.ok},
-        "fiv_speeds_rpm": fiv_speed_ranges([r for r in rows if r.get("status") == "success"]),
         "versions": versions(),
     })
-    figures = {"fig11": "figures/fig11_band_peak_vs_speed.png", "reduced": "figures/reduced_vs_multibody.png"}
-    ok_rows = [FIVCaseSummary.from_dict(o.summary) for o in outcomes if o.summary]
+    figures = {"fig11": "figures/fig11_band_peak_vs_speed.png", "reduced": "figures/reduced_vs_multibody.png",
+               "fig11_ensemble": "figures/fig11_ensemble.png"}
+    first = {g["case_ids"][0] for g in groups.values() if g["case_ids"]}
+    ok_rows = [FIVCaseSummary.from_dict(o.summary) for o in outcomes if o.summary and o.case_id in first]
     ok_rows = [s for s in ok_rows if s.completed]
     save_figure(plot_band_peak_vs_speed(ok_rows), out / figures["fig11"])
+    save_figure(plot_fig11_ensemble(block["cases"].values()), out / figures["fig11_ensemble"])
     save_figure(plot_reduced_comparison(ok_rows), out / figures["reduced"])
-    figures.update(_case_figures(out, outcomes, params_by_case))
+    figures.update(_case_figures(out, groups, params_by_case))
+    n_done = sum(o.status == "done" for o in outcomes)
+    t_done = sum(o.wall_time_s for o in outcomes if o.status == "done")
     timing = {
+        "realizations per case": str(ensemble.realizations),
+        "mean wall time of a realization run now (one worker) [s]": f"{t_done / n_done:.1f}" if n_done else "-",
         "wall time of this run [s]": f"{t_cases:.1f}",
-        "cases run now / found from earlier runs": f"{sum(o.status == 'done' for o in outcomes)} / "
+        "realizations run now / found from earlier runs": f"{sum(o.status == 'done' for o in outcomes)} / "
                                                    f"{sum(o.status == 'cached' for o in outcomes)}",
-        "failed cases": str(sum(not o.ok for o in outcomes)),
+        "failed realizations": str(sum(not o.ok for o in outcomes)),
         "sum of case wall times, including cases from earlier runs [s]": f"{sum(o.wall_time_s for o in outcomes):.1f}",
     }
     text = report_markdown(rows, setup=_setup_table(next(iter(params_by_case.values()))), figures=figures,
-                           timing=timing, preset=preset)
+                           timing=timing, preset=preset, ensemble=block)
     key = [k for k in figures if k.endswith(f"_{KEY_SPEED_RPM:g}rpm")]
     if key:
         text += "\n## Spectra, time histories and orbits at 87 rpm (paper Figs 3, 4, 5 and 10)\n\n"
@@ -168,8 +221,10 @@ def _run(args, preset, out, workers, records):
     failed = [o for o in outcomes if not o.ok]
     for o in failed:
         print(f"case {o.case_id} failed: {str(o.error).splitlines()[0]}", file=sys.stderr)
-    print(f"load comparison ({preset}): {len(outcomes) - len(failed)} of {len(outcomes)} cases in {t_cases:.1f} s; "
-          f"report: {out / 'report.md'}")
+    verdict = (block["range_verdict"].get("detected") or {}).get("verdict", "not decided")
+    print(f"load comparison ({preset}): {len(outcomes) - len(failed)} of {len(outcomes)} realizations "
+          f"({len(groups)} cases x {ensemble.realizations}) in {t_cases:.1f} s; the load compresses the detected "
+          f"range: {verdict}; report: {out / 'report.md'}")
     return 0 if not failed else 1
 
 

@@ -1,12 +1,14 @@
 """Which mechanism could make the 0.2 MPa load compress the FIV speed range: the hypotheses, case by case.
 
 Run with ``rotorbearing run load-mechanisms [--quick] [--out DIR] [--workers N]
-[--hypotheses NAME ...] [--speeds RPM ...] [--executor processes|serial] [--no-onset-maps]
-[--no-progress]``. Every hypothesis of
+[--hypotheses NAME ...] [--speeds RPM ...] [--realizations N] [--executor processes|serial]
+[--no-onset-maps] [--no-progress]``. Every hypothesis of
 :mod:`rotorbearing.campaign.mechanisms` (a parameter-override set on the default model) is
-run over the load comparison's 14 cases through the same case function
+run over the load comparison's 14 cases, each an ensemble of seeded realizations (the preset's
+``[ensemble]`` table), through the same case function
 (:func:`rotorbearing.campaign.load_comparison.load_comparison_case`) and the sweep engine,
-so cases are atomic, cached and resumable (``cases/<hypothesis>_<load>_<n>rpm.json``). Then
+so cases are atomic, cached and resumable (``cases/<hypothesis>_<load>_<n>rpm_r<i>.json``);
+``compresses_range`` is "yes", "no" or "undecided" from the ensembles at the declared margin. Then
 both loads' onset maps (H0, speed x stave damping ratio, with the linear-stability boundary)
 run through the fiv-onset-map study into ``onset_<load>/``. Outputs: summary.json,
 report.md, figures/ (default folder results/load_mechanisms, or results/load_mechanisms_quick
@@ -21,7 +23,7 @@ import time
 from pathlib import Path
 
 from rotorbearing.argparsing import ArgumentParser, check_count, check_out_dir
-from rotorbearing.campaign.load_comparison import LOAD_CASES, SPEEDS_RPM, load_comparison_case
+from rotorbearing.campaign.load_comparison import LOAD_CASES, SPEEDS_RPM, campaign_ensemble, load_comparison_case
 from rotorbearing.campaign.mechanisms import HYPOTHESES, check_hypotheses, mechanism_records
 from rotorbearing.campaign.mechanisms_plot import plot_fig11_grid
 from rotorbearing.campaign.mechanisms_report import RANGE_DEFINITION, hypothesis_result, report_markdown
@@ -49,6 +51,8 @@ def parse_args(argv):
                    help=f"hypotheses to run (default: all, or the quick set with --quick): {', '.join(HYPOTHESES)}")
     p.add_argument("--speeds", type=float, nargs="+", default=list(SPEEDS_RPM),
                    help="shaft speeds [rpm] (default: the campaign's seven)")
+    p.add_argument("--realizations", type=int, default=None,
+                   help="realizations per case (>= 1; default: the preset's [ensemble] realizations)")
     p.add_argument("--executor", choices=("processes", "serial"), default="processes")
     p.add_argument("--no-onset-maps", action="store_true", help="skip the two onset maps")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -63,7 +67,10 @@ def main(argv=None) -> int:
     names = check_hypotheses(args.hypotheses if args.hypotheses is not None else
                              (QUICK_HYPOTHESES if args.quick else tuple(HYPOTHESES)))
     workers = check_count("--workers", args.workers)
-    records = mechanism_records(names, preset, args.speeds)  # every case validated before anything is written
+    realizations = None if args.realizations is None else check_count("--realizations", args.realizations)
+    ensemble = campaign_ensemble(preset, realizations)
+    # every case validated before anything is written
+    records = mechanism_records(names, preset, args.speeds, ensemble=ensemble)
     out = check_out_dir(args.out or (DEFAULT_OUT.parent / "load_mechanisms_quick" if args.quick else DEFAULT_OUT))
     with out_dir_lock(out):
         return _run(args, preset, names, out, workers, records)
@@ -95,7 +102,7 @@ def _figure_bytes(records) -> float:
 
 def _run(args, preset, names, out, workers, records):
     t0 = time.perf_counter()
-    print(f"load-mechanisms ({preset}): {len(names)} hypotheses x {len(records) // len(names)} cases", flush=True)
+    print(f"load-mechanisms ({preset}): {len(names)} hypotheses x {len(records) // len(names)} realizations", flush=True)
     outcomes = run_cases(load_comparison_case, records, out, executor=args.executor, workers=workers,
                          progress=not args.no_progress, desc="load mechanisms",
                          check_space=not args.ignore_free_space, extra_output_bytes=_figure_bytes(records))
@@ -115,7 +122,7 @@ def _run(args, preset, names, out, workers, records):
         figures[f"onset_{lc}"] = f"onset_{lc}/fiv_onset_map.png"
     failed = [o for o in outcomes if not o.ok]
     timing = {
-        "hypotheses x cases": f"{len(names)} x {len(records) // len(names)}",
+        "hypotheses x realizations (cases x realizations per case)": f"{len(names)} x {len(records) // len(names)}",
         "wall time of the cases in this run [s]": f"{t_cases:.1f}",
         "cases run now / found from earlier runs": f"{sum(o.status == 'done' for o in outcomes)} / "
                                                    f"{sum(o.status == 'cached' for o in outcomes)}",
@@ -142,7 +149,7 @@ def _run(args, preset, names, out, workers, records):
                                                          onset=onset, timing=timing))
     for o in failed:
         print(f"case {o.case_id} failed: {str(o.error).splitlines()[0]}", file=sys.stderr)
-    comp = [n for n, r in results.items() if r["compresses_range"]]
+    comp = [n for n, r in results.items() if r["compresses_range"] == "yes"]
     print(f"load-mechanisms ({preset}): {len(outcomes) - len(failed)} of {len(outcomes)} cases in {t_cases:.1f} s, "
           f"onset maps {t_onset:.1f} s; compresses the range: {', '.join(comp) or 'none'}; "
           f"report: {out / 'report.md'}")

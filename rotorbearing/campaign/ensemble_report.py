@@ -1,0 +1,114 @@
+"""The load comparison report's ensemble sections: per-case statistics, detected speeds, the range verdict, Fig 11 (pure text).
+
+Input: the ``ensemble`` block the study builds (:mod:`rotorbearing.campaign.ensembles`):
+``{"settings", "cases", "detected_speeds", "fiv_speeds", "range_verdict", "fig11"}``.
+"""
+
+from __future__ import annotations
+
+from rotorbearing.campaign.ensembles import DECLINE_MAX_RPM, DETECTED_THRESHOLD
+from rotorbearing.campaign.load_case_style import label
+
+__all__ = ["ensemble_lines", "range_verdict_text", "fig11_lines"]
+
+#: The paper's Fig 11 observation judged here (its conclusion on the load).
+PAPER_FIG11 = ("faster decline of the band amplitude toward low speed under load; under 0.2 MPa not detected at "
+               "<= 43 rpm, at zero load still detected there")
+
+
+def _ci(d, fmt="{:.3g}"):
+    if not d:
+        return "-"
+    if "estimate" in d:
+        return f"{d['successes']}/{d['trials']} [{d['ci95'][0]:.2f}, {d['ci95'][1]:.2f}]"
+    ci = d.get("ci95")
+    return fmt.format(d["mean"]) + ("" if ci is None else f" [{fmt.format(ci[0])}, {fmt.format(ci[1])}]")
+
+
+def _speeds(v):
+    return ", ".join(f"{x:g}" for x in v) if v else "none"
+
+
+def _case_table(cases):
+    lines = ["| load | n [rpm] | realizations (judged) | detected k/n [95 % CI] | FIV present k/n [95 % CI] | "
+             "band peak [m/s^2] | prominence [dB] | band amplitude [m/s^2] | mu_b [-] |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for e in sorted(cases.values(), key=lambda e: (e["load_case"], e["speed_rpm"])):
+        lines.append(f"| {e['load_case']} | {e['speed_rpm']:g} | {e['realizations']} ({e['completed']}) | "
+                     f"{_ci(e.get('detection_probability'))} | {_ci(e.get('fiv_present_probability'))} | "
+                     f"{_ci(e.get('band_peak_m_s2'))} | {_ci(e.get('detection_prominence_db'), '{:.1f}')} | "
+                     f"{_ci(e.get('detection_band_amplitude_m_s2'))} | "
+                     f"{_ci(e.get('bearing_friction_coefficient'), '{:.3f}')} |")
+    return lines
+
+
+def range_verdict_text(rv, what) -> str:
+    """One sentence: the verdict of :func:`rotorbearing.analysis.stats.range_verdict` and the sets it rests on."""
+    if rv is None:
+        return f"By {what}: not decided (no speed judged under both loads)."
+    return (f"By {what}: **{rv['verdict']}**. Zero load: {_speeds(rv['sure_b'])} rpm for sure, "
+            f"{_speeds(rv['possible_b'])} rpm possibly; 0.2 MPa: {_speeds(rv['sure_a'])} rpm for sure, "
+            f"{_speeds(rv['possible_a'])} rpm possibly.")
+
+
+def ensemble_lines(ensemble) -> list:
+    """The report's section on the ensembles: settings, the per-case table, detected speeds per load."""
+    st = ensemble["settings"]
+    lines = [
+        "## Every case as an ensemble",
+        "",
+        f"Each case is an ensemble of {st['realizations']} seeded realizations (base seed {st['base_seed']}): the "
+        f"start-up ramp varied by +-{100 * st['ramp_jitter']:g} %, the record's start delayed by 0-"
+        f"{1e3 * st['start_offset_max_s']:g} ms, the unbalance phase drawn in [-pi, pi) when the load case has "
+        "an unbalance (`rotorbearing/case/ensemble.py`). Detection and presence as k of n with the Wilson 95 % "
+        "interval, the metrics as mean [95 % Student-t interval]. A speed is *detected* when the interval of "
+        f"its detection probability lies wholly above {DETECTED_THRESHOLD:g}, *not detected* when wholly below, "
+        "*undecided* otherwise.",
+        "",
+        *_case_table(ensemble["cases"]),
+        "",
+    ]
+    for key, what in (("detected_speeds", "detection rule"), ("fiv_speeds", "stave-level presence rule")):
+        for lc, rows in ensemble[key].items():
+            cells = [f"{r['speed_rpm']:g} ({r['status']}, p = {r['probability']:.2f})" if r["probability"] is not None
+                     else f"{r['speed_rpm']:g} (not judged)" for r in rows]
+            lines.append(f"- {what}, {label(lc)}: " + ("; ".join(cells) if cells else "no case") + ".")
+    return lines + [""]
+
+
+def fig11_lines(trend, figure) -> list:
+    """The paper's Fig 11 judged as a prediction: amplitude against speed, decline rate, lowest detected speed."""
+    lines = ["## The paper's Fig 11 judged as a prediction", "",
+             f"The paper: {PAPER_FIG11}. The model's band amplitude (the amplitude rule's quantity on the "
+             "measured record) against speed, ensemble mean with its 95 % interval, and the detection "
+             "probability with its Wilson interval:", "", f"![Fig 11 with intervals]({figure})", "",
+             "| load | decline rate toward low speed [dB per doubling of speed, 95 % CI] | fitted over [rpm] | "
+             "lowest detected speed [rpm] | lowest possibly detected speed [rpm] |", "|---|---|---|---|---|"]
+    for lc, t in trend.items():
+        d = t["decline_rate"]
+        rate = "-" if d is None else f"{d['db_per_doubling']:.2f} [{d['ci95'][0]:.2f}, {d['ci95'][1]:.2f}]"
+        span = "-" if d is None else f"{min(d['speeds_rpm']):g}-{max(d['speeds_rpm']):g} ({d['points']} points)"
+        low = "none" if t["lowest_detected_rpm"] is None else f"{t['lowest_detected_rpm']:g}"
+        poss = "none" if t["lowest_possibly_detected_rpm"] is None else f"{t['lowest_possibly_detected_rpm']:g}"
+        lines.append(f"| {label(lc)} | {rate} | {span} | {low} | {poss} |")
+    lines += ["", f"The decline rate is the least-squares slope of 20 log10(band amplitude) against log2(speed) "
+              f"over every realization at the speeds <= {DECLINE_MAX_RPM:g} rpm (positive: the level falls toward "
+              "low speed). " + _decline_verdict(trend), ""]
+    return lines
+
+
+def _decline_verdict(trend) -> str:
+    """Is the decline faster under load (intervals of the two slopes apart), slower, or undecided?"""
+    from rotorbearing.presets import load_cases_by_load
+
+    lcs = load_cases_by_load()
+    a, b = (trend.get(lc, {}).get("decline_rate") for lc in (lcs[-1], lcs[0]))
+    if a is None or b is None:
+        return "Faster decline under load: not decided (too few points)."
+    if a["ci95"][0] > b["ci95"][1]:
+        v = "yes (the loaded slope's interval lies wholly above the zero-load one)"
+    elif a["ci95"][1] < b["ci95"][0]:
+        v = "no, the opposite (the loaded slope's interval lies wholly below the zero-load one)"
+    else:
+        v = "undecided (the two slopes' intervals overlap)"
+    return f"Faster decline under load: {v}."

@@ -1,0 +1,213 @@
+"""The load comparison's cases as ensembles: per-case statistics, detected speeds and the range verdict (pure).
+
+The sweep engine returns one outcome per realization (:func:`rotorbearing.campaign.load_comparison.
+campaign_records`); here they are grouped by case (load case x speed, the record's ``ensemble_id``)
+and turned into what the campaign reports:
+
+- :func:`case_entries`: per case the ensemble statistics of
+  :func:`rotorbearing.case.ensemble.ensemble_summary` (detection probability with its Wilson
+  interval, band peak, prominence, band amplitude and mu_b as means with Student-t intervals);
+- :func:`speed_verdicts`: per load the speeds with their detection (or FIV) probability and whether
+  the speed is detected (interval wholly above 1/2), not detected (wholly below) or undecided;
+- :func:`load_range_verdicts`: "the load compresses the range" as ``"yes"``, ``"no"`` or
+  ``"undecided"`` (:func:`rotorbearing.analysis.stats.range_verdict` with the set rule
+  :func:`rotorbearing.campaign.mechanisms.compresses_range`), by the detection rule and by the
+  stave-level presence rule;
+- :func:`band_amplitude_trend`: the paper's Fig 11 judged as a prediction: band amplitude against
+  speed per load, its decline rate toward low speed and the lowest detected speed.
+
+No I/O: case summaries (dicts of the case files) in, dicts out.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy import stats as _sps
+
+from rotorbearing._validation import ParameterError
+from rotorbearing.analysis.stats import CONFIDENCE, Proportion, range_verdict
+from rotorbearing.case.ensemble import ensemble_summary
+from rotorbearing.campaign.mechanisms import compresses_range
+from rotorbearing.presets import load_cases_by_load
+
+__all__ = ["DETECTED_THRESHOLD", "VERDICT_KEYS", "group_results", "case_entries", "speed_verdicts",
+           "load_range_verdicts", "band_amplitude_trend", "decline_rate", "DECLINE_MAX_RPM"]
+
+#: A speed counts as detected when its probability's interval lies wholly above this (majority) [-].
+DETECTED_THRESHOLD = 0.5
+
+#: The two verdicts of a case and the summary key of their ensemble probability.
+VERDICT_KEYS = {"detected": "detection_probability", "fiv_present": "fiv_present_probability"}
+
+#: The decline rate toward low speed is fitted over the campaign speeds up to this one [rpm]: the
+#: paper's low-speed end of Fig 11, 22-87 rpm (141 rpm is past the friction slope's steep part).
+DECLINE_MAX_RPM = 87.0
+
+
+def group_results(records, outcomes) -> dict:
+    """Ensemble id -> ``{"load_case", "speed_rpm", "results", "case_ids", "planned"}`` (pure).
+
+    ``records`` and ``outcomes`` are in the same order (as :func:`rotorbearing.sweep.run_cases`
+    returns them); ``results`` are the :class:`~rotorbearing.case.CaseResult` of the realizations
+    with a summary, in record order; ``planned`` counts the realizations asked for (failed
+    ones included). A record without ``ensemble_id`` (written before ensembles) is its own case.
+    """
+    from rotorbearing.case import CaseResult
+
+    out = {}
+    for rec, o in zip(records, outcomes):
+        eid = rec.get("ensemble_id", rec["case_id"])
+        g = out.setdefault(eid, {"load_case": rec["load_case"], "speed_rpm": float(rec["speed_rpm"]),
+                                 "results": [], "case_ids": [], "planned": 0})
+        g["planned"] += 1
+        if o.summary:
+            g["results"].append(CaseResult.from_dict(o.summary, where=f"case {o.case_id}"))
+            g["case_ids"].append(o.case_id)
+    return out
+
+
+def case_entries(groups) -> dict:
+    """Ensemble id -> the summary.json entry of the case (pure).
+
+    Each entry: ``load_case``, ``speed_rpm``, ``realizations`` (asked for), ``completed`` (judged),
+    ``failed`` (no result), ``realization_case_ids``, and the statistics of
+    :func:`rotorbearing.case.ensemble.ensemble_summary`: ``detection_probability``,
+    ``fiv_present_probability``, ``reference_detection_probability`` (``successes``, ``trials``,
+    ``estimate``, ``ci95``), ``band_peak_m_s2``, ``measured_band_peak_m_s2``,
+    ``detection_prominence_db``, ``detection_band_amplitude_m_s2`` and
+    ``bearing_friction_coefficient`` (``mean``, ``ci95``, ``std``, ``n``).
+    """
+    out = {}
+    for eid, g in groups.items():
+        stats = ensemble_summary(g["results"]) if g["results"] else {}
+        out[eid] = {"load_case": g["load_case"], "speed_rpm": g["speed_rpm"], **stats,
+                    "realizations": g["planned"], "completed": stats.get("completed", 0),
+                    "failed": g["planned"] - len(g["results"]), "realization_case_ids": list(g["case_ids"])}
+    return out
+
+
+def _proportion(d):
+    return None if d is None else Proportion(d["successes"], d["trials"], d["estimate"], tuple(d["ci95"]))
+
+
+def _status(p, threshold):
+    if p is None:
+        return "not judged"
+    lo, hi = p.ci95
+    return "detected" if lo > threshold else ("not detected" if hi < threshold else "undecided")
+
+
+def speed_verdicts(entries, verdict="detected", threshold=DETECTED_THRESHOLD, load_cases=None) -> dict:
+    """Load case -> ``[{"speed_rpm", "probability", "ci95", "successes", "trials", "status"}, ...]`` by speed.
+
+    ``status`` is ``"detected"`` when the probability's interval lies wholly above ``threshold``,
+    ``"not detected"`` wholly below, ``"undecided"`` when it contains it, ``"not judged"`` when no
+    realization was judged. ``verdict`` is ``"detected"`` (the detection rule on the measured
+    record) or ``"fiv_present"`` (stave-level presence rule).
+    """
+    if verdict not in VERDICT_KEYS:
+        raise ParameterError(f"verdict = {verdict!r} is not one of {list(VERDICT_KEYS)}")
+    load_cases = load_cases_by_load() if load_cases is None else load_cases
+    out = {lc: [] for lc in load_cases}
+    for e in sorted(entries.values(), key=lambda e: e["speed_rpm"]):
+        p = _proportion(e.get(VERDICT_KEYS[verdict]))
+        out.setdefault(e["load_case"], []).append({
+            "speed_rpm": e["speed_rpm"], "probability": None if p is None else p.estimate,
+            "ci95": None if p is None else list(p.ci95), "successes": None if p is None else p.successes,
+            "trials": None if p is None else p.trials, "status": _status(p, threshold)})
+    return out
+
+
+def load_range_verdicts(entries, light=None, loaded=None, threshold=DETECTED_THRESHOLD) -> dict:
+    """``{"detected": ..., "fiv_present": ...}``: does the ``loaded`` load compress ``light``'s speed range?
+
+    Each value is :meth:`RangeVerdict.to_dict <rotorbearing.analysis.stats.RangeVerdict.to_dict>`
+    (``verdict`` "yes", "no" or "undecided", the sure and possible speed sets per load) of
+    :func:`~rotorbearing.analysis.stats.range_verdict` with the strict-subset rule
+    :func:`~rotorbearing.campaign.mechanisms.compresses_range`, over the speeds both loads have
+    judged; None when there is no such speed. Defaults: the lightest and the most loaded load case.
+    """
+    lcs = load_cases_by_load()
+    light, loaded = light or lcs[0], loaded or lcs[-1]
+    out = {}
+    for verdict, key in VERDICT_KEYS.items():
+        by = {}
+        for e in entries.values():
+            p = _proportion(e.get(key))
+            if p is not None:
+                by.setdefault(e["speed_rpm"], {})[e["load_case"]] = p
+        speeds = sorted(n for n, d in by.items() if {light, loaded} <= set(d))
+        out[verdict] = None if not speeds else range_verdict(
+            speeds, [by[n][loaded] for n in speeds], [by[n][light] for n in speeds], compresses_range,
+            threshold=threshold).to_dict()
+    return out
+
+
+def decline_rate(speeds_rpm, amplitudes_m_s2, confidence=CONFIDENCE) -> dict | None:
+    """Least-squares slope of the band level against log2 of speed [dB per doubling of speed], with its interval.
+
+    Parameters
+    ----------
+    speeds_rpm, amplitudes_m_s2 : array_like
+        One pair per realization and speed (every realization a point, so that the interval
+        carries the spread between realizations as well as the misfit of the line).
+
+    Returns
+    -------
+    dict or None
+        ``{"db_per_doubling", "ci95", "points", "speeds_rpm"}``; None with fewer than two distinct
+        speeds or fewer than three points. Positive: the level falls toward low speed.
+
+    Notes
+    -----
+    ``L = 20 log10(A / 1 m/s^2) = a + b log2(n)``, ``b`` by ordinary least squares and its interval
+    ``b -+ t_{(1+c)/2, m-2} s / sqrt(sum (x - xbar)^2)``, ``s^2`` the residual variance over the
+    ``m`` points. A doubling of speed raises the level by ``b`` dB.
+    """
+    n = np.asarray(speeds_rpm, dtype=float)
+    a = np.asarray(amplitudes_m_s2, dtype=float)
+    ok = np.isfinite(n) & np.isfinite(a) & (a > 0) & (n > 0)
+    n, a = n[ok], a[ok]
+    if a.size < 3 or np.unique(n).size < 2:
+        return None
+    x, y = np.log2(n), 20.0 * np.log10(a)
+    xm = x - x.mean()
+    sxx = float(np.sum(xm * xm))
+    b = float(np.sum(xm * (y - y.mean())) / sxx)
+    resid = y - y.mean() - b * xm
+    s2 = float(np.sum(resid * resid)) / (a.size - 2)
+    half = float(_sps.t.ppf(0.5 + 0.5 * confidence, a.size - 2)) * math.sqrt(s2 / sxx)
+    return {"db_per_doubling": b, "ci95": [b - half, b + half], "points": int(a.size),
+            "speeds_rpm": sorted({float(v) for v in n})}
+
+
+def band_amplitude_trend(groups, entries, max_rpm=DECLINE_MAX_RPM, threshold=DETECTED_THRESHOLD) -> dict:
+    """The paper's Fig 11 as a prediction, per load case (pure).
+
+    Returns
+    -------
+    dict
+        Load case -> ``{"speeds_rpm", "band_amplitude_m_s2"`` (per speed: ``mean``, ``ci95`` of the
+        measured band amplitude, the amplitude rule's quantity, the one Fig 11 plots),
+        ``"decline_rate"`` (:func:`decline_rate` over the speeds <= ``max_rpm`` [rpm]),
+        ``"lowest_detected_rpm"`` (lowest speed whose detection probability's interval lies wholly
+        above ``threshold``), ``"lowest_possibly_detected_rpm"`` (lowest whose interval is not
+        wholly below it)``}``; None where nothing qualifies.
+    """
+    out = {}
+    for lc, rows in speed_verdicts(entries, "detected", threshold).items():
+        es = sorted((e for e in entries.values() if e["load_case"] == lc), key=lambda e: e["speed_rpm"])
+        pts = [(g["speed_rpm"], r.summary.detection_band_amplitude_m_s2) for g in groups.values()
+               if g["load_case"] == lc and g["speed_rpm"] <= max_rpm for r in g["results"]]
+        sure = [r["speed_rpm"] for r in rows if r["status"] == "detected"]
+        poss = [r["speed_rpm"] for r in rows if r["status"] in ("detected", "undecided")]
+        out[lc] = {
+            "speeds_rpm": [e["speed_rpm"] for e in es],
+            "band_amplitude_m_s2": [e.get("detection_band_amplitude_m_s2") for e in es],
+            "decline_rate": decline_rate([p[0] for p in pts], [np.nan if p[1] is None else p[1] for p in pts]),
+            "lowest_detected_rpm": min(sure) if sure else None,
+            "lowest_possibly_detected_rpm": min(poss) if poss else None,
+        }
+    return out

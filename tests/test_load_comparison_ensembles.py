@@ -1,0 +1,217 @@
+"""The load comparison as ensembles: records per realization, the cache keyed on them, summary.json, verdicts.
+
+Expected values: the realization seeds from numpy's SeedSequence(base_seed, spawn_key=(i,)) (the
+documented derivation); cache behaviour from the sweep engine's definition (a case file is reused
+only when its fingerprint, the record's hash, matches); detection probabilities and Wilson intervals
+of hand-made ensembles from the closed form (k of n; wilson_interval is checked against Newcombe 1998
+in tests/test_analysis_stats.py); the range verdict from the strict-subset rule on sets built by hand;
+the decline rate against numpy's own least-squares polynomial fit and scipy's linregress standard
+error (independent implementations of the same estimator). One real run (quick preset, 0.2 MPa, 87
+rpm, two base seeds of 4 realizations) checks that two seeds agree within their intervals.
+"""
+
+import json
+
+import numpy as np
+import pytest
+from scipy import stats as sps
+
+from rotorbearing._validation import ParameterError
+from rotorbearing.analysis.stats import wilson_interval
+from rotorbearing.campaign import ensembles as ce
+from rotorbearing.campaign.load_comparison import campaign_ensemble, campaign_records, record_spec
+from rotorbearing.case.ensemble import EnsembleSettings, realization_seed
+from rotorbearing.commands.run import load_scenario
+from rotorbearing.fiv.summary import FIVCaseSummary
+from rotorbearing.sweep.casefile import fingerprint
+
+ALL = [22.0, 27.0, 33.0, 43.0, 54.0, 87.0, 141.0]
+
+
+def test_records_carry_realization_index_and_seed_and_a_larger_ensemble_keeps_the_first():
+    """3 realizations of one case: ids <case>_r0..r2, one ensemble id, index and SeedSequence seed in each
+    record, three distinct fingerprints; with 5 realizations the first three records (and fingerprints)
+    are unchanged; another base seed changes every fingerprint."""
+    three = campaign_records("quick", (87.0,), ("zero-load",), ensemble=EnsembleSettings(realizations=3, base_seed=4))
+    assert [r["case_id"] for r in three] == ["zero-load_87rpm_r0", "zero-load_87rpm_r1", "zero-load_87rpm_r2"]
+    assert {r["ensemble_id"] for r in three} == {"zero-load_87rpm"}
+    for i, r in enumerate(three):
+        assert r["realization"]["index"] == i
+        assert r["realization"]["seed"] == int(np.random.SeedSequence(4, spawn_key=(i,)).generate_state(1, np.uint64)[0])
+    fps = [fingerprint(r) for r in three]
+    assert len(set(fps)) == 3
+    five = campaign_records("quick", (87.0,), ("zero-load",), ensemble=EnsembleSettings(realizations=5, base_seed=4))
+    assert [fingerprint(r) for r in five[:3]] == fps
+    other = campaign_records("quick", (87.0,), ("zero-load",), ensemble=EnsembleSettings(realizations=3, base_seed=5))
+    assert not set(fingerprint(r) for r in other) & set(fps)
+
+
+def test_record_spec_applies_the_draws_and_refuses_a_wrong_seed():
+    """The spec of a realization record has the realization's ramp (preset 0.02 s x (1 -+ 0.05)) and
+    settling (0.02 s + [0, 5 ms]); a seed that is not SeedSequence(base, (i,))'s is an error naming it."""
+    (rec,) = campaign_records("quick", (87.0,), ("0.2mpa",), ensemble=EnsembleSettings(realizations=1, base_seed=9))
+    spec, draws = record_spec(rec, with_draws=True)
+    assert spec.params.operating.ramp_s == draws.ramp_s and 0.019 <= draws.ramp_s <= 0.021
+    assert 0.02 <= spec.params.operating.settle_s == draws.settle_s <= 0.025
+    assert draws.seed == realization_seed(9, 0)
+    rec["realization"]["seed"] += 1
+    with pytest.raises(ParameterError, match=r"realization\]\.seed"):
+        record_spec(rec)
+
+
+def test_preset_ensemble_and_cli_overrides():
+    """The presets declare their ensembles (quick and default 4, full larger); --realizations and
+    --base-seed replace them, validated with the field named."""
+    assert campaign_ensemble("quick").realizations == campaign_ensemble("default").realizations == 4
+    assert campaign_ensemble("full").realizations > campaign_ensemble("default").realizations
+    assert campaign_ensemble("quick", 7, 3) == EnsembleSettings(realizations=7, base_seed=3)
+    with pytest.raises(ParameterError, match="ensemble.realizations"):
+        campaign_ensemble("quick", 0)
+    with pytest.raises(ParameterError, match="ensemble.base_seed"):
+        campaign_ensemble("quick", None, -1)
+
+
+def _fake_summary(record, case_dir):
+    """A case file without physics: the realization's index decides detection (even index detected)."""
+    i = record["realization"]["index"]
+    s = FIVCaseSummary(load_case=record["load_case"], speed_rpm=record["speed_rpm"], status="success",
+                       reference_status="success", fiv_present=True, detected=i % 2 == 0, band_peak_m_s2=1.0 + i,
+                       detection_prominence_db=10.0 + i)
+    return {**s.to_dict(), "spec": record_spec(record).to_dict(), "realization": record["realization"]}
+
+
+def test_cache_is_keyed_on_the_realization(tmp_path):
+    """Through the sweep engine: 2 realizations run; asking for 3 reuses the two (cached) and runs one; another
+    base seed reuses none (every record's seed differs)."""
+    from rotorbearing.sweep import run_cases
+
+    def run(n, seed):
+        recs = campaign_records("quick", (87.0,), ("zero-load",), ensemble=EnsembleSettings(realizations=n, base_seed=seed))
+        return [o.status for o in run_cases(_fake_summary, recs, tmp_path, executor="serial", progress=False)]
+
+    assert run(2, 0) == ["done", "done"]
+    assert run(3, 0) == ["cached", "cached", "done"]
+    assert run(3, 1) == ["done", "done", "done"]
+
+
+def _entry(lc, n, k_det, trials, k_fiv=None):
+    p = wilson_interval(k_det, trials)
+    f = wilson_interval(trials if k_fiv is None else k_fiv, trials)
+    return {"load_case": lc, "speed_rpm": n,
+            "detection_probability": {"successes": k_det, "trials": trials, "estimate": k_det / trials, "ci95": list(p)},
+            "fiv_present_probability": {"successes": trials if k_fiv is None else k_fiv, "trials": trials,
+                                        "estimate": 1.0, "ci95": list(f)}}
+
+
+def _entries(zero, loaded, trials=8):
+    """Hand-made ensembles: load -> speed -> k detected of ``trials``."""
+    out = {}
+    for lc, ks in (("zero-load", zero), ("0.2mpa", loaded)):
+        for n, k in zip(ALL, ks):
+            out[f"{lc}_{n:g}rpm"] = _entry(lc, n, k, trials)
+    return out
+
+
+def test_range_verdict_reaches_yes_no_and_undecided():
+    """8 realizations per speed (Wilson: 0/8 -> [0, 0.32], 8/8 -> [0.68, 1], 4/8 -> [0.22, 0.78]):
+    zero load detected at every speed, 0.2 MPa at none <= 43 rpm: yes (the paper). 0.2 MPa detected
+    everywhere too: no. 0.2 MPa undecided (4/8) at <= 43 rpm and zero load detected everywhere: the loaded
+    set may equal the zero-load one or be a strict subset: undecided. Presence everywhere under both
+    loads: no."""
+    yes = ce.load_range_verdicts(_entries([8] * 7, [0, 0, 0, 0, 8, 8, 8]))
+    assert yes["detected"]["verdict"] == "yes" and yes["detected"]["sure_a"] == [54.0, 87.0, 141.0]
+    assert yes["fiv_present"]["verdict"] == "no"
+    assert ce.load_range_verdicts(_entries([8] * 7, [8] * 7))["detected"]["verdict"] == "no"
+    und = ce.load_range_verdicts(_entries([8] * 7, [4, 4, 4, 4, 8, 8, 8]))["detected"]
+    assert und["verdict"] == "undecided"
+    assert und["possible_a"] == ALL and und["sure_a"] == [54.0, 87.0, 141.0]
+
+
+def test_speed_verdicts_status_from_the_wilson_interval():
+    """0/4 -> not detected (upper end 0.49 < 1/2), 4/4 -> detected (0.51), 2/4 and 1/1 -> undecided."""
+    entries = {"a": _entry("zero-load", 22.0, 0, 4), "b": _entry("zero-load", 27.0, 4, 4),
+               "c": _entry("zero-load", 33.0, 2, 4), "d": _entry("zero-load", 43.0, 1, 1)}
+    rows = ce.speed_verdicts(entries)["zero-load"]
+    assert [r["status"] for r in rows] == ["not detected", "detected", "undecided", "undecided"]
+    assert rows[0]["ci95"][1] == pytest.approx(0.4899, abs=1e-4)  # z^2 / (n + z^2), n = 4, z = 1.96
+    with pytest.raises(ParameterError, match="verdict"):
+        ce.speed_verdicts(entries, "loud")
+
+
+def test_decline_rate_is_the_least_squares_slope_with_its_interval():
+    """Slope of 20 log10(A) against log2(n) and its 95 % interval equal numpy.polyfit's slope and
+    scipy.stats.linregress's standard error times t(0.975, m - 2), on scattered synthetic points
+    (6 dB per doubling plus noise)."""
+    rng = np.random.default_rng(3)
+    n = np.repeat([22.0, 27.0, 33.0, 43.0, 54.0, 87.0], 4)
+    a = 10.0 ** ((6.0 * np.log2(n) + rng.normal(0.0, 1.5, n.size)) / 20.0)
+    d = ce.decline_rate(n, a)
+    x, y = np.log2(n), 20 * np.log10(a)
+    assert d["db_per_doubling"] == pytest.approx(np.polyfit(x, y, 1)[0], rel=1e-10)
+    half = sps.linregress(x, y).stderr * sps.t.ppf(0.975, n.size - 2)
+    assert d["ci95"] == pytest.approx([d["db_per_doubling"] - half, d["db_per_doubling"] + half], rel=1e-10)
+    assert 4.0 < d["db_per_doubling"] < 8.0 and d["points"] == 24
+    assert ce.decline_rate([22.0, 22.0, 22.0], [1.0, 2.0, 3.0]) is None
+
+
+def test_summary_json_schema_from_a_campaign_of_fake_cases(tmp_path, monkeypatch):
+    """The study on fake cases (serial, 3 realizations, two speeds): summary.json has per case realizations,
+    detection_probability {successes, trials, estimate, ci95}, band_peak_m_s2 / detection_prominence_db /
+    bearing_friction_coefficient {mean, ci95}; per load the detected speeds with probabilities; the range
+    verdict one of yes / no / undecided; summary.csv one row per realization with its index and seed.
+    Fake case: realizations 0 and 2 detected, 1 not (2 of 3), band peaks 1, 2, 3 (mean 2, t interval
+    2 -+ 4.303 / sqrt(3))."""
+    import csv
+
+    mod = load_scenario("load-comparison")
+    monkeypatch.setattr(mod, "load_comparison_case", _fake_summary)
+    rc = mod.main(["--quick", "--out", str(tmp_path), "--executor", "serial", "--no-progress", "--speeds", "33", "87",
+                   "--realizations", "3"])
+    assert rc == 0
+    data = json.loads((tmp_path / "summary.json").read_text())
+    assert data["ensemble"]["realizations"] == 3
+    assert set(data["cases"]) == {f"{lc}_{n}rpm" for lc in ("zero-load", "0.2mpa") for n in (33, 87)}
+    c = data["cases"]["0.2mpa_87rpm"]
+    assert c["realizations"] == 3 and c["realization_case_ids"] == ["0.2mpa_87rpm_r0", "0.2mpa_87rpm_r1",
+                                                                     "0.2mpa_87rpm_r2"]
+    assert c["detection_probability"] == {"successes": 2, "trials": 3, "estimate": 2 / 3,
+                                          "ci95": list(wilson_interval(2, 3))}
+    assert c["band_peak_m_s2"]["mean"] == pytest.approx(2.0)
+    assert c["band_peak_m_s2"]["ci95"] == pytest.approx([2.0 - 4.302653 / 3 ** 0.5, 2.0 + 4.302653 / 3 ** 0.5], rel=1e-6)
+    assert set(c["detection_prominence_db"]) >= {"mean", "ci95"} and "bearing_friction_coefficient" in c
+    rows = data["detected_speeds"]["0.2mpa"]
+    assert [(r["speed_rpm"], r["probability"], r["status"]) for r in rows] == [(33.0, 2 / 3, "undecided"),
+                                                                                 (87.0, 2 / 3, "undecided")]
+    assert data["range_verdict"]["detected"]["verdict"] in ("yes", "no", "undecided")
+    assert data["range_verdict"]["detected"]["verdict"] == "undecided"
+    assert set(data["fig11"]) == {"zero-load", "0.2mpa"}
+    with open(tmp_path / "summary.csv") as fh:
+        table = list(csv.DictReader(fh))
+    assert len(table) == 12
+    assert [(r["realization"], r["realization_seed"]) for r in table[:3]] == [
+        (str(i), str(realization_seed(0, i))) for i in range(3)]
+    report = (tmp_path / "report.md").read_text()
+    assert "Every case as an ensemble" in report and "Fig 11 judged as a prediction" in report
+    assert (tmp_path / "figures" / "fig11_ensemble.png").stat().st_size > 0
+
+
+@pytest.mark.exudyn
+def test_two_seeds_of_the_campaign_agree_within_their_intervals(tmp_path):
+    """A real short run through the campaign (quick preset, 0.2 MPa, 87 rpm, 4 realizations, base seeds 1
+    and 2; about 15 s of CPU): every realization succeeds, and the two ensembles' 95 % intervals of the
+    band peak, prominence, band amplitude, mu_b and the detection probability overlap (two samples of one
+    distribution; a failure at 95 % per interval would be a rare event, see tests/test_case_ensemble.py)."""
+    mod = load_scenario("load-comparison")
+    out = {}
+    for seed in (1, 2):
+        d = tmp_path / f"seed{seed}"
+        rc = mod.main(["--quick", "--out", str(d), "--no-progress", "--workers", "2", "--speeds", "87",
+                       "--load-cases", "0.2mpa", "--base-seed", str(seed)])
+        assert rc == 0
+        out[seed] = json.loads((d / "summary.json").read_text())["cases"]["0.2mpa_87rpm"]
+    a, b = out[1], out[2]
+    assert a["completed"] == b["completed"] == 4
+    assert a["band_peak_m_s2"]["std"] > 0.0
+    for key in ("band_peak_m_s2", "detection_prominence_db", "detection_band_amplitude_m_s2",
+                "bearing_friction_coefficient", "detection_probability"):
+        assert a[key]["ci95"][0] <= b[key]["ci95"][1] and b[key]["ci95"][0] <= a[key]["ci95"][1], key
