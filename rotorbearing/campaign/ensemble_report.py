@@ -26,7 +26,8 @@ def _ci(d, fmt="{:.3g}"):
 
 
 def _speeds(v):
-    return ", ".join(f"{x:g}" for x in v) if v else "none"
+    """``"22, 27 rpm"``, or ``"none"``."""
+    return ", ".join(f"{x:g}" for x in v) + " rpm" if v else "none"
 
 
 def _case_table(cases):
@@ -46,9 +47,9 @@ def range_verdict_text(rv, what) -> str:
     """One sentence: the verdict of :func:`rotorbearing.analysis.stats.range_verdict` and the sets it rests on."""
     if rv is None:
         return f"By {what}: not decided (no speed judged under both loads)."
-    return (f"By {what}: **{rv['verdict']}**. Zero load: {_speeds(rv['sure_b'])} rpm for sure, "
-            f"{_speeds(rv['possible_b'])} rpm possibly; 0.2 MPa: {_speeds(rv['sure_a'])} rpm for sure, "
-            f"{_speeds(rv['possible_a'])} rpm possibly.")
+    return (f"By {what}: **{rv['verdict']}**. Zero load: {_speeds(rv['sure_b'])} for sure, "
+            f"{_speeds(rv['possible_b'])} possibly; 0.2 MPa: {_speeds(rv['sure_a'])} for sure, "
+            f"{_speeds(rv['possible_a'])} possibly.")
 
 
 def ensemble_lines(ensemble) -> list:
