@@ -62,6 +62,8 @@ def parse_args(argv=None):
     p.add_argument("--extra", type=int, default=8, help="further realizations at the default record length")
     p.add_argument("--record-s", type=float, nargs="+", default=list(RECORD_S))
     p.add_argument("--preset", default="default")
+    p.add_argument("--cases", nargs="+", default=None, metavar="LOAD:RPM",
+                   help="cases as load_case:speed_rpm (default: " + ", ".join(f"{a}:{b:g}" for a, b in CASES) + ")")
     p.add_argument("--quick", action="store_true", help="quick preset, 0.05/0.1 s records, 4 + 4 realizations")
     p.add_argument("--out", type=Path, default=Path(__file__).resolve().parent)
     return p.parse_args(argv)
@@ -145,7 +147,8 @@ def run(args):
            "smallest_n_deciding_three_quarters": smallest_deciding_n(0.75)}
     t_all = time.perf_counter()
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
-        for lc, n in CASES:
+        cases = CASES if args.cases is None else [(c.split(":")[0], float(c.split(":")[1])) for c in args.cases]
+        for lc, n in cases:
             key = f"{lc}_{n:g}rpm"
             entry = {"record_length": {}, "ensemble_size": {}}
             for length in lengths:
