@@ -46,14 +46,23 @@ def test_spec_is_validated():
 
 
 def test_api_campaign_and_sweep_build_the_same_spec():
-    """The three doors' specs, compared before anything runs (the exudyn test below runs them)."""
+    """The three doors' specs, compared before anything runs (the exudyn test below runs them). The
+    campaign runs each case as an ensemble: its record without the realization is the case's spec, and a
+    realization's spec differs from it only in the start-up ramp and the settling time."""
+    import dataclasses
+
     from rotorbearing.campaign.load_comparison import campaign_records, record_spec
+    from rotorbearing.case.ensemble import EnsembleSettings
     from rotorbearing.sweep.cases import multibody_spec
     from rotorbearing.sweep.spec import parse_spec
 
     api = CaseSpec.from_preset("quick", LOAD_CASE, SPEED_RPM)  # what compare_loads runs
-    (rec,) = campaign_records("quick", (SPEED_RPM,), (LOAD_CASE,))
-    campaign = record_spec(rec)
+    (rec,) = campaign_records("quick", (SPEED_RPM,), (LOAD_CASE,), ensemble=EnsembleSettings(realizations=1))
+    campaign = record_spec({k: v for k, v in rec.items() if k != "realization"})
+    drawn = record_spec(rec)
+    op = dataclasses.replace(drawn.params.operating, ramp_s=api.params.operating.ramp_s,
+                             settle_s=api.params.operating.settle_s)
+    assert drawn != api and drawn.replace(params=dataclasses.replace(drawn.params, operating=op)) == api
     (srec,) = parse_spec(_sweep_spec_dict()).records
     sweep = multibody_spec(srec)
     assert api == campaign == sweep
@@ -111,7 +120,9 @@ def test_run_case_takes_only_a_spec():
 
 @pytest.mark.exudyn
 def test_api_cli_and_sweep_give_the_same_verdicts(tmp_path):
-    """0.2 MPa at 87 rpm, quick preset, through the three doors: identical verdicts and numbers."""
+    """0.2 MPa at 87 rpm, quick preset, through the three doors: identical verdicts and numbers. The
+    campaign's case is an ensemble; its realization 0 (one realization asked for) is compared with the API
+    run of the same realization's spec (rotorbearing.run_case), the sweep with compare_loads."""
     import rotorbearing as rb
     from rotorbearing.cli import main
 
@@ -121,17 +132,22 @@ def test_api_cli_and_sweep_give_the_same_verdicts(tmp_path):
 
     out = tmp_path / "cli"
     assert main(["run", "load-comparison", "--quick", "--speeds", f"{SPEED_RPM:g}", "--load-cases", LOAD_CASE,
-                 "--executor", "serial", "--no-progress", "--out", str(out)]) == 0
-    (cli,) = json.loads((out / "summary.json").read_text())["cases"].values()
+                 "--executor", "serial", "--no-progress", "--out", str(out), "--realizations", "1"]) == 0
+    (cli,) = json.loads((out / "summary.json").read_text())["realization_cases"].values()
+    from rotorbearing.case import run_case
+
+    drawn = run_case(CaseSpec.from_dict(cli["spec"]))
 
     sweep = rb.run_sweep(_sweep_spec_dict(), tmp_path / "sweep")
     (sw,) = [o.summary for o in sweep.outcomes]
 
     verdicts = {"fiv_present": api.fiv_present, "detected": api.detected,
                 "detection_prominence_db": api.detection_prominence_db, "band_peak": api.band_peak_m_s2}
-    assert {k: cli[k] for k in verdicts} == verdicts
     assert {k: sw[k] for k in verdicts} == verdicts
-    assert cli["spec"] == api.spec.to_dict()
+    mine = {"fiv_present": drawn.fiv_present, "detected": drawn.detected,
+            "detection_prominence_db": drawn.detection_prominence_db, "band_peak": drawn.band_peak_m_s2}
+    assert {k: cli[k] for k in verdicts} == mine
+    assert cli["spec"] == drawn.spec.to_dict() != api.spec.to_dict()
 
 
 def test_outputs_are_validated_and_stored_only_when_not_default():

@@ -103,12 +103,12 @@ def _assert_stopped_clean(run, out, latency):
 
 @pytest.mark.parametrize("target", ["group", "process"])
 def test_ctrl_c_stops_a_campaign_and_the_rerun_resumes(tmp_path, target):
-    """`run load-comparison --quick` (3 cases, 2 workers), SIGINT once the first case is saved:
+    """`run load-comparison --quick` (3 cases of 1 realization, 2 workers), SIGINT once the first case is saved:
     exit 130 within the limit, workers gone, the message names the kept cases and says to rerun;
     the rerun (group case) reuses the kept case files unchanged and completes."""
     out = tmp_path / "out"
     argv = ["run", "load-comparison", "--quick", "--speeds", "87", "141", "54", "--load-cases", "zero-load",
-            "--workers", "2", "--no-progress", "--out", str(out)]
+            "--realizations", "1", "--workers", "2", "--no-progress", "--out", str(out)]
     run = Run(argv)
     run.wait_for(lambda: any(out.glob("cases/*.json")))
     latency = run.interrupt(target)
