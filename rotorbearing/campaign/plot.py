@@ -118,8 +118,12 @@ def plot_fig11_ensemble(entries, threshold=0.5):
 
 def plot_case_spectrum(data, title, band_hz=FRICTION_BAND_HZ, stave_hz=None, lateral_max_hz=LATERAL_MAX_HZ):
     """Horizontal bearing-acceleration spectrum of one case (paper Figs 3 and 10)."""
-    f, a = amplitude_spectrum(data["t"], data["bearing_acceleration"])
-    fr, ar = amplitude_spectrum(data["t"], data["reference_bearing_acceleration"])
+    t = np.asarray(data["t"])
+    ref = np.asarray(data["reference_bearing_acceleration"])
+    f, a = amplitude_spectrum(t, data["bearing_acceleration"])
+    # the reference run's record may hold a sample more or less than the run's (a record start between two
+    # samples, as the ensembles' drawn start times give): its own grid, same start and spacing
+    fr, ar = amplitude_spectrum(t[0] + (t[1] - t[0]) * np.arange(ref.size), ref)
     fig, ax = new_axes(None, figsize=(6.5, 3.8))
     plot_spectrum(f, np.maximum(a, 1e-12), ax=ax, band=band_hz, ylabel="amplitude [m/s^2]", label="model")
     ax.plot(fr, np.maximum(ar, 1e-12), color="0.6", lw=0.7, label="constant-mu reference")
