@@ -215,3 +215,19 @@ def test_two_seeds_of_the_campaign_agree_within_their_intervals(tmp_path):
     for key in ("band_peak_m_s2", "detection_prominence_db", "detection_band_amplitude_m_s2",
                 "bearing_friction_coefficient", "detection_probability"):
         assert a[key]["ci95"][0] <= b[key]["ci95"][1] and b[key]["ci95"][0] <= a[key]["ci95"][1], key
+
+
+def test_case_spectrum_takes_a_reference_one_sample_longer():
+    """A drawn record start between two samples gives the reference record 4001 samples against the run's
+    4000 (measured in the default campaign): the spectrum figure draws both, the reference on its own grid
+    (a one-sided spectrum of m samples has m // 2 + 1 bins: 2001 for 4000 and for 4001; before, the
+    reference was paired with the run's 4000 times and the figure raised)."""
+    from rotorbearing.campaign.plot import plot_case_spectrum
+
+    fs = 20000.0
+    t = 0.1 + np.arange(4000) / fs
+    data = {"t": t, "bearing_acceleration": np.sin(2 * np.pi * 1350.0 * t),
+            "reference_bearing_acceleration": 1e-3 * np.sin(2 * np.pi * 1350.0 * (0.1 + np.arange(4001) / fs))}
+    fig = plot_case_spectrum(data, "test")
+    sizes = sorted(len(line.get_xdata()) for line in fig.axes[0].get_lines() if len(line.get_xdata()) > 100)
+    assert sizes == [2001, 2001]
