@@ -371,7 +371,10 @@ def _verdict_lines(results, summaries_by_hypothesis):
             fragile.append(f"{name} compresses at margins {_margins(ms['compresses_range_at_db'])} dB"
                            + (f" and shows the paper's low-speed pattern at {_margins(ms['loses_low_speeds_at_db'])} dB"
                               if ms["loses_low_speeds_at_db"] else ""))
-    lines += ["", (("Hypotheses that compress the range: " + ", ".join(n_comp) + ".") if n_comp else
+    lines += ["", "The speed sets are those present *for sure* (the Wilson interval of k of n realizations wholly above "
+              "1/2; summary.json also lists the possible ones and every probability); compresses_range and the "
+              "low-speed pattern are yes / no / undecided from the intervals (Definitions).",
+              "", (("Hypotheses that compress the range: " + ", ".join(n_comp) + ".") if n_comp else
                    "No hypothesis compresses the range for sure.")
               + (f" Undecided (the intervals allow either): {', '.join(n_und)}." if n_und else ""),
               *(["", "That is at the rule's 10 dB margin, fixed before the study. The verdicts of the hypotheses judged by "
@@ -379,7 +382,7 @@ def _verdict_lines(results, summaries_by_hypothesis):
                  + "; ".join(fragile) + "."] if fragile else []),
               "", f"At stave level FIV appears at the same speeds under both loads in {len(same)} of {len(results)} "
               "hypotheses" + (f" ({', '.join(same)})" if same and len(same) < len(results) else "") + ". The "
-              f"detection rule fires on the constant-friction reference in {ref_hits} of {len(every)} cases, so "
+              f"detection rule fires on the constant-friction reference in {ref_hits} of {len(every)} realizations, so "
               "in this model a detected/not-detected difference says more about the spectral shape of the "
               "measured signal than about the presence of FIV (caveat below)."]
     never = {lc: sorted(set.intersection(*[
