@@ -141,3 +141,20 @@ def test_quick_scenario_writes_its_files(tmp_path):
     (c,) = s["campaign_points"]
     assert c["eps"] == pytest.approx(291.209 / 3737.42, rel=1e-6)
     assert c["ratio"] == pytest.approx(76.4372 / 1350.0, rel=1e-6)
+
+
+def test_read_campaign_takes_one_row_per_case(tmp_path):
+    """An ensemble campaign's summary.csv has a row per realization: each case is read once, from
+    its realization 0 (eps = |sine-fit amplitude| / N0 by hand: 50 / 1000 = 0.05); a campaign of single
+    records (no realization column) is read row by row."""
+    from rotorbearing.studies.load_modulation_map import read_campaign
+
+    head = "load_case,speed_rpm,segment_force_mean_n,segment_sine_fit_amplitude_n,segment_sine_fit_hz,fiv_present,regime"
+    rows = ["0.2mpa,87,1000,-50,1.5,yes,chaotic", "0.2mpa,87,1200,60,1.4,yes,chaotic"]
+    ens = tmp_path / "ens.csv"
+    ens.write_text(head + ",realization\n" + rows[0] + ",0\n" + rows[1] + ",1\n", encoding="utf-8")
+    got = read_campaign(ens)
+    assert len(got) == 1 and got[0]["n0_n"] == 1000.0 and abs(got[0]["eps"] - 0.05) < 1e-15
+    single = tmp_path / "single.csv"
+    single.write_text(head + "\n" + "\n".join(rows) + "\n", encoding="utf-8")
+    assert [r["n0_n"] for r in read_campaign(single)] == [1000.0, 1200.0]

@@ -115,6 +115,8 @@ def test_default_serialisation_is_unchanged_and_round_trips():
     for key in ("balance_grade_mm_s", "balance_speed_rpm"):  # written only when a grade is set
         layout["load_case"].pop(key)
     layout["operating"].pop("start")  # written only for a run-down's continued case
+    for key in ("kind", "fe_n_elements", "fe_modes"):  # written only for another shaft kind or mesh
+        layout["shaft"].pop(key)
     assert d == layout
     p = multibody_params_from_dict({"components": [TMD, {"kind": "contact_bearing", "name": "mid",
                                                          "bearing": {"aft_end_m": 2.8, "length_m": 0.3}}]})

@@ -23,6 +23,7 @@ from rotorbearing.analysis.settings import AnalysisSettings
 from rotorbearing.case import CaseSpec, ReplaySettings, preset_params, read_case_preset, run_case
 from rotorbearing.case.ensemble import EnsembleSettings, preset_ensemble, realization_from_record, realization_record
 from rotorbearing.io import dataclass_from_dict
+from rotorbearing.multibody.params import omit_unused_later_fields
 from rotorbearing.presets import load_cases_by_load
 
 __all__ = [
@@ -132,7 +133,7 @@ def campaign_records(preset="default", speeds_rpm=SPEEDS_RPM, load_cases=tuple(L
         for n in speeds_rpm:
             params = campaign_params(lc, n, preset, overrides)  # raises on bad input, naming the entry
             base = {"ensemble_id": ensemble_id(lc, n), "load_case": lc, "speed_rpm": float(n), "preset": preset,
-                    "params": to_jsonable(dataclasses.asdict(params)),
+                    "params": to_jsonable(omit_unused_later_fields(params, dataclasses.asdict(params))),
                     "replay": preset_data["replay"], "analysis": preset_data["analysis"].to_dict()}
             if overrides:
                 base["overrides"] = overrides

@@ -169,6 +169,15 @@ def _ensemble_block(records, outcomes, ensemble):
                     "fig11": band_amplitude_trend(groups, entries)}
 
 
+def _calibration_entry(preset):
+    """summary.json's ``calibration``: the joint calibration record (identified parameters, their
+    ranges and sources, the Table 1 residuals at stave and multibody level) and whether this run's
+    preset uses it (only the ``calibrated`` preset does; the default model is not calibrated)."""
+    from rotorbearing.calibration import calibration_summary
+
+    return {"used_by_this_run": preset == "calibrated", **calibration_summary()}
+
+
 def _run(args, preset, out, workers, records, ensemble):
     t0 = time.perf_counter()
     outcomes = run_cases(load_comparison_case, records, out, executor=args.executor, workers=workers,
@@ -187,6 +196,7 @@ def _run(args, preset, out, workers, records, ensemble):
         "fiv_speeds": block["fiv_speeds"],
         "range_verdict": block["range_verdict"],
         "fig11": block["fig11"],
+        "calibration": _calibration_entry(preset),
         "realization_cases": {o.case_id: o.summary for o in outcomes if o.summary},
         "errors": {o.case_id: o.error for o in outcomes if not o.ok},
         "versions": versions(),

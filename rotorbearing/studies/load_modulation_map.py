@@ -49,7 +49,11 @@ def parse_args(argv):
 
 
 def read_campaign(path):
-    """The campaign cases of ``summary.csv``: load case, speed [rpm], N0 [N], eps [-], f [Hz]."""
+    """The campaign cases of ``summary.csv``: load case, speed [rpm], N0 [N], eps [-], f [Hz].
+
+    A campaign run as ensembles has one row per realization (``realization`` column): a case
+    is its realization 0 (the first draw of its seed, kept by every larger ensemble), so that
+    each case gives one point and one map, as a campaign of single records does."""
     from rotorbearing._validation import ParameterError
 
     path = Path(path)
@@ -58,6 +62,8 @@ def read_campaign(path):
     rows = []
     with open(path, newline="", encoding="utf-8") as fh:
         for r in csv.DictReader(fh):
+            if r.get("realization") not in (None, "", "0"):
+                continue
             try:
                 n0 = float(r["segment_force_mean_n"])
                 rows.append({"load_case": r["load_case"], "speed_rpm": float(r["speed_rpm"]), "n0_n": n0,
