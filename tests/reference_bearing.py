@@ -109,7 +109,7 @@ def node_kinematics(kind, qn, qn_t):
 class ReferenceBearing:
     """Segment table, force assembly and W D B Jacobian of a monolithic bearing element (numpy).
 
-    Same constructor data as rotorbearing.multibody.bearing.BearingKernel (monolithic).
+    Same constructor data as rotorbearing.multibody.bearing_object.BearingKernel (monolithic).
     """
 
     def __init__(self, n_nodes, n_staves, node_ref, seg_node, seg_off, seg_stave, bore, cp, law, k_reg_n_m=0.0):

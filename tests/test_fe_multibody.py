@@ -4,7 +4,7 @@ References (never the code under test):
 
 - the bearing kernel on FE station nodes: the segment law written out by hand (a linear contact
   spring ``k (|e| - c)`` along the normal, a given friction coefficient along the tangent,
-  the torque ``-mu F_n R`` about x; module docstring of rotorbearing.multibody.contact);
+  the torque ``-mu F_n R`` about x; module docstring of rotorbearing.multibody.contact_law);
 - static reactions: ``closed_form.beam_static_deflection`` (the exact Timoshenko beam on point
   springs under self weight and a uniform load; independent of rotorbearing.fe), with every
   segment in contact, so that each segment is the spring ``k`` with ground offset ``-c``;
@@ -29,7 +29,7 @@ import scipy.linalg as sla
 
 from rotorbearing._validation import ParameterError
 from rotorbearing.multibody import closed_form as cf
-from rotorbearing.multibody.contact import ContactLawParams
+from rotorbearing.multibody.contact_law import ContactLawParams
 from rotorbearing.multibody.fe_layout import fe_shaft_layout
 from rotorbearing.multibody.fe_parts import FeStationKernel
 from rotorbearing.multibody.params import MultibodyParams, ShaftParams

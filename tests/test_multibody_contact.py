@@ -6,8 +6,8 @@ from reference_bearing import ReferenceBearing, node_kinematics, reference_signe
 
 from rotorbearing._validation import ParameterError
 from rotorbearing.friction.laws import Quadratic
-from rotorbearing.multibody.bearing import BearingKernel
-from rotorbearing.multibody.contact import ContactLawParams, contact_forces, contact_law_params, normal_force
+from rotorbearing.multibody.bearing_object import BearingKernel
+from rotorbearing.multibody.contact_law import ContactLawParams, contact_forces, contact_law_params, normal_force
 from rotorbearing.multibody.params import MultibodyParams
 
 C = 2.5e-4
@@ -540,7 +540,7 @@ def test_stave_substepper_matches_reference_through_stick_slip():
       over the last 5 ms at most 1.5x that of the first 5 ms;
     - tol_v 1e-5 m/s: below 1 % / 1.5 % (measured 0.55 % / 0.75 %): the scheme converges to the ODE."""
     from rotorbearing.friction.fit import best_law
-    from rotorbearing.multibody.staves import StaveSubstepper
+    from rotorbearing.multibody.stave_stepper import StaveSubstepper
 
     law = best_law()
     m, f0, zeta = 0.25, 1350.0, 0.001

@@ -14,8 +14,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rotorbearing.multibody.bearing import BearingKernel
-from rotorbearing.multibody.contact import ContactLawParams
+from rotorbearing.multibody.bearing_object import BearingKernel
+from rotorbearing.multibody.contact_law import ContactLawParams
 from rotorbearing.multibody.params import MultibodyParams
 
 C, K, DELTA = 2.5e-4, 5e8 * 0.608 / 6, 3.4e-4

@@ -52,7 +52,7 @@ def test_contact_array_gives_a_pressure_law_the_segment_pressure():
     from rotorbearing.friction import Stribeck, signed_coefficient
     from rotorbearing.friction.pressure import HerseyScaled
     from rotorbearing.kernels.contact import contact_array
-    from rotorbearing.multibody.contact import ContactLawParams
+    from rotorbearing.multibody.contact_law import ContactLawParams
 
     law = HerseyScaled(Stribeck(mu0=0.6, mu1=0.11, a=3.0))
     cp = ContactLawParams(clearance_m=2.5e-4, stiffness_n_m=5e7, damping_n_s_m=5e3, radius_m=0.0925,

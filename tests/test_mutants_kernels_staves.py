@@ -17,7 +17,7 @@ import numpy as np
 
 from rotorbearing.friction import signed_coefficient
 from rotorbearing.friction.fit import best_law
-from rotorbearing.multibody.staves import StaveSubstepper
+from rotorbearing.multibody.stave_stepper import StaveSubstepper
 
 M, F0, ZETA, FN, V_REG = 0.25, 1350.0, 0.001, 3.8e3, 1e-2
 KS = M * (2 * np.pi * F0) ** 2
@@ -70,7 +70,7 @@ def test_recorded_samples_between_shaft_steps_follow_the_ode():
 def test_bracketed_newton_solves_a_sharp_stick_slip_step_in_one_substep():
     """A 1e-4 s sub-step across the v_reg band (surface speed 0.001 -> 0.3 m/s from rest, v_reg = 1e-2 m/s):
     the trapezoidal rule's scalar equation in the end velocity, ``m v1 = m v0 + h (f0 + f1)``,
-    ``f1 = F(w1 - v1) - c v1 - k x1``, ``x1 = x0 + h (v0 + v1)``, ``h = dt / 2`` (multibody.staves'
+    ``f1 = F(w1 - v1) - c v1 - k x1``, ``x1 = x0 + h (v0 + v1)``, ``h = dt / 2`` (multibody.stave_stepper'
     docstring), solved independently with scipy's brentq (one sign change on [-1, 1] m/s). Newton alone
     leaves its bracket here (the tanh band), so the bisection fallback must act: the kernel then converges
     quadratically (1e-9 m/s off brentq's root measured; Newton without the fallback wanders, 22 evaluations
@@ -97,7 +97,7 @@ def test_bracketed_newton_solves_a_sharp_stick_slip_step_in_one_substep():
 
 
 def test_substep_count_follows_the_documented_error_estimate():
-    """The error control of multibody.staves' docstring: a sub-step is accepted when
+    """The error control of multibody.stave_stepper' docstring: a sub-step is accepted when
     ``dt^3 / 12 |v'''| <= tol_v``, i.e. dt ~ (12 tol / |a''|)^(1/3) (capped by the shaft step H). The
     count predicted from that rule, ``integral max(1/H, (|a''| / (12 tol))^(1/3)) dt`` with a'' by finite
     differences of a Radau solution (rtol 1e-10) of the stave's equation, is 664 over 2 ms at tol 1e-6 m/s

@@ -1,4 +1,4 @@
-"""Tests that kill the surviving mutants of rotorbearing/multibody/bearing.py (benchmarks/mutation/).
+"""Tests that kill the surviving mutants of rotorbearing/multibody/bearing_object.py (benchmarks/mutation/).
 
 bearing.py is the stern bearing's component in the Exudyn model; the suite's runs preloaded the staves of
 the partitioned coupling only through simulate_multibody and never read the static summary's eccentricity

@@ -1,4 +1,4 @@
-"""Tests that kill the surviving mutants of rotorbearing/multibody/contact.py (benchmarks/mutation/).
+"""Tests that kill the surviving mutants of rotorbearing/multibody/contact_law.py (benchmarks/mutation/).
 
 The suite called the array API with the documented keyword arguments, scalars or 2-D state arrays, and
 valid constants away from the ends of their ranges. Expected values here are the documented rules of
@@ -18,7 +18,7 @@ import pytest
 from rotorbearing._validation import ParameterError
 from rotorbearing.kernels.contact import CPAR_FIELDS
 from rotorbearing.kernels.friction import NO_FRICTION
-from rotorbearing.multibody.contact import ContactLawParams, contact_state, normal_force
+from rotorbearing.multibody.contact_law import ContactLawParams, contact_state, normal_force
 
 K_N_M = 2.0e8
 

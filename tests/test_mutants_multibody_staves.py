@@ -1,4 +1,4 @@
-"""Tests that kill the surviving mutants of rotorbearing/multibody/staves.py (benchmarks/mutation/).
+"""Tests that kill the surviving mutants of rotorbearing/multibody/stave_stepper.py (benchmarks/mutation/).
 
 The suite's sub-steppers always had staves, valid options away from the ends of their ranges, keyword
 options and a first sample after the start. Expected values here are StaveSubstepper's documented rules:
@@ -15,7 +15,7 @@ import pytest
 
 from rotorbearing._validation import ParameterError
 from rotorbearing.friction.laws import Quadratic
-from rotorbearing.multibody.staves import StaveSubstepper
+from rotorbearing.multibody.stave_stepper import StaveSubstepper
 
 #: mu = 0.15 at every speed (sliding at 3 m/s, tanh(3 / 0.01) = 1 to 1e-260).
 CONSTANT_MU = Quadratic(c0=0.15, c1=0.0, c2=0.0, variable="m_s", name="constant-test")

@@ -201,7 +201,7 @@ def test_housing_rows_by_finite_difference():
     normal law and normal direction of the contact kernel evaluated by hand; the stave column is
     ``-t k`` (closed form); and the static housing displacement balances the segments' force."""
     from rotorbearing.kernels.contact import contact_point
-    from rotorbearing.multibody.contact import contact_law_params
+    from rotorbearing.multibody.contact_law import contact_law_params
 
     p = housing_params()
     m = assemble_linear_model(p, 54.0)

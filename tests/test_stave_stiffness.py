@@ -50,7 +50,7 @@ def _free_decay(beta, fn, x0=0.0, t_end_s=0.02, H=2e-5, fs=2e6):
     """One default stave fed constant inputs: normal force fn [N] on one segment, surface speed 3 m/s
     (always sliding, mu = 0.15 constant: a constant friction force 0.15 fn), released at x0 from rest.
     Returns t, x, v and the stave's (m, k_ref, c_ref)."""
-    from rotorbearing.multibody.staves import StaveSubstepper
+    from rotorbearing.multibody.stave_stepper import StaveSubstepper
 
     m, k, c = MultibodyParams().stave_modal()
     law = CONSTANT_MU if fn > 0.0 else None
@@ -143,7 +143,7 @@ def test_housing_reaction_uses_the_load_stiffened_stave(beta):
     sqrt(k(p) / k_ref) (damping ratio held), p = the stave's segment forces over their area, H the last
     shaft step: written out here from StaveParams' documented law, to 1e-12, for three staves at about
     0.5, 1 and 2 p_ref and one out of contact (below the floor), after steps that set them moving."""
-    from rotorbearing.multibody.staves import StaveSubstepper
+    from rotorbearing.multibody.stave_stepper import StaveSubstepper
 
     m, k, c, p_ref, H = 0.25, 1.8e7, 85.0, 0.2e6, 2e-5
     seg = [0, 0, 1, 2, 3]
@@ -229,7 +229,7 @@ def test_stiffness_factors_follow_the_documented_law(beta):
     (max(p, 0.01 p_ref) / p_ref)^beta written out here with numpy, p = the stave's segment forces over
     (n_k area): two segments on stave 0, one on stave 1, none on stave 2 (p = 0, the floor), one on stave 3
     out of contact; to 1e-14 (the same arithmetic)."""
-    from rotorbearing.multibody.staves import StaveSubstepper
+    from rotorbearing.multibody.stave_stepper import StaveSubstepper
 
     p_ref = 0.2e6
     st = StaveSubstepper([0, 0, 1, 3], 0.25, 1.8e7, 85.0, CONSTANT_MU, 1e-2, segment_area_m2=AREA,

@@ -5,7 +5,7 @@ normal force N and a belt (journal surface) moving at a constant speed v::
 
     m x'' + c x' + k x = N mu_s(v - x')                                    (1)
 
-(:mod:`rotorbearing.multibody.staves`, integrated by its compiled sub-stepper
+(:mod:`rotorbearing.multibody.stave_stepper`, integrated by its compiled sub-stepper
 :mod:`rotorbearing.kernels.staves`: implicit trapezoidal rule with error control through
 stick-slip; ``mu_s`` is the local law with the regularised sign). The bearing-level
 coefficient of the rig, friction torque over (R x load), becomes for one stave
@@ -45,7 +45,7 @@ import numpy as np
 from rotorbearing._validation import ParameterError, check_choice, check_real
 from rotorbearing.friction import TABLE1_PRESSURE_PA
 from rotorbearing.kernels.oscillator import linearised_damping
-from rotorbearing.multibody.staves import StaveSubstepper
+from rotorbearing.multibody.stave_stepper import StaveSubstepper
 from rotorbearing.units import SHAFT_DIAMETER_M
 
 __all__ = ["SEGMENT_LENGTH_M", "segment_normal_force_n", "StaveOscillator",

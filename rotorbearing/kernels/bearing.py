@@ -1,6 +1,6 @@
 """Compiled stern-bearing element: generalised force, its Jacobian, stave inputs, recorded states.
 
-One implementation of the bearing of :mod:`rotorbearing.multibody.bearing`, built from the
+One implementation of the bearing of :mod:`rotorbearing.multibody.bearing_object`, built from the
 segment kinematics and contact law of :mod:`rotorbearing.kernels.contact` and the friction
 kernel of :mod:`rotorbearing.kernels.friction`. Segment tables:
 

@@ -1,7 +1,7 @@
 """Compiled segment contact law and node kinematics (numba, ``cache=True``).
 
-The equations are those of :mod:`rotorbearing.multibody.contact` (normal force, onset
-smoothing, sliding speed) and :mod:`rotorbearing.multibody.bearing` (kinematics of a
+The equations are those of :mod:`rotorbearing.multibody.contact_law` (normal force, onset
+smoothing, sliding speed) and :mod:`rotorbearing.multibody.bearing_object` (kinematics of a
 segment centre on a Tait-Bryan xyz rigid-body node); this module is their only
 implementation. The contact constants travel as one float64 vector ``cpar``
 (:data:`CPAR_FIELDS`, built by ``ContactLawParams.as_array``).

@@ -1,6 +1,6 @@
 """Compiled stave sub-stepper: adaptive implicit trapezoidal rule through stick-slip.
 
-The scheme of :mod:`rotorbearing.multibody.staves` (its docstring has the equations and the
+The scheme of :mod:`rotorbearing.multibody.stave_stepper` (its docstring has the equations and the
 error control); this is its only implementation. Every stave k is a 1-DOF oscillator
 ``m x'' + c x' + k x = sum_i F_n,i(t) mu_s(w_i(t) - x', p_i)`` over the segments i on it
 (CSR tables ``ptr``, ``idx``), with the inputs linear over the shaft step. With the
@@ -70,7 +70,7 @@ def stave_factors(fn, ptr, idx, area, beta, p_ref, out):
     """k / k_ref of every stave at the segment normal forces ``fn`` [N], into ``out`` (n_staves,).
 
     The factor the sub-stepper uses (:func:`_stave_factor` at the step's start), for the Python side
-    (:meth:`rotorbearing.multibody.staves.StaveSubstepper.stiffness_factors`); a stave without a segment
+    (:meth:`rotorbearing.multibody.stave_stepper.StaveSubstepper.stiffness_factors`); a stave without a segment
     has pressure 0 (the floor).
     """
     for k in range(out.shape[0]):

@@ -1,16 +1,16 @@
-"""Adding a contact bearing's element to an Exudyn system (part of :mod:`rotorbearing.multibody.bearing`).
+"""Adding a contact bearing's element to an Exudyn system (part of :mod:`rotorbearing.multibody.bearing_object`).
 
 :func:`add_stern_bearing_at` adds the ``ObjectGenericODE2`` of one contact bearing (its
 segments, friction and staves, monolithic or partitioned) for given shaft nodes and returns
 its :class:`SternBearingSystem` handle; :func:`add_stern_bearing` finds the nodes and offsets
 of the bearing's segment centres on the shaft. The component that uses them, and the
-post-processing of recorded states, are in :mod:`rotorbearing.multibody.bearing`, which
+post-processing of recorded states, are in :mod:`rotorbearing.multibody.bearing_object`, which
 re-exports these names.
 
 The two stave couplings, and why the monolithic one stays
 ----------------------------------------------------------
 ``solver.stave_coupling = "partitioned"`` (the default) integrates the staves outside Exudyn
-(:mod:`rotorbearing.multibody.staves`), about 4x faster. ``"monolithic"`` makes every stave an
+(:mod:`rotorbearing.multibody.stave_stepper`), about 4x faster. ``"monolithic"`` makes every stave an
 ODE2 coordinate of the element, in its constant mass, stiffness and damping matrices, so shaft
 and staves are one implicit system. It is kept for two jobs, and only for them:
 
@@ -39,7 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rotorbearing.multibody.bearing_element import BearingKernel
-from rotorbearing.multibody.contact import contact_law_params
+from rotorbearing.multibody.contact_law import contact_law_params
 
 __all__ = ["STAVE_COUPLINGS", "BearingKernel", "SternBearingSystem", "add_stern_bearing_at", "add_stern_bearing",
            "bore_centres_m"]
@@ -97,7 +97,7 @@ class SternBearingSystem:
         The housing's node, the element's last (None: the bore is fixed).
     stave_stepper : StaveSubstepper or None
         ``stave_coupling="partitioned"``: the staves' sub-stepper
-        (:mod:`rotorbearing.multibody.staves`); the staves are then not Exudyn
+        (:mod:`rotorbearing.multibody.stave_stepper`); the staves are then not Exudyn
         coordinates (``stave_nodes`` and the stave sensors are empty).
     """
 
@@ -133,7 +133,7 @@ class SternBearingSystem:
 
 #: ``"monolithic"``: staves are Exudyn coordinates of the bearing element (one implicit
 #: Newton iteration for shaft and staves); ``"partitioned"``: staves integrated by
-#: :class:`rotorbearing.multibody.staves.StaveSubstepper` between accepted shaft steps.
+#: :class:`rotorbearing.multibody.stave_stepper.StaveSubstepper` between accepted shaft steps.
 STAVE_COUPLINGS = ("monolithic", "partitioned")
 
 
@@ -145,7 +145,7 @@ def add_stern_bearing_at(mbs, params, segment_nodes, segment_offsets_m, law, *, 
     (``stern_bearing``, including ``onset_m``), the staves (``stave``, ``stave.held``),
     the coupling (``solver.stave_coupling``: ``"monolithic"``, the staves are coordinates
     of the element; ``"partitioned"``, they are integrated between accepted shaft steps by
-    :mod:`rotorbearing.multibody.staves` with ``solver.stave_tol_v_m_s``, which needs
+    :mod:`rotorbearing.multibody.stave_stepper` with ``solver.stave_tol_v_m_s``, which needs
     :func:`rotorbearing.multibody.simulate.run_dynamic` to install the step hook) and
     ``solver.analytic_jacobian``.
 
@@ -272,7 +272,7 @@ def _add_partitioned_element(mbs, params, kernel_args, shaft_nodes, housing_node
     staves and shares its friction coefficients, velocities and reactions. -> (object, kernel, stepper)"""
     import exudyn.itemInterface as ei
 
-    from rotorbearing.multibody.staves import StaveSubstepper
+    from rotorbearing.multibody.stave_stepper import StaveSubstepper
 
     st = params.stave
     hold_staves = st.held

@@ -2,7 +2,7 @@
 
 :class:`BearingKernel` holds the element's tables (nodes, segments, bore, contact
 constants, friction kernel spec) and calls the compiled kernels of
-:mod:`rotorbearing.kernels.bearing`; :mod:`rotorbearing.multibody.bearing` puts it into
+:mod:`rotorbearing.kernels.bearing`; :mod:`rotorbearing.multibody.bearing_object` puts it into
 Exudyn as the user functions of an ``ObjectGenericODE2``.
 """
 
@@ -180,6 +180,6 @@ class BearingKernel:
         """ContactState for element coordinates q, q_t (any leading dims); ``housing`` as in
         :meth:`segment_inputs`."""
         e, ed, om, vst = self.segment_inputs(q, q_t, housing)
-        from rotorbearing.multibody.contact import contact_state
+        from rotorbearing.multibody.contact_law import contact_state
 
         return contact_state(e, ed, om, vst, self._spec, self.cp, area_m2=self.area)

@@ -23,7 +23,7 @@ accelerometers on the bearing housing measured (paper section 2.3, Fig. 2); see
 
 In Exudyn: one ``NodeGenericODE2`` with the two coordinates and one ``ObjectGenericODE2``
 with the constant mass, stiffness and damping matrices; the stern-bearing element takes
-the node as its last node (:func:`rotorbearing.multibody.bearing.add_stern_bearing_at`).
+the node as its last node (:func:`rotorbearing.multibody.bearing_object.add_stern_bearing_at`).
 """
 
 from __future__ import annotations

@@ -394,7 +394,7 @@ class MultibodyParams:
     def segment_stiffness_n_m(self) -> float:
         """Liner stiffness of one contact segment ``k = liner_stiffness_n_m2 * segment_length`` [N/m]
         (the coefficient of the plain contact law ``F = k d^p``; the onset smoothing of
-        :mod:`rotorbearing.multibody.contact` is applied on top of it)."""
+        :mod:`rotorbearing.multibody.contact_law` is applied on top of it)."""
         return self.stern_bearing.liner_stiffness_n_m2 * self.segment_length_m
 
     @property

@@ -53,7 +53,7 @@ class SternBearingParams:
         the bore for a chosen relative slope (0 = slope-bored); docs/rig_protocol.md.
     onset_m : float
         Contact onset smoothing depth delta [m]; 1 um, a few percent of the zero-load
-        static penetration (0 = the plain law; see :mod:`rotorbearing.multibody.contact`).
+        static penetration (0 = the plain law; see :mod:`rotorbearing.multibody.contact_law`).
     model : {"contact", "linear"}
         ``"contact"``: the segment contact, friction and staves; ``"linear"``: Exudyn's
         built-in linear springs at the segment centres (segment liner stiffness and

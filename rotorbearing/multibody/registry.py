@@ -130,7 +130,7 @@ def component_class(record):
 
 
 def _contact_bearing():
-    from rotorbearing.multibody.bearing import SternBearing
+    from rotorbearing.multibody.bearing_object import SternBearing
 
     return SternBearing
 

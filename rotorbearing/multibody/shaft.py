@@ -31,7 +31,7 @@ towards +z).
 The model's other parts are components of their own (:mod:`rotorbearing.multibody.component`):
 the supports (:mod:`~rotorbearing.multibody.supports`), the drive
 (:mod:`~rotorbearing.multibody.drive`), the loads (:mod:`~rotorbearing.multibody.loads`) and
-the stern bearing (:mod:`~rotorbearing.multibody.bearing`,
+the stern bearing (:mod:`~rotorbearing.multibody.bearing_object`,
 :mod:`~rotorbearing.multibody.linear_bearing`). :class:`ShaftChain` is the chain above;
 :func:`~rotorbearing.multibody.shaft_system.add_shaft_system` adds the chain with its supports, drive and loads for the studies of
 the shaft alone (modes, validation) and returns one :class:`ShaftSystem` handle.

@@ -16,7 +16,7 @@ centre at the segment centres (the eccentricity vector) [m]; ``journal_y_mid``,
 ``journal_z_mid`` (n,): the same at mid-bearing; ``eccentricity`` (n, n_seg);
 ``normal_force`` (n, n_seg) and ``normal_force_total`` (n,) [N]; ``sliding_speed``,
 ``friction_coefficient`` (signed), ``friction_force`` (n, n_seg) (force on the stave along
-t, see :mod:`rotorbearing.multibody.contact`); ``friction_torque`` (n,): the bearing's
+t, see :mod:`rotorbearing.multibody.contact_law`); ``friction_torque`` (n,): the bearing's
 braking torque ``sum F_f R`` [N m]; ``stave_x``, ``stave_v``, ``stave_a`` (n, n_st);
 ``drive_torque`` (n,): torque the drive delivers to the shaft about +x [N m] (with
 ``drive.model = "train"`` also ``motor_speed`` [rad/s] and ``motor_torque`` [N m],
@@ -45,7 +45,7 @@ import numpy as np
 from rotorbearing.console import capture_console
 from rotorbearing.interrupt import interrupt_guard, interrupt_requested
 from rotorbearing.io import to_jsonable
-from rotorbearing.multibody.bearing import SIGNAL_UNITS as _BEARING_UNITS
+from rotorbearing.multibody.bearing_object import SIGNAL_UNITS as _BEARING_UNITS
 from rotorbearing.multibody.component import stored
 from rotorbearing.results import STATUS_DIVERGENT, STATUS_FAILED, STATUS_SUCCESS, SimulationResult
 
@@ -250,7 +250,7 @@ def simulate_multibody(params, *, t_end_s=None, progress=False, law=None, max_wa
         Wall-clock limit [s]; the run stops with status "failed" beyond it.
     preload : bool
         For a run that starts at speed (``ramp_s = 0``): start the staves at their static
-        friction deflection (:meth:`rotorbearing.multibody.bearing.SternBearing.preload_staves`); False starts them at rest, so the
+        friction deflection (:meth:`rotorbearing.multibody.bearing_object.SternBearing.preload_staves`); False starts them at rest, so the
         friction force steps onto them at t = 0.
     extra_components : sequence of Component
         Further parts of the model (:func:`rotorbearing.multibody.build.build_multibody`).

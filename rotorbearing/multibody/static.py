@@ -6,7 +6,7 @@ The equilibrium is found by continuation in a regularising stiffness: every segm
 gets a lateral spring ``k_reg`` pulling the journal to the bore centre, and the
 static problem is solved for ``k_reg / k_seg = 1, 1e-2, 1e-4, 0`` in turn, each
 solve starting from the previous solution (the stages of the stern-bearing component,
-:class:`rotorbearing.multibody.bearing.SternBearing`). The first (stiff, well-posed)
+:class:`rotorbearing.multibody.bearing_object.SternBearing`). The first (stiff, well-posed)
 solve puts the journal near the bore; the later ones let it settle into the liner; the
 last one has no regularisation at all, so the reported state is the equilibrium of the
 unmodified model. Its force residual is checked independently: the vertical and
@@ -243,7 +243,7 @@ def solve_static(params) -> StaticResult:
 def contact_stiffness_n_m(result, params):
     """Tangent radial stiffness of each segment's liner at a static equilibrium [N/m].
 
-    ``dF_n/dd`` of the contact law at rest (:func:`rotorbearing.multibody.contact.normal_stiffness_n_m`, the
+    ``dF_n/dd`` of the contact law at rest (:func:`rotorbearing.multibody.contact_law.normal_stiffness_n_m`, the
     compiled law's own derivative, onset smoothing included) at each segment's penetration ``d = e - c``;
     0 for one that has lifted off: the stern bearing linearised about its static contact.
 
@@ -252,7 +252,7 @@ def contact_stiffness_n_m(result, params):
     result : StaticResult
     params : MultibodyParams
     """
-    from rotorbearing.multibody.contact import contact_law_params, normal_stiffness_n_m
+    from rotorbearing.multibody.contact_law import contact_law_params, normal_stiffness_n_m
 
     cp = contact_law_params(params)
     d = np.asarray(result.eccentricity_m, dtype=float) - cp.clearance_m

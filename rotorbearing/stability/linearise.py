@@ -315,7 +315,7 @@ def steady_sliding_model(params, speed_rpm):
 
 def linearise_built(built, converged=True) -> LinearisedModel:
     """Linearise a model at its current state (from :func:`steady_sliding_model`; module docstring)."""
-    from rotorbearing.multibody.bearing import bearing_state_now
+    from rotorbearing.multibody.bearing_object import bearing_state_now
     from rotorbearing.multibody.build import solver_settings
 
     p = built.params

@@ -103,7 +103,7 @@ def _law_kernel(friction_law, friction_table):
 
 def _contact_tables(params):
     from rotorbearing.multibody.bearing_build import bore_centres_m
-    from rotorbearing.multibody.contact import contact_law_params
+    from rotorbearing.multibody.contact_law import contact_law_params
 
     cpar = contact_law_params(params).as_array(area_m2=params.segment_area_m2)
     return np.ascontiguousarray(bore_centres_m(params)), cpar, _law_kernel(params.friction_law, params.friction_table)

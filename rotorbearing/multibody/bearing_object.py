@@ -135,7 +135,7 @@ class SternBearing(Component):
     ``stave_a``. The contact quantities are evaluated at the solver's steps (the shaft and
     stave states it had there) and interpolated to the sample times; the staves are the
     sub-stepper's own samples at the sample times (partitioned coupling, see
-    :mod:`rotorbearing.multibody.staves`) or the Exudyn stave coordinates interpolated
+    :mod:`rotorbearing.multibody.stave_stepper`) or the Exudyn stave coordinates interpolated
     (monolithic).
     """
 
