@@ -95,7 +95,7 @@ def _run_case(monkeypatch, tmp_path, *, housing, record_housing):
     t = _t()
     calls = []
 
-    def fake_simulate(params, law=None, progress=False):
+    def fake_simulate(params, law=None, progress=False, initial_state=None):
         # first the run (a 1e-2 m/s^2 housing tone, 1e-1 on the analysed stave), then the reference (1e-4, 1e-3)
         scale = 1.0 if not calls else 1e-2
         calls.append(law)
