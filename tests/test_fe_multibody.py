@@ -104,22 +104,28 @@ def test_bad_shaft_kind_and_options_name_the_parameter():
         ShaftParams(fe_n_elements=1)
 
 
-def test_drive_train_is_refused_with_the_fe_shaft():
-    """The drive train attaches to the chain's first body: with shaft.kind = "fe" the build says so."""
-    from rotorbearing.multibody.build import model_components
+def test_parts_on_rigid_bodies_refuse_the_fe_shaft_before_anything_is_built():
+    """The drive train, a tuned mass damper, the modes of the component list, the Exudyn
+    linearisation and the viewer read or attach to the chain's rigid bodies: with shaft.kind = "fe"
+    each is refused by one check (MultibodyParams.check_rigid_chain) naming the part and the kind,
+    the first two when the parameters are made, the others before a model is built."""
+    from rotorbearing.multibody.modes import compute_modes
+    from rotorbearing.multibody.params import multibody_params_from_dict
+    from rotorbearing.stability.linearise import linearise_steady_sliding
+    from rotorbearing.viewer.show import view_model
 
     mp = _fe_params()
-    mp = dataclasses.replace(mp, drive=dataclasses.replace(mp.drive, model="train"))
-    with pytest.raises(ParameterError, match=r"drive.model = 'train'.*allowed: \['imposed'\]"):
-        model_components(mp)
-
-
-def test_modes_of_the_component_list_refuse_the_fe_shaft():
-    """multibody.modes builds the chain's linear model (rigid-body nodes): with shaft.kind = "fe" it says so."""
-    from rotorbearing.multibody.modes import compute_modes
-
-    with pytest.raises(ParameterError, match=r"shaft.kind = 'fe'.*rigid_body_chain"):
-        compute_modes(_fe_params(), "pinned-pinned")
+    with pytest.raises(ParameterError, match=r"drive.model = \"train\".*needs shaft.kind = 'rigid_body_chain'; got shaft.kind = 'fe'"):
+        dataclasses.replace(mp, drive=dataclasses.replace(mp.drive, model="train"))
+    with pytest.raises(ParameterError, match=r"'tmd' \(a tuned mass damper.*got shaft.kind = 'fe'"):
+        multibody_params_from_dict({"shaft": {"kind": "fe"}, "components": [
+            {"kind": "tuned_mass_damper", "name": "tmd", "position_m": 2.0, "mass_kg": 10.0,
+             "stiffness_n_m": 1e6, "damping_n_s_m": 10.0}]})
+    for call, part in ((lambda: compute_modes(mp, "pinned-pinned"), "the modes of the component list"),
+                       (lambda: linearise_steady_sliding(mp, 87.0), "the Exudyn linearisation"),
+                       (lambda: view_model(mp), "the viewer")):
+        with pytest.raises(ParameterError, match=rf"{part} needs shaft.kind = 'rigid_body_chain'; got shaft.kind = 'fe'"):
+            call()
 
 
 def _exact_segment_reactions(mp):

@@ -170,9 +170,7 @@ class FeShaft(Component):
         from rotorbearing.multibody.fe_parts import FeImposedDrive, FeLoads, FeSupports
 
         sup, drv, loads = parts
-        if self.params.drive.model != "imposed":
-            raise ParameterError(f"drive.model = {self.params.drive.model!r}: shaft.kind = 'fe' has the imposed "
-                                 "drive only (allowed: ['imposed'])")
+        # the drive train is refused by MultibodyParams.check_rigid_chain: the drive here is the imposed one
         self.arrangement = sup.arrangement
         return (FeSupports(self.params, sup.arrangement), None if drv is None else FeImposedDrive(self.params, drv.speed),
                 None if loads is None else FeLoads(self.params))

@@ -217,9 +217,8 @@ def linear_shaft_model(params, supports="pinned-pinned", *, n_elements=None, seg
     import exudyn as exu
 
     check_supports(supports)
-    if params.shaft.kind != "rigid_body_chain":  # its gyroscopic matrix and groups are of rigid-body nodes
-        raise ParameterError(f"shaft.kind = {params.shaft.kind!r}: the modes of the component list are built for "
-                             "'rigid_body_chain' only (the FE shaft's: rotorbearing.fe.modal)")
+    # its gyroscopic matrix and groups are of rigid-body nodes (the FE shaft's own: rotorbearing.fe.modal)
+    params.check_rigid_chain("the modes of the component list")
     t0 = time.perf_counter()
     n = params.shaft.n_elements if n_elements is None else check_int("n_elements", n_elements, 2, 400)
     if supports != "service" and segment_stiffness_n_m is not None:

@@ -359,6 +359,7 @@ def linearise_steady_sliding(params, speed_rpm) -> LinearisedModel:
     -------
     LinearisedModel
     """
+    params.check_rigid_chain("the Exudyn linearisation")  # it transforms the chain's body tilts
     built, converged = steady_sliding_model(params, speed_rpm)
     return linearise_built(built, converged)
 

@@ -134,6 +134,7 @@ def view_model(params, *, screenshot=None):
     from rotorbearing.multibody.build import build_multibody
     from rotorbearing.viewer.scene import decorate_built_model
 
+    params.check_rigid_chain("the viewer")  # it draws the chain's bodies
     built = build_multibody(params)
     decorate_built_model(built)
     built.mbs.Assemble()
