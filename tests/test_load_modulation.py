@@ -139,8 +139,16 @@ def test_quick_scenario_writes_its_files(tmp_path):
     assert len(pts) == 4
     assert all(q["fiv_present"] and q["stick_fraction"] > 0 for q in pts if q["eps"] == 0.0)
     (c,) = s["campaign_points"]
-    assert c["eps"] == pytest.approx(291.209 / 3737.42, rel=1e-6)
-    assert c["ratio"] == pytest.approx(76.4372 / 1350.0, rel=1e-6)
+    import csv
+
+    from rotorbearing.studies.load_modulation_map import DEFAULT_CAMPAIGN
+
+    with open(DEFAULT_CAMPAIGN, newline="", encoding="utf-8") as fh:  # the committed campaign, realization 0
+        (row,) = [r for r in csv.DictReader(fh) if r["load_case"] == "zero-load" and float(r["speed_rpm"]) == 87.0
+                  and r.get("realization", "0") in ("", "0")]
+    n0 = float(row["segment_force_mean_n"])
+    assert c["eps"] == pytest.approx(abs(float(row["segment_sine_fit_amplitude_n"])) / n0, rel=1e-6)
+    assert c["ratio"] == pytest.approx(2.0 * math.pi * float(row["segment_sine_fit_hz"]) / (2.0 * math.pi * 1350.0), rel=1e-6)
 
 
 def test_read_campaign_takes_one_row_per_case(tmp_path):

@@ -299,7 +299,7 @@ def _assert_clean_stop(out, err):
 
 
 def test_campaign_on_a_disk_that_fills_up(tmp_path, monkeypatch, capsys):
-    """`run load-comparison --quick` (2 cases, 2 workers) on a small disk.
+    """`run load-comparison --quick --realizations 1` (2 cases of one realization, 2 workers) on a small disk.
 
     600 kB: the estimated output (~1.1 MB with the figures) does not fit, refused before any case
     runs (exit 74, names --ignore-free-space). 120 kB with --ignore-free-space: the disk fills
@@ -311,7 +311,7 @@ def test_campaign_on_a_disk_that_fills_up(tmp_path, monkeypatch, capsys):
     with SmallDisk(tmp_path / "disk", 600_000, monkeypatch) as disk:
         out = disk.root / "out"
         argv = ["run", "load-comparison", "--quick", "--speeds", "87", "141", "--load-cases", "zero-load",
-                "--workers", "2", "--no-progress", "--out", str(out)]
+                "--realizations", "1", "--workers", "2", "--no-progress", "--out", str(out)]
         assert cli_main(argv) == EXIT_ENVIRONMENT, disk.kind
         err = capsys.readouterr().err
         assert "not enough free space in" in err and "--ignore-free-space" in err
@@ -331,12 +331,12 @@ def test_campaign_on_a_disk_that_fills_up(tmp_path, monkeypatch, capsys):
         assert "cannot write figure" in err
         _assert_clean_stop(out, err)
         kept = _case_files(out)
-        assert sorted(kept) == ["zero-load_141rpm.json", "zero-load_87rpm.json"]
+        assert sorted(kept) == ["zero-load_141rpm_r0.json", "zero-load_87rpm_r0.json"]
 
         disk.resize(16_000_000)
         assert cli_main(argv) == 0, disk.kind
         assert _case_files(out) == kept  # reused, not recomputed
-        assert "- cases run now / found from earlier runs: 0 / 2" in (out / "report.md").read_text()
+        assert "- realizations run now / found from earlier runs: 0 / 2" in (out / "report.md").read_text()
         assert not (out / LOCK_NAME).exists() and _temporaries(out) == []
 
 
