@@ -25,7 +25,7 @@ from rotorbearing._validation import ParameterError, check_real
 from rotorbearing.multibody.component import Component, stored
 from rotorbearing.multibody.shaft import SpeedProfile
 
-__all__ = ["DRIVE_SENSOR_SIGN", "ContinuedProfile", "DriveSystem", "ImposedSpeedDrive", "add_spin_hub",
+__all__ = ["DRIVE_SENSOR_SIGN", "ContinuedProfile", "DriveSystem", "ImposedSpeedDrive", "add_imposed_angle", "add_spin_hub",
            "continued_profile", "drive_torque_n_m", "reference_profile"]
 
 #: Sign of the "drive_torque" sensor relative to the torque the drive delivers to the shaft
@@ -157,6 +157,30 @@ def add_spin_hub(mbs, mass_kg, spin_inertia_kg_m2, omega0_rad_s):
     return hub_node, hub, mgc, mspin
 
 
+def add_imposed_angle(mbs, ground_marker, spin_marker, profile):
+    """The constraint that imposes ``profile``'s angle phi(t) (and its rate) on a spin coordinate.
+
+    Returns ``(constraint, torque_sensor)``: an ``ObjectConnectorCoordinate`` from the ground
+    coordinate marker to the spin-angle marker with ``offsetUserFunction = phi(t)``, and the
+    sensor of its reaction (the drive torque, sign :data:`DRIVE_SENSOR_SIGN`). Used by the chain's
+    hub drive and the FE shaft's drive at x = 0.
+    """
+    import exudyn as exu
+    import exudyn.itemInterface as eii
+
+    def _angle(mbs_, t, item, off, _p=profile):
+        return _p.angle(t)
+
+    def _omega(mbs_, t, item, off, _p=profile):
+        return _p.omega(t)
+
+    obj = int(mbs.AddObject(eii.ObjectConnectorCoordinate(
+        markerNumbers=[ground_marker, spin_marker], offsetUserFunction=_angle, offsetUserFunction_t=_omega)))
+    sensor = int(mbs.AddSensor(eii.SensorObject(objectNumber=obj, outputVariableType=exu.OutputVariableType.Force,
+                                                storeInternal=True, writeToFile=False)))
+    return obj, sensor
+
+
 class ImposedSpeedDrive(Component):
     """Speed imposed at the forward end (see the module docstring).
 
@@ -183,14 +207,7 @@ class ImposedSpeedDrive(Component):
         hub_m, (hj, _, _) = segment_inertia(shaft, 0.01 * l)
         hub_node, hub, mgc, mspin = add_spin_hub(mbs, hub_m, hj, float(prof.omega(0.0)))
 
-        def _angle(mbs_, t, item, off, _p=prof):
-            return _p.angle(t)
-
-        def _omega(mbs_, t, item, off, _p=prof):
-            return _p.omega(t)
-
-        drive_obj = int(mbs.AddObject(eii.ObjectConnectorCoordinate(
-            markerNumbers=[mgc, mspin], offsetUserFunction=_angle, offsetUserFunction_t=_omega)))
+        drive_obj, torque_sensor = add_imposed_angle(mbs, mgc, mspin, prof)
         kt = 2.0 * shaft.shear_modulus_pa * shaft.polar_moment_m4 / l
         mh = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=hub, localPosition=[0.0, 0.0, 0.0]))
         m0 = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=chain.body_numbers[0], localPosition=[-0.5 * l, 0.0, 0.0]))
@@ -201,8 +218,7 @@ class ImposedSpeedDrive(Component):
         )))
         ovt = exu.OutputVariableType
         sensors = {
-            "drive_torque": int(mbs.AddSensor(eii.SensorObject(objectNumber=drive_obj, outputVariableType=ovt.Force,
-                                                               storeInternal=True, writeToFile=False))),
+            "drive_torque": torque_sensor,
             "drive_coupling_torque": int(mbs.AddSensor(eii.SensorObject(
                 objectNumber=coupling, outputVariableType=ovt.TorqueLocal, storeInternal=True, writeToFile=False))),
         }

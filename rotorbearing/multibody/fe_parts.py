@@ -30,7 +30,7 @@ import numpy as np
 
 from rotorbearing.multibody.bearing_element import BearingKernel
 from rotorbearing.multibody.component import interp_columns, stored
-from rotorbearing.multibody.drive import DriveSystem, ImposedSpeedDrive
+from rotorbearing.multibody.drive import DriveSystem, ImposedSpeedDrive, add_imposed_angle
 from rotorbearing.multibody.loads import Loads, unbalance_force_yz_n, unbalance_kg_m
 from rotorbearing.multibody.supports import SupportSystem, Supports
 
@@ -122,25 +122,14 @@ class FeImposedDrive(ImposedSpeedDrive):
     """The imposed speed at x = 0 of the FE shaft (module docstring); signals as the chain's drive."""
 
     def add(self, mbs, built):
-        import exudyn as exu
         import exudyn.itemInterface as eii
 
         h, prof = built.handles["shaft"], self.speed
         gnode = mbs.AddNode(eii.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
         mg = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=gnode, coordinate=0))
         mspin = h.coordinate_marker(mbs, 0.0, "rx")
-
-        def _angle(mbs_, t, item, off, _p=prof):
-            return _p.angle(t)
-
-        def _omega(mbs_, t, item, off, _p=prof):
-            return _p.omega(t)
-
-        drive_obj = int(mbs.AddObject(eii.ObjectConnectorCoordinate(
-            markerNumbers=[mg, mspin], offsetUserFunction=_angle, offsetUserFunction_t=_omega)))
-        sensors = {"drive_torque": int(mbs.AddSensor(eii.SensorObject(
-            objectNumber=drive_obj, outputVariableType=exu.OutputVariableType.Force, storeInternal=True,
-            writeToFile=False)))}
+        drive_obj, torque_sensor = add_imposed_angle(mbs, mg, mspin, prof)
+        sensors = {"drive_torque": torque_sensor}
         return DriveSystem(drive_object=drive_obj, coupling_object=None, hub_node=None, speed=prof, sensors=sensors)
 
 
