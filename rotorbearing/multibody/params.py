@@ -32,6 +32,7 @@ __all__ = [
     "MultibodyParams",
     "LATER_FIELDS",
     "omit_unused_later_fields",
+    "unused_later_fields",
     "multibody_params_from_dict",
     "load_multibody_params",
     "read_load_case",
@@ -208,17 +209,32 @@ LATER_FIELDS = {
     "load_case": ("balance_grade_mm_s", "balance_speed_rpm"),
     "operating": ("start",),
 }
+#: The record type of each section of :data:`LATER_FIELDS` (its defaults are the reference).
+_SECTION_TYPES = {"shaft": ShaftParams, "load_case": LoadCase, "operating": OperatingParams}
+
+
+def unused_later_fields(value_of):
+    """The ``(section, name)`` of every group of :data:`LATER_FIELDS` whose fields all keep their
+    defaults; ``value_of(section, name)`` gives a field's value, KeyError for a field a record
+    does not hold (its group is then kept as it is)."""
+    out = []
+    for section, names in LATER_FIELDS.items():
+        default = _SECTION_TYPES[section]()
+        try:
+            unused = all(value_of(section, n) == getattr(default, n) for n in names)
+        except KeyError:
+            continue
+        if unused:
+            out += [(section, n) for n in names]
+    return out
 
 
 def omit_unused_later_fields(params, tables: dict) -> dict:
     """``tables`` (``dataclasses.asdict`` of ``params``) without each group of :data:`LATER_FIELDS`
     whose fields all keep their defaults: the stored specs and fingerprints of cases that do not
     use a field added later stay those written before it existed (the readers fill the defaults)."""
-    for section, names in LATER_FIELDS.items():
-        table, default = getattr(params, section), type(getattr(params, section))()
-        if all(getattr(table, n) == getattr(default, n) for n in names):
-            for n in names:
-                tables[section].pop(n)
+    for section, name in unused_later_fields(lambda sec, n: getattr(getattr(params, sec), n)):
+        tables[section].pop(name)
     return tables
 
 

@@ -191,23 +191,11 @@ def _omit_unused_later_fields(flat):
     fields all keep their defaults (as :meth:`MultibodyParams.to_dict` writes them), so that the
     records and case ids of sweeps that do not use a field added later stay those written before;
     a worker rebuilding the record fills them with the same defaults."""
-    from rotorbearing.multibody.params import LATER_FIELDS
+    from rotorbearing.multibody.params import unused_later_fields
 
-    for section, names in LATER_FIELDS.items():
-        keys = [f"{section}.{n}" for n in names]
-        if any(k not in flat for k in keys):
-            continue
-        default = type(getattr(_default_multibody_params(), section))()
-        if all(flat[k] == getattr(default, n) for k, n in zip(keys, names)):
-            for k in keys:
-                del flat[k]
+    for section, name in unused_later_fields(lambda sec, n: flat[f"{sec}.{n}"]):
+        del flat[f"{section}.{name}"]
     return flat
-
-
-def _default_multibody_params():
-    from rotorbearing.multibody.params import MultibodyParams
-
-    return _default_multibody(MultibodyParams)
 
 
 _DEFAULT_MULTIBODY: list = []
