@@ -84,10 +84,24 @@ def _map_table(maps) -> str:
     return "\n".join(lines)
 
 
+def _emit(args, summary, table, name, figure, *, figure_name=None):
+    """Print ``summary`` as JSON (``--json``) or the text of ``table()``; with ``--out`` write
+    ``<name>.json`` and the figure ``figure()`` as ``<figure_name or name>.png``."""
+    from rotorbearing.io import save_figure, save_json
+
+    if args.json:
+        json.dump(summary, sys.stdout, indent=2, default=float)
+        sys.stdout.write("\n")
+    else:
+        print(table())
+    if args.out is not None:
+        save_json(args.out / f"{name}.json", summary)
+        save_figure(figure(), args.out / f"{figure_name or name}.png")
+
+
 def run_map(args, cases, paths, base) -> int:
     """``--map``: the stability map of every load case (module docstring)."""
     from rotorbearing._validation import ParameterError
-    from rotorbearing.io import save_figure, save_json
     from rotorbearing.multibody.params import load_multibody_params
     from rotorbearing.stability.map_plot import plot_maps
     from rotorbearing.stability.maps import stability_map
@@ -97,22 +111,14 @@ def run_map(args, cases, paths, base) -> int:
     speeds = sorted(set(args.speeds))
     maps = [stability_map(load_multibody_params(path, base=base), speeds, args.map, args.values, load_case=case)
             for case, path in zip(cases, paths)]
-    summary = {"maps": [m.to_dict() for m in maps]}
-    if args.json:
-        json.dump(summary, sys.stdout, indent=2, default=float)
-        sys.stdout.write("\n")
-    else:
-        print(_map_table(maps))
-    if args.out is not None:
-        save_json(args.out / "stability_map.json", summary)
-        save_figure(plot_maps(maps), args.out / "stability_map.png")
+    _emit(args, {"maps": [m.to_dict() for m in maps]}, lambda: _map_table(maps), "stability_map",
+          lambda: plot_maps(maps))
     return 0 if all(bool(m.data["converged"].all()) for m in maps) else 1
 
 
 def run(args) -> int:
     from rotorbearing.argparsing import check_out_dir
     from rotorbearing.commands.static import load_case_path
-    from rotorbearing.io import save_figure, save_json
     from rotorbearing.multibody.params import MultibodyParams, load_multibody_params
     from rotorbearing.stability.scan import stability_scan
 
@@ -128,14 +134,11 @@ def run(args) -> int:
     scans = [stability_scan(load_multibody_params(path, base=base), speeds, load_case=case)
              for case, path in zip(cases, paths)]
     summary = {"scans": [s.to_dict(n_modes) for s in scans]}
-    if args.json:
-        json.dump(summary, sys.stdout, indent=2, default=float)
-        sys.stdout.write("\n")
-    else:
-        print(_table(summary))
-    if args.out is not None:
+
+    def figure():
         from rotorbearing.stability.plot import plot_scan
 
-        save_json(args.out / "stability.json", summary)
-        save_figure(plot_scan(scans), args.out / "eigenvalues.png")
+        return plot_scan(scans)
+
+    _emit(args, summary, lambda: _table(summary), "stability", figure, figure_name="eigenvalues")
     return 0 if all(p.static_converged for s in scans for p in s.points) else 1
