@@ -45,7 +45,7 @@ PRESET_KEYS = {
     "replay": ("rtol", "lyapunov"),
     "analysis": None,
     # the seeded realizations of each case (rotorbearing.case.ensemble.EnsembleSettings, checked there)
-    "ensemble": ("realizations", "base_seed", "ramp_jitter", "start_offset_max_s"),
+    "ensemble": ("realizations", "base_seed", "ramp_jitter", "start_offset_max_s", "protocol"),
 }
 
 

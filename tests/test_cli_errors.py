@@ -102,6 +102,16 @@ def test_bad_scheduler_is_exit_2_and_writes_nothing(tmp_path, capsys, monkeypatc
     assert not out.exists()
 
 
+def test_unknown_protocol_is_exit_2_and_writes_nothing(tmp_path, capsys):
+    """`run load-comparison --protocol runup`: exit 2 naming ensemble.protocol, its value and the allowed
+    values (rest, rundown; rotorbearing.case.ensemble.PROTOCOLS), before anything is written."""
+    out = tmp_path / "out"
+    assert cli_main(["run", "load-comparison", "--quick", "--protocol", "runup", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "ensemble.protocol" in err and "'runup'" in err and "rundown" in err and "rest" in err
+    assert "Traceback" not in err and not out.exists()
+
+
 # ---------------------------------------------------------------- class 9: folder for a file
 def test_folder_given_for_a_file(tmp_path, capsys):
     """`sweep DIR`, base_files naming a folder, --params DIR and --table DIR: exit 2, "is a folder"."""

@@ -108,7 +108,8 @@ def test_ctrl_c_stops_a_campaign_and_the_rerun_resumes(tmp_path, target):
     the rerun (group case) reuses the kept case files unchanged and completes."""
     out = tmp_path / "out"
     argv = ["run", "load-comparison", "--quick", "--speeds", "87", "141", "54", "--load-cases", "zero-load",
-            "--realizations", "1", "--workers", "2", "--no-progress", "--out", str(out)]
+            "--realizations", "1", "--workers", "2", "--no-progress", "--out", str(out),
+            "--protocol", "rest"]  # independent cases (the run-down would be one chain)
     run = Run(argv)
     run.wait_for(lambda: any(out.glob("cases/*.json")))
     latency = run.interrupt(target)

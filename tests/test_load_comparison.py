@@ -63,17 +63,17 @@ def test_summary_has_all_cases_and_static_mean_force(quick_run):
 
 
 def test_resume_recomputes_only_missing(quick_run, tmp_path):
-    """Removing one finished realization and re-running recomputes that realization alone (the others are
-    cached)."""
+    """Removing one finished run-down chain (the quick preset's protocol: realization 1 of zero load, its seven
+    speeds) and re-running recomputes that chain alone: 7 realizations run now, the other 21 cached."""
     out, _ = quick_run
-    (out / "cases" / "zero-load_141rpm_r1.json").unlink()
+    (out / "cases" / "zero-load_rundown_r1.json").unlink()
     mod = _scenario()
     rc = mod.main(["--quick", "--out", str(out), "--no-progress", "--workers", "1", "--realizations", "2"])
     assert rc == 0
     summary = json.loads((out / "summary.json").read_text())
     assert set(summary["cases"]) == {f"{lc}_{n:g}rpm" for lc in LOAD_CASES for n in SPEEDS_RPM}
     report = (out / "report.md").read_text()
-    assert "realizations run now / found from earlier runs: 1 / 27" in report
+    assert "realizations run now / found from earlier runs: 7 / 21" in report
     assert summary["cases"]["zero-load_141rpm"]["completed"] == 2
 
 

@@ -64,7 +64,7 @@ def test_preset_ensemble_and_cli_overrides():
     --base-seed replace them, validated with the field named."""
     assert campaign_ensemble("quick").realizations == campaign_ensemble("default").realizations == 4
     assert campaign_ensemble("full").realizations > campaign_ensemble("default").realizations
-    assert campaign_ensemble("quick", 7, 3) == EnsembleSettings(realizations=7, base_seed=3)
+    assert campaign_ensemble("quick", 7, 3) == EnsembleSettings(realizations=7, base_seed=3, protocol="rundown")
     with pytest.raises(ParameterError, match="ensemble.realizations"):
         campaign_ensemble("quick", 0)
     with pytest.raises(ParameterError, match="ensemble.base_seed"):
@@ -154,22 +154,31 @@ def test_decline_rate_is_the_least_squares_slope_with_its_interval():
     assert ce.decline_rate([22.0, 22.0, 22.0], [1.0, 2.0, 3.0]) is None
 
 
-def test_summary_json_schema_from_a_campaign_of_fake_cases(tmp_path, monkeypatch):
+def _fake_chain(record, case_dir):
+    """A run-down chain of fake cases (:func:`_fake_summary` for each of its cases)."""
+    return {"chain": [_fake_summary(r, case_dir / r["case_id"]) for r in record["chain"]]}
+
+
+@pytest.mark.parametrize("protocol", ["rest", "rundown"])
+def test_summary_json_schema_from_a_campaign_of_fake_cases(tmp_path, monkeypatch, protocol):
     """The study on fake cases (serial, 3 realizations, two speeds): summary.json has per case realizations,
     detection_probability {successes, trials, estimate, ci95}, band_peak_m_s2 / detection_prominence_db /
     bearing_friction_coefficient {mean, ci95}; per load the detected speeds with probabilities; the range
     verdict one of yes / no / undecided; summary.csv one row per realization with its index and seed.
     Fake case: realizations 0 and 2 detected, 1 not (2 of 3), band peaks 1, 2, 3 (mean 2, t interval
-    2 -+ 4.303 / sqrt(3))."""
+    2 -+ 4.303 / sqrt(3)). Both protocols (cases one by one, or as run-down chains expanded back to
+    their cases) give the same per-case files."""
     import csv
 
     mod = load_scenario("load-comparison")
-    monkeypatch.setattr(mod, "load_comparison_case", _fake_summary)
+    monkeypatch.setattr("rotorbearing.campaign.load_comparison.load_comparison_case", _fake_summary)
+    monkeypatch.setattr("rotorbearing.campaign.load_comparison.load_comparison_chain", _fake_chain)
     rc = mod.main(["--quick", "--out", str(tmp_path), "--executor", "serial", "--no-progress", "--speeds", "33", "87",
-                   "--realizations", "3"])
+                   "--realizations", "3", "--protocol", protocol])
     assert rc == 0
     data = json.loads((tmp_path / "summary.json").read_text())
-    assert data["ensemble"]["realizations"] == 3
+    assert data["ensemble"]["realizations"] == 3 and data["ensemble"]["protocol"] == protocol
+    assert (tmp_path / "cases" / ("0.2mpa_rundown_r2.json" if protocol == "rundown" else "0.2mpa_87rpm_r2.json")).exists()
     assert set(data["cases"]) == {f"{lc}_{n}rpm" for lc in ("zero-load", "0.2mpa") for n in (33, 87)}
     c = data["cases"]["0.2mpa_87rpm"]
     assert c["realizations"] == 3 and c["realization_case_ids"] == ["0.2mpa_87rpm_r0", "0.2mpa_87rpm_r1",
@@ -231,3 +240,57 @@ def test_case_spectrum_takes_a_reference_one_sample_longer():
     fig = plot_case_spectrum(data, "test")
     sizes = sorted(len(line.get_xdata()) for line in fig.axes[0].get_lines() if len(line.get_xdata()) > 100)
     assert sizes == [2001, 2001]
+
+
+def test_rundown_chains_order_ids_and_start_flags():
+    """The run-down protocol's engine records (rundown_chains): one chain per load case and realization
+    (2 loads x 2 realizations of the seven speeds: 4 chains), each in the paper's run-down order
+    141 -> 22 rpm, the first case from rest (no ``start`` entry: the field's default is left out of the
+    record), every later one ``start = "previous"``; the chain holds the case records themselves (case ids
+    unchanged), so its fingerprint changes with any case's draw. A speed given twice is refused."""
+    from rotorbearing.campaign.load_comparison import rundown_chains
+
+    recs = campaign_records("quick", ALL, ensemble=EnsembleSettings(realizations=2, base_seed=0))
+    chains = rundown_chains(recs)
+    assert sorted(c["case_id"] for c in chains) == sorted(f"{lc}_rundown_r{i}" for lc in ("zero-load", "0.2mpa")
+                                                          for i in (0, 1))
+    for c in chains:
+        assert [r["speed_rpm"] for r in c["chain"]] == sorted(ALL, reverse=True)
+        assert "start" not in c["chain"][0]["params"]["operating"]
+        assert {r["params"]["operating"]["start"] for r in c["chain"][1:]} == {"previous"}
+        assert len({r["realization"]["index"] for r in c["chain"]}) == 1
+    assert sorted(r["case_id"] for c in chains for r in c["chain"]) == sorted(r["case_id"] for r in recs)
+    assert all("start" not in r["params"]["operating"] for r in recs)  # the input records are not changed
+    other = rundown_chains(campaign_records("quick", ALL, ensemble=EnsembleSettings(realizations=2, base_seed=1)))
+    assert fingerprint(chains[0]) != fingerprint(other[0])
+    with pytest.raises(ParameterError, match="appears twice"):
+        rundown_chains(recs + recs[:1])
+
+
+def test_expand_chains_gives_one_outcome_per_record_in_order():
+    """expand_chains: each case record gets its chain's status and its own summary, in the order of the records
+    (not of the chains), with an equal share of the chain's wall time; a failed chain gives each of its cases
+    the chain's error and no summary."""
+    from rotorbearing.campaign.load_comparison import expand_chains, rundown_chains
+    from rotorbearing.sweep import CaseOutcome
+
+    recs = campaign_records("quick", (22.0, 87.0), ("zero-load",), ensemble=EnsembleSettings(realizations=2))
+    chains = rundown_chains(recs)
+    outcomes = [CaseOutcome(chains[0]["case_id"], "done", {"chain": [{"id": r["case_id"]} for r in chains[0]["chain"]]},
+                            wall_time_s=10.0),
+                CaseOutcome(chains[1]["case_id"], "error", None, error="boom", wall_time_s=4.0)]
+    got = expand_chains(recs, chains, outcomes)
+    assert [o.case_id for o in got] == [r["case_id"] for r in recs]
+    by = {o.case_id: o for o in got}
+    for r in chains[0]["chain"]:
+        assert by[r["case_id"]].summary == {"id": r["case_id"]} and by[r["case_id"]].wall_time_s == 5.0
+    for r in chains[1]["chain"]:
+        o = by[r["case_id"]]
+        assert (o.status, o.summary, o.error, o.wall_time_s) == ("error", None, "boom", 2.0)
+
+
+def test_protocol_is_validated():
+    """EnsembleSettings.protocol is one of rest / rundown, named in the error."""
+    assert EnsembleSettings().protocol == "rest"
+    with pytest.raises(ParameterError, match="ensemble.protocol"):
+        EnsembleSettings(protocol="runup")

@@ -131,6 +131,12 @@ def test_hypothesis_result_judges_by_the_hypothesis():
     assert 200.0 not in sets["0.2mpa"]["fiv_speeds_rpm"] + sets["0.2mpa"]["fiv_possible_rpm"]
 
 
+def fake_chain(record, case_dir):
+    """Stand-in for load_comparison_chain (the quick preset's protocol is the run-down): :func:`fake_case` for
+    each case of the chain."""
+    return {"chain": [fake_case(r, case_dir / r["case_id"]) for r in record["chain"]]}
+
+
 def fake_case(record, case_dir):
     """Stand-in for load_comparison_case: the paper-like verdicts for every hypothesis."""
     n, lc = record["speed_rpm"], record["load_case"]
@@ -145,7 +151,7 @@ def test_summary_json_structure_and_report(tmp_path, monkeypatch):
     ("no" elsewhere; the quick preset's 4 realizations per case, all alike), and the report holds the
     verdict table."""
     mod = load_scenario("load-mechanisms")
-    monkeypatch.setattr(mod, "load_comparison_case", fake_case)
+    monkeypatch.setattr("rotorbearing.campaign.load_comparison.load_comparison_chain", fake_chain)
     rc = mod.main(["--quick", "--out", str(tmp_path), "--executor", "serial", "--no-onset-maps", "--no-progress",
                    "--hypotheses", "H0", "H3", "H1+H2+H3"])
     assert rc == 0
@@ -212,7 +218,10 @@ def test_tiny_real_run(tmp_path):
     assert h0["probabilities"]["0.2mpa"]["33"]["fiv_present"]["successes"] == 2
     assert h0["compresses_range"] == "undecided"
     for cid in ("H0_zero-load_33rpm_r0", "H2_0.2mpa_33rpm_r1"):
-        case = json.loads((tmp_path / "cases" / f"{cid}.json").read_text())["summary"]
+        # the quick preset's run-down: one chain per hypothesis, load and realization (here of one speed)
+        chain = json.loads((tmp_path / "cases" / f"{cid.replace('_33rpm_', '_rundown_')}.json").read_text())
+        case = next(c for c in chain["summary"]["chain"] if c["case_id"] == cid)
+        assert case["protocol"]["started_from"] == "rest"
         assert case["detection_signal"] == "stave_a"
         # the verdict is the documented rule at its 10 dB margin (rotorbearing.analysis.detection), for the
         # case and its constant-friction reference (was: a type check and a peak inside the band detect()

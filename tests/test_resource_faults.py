@@ -311,7 +311,8 @@ def test_campaign_on_a_disk_that_fills_up(tmp_path, monkeypatch, capsys):
     with SmallDisk(tmp_path / "disk", 600_000, monkeypatch) as disk:
         out = disk.root / "out"
         argv = ["run", "load-comparison", "--quick", "--speeds", "87", "141", "--load-cases", "zero-load",
-                "--realizations", "1", "--workers", "2", "--no-progress", "--out", str(out)]
+                "--realizations", "1", "--workers", "2", "--no-progress", "--out", str(out),
+                "--protocol", "rest"]  # independent cases (the run-down would be one chain)
         assert cli_main(argv) == EXIT_ENVIRONMENT, disk.kind
         err = capsys.readouterr().err
         assert "not enough free space in" in err and "--ignore-free-space" in err

@@ -11,12 +11,21 @@ measured detection, reduced replays), returning the case file's JSON dict
 (:meth:`rotorbearing.case.CaseResult.to_dict` with the realization's draws under
 ``"realization"``). The realization's index and seed are part of the record, hence of the
 engine's fingerprint: a cached file is reused only for the same draw.
+
+Under the run-down protocol (the preset's ``[ensemble] protocol = "rundown"``,
+:attr:`~rotorbearing.case.ensemble.EnsembleSettings.protocol`) the engine's records are chains
+instead (:func:`rundown_chains`): realization i of every speed of one load case, 141 -> 22 rpm,
+run by :func:`load_comparison_chain` with each speed starting from the previous speed's final
+state (:func:`rotorbearing.case.rundown.run_rundown`); :func:`expand_chains` turns the chains'
+outcomes back into one outcome per case record, so that everything after the run reads the same
+per-case results under either protocol.
 """
 
 from __future__ import annotations
 
 import copy
 import dataclasses
+from pathlib import Path
 
 from rotorbearing._validation import ParameterError
 from rotorbearing.analysis.settings import AnalysisSettings
@@ -36,6 +45,9 @@ __all__ = [
     "ensemble_id",
     "load_comparison_case",
     "record_spec",
+    "rundown_chains",
+    "load_comparison_chain",
+    "expand_chains",
 ]
 
 #: The paper's negative-slope speed points (Table 1, section 2.3) [rpm].
@@ -82,12 +94,14 @@ def ensemble_id(load_case, speed_rpm) -> str:
     return f"{load_case}_{float(speed_rpm):g}rpm"
 
 
-def campaign_ensemble(preset="default", realizations=None, base_seed=None) -> EnsembleSettings:
-    """The ensemble settings of ``preset`` (its ``[ensemble]`` table), with ``realizations`` and
-    ``base_seed`` replacing the preset's when given (validated by
-    :class:`~rotorbearing.case.ensemble.EnsembleSettings`: whole numbers, [1, 10000] and >= 0)."""
+def campaign_ensemble(preset="default", realizations=None, base_seed=None, protocol=None) -> EnsembleSettings:
+    """The ensemble settings of ``preset`` (its ``[ensemble]`` table), with ``realizations``,
+    ``base_seed`` and ``protocol`` replacing the preset's when given (validated by
+    :class:`~rotorbearing.case.ensemble.EnsembleSettings`: whole numbers, [1, 10000] and >= 0;
+    ``"rest"`` or ``"rundown"``)."""
     settings = preset_ensemble(preset)
-    given = {k: v for k, v in (("realizations", realizations), ("base_seed", base_seed)) if v is not None}
+    given = {k: v for k, v in (("realizations", realizations), ("base_seed", base_seed), ("protocol", protocol))
+             if v is not None}
     return dataclasses.replace(settings, **given) if given else settings
 
 
@@ -192,6 +206,92 @@ def record_spec(record, *, with_draws=False):
     return (spec, draws) if with_draws else spec
 
 
+def _family(record) -> str:
+    """The record's ensemble id without its speed: the case family a run-down chains (``"zero-load"``,
+    ``"H1_0.2mpa"``)."""
+    eid, suffix = record.get("ensemble_id", record["case_id"]), f"_{float(record['speed_rpm']):g}rpm"
+    if not eid.endswith(suffix):
+        raise ParameterError(f"case {record['case_id']}: ensemble id {eid!r} does not end with its speed {suffix!r}")
+    return eid[: -len(suffix)]
+
+
+def rundown_chains(records) -> list:
+    """The engine's records of the run-down protocol: one chain per case family and realization (pure).
+
+    A family is the records that differ only in their speed (same load case, preset, overrides,
+    hypothesis: the ensemble id without its speed). Realization i of a family, its speeds in
+    descending order (the paper's run-down, 141 -> 22 rpm), is one chain record
+    ``{"case_id": "<family>_rundown_r<i>", "chain": [case records]}``; every case record after the
+    first has ``params.operating.start = "previous"`` (what its spec will say), so that the chain's
+    fingerprint covers every case, its parameters, draws and place in the chain: a cached chain is
+    reused only for the same chain.
+
+    Raises
+    ------
+    ParameterError
+        Two records of one family and realization at the same speed.
+    """
+    families = {}
+    for rec in records:
+        index = int(rec["realization"]["index"]) if "realization" in rec else 0
+        families.setdefault((_family(rec), index), []).append(rec)
+    chains = []
+    for (family, index), recs in families.items():
+        recs = sorted(recs, key=lambda r: -float(r["speed_rpm"]))
+        speeds = [float(r["speed_rpm"]) for r in recs]
+        if len(set(speeds)) != len(speeds):
+            raise ParameterError(f"run-down {family} r{index}: a speed appears twice in {speeds}")
+        subs = [copy.deepcopy(r) for r in recs]
+        for r in subs[1:]:
+            r["params"]["operating"]["start"] = "previous"
+        chains.append({"case_id": f"{family}_rundown_r{index}", "chain": subs})
+    return chains
+
+
+def load_comparison_chain(record, case_dir):
+    """Run one run-down chain (:func:`rundown_chains`): its cases in order, each from the previous case's
+    final state (:func:`rotorbearing.case.rundown.run_rundown`), each case's signals written to
+    ``case_dir/<case id>/signals.npz``.
+
+    Returns
+    -------
+    dict
+        ``{"chain": [...]}``: per case what :func:`load_comparison_case` returns, with its
+        ``"case_id"`` and ``"protocol": {"chain", "started_from"}`` (``"rest"`` for the first case, and for a case after
+        a failed one, else ``"previous"``).
+    """
+    from rotorbearing.case.rundown import run_rundown
+
+    pairs = [record_spec(r, with_draws=True) for r in record["chain"]]
+    run = run_rundown([spec for spec, _ in pairs], start="previous")
+    cases = []
+    for sub, (_, draws), result, started in zip(record["chain"], pairs, run.results, run.started_from):
+        result.save_signals(Path(case_dir) / sub["case_id"])
+        out = result.to_dict()
+        if draws is not None:
+            out["realization"] = dataclasses.asdict(draws)
+        out["case_id"] = sub["case_id"]
+        out["protocol"] = {"chain": record["case_id"], "started_from": started}
+        cases.append(out)
+    return {"chain": cases}
+
+
+def expand_chains(records, chains, outcomes) -> list:
+    """One outcome per case record, in the order of ``records``, from the chains' outcomes (pure).
+
+    Each case gets its chain's status, its own summary (None when the chain failed: then every case
+    of it carries the chain's error) and an equal share of the chain's wall time.
+    """
+    by_case = {}
+    for chain, o in zip(chains, outcomes):
+        subs = (o.summary or {}).get("chain") or [None] * len(chain["chain"])
+        share = o.wall_time_s / max(len(chain["chain"]), 1)
+        for rec, summary in zip(chain["chain"], subs):
+            by_case[rec["case_id"]] = dataclasses.replace(o, case_id=rec["case_id"], summary=summary,
+                                                          wall_time_s=share)
+    return [by_case[r["case_id"]] for r in records]
+
+
 def _case_output_bytes(record) -> float:
     """Estimated output of one case [bytes] (the sweep engine's free-space check)."""
     from rotorbearing.fiv.case import case_output_bytes
@@ -201,6 +301,7 @@ def _case_output_bytes(record) -> float:
 
 
 load_comparison_case.output_bytes = _case_output_bytes
+load_comparison_chain.output_bytes = lambda record: sum(_case_output_bytes(r) for r in record["chain"])
 
 #: Bytes of the figures a campaign writes per case (spectrum, time history, orbit: ~60 kB each
 #: measured) and once (the summary figures and the report).

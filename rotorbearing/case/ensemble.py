@@ -46,16 +46,20 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rotorbearing._validation import ParameterError, check_real
+from rotorbearing._validation import ParameterError, check_choice, check_real
 from rotorbearing.analysis.stats import detection_probability, mean_interval
 from rotorbearing.case.result import CaseResult
 from rotorbearing.case.run import run_case
 from rotorbearing.case.spec import CaseSpec
 from rotorbearing.multibody.loads import unbalance_kg_m
 
-__all__ = ["EnsembleSettings", "Realization", "EnsembleResult", "realization_seed", "realization_spec",
+__all__ = ["PROTOCOLS", "EnsembleSettings", "Realization", "EnsembleResult", "realization_seed", "realization_spec",
            "run_ensemble", "bearing_friction_coefficient", "ensemble_summary", "reference_records",
            "preset_ensemble", "realization_record", "realization_from_record"]
+
+
+#: How a campaign's realizations are run (:attr:`EnsembleSettings.protocol`).
+PROTOCOLS = ("rest", "rundown")
 
 
 @dataclass(frozen=True)
@@ -74,12 +78,20 @@ class EnsembleSettings:
         Largest delay of the record's start [s], in [0, 10] (default 0.005: several periods of
         the 0.7-1.4 kHz stave motion; sampling the shaft phase needs up to a revolution,
         60 / n_rpm s).
+    protocol : {"rest", "rundown"}
+        How the realizations of a campaign are run (:data:`PROTOCOLS`): ``"rest"``, every case on its
+        own from the static equilibrium at rest; ``"rundown"``, the rig's protocol
+        (:mod:`rotorbearing.case.rundown`): realization i of every speed of one load case is one
+        run-down chain, 141 -> 22 rpm, each speed starting from the previous speed's final state
+        (the campaign's :func:`~rotorbearing.campaign.load_comparison.rundown_chains`). Not part of a
+        realization's draws: the draws of realization i are the same under both.
     """
 
     realizations: int = 8
     base_seed: int = 0
     ramp_jitter: float = 0.05
     start_offset_max_s: float = 0.005
+    protocol: str = "rest"
 
     def __post_init__(self):
         for name, lo, hi in (("realizations", 1, 10_000), ("base_seed", 0, 2**63 - 1)):
@@ -88,6 +100,7 @@ class EnsembleSettings:
                 raise ParameterError(f"ensemble.{name} must be a whole number in [{lo}, {hi}], got {v!r}")
         check_real("ensemble.ramp_jitter", self.ramp_jitter, 0.0, 0.5)
         check_real("ensemble.start_offset_max_s", self.start_offset_max_s, 0.0, 10.0)
+        check_choice("ensemble.protocol", self.protocol, PROTOCOLS)
 
 
 @dataclass(frozen=True)
@@ -136,8 +149,8 @@ def realization_spec(spec: CaseSpec, settings: EnsembleSettings, index: int) -> 
 def preset_ensemble(name: str) -> EnsembleSettings:
     """The ensemble settings of preset ``name``: its ``[ensemble]`` table, validated.
 
-    ``models/presets/<name>.toml`` declares ``realizations``, ``base_seed``, ``ramp_jitter`` and
-    ``start_offset_max_s`` (the fields of :class:`EnsembleSettings`); a missing key takes the
+    ``models/presets/<name>.toml`` declares ``realizations``, ``base_seed``, ``ramp_jitter``,
+    ``start_offset_max_s`` and ``protocol`` (the fields of :class:`EnsembleSettings`); a missing key takes the
     field's default, an unknown one is an error naming the file.
 
     Raises

@@ -131,13 +131,16 @@ def reference_run(params, law, result, segment=None):
     ``result``, the one whose stave the FIV metrics judge), not at the bearing-mean pressure: the
     reference must carry the friction level the analysed stave sees (about 200 kPa at zero load
     and 426 kPa under 0.2 MPa, against bearing means of 48.5 and 251 kPa).
+    The reference starts from rest whatever ``operating.start`` says (a case of a run-down: with no
+    negative slope it has one steady state, and the previous case's state is the full model's).
     Returns the reference's SimulationResult.
     """
     from rotorbearing.multibody.simulate import simulate_multibody
 
     segment = _analysed_segment(result) if segment is None else int(segment)
     ref_params = dataclasses.replace(
-        params, solver=dataclasses.replace(params.solver, step_s=max(params.solver.step_s, REFERENCE_STEP_S)))
+        params, solver=dataclasses.replace(params.solver, step_s=max(params.solver.step_s, REFERENCE_STEP_S)),
+        operating=dataclasses.replace(params.operating, start="rest"))
     return simulate_multibody(ref_params, law=constant_law(law, _surface_speed_m_s(params),
                                                            _law_pressure(params, law, result, segment)))
 

@@ -1,6 +1,7 @@
 """Zero load against 0.2 MPa over speed, and the multibody model against the reduced model.
 
-Run with ``rotorbearing run load-comparison [--quick] [--out DIR] [--workers N] [--realizations N]``.
+Run with ``rotorbearing run load-comparison [--quick] [--out DIR] [--workers N] [--realizations N]
+[--protocol rundown|rest]``.
 Every case (load case x speed) is an ensemble of seeded realizations (the preset's ``[ensemble]``
 table, or ``--realizations``); every realization is run on local worker processes by the sweep
 engine, saved atomically as it finishes (an interrupted campaign resumes; a cached realization is
@@ -28,7 +29,7 @@ from rotorbearing.campaign.ensembles import (
     speed_verdicts,
 )
 from rotorbearing.campaign.load_comparison import LOAD_CASES, SPEEDS_RPM, campaign_ensemble, campaign_params
-from rotorbearing.campaign.load_comparison import campaign_records, load_comparison_case
+from rotorbearing.campaign.load_comparison import campaign_records
 from rotorbearing.fiv.summary import FIVCaseSummary
 from rotorbearing.campaign.plot import (
     plot_band_peak_vs_speed,
@@ -41,7 +42,7 @@ from rotorbearing.campaign.plot import (
 from rotorbearing.campaign.report import first_realization_rows, report_markdown, summary_csv, summary_rows
 from rotorbearing.faults import IGNORE_FREE_SPACE_OPTION
 from rotorbearing.io import atomic_write_text, save_figure, save_json, versions
-from rotorbearing.sweep import run_cases
+from rotorbearing.studies.campaign_cases import case_signals_path, run_campaign_cases
 from rotorbearing.sweep.lock import out_dir_lock
 from rotorbearing.sweep.scheduler import check_scheduler_address
 
@@ -61,6 +62,9 @@ def parse_args(argv):
                    help="realizations per case (>= 1; default: the preset's [ensemble] realizations)")
     p.add_argument("--base-seed", type=int, default=None,
                    help="seed of the ensembles (>= 0; default: the preset's [ensemble] base_seed)")
+    p.add_argument("--protocol", default=None,
+                   help="rundown (141 -> 22 rpm, each speed from the previous one's final state) or rest (each "
+                        "case from rest); default: the preset's [ensemble] protocol")
     p.add_argument("--out", type=Path, default=None, help=f"output folder (default {DEFAULT_OUT})")
     p.add_argument("--workers", type=int, default=None, help="worker processes (>= 1; default: all cores)")
     p.add_argument("--executor", choices=("serial", "processes", "dask"), default="processes")
@@ -80,9 +84,18 @@ def _law_name(params):
     return f"{law.name}: " + ", ".join(f"{k} = {v:.4g}" for k, v in law.coefficients.items())
 
 
-def _setup_table(params):
+#: How each protocol reaches a case's record (the setup table's wording).
+PROTOCOL_TEXT = {
+    "rundown": ("run-down 141 -> 22 rpm: each speed from the previous speed's final state, the ramp a transition "
+                "between the two speeds", "the paper's protocol (section 2.3); docs/rig_protocol.md"),
+    "rest": ("every case from the static equilibrium at rest", "option (--protocol rest)"),
+}
+
+
+def _setup_table(params, protocol):
     sh, sb, st, fs = params.shaft, params.stern_bearing, params.stave, params.forward_support
     return [
+        ("protocol", *PROTOCOL_TEXT[protocol]),
         ("shaft", f"{sh.length_m:g} m x {1e3 * sh.diameter_m:g} mm steel, E {sh.youngs_modulus_pa / 1e9:g} GPa, "
                   f"{sh.n_elements} elements", "paper section 2.2; elements by convergence (modes within 0.1 %)"),
         ("stern bearing", f"{1e3 * sb.length_m:g} mm on the aft end, {sb.n_segments} segments",
@@ -97,7 +110,7 @@ def _setup_table(params):
         ("friction regularisation", f"v_reg = {params.solver.friction_v_reg_m_s:g} m/s", "numerical"),
         ("record window", f"{params.operating.record_s:g} s after {params.operating.ramp_s:g} s ramp + "
                           f"{params.operating.settle_s:g} s settling, {params.operating.sample_rate_hz:g} Hz",
-         "preset"),
+         "preset (after the ramp or transition)"),
         ("time step", f"{params.solver.step_s:g} s", "step-size convergence test"),
     ]
 
@@ -107,10 +120,10 @@ def _case_figures(out, groups, params_by_case):
     figs = {}
     fig_dir = out / "figures"
     for eid, g in groups.items():
-        cid = next((c for c in g["case_ids"] if (out / "cases" / c / "signals.npz").exists()), None)
+        cid = next((c for c in g["case_ids"] if case_signals_path(out, c) is not None), None)
         if cid is None:
             continue
-        npz = out / "cases" / cid / "signals.npz"
+        npz = case_signals_path(out, cid)
         s = next(r.summary for c, r in zip(g["case_ids"], g["results"]) if c == cid)
         with np.load(npz) as d:
             data = {k: d[k] for k in d.files}
@@ -147,7 +160,7 @@ def main(argv=None) -> int:
     out = args.out or default_out
     workers = check_count("--workers", args.workers)
     realizations = None if args.realizations is None else check_count("--realizations", args.realizations)
-    ensemble = campaign_ensemble(preset, realizations, args.base_seed)
+    ensemble = campaign_ensemble(preset, realizations, args.base_seed, args.protocol)
     records = campaign_records(preset, args.speeds, args.load_cases, ensemble=ensemble)
     if args.scheduler is not None:
         check_scheduler_address(args.scheduler)  # before anything is written
@@ -180,9 +193,9 @@ def _calibration_entry(preset):
 
 def _run(args, preset, out, workers, records, ensemble):
     t0 = time.perf_counter()
-    outcomes = run_cases(load_comparison_case, records, out, executor=args.executor, workers=workers,
-                         scheduler=args.scheduler, progress=not args.no_progress, desc="load comparison",
-                         check_space=not args.ignore_free_space, extra_output_bytes=_figure_bytes(records))
+    outcomes = run_campaign_cases(records, out, ensemble, executor=args.executor, workers=workers,
+                                  scheduler=args.scheduler, progress=not args.no_progress, desc="load comparison",
+                                  check_space=not args.ignore_free_space, extra_output_bytes=_figure_bytes(records))
     t_cases = time.perf_counter() - t0
     rows = summary_rows(outcomes)
     groups, block = _ensemble_block(records, outcomes, ensemble)
@@ -221,7 +234,7 @@ def _run(args, preset, out, workers, records, ensemble):
         "failed realizations": str(sum(not o.ok for o in outcomes)),
         "sum of case wall times, including cases from earlier runs [s]": f"{sum(o.wall_time_s for o in outcomes):.1f}",
     }
-    text = report_markdown(rows, setup=_setup_table(next(iter(params_by_case.values()))), figures=figures,
+    text = report_markdown(rows, setup=_setup_table(next(iter(params_by_case.values())), ensemble.protocol), figures=figures,
                            timing=timing, preset=preset, ensemble=block)
     key = [k for k in figures if k.endswith(f"_{KEY_SPEED_RPM:g}rpm")]
     if key:

@@ -17,20 +17,21 @@ with --quick).
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import sys
 import time
 from pathlib import Path
 
 from rotorbearing.argparsing import ArgumentParser, check_count, check_out_dir
-from rotorbearing.campaign.load_comparison import LOAD_CASES, SPEEDS_RPM, campaign_ensemble, load_comparison_case
+from rotorbearing.campaign.load_comparison import LOAD_CASES, SPEEDS_RPM, campaign_ensemble
 from rotorbearing.campaign.mechanisms import HYPOTHESES, check_hypotheses, mechanism_records
 from rotorbearing.campaign.mechanisms_plot import plot_fig11_grid
 from rotorbearing.campaign.mechanisms_report import RANGE_DEFINITION, hypothesis_result, report_markdown
 from rotorbearing.fiv.summary import FIVCaseSummary
 from rotorbearing.faults import IGNORE_FREE_SPACE_OPTION
 from rotorbearing.io import atomic_write_text, load_json, save_figure, save_json, versions
-from rotorbearing.sweep import run_cases
+from rotorbearing.studies.campaign_cases import run_campaign_cases
 from rotorbearing.studies import RESULTS_DIR
 from rotorbearing.studies.quick import quick_settings
 from rotorbearing.sweep.lock import out_dir_lock
@@ -53,6 +54,9 @@ def parse_args(argv):
                    help="shaft speeds [rpm] (default: the campaign's seven)")
     p.add_argument("--realizations", type=int, default=None,
                    help="realizations per case (>= 1; default: the preset's [ensemble] realizations)")
+    p.add_argument("--protocol", default=None,
+                   help="rundown (141 -> 22 rpm, each speed from the previous one's final state) or rest; "
+                        "default: the preset's [ensemble] protocol")
     p.add_argument("--executor", choices=("processes", "serial"), default="processes")
     p.add_argument("--no-onset-maps", action="store_true", help="skip the two onset maps")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -68,12 +72,12 @@ def main(argv=None) -> int:
                              (QUICK_HYPOTHESES if args.quick else tuple(HYPOTHESES)))
     workers = check_count("--workers", args.workers)
     realizations = None if args.realizations is None else check_count("--realizations", args.realizations)
-    ensemble = campaign_ensemble(preset, realizations)
+    ensemble = campaign_ensemble(preset, realizations, protocol=args.protocol)
     # every case validated before anything is written
     records = mechanism_records(names, preset, args.speeds, ensemble=ensemble)
     out = check_out_dir(args.out or (DEFAULT_OUT.parent / "load_mechanisms_quick" if args.quick else DEFAULT_OUT))
     with out_dir_lock(out):
-        return _run(args, preset, names, out, workers, records)
+        return _run(args, preset, names, out, workers, records, ensemble)
 
 
 def _onset_maps(args, out, workers):
@@ -100,12 +104,12 @@ def _figure_bytes(records) -> float:
     return FIGURE_BYTES_FIXED
 
 
-def _run(args, preset, names, out, workers, records):
+def _run(args, preset, names, out, workers, records, ensemble):
     t0 = time.perf_counter()
     print(f"load-mechanisms ({preset}): {len(names)} hypotheses x {len(records) // len(names)} realizations", flush=True)
-    outcomes = run_cases(load_comparison_case, records, out, executor=args.executor, workers=workers,
-                         progress=not args.no_progress, desc="load mechanisms",
-                         check_space=not args.ignore_free_space, extra_output_bytes=_figure_bytes(records))
+    outcomes = run_campaign_cases(records, out, ensemble, executor=args.executor, workers=workers,
+                                  progress=not args.no_progress, desc="load mechanisms",
+                                  check_space=not args.ignore_free_space, extra_output_bytes=_figure_bytes(records))
     t_cases = time.perf_counter() - t0
     load_avg = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     by_h = {n: [] for n in names}
@@ -123,6 +127,7 @@ def _run(args, preset, names, out, workers, records):
     failed = [o for o in outcomes if not o.ok]
     timing = {
         "hypotheses x realizations (cases x realizations per case)": f"{len(names)} x {len(records) // len(names)}",
+        "protocol": ensemble.protocol,
         "wall time of the cases in this run [s]": f"{t_cases:.1f}",
         "cases run now / found from earlier runs": f"{sum(o.status == 'done' for o in outcomes)} / "
                                                    f"{sum(o.status == 'cached' for o in outcomes)}",
@@ -139,6 +144,7 @@ def _run(args, preset, names, out, workers, records):
         "preset": preset,
         "speeds_rpm": [float(n) for n in args.speeds],
         "load_cases": list(LOAD_CASES),
+        "ensemble": dataclasses.asdict(ensemble),
         "range_definition": RANGE_DEFINITION,
         "onset_maps": onset,
         "errors": {o.case_id: o.error for o in failed},

@@ -1,0 +1,60 @@
+"""The campaign's case records on the sweep engine, under the ensemble's protocol.
+
+One function for the studies that run the load comparison's records (the load comparison itself
+and the load-mechanisms study): under ``protocol = "rest"`` every record is one engine case
+(:func:`~rotorbearing.campaign.load_comparison.load_comparison_case`); under ``"rundown"`` the
+records are chained first (:func:`~rotorbearing.campaign.load_comparison.rundown_chains`), each
+chain is one engine case (:func:`~rotorbearing.campaign.load_comparison.load_comparison_chain`:
+resumable and cached per chain) and the outcomes are expanded back to one per record, so that
+the caller reads the same per-case outcomes under either protocol.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+__all__ = ["run_campaign_cases", "case_signals_path"]
+
+
+def run_campaign_cases(records, out, ensemble, **engine_kwargs) -> list:
+    """Run the campaign ``records`` into ``out`` under ``ensemble.protocol``.
+
+    Parameters
+    ----------
+    records : list of dict
+        :func:`~rotorbearing.campaign.load_comparison.campaign_records` (or records built on them).
+    out : Path
+        The study's folder (the engine writes ``out/cases/``).
+    ensemble : EnsembleSettings
+        Its ``protocol`` decides how the records run.
+    **engine_kwargs
+        Passed to :func:`rotorbearing.sweep.run_cases` (executor, workers, progress, ...).
+
+    Returns
+    -------
+    list of CaseOutcome
+        One per record, in the order of ``records``.
+    """
+    from rotorbearing.campaign.load_comparison import (
+        expand_chains,
+        load_comparison_case,
+        load_comparison_chain,
+        rundown_chains,
+    )
+    from rotorbearing.sweep import run_cases
+
+    if ensemble.protocol == "rundown":
+        chains = rundown_chains(records)
+        return expand_chains(records, chains, run_cases(load_comparison_chain, chains, out, **engine_kwargs))
+    return run_cases(load_comparison_case, records, out, **engine_kwargs)
+
+
+def case_signals_path(out, case_id):
+    """Where the engine left the signals of campaign case ``case_id``: ``out/cases/<case id>/signals.npz``
+    (one case per engine record) or ``out/cases/<chain id>/<case id>/signals.npz`` (a run-down
+    chain); None when neither exists."""
+    cases = Path(out) / "cases"
+    own = cases / case_id / "signals.npz"
+    if own.exists():
+        return own
+    return next(iter(sorted(cases.glob(f"*/{case_id}/signals.npz"))), None)
