@@ -294,3 +294,20 @@ def test_protocol_is_validated():
     assert EnsembleSettings().protocol == "rest"
     with pytest.raises(ParameterError, match="ensemble.protocol"):
         EnsembleSettings(protocol="runup")
+
+
+def test_case_signals_path_never_takes_the_other_protocols_file(tmp_path):
+    """A folder run under both protocols holds both signal files of a case: cases/<case>/signals.npz (rest) and
+    cases/<chain>/<case>/signals.npz (run-down); each protocol finds its own, and None when its own is missing."""
+    from rotorbearing.studies.campaign_cases import case_signals_path
+
+    rec = campaign_records("quick", (87.0,), ("zero-load",), ensemble=EnsembleSettings(realizations=2))[1]
+    assert case_signals_path(tmp_path, rec, "rundown") is None
+    rest = tmp_path / "cases" / rec["case_id"] / "signals.npz"
+    rest.parent.mkdir(parents=True)
+    rest.write_bytes(b"r")
+    assert case_signals_path(tmp_path, rec, "rest") == rest and case_signals_path(tmp_path, rec, "rundown") is None
+    down = tmp_path / "cases" / "zero-load_rundown_r1" / rec["case_id"] / "signals.npz"
+    down.parent.mkdir(parents=True)
+    down.write_bytes(b"d")
+    assert case_signals_path(tmp_path, rec, "rundown") == down and case_signals_path(tmp_path, rec, "rest") == rest

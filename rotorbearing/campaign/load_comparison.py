@@ -46,6 +46,7 @@ __all__ = [
     "load_comparison_case",
     "record_spec",
     "rundown_chains",
+    "chain_id",
     "load_comparison_chain",
     "expand_chains",
 ]
@@ -215,6 +216,12 @@ def _family(record) -> str:
     return eid[: -len(suffix)]
 
 
+def chain_id(record) -> str:
+    """Id of the run-down chain that holds case ``record``: ``"<family>_rundown_r<i>"`` (:func:`rundown_chains`)."""
+    index = int(record["realization"]["index"]) if "realization" in record else 0
+    return f"{_family(record)}_rundown_r{index}"
+
+
 def rundown_chains(records) -> list:
     """The engine's records of the run-down protocol: one chain per case family and realization (pure).
 
@@ -244,7 +251,7 @@ def rundown_chains(records) -> list:
         subs = [copy.deepcopy(r) for r in recs]
         for r in subs[1:]:
             r["params"]["operating"]["start"] = "previous"
-        chains.append({"case_id": f"{family}_rundown_r{index}", "chain": subs})
+        chains.append({"case_id": chain_id(recs[0]), "chain": subs})
     return chains
 
 

@@ -49,12 +49,14 @@ def run_campaign_cases(records, out, ensemble, **engine_kwargs) -> list:
     return run_cases(load_comparison_case, records, out, **engine_kwargs)
 
 
-def case_signals_path(out, case_id):
-    """Where the engine left the signals of campaign case ``case_id``: ``out/cases/<case id>/signals.npz``
-    (one case per engine record) or ``out/cases/<chain id>/<case id>/signals.npz`` (a run-down
-    chain); None when neither exists."""
-    cases = Path(out) / "cases"
-    own = cases / case_id / "signals.npz"
-    if own.exists():
-        return own
-    return next(iter(sorted(cases.glob(f"*/{case_id}/signals.npz"))), None)
+def case_signals_path(out, record, protocol):
+    """Where the engine leaves the signals of campaign case ``record`` under ``protocol``:
+    ``out/cases/<case id>/signals.npz`` (one engine case per record) or
+    ``out/cases/<chain id>/<case id>/signals.npz`` (a run-down chain,
+    :func:`~rotorbearing.campaign.load_comparison.chain_id`); None when it does not exist. Never the
+    other protocol's file: a folder run under both keeps both."""
+    from rotorbearing.campaign.load_comparison import chain_id
+
+    cases, cid = Path(out) / "cases", record["case_id"]
+    path = (cases / chain_id(record) / cid if protocol == "rundown" else cases / cid) / "signals.npz"
+    return path if path.exists() else None

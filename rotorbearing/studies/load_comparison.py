@@ -115,15 +115,17 @@ def _setup_table(params, protocol):
     ]
 
 
-def _case_figures(out, groups, params_by_case):
+def _case_figures(out, groups, params_by_case, records, protocol):
     """Spectrum, time history and orbit of each case's first realization with signals, named by the case."""
     figs = {}
     fig_dir = out / "figures"
+    by_id = {r["case_id"]: r for r in records}
     for eid, g in groups.items():
-        cid = next((c for c in g["case_ids"] if case_signals_path(out, c) is not None), None)
+        paths = {c: case_signals_path(out, by_id[c], protocol) for c in g["case_ids"]}
+        cid = next((c for c in g["case_ids"] if paths[c] is not None), None)
         if cid is None:
             continue
-        npz = case_signals_path(out, cid)
+        npz = paths[cid]
         s = next(r.summary for c, r in zip(g["case_ids"], g["results"]) if c == cid)
         with np.load(npz) as d:
             data = {k: d[k] for k in d.files}
@@ -222,7 +224,7 @@ def _run(args, preset, out, workers, records, ensemble):
     save_figure(plot_band_peak_vs_speed(ok_rows), out / figures["fig11"])
     save_figure(plot_fig11_ensemble(block["cases"].values()), out / figures["fig11_ensemble"])
     save_figure(plot_reduced_comparison(ok_rows), out / figures["reduced"])
-    figures.update(_case_figures(out, groups, params_by_case))
+    figures.update(_case_figures(out, groups, params_by_case, records, ensemble.protocol))
     n_done = sum(o.status == "done" for o in outcomes)
     t_done = sum(o.wall_time_s for o in outcomes if o.status == "done")
     timing = {
