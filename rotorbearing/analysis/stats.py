@@ -13,6 +13,8 @@ intervals allow it.
   friction coefficient) with its Student-t interval;
 - :func:`compare_probabilities`: two detection probabilities, ``"lower"``, ``"higher"`` or
   ``"overlap"`` (their intervals overlap: undecided);
+- :func:`interval_verdict`: "A is larger than B" as ``"yes"``, ``"no"`` or ``"undecided"`` from
+  the two 95 % intervals (of means or of probabilities), the one comparison the others use;
 - :func:`range_verdict`: "A compresses the FIV speed range of B" as ``"yes"``, ``"no"`` or
   ``"undecided"`` from per-speed detection probabilities, given the set rule
   (:func:`rotorbearing.campaign.mechanisms.compresses_range`) that decides it on detected sets.
@@ -48,6 +50,7 @@ __all__ = [
     "detection_probability",
     "mean_interval",
     "compare_probabilities",
+    "interval_verdict",
     "range_verdict",
 ]
 
@@ -244,11 +247,45 @@ def compare_probabilities(a: Proportion, b: Proportion) -> str:
     Overlapping 95 % intervals are read as "undecided", the conservative reading (two
     proportions whose intervals just touch differ at a level stricter than 5 %).
     """
-    if a.ci95[1] < b.ci95[0]:
-        return "lower"
-    if a.ci95[0] > b.ci95[1]:
-        return "higher"
-    return "overlap"
+    return {"yes": "higher", "no": "lower", "undecided": "overlap"}[interval_verdict(a.ci95, b.ci95)]
+
+
+def interval_verdict(a_ci, b_ci) -> str:
+    """Is A larger than B, judged on their intervals: ``"yes"``, ``"no"`` or ``"undecided"``.
+
+    Parameters
+    ----------
+    a_ci, b_ci : (float, float) or None
+        The 95 % intervals (lo, hi) of A and B, in the same unit (``MeanInterval.ci95``,
+        ``Proportion.ci95`` or their JSON lists); None where there is no interval (a single
+        realization: no spread to estimate it from).
+
+    Returns
+    -------
+    str
+        ``"yes"`` when A's interval lies wholly above B's (``a_lo > b_hi``), ``"no"`` when wholly
+        below (``a_hi < b_lo``), ``"undecided"`` when they overlap or touch, or either is None.
+
+    Notes
+    -----
+    Non-overlapping 95 % intervals of two independent estimates differ at a level stricter than
+    5 %; overlap is read as undecided, the conservative reading.
+
+    Examples
+    --------
+    >>> interval_verdict((2.0, 3.0), (0.5, 1.5)), interval_verdict((0.0, 1.0), (2.0, 3.0))
+    ('yes', 'no')
+    >>> interval_verdict((1.0, 2.5), (2.0, 3.0)), interval_verdict(None, (2.0, 3.0))
+    ('undecided', 'undecided')
+    """
+    if a_ci is None or b_ci is None:
+        return "undecided"
+    (a_lo, a_hi), (b_lo, b_hi) = (tuple(float(x) for x in c) for c in (a_ci, b_ci))
+    if a_lo > b_hi:
+        return "yes"
+    if a_hi < b_lo:
+        return "no"
+    return "undecided"
 
 
 @dataclass(frozen=True)

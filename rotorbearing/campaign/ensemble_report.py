@@ -1,7 +1,7 @@
 """The load comparison report's ensemble sections: per-case statistics, detected speeds, the range verdict, Fig 11 (pure text).
 
 Input: the ``ensemble`` block the study builds (:mod:`rotorbearing.campaign.ensembles`):
-``{"settings", "cases", "detected_speeds", "fiv_speeds", "range_verdict", "fig11"}``.
+``{"settings", "cases", "detected_speeds", "fiv_speeds", "range_verdict", "fig11", "lateral_premise"}``.
 """
 
 from __future__ import annotations
@@ -9,20 +9,30 @@ from __future__ import annotations
 from rotorbearing.campaign.ensembles import DECLINE_MAX_RPM, DETECTED_THRESHOLD
 from rotorbearing.campaign.load_case_style import label
 
-__all__ = ["ensemble_lines", "range_verdict_text", "fig11_lines"]
+__all__ = ["ensemble_lines", "range_verdict_text", "fig11_lines", "lateral_premise_lines"]
 
 #: The paper's Fig 11 observation judged here (its conclusion on the load).
 PAPER_FIG11 = ("faster decline of the band amplitude toward low speed under load; under 0.2 MPa not detected at "
                "<= 43 rpm, at zero load still detected there")
 
+#: The paper's premise judged by :func:`lateral_premise_lines` (section 2.3).
+PAPER_PREMISE = ("\"when the load changes, the response amplitude of the stern shaft journal changes accordingly\" "
+                 "(section 2.3), read in section 3.3 as the load enlarging the lateral response (Fig. 10(b))")
 
-def _ci(d, fmt="{:.3g}"):
+#: How the lateral quantities are shown: key -> (column label, scale to the shown unit, format).
+LATERAL_COLUMNS = {"orbit_amplitude_y_m": ("orbit y [um]", 1e6, "{:.1f}"),
+                   "orbit_amplitude_z_m": ("orbit z [um]", 1e6, "{:.1f}"),
+                   "normal_force_modulation_depth": ("modulation depth [-]", 1.0, "{:.3f}")}
+
+
+def _ci(d, fmt="{:.3g}", scale=1.0):
     if not d:
         return "-"
     if "estimate" in d:
         return f"{d['successes']}/{d['trials']} [{d['ci95'][0]:.2f}, {d['ci95'][1]:.2f}]"
     ci = d.get("ci95")
-    return fmt.format(d["mean"]) + ("" if ci is None else f" [{fmt.format(ci[0])}, {fmt.format(ci[1])}]")
+    return fmt.format(scale * d["mean"]) + ("" if ci is None else
+                                            f" [{fmt.format(scale * ci[0])}, {fmt.format(scale * ci[1])}]")
 
 
 def _speeds(v):
@@ -113,3 +123,31 @@ def _decline_verdict(trend) -> str:
     else:
         v = "undecided (the two slopes' intervals overlap)"
     return f"Faster decline under load: {v}."
+
+
+def lateral_premise_lines(premise) -> list:
+    """The paper's premise that the load enlarges the lateral response, judged per speed with intervals.
+
+    ``premise`` is :func:`rotorbearing.campaign.ensembles.lateral_premise`'s dict.
+    """
+    keys = [k for k in premise["quantities"] if k in LATERAL_COLUMNS]
+    light, loaded = label(premise["light"]), label(premise["loaded"])
+    head = "| n [rpm] | " + " | ".join(f"{LATERAL_COLUMNS[k][0]}: {light} | {loaded} | larger under load?"
+                                       for k in keys) + " |"
+    lines = ["## The lateral premise: does the load enlarge the journal's lateral response?", "",
+             f"The paper's premise: {PAPER_PREMISE}. Judged on the ensembles: the journal orbit at mid-bearing "
+             "(half peak-to-peak over the record, horizontal y and vertical z) and the modulation depth of the "
+             "analysed (most loaded) segment's normal force (sine-fit amplitude / sine-fit mean), ensemble mean "
+             "[95 % Student-t interval]. *yes*: the loaded interval lies wholly above the zero-load one; *no*: "
+             "wholly below; *undecided*: they overlap.", "", head, "|---|" + "---|---|---|" * len(keys)]
+    for row in premise["per_speed"]:
+        cells = []
+        for k in keys:
+            _, scale, fmt = LATERAL_COLUMNS[k]
+            d = row.get(k)
+            cells += ["-", "-", "-"] if d is None else [_ci(d["light"], fmt, scale), _ci(d["loaded"], fmt, scale),
+                                                         d["verdict"]]
+        lines.append(f"| {row['speed_rpm']:g} | " + " | ".join(cells) + " |")
+    lines += ["", f"Overall: **{premise['overall']['verdict']}** (yes or no when every quantity at every speed is; "
+              f"mixed when both occur; undecided otherwise). Per quantity: {premise['overall']['text']}.", ""]
+    return lines

@@ -14,7 +14,10 @@ and turned into what the campaign reports:
   :func:`rotorbearing.campaign.mechanisms.compresses_range`), by the detection rule and by the
   stave-level presence rule;
 - :func:`band_amplitude_trend`: the paper's Fig 11 judged as a prediction: band amplitude against
-  speed per load, its decline rate toward low speed and the lowest detected speed.
+  speed per load, its decline rate toward low speed and the lowest detected speed;
+- :func:`lateral_premise`: the paper's premise that the load enlarges the journal's lateral
+  response (section 3.3), per speed and quantity (orbit, normal-force modulation depth) as
+  ``"yes"``, ``"no"`` or ``"undecided"`` from the two loads' intervals.
 
 No I/O: case summaries (dicts of the case files) in, dicts out.
 """
@@ -27,13 +30,14 @@ import numpy as np
 from scipy import stats as _sps
 
 from rotorbearing._validation import ParameterError
-from rotorbearing.analysis.stats import CONFIDENCE, Proportion, range_verdict
-from rotorbearing.case.ensemble import ensemble_summary
+from rotorbearing.analysis.stats import CONFIDENCE, Proportion, interval_verdict, range_verdict
+from rotorbearing.case.ensemble import ensemble_summary, mean_entry
 from rotorbearing.campaign.mechanisms import compresses_range
 from rotorbearing.presets import load_cases_by_load
 
 __all__ = ["DETECTED_THRESHOLD", "VERDICT_KEYS", "group_results", "case_entries", "speed_verdicts",
-           "load_range_verdicts", "band_amplitude_trend", "decline_rate", "DECLINE_MAX_RPM"]
+           "load_range_verdicts", "band_amplitude_trend", "decline_rate", "DECLINE_MAX_RPM", "LATERAL_KEYS",
+           "normal_force_modulation_depth", "lateral_quantities", "lateral_premise"]
 
 #: A speed counts as detected when its probability's interval lies wholly above this (majority) [-].
 DETECTED_THRESHOLD = 0.5
@@ -44,6 +48,11 @@ VERDICT_KEYS = {"detected": "detection_probability", "fiv_present": "fiv_present
 #: The decline rate toward low speed is fitted over the campaign speeds up to this one [rpm]: the
 #: paper's low-speed end of Fig 11, 22-87 rpm (141 rpm is past the friction slope's steep part).
 DECLINE_MAX_RPM = 87.0
+
+#: The lateral response of a realization (:func:`lateral_quantities`), each a mean / ci95 entry of a
+#: case: the journal orbit's half peak-to-peak at mid-bearing, horizontal and vertical [m], and the
+#: analysed segment's normal-force modulation depth [-] (:func:`normal_force_modulation_depth`).
+LATERAL_KEYS = ("orbit_amplitude_y_m", "orbit_amplitude_z_m", "normal_force_modulation_depth")
 
 
 def group_results(records, outcomes) -> dict:
@@ -77,11 +86,16 @@ def case_entries(groups) -> dict:
     ``fiv_present_probability``, ``reference_detection_probability`` (``successes``, ``trials``,
     ``estimate``, ``ci95``), ``band_peak_m_s2``, ``measured_band_peak_m_s2``,
     ``detection_prominence_db``, ``detection_band_amplitude_m_s2`` and
-    ``bearing_friction_coefficient`` (``mean``, ``ci95``, ``std``, ``n``).
+    ``bearing_friction_coefficient`` (``mean``, ``ci95``, ``std``, ``n``); and the lateral response
+    :data:`LATERAL_KEYS` (:func:`lateral_quantities`) as the same mean / ci95 entries
+    (:func:`rotorbearing.case.ensemble.mean_entry`).
     """
     out = {}
     for eid, g in groups.items():
         stats = ensemble_summary(g["results"]) if g["results"] else {}
+        if g["results"]:
+            lateral = [lateral_quantities(r.summary) for r in g["results"]]
+            stats.update({k: mean_entry([q[k] for q in lateral]) for k in LATERAL_KEYS})
         out[eid] = {"load_case": g["load_case"], "speed_rpm": g["speed_rpm"], **stats,
                     "realizations": g["planned"], "completed": stats.get("completed", 0),
                     "failed": g["planned"] - len(g["results"]), "realization_case_ids": list(g["case_ids"])}
@@ -211,3 +225,103 @@ def band_amplitude_trend(groups, entries, max_rpm=DECLINE_MAX_RPM, threshold=DET
             "lowest_possibly_detected_rpm": min(poss) if poss else None,
         }
     return out
+
+
+def normal_force_modulation_depth(summary) -> float | None:
+    """Modulation depth of the analysed segment's normal force [-]: sine-fit amplitude / sine-fit mean.
+
+    The analysed segment is the most loaded one (``summary.normal_force_segment``, the segment over
+    the analysed stave); its force over the record is fitted by ``mean + A sin(omega t + phase)``
+    (:func:`rotorbearing.analysis.fiv_metrics.fit_sine`), and the depth is ``A / mean``: the
+    relative size of the normal vibration the paper prescribes as ``A sin(W t)`` (section 2). None
+    when the case has no fit or a mean that is not positive.
+
+    Parameters
+    ----------
+    summary : FIVCaseSummary
+    """
+    seg = summary.normal_force_segment
+    fit = None if seg is None else seg.sine_fit
+    if fit is None or fit.amplitude_n is None or fit.mean_n is None or not fit.mean_n > 0.0:
+        return None
+    return float(abs(fit.amplitude_n)) / float(fit.mean_n)
+
+
+def lateral_quantities(summary) -> dict:
+    """The lateral response of one realization: :data:`LATERAL_KEYS` -> value (None where missing).
+
+    ``orbit_amplitude_y_m`` and ``orbit_amplitude_z_m``: half peak-to-peak of the journal centre at
+    mid-bearing over the record, horizontal and vertical [m]; ``normal_force_modulation_depth``
+    (:func:`normal_force_modulation_depth`) [-].
+    """
+    return {"orbit_amplitude_y_m": summary.orbit_amplitude_y_m, "orbit_amplitude_z_m": summary.orbit_amplitude_z_m,
+            "normal_force_modulation_depth": normal_force_modulation_depth(summary)}
+
+
+def _combine(verdicts) -> str:
+    """One verdict from several: ``"yes"`` / ``"no"`` when all are, ``"mixed"`` when both occur or a part
+    is mixed (decided, but not the same everywhere), ``"undecided"`` otherwise (the undecided parts could
+    still fall either way; also when there is no part)."""
+    v = set(verdicts)
+    if v in ({"yes"}, {"no"}):
+        return v.pop()
+    return "mixed" if {"yes", "no"} <= v or "mixed" in v else "undecided"
+
+
+def lateral_premise(entries, light=None, loaded=None, keys=LATERAL_KEYS) -> dict:
+    """The paper's premise "the load enlarges the journal's lateral response", judged per speed (pure).
+
+    Parameters
+    ----------
+    entries : dict
+        :func:`case_entries` (ensemble id -> case entry with the :data:`LATERAL_KEYS` mean / ci95
+        entries).
+    light, loaded : str or None
+        Load cases compared; default the lightest and the most loaded
+        (:func:`rotorbearing.presets.load_cases_by_load`: zero load and 0.2 MPa).
+    keys : sequence of str
+        The quantities compared (default :data:`LATERAL_KEYS`).
+
+    Returns
+    -------
+    dict
+        ``light``, ``loaded``, ``quantities``; ``per_speed``: per speed judged under both loads,
+        ``{"speed_rpm", <key>: {"verdict", "loaded", "light", "ratio"}}`` with ``verdict`` from
+        :func:`rotorbearing.analysis.stats.interval_verdict` ("yes": the loaded interval lies wholly
+        above the light one, "no": wholly below, "undecided": they overlap or one has no interval),
+        ``loaded`` / ``light`` the two mean / ci95 entries and ``ratio`` the ratio of their means;
+        ``per_quantity``: key -> ``{"verdict", "yes_rpm", "no_rpm", "undecided_rpm"}``; ``overall``:
+        ``{"verdict", "text"}``. A quantity's verdict over the speeds and the overall one over the
+        quantities: "yes" or "no" when every part is, "mixed" when both occur, else "undecided".
+    """
+    lcs = load_cases_by_load()
+    light, loaded = light or lcs[0], loaded or lcs[-1]
+    by = {}
+    for e in entries.values():
+        by.setdefault(e["speed_rpm"], {})[e["load_case"]] = e
+    per_speed = []
+    for n in sorted(s for s, d in by.items() if {light, loaded} <= set(d)):
+        row = {"speed_rpm": n}
+        for k in keys:
+            a, b = by[n][loaded].get(k), by[n][light].get(k)
+            if a is None or b is None:
+                continue
+            row[k] = {"verdict": interval_verdict(a["ci95"], b["ci95"]), "loaded": a, "light": b,
+                      "ratio": a["mean"] / b["mean"] if b["mean"] else None}
+        per_speed.append(row)
+    per_quantity = {}
+    for k in keys:
+        rows = [r for r in per_speed if k in r]
+        per_quantity[k] = {"verdict": _combine(r[k]["verdict"] for r in rows),
+                           **{f"{v}_rpm": [r["speed_rpm"] for r in rows if r[k]["verdict"] == v]
+                              for v in ("yes", "no", "undecided")}}
+    overall = _combine(q["verdict"] for q in per_quantity.values() if q["yes_rpm"] or q["no_rpm"] or
+                       q["undecided_rpm"])
+    text = "; ".join(f"{k}: {q['verdict']} (larger under load at {_rpm(q['yes_rpm'])}, smaller at "
+                     f"{_rpm(q['no_rpm'])}, undecided at {_rpm(q['undecided_rpm'])})" for k, q in per_quantity.items())
+    return {"light": light, "loaded": loaded, "quantities": list(keys), "per_speed": per_speed,
+            "per_quantity": per_quantity, "overall": {"verdict": overall, "text": text}}
+
+
+def _rpm(speeds) -> str:
+    return ", ".join(f"{s:g}" for s in speeds) + " rpm" if speeds else "no speed"

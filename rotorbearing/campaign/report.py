@@ -190,8 +190,8 @@ def report_markdown(rows, *, setup, figures, timing, preset, ensemble=None):
     """The campaign report (markdown) with a claim-by-claim verdict computed from ``rows``.
 
     With ``ensemble`` (the study's ensemble block: per-case statistics, detected speeds, range
-    verdicts, the Fig 11 trend; :mod:`rotorbearing.campaign.ensemble_report`), the verdict on the
-    load is the ensembles' yes / no / undecided, and the per-case tables show each case's first
+    verdicts, the Fig 11 trend, the lateral premise; :mod:`rotorbearing.campaign.ensemble_report`),
+    the verdict on the load is the ensembles' yes / no / undecided, and the per-case tables show each case's first
     realization (every realization is a row of ``summary.csv``).
 
     Parameters
@@ -206,7 +206,7 @@ def report_markdown(rows, *, setup, figures, timing, preset, ensemble=None):
         Wall times of the campaign.
     preset : str
     """
-    from rotorbearing.campaign.ensemble_report import ensemble_lines, fig11_lines
+    from rotorbearing.campaign.ensemble_report import ensemble_lines, fig11_lines, lateral_premise_lines
 
     ok = [r for r in first_realization_rows(rows) if r.get("status") == "success"]
     ranges = fiv_speed_ranges(ok)
@@ -214,6 +214,8 @@ def report_markdown(rows, *, setup, figures, timing, preset, ensemble=None):
     if ensemble is not None:
         lines += ensemble_lines(ensemble)
         lines += fig11_lines(ensemble["fig11"], figures["fig11_ensemble"])
+        if ensemble.get("lateral_premise") is not None:
+            lines += lateral_premise_lines(ensemble["lateral_premise"])
     lines += _reduced_lines(ok, figures)
     lines += _paper_verdict_lines(ok, ranges, None if ensemble is None else ensemble["range_verdict"])
     lines += [

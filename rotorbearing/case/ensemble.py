@@ -55,7 +55,7 @@ from rotorbearing.multibody.loads import unbalance_kg_m
 
 __all__ = ["EnsembleSettings", "Realization", "EnsembleResult", "realization_seed", "realization_spec",
            "run_ensemble", "bearing_friction_coefficient", "ensemble_summary", "reference_records",
-           "preset_ensemble", "realization_record", "realization_from_record"]
+           "preset_ensemble", "realization_record", "realization_from_record", "mean_entry"]
 
 
 @dataclass(frozen=True)
@@ -214,7 +214,10 @@ def bearing_friction_coefficient(result: CaseResult) -> float | None:
     return float(s.friction_torque_mean_n_m) / (result.spec.params.shaft.radius_m * float(n))
 
 
-def _mean_dict(values):
+def mean_entry(values) -> dict | None:
+    """The summary entry of a per-realization quantity: :meth:`mean_interval(values).to_dict()
+    <rotorbearing.analysis.stats.MeanInterval.to_dict>` (``mean``, ``ci95``, ``std``, ``n``) over the
+    finite values, None when no realization provides one (None and NaN left out)."""
     vals = [v for v in values if v is not None and math.isfinite(v)]
     return None if not vals else mean_interval(vals).to_dict()
 
@@ -247,11 +250,11 @@ def ensemble_summary(results) -> dict:
         "detection_probability": _prob_dict([x.detected for x in s]),
         "fiv_present_probability": _prob_dict([x.fiv_present for x in s]),
         "reference_detection_probability": _prob_dict([x.reference_detected for x in s]),
-        "band_peak_m_s2": _mean_dict([x.band_peak_m_s2 for x in s]),
-        "measured_band_peak_m_s2": _mean_dict([x.measured_band_peak_m_s2 for x in s]),
-        "detection_prominence_db": _mean_dict([x.detection_prominence_db for x in s]),
-        "detection_band_amplitude_m_s2": _mean_dict([x.detection_band_amplitude_m_s2 for x in s]),
-        "bearing_friction_coefficient": _mean_dict([bearing_friction_coefficient(r) for r in results]),
+        "band_peak_m_s2": mean_entry([x.band_peak_m_s2 for x in s]),
+        "measured_band_peak_m_s2": mean_entry([x.measured_band_peak_m_s2 for x in s]),
+        "detection_prominence_db": mean_entry([x.detection_prominence_db for x in s]),
+        "detection_band_amplitude_m_s2": mean_entry([x.detection_band_amplitude_m_s2 for x in s]),
+        "bearing_friction_coefficient": mean_entry([bearing_friction_coefficient(r) for r in results]),
     }
 
 

@@ -7,7 +7,8 @@ engine, saved atomically as it finishes (an interrupted campaign resumes; a cach
 reused only for the same record, its index and seed included), and then collected into
 summary.csv (one row per realization), summary.json (per case the ensemble statistics, per load
 the detected speeds with their probabilities, the range verdict yes / no / undecided, the Fig 11
-trend), figures and report.md.
+trend, the lateral premise: does the load enlarge the orbit and the normal-force modulation),
+figures and report.md.
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ from rotorbearing.campaign.ensembles import (
     band_amplitude_trend,
     case_entries,
     group_results,
+    lateral_premise,
     load_range_verdicts,
     speed_verdicts,
 )
@@ -166,7 +168,8 @@ def _ensemble_block(records, outcomes, ensemble):
                     "detected_speeds": speed_verdicts(entries, "detected"),
                     "fiv_speeds": speed_verdicts(entries, "fiv_present"),
                     "range_verdict": load_range_verdicts(entries),
-                    "fig11": band_amplitude_trend(groups, entries)}
+                    "fig11": band_amplitude_trend(groups, entries),
+                    "lateral_premise": lateral_premise(entries)}
 
 
 def _calibration_entry(preset):
@@ -196,6 +199,7 @@ def _run(args, preset, out, workers, records, ensemble):
         "fiv_speeds": block["fiv_speeds"],
         "range_verdict": block["range_verdict"],
         "fig11": block["fig11"],
+        "lateral_premise": block["lateral_premise"],
         "calibration": _calibration_entry(preset),
         "realization_cases": {o.case_id: o.summary for o in outcomes if o.summary},
         "errors": {o.case_id: o.error for o in outcomes if not o.ok},
