@@ -1,6 +1,7 @@
 """The signal the rig measured: horizontal bearing-housing acceleration at 87 rpm, both loads.
 
-Run with ``rotorbearing run rig-signal [--quick] [--out DIR] [--speed RPM]``.
+Run with ``rotorbearing run rig-signal [--quick] [--out DIR] [--speed RPM] [--realizations N]
+[--s2-revolutions M]``.
 
 For each load case the multibody model with the bearing housing (``housing.enabled``;
 load-independent friction otherwise, hypothesis H3 of the load-mechanisms study) runs at the
@@ -9,14 +10,26 @@ reference: the same loads, no negative slope, so no friction vibration). The hou
 horizontal acceleration ``housing_a_y`` goes through the sensor model
 (:mod:`rotorbearing.analysis.sensor`: accelerometer noise, anti-alias filter, 10 kHz
 sampling) and the detection rule (:mod:`rotorbearing.analysis.detection`); the paper's
-statements about Figs. 3 and 10 are judged by :mod:`rotorbearing.analysis.rig_spectrum`.
+statements about Figs. 3 and 10 are judged by :mod:`rotorbearing.analysis.rig_spectrum`:
+
+- S1 on each load's model run;
+- S2 (shaft-speed harmonics below 800 Hz) on records of ``--s2-revolutions`` shaft revolutions
+  (default 4: 2.76 s at 87 rpm, resolution f_r / 4 = 0.36 Hz), one per load, for the study's
+  model and again with the rig's unbalance (balance grade G 6.3, docs/rig_protocol.md:
+  :data:`HARMONIC_VARIANTS`); with ``--s2-revolutions 0`` (and in ``--quick``) S2 is judged on
+  the short records and comes out "not judgeable", with the record length it needs;
+- S3 (0.2 MPa against zero load below 800 Hz) on an ensemble of seeded realizations per load
+  (:func:`rotorbearing.case.ensemble.realization_spec`, the preset's ``[ensemble]`` table or
+  ``--realizations``): RMS and spectral centroid as means with 95 % intervals, yes / no /
+  undecided.
 
 Writes into ``--out`` (default ``results/rig_signal``): ``summary.json`` (per run: the
-detection, the spectral numbers; the statements S1-S3 with their verdicts), ``report.md``,
-a housing sensitivity table (mass, mount stiffness and damping varied, not in ``--quick``),
-``fig3_analog.png`` (spectrum of the measured zero-load record with the friction band, the
-reference's beside it: a detected and a not-detected case) and ``fig10_analog.png`` (zero
-load against 0.2 MPa, the lateral region below 800 Hz marked).
+detection, the spectral numbers; S2's harmonic analysis per record, S3's ensemble statistics, the
+statements S1-S3 with their verdicts), ``report.md``, a housing sensitivity table (mass, mount
+stiffness and damping varied, one record per load, not in ``--quick``), ``fig3_analog.png``
+(spectrum of the measured zero-load record with the friction band, the reference's beside it: a
+detected and a not-detected case) and ``fig10_analog.png`` (zero load against 0.2 MPa, the
+lateral region below 800 Hz marked).
 
 ``--quick``: the campaign's quick preset with a 0.1 s record (tests).
 """
@@ -28,12 +41,22 @@ import sys
 import time
 from pathlib import Path
 
-from rotorbearing.argparsing import ArgumentParser, check_out_dir
+from rotorbearing.argparsing import ArgumentParser, check_count, check_out_dir
 from rotorbearing.presets import load_cases_by_load
 from rotorbearing.studies import RESULTS_DIR
 
 DEFAULT_OUT = RESULTS_DIR / "rig_signal"
 LOADS = load_cases_by_load()  # the load cases of models/load_cases/, lightest first
+
+#: S2's long records: name suffix -> parameter overrides on top of the study's model. "" is the
+#: study's model (no unbalance: nothing turns with the shaft); ", G 6.3" adds the rig's unbalance,
+#: the balance grade docs/rig_protocol.md finds for a stern shaft (ISO 21940-11 G 6.3 at 489 rpm:
+#: 0.130 kg m, 10.8 N at 87 rpm), the excitation the paper reads its harmonics as (section 3.1).
+HARMONIC_VARIANTS = {"": {}, ", G 6.3": {"load_case": {"balance_grade_mm_s": 6.3}}}
+
+#: Default length of S2's records [shaft revolutions]: at least the 3 S2 needs
+#: (:class:`~rotorbearing.analysis.rig_spectrum.SpectrumSettings`), 4 for a resolution of f_r / 4.
+S2_REVOLUTIONS = 4
 
 
 def parse_args(argv):
@@ -41,6 +64,11 @@ def parse_args(argv):
     p.add_argument("--quick", action="store_true", help="quick preset, 0.1 s record (tests)")
     p.add_argument("--out", type=Path, default=None)
     p.add_argument("--speed", type=float, default=87.0, help="shaft speed [rpm], 22-141 (default 87, Figs. 3, 10)")
+    p.add_argument("--realizations", type=int, default=None,
+                   help="S3's realizations per load (>= 1; default: the preset's [ensemble] realizations)")
+    p.add_argument("--s2-revolutions", type=int, default=None,
+                   help=f"length of S2's records in shaft revolutions (0: none, S2 on the short records; "
+                        f"default {S2_REVOLUTIONS}, 0 with --quick)")
     return p.parse_args(argv)
 
 
@@ -55,25 +83,57 @@ SENSITIVITY = {
 }
 
 
-def _overrides(quick, housing=None):
-    """Parameter overrides of the study's cases: the housing on (with ``housing`` changes), the quick record."""
+def _overrides(quick, housing=None, extra=None):
+    """Parameter overrides of the study's cases: the housing on (with ``housing`` changes), the quick record,
+    then ``extra`` (nested tables, e.g. a longer record or an unbalance)."""
     over = {"housing": {"enabled": True, **(housing or {})}}
     if quick:
         from rotorbearing.studies.quick import quick_settings
 
-        over["operating"] = quick_settings("rig_signal")["operating"]  # models/studies/quick.toml
+        over["operating"] = dict(quick_settings("rig_signal")["operating"])  # models/studies/quick.toml
+    for name, table in (extra or {}).items():
+        over.setdefault(name, {}).update(table)
     return over
 
 
-def case_spec(load, speed, quick, housing=None, reference=True):
+def case_spec(load, speed, quick, housing=None, reference=True, extra=None):
     """The CaseSpec of one run of the study: the campaign's preset (``quick`` or ``default``) with the
     housing, no replays, the runs kept (the measured records and all staves' amplitudes are read from
-    the result); ``reference`` runs the constant-friction reference too."""
+    the result); ``reference`` runs the constant-friction reference too; ``extra``: further nested
+    parameter tables (:func:`_overrides`)."""
     from rotorbearing.case import CaseOutputs, CaseSpec
 
-    spec = CaseSpec.from_preset("quick" if quick else "default", load, speed, overrides=_overrides(quick, housing),
+    spec = CaseSpec.from_preset("quick" if quick else "default", load, speed,
+                                overrides=_overrides(quick, housing, extra),
                                 outputs=CaseOutputs(reference=reference, keep_runs=True))
     return spec.replace(replay=dataclasses.replace(spec.replay, enabled=False, lyapunov=False))
+
+
+def shaft_hz(speed_rpm) -> float:
+    """Shaft rotation frequency [Hz] of ``speed_rpm`` [rpm] (n / 60)."""
+    import math
+
+    from rotorbearing.units import rpm_to_rad_s
+
+    return float(rpm_to_rad_s(speed_rpm)) / (2.0 * math.pi)
+
+
+def harmonic_specs(speed, revolutions, quick=False):
+    """S2's long runs: name (``"<load><variant>"``, :data:`HARMONIC_VARIANTS`) -> CaseSpec with a record of
+    ``revolutions`` shaft revolutions [-] (``revolutions / f_r`` s) and no reference run."""
+    record_s = revolutions / shaft_hz(speed)
+    return {f"{load}{suffix}": case_spec(load, speed, quick, reference=False,
+                                         extra={"operating": {"record_s": record_s}, **over})
+            for suffix, over in HARMONIC_VARIANTS.items() for load in LOADS}
+
+
+def ensemble_specs(speed, quick, ensemble):
+    """S3's realizations: load -> [(CaseSpec, Realization), ...] (:func:`rotorbearing.case.ensemble.realization_spec`
+    of the study's model without reference, realization i the same draw under both loads)."""
+    from rotorbearing.case.ensemble import realization_spec
+
+    return {load: [realization_spec(case_spec(load, speed, quick, reference=False), ensemble, i)
+                   for i in range(ensemble.realizations)] for load in LOADS}
 
 
 def run_case(spec):
@@ -139,9 +199,9 @@ def _report(speed, summary):
     lines = [f"# The signal the rig measured: horizontal housing acceleration at {speed:g} rpm", "",
              "Model: default multibody model with the bearing housing (300 kg on 5e8 N/m, zeta 0.05; "
              "rotorbearing.multibody.housing), load-independent Table 1 friction. Sensor: accelerometer noise "
-             "1.5e-5 m/s^2/sqrt(Hz), 4th-order anti-alias filter at 4 kHz, 10 kHz sampling. Detection: band peak "
-             "of the Welch PSD in 1.1-1.6 kHz at least 10 dB over the median of its 400 Hz flanks. The reference "
-             "run has a constant friction coefficient (no negative slope): the not-detected case.", "",
+             "1.5e-5 m/s^2/sqrt(Hz), anti-alias filter, 10 kHz sampling (rotorbearing.analysis.sensor). Detection: "
+             "band peak of the Welch PSD in 1.1-1.6 kHz at least 10 dB over the median of its 400 Hz flanks. The "
+             "reference run has a constant friction coefficient (no negative slope): the not-detected case.", "",
              "![Fig 3 analog](fig3_analog.png)", "", "![Fig 10 analog](fig10_analog.png)", "",
              "| load | run | detected | prominence [dB] | band peak [Hz] | RMS < 800 Hz [m/s^2] | "
              "centroid < 800 Hz [Hz] | stave amplitude [um] |", "|---|---|---|---|---|---|---|---|"]
@@ -155,79 +215,192 @@ def _report(speed, summary):
                          f"{d['band_peak_hz']:.0f} | {d['lateral_rms_m_s2']:.3g} | {d['lateral_centroid_hz']:.0f} | "
                          f"{1e6 * d['stave_amplitude_m']:.1f} |")
     lines += ["", "## The paper's statements, judged on the model's measured records", "",
-              "| id | the paper says | measured | holds |", "|---|---|---|---|"]
-    for s in summary["statements"]:
-        lines.append(f"| {s['id']} | {s['paper']} | {s['measure']} | {'yes' if s['holds'] else 'no'} |")
-    if summary.get("sensitivity"):
-        lines += ["", "## Sensitivity to the housing parameters (model runs; the paper gives none)", "",
-                  "| housing | zero load: detected, prominence [dB] | 0.2 MPa: detected, prominence [dB] | "
-                  "RMS < 800 Hz, 0.2 MPa / zero load | S3 holds |", "|---|---|---|---|---|"]
-        for name, row in summary["sensitivity"].items():
-            z, l = row["zero-load"], row["0.2mpa"]
-            lines.append(f"| {name} | {'yes' if z['detected'] else 'no'}, {z['prominence_db']:.1f} | "
-                         f"{'yes' if l['detected'] else 'no'}, {l['prominence_db']:.1f} | "
-                         f"{l['lateral_rms_m_s2'] / z['lateral_rms_m_s2']:.2f} | {'yes' if row['S3'] else 'no'} |")
-    lines += ["", "S1 and S2 are judged on each load's model run; S3 compares the two. The records last "
-              f"{summary['record_s']:g} s, so the spectral resolution cannot separate harmonics of the shaft "
-              "speed; the peaks below 800 Hz are the model's own lateral modes (shaft bending, the housing on its "
-              "mount at about 205 Hz) excited by the stick-slip. Computed in "
-              f"{summary['wall_time_s']:.0f} s.", ""]
+              "| id | the paper says | measured | verdict |", "|---|---|---|---|"]
+    criteria = {}
+    for st in summary["statements"]:
+        lines.append(f"| {st['id']} | {st['paper']} | {st['measure']} | **{st['verdict']}** |")
+        criteria.setdefault(st["id"].split()[0], st["criterion"])
+    timing = ", ".join(f"{k} {v:.0f} s" for k, v in summary["timing_s"].items())
+    lines += ["", "Criteria: " + "; ".join(f"{k}: {v}" for k, v in criteria.items()) + ".", "",
+              *_s2_lines(summary["s2"]), *_s3_lines(summary["s3"]), *_sensitivity_lines(summary["sensitivity"]),
+              f"Computed in {summary['wall_time_s']:.0f} s wall ({timing}).", ""]
     return "\n".join(lines)
+
+
+def _s2_lines(s2):
+    """S2's records: what a shaft-speed harmonic needs, what the records hold."""
+    lines = ["## S2: are the peaks below 800 Hz harmonics of the shaft speed?", "",
+             f"A harmonic k of the shaft frequency f_r = {s2['shaft_hz']:.3f} Hz is told from its neighbours only "
+             "with a resolution of a fraction of f_r, i.e. a record of several revolutions (at least 3 here: "
+             f"{s2['required_record_s']:.2f} s). The runs above (0.05 s Welch segments, 20 Hz resolution) cannot "
+             "judge it. "]
+    if not s2["revolutions"]:
+        lines[-1] += ("No long record was run (--s2-revolutions 0, the default with --quick): S2 is judged on the "
+                      "runs' own records.")
+    else:
+        lines[-1] += (f"Records of {s2['revolutions']} revolutions ({s2['record_s']:.3f} s) were run, one per load, "
+                      "for the study's model (nothing in it turns with the shaft) and with the rig's unbalance (G 6.3, "
+                      "docs/rig_protocol.md); each spectrum is one Hann segment of the whole record, so harmonic k "
+                      "sits on bin k M. A prominent peak (10 dB over the region's median PSD) counts as a harmonic "
+                      "when it lies in a harmonic's bin; a peak placed at random does so with the chance share 1/M.")
+    lines += ["", "| record | revolutions M | resolution [Hz] | prominent peaks | in a harmonic's bin (orders) | "
+              "share [95 % Wilson] | chance | verdict |", "|---|---|---|---|---|---|---|---|"]
+    for name, h in s2["records"].items():
+        if h["verdict"] == "not judgeable":
+            lines.append(f"| {name} | {h['revolutions']:.2f} | - | - | - | - | - | not judgeable |")
+            continue
+        orders = ", ".join(str(k) for k, _ in h["harmonic_peaks"][:12]) + (" ..." if len(h["harmonic_peaks"]) > 12
+                                                                           else "")
+        share = "-" if h["share"] is None else f"{h['share']:.2f} [{h['share_ci95'][0]:.2f}, {h['share_ci95'][1]:.2f}]"
+        lines.append(f"| {name} | {h['segment_revolutions']} | {h['resolution_hz']:.3f} | {len(h['peaks_hz'])} | "
+                     f"{len(h['harmonic_peaks'])} ({orders or '-'}) | {share} | {h['chance_share']:.2f} | "
+                     f"{h['verdict']} |")
+    return lines + [""]
+
+
+def _s3_lines(s3):
+    """S3's ensembles: RMS and centroid per load with intervals, the paired ratio."""
+    if s3 is None:
+        return ["## S3 over an ensemble", "", "Not judged (a load's realizations failed).", ""]
+    from rotorbearing.analysis.rig_spectrum import mean_ci_text as ci
+
+    st = s3["ensemble"]
+    how = ("one record per load (a realization of the ensemble failed): no interval" if st is None else
+           f"{s3['realizations_judged']} realizations per load (base seed {st['base_seed']}; start-up ramp "
+           f"+-{100 * st['ramp_jitter']:g} %, record start delayed by 0-{1e3 * st['start_offset_max_s']:g} ms; "
+           "realization i is the same draw under both loads, rotorbearing/case/ensemble.py)")
+    lines = ["## S3 over an ensemble of realizations", "", f"{how}. Means with 95 % Student-t intervals:", "",
+             "| load | RMS < 800 Hz [m/s^2] | centroid < 800 Hz [Hz] |", "|---|---|---|"]
+    for load, d in s3["per_load"].items():
+        lines.append(f"| {load} | {ci(d['lateral_rms_m_s2'], '{:.3g}')} | {ci(d['lateral_centroid_hz'], '{:.0f}')} |")
+    return lines + ["", f"Bigger amplitude under load: {s3['parts']['amplitude']}; higher-frequency content under "
+                        f"load: {s3['parts']['frequency']}; RMS ratio 0.2 MPa / zero load of the paired realizations "
+                        f"{ci(s3['rms_ratio'], '{:.2f}')}. S3: **{s3['verdict']}**.", ""]
+
+
+def _sensitivity_lines(sensitivity):
+    if not sensitivity:
+        return []
+    lines = ["## Sensitivity to the housing parameters (model runs; the paper gives none)", "",
+             "One record per load and housing variant, so no interval and no S3 verdict: the numbers show how far "
+             "the housing moves them.", "",
+             "| housing | zero load: detected, prominence [dB] | 0.2 MPa: detected, prominence [dB] | "
+             "RMS < 800 Hz, 0.2 MPa / zero load | centroid < 800 Hz, 0.2 MPa - zero load [Hz] |",
+             "|---|---|---|---|---|"]
+    for name, row in sensitivity.items():
+        z, l = row["zero-load"], row["0.2mpa"]
+        lines.append(f"| {name} | {'yes' if z['detected'] else 'no'}, {z['prominence_db']:.1f} | "
+                     f"{'yes' if l['detected'] else 'no'}, {l['prominence_db']:.1f} | "
+                     f"{l['lateral_rms_m_s2'] / z['lateral_rms_m_s2']:.2f} | "
+                     f"{l['lateral_centroid_hz'] - z['lateral_centroid_hz']:+.0f} |")
+    return lines + [""]
+
+
+def _run_all(specs, what):
+    """Run each spec (:func:`run_case`); name -> its output dict (a failed run keeps no ``model``)."""
+    outs = {}
+    for name, spec in specs.items():
+        print(f"rig-signal: {what}, {name}", flush=True)
+        outs[name] = run_case(spec)
+    return outs
+
+
+def _s3_records(speed, quick, ensemble):
+    """S3's ensemble runs: (load -> [record, ...] of the realizations both loads completed, draws, outputs)."""
+    specs = ensemble_specs(speed, quick, ensemble)
+    outs = _run_all({f"{load} r{i}": sp for load, pairs in specs.items() for i, (sp, _) in enumerate(pairs)},
+                    "S3 ensemble")
+    both = [i for i in range(ensemble.realizations) if all("model" in outs[f"{load} r{i}"] for load in LOADS)]
+    records = {load: [outs[f"{load} r{i}"]["model"] for i in both] for load in LOADS}
+    draws = [dataclasses.asdict(specs[LOADS[0]][i][1]) for i in range(ensemble.realizations)]
+    return records, draws, outs
+
+
+def _sensitivity(speed, settings, judged):
+    """The housing variants (not in --quick): name -> per-load numbers of one record each."""
+    from rotorbearing.analysis.rig_spectrum import record_numbers
+
+    out = {}
+    if len(judged["per_load"]) == len(LOADS):
+        out["default"] = {**judged["per_load"], "housing": {}}
+    for name, over in SENSITIVITY.items():
+        print(f"rig-signal: housing sensitivity, {name}", flush=True)
+        rec = {load: run_case(case_spec(load, speed, False, over, reference=False)).get("model") for load in LOADS}
+        if all(r is not None for r in rec.values()):
+            out[name] = {**{load: record_numbers(*r, settings) for load, r in rec.items()}, "housing": over}
+    return out
 
 
 def main(argv=None) -> int:
     from rotorbearing.analysis.rig_spectrum import SpectrumSettings, judge_statements
+    from rotorbearing.case.ensemble import preset_ensemble
     from rotorbearing.io import atomic_write_text, save_json, versions
     args = parse_args(argv)
+    preset = "quick" if args.quick else "default"
     spec_of = {load: case_spec(load, args.speed, args.quick) for load in LOADS}  # bad --speed: exit 2 here
+    n_real = check_count("--realizations", args.realizations)
+    revolutions = check_count("--s2-revolutions", args.s2_revolutions, lo=0)
+    revolutions = (0 if args.quick else S2_REVOLUTIONS) if revolutions is None else revolutions
+    ensemble = preset_ensemble(preset)
+    ensemble = dataclasses.replace(ensemble, realizations=n_real) if n_real else ensemble
+    s2_specs = harmonic_specs(args.speed, revolutions, args.quick) if revolutions else {}
     out = check_out_dir(args.out or DEFAULT_OUT)
     settings = SpectrumSettings()
-    t0 = time.perf_counter()
-    runs, per_run = {}, {}
-    for load in LOADS:
-        print(f"rig-signal: {load}, {args.speed:g} rpm (model and reference)", flush=True)
-        runs[load] = run_case(spec_of[load])
-    record_s = spec_of[LOADS[0]].params.operating.record_s
-    # the model runs of both loads, judged once: per-load numbers and the statements S1-S3
+    t0, timing = time.perf_counter(), {}
+    runs = _run_all(spec_of, "model and reference")
+    timing["runs"] = time.perf_counter() - t0
+    s2_outs = _run_all(s2_specs, f"S2 record of {revolutions} revolutions")
+    timing["S2 records"] = time.perf_counter() - t0 - sum(timing.values())
+    s3_records, draws, s3_outs = _s3_records(args.speed, args.quick, ensemble)
+    timing["S3 ensemble"] = time.perf_counter() - t0 - sum(timing.values())
+    harmonic_records = {k: o["model"] for k, o in s2_outs.items() if "model" in o} if s2_specs else None
     judged = judge_statements({load: runs[load]["model"] for load in LOADS if "model" in runs[load]},
-                              settings=settings)
-    statements = judged["statements"]
-    for load in LOADS:
-        per_run[load] = {"status": runs[load]["status"], "reference_status": runs[load]["reference_status"]}
-        for key, numbers in (("model", judged["per_load"].get(load)), ("reference", None)):
-            if key in runs[load]:
-                if numbers is None:
-                    numbers = judge_statements({load: runs[load][key]}, settings=settings)["per_load"][load]
-                per_run[load][key] = {**numbers, "stave_amplitude_m": runs[load][key + "_stave_amplitude_m"]}
-
-    def sensitivity_row(j, over):
-        return {**j["per_load"], "S3": [s for s in j["statements"] if s["id"] == "S3"][0]["holds"], "housing": over}
-
-    sensitivity = {}
-    if not args.quick:
-        if len(judged["per_load"]) == len(LOADS):
-            sensitivity["default"] = sensitivity_row(judged, {})
-        for name, over in SENSITIVITY.items():
-            print(f"rig-signal: housing sensitivity, {name}", flush=True)
-            rec = {load: run_case(case_spec(load, args.speed, False, over, reference=False)).get("model")
-                   for load in LOADS}
-            if all(r is not None for r in rec.values()):
-                sensitivity[name] = sensitivity_row(judge_statements(rec, settings=settings), over)
-    summary = {"speed_rpm": args.speed, "sensitivity": sensitivity, "preset": "quick" if args.quick else "default", "record_s": record_s,
-               "runs": per_run, "statements": statements, "wall_time_s": time.perf_counter() - t0,
-               "versions": versions()}
-    from rotorbearing.console import warning_summary
-
-    logs = {f"{load}": runs[load]["console"] for load in LOADS}
-    atomic_write_text(out / "console.log", "\n".join(f"--- {k}\n{v}" for k, v in logs.items()))
-    line = warning_summary({load: runs[load]["warnings"] for load in LOADS}, where=str(out / "console.log"))
-    if line:
-        print(f"rig-signal: {line}")
+                              shaft_hz=shaft_hz(args.speed), harmonic_records=harmonic_records,
+                              ensembles=s3_records if all(s3_records.values()) else None, settings=settings)
+    sensitivity = {} if args.quick else _sensitivity(args.speed, settings, judged)
+    timing["sensitivity"] = time.perf_counter() - t0 - sum(timing.values())
+    summary = _summary(args, spec_of, runs, judged, settings, revolutions, ensemble, draws, s3_records, sensitivity)
+    summary.update({"wall_time_s": time.perf_counter() - t0, "timing_s": timing, "versions": versions()})
+    _write_console_log(out, {**runs, **s2_outs, **s3_outs})
     _figures(out, runs, settings)
     save_json(out / "summary.json", summary)
     atomic_write_text(out / "report.md", _report(args.speed, summary))
     print(f"rig-signal: wrote {out} in {summary['wall_time_s']:.0f} s")
     return 0
+
+
+def _summary(args, spec_of, runs, judged, settings, revolutions, ensemble, draws, s3_records, sensitivity):
+    """summary.json without timing and versions (pure)."""
+    from rotorbearing.analysis.rig_spectrum import record_numbers
+
+    per_run = {}
+    for load in LOADS:
+        per_run[load] = {"status": runs[load]["status"], "reference_status": runs[load]["reference_status"]}
+        for key in ("model", "reference"):
+            if key in runs[load]:
+                numbers = judged["per_load"].get(load) if key == "model" else record_numbers(*runs[load][key], settings)
+                per_run[load][key] = {**numbers, "stave_amplitude_m": runs[load][key + "_stave_amplitude_m"]}
+    f_r = shaft_hz(args.speed)
+    s2 = {"shaft_hz": f_r, "required_record_s": settings.harmonic_min_revolutions / f_r, "revolutions": revolutions,
+          "record_s": revolutions / f_r if revolutions else None, "records": judged["harmonics"]}
+    s3 = judged["s3"]
+    if s3 is not None:
+        ens = all(s3_records.values())
+        s3 = {**s3, "ensemble": dataclasses.asdict(ensemble) if ens else None, "draws": draws if ens else [],
+              "realizations_judged": len(s3_records[LOADS[0]]) if ens else 1}
+    return {"speed_rpm": args.speed, "sensitivity": sensitivity, "preset": "quick" if args.quick else "default",
+            "record_s": spec_of[LOADS[0]].params.operating.record_s, "runs": per_run,
+            "statements": judged["statements"], "s2": s2, "s3": s3}
+
+
+def _write_console_log(out, outs):
+    from rotorbearing.console import warning_summary
+    from rotorbearing.io import atomic_write_text
+
+    atomic_write_text(out / "console.log", "\n".join(f"--- {k}\n{v['console']}" for k, v in outs.items()))
+    line = warning_summary({k: v["warnings"] for k, v in outs.items()}, where=str(out / "console.log"))
+    if line:
+        print(f"rig-signal: {line}")
 
 
 if __name__ == "__main__":
