@@ -5,10 +5,13 @@
 (docs/plausible_space.md has the table). A point is a vector ``u`` in the unit cube, one entry
 per parameter, mapped to the value uniformly or log-uniformly (:meth:`UncertainParameter.value`).
 
-:func:`evaluate_point` runs the linear stability of one point under each load case at every
-speed and returns, per load, the stave-mode onset speed and the unstable speed sets (stave modes;
-any mode); :func:`evaluate_chunk` is the sweep engine's case function over a chunk of points
-(a case per point would make 10^4 files and 10^4 console captures, for 0.1 s of work each).
+:data:`OUTPUTS` are the study's outputs of a point (columns of points.npz), :func:`base_rows` the
+Sobol base rows of SALib's layout, :func:`confirmation_rows` the points chosen for time-domain
+confirmation. :func:`point_overrides` turns a point's values into the nested parameter tables every
+case override takes (the campaign's ``overrides``). :func:`evaluate_point` runs the linear
+stability of one point under each load case at every speed and returns, per load, the stave-mode
+onset speed and the unstable speed sets (stave modes; any mode); :func:`evaluate_chunk` is the
+sweep engine's case function over a chunk of points (a case per point would make 10^4 files and 10^4 console captures, for 0.1 s of work each).
 
 Parameters the linear model cannot carry, and why they are not in the space: the bearing housing
 (no housing in the assembled model), the unbalance (a forcing: it does not change the linear
@@ -26,10 +29,11 @@ from functools import lru_cache
 
 import numpy as np
 
-from rotorbearing._validation import ParameterError, check_real
+from rotorbearing._validation import ParameterError, check_int, check_real
 
-__all__ = ["UncertainParameter", "PLAUSIBLE_SPACE", "SPEEDS_RPM", "LOAD_CASES", "table1_stribeck",
-           "LOCAL_LAW_POLYMER", "point_params", "evaluate_point", "evaluate_chunk", "speed_mask", "mask_speeds"]
+__all__ = ["UncertainParameter", "PLAUSIBLE_SPACE", "SPEEDS_RPM", "LOAD_CASES", "OUTPUTS", "base_rows",
+           "confirmation_rows", "table1_stribeck", "LOCAL_LAW_POLYMER", "point_overrides", "point_params",
+           "evaluate_point", "evaluate_chunk", "speed_mask", "mask_speeds"]
 
 #: The paper's test speeds (negative slope of Table 1) [rpm].
 SPEEDS_RPM = (22.0, 27.0, 33.0, 43.0, 54.0, 87.0, 141.0)
@@ -115,6 +119,56 @@ PLAUSIBLE_SPACE = (
 )
 
 
+#: Outputs of every point, in this order (the Sobol and Morris targets).
+OUTPUTS = ("onset_zero_load_rpm", "onset_0.2mpa_rpm", "n_unstable_zero_load", "n_unstable_0.2mpa",
+           "compresses", "compresses_any_mode")
+
+
+def base_rows(n_points, d):
+    """Indices of the Sobol base matrices A and B in SALib's layout without second order
+    (blocks of ``d + 2`` rows: A, AB_1 ... AB_d, B)."""
+    blocks = np.arange(n_points // (d + 2)) * (d + 2)
+    return np.sort(np.concatenate([blocks, blocks + d + 1]))
+
+
+def confirmation_rows(Y, d, n=5):
+    """Rows of the Sobol sample for the time-domain confirmations: closest to compressing, one per block.
+
+    Parameters
+    ----------
+    Y : ndarray, shape (n_points, len(OUTPUTS))
+        The Sobol points' outputs (points.npz ``sobol_outputs``), rows in SALib's layout.
+    d : int
+        Number of parameters (blocks of ``d + 2`` rows A, AB_1 ... AB_d, B: :func:`base_rows`).
+    n : int
+        How many rows, >= 1.
+
+    Returns
+    -------
+    ndarray of int
+        Up to ``n`` row indices, best first: among the compressing points if there are any, else
+        among all, by decreasing margin ``onset_zero_load_rpm - onset_0.2mpa_rpm`` [rpm] (ties in
+        row order), at most one row per block (the rows of a block differ from its A row in one
+        coordinate: near-duplicates). Fewer than ``n`` when fewer blocks qualify.
+    """
+    n = check_int("n (confirmation points)", n, lo=1)
+    d = check_int("d (parameters)", d, lo=1)
+    Y = np.asarray(Y, dtype=float)
+    if Y.ndim != 2 or Y.shape[1] != len(OUTPUTS):
+        raise ParameterError(f"Y must have shape (n_points, {len(OUTPUTS)}) (columns {OUTPUTS}), got {Y.shape}")
+    comp = Y[:, OUTPUTS.index("compresses")] > 0.5
+    candidates = np.flatnonzero(comp) if comp.any() else np.arange(len(Y))
+    margin = Y[candidates, 0] - Y[candidates, 1]
+    picked, blocks = [], set()
+    for i in candidates[np.argsort(-margin, kind="stable")]:
+        if int(i) // (d + 2) not in blocks:
+            blocks.add(int(i) // (d + 2))
+            picked.append(int(i))
+            if len(picked) == n:
+                break
+    return np.array(picked, dtype=int)
+
+
 @lru_cache(maxsize=1)
 def table1_stribeck():
     """(mu0, mu1, a [s/m], b [s/m]) of the Table 1 fit, ``friction_law = "best"`` (a Stribeck law with
@@ -132,21 +186,59 @@ def _friction_record(weight, hersey):
     return StribeckLaw(mu0=c[0], mu1=c[1], a_s_m=c[2], b_s_m=c[3], hersey=bool(hersey))
 
 
-def point_params(base, values, space=PLAUSIBLE_SPACE):
-    """``base`` (MultibodyParams) with the parameter values ``values`` (name -> value [unit]) set."""
-    from rotorbearing.stability.maps import with_parameter
+def point_overrides(values, space=PLAUSIBLE_SPACE) -> dict:
+    """The parameter values of a point as nested tables of MultibodyParams (pure).
 
-    p = base
+    The form every override of a case takes (``overrides`` of
+    :func:`rotorbearing.case.preset_params` and the campaign's records, the tables of
+    :func:`rotorbearing.multibody.params.multibody_params_from_dict`): each value goes to its
+    parameter's ``path`` (``"section.field"`` -> ``{"section": {"field": value}}``); the friction
+    parameters become one ``friction_law`` table (a Stribeck record with its ``kind``, the blend of
+    ``friction_local_weight`` between the Table 1 fit and the calibration's local law, scaled by the
+    Hersey number when ``friction_hersey >= 0.5``; a missing one of the two counts as 0).
+
+    Parameters
+    ----------
+    values : dict
+        Parameter name -> value [its unit].
+    space : sequence of UncertainParameter
+
+    Returns
+    -------
+    dict
+        ``{"stave": {...}, "stern_bearing": {...}, "forward_support": {...}, "friction_law": {...}}``
+        (only the sections the values touch).
+
+    Raises
+    ------
+    ParameterError
+        A name that is not a parameter of ``space`` (naming it and the allowed names).
+
+    Example
+    -------
+    >>> point_overrides({"stave_damping_ratio": 0.05, "clearance_m": 2e-4})
+    {'stave': {'damping_ratio': 0.05}, 'stern_bearing': {'clearance_m': 0.0002}}
+    """
     known = {q.name: q for q in space}
+    out = {}
     for name, v in values.items():
         if name not in known:
             raise ParameterError(f"{name!r} is not a parameter of the plausible space {sorted(known)}")
         if known[name].path != "friction":
-            p = with_parameter(p, known[name].path, v)
+            section, field = known[name].path.split(".")
+            out.setdefault(section, {})[field] = float(v)
     if "friction_local_weight" in values or "friction_hersey" in values:
         rec = _friction_record(values.get("friction_local_weight", 0.0), values.get("friction_hersey", 0.0) >= 0.5)
-        p = dataclasses.replace(p, friction_law=rec)
-    return p
+        out["friction_law"] = dataclasses.asdict(rec)
+    return out
+
+
+def point_params(base, values, space=PLAUSIBLE_SPACE):
+    """``base`` (MultibodyParams) with the parameter values ``values`` (name -> value [unit]) set:
+    :func:`point_overrides` applied by :func:`rotorbearing.multibody.params.multibody_params_from_dict`."""
+    from rotorbearing.multibody.params import multibody_params_from_dict
+
+    return multibody_params_from_dict(point_overrides(values, space), where="plausible-space point", base=base)
 
 
 def speed_mask(flags):

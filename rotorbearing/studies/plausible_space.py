@@ -36,6 +36,7 @@ import numpy as np
 
 from rotorbearing.argparsing import ArgumentParser, check_count, check_out_dir
 from rotorbearing.io import atomic_write_text, save_figure, save_json, versions
+from rotorbearing.stability.plausible import OUTPUTS, base_rows, confirmation_rows  # noqa: F401 (the study's names)
 from rotorbearing.studies import RESULTS_DIR
 
 DEFAULT_OUT = RESULTS_DIR / "plausible_space"
@@ -50,10 +51,6 @@ SIZES = {
     "quick": {"morris_r": 4, "sobol_n": 16, "chunk": 64, "n_elements": 40, "n_modes": 12, "seed": 16},
 }
 
-#: Outputs of every point, in this order (the Sobol and Morris targets).
-OUTPUTS = ("onset_zero_load_rpm", "onset_0.2mpa_rpm", "n_unstable_zero_load", "n_unstable_0.2mpa",
-           "compresses", "compresses_any_mode")
-
 
 def parse_args(argv):
     p = ArgumentParser(prog="rotorbearing run plausible-space", description=__doc__.splitlines()[0])
@@ -63,6 +60,9 @@ def parse_args(argv):
     p.add_argument("--executor", choices=("processes", "serial", "dask"), default="processes")
     p.add_argument("--scheduler", default=None, help="address of a Dask scheduler (with --executor dask)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--confirm", action="store_true",
+                   help="run only the time-domain confirmations of the points in --out (reads points.npz and "
+                        "summary.json there; with --quick the quick preset at 87 rpm)")
     return p.parse_args(argv)
 
 
@@ -154,13 +154,6 @@ def sobol_indices(Y, seed):
     return out
 
 
-def base_rows(n_points, d):
-    """Indices of the Sobol base matrices A and B in SALib's layout without second order
-    (blocks of ``d + 2`` rows: A, AB_1 ... AB_d, B)."""
-    blocks = np.arange(n_points // (d + 2)) * (d + 2)
-    return np.sort(np.concatenate([blocks, blocks + d + 1]))
-
-
 def region_and_confirmations(X, Y):
     """``region`` (which parameters, in which ranges) and the five ``confirmations`` points."""
     from rotorbearing.stability.plausible import PLAUSIBLE_SPACE
@@ -169,17 +162,18 @@ def region_and_confirmations(X, Y):
     margin = Y[:, 0] - Y[:, 1]  # zero-load onset above the loaded one: the range compressed from above
     if comp.any():
         idx, kind = np.flatnonzero(comp), "compressing points"
-        pick = idx[np.argsort(-margin[idx])][:5]
     else:
         idx, kind = np.argsort(-margin)[:5], "no compressing point: the five closest (largest onset difference)"
-        pick = idx
+    pick = confirmation_rows(Y, len(PLAUSIBLE_SPACE))
     region = {"basis": kind, "n_points": int(idx.size), "parameters": {}}
     for j, q in enumerate(PLAUSIBLE_SPACE):
         vals = np.array([q.value(u) for u in X[idx, j]])
         region["parameters"][q.name] = {"range": [float(vals.min()), float(vals.max())],
                                         "q05_q95": [float(np.quantile(vals, 0.05)), float(np.quantile(vals, 0.95))],
                                         "plausible_range": [q.lo, q.hi], "unit": q.unit}
-    confirmations = [{"values": {q.name: q.value(float(X[i, j])) for j, q in enumerate(PLAUSIBLE_SPACE)},
+    d = len(PLAUSIBLE_SPACE)
+    confirmations = [{"sobol_row": int(i), "sobol_block": int(i) // (d + 2),
+                      "values": {q.name: q.value(float(X[i, j])) for j, q in enumerate(PLAUSIBLE_SPACE)},
                       "onset_zero_load_rpm": float(Y[i, 0]), "onset_0.2mpa_rpm": float(Y[i, 1]),
                       "compresses": bool(comp[i]), "status": "not run",
                       "why": "time-domain ensembles with the declared detection rules (rotorbearing.case.run_case) "
@@ -191,8 +185,34 @@ def main(argv=None) -> int:
     args = parse_args(argv)
     workers = check_count("--workers", args.workers)
     preset = "quick" if args.quick else "default"
-    out = check_out_dir(args.out or (DEFAULT_OUT.parent / "plausible_space_quick" if args.quick else DEFAULT_OUT))
-    return _run(args, SIZES[preset], preset, out, workers)
+    out = args.out or (DEFAULT_OUT.parent / "plausible_space_quick" if args.quick else DEFAULT_OUT)
+    if args.confirm:
+        return _confirm(args, preset, out, workers)
+    return _run(args, SIZES[preset], preset, check_out_dir(out), workers)
+
+
+def _confirm(args, mode, out, workers):
+    """``--confirm``: the time-domain confirmations (:mod:`rotorbearing.studies.plausible_confirm`) of the
+    points in ``out``, then summary.json and report.md rewritten atomically under the folder's lock."""
+    from rotorbearing.studies.plausible_confirm import load_points, run_confirmations
+    from rotorbearing.sweep.lock import out_dir_lock
+    from rotorbearing.sweep.scheduler import check_scheduler_address
+
+    load_points(out)  # bad input before the lock creates anything
+    if args.scheduler is not None:
+        check_scheduler_address(args.scheduler)
+    with out_dir_lock(out):
+        summary = run_confirmations(out, mode, executor=args.executor, workers=workers, scheduler=args.scheduler,
+                                    progress=not args.no_progress)
+        save_json(Path(out) / "summary.json", summary)
+        atomic_write_text(Path(out) / "report.md", report_markdown(summary))
+    conf = summary["confirmations"]
+    for c in conf:
+        rv = {k: (v or {}).get("verdict") for k, v in c["range_verdict"].items()}
+        print(f"row {c['sobol_row']}: {c['status']}; range verdict {rv}; follows the linear prediction "
+              f"{ {k: v['range'] for k, v in c['follows_linear'].items()} }")
+    print(f"plausible-space --confirm ({mode}): {len(conf)} points; {Path(out) / 'summary.json'}")
+    return 0 if conf and all(c["status"] == "run" for c in conf) else 1
 
 
 def _run(args, sizes, preset, out, workers):
@@ -259,6 +279,51 @@ def _fmt_range(r):
     return f"{r[0]:.4g} - {r[1]:.4g}"
 
 
+def _speed_set(rows, statuses):
+    return ", ".join(f"{r['speed_rpm']:g}" for r in rows if r["status"] in statuses) or "-"
+
+
+def _detected_text(rows):
+    """Speeds detected for sure, then the undecided ones in brackets, then the probabilities per speed."""
+    und = _speed_set(rows, ("undecided",))
+    probs = " ".join("-" if r["probability"] is None else f"{r['probability']:.2g}" for r in rows)
+    return f"{_speed_set(rows, ('detected',))}" + ("" if und == "-" else f" (undecided {und})") + f"; p = {probs}"
+
+
+def _confirmation_lines(summary):
+    """The report's confirmations: one row per point with the linear and the time-domain speed sets."""
+    conf = summary["confirmations"]
+    run = [c for c in conf if c.get("status", "not run") != "not run"]
+    if not run:
+        return [f"{len(conf)} points listed in summary.json `confirmations`, status "
+                f"`{conf[0]['status'] if conf else '-'}` (`rotorbearing run plausible-space --confirm` runs them)."]
+    cr = summary.get("confirmation_run", {})
+    zero, loaded = summary["load_cases"]
+    lines = [f"{len(run)} points ({cr.get('selection', '')}), preset `{cr.get('preset')}`, "
+             f"{cr.get('realizations_per_case')} realizations per case, speeds "
+             f"{', '.join(f'{s:g}' for s in cr.get('speeds_rpm', []))} rpm; {cr.get('realizations')} realizations "
+             f"({cr.get('run_now')} run now, {cr.get('cached')} cached, {cr.get('failed')} failed) in "
+             f"{cr.get('wall_s', float('nan')):.0f} s wall on {cr.get('workers')} worker(s). Detected: the prominence "
+             "rule's detection probability's Wilson 95 % interval wholly above 1/2 (the campaign's rule); the "
+             "linear set: the stave modes' unstable speeds.", "",
+             "| Sobol row | linear onset zero / 0.2 MPa [rpm] | linear unstable set (both loads: zero / 0.2 MPa) "
+             f"| detected, {zero} [rpm] | detected, {loaded} [rpm] | range verdict (detection; stave presence) "
+             "| follows linear (zero, 0.2 MPa, range): detection / stave presence | status |",
+             "|---|---|---|---|---|---|---|---|"]
+    for c in run:
+        lin = c["linear"]
+        ds, rv = c["detected_speeds"], c["range_verdict"]
+        follows = " / ".join(", ".join(fl[k] for k in (zero, loaded, "range")) for fl in
+                             (c["follows_linear"]["detected"], c["follows_linear"]["fiv_present"]))
+        verdicts = "; ".join((rv.get(k) or {}).get("verdict", "-") for k in ("detected", "fiv_present"))
+        lines.append(f"| {c['sobol_row']} | {c['onset_zero_load_rpm']:.1f} / {c['onset_0.2mpa_rpm']:.1f} | "
+                     f"{', '.join(f'{s:g}' for s in lin[zero]['stave_unstable_rpm']) or '-'} / "
+                     f"{', '.join(f'{s:g}' for s in lin[loaded]['stave_unstable_rpm']) or '-'} | "
+                     f"{_detected_text(ds[zero])} | {_detected_text(ds[loaded])} | {verdicts} | "
+                     f"{follows} | {c['status']} |")
+    return lines
+
+
 def report_markdown(summary) -> str:
     """report.md of the study (numbers from ``summary``)."""
     fc = summary["fraction_compressing"]
@@ -293,9 +358,7 @@ def report_markdown(summary) -> str:
     for par, v in r["parameters"].items():
         lines.append(f"| {par} | {_fmt_range(v['range'])} | {_fmt_range(v['q05_q95'])} | "
                      f"{_fmt_range(v['plausible_range'])} | {v['unit']} |")
-    lines += ["", "## Confirmations (time domain)", "",
-              f"{len(summary['confirmations'])} points listed in summary.json `confirmations`, status "
-              f"`{summary['confirmations'][0]['status'] if summary['confirmations'] else '-'}`.", "",
+    lines += ["", "## Confirmations (time domain)", "", *_confirmation_lines(summary), "",
               "## The space", "", "| parameter | range | unit | source |", "|---|---|---|---|"]
     for q in summary["space"]:
         lines.append(f"| {q['name']} | {_fmt_range(q['range'])}{' (log)' if q['log'] else ''} | {q['unit']} | "
