@@ -1,6 +1,6 @@
 """Does the 0.2 MPa load compress the linearly unstable speed range anywhere in the plausible parameter space?
 
-Run with ``rotorbearing run plausible-space [--quick] [--out DIR] [--workers N]
+Run with ``rotorbearing run plausible-space [--quick] [--confirm] [--out DIR] [--workers N]
 [--executor processes|serial|dask] [--scheduler ADDR] [--no-progress]``. The space is
 :data:`rotorbearing.stability.plausible.PLAUSIBLE_SPACE` (every uncertain parameter with its range and
 source; docs/plausible_space.md). Each point is the assembled linear model
@@ -16,7 +16,13 @@ source; docs/plausible_space.md). Each point is the assembled linear model
    B, each uniform over the space) where the indicator holds, with a Wilson 95 % interval;
    ``region``: per parameter, the range and 5-95 % quantiles of the compressing points (or, when
    there are none, of the five points closest to compressing: largest zero-load onset minus 0.2 MPa
-   onset); ``confirmations``: those five points for time-domain ensembles, listed, not run.
+   onset); ``confirmations``: five points for time-domain ensembles (the closest to compressing,
+   at most one per Sobol block: :func:`rotorbearing.stability.plausible.confirmation_rows`), listed
+   with status "not run".
+4. ``--confirm`` (a separate stage, :mod:`rotorbearing.studies.plausible_confirm`): the load
+   comparison's time-domain ensembles at those points, read from the folder's points.npz; it
+   rewrites only ``confirmations`` (status "run" with the detected sets, probabilities, range
+   verdicts and whether they follow the linear sets), ``confirmation_run`` and report.md.
 
 The points run as chunks on the sweep engine (one case per chunk of points: a case per point would
 write 10^4 files and capture 10^4 consoles for a tenth of a second of work each), so the run is
@@ -176,8 +182,8 @@ def region_and_confirmations(X, Y):
                       "values": {q.name: q.value(float(X[i, j])) for j, q in enumerate(PLAUSIBLE_SPACE)},
                       "onset_zero_load_rpm": float(Y[i, 0]), "onset_0.2mpa_rpm": float(Y[i, 1]),
                       "compresses": bool(comp[i]), "status": "not run",
-                      "why": "time-domain ensembles with the declared detection rules (rotorbearing.case.run_case) "
-                             "were not run in this study"} for i in pick]
+                      "why": "time-domain ensembles with the declared detection rules are a separate stage: "
+                             "rotorbearing run plausible-space --confirm"} for i in pick]
     return region, confirmations
 
 
