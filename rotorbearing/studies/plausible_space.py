@@ -308,8 +308,10 @@ def _confirmation_lines(summary):
     lines = [f"{len(run)} points ({cr.get('selection', '')}), preset `{cr.get('preset')}`, "
              f"{cr.get('realizations_per_case')} realizations per case, speeds "
              f"{', '.join(f'{s:g}' for s in cr.get('speeds_rpm', []))} rpm; {cr.get('realizations')} realizations "
-             f"({cr.get('run_now')} run now, {cr.get('cached')} cached, {cr.get('failed')} failed) in "
-             f"{cr.get('wall_s', float('nan')):.0f} s wall on {cr.get('workers')} worker(s). Detected: the prominence "
+             f"({cr.get('run_now')} run now, {cr.get('cached')} cached from an earlier run of the stage, "
+             f"{cr.get('failed')} failed; {cr.get('wall_s', float('nan')):.0f} s wall now on {cr.get('workers')} "
+             f"worker(s); the realizations' own wall times sum to "
+             f"{cr.get('sum_of_realization_wall_s', float('nan')):.0f} s). Detected: the prominence "
              "rule's detection probability's Wilson 95 % interval wholly above 1/2 (the campaign's rule); the "
              "linear set: the stave modes' unstable speeds.", "",
              "| Sobol row | linear onset zero / 0.2 MPa [rpm] | linear unstable set (both loads: zero / 0.2 MPa) "
