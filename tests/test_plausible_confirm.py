@@ -168,9 +168,12 @@ def test_confirm_quick_cli(tmp_path, monkeypatch, capsys):
     assert before["confirmations"][0]["status"] == "not run"
     (c,) = s["confirmations"]
     assert c["sobol_row"] == 0 and c["values"] == pytest.approx(point_values(np.full(D, 0.5)), rel=1e-15)
-    files = sorted((tmp_path / "confirmations_quick" / "cases").glob("row0_*.json"))
+    # the quick preset's protocol is the run-down: one chain file per load case and realization, here of one speed
+    files = sorted((tmp_path / "confirmations_quick" / "cases").glob("row0_*_rundown_r*.json"))
     assert len(files) == 8 and s["confirmation_run"]["realizations_per_case"] == 4
-    cases = [json.loads(f.read_text()) for f in files]
+    assert s["confirmation_run"]["protocol"] == "rundown"
+    cases = [{"summary": sub} for f in files for sub in json.loads(f.read_text())["summary"]["chain"]]
+    assert len(cases) == 8
     for case in cases:  # the point's values in the parameters the case ran with
         params = case["summary"]["spec"]["params"]
         for q in PLAUSIBLE_SPACE:

@@ -96,20 +96,23 @@ def point_values(u) -> dict:
     return {q.name: q.value(float(x)) for q, x in zip(PLAUSIBLE_SPACE, u, strict=True)}
 
 
-def confirmation_records(row, u, preset, speeds_rpm):
+def confirmation_records(row, u, preset, speeds_rpm, ensemble=None):
     """The campaign records of one point: every realization of both load cases at ``speeds_rpm`` [rpm].
 
     :func:`rotorbearing.campaign.load_comparison.campaign_records` with the point's values as its
-    ``overrides`` (:func:`rotorbearing.stability.plausible.point_overrides`) and the preset's
-    ensemble; case ids ``row<row>_<case id>`` (unique over the points in one sweep folder).
+    ``overrides`` (:func:`rotorbearing.stability.plausible.point_overrides`) and ``ensemble`` (default
+    the preset's); case and ensemble ids ``row<row>_<id>`` (unique over the points in one sweep folder,
+    and one run-down chain per point, load and realization).
     """
     from rotorbearing.campaign.load_comparison import campaign_ensemble, campaign_records
     from rotorbearing.stability.plausible import LOAD_CASES, point_overrides
 
     recs = campaign_records(preset, [float(s) for s in speeds_rpm], LOAD_CASES,
-                            overrides=point_overrides(point_values(u)), ensemble=campaign_ensemble(preset))
+                            overrides=point_overrides(point_values(u)),
+                            ensemble=campaign_ensemble(preset) if ensemble is None else ensemble)
     for r in recs:
         r["case_id"] = f"row{int(row)}_{r['case_id']}"
+        r["ensemble_id"] = f"row{int(row)}_{r['ensemble_id']}"
     return recs
 
 
@@ -201,7 +204,7 @@ def judge_point(records, outcomes, linear) -> dict:
 
 
 def run_confirmations(out, mode="default", *, executor="processes", workers=None, scheduler=None,
-                      progress=True) -> dict:
+                      progress=True, protocol=None) -> dict:
     """Run the confirmation stage on the study folder ``out``; return the study's summary with its new
     ``confirmations`` and ``confirmation_run`` (the caller writes it: ``rotorbearing run plausible-space
     --confirm`` rewrites summary.json and report.md).
@@ -215,6 +218,9 @@ def run_confirmations(out, mode="default", *, executor="processes", workers=None
         :data:`CONFIRM`.
     executor, workers, scheduler, progress
         As :func:`rotorbearing.sweep.run_cases`.
+    protocol : {"rundown", "rest"} or None
+        How the realizations are run (:attr:`~rotorbearing.case.ensemble.EnsembleSettings.protocol`);
+        default the preset's, as the load comparison.
 
     Returns
     -------
@@ -229,22 +235,24 @@ def run_confirmations(out, mode="default", *, executor="processes", workers=None
         is written.
     """
     from rotorbearing._validation import check_choice
-    from rotorbearing.campaign.load_comparison import load_comparison_case
+    from rotorbearing.campaign.load_comparison import campaign_ensemble
     from rotorbearing.io import versions
     from rotorbearing.stability.plausible import OUTPUTS, PLAUSIBLE_SPACE, confirmation_rows
-    from rotorbearing.sweep import run_cases
+    from rotorbearing.studies.campaign_cases import run_campaign_cases
 
     cfg = CONFIRM[check_choice("mode", mode, tuple(CONFIRM))]
+    ensemble = campaign_ensemble(cfg["preset"], protocol=protocol)
     out = Path(out)
     X, Y, summary = load_points(out)
     d = len(PLAUSIBLE_SPACE)
     rows = [int(r) for r in confirmation_rows(Y, d, cfg["n_points"])]
-    recs = {r: confirmation_records(r, X[r], cfg["preset"], cfg["speeds_rpm"]) for r in rows}
+    recs = {r: confirmation_records(r, X[r], cfg["preset"], cfg["speeds_rpm"], ensemble) for r in rows}
     linear = linear_sets(rows, X, cfg["speeds_rpm"], summary["sizes"])
     sweep_dir = out / ("confirmations" if mode == "default" else f"confirmations_{mode}")
     t0 = time.perf_counter()
-    outcomes = run_cases(load_comparison_case, [x for r in rows for x in recs[r]], sweep_dir, executor=executor,
-                         workers=workers, scheduler=scheduler, progress=progress, desc="plausible space, confirmations")
+    outcomes = run_campaign_cases([x for r in rows for x in recs[r]], sweep_dir, ensemble, executor=executor,
+                                  workers=workers, scheduler=scheduler, progress=progress,
+                                  desc="plausible space, confirmations")
     wall_s = time.perf_counter() - t0
     by_id = {o.case_id: o for o in outcomes}
     summary["confirmations"] = [
@@ -253,7 +261,7 @@ def run_confirmations(out, mode="default", *, executor="processes", workers=None
          "compresses": bool(Y[r, OUTPUTS.index("compresses")] > 0.5),
          **judge_point(recs[r], [by_id[x["case_id"]] for x in recs[r]], linear[r])} for r in rows]
     summary["confirmation_run"] = {
-        "mode": mode, "preset": cfg["preset"], "speeds_rpm": list(cfg["speeds_rpm"]),
+        "mode": mode, "preset": cfg["preset"], "protocol": ensemble.protocol, "speeds_rpm": list(cfg["speeds_rpm"]),
         "realizations_per_case": len(outcomes) // max(1, len(rows) * 2 * len(cfg["speeds_rpm"])),
         "realizations": len(outcomes), "run_now": int(sum(o.status == "done" for o in outcomes)),
         "cached": int(sum(o.status == "cached" for o in outcomes)), "failed": int(sum(not o.ok for o in outcomes)),

@@ -69,6 +69,8 @@ def parse_args(argv):
     p.add_argument("--confirm", action="store_true",
                    help="run only the time-domain confirmations of the points in --out (reads points.npz and "
                         "summary.json there; with --quick the quick preset at 87 rpm)")
+    p.add_argument("--protocol", default=None,
+                   help="with --confirm: rundown or rest (default: the preset's [ensemble] protocol)")
     return p.parse_args(argv)
 
 
@@ -205,11 +207,15 @@ def _confirm(args, mode, out, workers):
     from rotorbearing.sweep.scheduler import check_scheduler_address
 
     load_points(out)  # bad input before the lock creates anything
+    if args.protocol is not None:
+        from rotorbearing.case.ensemble import EnsembleSettings
+
+        EnsembleSettings(protocol=args.protocol)  # a bad protocol named before anything runs
     if args.scheduler is not None:
         check_scheduler_address(args.scheduler)
     with out_dir_lock(out):
         summary = run_confirmations(out, mode, executor=args.executor, workers=workers, scheduler=args.scheduler,
-                                    progress=not args.no_progress)
+                                    progress=not args.no_progress, protocol=args.protocol)
         save_json(Path(out) / "summary.json", summary)
         atomic_write_text(Path(out) / "report.md", report_markdown(summary))
     conf = summary["confirmations"]
@@ -305,7 +311,9 @@ def _confirmation_lines(summary):
                 f"`{conf[0]['status'] if conf else '-'}` (`rotorbearing run plausible-space --confirm` runs them)."]
     cr = summary.get("confirmation_run", {})
     zero, loaded = summary["load_cases"]
-    lines = [f"{len(run)} points ({cr.get('selection', '')}), preset `{cr.get('preset')}`, "
+    protocol = {"rundown": "run-down 141 -> 22 rpm (each speed from the previous speed's final state)",
+                "rest": "every case from rest"}.get(cr.get("protocol", "rest"))
+    lines = [f"{len(run)} points ({cr.get('selection', '')}), preset `{cr.get('preset')}`, {protocol}, "
              f"{cr.get('realizations_per_case')} realizations per case, speeds "
              f"{', '.join(f'{s:g}' for s in cr.get('speeds_rpm', []))} rpm; {cr.get('realizations')} realizations "
              f"({cr.get('run_now')} run now, {cr.get('cached')} cached from an earlier run of the stage, "
