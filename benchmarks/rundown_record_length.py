@@ -39,7 +39,7 @@ case summary; CPU time per run (process time of the worker, one core).
 Run: ``nice -n 10 python benchmarks/rundown_record_length.py [--workers N] [--realizations 4]
 [--long] [--cases zero-load:22 0.2mpa:87] [--out benchmarks]``; writes
 ``rundown_record_length.json`` and ``.md`` (a ``## Findings`` section already in the ``.md``, written
-by hand, is kept). ``--smoke``: quick preset, one realization, 0.05 s record, files
+by hand, is kept). ``--smoke``: quick preset, one realization, 0.05 and 0.1 s records, files
 ``rundown_record_length_smoke.*``.
 """
 
@@ -54,6 +54,8 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
+import numpy as np
+
 HERE = Path(__file__).resolve().parent
 if str(HERE) not in sys.path:
     sys.path.insert(0, str(HERE))
@@ -62,7 +64,8 @@ from ensemble_convergence import _ci, agreement_with_longest  # noqa: E402  (the
 from rig_protocol import metrics as regime_metrics  # noqa: E402  (stick fraction, orbit, modulation)
 
 from rotorbearing._validation import ParameterError  # noqa: E402
-from rotorbearing.analysis.stats import mean_interval  # noqa: E402
+from rotorbearing.analysis.detection import detect  # noqa: E402
+from rotorbearing.analysis.stats import detection_probability, mean_interval  # noqa: E402
 from rotorbearing.case import CaseSpec, run_case  # noqa: E402
 from rotorbearing.case.ensemble import (bearing_friction_coefficient, ensemble_summary,  # noqa: E402
                                         preset_ensemble, realization_spec)
@@ -73,10 +76,12 @@ from rotorbearing.io import atomic_write_text, save_json, versions  # noqa: E402
 CASES = (("zero-load", 22.0), ("0.2mpa", 87.0))
 RECORD_S = (0.1, 0.2, 0.4)
 LONG_RECORD_S = 0.8
-SMOKE_RECORD_S = (0.05,)
+SMOKE_RECORD_S = (0.05, 0.1)  # the second so that the window analysis of the longest record runs too
 #: the per-realization quantities of the stave regime (rig_protocol.metrics keys) averaged per record length
 REGIME_KEYS = ("stick_fraction", "stave_x_ptp_um", "orbit_ptp_y_um", "orbit_ptp_z_um",
-               "segment_modulation_p95_p5_over_mean")
+               "segment_modulation_p95_p5_over_mean", "eccentricity_over_clearance", "mu_b")
+#: per window of the longest record: the detection's numbers and the regime's
+WINDOW_KEYS = ("detection_prominence_db", "detection_band_amplitude_m_s2") + REGIME_KEYS
 #: the earlier study's from-rest files (same preset, same seeds: their first realizations are these draws)
 FROM_REST = ("ensemble_convergence.json", "ensemble_convergence_long.json")
 
@@ -91,8 +96,10 @@ def parse_args(argv=None):
     p.add_argument("--preset", default="default")
     p.add_argument("--cases", nargs="+", default=None, metavar="LOAD:RPM",
                    help="cases as load_case:speed_rpm (default: " + ", ".join(f"{a}:{b:g}" for a, b in CASES) + ")")
-    p.add_argument("--smoke", action="store_true", help="quick preset, one realization, 0.05 s record")
+    p.add_argument("--smoke", action="store_true", help="quick preset, one realization, 0.05 and 0.1 s records")
     p.add_argument("--out", type=Path, default=HERE)
+    p.add_argument("--from-json", type=Path, default=None, metavar="PATH",
+                   help="rewrite the .md (and the derived parts of the .json) from a saved .json, no simulation")
     args = p.parse_args(argv)
     if args.realizations < 1:
         p.error(f"--realizations must be >= 1, got {args.realizations}")
@@ -151,6 +158,43 @@ def _brief(result) -> dict:
             "regime": None if s.regime is None else s.regime.regime}
 
 
+class _Window:
+    """Samples ``sl`` of a SimulationResult, read the way ``rig_protocol.metrics`` reads one."""
+
+    def __init__(self, run, sl):
+        self.t, self._run, self._sl, self.wall_time_s = run.t[sl], run, sl, 0.0
+
+    def __getitem__(self, name):
+        return self._run[name][self._sl]
+
+
+def window_stats(result, spec, lengths) -> dict:
+    """Consecutive windows of each length in ``lengths`` [s] within the record of ``result``.
+
+    Per window: the detection (:func:`rotorbearing.analysis.detection.detect` with the case's settings) on
+    that slice of the measured record (the sensor chain ran over the whole record: a later window has no
+    filter start-up, window 0 is the shorter record itself) and the regime metrics on that slice of the run.
+    """
+    run, sig = result.run, result.signals or {}
+    if run is None or "measured_t" not in sig:
+        return {}
+    tm, am = sig["measured_t"], sig["measured_acceleration"]
+    fs_run, fs_m = 1.0 / float(run.t[1] - run.t[0]), 1.0 / float(tm[1] - tm[0])
+    out = {}
+    for length in lengths:
+        n_run, n_m = int(round(length * fs_run)), int(round(length * fs_m))
+        rows = []
+        for k in range(min(len(run.t) // n_run, len(tm) // n_m)):
+            det = detect(tm[k * n_m:(k + 1) * n_m], am[k * n_m:(k + 1) * n_m], spec.analysis.detection)
+            reg = regime_metrics(_Window(run, slice(k * n_run, (k + 1) * n_run)), spec.params)
+            rows.append({"start_s": k * length, "detected": bool(det.detected),
+                         "detection_prominence_db": det.prominence_db,
+                         "detection_band_amplitude_m_s2": det.band_amplitude_m_s2,
+                         **{key: reg[key] for key in REGIME_KEYS}})
+        out[f"{length:g}"] = rows
+    return out
+
+
 def run_realization(task) -> dict:
     """One realization of one case: its chain once, then every record length from the chain's final state.
 
@@ -178,6 +222,8 @@ def run_realization(task) -> dict:
             "brief": _brief(result), "draws": dataclasses.asdict(draws), "cpu_s": cpu,
             "simulated_s": spec.params.operating.ramp_s + spec.params.operating.settle_s + length,
             "regime_metrics": regime_metrics(result.run, spec.params) if ok else None}
+        if length == max(lengths) and ok:
+            out["windows"] = window_stats(result, spec, [x for x in lengths if x < length])
     changes = state.max_abs_difference(before)
     out["state_change_max"] = max(changes.values())
     out["state_change_parts"] = changes
@@ -205,6 +251,57 @@ def aggregate(runs, lengths) -> dict:
                                          "cpu_s": rec["cpu_s"], "regime_metrics": rec["regime_metrics"]}
                                         for r, rec in zip(runs, recs)]}
     return out
+
+
+def aggregate_windows(runs) -> dict:
+    """Per window length: per window index the detection probability and the means over the realizations,
+    the same pooled over every window, and the largest |prominence| difference [dB] of window 0 to the
+    record of that length run on its own (the same trajectory: a check of the slicing)."""
+    out = {}
+    for length in sorted({x for r in runs for x in r.get("windows", {})}, key=float):
+        per = [r for r in runs if length in r.get("windows", {})]
+        n_win = min(len(r["windows"][length]) for r in per)
+
+        def stats(ws):
+            return {"detection_probability": detection_probability([w["detected"] for w in ws]).to_dict(),
+                    **{key: _mean([w[key] for w in ws]) for key in WINDOW_KEYS}}
+
+        rows = [{"start_s": per[0]["windows"][length][k]["start_s"],
+                 **stats([r["windows"][length][k] for r in per])} for k in range(n_win)]
+        first = [abs(r["windows"][length][0]["detection_prominence_db"]
+                     - r["records"][length]["brief"]["detection_prominence_db"])
+                 for r in per if length in r["records"] and r["records"][length]["brief"]["detection_prominence_db"]
+                 is not None]
+        out[length] = {"windows": rows, "pooled": stats([w for r in per for w in r["windows"][length][:n_win]]),
+                       "window0_vs_record_prominence_db_max": max(first) if first else None}
+    return out
+
+
+def noise_reference(preset, lengths, n_records=300, seed=0) -> dict:
+    """What the detection rule gives on a stationary record without any band: white noise [-].
+
+    Per record length [s]: mean and standard deviation of the prominence [dB] of ``n_records`` seeded
+    unit-variance white-noise records at the preset's acquisition rate, through the case's
+    :func:`~rotorbearing.analysis.detection.detect`, and the mean band amplitude over that of the longest
+    record. The rule's statistic is the largest Welch value in the band: with fewer averages in a shorter
+    record it is larger, for noise as for any broadband band, so this is the length dependence that a
+    stationary record shows by construction (an independent reference: numpy noise, no model).
+    """
+    spec = CaseSpec.from_preset(preset, CASES[1][0], CASES[1][1])
+    fs = spec.analysis.sensor.sample_rate_hz
+    rng = np.random.default_rng(seed)
+    out = {}
+    for length in lengths:
+        n = int(round(length * fs))
+        t = np.arange(n) / fs
+        dets = [detect(t, rng.standard_normal(n), spec.analysis.detection) for _ in range(n_records)]
+        prom = np.array([d.prominence_db for d in dets])
+        out[f"{length:g}"] = {"prominence_db_mean": float(np.mean(prom)), "prominence_db_std": float(np.std(prom, ddof=1)),
+                              "band_amplitude_mean": float(np.mean([d.band_amplitude_m_s2 for d in dets]))}
+    ref = out[f"{max(lengths):g}"]["band_amplitude_mean"]
+    for v in out.values():
+        v["band_amplitude_over_longest"] = v["band_amplitude_mean"] / ref
+    return {"n_records": n_records, "seed": seed, "sample_rate_hz": fs, "record_length": out}
 
 
 def _workers(requested):
@@ -235,7 +332,7 @@ def run(args) -> dict:
     for lc, n in cases:
         runs = [d for t, d in zip(tasks, done) if t[1] == lc and t[2] == n]
         entry = {"load_case": lc, "speed_rpm": n, "chain_speeds_rpm": list(chain_speeds_rpm(n)),
-                 "record_length": aggregate(runs, lengths),
+                 "record_length": aggregate(runs, lengths), "windows_of_longest": aggregate_windows(runs),
                  "chain": [{"index": r["index"], "cases": r["chain"], "started_from": list(r["chain_started_from"]),
                             "cpu_s": r["chain_cpu_s"], "error": r.get("error")} for r in runs],
                  "state_change_max": max((r.get("state_change_max", 0.0) for r in runs), default=None)}
@@ -274,7 +371,7 @@ def _regime(r):
             f"{classes}")
 
 
-def _case_lines(key, e, out_dir, preset):
+def _case_lines(key, e, out_dir, preset, noise):
     lines = [f"## {key}", "", f"Chain before the record: {', '.join(f'{s:g}' for s in e['chain_speeds_rpm'])} rpm "
              f"(CPU per realization {_ci(_mean([c['cpu_s'] for c in e['chain']]), '{:.0f}')} s). Largest change of "
              f"the handed state over all continuations: {e['state_change_max']!r} (0: not mutated).", "",
@@ -288,6 +385,12 @@ def _case_lines(key, e, out_dir, preset):
     lines += ["", "Intervals overlapping those of the longest record: " + "; ".join(
         f"{length} s: " + ", ".join(f"{k} {'yes' if v else ('no' if v is False else '-')}" for k, v in a.items())
         for length, a in e["agreement_with_longest"].items()) + ".", ""]
+    rl = e["record_length"]
+    ref = (rl[max(rl, key=float)].get("detection_band_amplitude_m_s2") or {}).get("mean")
+    if ref and noise:
+        lines += ["Band amplitude over the longest record's (white noise in brackets): " + ", ".join(
+            f"{k} s {r['detection_band_amplitude_m_s2']['mean'] / ref:.2f} ({noise[k]['band_amplitude_over_longest']:.2f})"
+            for k, r in rl.items() if r.get("detection_band_amplitude_m_s2") and k in noise) + ".", ""]
     rest = from_rest(key, out_dir) if preset == "default" else {}  # the earlier study ran the default preset
     if rest:
         lines += ["From rest (the earlier study, same preset and seeds; its first realizations are these draws) "
@@ -301,7 +404,36 @@ def _case_lines(key, e, out_dir, preset):
                     ("detection_probability", "{:.3g}"), ("detection_prominence_db", "{:.3g}"),
                     ("detection_band_amplitude_m_s2", "{:.3g}"), ("bearing_friction_coefficient", "{:.4f}"))]) + " |")
         lines.append("")
-    return lines
+    return lines + _window_lines(e)
+
+
+def _window_lines(e):
+    win = e.get("windows_of_longest") or {}
+    if not win:
+        return []
+    longest = max(e["record_length"], key=float)
+    lines = [f"Consecutive windows of the {longest} s record (times from its start, which is the transition and "
+             "settling after the previous speed): is the record stationary, and what does a window of each "
+             "length give at the same place?", "",
+             "| window [s] | detected | prominence [dB] | band amplitude [m/s^2] | mu_b [-] | stick fraction "
+             "| orbit y p-p [um] | e/c | N_seg (p95-p5)/mean |", "|---|---|---|---|---|---|---|---|---|"]
+    for length, w in win.items():
+        rows = [(f"{r['start_s']:.2f}-{r['start_s'] + float(length):.2f}", r) for r in w["windows"]]
+        rows.append((f"all {len(w['windows'])} of {length} s", w["pooled"]))
+        for label, r in rows:
+            lines.append(f"| {label} | {_ci(r['detection_probability'])} | {_ci(r['detection_prominence_db'])} | "
+                         f"{_ci(r['detection_band_amplitude_m_s2'])} | {_ci(r['mu_b'], '{:.4f}')} | "
+                         + " | ".join(_fmt(r[k], "mean", f) for k, f in (
+                             ("stick_fraction", "{:.2f}"), ("orbit_ptp_y_um", "{:.0f}"),
+                             ("eccentricity_over_clearance", "{:.2f}"),
+                             ("segment_modulation_p95_p5_over_mean", "{:.3f}"))) + " |")
+    checks = ", ".join(f"{length} s {w['window0_vs_record_prominence_db_max']:.2g} dB" for length, w in win.items()
+                       if w["window0_vs_record_prominence_db_max"] is not None)
+    return lines + ["", f"Window 0 against the record of that length run on its own (largest prominence "
+                    f"difference): {checks}. Not the same trajectory: the model's step is t_end / round(t_end / "
+                    "step_s) (rotorbearing/multibody/build.py), so another record length changes the step by up to "
+                    "1e-4 of itself from the first step on, and the chaotic stave response carries that difference "
+                    "to the scale of the realization scatter.", ""]
 
 
 def markdown(res, out_dir=HERE) -> str:
@@ -317,8 +449,19 @@ def markdown(res, out_dir=HERE) -> str:
              "interval); stick fraction, stave peak-to-peak, horizontal orbit and normal-force modulation of the most "
              "loaded segment as in `benchmarks/rig_protocol.py`; regime: the case summary's class of the stave record.",
              ""]
+    noise = (res.get("noise_reference") or {}).get("record_length", {})
+    if noise:
+        nr = res["noise_reference"]
+        lines += ["Reference without any band (`noise_reference`): the rule on seeded white noise, "
+                  f"{nr['n_records']} records per length at {nr['sample_rate_hz']:g} Hz. Its statistic is the largest "
+                  "Welch value in the band, larger with fewer averages: the length dependence a stationary "
+                  "broadband record shows by construction.", "",
+                  "| record [s] | prominence [dB], mean (std) | band amplitude over the longest record's |", "|---|---|---|"]
+        lines += [f"| {k} | {v['prominence_db_mean']:.2f} ({v['prominence_db_std']:.2f}) | "
+                  f"{v['band_amplitude_over_longest']:.3f} |" for k, v in noise.items()]
+        lines.append("")
     for key, e in res["cases"].items():
-        lines += _case_lines(key, e, out_dir, res["preset"])
+        lines += _case_lines(key, e, out_dir, res["preset"], noise)
     return "\n".join(lines)
 
 
@@ -333,9 +476,16 @@ def _kept_findings(path) -> str:
 
 def main(argv=None):
     args = parse_args(argv)
-    res = run(args)
-    res["versions"] = versions()
-    stem = "rundown_record_length_smoke" if args.smoke else "rundown_record_length"
+    if args.from_json is not None:  # the tables again from saved results, no simulation
+        import json
+
+        res = json.loads(args.from_json.read_text())
+        stem = args.from_json.stem
+    else:
+        res = run(args)
+        res["versions"] = versions()
+        stem = "rundown_record_length_smoke" if args.smoke else "rundown_record_length"
+    res["noise_reference"] = noise_reference(res["preset"], [float(x) for x in res["record_s"]])
     args.out.mkdir(parents=True, exist_ok=True)
     save_json(args.out / f"{stem}.json", res, indent=1)
     md_path = args.out / f"{stem}.md"
