@@ -34,12 +34,17 @@ interval of the band prominence [dB], the measured band amplitude [m/s^2] and mu
 record's (``ensemble_convergence.agreement_with_longest``, imported); the stave regime of the
 most loaded segment: stick fraction (``|sliding speed| < friction_v_reg_m_s``), stave peak-to-peak,
 orbit and normal-force modulation (``rig_protocol.metrics``, imported) and the regime class of the
-case summary; CPU time per run (process time of the worker, one core).
+case summary; CPU time per run (process time of the worker, one core). The longest record is also
+cut into consecutive windows of each shorter length (detection and regime per window): whether the
+record is stationary at a fixed length, which the comparison across lengths cannot say, since the
+rule's prominence and band amplitude are the largest Welch value in the band and fall with the
+number of averages even on a stationary record; :func:`noise_reference` (the rule on seeded white
+noise) gives that length dependence by construction.
 
 Run: ``nice -n 10 python benchmarks/rundown_record_length.py [--workers N] [--realizations 4]
 [--long] [--cases zero-load:22 0.2mpa:87] [--out benchmarks]``; writes
 ``rundown_record_length.json`` and ``.md`` (a ``## Findings`` section already in the ``.md``, written
-by hand, is kept). ``--smoke``: quick preset, one realization, 0.05 and 0.1 s records, files
+by hand, is kept); ``--from-json PATH`` rewrites them from saved results. ``--smoke``: quick preset, one realization, 0.05 and 0.1 s records, files
 ``rundown_record_length_smoke.*``.
 """
 
