@@ -32,7 +32,8 @@ def test_case_files_round_trip():
     it was run from); the summary alone must give back every field but the spec."""
     for cid, d in _cases().items():
         assert "spec" in d, cid
-        d = {k: v for k, v in d.items() if k != "realization"}  # an ensemble realization's draws, kept by the campaign
+        # what the campaign keeps beside the CaseResult: a realization's draws, and a run-down case's id and chain
+        d = {k: v for k, v in d.items() if k not in ("realization", "case_id", "protocol")}
         assert CaseResult.from_dict(d).to_dict() == d, cid
         assert FIVCaseSummary.from_dict(d).to_dict() == {k: v for k, v in d.items() if k != "spec"}, cid
 
