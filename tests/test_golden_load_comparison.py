@@ -97,16 +97,19 @@ def test_committed_verdicts_follow_the_current_rules():
 
 @pytest.mark.exudyn
 def test_rerun_of_one_case_reproduces_its_golden_verdicts(tmp_path):
-    """0.2 MPa, 87 rpm, realization 0 of the default preset, recomputed (see the module docstring): FIV
-    present, not detected, as in the golden file; static stern-bearing reaction to 1e-6, mean normal force
-    within 0.5 %; the verdicts' distances from their thresholds: band peak over its reference above 1e6
-    (rule: 10) and prominence below 5 dB (margin 10 dB)."""
-    from rotorbearing.campaign.load_comparison import campaign_records, load_comparison_case
+    """0.2 MPa, 87 rpm, realization 0 of the default preset, recomputed (see the module docstring) as the
+    campaign ran it: its run-down chain from 141 rpm (a chain's case depends only on the cases before it, so
+    the chain's first two cases are the same computation): FIV present, not detected, as in the golden file;
+    static stern-bearing reaction to 1e-6, mean normal force within 0.5 %; the verdicts' distances from
+    their thresholds: band peak over its reference above 1e6 (rule: 10) and prominence below 5 dB (margin
+    10 dB)."""
+    from rotorbearing.campaign.load_comparison import campaign_records, load_comparison_chain, rundown_chains
 
     g = GOLDEN["recomputed_case"]
-    rec = next(r for r in campaign_records("default", speeds_rpm=(g["speed_rpm"],), load_cases=(g["load_case"],))
-               if r["case_id"] == g["case_id"])
-    out = load_comparison_case(rec, tmp_path)
+    recs = campaign_records("default", speeds_rpm=(141.0, g["speed_rpm"]), load_cases=(g["load_case"],))
+    chain = next(c for c in rundown_chains(recs) if any(r["case_id"] == g["case_id"] for r in c["chain"]))
+    out = next(c for c in load_comparison_chain(chain, tmp_path)["chain"] if c["case_id"] == g["case_id"])
+    assert out["protocol"]["started_from"] == "previous"
     assert out["status"] == "success"
     assert out["fiv_present"] is g["fiv_present"] and out["detected"] is g["detected"]
     assert out["band_peak"] / out["reference_band_peak"] > 1e6

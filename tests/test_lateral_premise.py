@@ -141,9 +141,9 @@ def test_study_writes_lateral_entries_and_the_premise(tmp_path, monkeypatch):
     from rotorbearing.commands.run import load_scenario
 
     mod = load_scenario("load-comparison")
-    monkeypatch.setattr(mod, "load_comparison_case", _fake_lateral_case)
+    monkeypatch.setattr("rotorbearing.campaign.load_comparison.load_comparison_case", _fake_lateral_case)
     rc = mod.main(["--quick", "--out", str(tmp_path), "--executor", "serial", "--no-progress", "--speeds", "87",
-                   "--realizations", "3"])
+                   "--realizations", "3", "--protocol", "rest"])  # one engine case per fake realization
     assert rc == 0
     data = json.loads((tmp_path / "summary.json").read_text())
     h = sps.t.ppf(0.975, 2) / 3 ** 0.5
