@@ -66,6 +66,9 @@ def metrics(res, params):
         "radial_ptp_um": 1e6 * radial_ptp, "angular_span_deg": math.degrees(span),
         "crescent_ratio": float(np.mean(e)) * span / max(radial_ptp, 1e-12),
         "mean_angle_deg": math.degrees(float(np.mean(ang))),
+        # net turns of the journal centre about the bore centre over the record, + in the spin's direction
+        # (forward whirl), - against it (backward whirl: the journal rolling round the bore)
+        "orbit_turns": float(ang[-1] - ang[0]) / (2.0 * math.pi) * float(np.sign(np.mean(res["spin_rate"]))),
         "y_1x_um": 1e6 * _harmonic(t, y, omega, 1), "y_2x_um": 1e6 * _harmonic(t, y, omega, 2),
         "normal_force_total_1x_over_mean": _harmonic(t, ntot, omega, 1) / float(np.mean(ntot)),
         "segment_modulation_p95_p5_over_mean": float(p95 - p5) / float(np.mean(nseg)),

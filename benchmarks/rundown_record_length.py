@@ -84,7 +84,7 @@ LONG_RECORD_S = 0.8
 SMOKE_RECORD_S = (0.05, 0.1)  # the second so that the window analysis of the longest record runs too
 #: the per-realization quantities of the stave regime (rig_protocol.metrics keys) averaged per record length
 REGIME_KEYS = ("stick_fraction", "stave_x_ptp_um", "orbit_ptp_y_um", "orbit_ptp_z_um",
-               "segment_modulation_p95_p5_over_mean", "eccentricity_over_clearance", "mu_b")
+               "segment_modulation_p95_p5_over_mean", "eccentricity_over_clearance", "mu_b", "orbit_turns")
 #: per window of the longest record: the detection's numbers and the regime's
 WINDOW_KEYS = ("detection_prominence_db", "detection_band_amplitude_m_s2") + REGIME_KEYS
 #: the earlier study's from-rest files (same preset, same seeds: their first realizations are these draws)
@@ -421,7 +421,8 @@ def _window_lines(e):
              "settling after the previous speed): is the record stationary, and what does a window of each "
              "length give at the same place?", "",
              "| window [s] | detected | prominence [dB] | band amplitude [m/s^2] | mu_b [-] | stick fraction "
-             "| orbit y p-p [um] | e/c | N_seg (p95-p5)/mean |", "|---|---|---|---|---|---|---|---|---|"]
+             "| orbit y p-p [um] | e/c | N_seg (p95-p5)/mean | orbit turns (+ with the spin) |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for length, w in win.items():
         rows = [(f"{r['start_s']:.2f}-{r['start_s'] + float(length):.2f}", r) for r in w["windows"]]
         rows.append((f"all {len(w['windows'])} of {length} s", w["pooled"]))
@@ -431,7 +432,7 @@ def _window_lines(e):
                          + " | ".join(_fmt(r[k], "mean", f) for k, f in (
                              ("stick_fraction", "{:.2f}"), ("orbit_ptp_y_um", "{:.0f}"),
                              ("eccentricity_over_clearance", "{:.2f}"),
-                             ("segment_modulation_p95_p5_over_mean", "{:.3f}"))) + " |")
+                             ("segment_modulation_p95_p5_over_mean", "{:.3f}"), ("orbit_turns", "{:+.2f}"))) + " |")
     checks = ", ".join(f"{length} s {w['window0_vs_record_prominence_db_max']:.2g} dB" for length, w in win.items()
                        if w["window0_vs_record_prominence_db_max"] is not None)
     return lines + ["", f"Window 0 against the record of that length run on its own (largest prominence "
