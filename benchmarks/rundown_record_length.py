@@ -102,6 +102,9 @@ def parse_args(argv=None):
     p.add_argument("--cases", nargs="+", default=None, metavar="LOAD:RPM",
                    help="cases as load_case:speed_rpm (default: " + ", ".join(f"{a}:{b:g}" for a, b in CASES) + ")")
     p.add_argument("--smoke", action="store_true", help="quick preset, one realization, 0.05 and 0.1 s records")
+    p.add_argument("--dwell-s", type=float, default=0.0,
+                   help="extra time held at the studied speed before its record [s] (default 0: the preset's "
+                        "settling only); with it the output is rundown_dwell.{json,md}")
     p.add_argument("--out", type=Path, default=HERE)
     p.add_argument("--from-json", type=Path, default=None, metavar="PATH",
                    help="rewrite the .md (and the derived parts of the .json) from a saved .json, no simulation")
@@ -112,6 +115,8 @@ def parse_args(argv=None):
         p.error(f"--record-s must lie in (0, 10] s, got {args.record_s}")
     if args.workers is not None and args.workers < 1:
         p.error(f"--workers must be >= 1, got {args.workers}")
+    if not 0.0 <= args.dwell_s <= 10.0:
+        p.error(f"--dwell-s must lie in [0, 10] s, got {args.dwell_s}")
     return args
 
 
@@ -136,10 +141,12 @@ def chain_speeds_rpm(speed_rpm) -> tuple:
     return above
 
 
-def continuation_spec(preset, load_case, speed_rpm, record_s, settings, index):
-    """The studied case of realization ``index``, record ``record_s`` [s], continued from a previous state."""
+def continuation_spec(preset, load_case, speed_rpm, record_s, settings, index, dwell_s=0.0):
+    """The studied case of realization ``index``, record ``record_s`` [s], continued from a previous state,
+    held ``dwell_s`` [s] longer than the preset's settling before the record."""
     spec = CaseSpec.from_preset(preset, load_case, speed_rpm, outputs=CaseOutputs(reference=False, keep_runs=True))
-    op = dataclasses.replace(spec.params.operating, record_s=float(record_s), start="previous")
+    op = spec.params.operating
+    op = dataclasses.replace(op, record_s=float(record_s), start="previous", settle_s=op.settle_s + float(dwell_s))
     spec = spec.replace(params=dataclasses.replace(spec.params, operating=op))
     return realization_spec(spec, settings, index)
 
@@ -203,11 +210,11 @@ def window_stats(result, spec, lengths) -> dict:
 def run_realization(task) -> dict:
     """One realization of one case: its chain once, then every record length from the chain's final state.
 
-    ``task`` = (preset, load_case, speed_rpm, index, record lengths [s], EnsembleSettings). Returns the
+    ``task`` = (preset, load_case, speed_rpm, index, record lengths [s], EnsembleSettings, dwell [s]). Returns the
     continuations' CaseResults (without their runs and states) with their regime metrics and CPU times,
     the chain's cases in brief, and the largest change of the handed state over the continuations.
     """
-    preset, lc, n, index, lengths, settings = task
+    preset, lc, n, index, lengths, settings, dwell_s = task
     chain, cpu_chain = _chain(preset, lc, n, settings, index)
     out = {"index": index, "chain": [_brief(r) for r in chain.results], "chain_started_from": chain.started_from,
            "chain_cpu_s": cpu_chain, "records": {}}
@@ -217,7 +224,7 @@ def run_realization(task) -> dict:
         return out
     before = copy.deepcopy(state)
     for length in lengths:
-        spec, draws = continuation_spec(preset, lc, n, length, settings, index)
+        spec, draws = continuation_spec(preset, lc, n, length, settings, index, dwell_s)
         t0 = time.process_time()
         result = run_case(spec, initial_state=state)
         cpu = time.process_time() - t0
@@ -324,14 +331,14 @@ def run(args) -> dict:
     n_real = 1 if args.smoke else args.realizations
     settings = dataclasses.replace(settings, realizations=n_real)
     cases = _cases(args)
-    tasks = [(preset, lc, n, i, lengths, settings) for lc, n in cases for i in range(n_real)]
+    tasks = [(preset, lc, n, i, lengths, settings, args.dwell_s) for lc, n in cases for i in range(n_real)]
     workers = _workers(args.workers)
     load_before = os.getloadavg()[0]
     t0 = time.perf_counter()
     with ProcessPoolExecutor(max_workers=workers) as pool:
         done = list(pool.map(run_realization, tasks))
     wall = time.perf_counter() - t0
-    res = {"preset": preset, "record_s": list(lengths), "ensemble": dataclasses.asdict(settings),
+    res = {"preset": preset, "record_s": list(lengths), "dwell_s": args.dwell_s, "ensemble": dataclasses.asdict(settings),
            "workers": workers, "load_average_start": load_before, "load_average_end": os.getloadavg()[0],
            "wall_s": wall, "cases": {}}
     for lc, n in cases:
@@ -446,7 +453,8 @@ def markdown(res, out_dir=HERE) -> str:
     """The generated part of the report (tables from ``res``)."""
     lines = ["# Record length under the run-down protocol", "",
              f"Preset `{res['preset']}`, ensemble {res['ensemble']}; records {res['record_s']} s after the preset's "
-             f"transition and settling, each from its realization's run-down chain (141 rpm down to the speed above "
+             f"transition and settling" + (f" and a dwell of {res['dwell_s']:g} s at the studied speed"
+                                           if res.get("dwell_s") else "") + ", each from its realization's run-down chain (141 rpm down to the speed above "
              f"the studied one). Wall time {res['wall_s']:.0f} s with {res['workers']} workers, load average "
              f"{res['load_average_start']:.1f} at the start and {res['load_average_end']:.1f} at the end (shared "
              f"2-core machine); CPU {res['cpu_s_total']:.0f} s in total (process time of the workers' runs). "
@@ -490,7 +498,8 @@ def main(argv=None):
     else:
         res = run(args)
         res["versions"] = versions()
-        stem = "rundown_record_length_smoke" if args.smoke else "rundown_record_length"
+        stem = ("rundown_record_length_smoke" if args.smoke else
+                "rundown_dwell" if args.dwell_s > 0.0 else "rundown_record_length")
     res["noise_reference"] = noise_reference(res["preset"], [float(x) for x in res["record_s"]])
     args.out.mkdir(parents=True, exist_ok=True)
     save_json(args.out / f"{stem}.json", res, indent=1)
