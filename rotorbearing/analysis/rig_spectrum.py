@@ -276,10 +276,11 @@ def _s2_measure(h) -> str:
             f"{h['chance_share']:.2f}")
 
 
-def mean_ci_text(d, fmt="{:.3g}") -> str:
+def mean_ci_text(d, fmt="{:.3g}", scale=1.0) -> str:
     """``"mean [lo, hi]"`` of a :meth:`MeanInterval.to_dict <rotorbearing.analysis.stats.MeanInterval.to_dict>`
-    entry (the mean alone without an interval), each number through ``fmt``."""
-    return fmt.format(d["mean"]) + ("" if d["ci95"] is None else " [" + ", ".join(fmt.format(x) for x in d["ci95"]) + "]")
+    entry (the mean alone without an interval), each number times ``scale`` (a unit change) through ``fmt``."""
+    ci = d.get("ci95")
+    return fmt.format(scale * d["mean"]) + ("" if ci is None else " [" + ", ".join(fmt.format(scale * x) for x in ci) + "]")
 
 
 def _s3_measure(j, light, loaded) -> str:

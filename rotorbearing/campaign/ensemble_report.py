@@ -6,6 +6,8 @@ Input: the ``ensemble`` block the study builds (:mod:`rotorbearing.campaign.ense
 
 from __future__ import annotations
 
+from rotorbearing.analysis.rig_spectrum import mean_ci_text
+from rotorbearing.analysis.stats import interval_verdict
 from rotorbearing.campaign.ensembles import DECLINE_MAX_RPM, DETECTED_THRESHOLD
 from rotorbearing.campaign.load_case_style import label
 
@@ -30,9 +32,7 @@ def _ci(d, fmt="{:.3g}", scale=1.0):
         return "-"
     if "estimate" in d:
         return f"{d['successes']}/{d['trials']} [{d['ci95'][0]:.2f}, {d['ci95'][1]:.2f}]"
-    ci = d.get("ci95")
-    return fmt.format(scale * d["mean"]) + ("" if ci is None else
-                                            f" [{fmt.format(scale * ci[0])}, {fmt.format(scale * ci[1])}]")
+    return mean_ci_text(d, fmt, scale)
 
 
 def _speeds(v):
@@ -116,12 +116,9 @@ def _decline_verdict(trend) -> str:
     a, b = (trend.get(lc, {}).get("decline_rate") for lc in (lcs[-1], lcs[0]))
     if a is None or b is None:
         return "Faster decline under load: not decided (too few points)."
-    if a["ci95"][0] > b["ci95"][1]:
-        v = "yes (the loaded slope's interval lies wholly above the zero-load one)"
-    elif a["ci95"][1] < b["ci95"][0]:
-        v = "no, the opposite (the loaded slope's interval lies wholly below the zero-load one)"
-    else:
-        v = "undecided (the two slopes' intervals overlap)"
+    v = {"yes": "yes (the loaded slope's interval lies wholly above the zero-load one)",
+         "no": "no, the opposite (the loaded slope's interval lies wholly below the zero-load one)",
+         "undecided": "undecided (the two slopes' intervals overlap)"}[interval_verdict(a["ci95"], b["ci95"])]
     return f"Faster decline under load: {v}."
 
 
