@@ -47,6 +47,7 @@ __all__ = [
     "record_spec",
     "rundown_chains",
     "chain_id",
+    "prefix_ids",
     "load_comparison_chain",
     "expand_chains",
 ]
@@ -207,6 +208,18 @@ def record_spec(record, *, with_draws=False):
     return (spec, draws) if with_draws else spec
 
 
+def prefix_ids(record, prefix) -> dict:
+    """``record`` with its case and ensemble ids prefixed by ``prefix + "_"`` (in place; returned).
+
+    For studies that run the campaign's records under several variants in one sweep folder (a
+    hypothesis, a parameter point): the case ids stay unique, and the ensemble id (hence the run-down
+    family, :func:`rundown_chains`) keeps the variant, so that one chain never mixes two variants.
+    """
+    record["case_id"] = f"{prefix}_{record['case_id']}"
+    record["ensemble_id"] = f"{prefix}_{record['ensemble_id']}"
+    return record
+
+
 def _family(record) -> str:
     """The record's ensemble id without its speed: the case family a run-down chains (``"zero-load"``,
     ``"H1_0.2mpa"``)."""
@@ -240,18 +253,17 @@ def rundown_chains(records) -> list:
     """
     families = {}
     for rec in records:
-        index = int(rec["realization"]["index"]) if "realization" in rec else 0
-        families.setdefault((_family(rec), index), []).append(rec)
+        families.setdefault(chain_id(rec), []).append(rec)
     chains = []
-    for (family, index), recs in families.items():
+    for cid, recs in families.items():
         recs = sorted(recs, key=lambda r: -float(r["speed_rpm"]))
         speeds = [float(r["speed_rpm"]) for r in recs]
         if len(set(speeds)) != len(speeds):
-            raise ParameterError(f"run-down {family} r{index}: a speed appears twice in {speeds}")
+            raise ParameterError(f"run-down {cid}: a speed appears twice in {speeds}")
         subs = [copy.deepcopy(r) for r in recs]
         for r in subs[1:]:
             r["params"]["operating"]["start"] = "previous"
-        chains.append({"case_id": chain_id(recs[0]), "chain": subs})
+        chains.append({"case_id": cid, "chain": subs})
     return chains
 
 

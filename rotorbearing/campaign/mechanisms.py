@@ -319,7 +319,7 @@ def mechanism_records(names, preset="default", speeds_rpm=None, load_cases=None,
     -------
     list of dict
     """
-    from rotorbearing.campaign.load_comparison import LOAD_CASES, SPEEDS_RPM, campaign_records
+    from rotorbearing.campaign.load_comparison import LOAD_CASES, SPEEDS_RPM, campaign_records, prefix_ids
 
     records = []
     for name in check_hypotheses(names):
@@ -327,8 +327,6 @@ def mechanism_records(names, preset="default", speeds_rpm=None, load_cases=None,
         for rec in campaign_records(preset, SPEEDS_RPM if speeds_rpm is None else speeds_rpm,
                                     tuple(LOAD_CASES) if load_cases is None else load_cases,
                                     overrides=h.overrides_copy() or None, ensemble=ensemble):
-            rec["case_id"] = f"{name}_{rec['case_id']}"
-            rec["ensemble_id"] = f"{name}_{rec['ensemble_id']}"
-            rec["hypothesis"] = name
+            prefix_ids(rec, name)["hypothesis"] = name
             records.append(rec)
     return records

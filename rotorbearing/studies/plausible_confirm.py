@@ -104,16 +104,13 @@ def confirmation_records(row, u, preset, speeds_rpm, ensemble=None):
     the preset's); case and ensemble ids ``row<row>_<id>`` (unique over the points in one sweep folder,
     and one run-down chain per point, load and realization).
     """
-    from rotorbearing.campaign.load_comparison import campaign_ensemble, campaign_records
+    from rotorbearing.campaign.load_comparison import campaign_ensemble, campaign_records, prefix_ids
     from rotorbearing.stability.plausible import LOAD_CASES, point_overrides
 
     recs = campaign_records(preset, [float(s) for s in speeds_rpm], LOAD_CASES,
                             overrides=point_overrides(point_values(u)),
                             ensemble=campaign_ensemble(preset) if ensemble is None else ensemble)
-    for r in recs:
-        r["case_id"] = f"row{int(row)}_{r['case_id']}"
-        r["ensemble_id"] = f"row{int(row)}_{r['ensemble_id']}"
-    return recs
+    return [prefix_ids(r, f"row{int(row)}") for r in recs]
 
 
 def linear_sets(rows, X, speeds_rpm, sizes) -> dict:
