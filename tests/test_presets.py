@@ -49,7 +49,7 @@ def test_preset_files_are_the_old_dicts_value_by_value():
     from rotorbearing.analysis.detection import DetectionSettings
     from rotorbearing.analysis.settings import AnalysisSettings
 
-    assert presets_mod.preset_names() == ("calibrated", "default", "full", "quick")
+    assert presets_mod.preset_names() == ("calibrated", "default", "fe", "full", "quick")
     for name, old in OLD_PRESETS.items():
         got = lc_mod.campaign_preset(name)
         _same(got["params"], old["params"], f"{name}.params")
@@ -162,6 +162,24 @@ def test_full_preset_is_the_default_with_a_larger_ensemble():
     a, b = preset_ensemble("default"), preset_ensemble("full")
     assert (a.base_seed, a.ramp_jitter, a.start_offset_max_s) == (b.base_seed, b.ramp_jitter, b.start_offset_max_s)
     assert b.realizations > a.realizations
+
+
+def test_fe_preset_is_the_default_on_the_fe_shaft():
+    """models/presets/fe.toml is the default campaign with one change, the shaft (docs/fe_shaft.md): every
+    other table equal value by value to default.toml's, so that a comparison of the two presets' campaigns
+    isolates the shaft's formulation; the shaft is the validated Craig-Bampton basis of 40 modes on the
+    40-element mesh, and the built parameters say so."""
+    from rotorbearing.case.ensemble import preset_ensemble
+    from rotorbearing.case.spec import CaseSpec
+
+    d, f = presets_mod.read_preset("default"), presets_mod.read_preset("fe")
+    shaft = f["params"].pop("shaft")
+    assert shaft == {"kind": "fe", "fe_n_elements": 40, "fe_modes": 40}
+    for table in ("params", "replay", "analysis"):
+        _same(f[table], d[table], f"fe.{table}")
+    assert preset_ensemble("fe") == preset_ensemble("default")
+    params = CaseSpec.from_preset("fe", "0.2mpa", 87.0).params
+    assert (params.shaft.kind, params.shaft.fe_n_elements, params.shaft.fe_modes) == ("fe", 40, 40)
 
 
 @pytest.mark.parametrize("text, match", [

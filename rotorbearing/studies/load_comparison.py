@@ -58,7 +58,7 @@ KEY_SPEED_RPM = 87.0
 def parse_args(argv):
     p = ArgumentParser(prog="rotorbearing run load-comparison", description=__doc__.splitlines()[0])
     p.add_argument("--quick", action="store_true", help="short windows and a coarse model (tests, first look)")
-    p.add_argument("--preset", default=None, choices=("default", "full", "quick"),
+    p.add_argument("--preset", default=None, choices=("default", "fe", "full", "quick"),
                    help="preset (models/presets/<name>.toml; default: default, or quick with --quick)")
     p.add_argument("--realizations", type=int, default=None,
                    help="realizations per case (>= 1; default: the preset's [ensemble] realizations)")
