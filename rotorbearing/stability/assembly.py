@@ -55,6 +55,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from rotorbearing.stability.linear_model import LinearModel
 from rotorbearing.stability.shaft_basis import GRAVITY_M_S2, AssemblySettings, ShaftBasis, reduced_shaft
 from rotorbearing.stability.steady import SteadySliding, steady_sliding
 from rotorbearing.units import rpm_to_rad_s
@@ -64,39 +65,31 @@ __all__ = ["AssemblySettings", "ShaftBasis", "SteadySliding", "AssembledModel", 
 
 
 @dataclass(frozen=True, eq=False)
-class AssembledModel:
+class AssembledModel(LinearModel):
     """``M q'' + C q' + K q = 0`` of the assembled model about steady sliding (module docstring).
+
+    The fields, eigenvalues, modes, decoupled staves and stave-only criterion of
+    :class:`~rotorbearing.stability.linear_model.LinearModel`, with:
 
     Attributes
     ----------
-    speed_rpm, spin_rad_s : float
     mass, damping, stiffness : ndarray (n, n)
         SI; coordinates ``[reduced shaft, staves, housing (y, z) if enabled]``; damping and
         stiffness non-symmetric.
     basis : ndarray (n_full, n)
         Shape coordinates ``[mesh DOFs (6 per node), staves, housing] = basis @ q``.
-    mass_full : ndarray (n_full, n_full)
-        Mass in the shape coordinates (energy shares).
     groups : dict of str -> ndarray
         Shape-coordinate indices of "stave", "shaft bending", "torsion", "axial" (and "housing").
     stave_index : ndarray of int
         Index in ``q`` of every stave.
     stave_mass_kg : float
     stave_stiffness_n_m, stave_damping_n_s_m : ndarray (n_staves,)
-        k(p) and c(p) of every stave at its static pressure (k_ref, c_ref for beta = 0).
+        k(p) [N/m] and c(p) [N s/m] of every stave at its static pressure (k_ref, c_ref for beta = 0).
     state : SteadySliding
     segment_stave : ndarray of int
         Stave under every segment.
     """
 
-    speed_rpm: float
-    spin_rad_s: float
-    mass: np.ndarray
-    damping: np.ndarray
-    stiffness: np.ndarray
-    basis: np.ndarray
-    mass_full: np.ndarray
-    groups: dict
     stave_index: np.ndarray
     stave_mass_kg: float
     stave_stiffness_n_m: np.ndarray
@@ -106,30 +99,17 @@ class AssembledModel:
 
     @property
     def static_converged(self) -> bool:
+        """The static Newton iteration converged."""
         return self.state.converged
 
-    def eigenvalues(self):
-        """Eigenvalues of the state matrix [1/s], one of each conjugate pair, least stable first
-        (no eigenvectors: the fast path of the maps)."""
-        from rotorbearing.analysis.complex_modes import state_matrix
+    def _stave_coordinates(self):
+        return self.stave_index
 
-        lam = np.linalg.eigvals(state_matrix(self.mass, self.damping, self.stiffness))
-        lam = lam[lam.imag >= 0.0]
-        return lam[np.argsort(-lam.real)]
+    def _segment_contact(self):
+        return self.segment_stave, self.state.normal_force_n, self.state.friction_slope_s_m
 
-    def modes(self, **kwargs):
-        """:func:`rotorbearing.analysis.complex_modes.complex_modes` with the groups and shape basis."""
-        from rotorbearing.analysis.complex_modes import complex_modes
-
-        return complex_modes(self.mass, self.damping, self.stiffness, groups=self.groups, basis=self.basis,
-                             shape_mass=self.mass_full, **kwargs)
-
-    def stave_only_damping_n_s_m(self):
-        """``c + sum N dmu/dv`` of every stave at its segments' steady state [N s/m]."""
-        fn = self.state.normal_force_n
-        n_st = self.stave_damping_n_s_m.size
-        fs = np.bincount(self.segment_stave, weights=fn * self.state.friction_slope_s_m, minlength=n_st)
-        return self.stave_damping_n_s_m + fs
+    def _stave_damping(self):
+        return self.stave_damping_n_s_m
 
 
 def _segment_io(basis, i, stave_col, hcol):

@@ -46,6 +46,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rotorbearing._validation import ParameterError, check_real
+from rotorbearing.stability.linear_model import LinearModel
 from rotorbearing.units import rpm_to_rad_s
 
 __all__ = ["LinearisedModel", "steady_sliding_params", "to_inertial_tilts", "constraint_basis",
@@ -134,18 +135,16 @@ def constraint_basis(C, n):
 
 
 @dataclass(frozen=True, eq=False)
-class LinearisedModel:
+class LinearisedModel(LinearModel):
     """``M p'' + C p' + K p = 0`` of the whole model about steady sliding (reduced coordinates).
+
+    Its matrices and analyses are those of :class:`~rotorbearing.stability.linear_model.LinearModel`;
+    the staves are Exudyn coordinates, the spinning tilts inertial (module docstring).
 
     Attributes
     ----------
-    speed_rpm : float
-    spin_rad_s : float
-    mass, damping, stiffness : ndarray (n, n)
-        SI; damping and stiffness non-symmetric.
     basis : ndarray (n_full, n)
         Full coordinates = basis @ reduced.
-    mass_full : ndarray (n_full, n_full)
     groups : dict of str -> ndarray
         Full-coordinate indices of "stave", "shaft bending", "torsion", "axial", "drive".
     tilt_pairs : ndarray (n_spinning, 2)
@@ -154,8 +153,9 @@ class LinearisedModel:
     stave_index : ndarray
         Reduced-coordinate index of each stave (empty for held staves, which are constrained).
     stave_mass_kg, stave_stiffness_n_m, stave_damping_n_s_m : float
+        m [kg], k [N/m], c [N s/m] of every stave.
     segment_normal_force_n, segment_sliding_speed_m_s : ndarray
-        Steady-sliding state of every segment.
+        Steady-sliding state of every segment [N], [m/s].
     segment_friction_slope_s_m : ndarray
         dmu/dv of the friction law at every segment's sliding speed (and pressure) [s/m].
     segment_stave : ndarray
@@ -164,14 +164,6 @@ class LinearisedModel:
         Both static solves converged.
     """
 
-    speed_rpm: float
-    spin_rad_s: float
-    mass: np.ndarray
-    damping: np.ndarray
-    stiffness: np.ndarray
-    basis: np.ndarray
-    mass_full: np.ndarray
-    groups: dict
     tilt_pairs: np.ndarray
     stave_index: np.ndarray
     stave_mass_kg: float
@@ -183,34 +175,14 @@ class LinearisedModel:
     segment_stave: np.ndarray
     static_converged: bool
 
-    def decoupled_staves(self):
-        """The same model with every stiffness and damping term between a stave and the rest zeroed."""
-        K, C = self.stiffness.copy(), self.damping.copy()
-        s = self.stave_index
-        rest = np.setdiff1d(np.arange(K.shape[0]), s)
-        for A in (K, C):
-            A[np.ix_(s, rest)] = 0.0
-            A[np.ix_(rest, s)] = 0.0
-        return dataclasses.replace(self, damping=C, stiffness=K)
+    def _stave_coordinates(self):
+        return self.stave_index
 
-    def stave_only_damping_n_s_m(self):
-        """The stave-only criterion per stave: ``c + sum_i N_i dmu/dv_i`` over its segments [N s/m]
-        (:func:`rotorbearing.kernels.oscillator.linearised_damping`; negative: unstable)."""
-        from rotorbearing.kernels.oscillator import linearised_damping
+    def _segment_contact(self):
+        return self.segment_stave, self.segment_normal_force_n, self.segment_friction_slope_s_m
 
-        n_st = int(self.segment_stave.max()) + 1 if self.segment_stave.size else 0
-        fn = np.bincount(self.segment_stave, weights=self.segment_normal_force_n, minlength=n_st)
-        fs = np.bincount(self.segment_stave, weights=self.segment_normal_force_n * self.segment_friction_slope_s_m,
-                         minlength=n_st)
-        return np.array([linearised_damping(self.stave_damping_n_s_m, float(n), float(f / n) if n > 0 else 0.0)
-                         for n, f in zip(fn, fs)])
-
-    def modes(self, **kwargs):
-        """:func:`rotorbearing.analysis.complex_modes.complex_modes` with this model's groups and basis."""
-        from rotorbearing.analysis.complex_modes import complex_modes
-
-        return complex_modes(self.mass, self.damping, self.stiffness, groups=self.groups, basis=self.basis,
-                             shape_mass=self.mass_full, **kwargs)
+    def _stave_damping(self):
+        return self.stave_damping_n_s_m
 
 
 def _coordinate_groups(built, n_full):
