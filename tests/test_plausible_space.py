@@ -147,3 +147,32 @@ def test_chunk_case_equals_point():
     for lc in LOAD_CASES:
         assert out["results"][lc]["stave_mask"] == [ref[lc]["stave_mask"]]
         assert out["results"][lc]["stave_onset_rpm"] == [ref[lc]["stave_onset_rpm"]]
+
+
+def test_region_is_described_on_independent_points():
+    """``region`` counts each Sobol block once (SALib's layout, module docstring: an AB_i row is its block's
+    A row with one column from B, a near-duplicate). Hand-built outputs over 4 blocks: (1) only block 0
+    compresses, in its A row and every AB_i row (as a one-parameter indicator would): the region rests
+    on that A row alone, 1 point, not d + 1; (2) nothing compresses and block 0 holds the d + 2 largest
+    onset margins: the region's points are one per block (4), the confirmations' rows."""
+    from rotorbearing.stability.plausible import OUTPUTS, base_rows
+
+    mod = load_scenario("plausible-space")
+    d = len(PLAUSIBLE_SPACE)
+    n = 4 * (d + 2)
+    X = np.random.default_rng(3).uniform(size=(n, d))
+    Y = np.zeros((n, len(OUTPUTS)))
+    c = OUTPUTS.index("compresses")
+    Y[: d + 1, c] = 1.0  # block 0: A and every AB_i compress, its B row not
+    region, _ = mod.region_and_confirmations(X, Y)
+    assert region["n_points"] == 1 and region["basis"].startswith("compressing base points")
+    a_row = {q.name: q.value(float(X[0, j])) for j, q in enumerate(PLAUSIBLE_SPACE)}
+    for name, r in region["parameters"].items():
+        assert r["range"] == pytest.approx([a_row[name], a_row[name]], rel=1e-12)
+    assert list(base_rows(n, d)[:2]) == [0, d + 1]
+
+    Y[:, c] = 0.0
+    Y[:, 0] = -np.arange(n, dtype=float)  # margin onset_zero - onset_loaded: largest in block 0's rows
+    region, conf = mod.region_and_confirmations(X, Y)
+    assert region["n_points"] == 4
+    assert sorted(x["sobol_block"] for x in conf) == [0, 1, 2, 3]

@@ -14,9 +14,10 @@ source; docs/plausible_space.md). Each point is the assembled linear model
    strict subset of the zero-load one" (stave modes; also with any mode).
 3. ``fraction_compressing``: the share of the Sobol base points (the 2 N rows of the matrices A and
    B, each uniform over the space) where the indicator holds, with a Wilson 95 % interval;
-   ``region``: per parameter, the range and 5-95 % quantiles of the compressing points (or, when
-   there are none, of the five points closest to compressing: largest zero-load onset minus 0.2 MPa
-   onset); ``confirmations``: five points for time-domain ensembles (the closest to compressing,
+   ``region``: per parameter, the range and 5-95 % quantiles of the compressing base points (each
+   block counted once: an AB_i row is a near-duplicate of its block's A row), or, when there are
+   none, of the five points closest to compressing (largest zero-load onset minus 0.2 MPa onset, one
+   per block: the confirmations' rows); ``confirmations``: five points for time-domain ensembles (the closest to compressing,
    at most one per Sobol block: :func:`rotorbearing.stability.plausible.confirmation_rows`), listed
    with status "not run".
 4. ``--confirm`` (a separate stage, :mod:`rotorbearing.studies.plausible_confirm`): the load
@@ -166,20 +167,26 @@ def region_and_confirmations(X, Y):
     """``region`` (which parameters, in which ranges) and the five ``confirmations`` points."""
     from rotorbearing.stability.plausible import PLAUSIBLE_SPACE
 
+    d = len(PLAUSIBLE_SPACE)
     comp = Y[:, OUTPUTS.index("compresses")] > 0.5
-    margin = Y[:, 0] - Y[:, 1]  # zero-load onset above the loaded one: the range compressed from above
-    if comp.any():
-        idx, kind = np.flatnonzero(comp), "compressing points"
+    base = base_rows(len(Y), d)
+    pick = confirmation_rows(Y, d)
+    # the region is described on independent points: the base matrices A and B (an AB_i row is its
+    # block's A row with one coordinate changed, a near-duplicate that would weight its block twice)
+    if comp[base].any():
+        idx, kind = base[comp[base]], "compressing base points (Sobol matrices A and B)"
+    elif comp.any():
+        idx = confirmation_rows(Y, d, n=len(Y) // (d + 2))
+        kind = "compressing points, one per Sobol block (no base point compresses)"
     else:
-        idx, kind = np.argsort(-margin)[:5], "no compressing point: the five closest (largest onset difference)"
-    pick = confirmation_rows(Y, len(PLAUSIBLE_SPACE))
+        idx, kind = pick, ("no compressing point: the five closest (largest onset difference), one per Sobol block "
+                           "as the confirmations")
     region = {"basis": kind, "n_points": int(idx.size), "parameters": {}}
     for j, q in enumerate(PLAUSIBLE_SPACE):
         vals = np.array([q.value(u) for u in X[idx, j]])
         region["parameters"][q.name] = {"range": [float(vals.min()), float(vals.max())],
                                         "q05_q95": [float(np.quantile(vals, 0.05)), float(np.quantile(vals, 0.95))],
                                         "plausible_range": [q.lo, q.hi], "unit": q.unit}
-    d = len(PLAUSIBLE_SPACE)
     confirmations = [{"sobol_row": int(i), "sobol_block": int(i) // (d + 2),
                       "values": {q.name: q.value(float(X[i, j])) for j, q in enumerate(PLAUSIBLE_SPACE)},
                       "onset_zero_load_rpm": float(Y[i, 0]), "onset_0.2mpa_rpm": float(Y[i, 1]),
