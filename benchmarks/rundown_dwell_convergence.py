@@ -56,13 +56,13 @@ if str(HERE) not in sys.path:
     sys.path.insert(0, str(HERE))
 
 from ensemble_convergence import _ci, _overlap  # noqa: E402  (the earlier studies' interval cell and overlap)
-from rundown_record_length import _brief, _kept_findings, _workers, aggregate_windows, window_stats  # noqa: E402
+from rundown_record_length import _brief, _workers, aggregate_windows, window_stats, write_report  # noqa: E402
 
 from rotorbearing.campaign.ensembles import load_range_verdicts  # noqa: E402
 from rotorbearing.case.ensemble import preset_ensemble, realization_spec  # noqa: E402
 from rotorbearing.case.rundown import RUNDOWN_SPEEDS_RPM, run_rundown, rundown_specs  # noqa: E402
 from rotorbearing.case.spec import CaseOutputs  # noqa: E402
-from rotorbearing.io import atomic_write_text, save_json, versions  # noqa: E402
+from rotorbearing.io import versions  # noqa: E402
 
 LOADS = ("zero-load", "0.2mpa")
 HOLD_S = 2.0
@@ -265,12 +265,8 @@ def main(argv=None):
         res = run(args)
         res["versions"] = versions()
         stem = "rundown_dwell_convergence_smoke" if args.smoke else "rundown_dwell_convergence"
-    args.out.mkdir(parents=True, exist_ok=True)
-    save_json(args.out / f"{stem}.json", res, indent=1)
-    md_path = args.out / f"{stem}.md"
     text = markdown(res)
-    findings = _kept_findings(md_path)
-    atomic_write_text(md_path, text + ("\n" + findings if findings else ""))
+    write_report(args.out, stem, res, text)
     print(text)
     return 0
 
