@@ -311,3 +311,23 @@ def test_case_signals_path_never_takes_the_other_protocols_file(tmp_path):
     down.parent.mkdir(parents=True)
     down.write_bytes(b"d")
     assert case_signals_path(tmp_path, rec, "rundown") == down and case_signals_path(tmp_path, rec, "rest") == rest
+
+
+def test_every_preset_has_its_own_default_folder_and_the_cli_offers_every_preset():
+    """Without --out a preset's campaign goes to its own folder (the default preset's to
+    results/load_comparison, the README's), so that e.g. `--preset fe` cannot replace the committed
+    campaign's summary; --preset offers every preset file (models/presets/*.toml) and refuses an
+    unknown name with exit 2 (argparse)."""
+    from rotorbearing.presets import preset_names
+    from rotorbearing.studies import load_comparison as study
+
+    names = preset_names()
+    dirs = {n: study.default_out_dir(n) for n in names}
+    assert dirs["default"] == study.DEFAULT_OUT and study.DEFAULT_OUT.name == "load_comparison"
+    assert len(set(dirs.values())) == len(names)
+    assert all(dirs[n].name == f"load_comparison_{n}" for n in names if n != "default")
+    for n in names:
+        assert study.parse_args(["--preset", n]).preset == n
+    with pytest.raises(SystemExit) as e:
+        study.parse_args(["--preset", "nonesuch"])
+    assert e.value.code == 2

@@ -44,6 +44,7 @@ from rotorbearing.campaign.plot import (
 from rotorbearing.campaign.report import first_realization_rows, report_markdown, summary_csv, summary_rows
 from rotorbearing.faults import IGNORE_FREE_SPACE_OPTION
 from rotorbearing.io import atomic_write_text, save_figure, save_json, versions
+from rotorbearing.presets import preset_names
 from rotorbearing.studies.campaign_cases import case_signals_path, run_campaign_cases
 from rotorbearing.sweep.lock import out_dir_lock
 from rotorbearing.sweep.scheduler import check_scheduler_address
@@ -58,7 +59,7 @@ KEY_SPEED_RPM = 87.0
 def parse_args(argv):
     p = ArgumentParser(prog="rotorbearing run load-comparison", description=__doc__.splitlines()[0])
     p.add_argument("--quick", action="store_true", help="short windows and a coarse model (tests, first look)")
-    p.add_argument("--preset", default=None, choices=("default", "fe", "full", "quick"),
+    p.add_argument("--preset", default=None, choices=preset_names(),
                    help="preset (models/presets/<name>.toml; default: default, or quick with --quick)")
     p.add_argument("--realizations", type=int, default=None,
                    help="realizations per case (>= 1; default: the preset's [ensemble] realizations)")
@@ -154,14 +155,19 @@ def _figure_bytes(records) -> float:
     return FIGURE_BYTES_FIXED + FIGURE_BYTES_PER_CASE * len(records)
 
 
+def default_out_dir(preset) -> Path:
+    """Where a preset's campaign goes without ``--out``: the default preset's in results/load_comparison
+    (the README's), every other preset's in its own folder, results/load_comparison_<preset>, so that
+    no preset's run replaces another's summary."""
+    return DEFAULT_OUT if preset == "default" else DEFAULT_OUT.parent / f"load_comparison_{preset}"
+
+
 def main(argv=None) -> int:
     args = parse_args(argv)
     preset = args.preset or ("quick" if args.quick else "default")
     if args.quick and preset != "quick":
         raise ParameterError(f"--quick runs the quick preset; got --preset {preset}")
-    default_out = {"quick": DEFAULT_OUT.parent / "load_comparison_quick",
-                   "full": DEFAULT_OUT.parent / "load_comparison_full"}.get(preset, DEFAULT_OUT)
-    out = args.out or default_out
+    out = args.out or default_out_dir(preset)
     workers = check_count("--workers", args.workers)
     realizations = None if args.realizations is None else check_count("--realizations", args.realizations)
     ensemble = campaign_ensemble(preset, realizations, args.base_seed, args.protocol)
