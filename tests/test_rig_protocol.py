@@ -264,3 +264,53 @@ def test_hand_over_with_the_fe_shaft():
     assert a.success and b.success
     for name in ("stave_x", "stave_v", "journal_y_mid", "journal_z_mid", "spin_rate"):
         np.testing.assert_allclose(b[name][0], a[name][-1], rtol=1e-9, atol=1e-15, err_msg=name)
+
+
+def _load_run_state(path):
+    from rotorbearing.multibody.run_state import RunState
+
+    z = np.load(path)
+    system = tuple(z[f"system_{i}"] for i in range(sum(k.startswith("system_") for k in z.files)))
+    comps = {}
+    for k in z.files:
+        if k.startswith("component__"):
+            _, cname, key = k.split("__", 2)
+            comps.setdefault(cname, {})[key] = z[k]
+    return RunState(system_state=system, components=comps, drive_angle_rad=float(z["drive_angle_rad"]),
+                    drive_speed_rad_s=float(z["drive_speed_rad_s"]), t_s=float(z["t_s"]))
+
+
+@pytest.mark.exudyn
+def test_static_solve_from_a_whirl_state_is_retried():
+    """A continuation's static solve takes the previous state only as its starting guess, so its solution
+    must not depend on it. The recorded state tests/golden/whirl_state_54rpm.npz (the calibrated preset's
+    zero-load run-down at 54 rpm, the journal whirling round the bore; tests/golden/make_whirl_state.py)
+    makes Newton fail at 43 rpm, which failed that case of the calibrated campaign. static_from retries
+    from the assembled configuration: converged, flagged, and equal to the static solve of a run from rest
+    (unique equilibrium: segment forces within 1e-6 of the largest, the eccentricities within 1e-9 m)."""
+    from pathlib import Path
+
+    from rotorbearing.multibody.build import build_multibody
+    from rotorbearing.multibody.run_state import restore_run_state
+    from rotorbearing.multibody.simulate import static_from
+    from rotorbearing.multibody.static import equilibrate
+
+    p = preset_params("zero-load", 43.0, "calibrated")
+    p = R(p, operating=R(p.operating, start="previous"))
+    state = _load_run_state(Path(__file__).parent / "golden" / "whirl_state_54rpm.npz")
+
+    def built():
+        b = build_multibody(p)
+        b.mbs.Assemble()
+        return b
+
+    plain = built()
+    restore_run_state(plain, state)
+    assert not equilibrate(plain).converged  # the recorded guess does make Newton fail
+    got = static_from(built(), state)
+    ref = equilibrate(built())
+    assert got.converged and got.retried_from_assembled and ref.converged and not ref.retried_from_assembled
+    assert got.to_dict()["retried_from_assembled"] is True and "retried_from_assembled" not in ref.to_dict()
+    np.testing.assert_allclose(got.segment_forces_n, ref.segment_forces_n, rtol=0,
+                               atol=1e-6 * np.max(ref.segment_forces_n))
+    np.testing.assert_allclose(got.eccentricity_m, ref.eccentricity_m, rtol=0, atol=1e-9)

@@ -281,10 +281,43 @@ def simulate_multibody(params, *, t_end_s=None, progress=False, law=None, max_wa
     return res
 
 
+def static_from(built, initial_state=None):
+    """Static equilibrium of the assembled model ``built`` (in place), solved from ``initial_state``.
+
+    The previous run's state is only the starting guess of the static solve (its spin angles continue);
+    the solution does not depend on it. Far from equilibrium (the journal whirling round the bore, say)
+    Newton can fail from there, so the solve is repeated from the assembled configuration, the guess
+    every run from rest converges from, and the result says so
+    (``StaticResult.retried_from_assembled``).
+
+    Parameters
+    ----------
+    built : BuiltModel
+        Assembled, not yet solved.
+    initial_state : RunState, optional
+        The guess; None: the assembled configuration.
+
+    Returns
+    -------
+    StaticResult
+    """
+    from rotorbearing.multibody.run_state import capture_run_state, restore_run_state
+    from rotorbearing.multibody.static import equilibrate
+
+    if initial_state is None:
+        return equilibrate(built)
+    assembled = capture_run_state(built, 0.0, configuration="Initial")
+    restore_run_state(built, initial_state)
+    static = equilibrate(built)
+    if static.converged:
+        return static
+    restore_run_state(built, assembled)
+    return dataclasses.replace(equilibrate(built), retried_from_assembled=True)
+
+
 def _simulate(params, *, t_end_s, progress, law, max_wall_s, preload, extra_components, initial_state=None):
     from rotorbearing.multibody.build import build_multibody
     from rotorbearing.multibody.run_state import capture_run_state, restore_run_state
-    from rotorbearing.multibody.static import equilibrate
 
     op = params.operating
     t_rec0 = op.ramp_s + op.settle_s
@@ -316,9 +349,7 @@ def _simulate(params, *, t_end_s, progress, law, max_wall_s, preload, extra_comp
     built = build_multibody(params, law=law, extra=extra_components, speed_profile=profile)
     settings["build"] = to_jsonable(built.options)
     built.mbs.Assemble()
-    if initial_state is not None:
-        restore_run_state(built, initial_state)  # the static solve's starting guess (spin angles continue)
-    static = equilibrate(built)
+    static = static_from(built, initial_state)
     info = {"static": static.to_dict()}
     if initial_state is not None:
         restore_run_state(built, initial_state)

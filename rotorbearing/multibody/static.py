@@ -51,6 +51,10 @@ class StaticResult:
         All continuation stages converged.
     stages : list of dict
         Per stage: k_reg fraction, success.
+    retried_from_assembled : bool
+        The solve from a previous run's state failed and this is the solve from the assembled
+        configuration (:func:`rotorbearing.multibody.simulate.static_from`); written to
+        :meth:`to_dict` only when True.
 
     The properties ``stern_bearing_force_n``, ``stern_bearing_force_yz_n``, ``segment_forces_n``,
     ``segment_x_m``, ``eccentricity_m``, ``eccentricity_yz_m`` (the stern bearing's entry),
@@ -63,6 +67,7 @@ class StaticResult:
     relative_residual: float
     converged: bool
     stages: list = field(default_factory=list)
+    retried_from_assembled: bool = False
 
     def _bearing(self, key, default):
         value = self.components.get("stern_bearing", {}).get(key)
@@ -128,6 +133,7 @@ class StaticResult:
             "stages": self.stages,
             **self.extra,
             "components": self.components,
+            **({"retried_from_assembled": True} if self.retried_from_assembled else {}),
         }
 
 
