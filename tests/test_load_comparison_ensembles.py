@@ -331,3 +331,50 @@ def test_every_preset_has_its_own_default_folder_and_the_cli_offers_every_preset
     with pytest.raises(SystemExit) as e:
         study.parse_args(["--preset", "nonesuch"])
     assert e.value.code == 2
+
+
+def _fake_summary_one_model_failure(record, case_dir):
+    """As _fake_summary, but realization 1 at 0.2 MPa, 87 rpm is a model run that did not complete (the
+    engine ran it; its static solve failed), as in the calibrated campaign of 2026-12-18."""
+    out = _fake_summary(record, case_dir)
+    if record["load_case"] == "0.2mpa" and record["speed_rpm"] == 87.0 and record["realization"]["index"] == 1:
+        s = FIVCaseSummary(load_case=record["load_case"], speed_rpm=record["speed_rpm"], status="failed",
+                           message="static equilibrium did not converge", reference_status="success")
+        out = {**s.to_dict(), "spec": out["spec"], "realization": out["realization"]}
+    return out
+
+
+def test_a_failed_model_run_is_counted_failed_and_fails_the_run(tmp_path, monkeypatch, capsys):
+    """A realization whose model run failed is not judged: its case says completed 2, failed 1 of 3 (before,
+    failed counted only cases without any file, 0 here), the detection has 2 trials, the run says "2 of 3"
+    judged for that case's share and names the case on stderr, and exits 1 (not every case was judged)."""
+    mod = load_scenario("load-comparison")
+    monkeypatch.setattr("rotorbearing.campaign.load_comparison.load_comparison_case", _fake_summary_one_model_failure)
+    rc = mod.main(["--quick", "--out", str(tmp_path), "--executor", "serial", "--no-progress", "--speeds", "87",
+                   "--realizations", "3", "--protocol", "rest"])
+    assert rc == 1
+    c = json.loads((tmp_path / "summary.json").read_text())["cases"]["0.2mpa_87rpm"]
+    assert (c["realizations"], c["completed"], c["failed"]) == (3, 2, 1)
+    assert c["detection_probability"]["trials"] == 2
+    z = json.loads((tmp_path / "summary.json").read_text())["cases"]["zero-load_87rpm"]
+    assert (z["completed"], z["failed"]) == (3, 0)
+    io = capsys.readouterr()
+    assert "0.2mpa_87rpm_r1: model run failed: static equilibrium did not converge" in io.err
+    assert "5 of 6 realizations judged" in io.out
+
+
+def test_unjudged_names_engine_failures_and_model_runs_that_did_not_complete():
+    """studies.campaign_cases.unjudged, the one definition of "failed" for the campaign studies: an engine
+    failure (ok false, its error's first line), an engine success without a summary, and a summary whose
+    status is not "success" are listed in order with their reason; a successful case is not."""
+    from types import SimpleNamespace as O
+
+    from rotorbearing.studies.campaign_cases import unjudged
+
+    outcomes = [O(case_id="a", ok=True, summary={"status": "success"}, error=None),
+                O(case_id="b", ok=False, summary=None, error="Traceback\nboom"),
+                O(case_id="c", ok=True, summary={}, error=None),
+                O(case_id="d", ok=True, summary={"status": "failed", "message": "static equilibrium did not converge"},
+                  error=None)]
+    assert unjudged(outcomes) == [("b", "failed: Traceback"), ("c", "failed: no result"),
+                                  ("d", "model run failed: static equilibrium did not converge")]

@@ -81,7 +81,8 @@ def case_entries(groups) -> dict:
     """Ensemble id -> the summary.json entry of the case (pure).
 
     Each entry: ``load_case``, ``speed_rpm``, ``realizations`` (asked for), ``completed`` (judged),
-    ``failed`` (no result), ``realization_case_ids``, and the statistics of
+    ``failed`` (not judged: no result, or a model run that did not complete; ``realizations`` =
+    ``completed`` + ``failed``), ``realization_case_ids``, and the statistics of
     :func:`rotorbearing.case.ensemble.ensemble_summary`: ``detection_probability``,
     ``fiv_present_probability``, ``reference_detection_probability`` (``successes``, ``trials``,
     ``estimate``, ``ci95``), ``band_peak_m_s2``, ``measured_band_peak_m_s2``,
@@ -98,7 +99,7 @@ def case_entries(groups) -> dict:
             stats.update({k: mean_entry([q[k] for q in lateral]) for k in LATERAL_KEYS})
         out[eid] = {"load_case": g["load_case"], "speed_rpm": g["speed_rpm"], **stats,
                     "realizations": g["planned"], "completed": stats.get("completed", 0),
-                    "failed": g["planned"] - len(g["results"]), "realization_case_ids": list(g["case_ids"])}
+                    "failed": g["planned"] - stats.get("completed", 0), "realization_case_ids": list(g["case_ids"])}
     return out
 
 

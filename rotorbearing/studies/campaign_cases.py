@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-__all__ = ["run_campaign_cases", "case_signals_path"]
+__all__ = ["run_campaign_cases", "case_signals_path", "unjudged"]
 
 
 def run_campaign_cases(records, out, ensemble, **engine_kwargs) -> list:
@@ -47,6 +47,28 @@ def run_campaign_cases(records, out, ensemble, **engine_kwargs) -> list:
         chains = rundown_chains(records)
         return expand_chains(records, chains, run_cases(load_comparison_chain, chains, out, **engine_kwargs))
     return run_cases(load_comparison_case, records, out, **engine_kwargs)
+
+
+def unjudged(outcomes) -> list:
+    """The outcomes that give no judged result, with the reason: the engine failed (``o.ok`` false: an
+    exception, a crash, no file), or it ran the case and the model run did not complete (its summary's
+    ``status`` is not ``"success"``, e.g. a static solve that did not converge). One definition for
+    every campaign study's "failed" count, message and exit status.
+
+    Returns
+    -------
+    list of (str, str)
+        ``(case_id, reason)`` in the order of ``outcomes``.
+    """
+    out = []
+    for o in outcomes:
+        if not o.ok:
+            out.append((o.case_id, f"failed: {str(o.error).splitlines()[0] if o.error else 'no result'}"))
+        elif not o.summary:
+            out.append((o.case_id, "failed: no result"))
+        elif o.summary.get("status") != "success":
+            out.append((o.case_id, f"model run {o.summary.get('status')}: {o.summary.get('message')}"))
+    return out
 
 
 def case_signals_path(out, record, protocol):

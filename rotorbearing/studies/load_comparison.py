@@ -45,7 +45,7 @@ from rotorbearing.campaign.report import first_realization_rows, report_markdown
 from rotorbearing.faults import IGNORE_FREE_SPACE_OPTION
 from rotorbearing.io import atomic_write_text, save_figure, save_json, versions
 from rotorbearing.presets import preset_names
-from rotorbearing.studies.campaign_cases import case_signals_path, run_campaign_cases
+from rotorbearing.studies.campaign_cases import case_signals_path, run_campaign_cases, unjudged
 from rotorbearing.sweep.lock import out_dir_lock
 from rotorbearing.sweep.scheduler import check_scheduler_address
 
@@ -243,7 +243,7 @@ def _run(args, preset, out, workers, records, ensemble):
         "wall time of this run [s]": f"{t_cases:.1f}",
         "realizations run now / found from earlier runs": f"{sum(o.status == 'done' for o in outcomes)} / "
                                                    f"{sum(o.status == 'cached' for o in outcomes)}",
-        "failed realizations": str(sum(not o.ok for o in outcomes)),
+        "failed realizations": str(len(unjudged(outcomes))),
         "sum of case wall times, including cases from earlier runs [s]": f"{sum(o.wall_time_s for o in outcomes):.1f}",
     }
     text = report_markdown(rows, setup=_setup_table(next(iter(params_by_case.values())), ensemble.protocol), figures=figures,
@@ -253,14 +253,14 @@ def _run(args, preset, out, workers, records, ensemble):
         text += "\n## Spectra, time histories and orbits at 87 rpm (paper Figs 3, 4, 5 and 10)\n\n"
         text += "\n".join(f"![{k}]({figures[k]})" for k in sorted(key)) + "\n"
     atomic_write_text(out / "report.md", text)
-    failed = [o for o in outcomes if not o.ok]
-    for o in failed:
-        print(f"case {o.case_id} failed: {str(o.error).splitlines()[0]}", file=sys.stderr)
+    bad = unjudged(outcomes)
+    for cid, why in bad:
+        print(f"case {cid}: {why}", file=sys.stderr)
     verdict = (block["range_verdict"].get("detected") or {}).get("verdict", "not decided")
-    print(f"load comparison ({preset}): {len(outcomes) - len(failed)} of {len(outcomes)} realizations "
+    print(f"load comparison ({preset}): {len(outcomes) - len(bad)} of {len(outcomes)} realizations judged "
           f"({len(groups)} cases x {ensemble.realizations}) in {t_cases:.1f} s; the load compresses the detected "
           f"range: {verdict}; report: {out / 'report.md'}")
-    return 0 if not failed else 1
+    return 0 if not bad else 1
 
 
 if __name__ == "__main__":

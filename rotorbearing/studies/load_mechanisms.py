@@ -31,7 +31,7 @@ from rotorbearing.campaign.mechanisms_report import RANGE_DEFINITION, hypothesis
 from rotorbearing.fiv.summary import FIVCaseSummary
 from rotorbearing.faults import IGNORE_FREE_SPACE_OPTION
 from rotorbearing.io import atomic_write_text, load_json, save_figure, save_json, versions
-from rotorbearing.studies.campaign_cases import run_campaign_cases
+from rotorbearing.studies.campaign_cases import run_campaign_cases, unjudged
 from rotorbearing.studies import RESULTS_DIR
 from rotorbearing.studies.quick import quick_settings
 from rotorbearing.sweep.lock import out_dir_lock
@@ -125,13 +125,14 @@ def _run(args, preset, names, out, workers, records, ensemble):
     for lc in onset:
         figures[f"onset_{lc}"] = f"onset_{lc}/fiv_onset_map.png"
     failed = [o for o in outcomes if not o.ok]
+    bad = unjudged(outcomes)  # engine failures and model runs that did not complete
     timing = {
         "hypotheses x realizations (cases x realizations per case)": f"{len(names)} x {len(records) // len(names)}",
         "protocol": ensemble.protocol,
         "wall time of the cases in this run [s]": f"{t_cases:.1f}",
         "cases run now / found from earlier runs": f"{sum(o.status == 'done' for o in outcomes)} / "
                                                    f"{sum(o.status == 'cached' for o in outcomes)}",
-        "failed cases": str(len(failed)),
+        "failed cases": str(len(bad)),
         "sum of case wall times, including cases from earlier runs [s]": f"{sum(o.wall_time_s for o in outcomes):.1f}",
         "wall time of the onset maps [s]": f"{t_onset:.1f}",
         "workers": str(workers or "all cores"),
@@ -153,13 +154,13 @@ def _run(args, preset, names, out, workers, records, ensemble):
     })
     atomic_write_text(out / "report.md", report_markdown(results, by_h, preset=preset, figures=figures,
                                                          onset=onset, timing=timing))
-    for o in failed:
-        print(f"case {o.case_id} failed: {str(o.error).splitlines()[0]}", file=sys.stderr)
+    for cid, why in bad:
+        print(f"case {cid}: {why}", file=sys.stderr)
     comp = [n for n, r in results.items() if r["compresses_range"] == "yes"]
-    print(f"load-mechanisms ({preset}): {len(outcomes) - len(failed)} of {len(outcomes)} cases in {t_cases:.1f} s, "
+    print(f"load-mechanisms ({preset}): {len(outcomes) - len(bad)} of {len(outcomes)} cases judged in {t_cases:.1f} s, "
           f"onset maps {t_onset:.1f} s; compresses the range: {', '.join(comp) or 'none'}; "
           f"report: {out / 'report.md'}")
-    return 0 if not failed else 1
+    return 0 if not bad else 1
 
 
 if __name__ == "__main__":

@@ -37,6 +37,7 @@ import numpy as np
 
 from rotorbearing._validation import ParameterError
 from rotorbearing.stability.plausible import SPEEDS_RPM
+from rotorbearing.studies.campaign_cases import unjudged
 
 __all__ = ["CONFIRM", "load_points", "point_values", "confirmation_records", "linear_sets", "set_follows",
            "range_follows", "judge_point", "run_confirmations"]
@@ -191,7 +192,7 @@ def judge_point(records, outcomes, linear) -> dict:
                                          linear[lc]["stave_unstable_rpm"]) for lc, rows in out[key].items()}
         rv = out["range_verdict"][rule]
         follows[rule]["range"] = range_follows(None if rv is None else rv["verdict"], lin_comp)
-    failed = sum(not o.ok or not o.summary for o in outcomes)
+    failed = len(unjudged(outcomes))  # engine failures and model runs that did not complete
     judged = all(r["status"] != "not judged" for rows in out["detected_speeds"].values() for r in rows)
     out.update({"linear": linear, "linear_compresses": bool(lin_comp), "follows_linear": follows,
                 "realizations": {"asked": len(records), "failed": int(failed),
@@ -261,7 +262,7 @@ def run_confirmations(out, mode="default", *, executor="processes", workers=None
         "mode": mode, "preset": cfg["preset"], "protocol": ensemble.protocol, "speeds_rpm": list(cfg["speeds_rpm"]),
         "realizations_per_case": len(outcomes) // max(1, len(rows) * 2 * len(cfg["speeds_rpm"])),
         "realizations": len(outcomes), "run_now": int(sum(o.status == "done" for o in outcomes)),
-        "cached": int(sum(o.status == "cached" for o in outcomes)), "failed": int(sum(not o.ok for o in outcomes)),
+        "cached": int(sum(o.status == "cached" for o in outcomes)), "failed": len(unjudged(outcomes)),
         "wall_s": wall_s, "sum_of_realization_wall_s": float(sum(o.wall_time_s for o in outcomes)),
         "executor": executor, "workers": workers or os.cpu_count(),
         "load_average_1min": os.getloadavg()[0] if hasattr(os, "getloadavg") else None,
