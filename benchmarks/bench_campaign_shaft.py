@@ -164,9 +164,7 @@ def main(argv=None):
     else:
         res = run(args)
         res["versions"] = versions()
-    text = markdown(res)
-    write_report(args.report, "campaign_shaft", res, text)
-    print(text)
+    write_report(args.report, "campaign_shaft", res, markdown(res))
     return 0
 
 

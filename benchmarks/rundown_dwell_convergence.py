@@ -265,9 +265,7 @@ def main(argv=None):
         res = run(args)
         res["versions"] = versions()
         stem = "rundown_dwell_convergence_smoke" if args.smoke else "rundown_dwell_convergence"
-    text = markdown(res)
-    write_report(args.out, stem, res, text)
-    print(text)
+    write_report(args.out, stem, res, markdown(res))
     return 0
 
 

@@ -490,13 +490,14 @@ def _kept_findings(path) -> str:
 
 def write_report(out_dir, stem, res, text) -> None:
     """``<stem>.json`` (``res``) and ``<stem>.md`` (``text``) in ``out_dir``, written atomically; a hand-written
-    ``## Findings`` section already in the ``.md`` is kept after the generated text."""
+    ``## Findings`` section already in the ``.md`` is kept after the generated text; ``text`` is printed."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     save_json(out_dir / f"{stem}.json", res, indent=1)
     md_path = out_dir / f"{stem}.md"
     findings = _kept_findings(md_path)
     atomic_write_text(md_path, text + ("\n" + findings if findings else ""))
+    print(text)
 
 
 def main(argv=None):
@@ -512,9 +513,7 @@ def main(argv=None):
         stem = ("rundown_record_length_smoke" if args.smoke else
                 "rundown_dwell" if args.dwell_s > 0.0 else "rundown_record_length")
     res["noise_reference"] = noise_reference(res["preset"], [float(x) for x in res["record_s"]])
-    text = markdown(res)
-    write_report(args.out, stem, res, text)
-    print(text)
+    write_report(args.out, stem, res, markdown(res))
     return 0
 
 
