@@ -105,18 +105,18 @@ def test_bad_shaft_kind_and_options_name_the_parameter():
 
 
 def test_parts_on_rigid_bodies_refuse_the_fe_shaft_before_anything_is_built():
-    """The drive train, a tuned mass damper, the modes of the component list, the Exudyn
-    linearisation and the viewer read or attach to the chain's rigid bodies: with shaft.kind = "fe"
-    each is refused by one check (MultibodyParams.check_rigid_chain) naming the part and the kind,
-    the first two when the parameters are made, the others before a model is built."""
+    """A tuned mass damper, the modes of the component list, the Exudyn linearisation and the viewer
+    read or attach to the chain's rigid bodies: with shaft.kind = "fe" each is refused by one check
+    (MultibodyParams.check_rigid_chain) naming the part and the kind, the first when the parameters
+    are made, the others before a model is built. The drive train is accepted (its FE coupling:
+    test_drive_train_on_the_fe_shaft_matches_the_chain)."""
     from rotorbearing.multibody.modes import compute_modes
     from rotorbearing.multibody.params import multibody_params_from_dict
     from rotorbearing.stability.linearise import linearise_steady_sliding
     from rotorbearing.viewer.show import view_model
 
     mp = _fe_params()
-    with pytest.raises(ParameterError, match=r"drive.model = \"train\".*needs shaft.kind = 'rigid_body_chain'; got shaft.kind = 'fe'"):
-        dataclasses.replace(mp, drive=dataclasses.replace(mp.drive, model="train"))
+    assert dataclasses.replace(mp, drive=dataclasses.replace(mp.drive, model="train")).drive.model == "train"
     with pytest.raises(ParameterError, match=r"'tmd' \(a tuned mass damper.*got shaft.kind = 'fe'"):
         multibody_params_from_dict({"shaft": {"kind": "fe"}, "components": [
             {"kind": "tuned_mass_damper", "name": "tmd", "position_m": 2.0, "mass_kg": 10.0,
@@ -292,3 +292,36 @@ def test_craig_bampton_start_up_converges_to_the_full_mesh():
         for name in ("journal_z_mid", "normal_force_total", "spin_rate", "stave_x", "friction_torque"):
             x, y = out[0][name], out[modes][name]
             assert np.max(np.abs(x - y)) < bound * np.ptp(x), (modes, name)
+
+
+@pytest.mark.exudyn
+@pytest.mark.validation
+def test_drive_train_on_the_fe_shaft_matches_the_chain():
+    """The drive train (motor, gear, PI controller, coupling) on the FE shaft (CB 40) against the same
+    train on the rigid chain, whose torsion with the train is validated against the frequency equation
+    (tests/test_multibody_drive_train.py): 0.2 MPa, 87 rpm, the default preset, 0.05 s ramp and 0.1 s
+    record. The two shafts' mean drive torque, motor torque, spin rate and motor speed agree (measured
+    over a 0.2 s record: 381.05 / 380.81 N m, 210.65 / 210.53 N m, 9.1015 / 9.1021 rad/s); within 1 %
+    for the torques (stave stick-slip scatter between two shaft formulations), 0.1 % for the speeds; the
+    drive and motor torques are positive (same sensor signs). Right after the ramp the controller's
+    8.8 Hz mode still rings, so the drive torque is not yet the friction torque (334 against 373 N m);
+    the comparison is between the shafts, at the same instant of the same transient."""
+    from rotorbearing.case.spec import preset_params
+    from rotorbearing.multibody.simulate import simulate_multibody
+
+    R = dataclasses.replace
+    out = {}
+    for kind in ("rigid_body_chain", "fe"):
+        p = preset_params("0.2mpa", 87.0, "default")
+        p = R(p, drive=R(p.drive, model="train"), shaft=R(p.shaft, kind=kind, fe_modes=40),
+              operating=R(p.operating, settle_s=0.0, record_s=0.1))
+        r = simulate_multibody(p)
+        assert r.status == "success", (kind, r.message)
+        out[kind] = {k: float(np.mean(r.signals[k])) for k in ("drive_torque", "motor_torque", "spin_rate",
+                                                                  "motor_speed", "friction_torque")}
+    a, b = out["rigid_body_chain"], out["fe"]
+    for k in ("drive_torque", "motor_torque"):
+        assert b[k] == pytest.approx(a[k], rel=1e-2), k
+    for k in ("spin_rate", "motor_speed"):
+        assert b[k] == pytest.approx(a[k], rel=1e-3), k
+    assert b["drive_torque"] > 0.0 and b["motor_torque"] > 0.0  # the same sensor signs as the chain's

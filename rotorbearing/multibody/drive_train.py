@@ -127,8 +127,7 @@ class DriveTrain(Component):
         import exudyn as exu
         import exudyn.itemInterface as eii
 
-        chain = built.handles["shaft"]
-        l, prof = chain.element_length_m, self.speed
+        prof = self.speed
         jm, kg, dg = reflected(self.params.drive)
         # the motor: lateral inertias are irrelevant (those coordinates are fixed); spin inertia i^2 J_m
         hub_node, hub, mgc, mspin = add_spin_hub(mbs, 1.0, jm, float(prof.omega(0.0)))
@@ -139,6 +138,28 @@ class DriveTrain(Component):
 
         controller = int(mbs.AddObject(eii.ObjectConnectorCoordinateSpringDamper(
             markerNumbers=[mgc, mspin], stiffness=kg, damping=dg, springForceUserFunction=_controller)))
+        coupling, coupling_sensor = self.add_coupling(mbs, built, hub, mspin)
+        ovt = exu.OutputVariableType
+        sensors = {
+            "drive_coupling_torque": coupling_sensor,
+            "motor_controller_force": int(mbs.AddSensor(eii.SensorObject(
+                objectNumber=controller, outputVariableType=ovt.Force, storeInternal=True, writeToFile=False))),
+            "motor_angular_velocity": int(mbs.AddSensor(eii.SensorNode(
+                nodeNumber=hub_node, outputVariableType=ovt.AngularVelocity, storeInternal=True, writeToFile=False))),
+        }
+        return DriveSystem(drive_object=controller, coupling_object=coupling, hub_node=hub_node, speed=prof,
+                           sensors=sensors)
+
+    def add_coupling(self, mbs, built, hub, hub_spin_marker):
+        """The torsional coupling from the motor's hub to the shaft: a rigid-body spring-damper to the
+        chain's first body, whose centre lies half an element inboard, so the coupling's stiffness is
+        in series with that half element's (:func:`coupling_stiffness_damping`). Returns the connector
+        and the sensor of its torque about x (column 1 of its stored data)."""
+        import exudyn as exu
+        import exudyn.itemInterface as eii
+
+        chain = built.handles["shaft"]
+        l = chain.element_length_m
         kc, cc = coupling_stiffness_damping(self.params, l)
         mh = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=hub, localPosition=[0.0, 0.0, 0.0]))
         m0 = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=chain.body_numbers[0], localPosition=[-0.5 * l, 0.0, 0.0]))
@@ -147,17 +168,9 @@ class DriveTrain(Component):
             stiffness=np.diag([0.0, 0.0, 0.0, kc, 0.0, 0.0]),
             damping=np.diag([0.0, 0.0, 0.0, cc, 0.0, 0.0]),
         )))
-        ovt = exu.OutputVariableType
-        sensors = {
-            "drive_coupling_torque": int(mbs.AddSensor(eii.SensorObject(
-                objectNumber=coupling, outputVariableType=ovt.TorqueLocal, storeInternal=True, writeToFile=False))),
-            "motor_controller_force": int(mbs.AddSensor(eii.SensorObject(
-                objectNumber=controller, outputVariableType=ovt.Force, storeInternal=True, writeToFile=False))),
-            "motor_angular_velocity": int(mbs.AddSensor(eii.SensorNode(
-                nodeNumber=hub_node, outputVariableType=ovt.AngularVelocity, storeInternal=True, writeToFile=False))),
-        }
-        return DriveSystem(drive_object=controller, coupling_object=coupling, hub_node=hub_node, speed=prof,
-                           sensors=sensors)
+        sensor = int(mbs.AddSensor(eii.SensorObject(objectNumber=coupling, outputVariableType=exu.OutputVariableType.TorqueLocal,
+                                                    storeInternal=True, writeToFile=False)))
+        return coupling, sensor
 
     def signals(self, built, t, keep, ts):
         h, mbs, i = built.handles[self.name], built.mbs, self.params.drive.gear_ratio

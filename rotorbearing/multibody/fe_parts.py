@@ -31,6 +31,7 @@ import numpy as np
 from rotorbearing.multibody.bearing_element import BearingKernel
 from rotorbearing.multibody.component import interp_columns, stored
 from rotorbearing.multibody.drive import DriveSystem, ImposedSpeedDrive, add_imposed_angle
+from rotorbearing.multibody.drive_train import DriveTrain
 from rotorbearing.multibody.loads import Loads, unbalance_force_yz_n, unbalance_kg_m
 from rotorbearing.multibody.supports import SupportSystem, Supports
 
@@ -131,6 +132,27 @@ class FeImposedDrive(ImposedSpeedDrive):
         drive_obj, torque_sensor = add_imposed_angle(mbs, mg, mspin, prof)
         sensors = {"drive_torque": torque_sensor}
         return DriveSystem(drive_object=drive_obj, coupling_object=None, hub_node=None, speed=prof, sensors=sensors)
+
+
+class FeDriveTrain(DriveTrain):
+    """The drive train (motor, gear, PI controller: :mod:`rotorbearing.multibody.drive_train`) on the FE
+    shaft. Its coupling is a coordinate spring-damper from the motor hub's spin angle to the shaft's
+    ``rx`` at x = 0, with the coupling's own stiffness and damping: the shaft's torsion is in its
+    matrices from x = 0 on, where the chain's first body sits half an element inboard and takes that
+    half element in series. The torque sensor's sign is the chain coupling's (tested)."""
+
+    def add_coupling(self, mbs, built, hub, hub_spin_marker):
+        import exudyn as exu
+        import exudyn.itemInterface as eii
+
+        d = self.params.drive
+        m_rx = built.handles["shaft"].coordinate_marker(mbs, 0.0, "rx")
+        coupling = int(mbs.AddObject(eii.ObjectConnectorCoordinateSpringDamper(
+            markerNumbers=[hub_spin_marker, m_rx], stiffness=d.coupling_stiffness_n_m_rad,
+            damping=d.coupling_damping_n_m_s_rad)))
+        sensor = int(mbs.AddSensor(eii.SensorObject(objectNumber=coupling, outputVariableType=exu.OutputVariableType.Force,
+                                                    storeInternal=True, writeToFile=False)))
+        return coupling, sensor
 
 
 class FeLoads(Loads):

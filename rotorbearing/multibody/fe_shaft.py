@@ -29,8 +29,8 @@ ObjectGenericODE2 integrates (one constant Jacobian part for the whole run; docs
 The contact bearings use the station nodes through the handle's :meth:`FeShaftSystem.bearing_layout`
 (:class:`~rotorbearing.multibody.fe_parts.FeStationKernel`: the compiled kernels, one call per
 force evaluation for all segments); supports, drive and loads are the variants of
-:mod:`rotorbearing.multibody.fe_parts` (:meth:`FeShaft.fixed_parts`). Only the imposed drive
-is available (``drive.model = "train"`` attaches a coupling to the chain's first body).
+:mod:`rotorbearing.multibody.fe_parts` (:meth:`FeShaft.fixed_parts`): the imposed drive and the
+drive train (its coupling on ``rx`` at x = 0: :class:`~rotorbearing.multibody.fe_parts.FeDriveTrain`).
 
 Sensors (``storeInternal``): ``"stations_q"`` and ``"stations_q_t"`` (the signal-station node's
 coordinates and velocities; ``"aft_angular_velocity"`` is the latter, its first column the time
@@ -167,13 +167,14 @@ class FeShaft(Component):
 
     def fixed_parts(self, parts):
         """The FE variants of ``(supports, drive, loads)`` (None entries stay None)."""
-        from rotorbearing.multibody.fe_parts import FeImposedDrive, FeLoads, FeSupports
+        from rotorbearing.multibody.drive_train import DriveTrain
+        from rotorbearing.multibody.fe_parts import FeDriveTrain, FeImposedDrive, FeLoads, FeSupports
 
         sup, drv, loads = parts
-        # the drive train is refused by MultibodyParams.check_rigid_chain: the drive here is the imposed one
         self.arrangement = sup.arrangement
-        return (FeSupports(self.params, sup.arrangement), None if drv is None else FeImposedDrive(self.params, drv.speed),
-                None if loads is None else FeLoads(self.params))
+        if drv is not None:
+            drv = (FeDriveTrain if isinstance(drv, DriveTrain) else FeImposedDrive)(self.params, drv.speed)
+        return FeSupports(self.params, sup.arrangement), drv, None if loads is None else FeLoads(self.params)
 
     def layout(self):
         """The :class:`~rotorbearing.multibody.fe_layout.FeLayout` this component builds."""

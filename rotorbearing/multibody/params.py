@@ -296,15 +296,13 @@ class MultibodyParams:
 
         object.__setattr__(self, "friction_law", check_friction_law(self.friction_law, self.friction_table))
         self._check_components()
-        if self.drive.model == "train":
-            self.check_rigid_chain('drive.model = "train" (its coupling attaches to the first shaft body)')
         for rec in self.components:
             if rec.kind == "tuned_mass_damper":
                 self.check_rigid_chain(f"components: {rec.name!r} (a tuned mass damper attaches to a shaft body)")
 
     def check_rigid_chain(self, what):
         """ParameterError unless the shaft is the rigid-body chain: for the parts of the model that
-        read or attach to the chain's rigid bodies (the drive train, the tuned mass damper, the modes
+        read or attach to the chain's rigid bodies (the tuned mass damper, the modes
         of the component list, the Exudyn linearisation, the viewer), which the FE shaft kind does
         not have yet. ``what`` names the part in the message."""
         if self.shaft.kind != "rigid_body_chain":
