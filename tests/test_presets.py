@@ -49,7 +49,7 @@ def test_preset_files_are_the_old_dicts_value_by_value():
     from rotorbearing.analysis.detection import DetectionSettings
     from rotorbearing.analysis.settings import AnalysisSettings
 
-    assert presets_mod.preset_names() == ("calibrated", "default", "fe", "full", "quick")
+    assert presets_mod.preset_names() == ("calibrated", "default", "fe", "full", "held", "quick")
     for name, old in OLD_PRESETS.items():
         got = lc_mod.campaign_preset(name)
         _same(got["params"], old["params"], f"{name}.params")
@@ -162,6 +162,19 @@ def test_full_preset_is_the_default_with_a_larger_ensemble():
     a, b = preset_ensemble("default"), preset_ensemble("full")
     assert (a.base_seed, a.ramp_jitter, a.start_offset_max_s) == (b.base_seed, b.ramp_jitter, b.start_offset_max_s)
     assert b.realizations > a.realizations
+
+
+def test_held_preset_is_the_default_held_longer_at_each_speed():
+    """models/presets/held.toml is the default campaign with one change, the settling before each record:
+    1.45 s, the largest converged record offset of benchmarks/rundown_dwell_convergence.md (1.4 s) plus the
+    default's 0.05 s. Every other value equal to default.toml's, the ensemble too."""
+    from rotorbearing.case.ensemble import preset_ensemble
+
+    d, h = presets_mod.read_preset("default"), presets_mod.read_preset("held")
+    assert h["params"]["operating"].pop("settle_s") == 1.45 and d["params"]["operating"].pop("settle_s") == 0.05
+    for table in ("params", "replay", "analysis"):
+        _same(h[table], d[table], f"held.{table}")
+    assert preset_ensemble("held") == preset_ensemble("default")
 
 
 def test_fe_preset_is_the_default_on_the_fe_shaft():
