@@ -365,16 +365,26 @@ def test_a_failed_model_run_is_counted_failed_and_fails_the_run(tmp_path, monkey
 
 def test_unjudged_names_engine_failures_and_model_runs_that_did_not_complete():
     """studies.campaign_cases.unjudged, the one definition of "failed" for the campaign studies: an engine
-    failure (ok false, its error's first line), an engine success without a summary, and a summary whose
-    status is not "success" are listed in order with their reason; a successful case is not."""
+    failure (ok false, its error's first line), an engine success without a summary, a summary whose
+    status is not "success", and one whose constant-friction reference failed (not judged by
+    CaseResult.success, the definition of the case entries' completed count) are listed in order with
+    their reason; a successful case is not."""
     from types import SimpleNamespace as O
 
     from rotorbearing.studies.campaign_cases import unjudged
 
-    outcomes = [O(case_id="a", ok=True, summary={"status": "success"}, error=None),
+    rec = campaign_records("quick", (87.0,), ("zero-load",), ensemble=EnsembleSettings(realizations=1))[0]
+    ok = _fake_summary(rec, None)
+    failed = {**FIVCaseSummary(load_case="zero-load", speed_rpm=87.0, status="failed",
+                               message="static equilibrium did not converge", reference_status="success").to_dict(),
+              "spec": ok["spec"], "realization": ok["realization"]}
+    no_ref = {**FIVCaseSummary(load_case="zero-load", speed_rpm=87.0, status="success", reference_status="failed",
+                               band_peak_m_s2=1.0).to_dict(), "spec": ok["spec"], "realization": ok["realization"]}
+    outcomes = [O(case_id="a", ok=True, summary=ok, error=None),
                 O(case_id="b", ok=False, summary=None, error="Traceback\nboom"),
                 O(case_id="c", ok=True, summary={}, error=None),
-                O(case_id="d", ok=True, summary={"status": "failed", "message": "static equilibrium did not converge"},
-                  error=None)]
+                O(case_id="d", ok=True, summary=failed, error=None),
+                O(case_id="e", ok=True, summary=no_ref, error=None)]
     assert unjudged(outcomes) == [("b", "failed: Traceback"), ("c", "failed: no result"),
-                                  ("d", "model run failed: static equilibrium did not converge")]
+                                  ("d", "model run failed: static equilibrium did not converge"),
+                                  ("e", "reference run failed")]

@@ -138,11 +138,14 @@ def fake_chain(record, case_dir):
 
 
 def fake_case(record, case_dir):
-    """Stand-in for load_comparison_case: the paper-like verdicts for every hypothesis."""
+    """Stand-in for load_comparison_case: the paper-like verdicts for every hypothesis, with the case's spec
+    as the real case file has it."""
+    from rotorbearing.campaign.load_comparison import record_spec
+
     n, lc = record["speed_rpm"], record["load_case"]
     housing = bool((record.get("overrides") or {}).get("housing", {}).get("enabled"))
     s = _summary(lc, n, True, lc == "zero-load" or n > 43.0, "housing_a_y" if housing else "stave_a")
-    return s.to_dict()
+    return {**s.to_dict(), "spec": record_spec(record).to_dict()}
 
 
 def test_summary_json_structure_and_report(tmp_path, monkeypatch):

@@ -51,23 +51,33 @@ def run_campaign_cases(records, out, ensemble, **engine_kwargs) -> list:
 
 def unjudged(outcomes) -> list:
     """The outcomes that give no judged result, with the reason: the engine failed (``o.ok`` false: an
-    exception, a crash, no file), or it ran the case and the model run did not complete (its summary's
-    ``status`` is not ``"success"``, e.g. a static solve that did not converge). One definition for
-    every campaign study's "failed" count, message and exit status.
+    exception, a crash, no file), or it ran the case and the case is not judged by
+    :attr:`CaseResult.success <rotorbearing.case.result.CaseResult.success>` (the model run or its
+    constant-friction reference did not complete, e.g. a static solve that did not converge): the
+    definition the case entries' ``completed`` count uses, so that ``failed`` here and there agree.
+    One definition for every campaign study's "failed" count, message and exit status.
 
     Returns
     -------
     list of (str, str)
         ``(case_id, reason)`` in the order of ``outcomes``.
     """
+    from rotorbearing.case import CaseResult
+
     out = []
     for o in outcomes:
         if not o.ok:
             out.append((o.case_id, f"failed: {str(o.error).splitlines()[0] if o.error else 'no result'}"))
         elif not o.summary:
             out.append((o.case_id, "failed: no result"))
-        elif o.summary.get("status") != "success":
-            out.append((o.case_id, f"model run {o.summary.get('status')}: {o.summary.get('message')}"))
+        elif not CaseResult.from_dict(o.summary, where=f"case {o.case_id}").success:
+            s = o.summary
+            if s.get("status") != "success":
+                out.append((o.case_id, f"model run {s.get('status')}: {s.get('message')}"))
+            elif s.get("reference_status") not in (None, "success"):
+                out.append((o.case_id, f"reference run {s.get('reference_status')}"))
+            else:
+                out.append((o.case_id, "not judged: no FIV metrics"))
     return out
 
 
