@@ -12,7 +12,7 @@ Example
 >>> load_case_names()
 ('0.2mpa', 'zero-load')
 >>> preset_names()
-('calibrated', 'calibrated_tight', 'default', 'fe', 'full', 'held', 'quick')
+('calibrated', 'calibrated_film', 'calibrated_tight', 'default', 'fe', 'full', 'held', 'quick')
 >>> read_preset("quick")["analysis"]["detection"]["segment_s"]
 0.025
 """

@@ -51,10 +51,12 @@ def test_small_positive_stiffness_is_accepted_and_used():
 
 def test_constant_vector_in_kernel_order():
     """as_array() lists the constants in CPAR_FIELDS order, v_reg as its inverse, with the regularising
-    stiffness 0 N/m and the area 1 m^2 by default (the values given otherwise)."""
+    stiffness 0 N/m and the area 1 m^2 by default (the values given otherwise), and no water film
+    (coefficient 0, the record's default 12 lands and 5 um taper gap)."""
     cp = _cp(exponent=1.5, damping_n_s_m=3.0e4, radius_m=0.1, v_reg_m_s=0.02, onset_m=2e-6)
     expect = {"clearance_m": 1e-4, "stiffness_n_m": K_N_M, "exponent": 1.5, "damping_n_s_m": 3.0e4,
-              "onset_m": 2e-6, "radius_m": 0.1, "inv_v_reg_s_m": 50.0, "k_reg_n_m": 0.0, "area_m2": 1.0}
+              "onset_m": 2e-6, "radius_m": 0.1, "inv_v_reg_s_m": 50.0, "k_reg_n_m": 0.0, "area_m2": 1.0,
+              "film_n_s_m2": 0.0, "film_lands": 12.0, "film_min_gap_m": 5e-6}
     np.testing.assert_allclose(cp.as_array(), [expect[k] for k in CPAR_FIELDS], rtol=1e-15, atol=0.0)
     given = cp.as_array(k_reg_n_m=7.0, area_m2=0.02)
     assert given[CPAR_FIELDS.index("k_reg_n_m")] == 7.0

@@ -49,7 +49,7 @@ def test_preset_files_are_the_old_dicts_value_by_value():
     from rotorbearing.analysis.detection import DetectionSettings
     from rotorbearing.analysis.settings import AnalysisSettings
 
-    assert presets_mod.preset_names() == ("calibrated", "calibrated_tight", "default", "fe", "full", "held", "quick")
+    assert presets_mod.preset_names() == ("calibrated", "calibrated_film", "calibrated_tight", "default", "fe", "full", "held", "quick")
     for name, old in OLD_PRESETS.items():
         got = lc_mod.campaign_preset(name)
         _same(got["params"], old["params"], f"{name}.params")
@@ -193,6 +193,26 @@ def test_calibrated_tight_preset_is_the_calibrated_one_with_a_0_1_mm_clearance()
     p = CaseSpec.from_preset("calibrated_tight", "0.2mpa", 22.0).params
     assert p.stern_bearing.clearance_m == 1.0e-4
     assert p.stern_bearing.clearance_m < CaseSpec.from_preset("calibrated", "0.2mpa", 22.0).params.stern_bearing.clearance_m
+
+
+def test_calibrated_film_preset_is_the_calibrated_one_with_water():
+    """models/presets/calibrated_film.toml is the calibrated preset with one change, the water in the bearing:
+    stern_bearing.water_viscosity_pa_s = 1.0e-3 Pa s (fresh water at 20 C), the land geometry the model's
+    defaults; every other table value by value equal to calibrated.toml's, the ensemble too, and the built
+    parameters and the kernels' contact constants carry it (film coefficient mu_w L_seg w^3)."""
+    from rotorbearing.case.ensemble import preset_ensemble
+    from rotorbearing.case.spec import CaseSpec
+    from rotorbearing.multibody.contact_law import contact_law_params
+
+    c, f = presets_mod.read_preset("calibrated"), presets_mod.read_preset("calibrated_film")
+    assert f["params"].pop("stern_bearing") == {"water_viscosity_pa_s": 1.0e-3}
+    for table in ("params", "replay", "analysis"):
+        _same(f[table], c[table], f"calibrated_film.{table}")
+    assert preset_ensemble("calibrated_film") == preset_ensemble("calibrated")
+    p = CaseSpec.from_preset("calibrated_film", "0.2mpa", 22.0).params
+    assert p.stern_bearing.water_viscosity_pa_s == 1.0e-3
+    assert contact_law_params(p).film_n_s_m2 == pytest.approx(1.0e-3 * (0.608 / 6) * 0.040**3, rel=1e-12)
+    assert CaseSpec.from_preset("calibrated", "0.2mpa", 22.0).params.stern_bearing.water_viscosity_pa_s == 0.0
 
 
 def test_fe_preset_is_the_default_on_the_fe_shaft():

@@ -73,6 +73,32 @@ def test_against_exudyn_linearisation(case):
 
 
 @pytest.mark.validation
+@pytest.mark.exudyn
+@pytest.mark.parametrize("case", ["zero-load", "0.2mpa"])
+def test_water_film_against_exudyn_linearisation(case):
+    """With the water film (stern_bearing.water_viscosity_pa_s = 1e-3, kernels.contact.film_force) both
+    linear models carry it: the shaft modes below 200 Hz with damping ratio below 0.5 agree within 1 %
+    (measured 3.5e-4 zero load, 9.6e-4 under load), while the same modes without the film are 4.3 % (zero
+    load) and 18 % (under load) away, so a model missing the film fails. The one overdamped mode under
+    load (zeta 0.86, 8 % apart) is left out: its lands are nearly closed, and the film's 1 / h^3 turns the
+    two shaft models' 0.7 % difference in the static segment forces into a larger one in damping."""
+    from rotorbearing.analysis.complex_modes import complex_modes
+    from rotorbearing.stability.linearise import linearise_steady_sliding
+
+    p0 = case_params(case)
+    p = dataclasses.replace(p0, stern_bearing=dataclasses.replace(p0.stern_bearing, water_viscosity_pa_s=1e-3))
+    lin = linearise_steady_sliding(p, 87.0)
+    ref = complex_modes(lin.mass, lin.damping, lin.stiffness, groups=lin.groups, basis=lin.basis,
+                        shape_mass=lin.mass_full, classify=False)
+    lateral = np.array([ref.location(j) in ("shaft bending", "torsion") for j in range(ref.n_modes)])
+    shaft = ref.eigenvalue_1_s[lateral & (ref.frequency_hz > 1.0) & (ref.frequency_hz < 200.0)]
+    shaft = shaft[-shaft.real / np.abs(shaft) < 0.5]
+    assert shaft.size >= 6
+    assert np.max(match(shaft, assemble_linear_model(p, 87.0).eigenvalues())) < 1e-2
+    assert np.max(match(shaft, assemble_linear_model(p0, 87.0).eigenvalues())) > 3e-2
+
+
+@pytest.mark.validation
 def test_basis_converged():
     """Default basis (40 elements, 28 modes) against 80 elements and 60 modes: the underdamped
     eigenvalues below 1.6 kHz within 1 % at both loads (module docstring)."""

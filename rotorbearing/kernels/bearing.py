@@ -41,7 +41,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from rotorbearing.kernels.contact import contact_point, node_frame, segment_point, surface_speed
+from rotorbearing.kernels.contact import contact_point, film_force, node_frame, segment_point, surface_speed
 from rotorbearing.kernels.friction import contact_pressure, signed_mu, sliding_speed
 
 __all__ = ["bearing_force", "bearing_jacobian", "stave_inputs", "segment_series"]
@@ -120,10 +120,16 @@ def bearing_force(q, qt, ref, seg_idx, seg_geo, cpar, code, coef, mu_given, mono
         if kreg != 0.0:
             fy -= kreg * ey
             fz -= kreg * ez
-        if hb >= 0:  # the segment's reaction on the housing: F_n n + g t + k_reg e
+        py = pz = 0.0
+        if cpar[9] > 0.0:  # the water film of the segment's lands (kernels.contact.film_force)
+            film = film_force(ey, ez, edy, edz, cpar)
+            py, pz = film[0], film[1]
+            fy += py
+            fz += pz
+        if hb >= 0:  # the segment's reaction on the housing: F_n n + g t + k_reg e (and the film's)
             g = react[ks] if react_on else ff
-            Q[hb] += fn * ny - g * nz + kreg * ey
-            Q[hb + 1] += fn * nz + g * ny + kreg * ez
+            Q[hb] += fn * ny - g * nz + kreg * ey - py
+            Q[hb + 1] += fn * nz + g * ny + kreg * ez - pz
         if fy != 0.0 or fz != 0.0 or mxf != 0.0:
             _add_generalised(Q, 6 * j, fr, rx, ry, rz, fy, fz, mxf)
     return Q
@@ -144,7 +150,7 @@ def bearing_jacobian(q, qt, f_q, f_v, ref, seg_idx, seg_geo, cpar, code, coef, m
         fr = node_frame(ref, q, qt, j)
         rx, ry, rz, ey, ez, edy, edz = _segment(fr, seg_geo[i], q, qt, hb)
         em, ny, nz, d, fn, fdd, fdv, et = contact_point(ey, ez, edy, edz, cpar)
-        if fn == 0.0 and fdd == 0.0 and kreg == 0.0:
+        if fn == 0.0 and fdd == 0.0 and kreg == 0.0 and cpar[9] == 0.0:
             continue
         if monolithic:
             mu = signed_mu(code, coef, sliding_speed(surface_speed(fr[10], R, et), qt[ks]),
@@ -153,6 +159,8 @@ def bearing_jacobian(q, qt, f_q, f_v, ref, seg_idx, seg_geo, cpar, code, coef, m
             mu = (mu_given[i], 0.0, 0.0)
         D = _segment_force_derivatives(em, ny, nz, fn, fdd, fdv, edy, edz, mu, cpar, hb >= 0, react_on,
                                        react[ks] if react_on and hb >= 0 else 0.0)
+        if cpar[9] > 0.0:
+            _add_film_derivatives(D, film_force(ey, ez, edy, edz, cpar), hb >= 0)
         B = _segment_input_rows(fr, rx, ry, rz, seg_geo[i, 0], f_q, f_v)
         rows = _chain_rows(D, B, 5 if hb >= 0 else 3, f_q, f_v)
         _scatter_segment(J, rows, fr, rx, ry, rz, R, 6 * j, ks, hb, monolithic)
@@ -200,6 +208,20 @@ def _segment_force_derivatives(em, ny, nz, fn, fdd, fdv, edy, edz, mu, cpar, hou
         D[4, 0] += fn * dnz0 + g * dny0
         D[4, 1] += fn * dnz1 + g * dny1 + kreg
     return D
+
+
+@njit(cache=True)
+def _add_film_derivatives(D, film, housing):
+    """Add the film force's derivatives over ``(ey, ez, edy, edz)`` to the rows (fy, fz) of ``D``
+    (:func:`_segment_force_derivatives`) and, opposite, to the housing's rows."""
+    for r in range(2):
+        for c in range(2):
+            dq, dv = film[2 + 2 * r + c], film[6 + 2 * r + c]
+            D[r, c] += dq
+            D[r, 2 + c] += dv
+            if housing:
+                D[3 + r, c] -= dq
+                D[3 + r, 2 + c] -= dv
 
 
 @njit(cache=True)

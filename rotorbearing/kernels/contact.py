@@ -25,13 +25,18 @@ __all__ = [
     "segment_point",
     "contact_array",
     "normal_law_array",
+    "film_land_coefficient",
+    "film_force",
+    "film_force_array",
 ]
 
 #: Layout of the contact constants vector: clearance [m], stiffness [N/m^p], exponent [-],
 #: damping [N s/m], onset depth [m], journal radius [m], 1 / v_reg [s/m], regularising
-#: lateral stiffness [N/m] (static solves only), segment projected area [m^2].
+#: lateral stiffness [N/m] (static solves only), segment projected area [m^2], and the water
+#: film of the segment's lands (:func:`film_force`): its coefficient ``mu_w L w^3`` [N s m^2]
+#: (0: no film), the number of lands [-] and the gap below which a land is taken as in contact [m].
 CPAR_FIELDS = ("clearance_m", "stiffness_n_m", "exponent", "damping_n_s_m", "onset_m", "radius_m",
-               "inv_v_reg_s_m", "k_reg_n_m", "area_m2")
+               "inv_v_reg_s_m", "k_reg_n_m", "area_m2", "film_n_s_m2", "film_lands", "film_min_gap_m")
 
 
 @njit(cache=True)
@@ -91,6 +96,77 @@ def contact_point(ey, ez, edy, edz, cpar):
     d = em - cpar[0]
     fn, fdd, fdv = normal_law(d, edy * ny + edz * nz, cpar[1], cpar[2], cpar[3], cpar[4])
     return em, ny, nz, d, fn, fdd, fdv, -edy * nz + edz * ny
+
+
+@njit(cache=True)
+def film_land_coefficient(h, c0, hmin):
+    """Squeeze-film damping coefficient of one land at gap ``h`` and its derivative ``(c, dc/dh)``.
+
+    ``c = c0 / h^3`` for ``h >= hmin`` (the parallel strip of :func:`film_force`), tapered to 0 below
+    ``hmin`` by ``s(h / hmin) c0 / hmin^3`` with ``s(x) = x^2 (3 - 2 x)`` (a land whose gap closes is
+    carried by the liner contact, whose damping is the contact law's), 0 for ``h <= 0``.
+    [N s/m], [N s/m^2].
+    """
+    if not h > 0.0:
+        return 0.0, 0.0
+    if h >= hmin:
+        inv = 1.0 / h
+        c = c0 * inv * inv * inv
+        return c, -3.0 * c * inv
+    x = h / hmin
+    base = c0 / (hmin * hmin * hmin)
+    return base * x * x * (3.0 - 2.0 * x), base * 6.0 * x * (1.0 - x) / hmin
+
+
+@njit(cache=True)
+def film_force(ey, ez, edy, edz, cpar):
+    """Squeeze-film force of the water between the journal and the lands of one segment, on the journal.
+
+    The bore has ``N = cpar[10]`` equal lands (the staves' faces) between axial water grooves, land
+    ``l`` centred at ``theta_l = -pi/2 + 2 pi l / N`` (the first at the bottom) with the unit vector
+    ``u_l = (cos theta_l, sin theta_l)``. Its gap is ``h_l = c - e . u_l`` and its approach speed
+    ``e_dot . u_l``. The water between the land and the journal is the squeeze film of a parallel
+    strip of width w and length L whose edges at the grooves are at ambient pressure: Reynolds'
+    equation ``d/dx (h^3 dp/dx) = 12 mu_w h_dot`` gives ``p = 6 mu_w (-h_dot) (w^2 / 4 - x^2) / h^3``
+    and the load ``mu_w L w^3 (-h_dot) / h^3`` (the parallel-surface squeeze film of an infinitely
+    long plate: Hamrock, Schmid and Jacobson, *Fundamentals of Fluid Film Lubrication*, 2nd ed.,
+    2004, ch. 10), which resists the approach, so the journal receives::
+
+        F = - sum_l c(h_l) (e_dot . u_l) u_l,    c(h) = c0 / h^3,   c0 = mu_w L w^3 = cpar[9]
+
+    (:func:`film_land_coefficient`, tapered to 0 below the gap ``cpar[11]``). The film carries no
+    load at rest (no static effect) and no shear torque is added (the Couette torque
+    ``mu_w A Omega R^2 / h`` is of order 0.1 N m, against about 100 N m of friction).
+
+    Returns
+    -------
+    tuple of 10 floats
+        ``fy, fz`` [N], ``dfy/dey, dfy/dez, dfz/dey, dfz/dez`` [N/m] and ``dfy/dedy, dfy/dedz,
+        dfz/dedy, dfz/dedz`` [N s/m]. All 0 when ``cpar[9] == 0`` (no film).
+    """
+    c0 = cpar[9]
+    fy = fz = qyy = qyz = qzy = qzz = vyy = vyz = vzz = 0.0
+    if c0 > 0.0:
+        n = int(cpar[10])
+        clr, hmin = cpar[0], cpar[11]
+        for k in range(n):
+            th = -0.5 * math.pi + 2.0 * math.pi * k / n
+            uy, uz = math.cos(th), math.sin(th)
+            cl, dcl = film_land_coefficient(clr - (ey * uy + ez * uz), c0, hmin)
+            if cl == 0.0 and dcl == 0.0:
+                continue
+            vn = edy * uy + edz * uz
+            fy -= cl * vn * uy
+            fz -= cl * vn * uz
+            g = dcl * vn  # d(-c vn)/de = -dc/dh (dh/de) vn = dc/dh vn u
+            qyy += g * uy * uy
+            qyz += g * uy * uz
+            qzy += g * uz * uy
+            qzz += g * uz * uz
+            vyy -= cl * uy * uy
+            vyz -= cl * uy * uz
+            vzz -= cl * uz * uz
+    return fy, fz, qyy, qyz, qzy, qzz, vyy, vyz, vyz, vzz
 
 
 @njit(cache=True)
@@ -167,6 +243,15 @@ def contact_array(ey, ez, edy, edz, om, vst, cpar, code, coef):
             mu = signed_mu(code, coef, vs, contact_pressure(fn, area), inv)[0]
         out[i, 0], out[i, 1], out[i, 2], out[i, 3] = em, ny, nz, d
         out[i, 4], out[i, 5], out[i, 6], out[i, 7] = fn, vs, mu, mu * fn
+    return out
+
+
+@njit(cache=True)
+def film_force_array(ey, ez, edy, edz, cpar):
+    """:func:`film_force` over 1-D arrays of segment states: (n, 10) array of its outputs."""
+    out = np.empty((ey.shape[0], 10))
+    for i in range(ey.shape[0]):
+        out[i, :] = film_force(ey[i], ez[i], edy[i], edz[i], cpar)
     return out
 
 

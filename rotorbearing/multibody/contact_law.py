@@ -53,7 +53,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rotorbearing._validation import check_real
+from rotorbearing._validation import check_int, check_real
 from rotorbearing.kernels.contact import CPAR_FIELDS, contact_array, normal_law, normal_law_array
 from rotorbearing.kernels.friction import NO_FRICTION
 
@@ -91,6 +91,13 @@ class ContactLawParams:
         Friction regularisation speed [m/s].
     onset_m : float
         Onset smoothing depth delta [m]; 0 = none.
+    film_n_s_m2 : float
+        Squeeze-film coefficient of one land over the segment, ``mu_w L w^3`` [N s m^2]; 0 = no
+        film (:func:`rotorbearing.kernels.contact.film_force`).
+    film_lands : int
+        Lands around the bore [-].
+    film_min_gap_m : float
+        Gap below which a land's film coefficient is tapered to 0 [m].
     """
 
     clearance_m: float
@@ -100,6 +107,9 @@ class ContactLawParams:
     radius_m: float = 0.0925
     v_reg_m_s: float = 1e-2
     onset_m: float = DEFAULT_ONSET_M
+    film_n_s_m2: float = 0.0
+    film_lands: int = 12
+    film_min_gap_m: float = 5e-6
 
     def __post_init__(self):
         check_real("clearance_m", self.clearance_m, 0.0, 1.0, lo_open=True)
@@ -109,6 +119,9 @@ class ContactLawParams:
         check_real("radius_m", self.radius_m, 0.0, 10.0, lo_open=True)
         check_real("v_reg_m_s", self.v_reg_m_s, 0.0, 1.0, lo_open=True)
         check_real("onset_m", self.onset_m, 0.0, 1e-3)
+        check_real("film_n_s_m2", self.film_n_s_m2, 0.0)
+        check_int("film_lands", self.film_lands, 3, 64)
+        check_real("film_min_gap_m", self.film_min_gap_m, 0.0, 1e-4, lo_open=True)
 
     def replace(self, **changes):
         """Return a copy with some fields changed."""
@@ -122,7 +135,9 @@ class ContactLawParams:
         """
         vals = {"clearance_m": self.clearance_m, "stiffness_n_m": self.stiffness_n_m, "exponent": self.exponent,
                 "damping_n_s_m": self.damping_n_s_m, "onset_m": self.onset_m, "radius_m": self.radius_m,
-                "inv_v_reg_s_m": 1.0 / self.v_reg_m_s, "k_reg_n_m": float(k_reg_n_m), "area_m2": float(area_m2)}
+                "inv_v_reg_s_m": 1.0 / self.v_reg_m_s, "k_reg_n_m": float(k_reg_n_m), "area_m2": float(area_m2),
+                "film_n_s_m2": self.film_n_s_m2, "film_lands": float(self.film_lands),
+                "film_min_gap_m": self.film_min_gap_m}
         return np.array([vals[k] for k in CPAR_FIELDS], dtype=float)
 
 
@@ -130,7 +145,7 @@ def contact_law_params(params) -> ContactLawParams:
     """Segment law constants from :class:`rotorbearing.multibody.params.MultibodyParams`.
 
     ``k = liner_stiffness_n_m2 * segment_length_m``, ``c_d = contact_damping_ratio_s * k``,
-    onset depth ``stern_bearing.onset_m``.
+    onset depth ``stern_bearing.onset_m``, the water film's ``mu_w L w^3`` over the segment length L.
     """
     sb = params.stern_bearing
     k = params.segment_stiffness_n_m
@@ -142,6 +157,9 @@ def contact_law_params(params) -> ContactLawParams:
         radius_m=params.shaft.radius_m,
         v_reg_m_s=params.solver.friction_v_reg_m_s,
         onset_m=sb.onset_m,
+        film_n_s_m2=sb.water_viscosity_pa_s * params.segment_length_m * sb.film_land_width_m**3,
+        film_lands=sb.film_lands,
+        film_min_gap_m=sb.film_min_gap_m,
     )
 
 

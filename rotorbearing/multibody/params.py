@@ -10,6 +10,7 @@ x = L. Lateral axes: y horizontal, z vertical (up); gravity acts along -z.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 from rotorbearing._validation import ParameterError, check_choice, check_int, check_real
@@ -286,6 +287,11 @@ class MultibodyParams:
                 f"got solver.stave_coupling = {self.solver.stave_coupling!r}"
             )
         self.housing.check_in(self)
+        lands = sb.film_lands * sb.film_land_width_m
+        if lands > math.pi * self.shaft.diameter_m:
+            raise ParameterError(
+                f"stern_bearing.film_lands x film_land_width_m = {sb.film_lands} x {sb.film_land_width_m:g} m = "
+                f"{lands:g} m must not exceed the journal's circumference pi D = {math.pi * self.shaft.diameter_m:g} m")
         fwd = self.forward_support.position_m
         if not 0.0 <= fwd < aft - sb.length_m:
             raise ParameterError(

@@ -58,6 +58,24 @@ class SternBearingParams:
         ``"contact"``: the segment contact, friction and staves; ``"linear"``: Exudyn's
         built-in linear springs at the segment centres (segment liner stiffness and
         contact damping, no clearance, no friction): the speed lower bound.
+    water_viscosity_pa_s : float
+        Dynamic viscosity of the water between the journal and the lands [Pa s]: the squeeze film
+        of :func:`rotorbearing.kernels.contact.film_force` (each land a parallel strip between two
+        water grooves, ``mu_w L w^3 / h^3`` per land). 0 (the default): no film, the contact law
+        alone. Fresh water is 1.0e-3 Pa s at 20 C (0.80e-3 at 30 C, 1.31e-3 at 10 C; sea water
+        about 8 % more); [0, 0.1].
+    film_lands : int
+        Lands around the bore (the staves' faces between the water grooves); 12, the stave
+        record's pitch pi D / 12 (48.4 mm on 185 mm). The first is centred at the bottom.
+    film_land_width_m : float
+        Circumferential width w of a land [m]: the pitch less one water groove; 0.040 m, an
+        assumed groove of about 8 mm with its chamfers (no source in the paper; the film force
+        goes with w^3, so 0.030-0.048 m spans a factor 4: a sensitivity).
+    film_min_gap_m : float
+        Gap below which a land counts as in contact [m]: its film coefficient is tapered to 0
+        from this gap to 0 (the liner carries that land; its damping is the contact law's).
+        5e-6 m, of the order of the combined roughness of a polymer stave and a bronze or
+        stainless sleeve (about 1-3 um Ra); (0, 1e-4].
     """
 
     length_m: float = 0.608
@@ -73,6 +91,10 @@ class SternBearingParams:
     bore_slope_z: float = 0.0
     onset_m: float = 1e-6
     model: str = "contact"
+    water_viscosity_pa_s: float = 0.0
+    film_lands: int = 12
+    film_land_width_m: float = 0.040
+    film_min_gap_m: float = 5e-6
 
     def __post_init__(self):
         check_real("stern_bearing.onset_m", self.onset_m, 0.0, 1e-3)
@@ -89,6 +111,14 @@ class SternBearingParams:
             check_real(f"stern_bearing.{name}", getattr(self, name), -0.05, 0.05)
         for name in ("bore_slope_y", "bore_slope_z"):
             check_real(f"stern_bearing.{name}", getattr(self, name), -0.1, 0.1)
+        check_real("stern_bearing.water_viscosity_pa_s", self.water_viscosity_pa_s, 0.0, 0.1)
+        check_int("stern_bearing.film_lands", self.film_lands, 3, 64)
+        check_real("stern_bearing.film_land_width_m", self.film_land_width_m, 0.0, 1.0, lo_open=True)
+        check_real("stern_bearing.film_min_gap_m", self.film_min_gap_m, 0.0, 1e-4, lo_open=True)
+        if self.water_viscosity_pa_s > 0.0 and self.model != "contact":
+            raise ParameterError(f"stern_bearing.water_viscosity_pa_s = {self.water_viscosity_pa_s:g} needs "
+                                 f"stern_bearing.model = 'contact' (the linear bearing has no gap); got "
+                                 f"{self.model!r}")
 
 
 @dataclass(frozen=True)

@@ -67,8 +67,8 @@ def _segments(q, h, basis, bore, cpar, spec, omega, friction, housing=None):
 
     ``h``: housing displacement (y, z) [m], the bore moving with it; ``housing``: None (rows hy, hz
     left zero), ``"given"`` (g held at ``mu F_n``) or ``"friction"`` (g = ``mu F_n``, held staves)."""
-    from rotorbearing.kernels.bearing import _segment_force_derivatives
-    from rotorbearing.kernels.contact import contact_point, surface_speed
+    from rotorbearing.kernels.bearing import _add_film_derivatives, _segment_force_derivatives
+    from rotorbearing.kernels.contact import contact_point, film_force, surface_speed
     from rotorbearing.kernels.friction import contact_pressure, signed_mu, sliding_speed
 
     n = bore.shape[0]
@@ -82,9 +82,11 @@ def _segments(q, h, basis, bore, cpar, spec, omega, friction, housing=None):
         mu = signed_mu(spec[0], spec[1], v, contact_pressure(fn, cpar[8]), cpar[6]) if friction else (0.0, 0.0, 0.0)
         ff = mu[0] * fn
         forces[i] = (-fn * ny + ff * nz, -fn * nz - ff * ny, ff)
-        if fn > 0.0 or fdd > 0.0:
+        if fn > 0.0 or fdd > 0.0 or cpar[9] > 0.0:
             der[i] = _segment_force_derivatives(em, ny, nz, fn, fdd, fdv, 0.0, 0.0, mu, cpar, housing is not None,
                                                 housing == "given", ff)
+            if cpar[9] > 0.0:  # the water film: damping only (no force at rest), the bearing element's own rows
+                _add_film_derivatives(der[i], film_force(ey_all[i], ez_all[i], 0.0, 0.0, cpar), housing is not None)
             if housing is None:
                 der[i, 3:] = 0.0
         fn_all[i], mu_all[i], dmu_all[i] = fn, mu[0], mu[1]
