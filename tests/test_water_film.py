@@ -219,3 +219,26 @@ def test_lands_wider_than_the_circumference_and_film_on_linear_bearing_are_refus
         dataclasses.replace(MultibodyParams(), stern_bearing=sb)
     with pytest.raises(ParameterError, match=r"water_viscosity_pa_s = 0\.001 needs stern_bearing\.model"):
         SternBearingParams(water_viscosity_pa_s=1e-3, model="linear")
+
+
+@pytest.mark.exudyn
+@pytest.mark.parametrize("water", [1e-3, 0.0])
+def test_rundown_static_equilibrium_is_at_rest(water):
+    """A run-down's later cases solve their static equilibrium from the previous case's moving final state
+    (rotorbearing.multibody.simulate.static_from). That solve once felt the velocity-dependent forces of the
+    guess: with the film, the calibrated_film campaign's static bearing force under 0.2 MPa read 28.5-38.1 kN
+    instead of 28.2 kN and at 43 rpm the solve failed; without it the contact damping moved the segment
+    forces by up to 0.6 %. The static equilibrium is at rest, so it is the same at every speed of a load:
+    quick preset, 87 -> 54 rpm, with and without water, the second case's static force and segment forces
+    equal the first's (from rest) within 1e-4."""
+    from rotorbearing.case.rundown import rundown_specs, run_rundown
+    from rotorbearing.case.spec import CaseOutputs
+
+    over = {"stern_bearing": {"water_viscosity_pa_s": water}}
+    specs = rundown_specs("quick", "0.2mpa", (87.0, 54.0), over, outputs=CaseOutputs(reference=False, keep_runs=True))
+    out = run_rundown(specs)
+    assert out.started_from == ("rest", "previous")
+    a, b = (r.run.info["static"] for r in out.results)
+    assert a["converged"] and b["converged"]
+    assert b["stern_bearing_force_n"] == pytest.approx(a["stern_bearing_force_n"], rel=1e-4)
+    np.testing.assert_allclose(b["segment_forces_n"], a["segment_forces_n"], rtol=1e-4)

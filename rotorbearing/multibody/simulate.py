@@ -281,11 +281,26 @@ def simulate_multibody(params, *, t_end_s=None, progress=False, law=None, max_wa
     return res
 
 
+def at_rest(state):
+    """``state`` (a RunState) with its second-order velocities zero (``ode2_t``): a static solve's guess."""
+    from rotorbearing.multibody.run_state import SYSTEM_STATE_PARTS
+
+    parts = list(state.system_state)
+    k = SYSTEM_STATE_PARTS.index("ode2_t")
+    parts[k] = np.zeros_like(np.asarray(parts[k], dtype=float))
+    return dataclasses.replace(state, system_state=tuple(parts))
+
+
 def static_from(built, initial_state=None):
     """Static equilibrium of the assembled model ``built`` (in place), solved from ``initial_state``.
 
     The previous run's state is only the starting guess of the static solve (its spin angles continue);
-    the solution does not depend on it. Far from equilibrium (the journal whirling round the bore, say)
+    the solution does not depend on it. The guess is taken at rest, its velocities zero: the equilibrium
+    is at rest, and Exudyn's static solver evaluates the forces at the velocities it is given, so that
+    the velocity-dependent forces (the liner's contact damping, the water film, every damper) of a
+    moving guess would otherwise enter the static solution (the water film did: under 0.2 MPa it moved the
+    static bearing force of a run-down's later speeds from 28.2 kN to up to 38 kN, and at 43 rpm the solve
+    failed; the contact damping moved the segment forces by up to 0.6 %). Far from equilibrium (the journal whirling round the bore, say)
     Newton can fail from there, so the solve is repeated from the assembled configuration, the guess
     every run from rest converges from, and the result says so
     (``StaticResult.retried_from_assembled``).
@@ -307,7 +322,7 @@ def static_from(built, initial_state=None):
     if initial_state is None:
         return equilibrate(built)
     assembled = capture_run_state(built, 0.0, configuration="Initial")
-    restore_run_state(built, initial_state)
+    restore_run_state(built, at_rest(initial_state))
     static = equilibrate(built)
     if static.converged:
         return static
