@@ -143,6 +143,8 @@ def main(argv=None) -> int:
     ap.add_argument("--stave-hz", type=float, help="override the preset's stave natural frequency [Hz]")
     ap.add_argument("--settle-s", type=float, help="override the preset's settling time after the ramp [s]")
     ap.add_argument("--record-s", type=float, help="override the preset's record length [s]")
+    ap.add_argument("--water-viscosity", type=float, help="water in the bearing [Pa s] (stern_bearing."
+                    "water_viscosity_pa_s, the lands' squeeze film; 1e-3: the preset calibrated_film; default none)")
     ap.add_argument("--realizations", type=int, default=None, help="ensemble size per speed (default 4; --quick 1)")
     ap.add_argument("--out", default="results/calibration_multibody", help="output folder")
     args = ap.parse_args(argv)
@@ -153,6 +155,11 @@ def main(argv=None) -> int:
             overrides.setdefault("operating", {})[key] = value
     if args.stave_hz:
         overrides["stave"] = {"natural_frequency_hz": args.stave_hz}
+    if args.water_viscosity is not None and not 0.0 <= args.water_viscosity <= 0.1:
+        ap.error(f"--water-viscosity must lie in [0, 0.1] Pa s (stern_bearing.water_viscosity_pa_s), got "
+                 f"{args.water_viscosity}")
+    if args.water_viscosity is not None:
+        overrides["stern_bearing"] = {"water_viscosity_pa_s": args.water_viscosity}
     run(speeds, args.out, overrides, args.realizations or (1 if args.quick else 4))
     return 0
 
