@@ -29,11 +29,13 @@ import numpy as np
 
 from rotorbearing.calibration.joint import bearing_mean
 from rotorbearing.calibration.plot import plot_mu_b_against_table1
-from rotorbearing.calibration.record import load_calibration, record_theta
+from rotorbearing.calibration.inverse import PARAMETER_NAMES
+from rotorbearing.calibration.record import load_calibration, record_theta, record_use
 from rotorbearing.case import CaseOutputs, CaseSpec
 from rotorbearing.case.ensemble import EnsembleSettings, bearing_friction_coefficient, ensemble_summary, run_ensemble
 from rotorbearing.friction import load_table1
 from rotorbearing.io import save_figure, save_json
+from rotorbearing.presets import preset_names
 from rotorbearing.units import rpm_to_surface_speed
 
 FIT_SPEEDS_RPM = (22.0, 27.0, 33.0, 43.0, 54.0, 87.0, 141.0)
@@ -104,20 +106,23 @@ def stave_level_point(theta, speed_rpm) -> dict:
     return {"stave_level_mu_b": b.mu_b, "stave_level_stick_fraction": b.stick_fraction}
 
 
-def run(speeds_rpm, out_dir, overrides=None, realizations=4) -> dict:
-    """All points, the summary and the figure (module docstring)."""
+def run(speeds_rpm, out_dir, overrides=None, realizations=4, preset=None) -> dict:
+    """All points, the summary and the figure (module docstring). ``preset``: the model (default the record's,
+    ``calibrated``); the stave-level prediction takes the model's values of the identified parameters where
+    they differ from the record's (``record_use``: a re-identified mu0, an overridden stave frequency)."""
     rec = load_calibration()
+    preset = rec.preset if preset is None else preset
     theta = record_theta(rec)
-    f_hz = (overrides or {}).get("stave", {}).get("natural_frequency_hz")
-    if f_hz:  # the stave-level prediction with the same stave: k = m (2 pi f)^2
-        theta[4] = theta[5] * (2.0 * np.pi * f_hz) ** 2
+    differs = record_use(CaseSpec.from_preset(preset, "0.2mpa", 87.0, overrides).params, rec)["differs"]
+    for name, value in differs.items():  # the stave-level prediction with the model's own values
+        theta[PARAMETER_NAMES.index(name)] = value
     table = load_table1()
     tab = dict(zip(map(float, table.speed_rpm), map(float, table.mu)))
     rows = []
     for n in speeds_rpm:
         row = {"speed_rpm": float(n), "table1": tab.get(float(n))}
         row.update(stave_level_point(theta, n))
-        row.update(multibody_point(n, rec.preset, overrides, realizations))
+        row.update(multibody_point(n, preset, overrides, realizations))
         for key in ("stave_level_mu_b", "multibody_mu_b"):
             mu = row[key]
             row[key.replace("mu_b", "residual")] = None if mu is None or row["table1"] is None else mu - row["table1"]
@@ -126,7 +131,7 @@ def run(speeds_rpm, out_dir, overrides=None, realizations=4) -> dict:
               f"multibody {row['multibody_mu_b']}  cpu {row['cpu_s']} s", flush=True)
     above = [{"speed_rpm": float(n), "table1": tab[float(n)], **stave_level_point(theta, n)}
              for n in sorted(tab) if n > max(FIT_SPEEDS_RPM)]
-    summary = {"preset": rec.preset, "load_case": "0.2mpa", "overrides": overrides or {},
+    summary = {"preset": preset, "load_case": "0.2mpa", "overrides": overrides or {}, "model_differs": differs,
                "realizations": realizations, "points": rows,
                "stave_level_above_141_rpm": above, "calibration": rec.to_dict()}
     out_dir = Path(out_dir)
@@ -143,8 +148,8 @@ def main(argv=None) -> int:
     ap.add_argument("--stave-hz", type=float, help="override the preset's stave natural frequency [Hz]")
     ap.add_argument("--settle-s", type=float, help="override the preset's settling time after the ramp [s]")
     ap.add_argument("--record-s", type=float, help="override the preset's record length [s]")
-    ap.add_argument("--water-viscosity", type=float, help="water in the bearing [Pa s] (stern_bearing."
-                    "water_viscosity_pa_s, the lands' squeeze film; 1e-3: the preset calibrated_film; default none)")
+    ap.add_argument("--preset", choices=preset_names(), default=None,
+                    help="the model (default the calibration record's preset, calibrated; calibrated_film: with water)")
     ap.add_argument("--realizations", type=int, default=None, help="ensemble size per speed (default 4; --quick 1)")
     ap.add_argument("--out", default="results/calibration_multibody", help="output folder")
     args = ap.parse_args(argv)
@@ -155,12 +160,7 @@ def main(argv=None) -> int:
             overrides.setdefault("operating", {})[key] = value
     if args.stave_hz:
         overrides["stave"] = {"natural_frequency_hz": args.stave_hz}
-    if args.water_viscosity is not None and not 0.0 <= args.water_viscosity <= 0.1:
-        ap.error(f"--water-viscosity must lie in [0, 0.1] Pa s (stern_bearing.water_viscosity_pa_s), got "
-                 f"{args.water_viscosity}")
-    if args.water_viscosity is not None:
-        overrides["stern_bearing"] = {"water_viscosity_pa_s": args.water_viscosity}
-    run(speeds, args.out, overrides, args.realizations or (1 if args.quick else 4))
+    run(speeds, args.out, overrides, args.realizations or (1 if args.quick else 4), args.preset)
     return 0
 
 

@@ -20,7 +20,7 @@ from rotorbearing.calibration.inverse import PARAMETER_NAMES
 from rotorbearing.presets import model_path
 
 __all__ = ["CALIBRATION_FILE", "IdentifiedParameter", "CalibrationRecord", "load_calibration",
-           "calibration_summary", "record_theta"]
+           "calibration_summary", "record_theta", "model_theta", "record_use"]
 
 #: The record's file in ``models/``.
 CALIBRATION_FILE = "calibration.toml"
@@ -126,6 +126,41 @@ def load_calibration(path=None) -> CalibrationRecord:
 def record_theta(record: CalibrationRecord):
     """The record's parameter vector over :data:`PARAMETER_NAMES`."""
     return [record.parameters[n].value for n in PARAMETER_NAMES]
+
+
+def model_theta(params) -> dict:
+    """The identified parameters' values in a multibody parameter set (``MultibodyParams``): the local
+    Stribeck law's ``mu0, mu1, a_s_m`` and the stave's damping ratio, stiffness ``m (2 pi f_n)^2`` [N/m]
+    and mass [kg]; None for the law's entries when the model's law is not a Stribeck record."""
+    law = params.friction_law
+    stribeck = getattr(law, "kind", None) == "stribeck"
+    st = params.stave
+    return {"mu0": law.mu0 if stribeck else None, "mu1": law.mu1 if stribeck else None,
+            "a_s_m": law.a_s_m if stribeck else None, "damping_ratio": st.damping_ratio,
+            "stiffness_n_m": st.mass_kg * (2.0 * math.pi * st.natural_frequency_hz) ** 2, "mass_kg": st.mass_kg}
+
+
+def record_use(params, record=None, rtol=1e-3) -> dict:
+    """Whether a model carries the record's identified set: ``{"used": bool, "differs": {name: value}}``,
+    ``used`` when every identified parameter equals the record's within ``rtol`` (relative), ``differs``
+    the model's values of those that do not (a preset that re-identifies one, or the uncalibrated default).
+
+    Examples
+    --------
+    >>> from rotorbearing.case.spec import CaseSpec
+    >>> record_use(CaseSpec.from_preset("calibrated", "0.2mpa", 87.0).params)["used"]
+    True
+    >>> sorted(record_use(CaseSpec.from_preset("default", "0.2mpa", 87.0).params)["differs"])
+    ['a_s_m', 'mass_kg', 'mu0', 'mu1', 'stiffness_n_m']
+    """
+    rec = load_calibration() if record is None else record
+    mine = model_theta(params)
+    differs = {}
+    for name in PARAMETER_NAMES:
+        want, have = rec.parameters[name].value, mine[name]
+        if have is None or abs(have - want) > rtol * abs(want):
+            differs[name] = have
+    return {"used": not differs, "differs": differs}
 
 
 def calibration_summary(path=None) -> dict:

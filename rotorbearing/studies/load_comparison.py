@@ -190,11 +190,17 @@ def _ensemble_block(records, outcomes, ensemble):
 
 def _calibration_entry(preset):
     """summary.json's ``calibration``: the joint calibration record (identified parameters, their
-    ranges and sources, the Table 1 residuals at stave and multibody level) and whether this run's
-    preset uses it (only the ``calibrated`` preset does; the default model is not calibrated)."""
+    ranges and sources, the Table 1 residuals at stave and multibody level), whether this run's model
+    carries its identified set (``used_by_this_run``: every identified parameter equal to the record's;
+    the default model is not calibrated) and the model's values of those that differ
+    (``model_differs``: a preset that re-identifies one, e.g. ``calibrated_film``'s mu0).
+    :func:`rotorbearing.calibration.record.record_use` on the 0.2 MPa model at 87 rpm."""
     from rotorbearing.calibration import calibration_summary
+    from rotorbearing.calibration.record import record_use
+    from rotorbearing.case.spec import CaseSpec
 
-    return {"used_by_this_run": preset == "calibrated", **calibration_summary()}
+    use = record_use(CaseSpec.from_preset(preset, "0.2mpa", 87.0).params)
+    return {"used_by_this_run": use["used"], "model_differs": use["differs"], **calibration_summary()}
 
 
 def _run(args, preset, out, workers, records, ensemble):

@@ -1,0 +1,152 @@
+"""The local law's static coefficient mu0 re-identified in the multibody model with water in the bearing.
+
+The joint calibration (models/calibration.toml) identified the local Stribeck law and the stave with the
+stave-level model (calibration.joint, eq. (1)): the journal held still. In the multibody model the water
+film (preset ``calibrated_film``) quiets the journal's lateral motion, and mu_b at 22-33 rpm rises by
+0.009-0.016 over the film-free model (from rest, scenarios/calibration_multibody.py), so that 27 rpm
+leaves Table 1's 0.02 (+0.027). Table 1 is a calibration target, so this script re-identifies one
+parameter of the local law against it in the multibody model itself: a scan of mu0 (the other law and
+stave parameters held at the joint fit), each point the calibration scenario's ensemble from rest
+(``--realizations`` per speed, 0.2 MPa, staves free, drive train, the preset's 0.2 s record) at Table 1's
+7 negative-slope speeds. Reported per mu0: mu_b and its residual at each speed, the worst residual, and
+the analysed stave's dominant frequency at 87 rpm (the Fig 3 band, the calibration's second target, is
+1.1-1.6 kHz). The consistent set is the mu0 interval over which every residual is within 0.02 (the
+issue's tolerance), bracketed by the scan's points.
+
+Run: ``python benchmarks/calibration_film_mu0.py [--mu0 0.804 0.795 ...] [--realizations 2] [--workers 2]``;
+writes ``calibration_film_mu0.{json,md}`` beside this file (a hand-written ``## Findings`` section is
+kept). About 5 s of CPU per realization and speed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+
+from rundown_record_length import write_report  # noqa: E402
+
+from rotorbearing.calibration.record import load_calibration  # noqa: E402
+from rotorbearing.io import versions  # noqa: E402
+from rotorbearing.presets import read_preset  # noqa: E402
+
+PRESET = "calibrated_film"
+SPEEDS_RPM = (22.0, 27.0, 33.0, 43.0, 54.0, 87.0, 141.0)
+TOLERANCE = 0.02
+DEFAULT_MU0 = (0.804, 0.795, 0.790, 0.785, 0.780, 0.775)
+
+
+def _scenario():
+    path = HERE.parent / "scenarios" / "calibration_multibody.py"
+    spec = importlib.util.spec_from_file_location("calibration_multibody", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def parse_args(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--mu0", type=float, nargs="+", default=list(DEFAULT_MU0), help="static coefficients [-]")
+    p.add_argument("--realizations", type=int, default=2, help="realizations per speed (>= 1; default 2)")
+    p.add_argument("--workers", type=int, default=2, help="processes (>= 1; default 2)")
+    p.add_argument("--out", type=Path, default=HERE)
+    args = p.parse_args(argv)
+    if args.workers < 1 or args.realizations < 1:
+        p.error(f"--workers and --realizations must be >= 1, got {args.workers} and {args.realizations}")
+    law = read_preset(PRESET)["params"]["friction_law"]
+    if any(not law["mu1"] < m <= 1.5 for m in args.mu0):
+        p.error(f"--mu0 must lie in ({law['mu1']}, 1.5] (above the preset's mu1), got {args.mu0}")
+    return args
+
+
+def run_point(task) -> dict:
+    """One mu0 at one speed: the scenario's ensemble point with the preset's law at that mu0."""
+    mu0, speed, realizations = task
+    law = dict(read_preset(PRESET)["params"]["friction_law"], mu0=float(mu0))
+    point = _scenario().multibody_point(speed, PRESET, {"friction_law": law}, realizations)
+    return {"mu0": float(mu0), **{k: point[k] for k in ("speed_rpm", "completed", "cpu_s", "multibody_mu_b",
+                                                         "multibody_mu_b_ci95", "stave_dominant_hz",
+                                                         "stick_fraction")}}
+
+
+def analyse(points, table) -> list:
+    """Per mu0: residuals per speed, the worst, and the 87-rpm stave frequency."""
+    out = []
+    for mu0 in sorted({p["mu0"] for p in points}, reverse=True):
+        mine = {p["speed_rpm"]: p for p in points if p["mu0"] == mu0}
+        res = {f"{n:g}": (None if mine[n]["multibody_mu_b"] is None else mine[n]["multibody_mu_b"] - table[n])
+               for n in SPEEDS_RPM}
+        vals = [r for r in res.values() if r is not None]
+        worst = max(vals, key=abs) if len(vals) == len(SPEEDS_RPM) else None
+        out.append({"mu0": mu0, "residuals": res, "worst_residual": worst,
+                    "within_tolerance": worst is not None and abs(worst) <= TOLERANCE,
+                    "stave_dominant_hz_87rpm": mine[87.0]["stave_dominant_hz"]})
+    return out
+
+
+def consistent_interval(rows) -> dict:
+    """The scanned mu0 values within tolerance, and the brackets of the interval they span."""
+    ok = sorted(r["mu0"] for r in rows if r["within_tolerance"])
+    allv = sorted(r["mu0"] for r in rows)
+    if not ok:
+        return {"within": [], "lower_bracket": None, "upper_bracket": None}
+    below = [m for m in allv if m < ok[0]]
+    above = [m for m in allv if m > ok[-1]]
+    return {"within": ok, "lower_bracket": [below[-1] if below else None, ok[0]],
+            "upper_bracket": [ok[-1], above[0] if above else None]}
+
+
+def markdown(res) -> str:
+    lines = ["# The local law's mu0 re-identified in the multibody model with the water film", "",
+             f"Generated by `benchmarks/calibration_film_mu0.py` (method in its docstring). Preset `{res['preset']}`, "
+             f"0.2 MPa, from rest, {res['realizations']} realization(s) per speed; {res['wall_s']:.0f} s wall, "
+             f"{res['cpu_s_total']:.0f} s of CPU. Residual = multibody mu_b - Table 1; tolerance "
+             f"{TOLERANCE:g}.", "",
+             "| mu0 | " + " | ".join(f"{n:g} rpm" for n in SPEEDS_RPM) + " | worst | within 0.02 | stave at 87 rpm [Hz] |",
+             "|---" * (len(SPEEDS_RPM) + 4) + "|"]
+    for r in res["rows"]:
+        cells = ["-" if r["residuals"][f"{n:g}"] is None else f"{r['residuals'][f'{n:g}']:+.4f}" for n in SPEEDS_RPM]
+        worst = "-" if r["worst_residual"] is None else f"{r['worst_residual']:+.4f}"
+        hz = "-" if r["stave_dominant_hz_87rpm"] is None else f"{r['stave_dominant_hz_87rpm']:.0f}"
+        lines.append(f"| {r['mu0']:.3f} | " + " | ".join(cells) + f" | {worst} | {'yes' if r['within_tolerance'] else 'no'}"
+                     f" | {hz} |")
+    c = res["consistent"]
+    lines += ["", f"Scanned mu0 within the tolerance: {', '.join(f'{m:.3f}' for m in c['within']) or 'none'}"
+              + ("" if not c["within"] else f"; the interval's lower end lies in {c['lower_bracket']}, its upper end "
+                 f"in {c['upper_bracket']} (None: not bracketed by the scan)."), ""]
+    return "\n".join(lines)
+
+
+def main(argv=None):
+    args = parse_args(argv)
+    rec = load_calibration()
+    table = {float(n): float(m) for n, m in zip(*_table1())}
+    tasks = [(m, n, args.realizations) for m in args.mu0 for n in SPEEDS_RPM]
+    t0 = time.perf_counter()
+    with ProcessPoolExecutor(max_workers=args.workers) as pool:
+        points = list(pool.map(run_point, tasks))
+    rows = analyse(points, table)
+    res = {"preset": PRESET, "calibration_record": rec.to_dict(), "realizations": args.realizations,
+           "speeds_rpm": list(SPEEDS_RPM), "tolerance": TOLERANCE, "points": points, "rows": rows,
+           "consistent": consistent_interval(rows), "wall_s": time.perf_counter() - t0,
+           "cpu_s_total": sum(p["cpu_s"] for p in points), "versions": versions()}
+    write_report(args.out, "calibration_film_mu0", res, markdown(res))
+    return 0 if all(p["completed"] == args.realizations for p in points) else 1
+
+
+def _table1():
+    from rotorbearing.friction.table import load_table1
+
+    t = load_table1()
+    keep = [i for i, n in enumerate(t.speed_rpm) if float(n) in SPEEDS_RPM]
+    return [float(t.speed_rpm[i]) for i in keep], [float(t.mu[i]) for i in keep]
+
+
+if __name__ == "__main__":
+    sys.exit(main())
