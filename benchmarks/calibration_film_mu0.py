@@ -13,15 +13,21 @@ the analysed stave's dominant frequency at 87 rpm (the Fig 3 band, the calibrati
 1.1-1.6 kHz). The consistent set is the mu0 interval over which every residual is within 0.02 (the
 issue's tolerance), bracketed by the scan's points.
 
-Run: ``python benchmarks/calibration_film_mu0.py [--mu0 0.804 0.795 ...] [--realizations 2] [--workers 2]``;
-writes ``calibration_film_mu0.{json,md}`` beside this file (a hand-written ``## Findings`` section is
-kept). About 5 s of CPU per realization and speed.
+``--protocol rundown``: the rig's protocol instead, as the campaign runs it (Table 1 was measured in a
+slow run-down): each realization one run-down 141 -> 22 rpm, every speed from the previous speed's final
+state (``case.rundown``), the realizations those of the preset's ensemble (the campaign's own, without
+the constant-friction reference); writes ``calibration_film_mu0_rundown.{json,md}``.
+
+Run: ``python benchmarks/calibration_film_mu0.py [--mu0 0.804 0.795 ...] [--realizations 2] [--workers 2]
+[--protocol rest|rundown]``; writes ``calibration_film_mu0.{json,md}`` beside this file (a hand-written
+``## Findings`` section is kept). About 5 s of CPU per realization and speed.
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib.util
+import json
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
@@ -55,6 +61,10 @@ def parse_args(argv=None):
     p.add_argument("--mu0", type=float, nargs="+", default=list(DEFAULT_MU0), help="static coefficients [-]")
     p.add_argument("--realizations", type=int, default=2, help="realizations per speed (>= 1; default 2)")
     p.add_argument("--workers", type=int, default=2, help="processes (>= 1; default 2)")
+    p.add_argument("--protocol", choices=("rest", "rundown"), default="rest",
+                   help="each speed from rest (default, the calibration scenario's) or the campaign's run-down")
+    p.add_argument("--merge", type=Path, nargs="+", default=[], metavar="JSON",
+                   help="earlier outputs of this script (same protocol) whose points join this run's")
     p.add_argument("--out", type=Path, default=HERE)
     args = p.parse_args(argv)
     if args.workers < 1 or args.realizations < 1:
@@ -73,6 +83,44 @@ def run_point(task) -> dict:
     return {"mu0": float(mu0), **{k: point[k] for k in ("speed_rpm", "completed", "cpu_s", "multibody_mu_b",
                                                          "multibody_mu_b_ci95", "stave_dominant_hz",
                                                          "stick_fraction")}}
+
+
+def run_chain(task) -> list:
+    """One mu0, one realization of the preset's ensemble: the run-down 141 -> 22 rpm under 0.2 MPa, per speed
+    its mu_b and the analysed stave's dominant frequency."""
+    from rotorbearing.case.ensemble import bearing_friction_coefficient, preset_ensemble, realization_spec
+    from rotorbearing.case.rundown import run_rundown, rundown_specs
+    from rotorbearing.case.spec import CaseOutputs
+
+    mu0, index = task
+    law = dict(read_preset(PRESET)["params"]["friction_law"], mu0=float(mu0))
+    settings = preset_ensemble(PRESET)
+    specs = rundown_specs(PRESET, "0.2mpa", sorted(SPEEDS_RPM, reverse=True), {"friction_law": law},
+                          outputs=CaseOutputs(reference=False))
+    t0 = time.process_time()
+    chain = run_rundown([realization_spec(s, settings, index)[0] for s in specs])
+    cpu = time.process_time() - t0
+    return [{"mu0": float(mu0), "index": index, "speed_rpm": r.spec.speed_rpm, "success": bool(r.success),
+             "mu_b": bearing_friction_coefficient(r) if r.success else None,
+             "stave_dominant_hz": r.summary.stave_dominant_hz, "cpu_s": cpu / len(specs)} for r in chain.results]
+
+
+def rundown_points(chains) -> list:
+    """Per (mu0, speed): the realizations' mean mu_b with its 95 % interval, as the scan's points."""
+    from rotorbearing.analysis.stats import mean_interval
+
+    rows = [p for chain in chains for p in chain]
+    out = []
+    for mu0 in sorted({p["mu0"] for p in rows}, reverse=True):
+        for n in SPEEDS_RPM:
+            mine = [p for p in rows if p["mu0"] == mu0 and p["speed_rpm"] == n]
+            mus = [p["mu_b"] for p in mine if p["mu_b"] is not None]
+            hz = [p["stave_dominant_hz"] for p in mine if p["stave_dominant_hz"] is not None]
+            ci = mean_interval(mus).to_dict() if mus else None
+            out.append({"mu0": mu0, "speed_rpm": n, "completed": len(mus), "cpu_s": sum(p["cpu_s"] for p in mine),
+                        "multibody_mu_b": ci["mean"] if ci else None, "multibody_mu_b_ci95": ci["ci95"] if ci else None,
+                        "stave_dominant_hz": sum(hz) / len(hz) if hz else None, "stick_fraction": None})
+    return out
 
 
 def analyse(points, table) -> list:
@@ -102,10 +150,28 @@ def consistent_interval(rows) -> dict:
             "upper_bracket": [ok[-1], above[0] if above else None]}
 
 
+def merged(res, earlier, table) -> dict:
+    """``res`` with the points of ``earlier`` outputs (same protocol and realizations; a scan refined in steps)
+    joined, this run's points winning at a repeated mu0, and the rows, consistent set and totals recomputed."""
+    points, runs = list(res["points"]), list(res["runs"])
+    mine = {p["mu0"] for p in points}
+    for old in earlier:
+        if old.get("protocol", "rest") != res["protocol"] or old["realizations"] != res["realizations"]:
+            raise SystemExit(f"--merge: an output of protocol {old.get('protocol', 'rest')!r} with "
+                             f"{old['realizations']} realizations, this run {res['protocol']!r} / {res['realizations']}")
+        points += [p for p in old["points"] if p["mu0"] not in mine]
+        runs += old.get("runs", [{"mu0": sorted({p["mu0"] for p in old["points"]}, reverse=True),
+                                  "wall_s": old["wall_s"], "cpu_s": old["cpu_s_total"]}])
+    rows = analyse(points, table)
+    return {**res, "points": points, "rows": rows, "consistent": consistent_interval(rows), "runs": runs,
+            "wall_s": sum(r["wall_s"] for r in runs), "cpu_s_total": sum(r["cpu_s"] for r in runs)}
+
+
 def markdown(res) -> str:
     lines = ["# The local law's mu0 re-identified in the multibody model with the water film", "",
              f"Generated by `benchmarks/calibration_film_mu0.py` (method in its docstring). Preset `{res['preset']}`, "
-             f"0.2 MPa, from rest, {res['realizations']} realization(s) per speed; {res['wall_s']:.0f} s wall, "
+             f"0.2 MPa, {'from rest' if res.get('protocol', 'rest') == 'rest' else 'run-down 141 -> 22 rpm'}, "
+             f"{res['realizations']} realization(s) per speed; {res['wall_s']:.0f} s wall, "
              f"{res['cpu_s_total']:.0f} s of CPU. Residual = multibody mu_b - Table 1; tolerance "
              f"{TOLERANCE:g}.", "",
              "| mu0 | " + " | ".join(f"{n:g} rpm" for n in SPEEDS_RPM) + " | worst | within 0.02 | stave at 87 rpm [Hz] |",
@@ -127,16 +193,20 @@ def main(argv=None):
     args = parse_args(argv)
     rec = load_calibration()
     table = {float(n): float(m) for n, m in zip(*_table1())}
-    tasks = [(m, n, args.realizations) for m in args.mu0 for n in SPEEDS_RPM]
     t0 = time.perf_counter()
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
-        points = list(pool.map(run_point, tasks))
-    rows = analyse(points, table)
-    res = {"preset": PRESET, "calibration_record": rec.to_dict(), "realizations": args.realizations,
-           "speeds_rpm": list(SPEEDS_RPM), "tolerance": TOLERANCE, "points": points, "rows": rows,
-           "consistent": consistent_interval(rows), "wall_s": time.perf_counter() - t0,
-           "cpu_s_total": sum(p["cpu_s"] for p in points), "versions": versions()}
-    write_report(args.out, "calibration_film_mu0", res, markdown(res))
+        if args.protocol == "rest":
+            points = list(pool.map(run_point, [(m, n, args.realizations) for m in args.mu0 for n in SPEEDS_RPM]))
+        else:
+            points = rundown_points(list(pool.map(run_chain, [(m, i) for m in args.mu0
+                                                                for i in range(args.realizations)])))
+    res = {"preset": PRESET, "protocol": args.protocol, "calibration_record": rec.to_dict(),
+           "realizations": args.realizations, "speeds_rpm": list(SPEEDS_RPM), "tolerance": TOLERANCE,
+           "points": points, "runs": [{"mu0": sorted(set(args.mu0), reverse=True), "wall_s": time.perf_counter() - t0,
+                                       "cpu_s": sum(p["cpu_s"] for p in points)}], "versions": versions()}
+    res = merged(res, [json.loads(path.read_text()) for path in args.merge], table)
+    stem = "calibration_film_mu0" + ("" if args.protocol == "rest" else "_rundown")
+    write_report(args.out, stem, res, markdown(res))
     return 0 if all(p["completed"] == args.realizations for p in points) else 1
 
 

@@ -195,6 +195,32 @@ def test_calibrated_multibody_mu_b_against_table1_at_every_speed(tmp_path):
     assert (tmp_path / "mu_b_vs_table1.png").stat().st_size > 10000
 
 
+@pytest.mark.exudyn
+def test_calibrated_film_rundown_mu_b_against_table1_at_every_speed():
+    """The preset calibrated_film (water in the bearing, mu0 re-identified) through the campaign's protocol:
+    realization 0 of its ensemble, one run-down 141 -> 22 rpm under 0.2 MPa (staves free, drive train, each
+    speed from the previous one's final state; about 30 s of CPU). Its bearing-level mu_b is within 0.02 of
+    Table 1 (published, models/table1_friction.csv; the issue's tolerance) at each of the 7 speeds.
+    benchmarks/calibration_film_mu0_rundown.md measured the 4-realization mean at worst -0.017 (22 rpm) at
+    mu0 0.765, and +0.021 (27 rpm) with the joint fit's 0.804, so the test fails if the film, the law or the
+    hand-over moves mu_b by about 0.003 toward the edge. Every case completes and none whirls (orbit below
+    0.1 mm peak to peak: the calibrated preset without water whirled at 22 rpm with 0.9-1.1 mm)."""
+    from rotorbearing.case.ensemble import bearing_friction_coefficient, preset_ensemble, realization_spec
+    from rotorbearing.case.rundown import RUNDOWN_SPEEDS_RPM, run_rundown, rundown_specs
+    from rotorbearing.case.spec import CaseOutputs
+
+    settings = preset_ensemble("calibrated_film")
+    specs = rundown_specs("calibrated_film", "0.2mpa", RUNDOWN_SPEEDS_RPM, outputs=CaseOutputs(reference=False))
+    chain = run_rundown([realization_spec(s, settings, 0)[0] for s in specs])
+    assert chain.started_from == ("rest",) + ("previous",) * 6
+    v, mu_table = table1_targets()
+    table = dict(zip((22.0, 27.0, 33.0, 43.0, 54.0, 87.0, 141.0), mu_table))
+    residuals = {r.spec.speed_rpm: bearing_friction_coefficient(r) - table[r.spec.speed_rpm] for r in chain.results}
+    assert all(r.success for r in chain.results)
+    assert all(abs(x) <= TABLE1_TOLERANCE for x in residuals.values()), residuals
+    assert all(2e6 * max(r.summary.orbit_amplitude_y_m, r.summary.orbit_amplitude_z_m) < 100.0 for r in chain.results)
+
+
 def test_fit_joint_bad_input_and_fixed_point():
     """fit_joint: bad starts and band raise ParameterError naming them; with every parameter fixed (degenerate
     bounds) it returns that point, whose residuals are joint_residuals' own at it (no optimisation)."""

@@ -198,8 +198,8 @@ def test_calibrated_tight_preset_is_the_calibrated_one_with_a_0_1_mm_clearance()
 def test_calibrated_film_preset_is_the_calibrated_one_with_water():
     """models/presets/calibrated_film.toml is the calibrated preset with two changes: the water in the bearing,
     stern_bearing.water_viscosity_pa_s = 1.0e-3 Pa s (fresh water at 20 C; land geometry the model's
-    defaults), and the local law's mu0 = 0.750, inside the interval benchmarks/calibration_film_mu0.json
-    finds consistent with Table 1 (its scanned points within 0.02 bracket it); every other table value by
+    defaults), and the local law's mu0 = 0.765, a scanned point within 0.02 of Table 1 at all 7 speeds in
+    both scans of benchmarks/calibration_film_mu0*.json (from rest and in the run-down); every other table value by
     value equal to calibrated.toml's, the ensemble too. The built parameters carry both, the kernels' film
     coefficient is mu_w L_seg w^3, and record_use names mu0 as the one identified parameter that differs from
     models/calibration.toml (calibrated_tight carries the record's set unchanged)."""
@@ -214,7 +214,7 @@ def test_calibrated_film_preset_is_the_calibrated_one_with_water():
     c, f = presets_mod.read_preset("calibrated"), presets_mod.read_preset("calibrated_film")
     assert f["params"].pop("stern_bearing") == {"water_viscosity_pa_s": 1.0e-3}
     law_f, law_c = f["params"].pop("friction_law"), c["params"].pop("friction_law")
-    assert law_f.pop("mu0") == 0.750 and law_c.pop("mu0") == 0.804 and law_f == law_c
+    assert law_f.pop("mu0") == 0.765 and law_c.pop("mu0") == 0.804 and law_f == law_c
     for table in ("params", "replay", "analysis"):
         _same(f[table], c[table], f"calibrated_film.{table}")
     assert preset_ensemble("calibrated_film") == preset_ensemble("calibrated")
@@ -222,11 +222,11 @@ def test_calibrated_film_preset_is_the_calibrated_one_with_water():
     assert p.stern_bearing.water_viscosity_pa_s == 1.0e-3
     assert contact_law_params(p).film_n_s_m2 == pytest.approx(1.0e-3 * (0.608 / 6) * 0.040**3, rel=1e-12)
     assert CaseSpec.from_preset("calibrated", "0.2mpa", 22.0).params.stern_bearing.water_viscosity_pa_s == 0.0
-    assert record_use(p) == {"used": False, "differs": {"mu0": 0.750}}
+    assert record_use(p) == {"used": False, "differs": {"mu0": 0.765}}
     assert record_use(CaseSpec.from_preset("calibrated_tight", "0.2mpa", 22.0).params)["used"]
-    scan = json.loads((Path(__file__).resolve().parents[1] / "benchmarks" / "calibration_film_mu0.json").read_text())
-    lo, hi = scan["consistent"]["lower_bracket"], scan["consistent"]["upper_bracket"]
-    assert lo[1] <= p.friction_law.mu0 <= hi[0]
+    for stem in ("calibration_film_mu0", "calibration_film_mu0_rundown"):
+        path = Path(__file__).resolve().parents[1] / "benchmarks" / f"{stem}.json"
+        assert p.friction_law.mu0 in json.loads(path.read_text())["consistent"]["within"], stem
 
 
 def test_fe_preset_is_the_default_on_the_fe_shaft():
