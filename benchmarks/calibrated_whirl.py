@@ -46,20 +46,32 @@ VARIANTS = ((1.0, {}), (0.5, {}), (1.0, {"contact_damping_ratio_s": 3.0}), (1.0,
 KEYS = ("mu_b", "orbit_ptp_y_um", "orbit_ptp_z_um", "orbit_turns")
 
 
-def parse_args(argv=None):
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--speeds", type=float, nargs="+", default=[22.0, 33.0], help="shaft speeds [rpm]")
+def hold_parser(doc, *, speeds=True):
+    """The options of a whirl study: ``--speeds`` (if ``speeds``), ``--hold-s``, ``--workers``, ``--out``;
+    :func:`checked` validates them."""
+    p = argparse.ArgumentParser(description=doc.splitlines()[0])
+    if speeds:
+        p.add_argument("--speeds", type=float, nargs="+", default=[22.0, 33.0], help="shaft speeds [rpm]")
     p.add_argument("--hold-s", type=float, default=2.0, help="record held at each speed [s] (default 2)")
     p.add_argument("--workers", type=int, default=2, help="processes (>= 1; default 2)")
     p.add_argument("--out", type=Path, default=HERE)
+    return p
+
+
+def checked(p, argv=None):
+    """Parse ``argv`` with the parser of :func:`hold_parser`; exit 2 naming a bad value."""
     args = p.parse_args(argv)
     if args.workers < 1:
         p.error(f"--workers must be >= 1, got {args.workers}")
     if not WINDOW_S <= args.hold_s <= 10.0:
         p.error(f"--hold-s must lie in [{WINDOW_S:g}, 10] s, got {args.hold_s}")
-    if any(not 22.0 <= n <= 141.0 for n in args.speeds):
+    if any(not 22.0 <= n <= 141.0 for n in getattr(args, "speeds", ())):
         p.error(f"--speeds must lie in [22, 141] rpm (the campaign's range), got {args.speeds}")
     return args
+
+
+def parse_args(argv=None):
+    return checked(hold_parser(__doc__), argv)
 
 
 def run_one(task) -> dict:

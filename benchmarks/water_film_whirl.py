@@ -22,7 +22,6 @@ Run: ``python benchmarks/water_film_whirl.py [--hold-s 2] [--workers 2]``; write
 
 from __future__ import annotations
 
-import argparse
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
@@ -31,8 +30,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
-from calibrated_whirl import markdown, run_one  # noqa: E402
-from rundown_dwell_convergence import WINDOW_S  # noqa: E402
+from calibrated_whirl import checked, hold_parser, markdown, run_one  # noqa: E402
 from rundown_record_length import write_report  # noqa: E402
 
 from rotorbearing.io import versions  # noqa: E402
@@ -48,16 +46,7 @@ VARIANTS = ({}, {"water_viscosity_pa_s": 0.0}, {"water_viscosity_pa_s": 0.8}, {"
 
 
 def parse_args(argv=None):
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--hold-s", type=float, default=2.0, help="record held at each speed [s] (default 2)")
-    p.add_argument("--workers", type=int, default=2, help="processes (>= 1; default 2)")
-    p.add_argument("--out", type=Path, default=HERE)
-    args = p.parse_args(argv)
-    if args.workers < 1:
-        p.error(f"--workers must be >= 1, got {args.workers}")
-    if not WINDOW_S <= args.hold_s <= 10.0:
-        p.error(f"--hold-s must lie in [{WINDOW_S:g}, 10] s, got {args.hold_s}")
-    return args
+    return checked(hold_parser(__doc__, speeds=False), argv)
 
 
 def main(argv=None):
