@@ -2,7 +2,7 @@
 
 A separate, labelled category (STYLE.md habit 8): the expected values in
 tests/golden/load_comparison_verdicts.json are what the model computed (results/load_comparison/
-summary.json as committed, made by the README's main command `rotorbearing run load-comparison`: 14
+summary.json as committed, made by `rotorbearing run load-comparison`, the default preset's campaign: 14
 cases, each an ensemble of seeded realizations), not a closed form or a published number. The file is
 regenerated on purpose by tests/golden/update_load_comparison_golden.py. What each test protects:
 

@@ -315,7 +315,8 @@ def test_case_signals_path_never_takes_the_other_protocols_file(tmp_path):
 
 def test_every_preset_has_its_own_default_folder_and_the_cli_offers_every_preset():
     """Without --out a preset's campaign goes to its own folder (the default preset's to
-    results/load_comparison, the README's), so that e.g. `--preset fe` cannot replace the committed
+    results/load_comparison, the calibrated_film preset's, the README's main job, to
+    results/load_comparison_calibrated_film), so that e.g. `--preset fe` cannot replace the committed
     campaign's summary; --preset offers every preset file (models/presets/*.toml) and refuses an
     unknown name with exit 2 (argparse)."""
     from rotorbearing.presets import preset_names
