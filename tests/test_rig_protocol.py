@@ -281,36 +281,50 @@ def _load_run_state(path):
 
 
 @pytest.mark.exudyn
-def test_static_solve_from_a_whirl_state_is_retried():
+def test_static_solve_from_a_whirl_state_is_at_rest_and_retried():
     """A continuation's static solve takes the previous state only as its starting guess, so its solution
     must not depend on it. The recorded state tests/golden/whirl_state_54rpm.npz (the calibrated preset's
     zero-load run-down at 54 rpm, the journal whirling round the bore; tests/golden/make_whirl_state.py)
-    makes Newton fail at 43 rpm, which failed that case of the calibrated campaign. static_from retries
-    from the assembled configuration: converged, flagged, and equal to the static solve of a run from rest
-    (unique equilibrium: segment forces within 1e-6 of the largest, the eccentricities within 1e-9 m)."""
+    made Newton fail at 43 rpm, which failed that case of the calibrated campaign. The cause was the guess's
+    velocities (Exudyn's static solver evaluates the forces at them: the liner's contact damping of the
+    whirl): restored with them, Newton still fails. static_from takes the guess at rest (simulate.at_rest)
+    and converges from it without a retry. A guess whose positions alone are far off (the recorded
+    displacements tripled) still fails at rest, and static_from retries from the assembled configuration:
+    converged and flagged. Both equal the static solve of a run from rest (unique equilibrium: segment
+    forces within 1e-6 of the largest, the eccentricities within 1e-9 m)."""
+    import dataclasses
     from pathlib import Path
 
     from rotorbearing.multibody.build import build_multibody
     from rotorbearing.multibody.run_state import restore_run_state
-    from rotorbearing.multibody.simulate import static_from
+    from rotorbearing.multibody.simulate import at_rest, static_from
     from rotorbearing.multibody.static import equilibrate
 
     p = preset_params("zero-load", 43.0, "calibrated")
     p = R(p, operating=R(p.operating, start="previous"))
     state = _load_run_state(Path(__file__).parent / "golden" / "whirl_state_54rpm.npz")
+    parts = list(state.system_state)
+    parts[0] = 3.0 * np.asarray(parts[0], dtype=float)
+    far = dataclasses.replace(state, system_state=tuple(parts))
 
     def built():
         b = build_multibody(p)
         b.mbs.Assemble()
         return b
 
-    plain = built()
-    restore_run_state(plain, state)
-    assert not equilibrate(plain).converged  # the recorded guess does make Newton fail
-    got = static_from(built(), state)
+    def solved_from(guess):
+        b = built()
+        restore_run_state(b, guess)
+        return equilibrate(b).converged
+
+    assert not solved_from(state)  # the recorded guess, moving, does make Newton fail
+    assert not solved_from(at_rest(far))  # so does the far one, even at rest
     ref = equilibrate(built())
-    assert got.converged and got.retried_from_assembled and ref.converged and not ref.retried_from_assembled
-    assert got.to_dict()["retried_from_assembled"] is True and "retried_from_assembled" not in ref.to_dict()
-    np.testing.assert_allclose(got.segment_forces_n, ref.segment_forces_n, rtol=0,
-                               atol=1e-6 * np.max(ref.segment_forces_n))
-    np.testing.assert_allclose(got.eccentricity_m, ref.eccentricity_m, rtol=0, atol=1e-9)
+    assert ref.converged and not ref.retried_from_assembled and "retried_from_assembled" not in ref.to_dict()
+    for guess, retried in ((state, False), (far, True)):
+        got = static_from(built(), guess)
+        assert got.converged and got.retried_from_assembled is retried
+        assert ("retried_from_assembled" in got.to_dict()) is retried
+        np.testing.assert_allclose(got.segment_forces_n, ref.segment_forces_n, rtol=0,
+                                   atol=1e-6 * np.max(ref.segment_forces_n))
+        np.testing.assert_allclose(got.eccentricity_m, ref.eccentricity_m, rtol=0, atol=1e-9)

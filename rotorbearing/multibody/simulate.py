@@ -300,7 +300,8 @@ def static_from(built, initial_state=None):
     the velocity-dependent forces (the liner's contact damping, the water film, every damper) of a
     moving guess would otherwise enter the static solution (the water film did: under 0.2 MPa it moved the
     static bearing force of a run-down's later speeds from 28.2 kN to up to 38 kN, and at 43 rpm the solve
-    failed; the contact damping moved the segment forces by up to 0.6 %). Far from equilibrium (the journal whirling round the bore, say)
+    failed; the contact damping moved the segment forces by up to 0.6 %, and a whirling guess made Newton
+    fail). Far from equilibrium (a guess whose positions alone are far off)
     Newton can fail from there, so the solve is repeated from the assembled configuration, the guess
     every run from rest converges from, and the result says so
     (``StaticResult.retried_from_assembled``).

@@ -1,6 +1,6 @@
 """Write tests/golden/load_comparison_verdicts.json from a load-comparison run's summary.json (by hand, on purpose).
 
-Run after a rerun of the README's main command whose verdicts changed for a stated reason:
+Run after a rerun of the default campaign (`rotorbearing run load-comparison`) whose verdicts changed for a stated reason:
 ``python tests/golden/update_load_comparison_golden.py results/load_comparison/summary.json "why"``.
 The file holds what the model computed (a golden regression file, not a validation reference).
 """
@@ -27,7 +27,7 @@ def golden_from_summary(summary: dict, why: str) -> dict:
     return {
         "label": "GOLDEN REGRESSION FILE (STYLE.md habit 8: a separate, labelled category; not a validation "
                  "reference). These numbers are what the model computed, not what the paper or a closed form says.",
-        "source": f"results/load_comparison/summary.json written by the README's main command `rotorbearing run "
+        "source": f"results/load_comparison/summary.json written by the default campaign `rotorbearing run "
                   f"load-comparison` (preset {summary['preset']}: 14 cases x {summary['ensemble']['realizations']} "
                   f"seeded realizations, base seed {summary['ensemble']['base_seed']}); {why}; versions: "
                   + ", ".join(f"{k} {val}" for k, val in v.items()),
