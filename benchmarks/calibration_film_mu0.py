@@ -26,6 +26,7 @@ Run: ``python benchmarks/calibration_film_mu0.py [--mu0 0.804 0.795 ...] [--real
 from __future__ import annotations
 
 import argparse
+import functools
 import importlib.util
 import json
 import sys
@@ -48,7 +49,9 @@ TOLERANCE = 0.02
 DEFAULT_MU0 = (0.804, 0.795, 0.790, 0.785, 0.780, 0.775)
 
 
+@functools.lru_cache(maxsize=1)
 def _scenario():
+    """scenarios/calibration_multibody.py as a module, loaded once per process."""
     path = HERE.parent / "scenarios" / "calibration_multibody.py"
     spec = importlib.util.spec_from_file_location("calibration_multibody", path)
     mod = importlib.util.module_from_spec(spec)

@@ -131,13 +131,14 @@ def record_theta(record: CalibrationRecord):
 def model_theta(params) -> dict:
     """The identified parameters' values in a multibody parameter set (``MultibodyParams``): the local
     Stribeck law's ``mu0, mu1, a_s_m`` and the stave's damping ratio, stiffness ``m (2 pi f_n)^2`` [N/m]
-    and mass [kg]; None for the law's entries when the model's law is not a Stribeck record."""
+    and mass [kg] (``StaveParams.stiffness_n_m``, over the reference length the record's mass refers to); None
+    for the law's entries when the model's law is not a Stribeck record."""
     law = params.friction_law
     stribeck = getattr(law, "kind", None) == "stribeck"
     st = params.stave
     return {"mu0": law.mu0 if stribeck else None, "mu1": law.mu1 if stribeck else None,
             "a_s_m": law.a_s_m if stribeck else None, "damping_ratio": st.damping_ratio,
-            "stiffness_n_m": st.mass_kg * (2.0 * math.pi * st.natural_frequency_hz) ** 2, "mass_kg": st.mass_kg}
+            "stiffness_n_m": st.stiffness_n_m, "mass_kg": st.mass_kg}
 
 
 def record_use(params, record=None, rtol=1e-3) -> dict:

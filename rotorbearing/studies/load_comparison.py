@@ -195,12 +195,12 @@ def _calibration_entry(preset):
     the default model is not calibrated) and the model's values of those that differ
     (``model_differs``: a preset that re-identifies one, e.g. ``calibrated_film``'s mu0).
     :func:`rotorbearing.calibration.record.record_use` on the 0.2 MPa model at 87 rpm."""
-    from rotorbearing.calibration import calibration_summary
-    from rotorbearing.calibration.record import record_use
+    from rotorbearing.calibration.record import load_calibration, record_use
     from rotorbearing.case.spec import CaseSpec
 
-    use = record_use(CaseSpec.from_preset(preset, "0.2mpa", 87.0).params)
-    return {"used_by_this_run": use["used"], "model_differs": use["differs"], **calibration_summary()}
+    rec = load_calibration()  # read once: the entry and the comparison (calibration_summary() is rec.to_dict())
+    use = record_use(CaseSpec.from_preset(preset, "0.2mpa", 87.0).params, rec)
+    return {"used_by_this_run": use["used"], "model_differs": use["differs"], **rec.to_dict()}
 
 
 def _run(args, preset, out, workers, records, ensemble):
