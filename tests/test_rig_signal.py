@@ -279,7 +279,7 @@ def test_rig_signal_sensitivity_run_is_one_run_through_run_case():
     samples) and the largest amplitude over all staves."""
     from rotorbearing.studies.rig_signal import case_spec, run_case
 
-    spec = case_spec("zero-load", 87.0, True, {"mass_kg": 150.0}, reference=False)
+    spec = case_spec("zero-load", 87.0, "quick", {"mass_kg": 150.0}, reference=False)
     assert spec.params.housing.mass_kg == 150.0 and not spec.replay.enabled and not spec.outputs.reference
     out = run_case(spec)
     assert out["status"] == "success" and out["reference_status"] is None and "reference" not in out
@@ -287,3 +287,35 @@ def test_rig_signal_sensitivity_run_is_one_run_through_run_case():
     assert abs(t_daq.size - 1000) <= 2 and np.all(np.isfinite(a_daq))
     assert np.median(np.diff(t_daq)) == pytest.approx(1e-4, rel=1e-9)
     assert out["model_stave_amplitude_m"] > 0.0
+
+
+def test_rig_signal_preset_is_that_presets_model_with_the_housing():
+    """``--preset NAME`` runs NAME's model (models/presets/calibrated_film.toml: water 1.0e-3 Pa s, the drive
+    train, the re-identified mu0 0.765) with the housing added, for the model runs, S2's long records and
+    the sensitivity runs alike, and writes beside the default's folder (results/rig_signal_calibrated_film)."""
+    from rotorbearing.case import CaseSpec
+    from rotorbearing.studies.rig_signal import DEFAULT_OUT, case_spec, harmonic_specs
+    from rotorbearing.studies.preset_option import preset_out_dir
+
+    bare = CaseSpec.from_preset("calibrated_film", "0.2mpa", 87.0).params
+    specs = [case_spec("0.2mpa", 87.0, "calibrated_film"), *harmonic_specs(87.0, 4, "calibrated_film").values(),
+             case_spec("0.2mpa", 87.0, "calibrated_film", {"mass_kg": 150.0}, reference=False)]
+    for sp in specs:
+        p = sp.params
+        assert p.housing.enabled and not bare.housing.enabled
+        assert p.stern_bearing.water_viscosity_pa_s == 1.0e-3 and p.drive.model == "train"
+        assert p.friction_law == bare.friction_law and p.friction_law.mu0 == 0.765
+        assert p.stave == bare.stave
+    assert case_spec("0.2mpa", 87.0).params.stern_bearing.water_viscosity_pa_s == 0.0
+    assert preset_out_dir(DEFAULT_OUT, "calibrated_film") == DEFAULT_OUT.parent / "rig_signal_calibrated_film"
+
+
+def test_rig_signal_quick_with_another_preset_is_exit_2_before_computing(tmp_path, capsys):
+    """--quick is the quick preset: with --preset calibrated_film it is refused (exit 2, both named), nothing
+    written."""
+    from rotorbearing.cli import main as cli_main
+
+    out = tmp_path / "o"
+    assert cli_main(["run", "rig-signal", "--quick", "--preset", "calibrated_film", "--out", str(out)]) == 2
+    assert "--preset calibrated_film" in capsys.readouterr().err
+    assert not out.exists()

@@ -1,7 +1,7 @@
 """The signal the rig measured: horizontal bearing-housing acceleration at 87 rpm, both loads.
 
-Run with ``rotorbearing run rig-signal [--quick] [--out DIR] [--speed RPM] [--realizations N]
-[--s2-revolutions M]``.
+Run with ``rotorbearing run rig-signal [--quick | --preset NAME] [--out DIR] [--speed RPM]
+[--realizations N] [--s2-revolutions M]``.
 
 For each load case the multibody model with the bearing housing (``housing.enabled``;
 load-independent friction otherwise, hypothesis H3 of the load-mechanisms study) runs at the
@@ -31,7 +31,11 @@ stiffness and damping varied, one record per load, not in ``--quick``), ``fig3_a
 detected and a not-detected case) and ``fig10_analog.png`` (zero load against 0.2 MPa, the
 lateral region below 800 Hz marked).
 
-``--quick``: the campaign's quick preset with a 0.1 s record (tests).
+``--quick``: the campaign's quick preset with a 0.1 s record (tests). ``--preset NAME``: the model
+of another preset of ``models/presets/`` (e.g. ``calibrated_film``), with the housing added as
+above; without ``--out`` it writes into ``results/rig_signal_<NAME>``
+(:mod:`rotorbearing.studies.preset_option`). Every run starts from rest (the study's runs are
+single cases at one speed, not the campaign's run-down).
 """
 
 from __future__ import annotations
@@ -44,6 +48,7 @@ from pathlib import Path
 from rotorbearing.argparsing import ArgumentParser, check_count, check_out_dir
 from rotorbearing.presets import load_cases_by_load
 from rotorbearing.studies import RESULTS_DIR
+from rotorbearing.studies.preset_option import add_preset_options, chosen_preset, preset_out_dir
 
 DEFAULT_OUT = RESULTS_DIR / "rig_signal"
 LOADS = load_cases_by_load()  # the load cases of models/load_cases/, lightest first
@@ -61,7 +66,7 @@ S2_REVOLUTIONS = 4
 
 def parse_args(argv):
     p = ArgumentParser(prog="rotorbearing run rig-signal", description=__doc__.splitlines()[0])
-    p.add_argument("--quick", action="store_true", help="quick preset, 0.1 s record (tests)")
+    add_preset_options(p, "quick preset, 0.1 s record (tests)")
     p.add_argument("--out", type=Path, default=None)
     p.add_argument("--speed", type=float, default=87.0, help="shaft speed [rpm], 22-141 (default 87, Figs. 3, 10)")
     p.add_argument("--realizations", type=int, default=None,
@@ -83,11 +88,11 @@ SENSITIVITY = {
 }
 
 
-def _overrides(quick, housing=None, extra=None):
-    """Parameter overrides of the study's cases: the housing on (with ``housing`` changes), the quick record,
-    then ``extra`` (nested tables, e.g. a longer record or an unbalance)."""
+def _overrides(preset, housing=None, extra=None):
+    """Parameter overrides of the study's cases: the housing on (with ``housing`` changes), the quick record
+    (preset ``quick``), then ``extra`` (nested tables, e.g. a longer record or an unbalance)."""
     over = {"housing": {"enabled": True, **(housing or {})}}
-    if quick:
+    if preset == "quick":
         from rotorbearing.studies.quick import quick_settings
 
         over["operating"] = dict(quick_settings("rig_signal")["operating"])  # models/studies/quick.toml
@@ -96,15 +101,15 @@ def _overrides(quick, housing=None, extra=None):
     return over
 
 
-def case_spec(load, speed, quick, housing=None, reference=True, extra=None):
-    """The CaseSpec of one run of the study: the campaign's preset (``quick`` or ``default``) with the
+def case_spec(load, speed, preset="default", housing=None, reference=True, extra=None):
+    """The CaseSpec of one run of the study: the model of ``preset`` (a name of
+    :func:`rotorbearing.presets.preset_names`; ``quick`` with the study's 0.1 s record) with the
     housing, no replays, the runs kept (the measured records and all staves' amplitudes are read from
     the result); ``reference`` runs the constant-friction reference too; ``extra``: further nested
     parameter tables (:func:`_overrides`)."""
     from rotorbearing.case import CaseOutputs, CaseSpec
 
-    spec = CaseSpec.from_preset("quick" if quick else "default", load, speed,
-                                overrides=_overrides(quick, housing, extra),
+    spec = CaseSpec.from_preset(preset, load, speed, overrides=_overrides(preset, housing, extra),
                                 outputs=CaseOutputs(reference=reference, keep_runs=True))
     return spec.replace(replay=dataclasses.replace(spec.replay, enabled=False, lyapunov=False))
 
@@ -118,21 +123,21 @@ def shaft_hz(speed_rpm) -> float:
     return float(rpm_to_rad_s(speed_rpm)) / (2.0 * math.pi)
 
 
-def harmonic_specs(speed, revolutions, quick=False):
+def harmonic_specs(speed, revolutions, preset="default"):
     """S2's long runs: name (``"<load><variant>"``, :data:`HARMONIC_VARIANTS`) -> CaseSpec with a record of
     ``revolutions`` shaft revolutions [-] (``revolutions / f_r`` s) and no reference run."""
     record_s = revolutions / shaft_hz(speed)
-    return {f"{load}{suffix}": case_spec(load, speed, quick, reference=False,
+    return {f"{load}{suffix}": case_spec(load, speed, preset, reference=False,
                                          extra={"operating": {"record_s": record_s}, **over})
             for suffix, over in HARMONIC_VARIANTS.items() for load in LOADS}
 
 
-def ensemble_specs(speed, quick, ensemble):
+def ensemble_specs(speed, preset, ensemble):
     """S3's realizations: load -> [(CaseSpec, Realization), ...] (:func:`rotorbearing.case.ensemble.realization_spec`
     of the study's model without reference, realization i the same draw under both loads)."""
     from rotorbearing.case.ensemble import realization_spec
 
-    return {load: [realization_spec(case_spec(load, speed, quick, reference=False), ensemble, i)
+    return {load: [realization_spec(case_spec(load, speed, preset, reference=False), ensemble, i)
                    for i in range(ensemble.realizations)] for load in LOADS}
 
 
@@ -196,9 +201,14 @@ def _figures(out, runs, settings):
 
 
 def _report(speed, summary):
+    preset = summary["preset"]
+    model = ("default multibody model with the bearing housing (300 kg on 5e8 N/m, zeta 0.05; "
+             "rotorbearing.multibody.housing), load-independent Table 1 friction" if preset in ("default", "quick")
+             else f"the multibody model of preset `{preset}` (models/presets/{preset}.toml: its stave, local "
+                  "friction law, drive and bearing) with the bearing housing added (300 kg on 5e8 N/m, zeta 0.05; "
+                  "rotorbearing.multibody.housing), every run from rest")
     lines = [f"# The signal the rig measured: horizontal housing acceleration at {speed:g} rpm", "",
-             "Model: default multibody model with the bearing housing (300 kg on 5e8 N/m, zeta 0.05; "
-             "rotorbearing.multibody.housing), load-independent Table 1 friction. Sensor: accelerometer noise "
+             f"Preset `{preset}`. Model: {model}. Sensor: accelerometer noise "
              "1.5e-5 m/s^2/sqrt(Hz), anti-alias filter, 10 kHz sampling (rotorbearing.analysis.sensor). Detection: "
              "band peak of the Welch PSD in 1.1-1.6 kHz at least 10 dB over the median of its 400 Hz flanks. The "
              "reference run has a constant friction coefficient (no negative slope): the not-detected case.", "",
@@ -305,9 +315,9 @@ def _run_all(specs, what):
     return outs
 
 
-def _s3_records(speed, quick, ensemble):
+def _s3_records(speed, preset, ensemble):
     """S3's ensemble runs: (load -> [record, ...] of the realizations both loads completed, draws, outputs)."""
-    specs = ensemble_specs(speed, quick, ensemble)
+    specs = ensemble_specs(speed, preset, ensemble)
     outs = _run_all({f"{load} r{i}": sp for load, pairs in specs.items() for i, (sp, _) in enumerate(pairs)},
                     "S3 ensemble")
     both = [i for i in range(ensemble.realizations) if all("model" in outs[f"{load} r{i}"] for load in LOADS)]
@@ -316,7 +326,7 @@ def _s3_records(speed, quick, ensemble):
     return records, draws, outs
 
 
-def _sensitivity(speed, settings, judged):
+def _sensitivity(speed, preset, settings, judged):
     """The housing variants (not in --quick): name -> per-load numbers of one record each."""
     from rotorbearing.analysis.rig_spectrum import record_numbers
 
@@ -325,7 +335,7 @@ def _sensitivity(speed, settings, judged):
         out["default"] = {**judged["per_load"], "housing": {}}
     for name, over in SENSITIVITY.items():
         print(f"rig-signal: housing sensitivity, {name}", flush=True)
-        rec = {load: run_case(case_spec(load, speed, False, over, reference=False)).get("model") for load in LOADS}
+        rec = {load: run_case(case_spec(load, speed, preset, over, reference=False)).get("model") for load in LOADS}
         if all(r is not None for r in rec.values()):
             out[name] = {**{load: record_numbers(*r, settings) for load, r in rec.items()}, "housing": over}
     return out
@@ -336,30 +346,30 @@ def main(argv=None) -> int:
     from rotorbearing.case.ensemble import preset_ensemble
     from rotorbearing.io import atomic_write_text, save_json, versions
     args = parse_args(argv)
-    preset = "quick" if args.quick else "default"
-    spec_of = {load: case_spec(load, args.speed, args.quick) for load in LOADS}  # bad --speed: exit 2 here
+    preset = chosen_preset(args)
+    spec_of = {load: case_spec(load, args.speed, preset) for load in LOADS}  # bad --speed: exit 2 here
     n_real = check_count("--realizations", args.realizations)
     revolutions = check_count("--s2-revolutions", args.s2_revolutions, lo=0)
-    revolutions = (0 if args.quick else S2_REVOLUTIONS) if revolutions is None else revolutions
+    revolutions = (0 if preset == "quick" else S2_REVOLUTIONS) if revolutions is None else revolutions
     ensemble = preset_ensemble(preset)
     ensemble = dataclasses.replace(ensemble, realizations=n_real) if n_real else ensemble
-    s2_specs = harmonic_specs(args.speed, revolutions, args.quick) if revolutions else {}
-    out = check_out_dir(args.out or DEFAULT_OUT)
+    s2_specs = harmonic_specs(args.speed, revolutions, preset) if revolutions else {}
+    out = check_out_dir(args.out or preset_out_dir(DEFAULT_OUT, preset))
     settings = SpectrumSettings()
     t0, timing = time.perf_counter(), {}
     runs = _run_all(spec_of, "model and reference")
     timing["runs"] = time.perf_counter() - t0
     s2_outs = _run_all(s2_specs, f"S2 record of {revolutions} revolutions")
     timing["S2 records"] = time.perf_counter() - t0 - sum(timing.values())
-    s3_records, draws, s3_outs = _s3_records(args.speed, args.quick, ensemble)
+    s3_records, draws, s3_outs = _s3_records(args.speed, preset, ensemble)
     timing["S3 ensemble"] = time.perf_counter() - t0 - sum(timing.values())
     harmonic_records = {k: o["model"] for k, o in s2_outs.items() if "model" in o} if s2_specs else None
     judged = judge_statements({load: runs[load]["model"] for load in LOADS if "model" in runs[load]},
                               shaft_hz=shaft_hz(args.speed), harmonic_records=harmonic_records,
                               ensembles=s3_records if all(s3_records.values()) else None, settings=settings)
-    sensitivity = {} if args.quick else _sensitivity(args.speed, settings, judged)
+    sensitivity = {} if preset == "quick" else _sensitivity(args.speed, preset, settings, judged)
     timing["sensitivity"] = time.perf_counter() - t0 - sum(timing.values())
-    summary = _summary(args, spec_of, runs, judged, settings, revolutions, ensemble, draws, s3_records, sensitivity)
+    summary = _summary(args, preset, spec_of, runs, judged, settings, revolutions, ensemble, draws, s3_records, sensitivity)
     summary.update({"wall_time_s": time.perf_counter() - t0, "timing_s": timing, "versions": versions()})
     _write_console_log(out, {**runs, **s2_outs, **s3_outs})
     _figures(out, runs, settings)
@@ -369,7 +379,7 @@ def main(argv=None) -> int:
     return 0
 
 
-def _summary(args, spec_of, runs, judged, settings, revolutions, ensemble, draws, s3_records, sensitivity):
+def _summary(args, preset, spec_of, runs, judged, settings, revolutions, ensemble, draws, s3_records, sensitivity):
     """summary.json without timing and versions (pure)."""
     from rotorbearing.analysis.rig_spectrum import record_numbers
 
@@ -388,7 +398,7 @@ def _summary(args, spec_of, runs, judged, settings, revolutions, ensemble, draws
         ens = all(s3_records.values())
         s3 = {**s3, "ensemble": dataclasses.asdict(ensemble) if ens else None, "draws": draws if ens else [],
               "realizations_judged": len(s3_records[LOADS[0]]) if ens else 1}
-    return {"speed_rpm": args.speed, "sensitivity": sensitivity, "preset": "quick" if args.quick else "default",
+    return {"speed_rpm": args.speed, "sensitivity": sensitivity, "preset": preset,
             "record_s": spec_of[LOADS[0]].params.operating.record_s, "runs": per_run,
             "statements": judged["statements"], "s2": s2, "s3": s3}
 
