@@ -152,3 +152,94 @@ def test_measure_false_alarms_on_a_quick_ensemble():
     assert min(amp.fiv_values) > 100.0
     assert (amp.false_alarm.successes, amp.power.successes) == (0, 2)
     assert study.settings.segment_s == 0.025  # the quick preset's declared rule
+
+
+def test_rates_from_stored_statistics_equal_the_rates_from_the_records():
+    """The records of test_rates_known_by_construction, reduced to the statistics a campaign's case files keep
+    (prominence [dB], band amplitude [m/s^2] of each record, as detect() measured them): every rate, interval,
+    requirement verdict and value list equals rule_rates on the records themselves (same decision,
+    DetectionSettings.fires). Also at a margin moved onto a record's own value (the >= boundary)."""
+    from rotorbearing.analysis.detection import detect
+    from rotorbearing.case.false_alarm import rates_from_statistics
+
+    refs = _records(["toned"] * 3 + ["loud"] * 4 + ["quiet"] * 13, seed=1)
+    fivs = _records(["toned"] * 7 + ["quiet"] * 3, seed=2)
+    present = [True] * 8 + [False, None]
+    stats = lambda recs: [(d.prominence_db, d.band_amplitude_m_s2) for d in (detect(t, x) for t, x in recs)]
+    edge = DetectionSettings().amplitude_db(stats(refs)[5][1])  # a loud reference's own level: fires at >=
+    for settings in (DetectionSettings(), DetectionSettings(amplitude_margin_db=edge)):
+        a = rule_rates(refs, fivs, settings, fiv_present=present).to_dict()
+        b = rates_from_statistics(stats(refs), stats(fivs), settings, fiv_present=present).to_dict()
+        assert a == b
+    assert rates_from_statistics(stats(refs), [], DetectionSettings(amplitude_margin_db=edge)).rule(
+        "amplitude").false_alarm.successes >= 1
+    with pytest.raises(ParameterError, match="reference_stats"):
+        rates_from_statistics([], stats(fivs))
+    with pytest.raises(ParameterError, match="max_false_alarm"):
+        rates_from_statistics(stats(refs), [], max_false_alarm=1.5)
+
+
+def test_detection_settings_fires_is_detects_decision():
+    """DetectionSettings.fires on a record's statistics gives detect()'s own verdicts for every rule, on quiet,
+    loud and toned records and at margins set exactly onto a record's statistics (>=: fires)."""
+    from rotorbearing.analysis.detection import VERDICT_RULES, detect
+
+    for t, x in _records(["quiet", "loud", "toned"], seed=3):
+        d0 = detect(t, x)
+        for s in (DetectionSettings(), DetectionSettings(margin_db=max(d0.prominence_db, 0.0)),
+                  DetectionSettings(amplitude_margin_db=min(max(d0.amplitude_db, 0.0), 100.0))):
+            d = detect(t, x, s)
+            for rule in VERDICT_RULES:
+                assert s.fires(rule, d.prominence_db, d.band_amplitude_m_s2) is d.fired(rule)
+    with pytest.raises(ParameterError, match="rule"):
+        DetectionSettings().fires("loudest", 20.0, 1.0)
+
+
+def _fake_result(load, ref_prom, ref_amp, prom, amp, present, detection=None):
+    summary = SimpleNamespace(reference_detection_prominence_db=ref_prom, reference_detection_band_amplitude_m_s2=ref_amp,
+                              detection_prominence_db=prom, detection_band_amplitude_m_s2=amp, fiv_present=present,
+                              detection_rules_fired=None if prom is None else tuple(
+                                  r for r in ("prominence", "amplitude")
+                                  if (detection or DetectionSettings()).fires(r, prom, amp)))
+    spec = SimpleNamespace(analysis=SimpleNamespace(detection=detection or DetectionSettings()))
+    return SimpleNamespace(summary=summary, spec=spec)
+
+
+def test_campaign_detection_rule_rates_count_the_campaigns_own_records():
+    """rotorbearing.campaign.ensembles.detection_rule_rates on fake realizations (default rules: 10 dB
+    prominence, 0.316 m/s^2 amplitude). Zero load: references (12 dB, 0.1), (3 dB, 0.5), (2 dB, 0.01), one
+    failed (None); models (30 dB, 50), FIV present, and (5 dB, 0.2), FIV absent. 0.2 MPa: reference
+    (1 dB, 0.02); model (8 dB, 40), present. Counted by hand: prominence false alarms 1/3 at zero load,
+    0/1 under load, 1/4 pooled, power 1/2 pooled (the 30 dB one); amplitude false alarms 1/3, 0/1, 1/4,
+    power 2/2. Wilson intervals by the closed form; per-load entries without the value lists; realizations
+    judged with two rule sets refused; no judged reference: None. Each rule as the verdict rule counts the
+    realizations it fired on."""
+    from rotorbearing.campaign.ensembles import detection_rule_rates
+
+    groups = {"zero-load_33rpm": {"load_case": "zero-load", "speed_rpm": 33.0, "results": [
+        _fake_result("zero-load", 12.0, 0.1, 30.0, 50.0, True), _fake_result("zero-load", 3.0, 0.5, 5.0, 0.2, False),
+        _fake_result("zero-load", 2.0, 0.01, None, None, None), _fake_result("zero-load", None, None, None, None, None)]},
+        "0.2mpa_33rpm": {"load_case": "0.2mpa", "speed_rpm": 33.0, "results": [_fake_result("0.2mpa", 1.0, 0.02, 8.0, 40.0, True)]}}
+    r = detection_rule_rates(groups)
+    assert list(r["per_load"]) == ["zero-load", "0.2mpa"] and r["max_false_alarm"] == 0.05
+    for rule in ("prominence", "amplitude"):
+        fa = r["all"][rule]["false_alarm"]
+        assert (fa["successes"], fa["trials"]) == (1, 4) and fa["ci95"] == pytest.approx(_wilson(1, 4), abs=1e-12)
+        assert (r["per_load"]["zero-load"][rule]["false_alarm"]["successes"], r["per_load"]["zero-load"][rule][
+            "false_alarm"]["trials"]) == (1, 3)
+        assert r["per_load"]["0.2mpa"][rule]["false_alarm"]["successes"] == 0
+        assert "reference_values" not in r["per_load"]["0.2mpa"][rule]
+    assert (r["all"]["prominence"]["power"]["successes"], r["all"]["prominence"]["power"]["trials"]) == (1, 2)
+    assert (r["all"]["amplitude"]["power"]["successes"], r["all"]["amplitude"]["power"]["trials"]) == (2, 2)
+    assert r["all"]["amplitude"]["reference_max"] == 0.5 and r["all"]["prominence"]["fiv_min"] == 8.0
+    # each rule as the verdict rule: zero load 1 of 2 judged realizations (prominence), 2 of 2 (amplitude)
+    v = r["verdicts"]
+    assert [(x["successes"], x["trials"]) for x in v["prominence"]["detected_speeds"]["zero-load"]] == [(1, 2)]
+    assert [(x["successes"], x["trials"]) for x in v["amplitude"]["detected_speeds"]["0.2mpa"]] == [(1, 1)]
+    assert v["amplitude"]["range_verdict"]["verdict"] in ("yes", "no", "undecided")
+    groups["0.2mpa_33rpm"]["results"].append(_fake_result("0.2mpa", 1.0, 0.02, 8.0, 40.0, True,
+                                                          DetectionSettings(margin_db=6.0)))
+    with pytest.raises(ParameterError, match="detection settings"):
+        detection_rule_rates(groups)
+    assert detection_rule_rates({"a": {"load_case": "0.2mpa", "speed_rpm": 33.0, "results": [
+        _fake_result("0.2mpa", None, None, 8.0, 40.0, True)]}}) is None

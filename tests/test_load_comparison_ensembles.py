@@ -11,6 +11,7 @@ rpm, two base seeds of 4 realizations) checks that two seeds agree within their 
 """
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -76,7 +77,8 @@ def _fake_summary(record, case_dir):
     i = record["realization"]["index"]
     s = FIVCaseSummary(load_case=record["load_case"], speed_rpm=record["speed_rpm"], status="success",
                        reference_status="success", fiv_present=True, detected=i % 2 == 0, band_peak_m_s2=1.0 + i,
-                       detection_prominence_db=10.0 + i)
+                       detection_prominence_db=10.0 + i, detection_band_amplitude_m_s2=5.0,
+                       reference_detection_prominence_db=2.0, reference_detection_band_amplitude_m_s2=0.01)
     return {**s.to_dict(), "spec": record_spec(record).to_dict(), "realization": record["realization"]}
 
 
@@ -164,7 +166,8 @@ def test_summary_json_schema_from_a_campaign_of_fake_cases(tmp_path, monkeypatch
     """The study on fake cases (serial, 3 realizations, two speeds): summary.json has per case realizations,
     detection_probability {successes, trials, estimate, ci95}, band_peak_m_s2 / detection_prominence_db /
     bearing_friction_coefficient {mean, ci95}; per load the detected speeds with probabilities; the range
-    verdict one of yes / no / undecided; summary.csv one row per realization with its index and seed.
+    verdict one of yes / no / undecided; summary.csv one row per realization with its index and seed; both
+    declared rules' false alarms on the references (2 dB, 0.01 m/s^2: 0 of 12) and power.
     Fake case: realizations 0 and 2 detected, 1 not (2 of 3), band peaks 1, 2, 3 (mean 2, t interval
     2 -+ 4.303 / sqrt(3)). Both protocols (cases one by one, or as run-down chains expanded back to
     their cases) give the same per-case files."""
@@ -199,8 +202,14 @@ def test_summary_json_schema_from_a_campaign_of_fake_cases(tmp_path, monkeypatch
     assert len(table) == 12
     assert [(r["realization"], r["realization_seed"]) for r in table[:3]] == [
         (str(i), str(realization_seed(0, i))) for i in range(3)]
+    rules = data["detection_rules"]  # both declared rules on the 12 fake references (2 dB, 0.01 m/s^2): none fires
+    for rule in ("prominence", "amplitude"):
+        assert (rules["all"][rule]["false_alarm"]["successes"], rules["all"][rule]["false_alarm"]["trials"]) == (0, 12)
+        assert rules["all"][rule]["power"]["successes"] == 12  # prominences 10-12 dB >= 10, 5 m/s^2 >= 0.316
+        assert rules["per_load"]["0.2mpa"][rule]["false_alarm"]["trials"] == 6
     report = (tmp_path / "report.md").read_text()
     assert "Every case as an ensemble" in report and "Fig 11 judged as a prediction" in report
+    assert "declared detection rules on this campaign's records" in report
     assert (tmp_path / "figures" / "fig11_ensemble.png").stat().st_size > 0
 
 
@@ -389,3 +398,30 @@ def test_unjudged_names_engine_failures_and_model_runs_that_did_not_complete():
     assert unjudged(outcomes) == [("b", "failed: Traceback"), ("c", "failed: no result"),
                                   ("d", "model run failed: static equilibrium did not converge"),
                                   ("e", "reference run failed")]
+
+
+def test_rule_verdicts_of_the_verdict_rule_are_the_campaigns_own():
+    """rotorbearing.campaign.ensembles.rule_verdicts on the committed main-job campaign
+    (results/load_comparison_calibrated_film/summary.json, its realizations' case summaries): the verdict
+    rule (prominence, as declared in the preset) recomputed from each realization's `detection_rules_fired`
+    gives the campaign's own detected speeds (status and k of n at every case) and range verdict: one
+    pipeline, two readings. The amplitude rule fires on every realization there (band amplitudes of at
+    least 50 m/s^2 against the 0.316 m/s^2 threshold), so it detects every speed under both loads and its
+    range verdict is "no"."""
+    from rotorbearing.case import CaseResult
+    from rotorbearing.campaign.ensembles import rule_verdicts
+
+    s = json.loads((Path(__file__).resolve().parents[1] / "results" / "load_comparison_calibrated_film"
+                    / "summary.json").read_text())
+    assert s["ensemble"]["realizations"] == 4 and not s["errors"]
+    groups = {}
+    for cid, d in s["realization_cases"].items():
+        g = groups.setdefault(cid.rsplit("_r", 1)[0], {"load_case": d["load_case"], "speed_rpm": d["speed_rpm"],
+                                                       "results": []})
+        g["results"].append(CaseResult.from_dict(d))
+    v = rule_verdicts(groups)
+    assert v["prominence"]["detected_speeds"] == s["detected_speeds"]
+    assert v["prominence"]["range_verdict"] == s["range_verdict"]["detected"]
+    for lc in ("zero-load", "0.2mpa"):
+        assert [r["status"] for r in v["amplitude"]["detected_speeds"][lc]] == ["detected"] * 7
+    assert v["amplitude"]["range_verdict"]["verdict"] == "no"

@@ -138,6 +138,28 @@ class DetectionSettings:
         ``noise_floor_m_s2 * 10^(amplitude_margin_db / 20)``."""
         return self.noise_floor_m_s2 * 10.0 ** (self.amplitude_margin_db / 20.0)
 
+    def amplitude_db(self, band_amplitude_m_s2) -> float:
+        """Level of a band amplitude over the rig's floor [dB]: ``20 log10(A_band / noise_floor_m_s2)``
+        (-inf for a zero amplitude)."""
+        amp = float(band_amplitude_m_s2)
+        return 20.0 * math.log10(amp / self.noise_floor_m_s2) if amp > 0.0 else -math.inf
+
+    def fires(self, rule, prominence_db, band_amplitude_m_s2) -> bool:
+        """Verdict of ``rule`` (one of :data:`VERDICT_RULES`) on a record with these statistics: the
+        prominence rule fires at ``prominence_db >= margin_db``, the amplitude rule at
+        ``amplitude_db(band_amplitude_m_s2) >= amplitude_margin_db``. :func:`detect` decides with this
+        method, so a verdict recomputed from a record's stored statistics (e.g. a campaign's case
+        files, :func:`rotorbearing.case.false_alarm.rates_from_statistics`) is the same.
+
+        Examples
+        --------
+        >>> s = DetectionSettings()
+        >>> s.fires("amplitude", 3.0, 0.32), s.fires("amplitude", 3.0, 0.31), s.fires("either", 10.0, 0.0)
+        (True, False, True)
+        """
+        return _verdict(rule, float(prominence_db) >= self.margin_db,
+                        self.amplitude_db(band_amplitude_m_s2) >= self.amplitude_margin_db)
+
     def describe(self, rule=None) -> str:
         """Text of ``rule`` (one of :data:`VERDICT_RULES`; default ``verdict_rule``) at its declared margin."""
         rule = self.verdict_rule if rule is None else check_choice("rule", rule, VERDICT_RULES)
@@ -194,11 +216,16 @@ class Detection:
 
     def fired(self, rule) -> bool:
         """Verdict of ``rule`` (one of :data:`VERDICT_RULES`) on this record."""
-        check_choice("rule", rule, VERDICT_RULES)
-        flags = {"prominence": self.prominence_fired, "amplitude": self.amplitude_fired}
-        if rule in flags:
-            return bool(flags[rule])
-        return bool(all(flags.values()) if rule == "both" else any(flags.values()))
+        return _verdict(rule, self.prominence_fired, self.amplitude_fired)
+
+
+def _verdict(rule, prominence_fired, amplitude_fired) -> bool:
+    """Verdict of ``rule`` (one of :data:`VERDICT_RULES`) from the two rules' own verdicts."""
+    check_choice("rule", rule, VERDICT_RULES)
+    flags = {"prominence": bool(prominence_fired), "amplitude": bool(amplitude_fired)}
+    if rule in flags:
+        return flags[rule]
+    return all(flags.values()) if rule == "both" else any(flags.values())
 
 
 def expected_tone_prominence_db(amplitude, noise_density, segment_s):
@@ -284,11 +311,10 @@ def detect(t_s, signal, settings=None) -> Detection:
     peak = float(p[i])
     prom = 10.0 * math.log10(peak / bg) if bg > 0.0 and peak > 0.0 else (math.inf if peak > 0.0 else -math.inf)
     amp = math.sqrt(2.0 * peak * noise_equivalent_bandwidth_hz(fs, min(nseg, x.size)))
-    amp_db = 20.0 * math.log10(amp / s.noise_floor_m_s2) if amp > 0.0 else -math.inf
     det = Detection(detected=False, prominence_db=float(prom), peak_hz=float(f[i]), band_psd=peak, background_psd=bg,
-                    resolution_hz=float(f[1] - f[0]), band_amplitude_m_s2=float(amp), amplitude_db=float(amp_db),
-                    prominence_fired=bool(prom >= s.margin_db), amplitude_fired=bool(amp_db >= s.amplitude_margin_db),
-                    verdict_rule=s.verdict_rule)
+                    resolution_hz=float(f[1] - f[0]), band_amplitude_m_s2=float(amp),
+                    amplitude_db=float(s.amplitude_db(amp)), prominence_fired=s.fires("prominence", prom, amp),
+                    amplitude_fired=s.fires("amplitude", prom, amp), verdict_rule=s.verdict_rule)
     return dataclasses.replace(det, detected=det.fired(s.verdict_rule))
 
 

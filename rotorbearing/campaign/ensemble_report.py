@@ -1,7 +1,8 @@
 """The load comparison report's ensemble sections: per-case statistics, detected speeds, the range verdict, Fig 11 (pure text).
 
 Input: the ``ensemble`` block the study builds (:mod:`rotorbearing.campaign.ensembles`):
-``{"settings", "cases", "detected_speeds", "fiv_speeds", "range_verdict", "fig11", "lateral_premise"}``.
+``{"settings", "cases", "detected_speeds", "fiv_speeds", "range_verdict", "fig11", "lateral_premise",
+"detection_rules"}``.
 """
 
 from __future__ import annotations
@@ -11,7 +12,7 @@ from rotorbearing.analysis.stats import interval_verdict
 from rotorbearing.campaign.ensembles import DECLINE_MAX_RPM, DETECTED_THRESHOLD
 from rotorbearing.campaign.load_case_style import label
 
-__all__ = ["ensemble_lines", "range_verdict_text", "fig11_lines", "lateral_premise_lines"]
+__all__ = ["ensemble_lines", "range_verdict_text", "fig11_lines", "lateral_premise_lines", "detection_rule_lines"]
 
 #: The paper's Fig 11 observation judged here (its conclusion on the load).
 PAPER_FIG11 = ("faster decline of the band amplitude toward low speed under load; under 0.2 MPa not detected at "
@@ -147,4 +148,52 @@ def lateral_premise_lines(premise) -> list:
         lines.append(f"| {row['speed_rpm']:g} | " + " | ".join(cells) + " |")
     lines += ["", f"Overall: **{premise['overall']['verdict']}** (yes or no when every quantity at every speed is; "
               f"mixed when both occur; undecided otherwise). Per quantity: {premise['overall']['text']}.", ""]
+    return lines
+
+
+def detection_rule_lines(rates) -> list:
+    """Both declared detection rules on the campaign's own records: false-alarm rate against the
+    requirement and detection power, per load and pooled.
+
+    ``rates`` is :func:`rotorbearing.campaign.ensembles.detection_rule_rates`'s dict.
+    """
+    limit = rates["max_false_alarm"]
+    lines = ["## The declared detection rules on this campaign's records", "",
+             "Each rule at the margin declared in the preset before the run, applied to the measured record of "
+             "every realization and of its constant-friction reference (same loads and mean friction, no negative "
+             "slope: no FIV by construction). *False alarms*: firings on the references, k/n [Wilson 95 %]; the "
+             f"requirement is a rate of at most {limit:.0%}: *yes* when the whole interval is at or below it, *no* "
+             "when it lies wholly above, else *undecided*. *Power*: firings on the realizations with stave-level "
+             "FIV present. The verdicts of the campaign are by its verdict rule "
+             f"(`{rates['settings']['verdict_rule']}`).", "",
+             "| rule | declared | load | false alarms | at most " + f"{limit:.0%}? | power | largest reference | "
+             "smallest with FIV |", "|---|---|---|---|---|---|---|---|"]
+    units = {"prominence": ("{:.1f} dB", 1.0), "amplitude": ("{:.3g} m/s^2", 1.0)}
+    pooled = rates["all"] or {}
+    for rule, entry in pooled.items():
+        fmt, _ = units.get(rule, ("{:.3g}", 1.0))
+        rows = [("all", entry)] + [(label(lc), (per or {}).get(rule)) for lc, per in rates["per_load"].items()]
+        for name, e in rows:
+            if e is None:
+                continue
+            ref_max = fmt.format(e["reference_max"]) if name == "all" else ""
+            fiv_min = fmt.format(e["fiv_min"]) if name == "all" and e["fiv_min"] is not None else ""
+            lines.append(f"| {rule} | {e['description'] if name == 'all' else ''} | {name} | {_ci(e['false_alarm'])} | "
+                         f"{e['meets_requirement']} | {_ci(e['power'])} | {ref_max} | {fiv_min} |")
+    lines += ["", "Every threshold between a rule's largest reference value and its smallest value with FIV gives "
+              "the same verdicts on these records; a window that does not open (largest reference above smallest "
+              "FIV) means no margin of that rule separates them.", ""]
+    verdicts = rates.get("verdicts") or {}
+    if verdicts:
+        loads = list(next(iter(verdicts.values()))["detected_speeds"])
+        lines += ["Each rule as if it were the verdict rule (the same realizations; a speed is detected when the "
+                  "Wilson interval of its probability lies wholly above 1/2):", "",
+                  "| rule | " + " | ".join(f"detected {label(lc)}" for lc in loads) + " | the load compresses the range |",
+                  "|---|" + "---|" * len(loads) + "---|"]
+        for rule, v in verdicts.items():
+            sure = [_speeds([r["speed_rpm"] for r in v["detected_speeds"][lc] if r["status"] == "detected"])
+                    for lc in loads]
+            rv = v["range_verdict"]
+            lines.append(f"| {rule} | " + " | ".join(sure) + f" | {'-' if rv is None else rv['verdict']} |")
+        lines.append("")
     return lines

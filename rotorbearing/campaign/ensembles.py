@@ -18,26 +18,34 @@ and turned into what the campaign reports:
 - :func:`lateral_premise`: the paper's premise that the load enlarges the journal's lateral
   response (section 3.3), per speed and quantity (orbit, normal-force modulation depth) as
   ``"yes"``, ``"no"`` or ``"undecided"`` from the two loads' intervals.
+- :func:`detection_rule_rates`: both declared detection rules on the campaign's own records, each
+  rule's false-alarm rate on the constant-friction references (against the 5 % requirement) and its
+  detection power on the realizations with stave-level FIV, per load and pooled, with Wilson
+  intervals (:func:`rotorbearing.case.false_alarm.rates_from_statistics`).
 
 No I/O: case summaries (dicts of the case files) in, dicts out.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
 from scipy import stats as _sps
 
 from rotorbearing._validation import ParameterError
-from rotorbearing.analysis.stats import CONFIDENCE, Proportion, interval_verdict, range_verdict
+from rotorbearing.analysis.detection import RULES
+from rotorbearing.analysis.stats import CONFIDENCE, Proportion, detection_probability, interval_verdict, range_verdict
 from rotorbearing.case.ensemble import ensemble_summary, mean_entry
+from rotorbearing.case.false_alarm import MAX_FALSE_ALARM, rates_from_statistics
 from rotorbearing.campaign.mechanisms import compresses_range
 from rotorbearing.presets import load_cases_by_load
 
 __all__ = ["DETECTED_THRESHOLD", "VERDICT_KEYS", "group_results", "case_entries", "speed_verdicts",
            "load_range_verdicts", "band_amplitude_trend", "decline_rate", "DECLINE_MAX_RPM", "LATERAL_KEYS",
-           "normal_force_modulation_depth", "lateral_quantities", "lateral_premise"]
+           "normal_force_modulation_depth", "lateral_quantities", "lateral_premise", "detection_rule_rates",
+           "rule_verdicts"]
 
 #: A speed counts as detected when its probability's interval lies wholly above this (majority) [-].
 DETECTED_THRESHOLD = 0.5
@@ -326,3 +334,84 @@ def lateral_premise(entries, light=None, loaded=None, keys=LATERAL_KEYS) -> dict
 
 def _rpm(speeds) -> str:
     return ", ".join(f"{s:g}" for s in speeds) + " rpm" if speeds else "no speed"
+
+
+def _rule_statistics(results):
+    """(reference stats, FIV stats, fiv_present) of realizations: each record's (prominence [dB], band
+    amplitude [m/s^2]); a realization without a judged record of either kind is left out of that set."""
+    refs, fivs, present = [], [], []
+    for r in results:
+        s = r.summary
+        if s.reference_detection_prominence_db is not None and s.reference_detection_band_amplitude_m_s2 is not None:
+            refs.append((s.reference_detection_prominence_db, s.reference_detection_band_amplitude_m_s2))
+        if s.detection_prominence_db is not None and s.detection_band_amplitude_m_s2 is not None:
+            fivs.append((s.detection_prominence_db, s.detection_band_amplitude_m_s2))
+            present.append(s.fiv_present)
+    return refs, fivs, present
+
+
+def detection_rule_rates(groups, max_false_alarm=MAX_FALSE_ALARM) -> dict | None:
+    """Both declared detection rules measured on the campaign's own records (pure).
+
+    Per load case (in :func:`rotorbearing.presets.load_cases_by_load` order) and pooled over the
+    loads (``"all"``): for each rule of :data:`rotorbearing.analysis.detection.RULES` at its
+    declared margin, the false-alarm rate on the constant-friction references of every realization
+    (no FIV by construction), whether it meets the ``max_false_alarm`` requirement (``"yes"``,
+    ``"no"``, ``"undecided"`` from the Wilson interval) and the detection power on the
+    realizations with stave-level FIV present (:class:`rotorbearing.case.false_alarm.RuleRates`;
+    the per-record values are kept in the pooled entry only). The rules are those the cases were
+    judged with (``spec.analysis.detection``); None without any judged reference record.
+
+    Raises
+    ------
+    ParameterError
+        Realizations judged with different detection settings (one campaign declares one set).
+    """
+    results = [(g["load_case"], r) for g in groups.values() for r in g["results"]]
+    settings = {r.spec.analysis.detection for _, r in results}
+    if len(settings) > 1:
+        raise ParameterError(f"the campaign's realizations were judged with {len(settings)} detection settings")
+    refs, _, _ = _rule_statistics([r for _, r in results])
+    if not refs:
+        return None
+    rules = settings.pop()
+
+    def study(subset, values):
+        refs, fivs, present = _rule_statistics(subset)
+        if not refs:
+            return None
+        d = rates_from_statistics(refs, fivs, rules, fiv_present=present, max_false_alarm=max_false_alarm).to_dict()
+        if not values:
+            for entry in d["rules"].values():
+                del entry["reference_values"], entry["fiv_values"]
+        return d["rules"]
+
+    loads = [lc for lc in load_cases_by_load() if any(lc == name for name, _ in results)]
+    loads += sorted({name for name, _ in results} - set(loads))
+    return {"settings": dataclasses.asdict(rules), "max_false_alarm": float(max_false_alarm),
+            "all": study([r for _, r in results], True),
+            "per_load": {lc: study([r for name, r in results if name == lc], False) for lc in loads},
+            "verdicts": rule_verdicts(groups)}
+
+
+def rule_verdicts(groups, threshold=DETECTED_THRESHOLD) -> dict:
+    """Rule -> ``{"detected_speeds", "range_verdict"}``: each declared rule of
+    :data:`rotorbearing.analysis.detection.RULES` as if it were the verdict rule (pure).
+
+    Per case the probability that the rule fired (``detection_rules_fired`` of each realization,
+    Wilson interval), the detected speeds per load (:func:`speed_verdicts`) and "the load compresses
+    the range" (:func:`load_range_verdicts`, yes / no / undecided), from the same realizations as the
+    campaign's own verdicts, which are those of its ``verdict_rule``.
+    """
+    out = {}
+    for rule in RULES:
+        entries = {}
+        for eid, g in groups.items():
+            flags = [None if r.summary.detection_rules_fired is None else rule in r.summary.detection_rules_fired
+                     for r in g["results"]]
+            flags = [f for f in flags if f is not None]
+            entries[eid] = {"load_case": g["load_case"], "speed_rpm": g["speed_rpm"],
+                            "detection_probability": detection_probability(flags).to_dict() if flags else None}
+        out[rule] = {"detected_speeds": speed_verdicts(entries, "detected", threshold),
+                     "range_verdict": load_range_verdicts(entries, threshold=threshold)["detected"]}
+    return out

@@ -206,7 +206,8 @@ def report_markdown(rows, *, setup, figures, timing, preset, ensemble=None):
         Wall times of the campaign.
     preset : str
     """
-    from rotorbearing.campaign.ensemble_report import ensemble_lines, fig11_lines, lateral_premise_lines
+    from rotorbearing.campaign.ensemble_report import (detection_rule_lines, ensemble_lines, fig11_lines,
+                                                       lateral_premise_lines)
 
     ok = [r for r in first_realization_rows(rows) if r.get("status") == "success"]
     ranges = fiv_speed_ranges(ok)
@@ -216,6 +217,8 @@ def report_markdown(rows, *, setup, figures, timing, preset, ensemble=None):
         lines += fig11_lines(ensemble["fig11"], figures["fig11_ensemble"])
         if ensemble.get("lateral_premise") is not None:
             lines += lateral_premise_lines(ensemble["lateral_premise"])
+        if ensemble.get("detection_rules") is not None:
+            lines += detection_rule_lines(ensemble["detection_rules"])
     lines += _reduced_lines(ok, figures)
     lines += _paper_verdict_lines(ok, ranges, None if ensemble is None else ensemble["range_verdict"])
     lines += [

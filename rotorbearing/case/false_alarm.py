@@ -50,7 +50,8 @@ from rotorbearing._validation import ParameterError, check_real
 from rotorbearing.analysis.detection import RULES, DetectionSettings, detect
 from rotorbearing.analysis.stats import Proportion, detection_probability
 
-__all__ = ["RuleRates", "FalseAlarmStudy", "rule_rates", "case_records", "measure_false_alarms"]
+__all__ = ["RuleRates", "FalseAlarmStudy", "rule_rates", "rates_from_statistics", "case_records",
+           "measure_false_alarms"]
 
 #: The requirement on a declared rule: its false-alarm rate is at most 5 %.
 MAX_FALSE_ALARM = 0.05
@@ -147,8 +148,9 @@ def _judge(records, settings):
     return out
 
 
-def _statistic(det, rule):
-    return float(det.prominence_db if rule == "prominence" else det.band_amplitude_m_s2)
+def _statistic(stats, rule):
+    """The rule's statistic of a record's (prominence [dB], band amplitude [m/s^2])."""
+    return float(stats[0] if rule == "prominence" else stats[1])
 
 
 def rule_rates(reference_records, fiv_records, settings=None, *, fiv_present=None,
@@ -178,27 +180,65 @@ def rule_rates(reference_records, fiv_records, settings=None, *, fiv_present=Non
     ParameterError
         No reference record, a record the rules cannot judge, ``fiv_present`` of another length.
     """
+    s = _settings(settings, max_false_alarm)
+    stats = [(d.prominence_db, d.band_amplitude_m_s2) for d in _judge(reference_records, s)]
+    if not stats:
+        raise ParameterError("reference_records: no reference record given")
+    fiv = [(d.prominence_db, d.band_amplitude_m_s2) for d in _judge(fiv_records, s)]
+    return rates_from_statistics(stats, fiv, s, fiv_present=fiv_present, max_false_alarm=max_false_alarm)
+
+
+def _settings(settings, max_false_alarm) -> DetectionSettings:
+    """The declared rules (default :class:`DetectionSettings`), both arguments checked."""
     s = DetectionSettings() if settings is None else settings
     if not isinstance(s, DetectionSettings):
         raise ParameterError(f"settings must be a DetectionSettings, got {type(s).__name__}")
     check_real("max_false_alarm", max_false_alarm, 0.0, 1.0)
-    ref = _judge(reference_records, s)
+    return s
+
+
+def rates_from_statistics(reference_stats, fiv_stats, settings=None, *, fiv_present=None,
+                          max_false_alarm=MAX_FALSE_ALARM) -> FalseAlarmStudy:
+    """:func:`rule_rates` from the records' stored statistics instead of the records (pure).
+
+    For results that keep each record's detection statistics but not the record, e.g. a campaign's
+    case files (``detection_prominence_db``, ``detection_band_amplitude_m_s2`` and their
+    ``reference_`` twins): each rule's verdict is :meth:`DetectionSettings.fires
+    <rotorbearing.analysis.detection.DetectionSettings.fires>` on them, the decision
+    :func:`~rotorbearing.analysis.detection.detect` makes, so the rates equal :func:`rule_rates` on
+    the records (test).
+
+    Parameters
+    ----------
+    reference_stats : iterable of (float, float)
+        Per record without FIV: (prominence [dB], band amplitude [m/s^2]); at least one.
+    fiv_stats : iterable of (float, float)
+        The same for each record of the FIV model (may be empty).
+    settings, fiv_present, max_false_alarm
+        As for :func:`rule_rates`.
+
+    Returns
+    -------
+    FalseAlarmStudy
+    """
+    s = _settings(settings, max_false_alarm)
+    ref = [(float(p), float(a)) for p, a in reference_stats]
     if not ref:
-        raise ParameterError("reference_records: no reference record given")
-    fiv = _judge(fiv_records, s)
+        raise ParameterError("reference_stats: no reference record given")
+    fiv = [(float(p), float(a)) for p, a in fiv_stats]
     present = [True] * len(fiv) if fiv_present is None else [p is True for p in fiv_present]
     if len(present) != len(fiv):
         raise ParameterError(f"fiv_present has {len(present)} entries for {len(fiv)} FIV records")
-    with_fiv = [d for d, p in zip(fiv, present) if p]
+    with_fiv = [x for x, p in zip(fiv, present) if p]
     rules = []
     for rule in RULES:
-        fa = _proportion(d.fired(rule) for d in ref)
+        fa = _proportion(s.fires(rule, *x) for x in ref)
         rules.append(RuleRates(
             rule=rule, description=s.describe(rule), false_alarm=fa,
-            power=_proportion(d.fired(rule) for d in with_fiv), firing=_proportion(d.fired(rule) for d in fiv),
+            power=_proportion(s.fires(rule, *x) for x in with_fiv), firing=_proportion(s.fires(rule, *x) for x in fiv),
             meets_requirement=fa.at_most(max_false_alarm),
-            reference_values=tuple(_statistic(d, rule) for d in ref),
-            fiv_values=tuple(_statistic(d, rule) for d in with_fiv)))
+            reference_values=tuple(_statistic(x, rule) for x in ref),
+            fiv_values=tuple(_statistic(x, rule) for x in with_fiv)))
     return FalseAlarmStudy(settings=s, max_false_alarm=float(max_false_alarm), rules=tuple(rules))
 
 

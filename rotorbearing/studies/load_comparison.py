@@ -24,6 +24,7 @@ from rotorbearing.argparsing import ArgumentParser, check_count, check_out_dir
 from rotorbearing.campaign.ensembles import (
     band_amplitude_trend,
     case_entries,
+    detection_rule_rates,
     group_results,
     lateral_premise,
     load_range_verdicts,
@@ -185,7 +186,8 @@ def _ensemble_block(records, outcomes, ensemble):
                     "fiv_speeds": speed_verdicts(entries, "fiv_present"),
                     "range_verdict": load_range_verdicts(entries),
                     "fig11": band_amplitude_trend(groups, entries),
-                    "lateral_premise": lateral_premise(entries)}
+                    "lateral_premise": lateral_premise(entries),
+                    "detection_rules": detection_rule_rates(groups)}
 
 
 def _calibration_entry(preset):
@@ -222,6 +224,7 @@ def _run(args, preset, out, workers, records, ensemble):
         "range_verdict": block["range_verdict"],
         "fig11": block["fig11"],
         "lateral_premise": block["lateral_premise"],
+        "detection_rules": block["detection_rules"],
         "calibration": _calibration_entry(preset),
         "realization_cases": {o.case_id: o.summary for o in outcomes if o.summary},
         "errors": {o.case_id: o.error for o in outcomes if not o.ok},
