@@ -172,6 +172,22 @@ def test_load_mechanisms_preset_option_and_folders():
         chosen_preset(study.parse_args(["--quick", "--preset", "calibrated"]))
 
 
+def test_a_study_run_without_preset_says_it_runs_the_uncalibrated_model(capsys):
+    """Without --preset (and without --quick) a campaign study runs preset `default`, whose friction is flat
+    against Table 1 (issue 15's measurement): it says so on stderr and names the calibrated preset, which
+    exists; a named preset, --quick included, prints nothing."""
+    from rotorbearing.presets import preset_names
+    from rotorbearing.studies import load_mechanisms as study
+    from rotorbearing.studies.preset_option import chosen_preset
+
+    assert chosen_preset(study.parse_args([])) == "default"
+    err = capsys.readouterr().err
+    assert "uncalibrated" in err and "--preset calibrated_film" in err and "calibrated_film" in preset_names()
+    for argv in (["--preset", "default"], ["--quick"], ["--preset", "calibrated_film"]):
+        chosen_preset(study.parse_args(argv))
+        assert capsys.readouterr().err == ""
+
+
 def _summary(load, n, fiv, detected, signal="stave_a"):
     return FIVCaseSummary(load_case=load, speed_rpm=n, status="success", reference_status="success",
                           fiv_present=fiv, band_peak_m_s2=1.0, detection_signal=signal, detected=detected,

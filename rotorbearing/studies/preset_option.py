@@ -8,19 +8,28 @@ replaces another's summary.
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 from rotorbearing._validation import ParameterError
 from rotorbearing.presets import preset_names
 
-__all__ = ["add_preset_options", "chosen_preset", "preset_out_dir"]
+__all__ = ["add_preset_options", "chosen_preset", "preset_out_dir", "UNCALIBRATED_NOTICE"]
+
+#: Printed (stderr) when a study runs the default preset because none was named: that model is not
+#: calibrated, and the calibrated one is a preset of its own (README, docs/water_film.md).
+UNCALIBRATED_NOTICE = ("note: no --preset given, so this runs preset `default`, the model's uncalibrated defaults "
+                       "(its bearing-level friction is flat against Table 1: 0.18 -> 0.14 where the rig measured "
+                       "0.39 -> 0.12). The model calibrated to Table 1, with water in the bearing, is "
+                       "--preset calibrated_film (README: the main job).")
 
 
 def add_preset_options(parser, quick_help):
     """Add ``--quick`` (help ``quick_help``) and ``--preset`` (choices: every preset file) to ``parser``."""
     parser.add_argument("--quick", action="store_true", help=quick_help)
     parser.add_argument("--preset", default=None, choices=preset_names(),
-                        help="preset (models/presets/<name>.toml; default: default, or quick with --quick)")
+                        help="preset (models/presets/<name>.toml; default: default, the uncalibrated model, or "
+                             "quick with --quick; the calibrated model: calibrated_film)")
 
 
 def chosen_preset(args) -> str:
@@ -34,6 +43,8 @@ def chosen_preset(args) -> str:
     preset = args.preset or ("quick" if args.quick else "default")
     if args.quick and preset != "quick":
         raise ParameterError(f"--quick runs the quick preset; got --preset {preset}")
+    if args.preset is None and not args.quick:
+        print(UNCALIBRATED_NOTICE, file=sys.stderr, flush=True)
     return preset
 
 
