@@ -88,24 +88,31 @@ def run_point(task) -> dict:
                                                          "stick_fraction")}}
 
 
-def run_chain(task) -> list:
-    """One mu0, one realization of the preset's ensemble: the run-down 141 -> 22 rpm under 0.2 MPa, per speed
-    its mu_b and the analysed stave's dominant frequency."""
+def rundown_chain(overrides, index, preset=PRESET) -> list:
+    """Realization ``index`` of ``preset``'s ensemble with parameter ``overrides`` (nested tables): the
+    run-down 141 -> 22 rpm under 0.2 MPa (no constant-friction reference), per speed its mu_b and the
+    analysed stave's dominant frequency (``index``, ``speed_rpm``, ``success``, ``mu_b``,
+    ``stave_dominant_hz``, ``cpu_s``)."""
     from rotorbearing.case.ensemble import bearing_friction_coefficient, preset_ensemble, realization_spec
     from rotorbearing.case.rundown import run_rundown, rundown_specs
     from rotorbearing.case.spec import CaseOutputs
 
-    mu0, index = task
-    law = dict(read_preset(PRESET)["params"]["friction_law"], mu0=float(mu0))
-    settings = preset_ensemble(PRESET)
-    specs = rundown_specs(PRESET, "0.2mpa", sorted(SPEEDS_RPM, reverse=True), {"friction_law": law},
+    settings = preset_ensemble(preset)
+    specs = rundown_specs(preset, "0.2mpa", sorted(SPEEDS_RPM, reverse=True), overrides,
                           outputs=CaseOutputs(reference=False))
     t0 = time.process_time()
     chain = run_rundown([realization_spec(s, settings, index)[0] for s in specs])
     cpu = time.process_time() - t0
-    return [{"mu0": float(mu0), "index": index, "speed_rpm": r.spec.speed_rpm, "success": bool(r.success),
+    return [{"index": index, "speed_rpm": r.spec.speed_rpm, "success": bool(r.success),
              "mu_b": bearing_friction_coefficient(r) if r.success else None,
              "stave_dominant_hz": r.summary.stave_dominant_hz, "cpu_s": cpu / len(specs)} for r in chain.results]
+
+
+def run_chain(task) -> list:
+    """One mu0, one realization of the preset's ensemble (:func:`rundown_chain` with the law at that mu0)."""
+    mu0, index = task
+    law = dict(read_preset(PRESET)["params"]["friction_law"], mu0=float(mu0))
+    return [{"mu0": float(mu0), **row} for row in rundown_chain({"friction_law": law}, index)]
 
 
 def rundown_points(chains) -> list:
