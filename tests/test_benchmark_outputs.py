@@ -40,3 +40,24 @@ def test_dwell_convergence_names_its_output_per_preset_and_compares_with_that_pr
     with pytest.raises(SystemExit) as e:
         mod.parse_args(["--preset", "nonesuch"])
     assert e.value.code == 2
+
+
+def test_film_assumption_variants_are_valid_models_that_each_change_one_value():
+    """benchmarks/calibration_film_assumptions.py: every variant builds a valid 0.2 MPa model of preset
+    calibrated_film (the parameters' own checks), and differs from the preset's in exactly the one
+    [stern_bearing] value it names (the preset row none), at the ends docs/water_film.md gives: water
+    0.797e-3 Pa s (30 C, the rig's, Table 1) and 1.306e-3 (10 C), lands 30 / 48 mm, taper gap 2 / 20 um,
+    clearance 0.1 / 0.5 mm."""
+    import dataclasses
+
+    from rotorbearing.case.spec import preset_params
+
+    mod = _load("calibration_film_assumptions")
+    base = dataclasses.asdict(preset_params("0.2mpa", 87.0, mod.PRESET).stern_bearing)
+    for name, over in mod.VARIANTS.items():
+        p = preset_params("0.2mpa", 87.0, mod.PRESET, {"stern_bearing": dict(over)} if over else None)
+        got = dataclasses.asdict(p.stern_bearing)
+        assert {k for k in got if got[k] != base[k]} == set(over), name
+        assert all(got[k] == v for k, v in over.items())
+    assert mod.VARIANTS["water 30 C (the rig's)"] == {"water_viscosity_pa_s": 0.797e-3}
+    assert len(mod.VARIANTS) == 9 and mod.VARIANTS["preset"] == {}
