@@ -32,7 +32,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
-from calibration_film_mu0 import PRESET, SPEEDS_RPM, TOLERANCE, _table1, rundown_chain  # noqa: E402
+from calibration_film_mu0 import PRESET, SPEEDS_RPM, TOLERANCE, _table1, residual_table, rundown_chain  # noqa: E402
 from rundown_record_length import write_report  # noqa: E402
 
 from rotorbearing.io import versions  # noqa: E402
@@ -98,14 +98,7 @@ def markdown(res) -> str:
              f"`{res['preset']}`, realizations 0-{res['realizations'] - 1} of its ensemble, one run-down "
              f"141 -> 22 rpm each; {res['wall_s']:.0f} s wall, {res['cpu_s_total']:.0f} s of CPU. Residual = mean "
              f"mu_b over the realizations - Table 1; tolerance {TOLERANCE:g}.", "",
-             "| variant | " + " | ".join(f"{n:g} rpm" for n in SPEEDS_RPM) + " | worst | within 0.02 | stave at 87 rpm [Hz] |",
-             "|---" * (len(SPEEDS_RPM) + 4) + "|"]
-    for r in res["rows"]:
-        cells = ["-" if r["residuals"][f"{n:g}"] is None else f"{r['residuals'][f'{n:g}']:+.4f}" for n in SPEEDS_RPM]
-        worst = "-" if r["worst_residual"] is None else f"{r['worst_residual']:+.4f}"
-        hz = "-" if r["stave_dominant_hz_87rpm"] is None else f"{r['stave_dominant_hz_87rpm']:.0f}"
-        lines.append(f"| {r['variant']} | " + " | ".join(cells) + f" | {worst} | "
-                     f"{'yes' if r['within_tolerance'] else 'no'} | {hz} |")
+             *residual_table(res["rows"], "variant", lambda r: r["variant"])]
     ok = [r["variant"] for r in res["rows"] if r["within_tolerance"]]
     lines += ["", f"Within 0.02 at every speed: {', '.join(ok) or 'none'} ({len(ok)} of {len(res['rows'])}).", ""]
     return "\n".join(lines)
