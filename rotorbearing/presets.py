@@ -11,8 +11,8 @@ Example
 'stern_shaft.toml'
 >>> load_case_names()
 ('0.2mpa', 'zero-load')
->>> preset_names()
-('calibrated', 'calibrated_film', 'calibrated_tight', 'default', 'fe', 'full', 'held', 'quick')
+>>> len(preset_names()), preset_names()[:4]
+(9, ('calibrated', 'calibrated_film', 'calibrated_film_tight', 'calibrated_tight'))
 >>> read_preset("quick")["analysis"]["detection"]["segment_s"]
 0.025
 """

@@ -49,7 +49,8 @@ def test_preset_files_are_the_old_dicts_value_by_value():
     from rotorbearing.analysis.detection import DetectionSettings
     from rotorbearing.analysis.settings import AnalysisSettings
 
-    assert presets_mod.preset_names() == ("calibrated", "calibrated_film", "calibrated_tight", "default", "fe", "full", "held", "quick")
+    assert presets_mod.preset_names() == ("calibrated", "calibrated_film", "calibrated_film_tight", "calibrated_tight",
+                                          "default", "fe", "full", "held", "quick")
     for name, old in OLD_PRESETS.items():
         got = lc_mod.campaign_preset(name)
         _same(got["params"], old["params"], f"{name}.params")
@@ -227,6 +228,35 @@ def test_calibrated_film_preset_is_the_calibrated_one_with_water():
     for stem in ("calibration_film_mu0", "calibration_film_mu0_rundown"):
         path = Path(__file__).resolve().parents[1] / "benchmarks" / f"{stem}.json"
         assert p.friction_law.mu0 in json.loads(path.read_text())["consistent"]["within"], stem
+
+
+def test_calibrated_film_tight_preset_is_calibrated_film_at_0_1_mm_with_mu0_identified_there():
+    """models/presets/calibrated_film_tight.toml is calibrated_film with two changes: the radial clearance
+    0.1 mm (stern_bearing.clearance_m, the low end of the 0.1-0.5 mm range) and mu0 = 0.810, a scanned point of
+    benchmarks/calibration_film_mu0_rundown_clearance_0.1mm.json within 0.02 of Table 1 at all 7 speeds whose
+    analysed stave at 87 rpm rings inside the Fig 3 band (<= 1600 Hz). Every other table value by value
+    equal to calibrated_film.toml's, the ensemble too; the built parameters carry both."""
+    import json
+    from pathlib import Path
+
+    from rotorbearing.case.ensemble import preset_ensemble
+    from rotorbearing.case.spec import CaseSpec
+
+    f, t = presets_mod.read_preset("calibrated_film"), presets_mod.read_preset("calibrated_film_tight")
+    assert t["params"]["stern_bearing"].pop("clearance_m") == 1.0e-4
+    law_t, law_f = t["params"].pop("friction_law"), f["params"].pop("friction_law")
+    assert law_t.pop("mu0") == 0.810 and law_f.pop("mu0") == 0.765 and law_t == law_f
+    for table in ("params", "replay", "analysis"):
+        _same(t[table], f[table], f"calibrated_film_tight.{table}")
+    assert preset_ensemble("calibrated_film_tight") == preset_ensemble("calibrated_film")
+    p = CaseSpec.from_preset("calibrated_film_tight", "0.2mpa", 22.0).params
+    assert p.stern_bearing.clearance_m == 1.0e-4 and p.stern_bearing.water_viscosity_pa_s == 1.0e-3
+    scan = json.loads((Path(__file__).resolve().parents[1] / "benchmarks"
+                       / "calibration_film_mu0_rundown_clearance_0.1mm.json").read_text())
+    assert scan["clearance_m"] == p.stern_bearing.clearance_m
+    assert p.friction_law.mu0 in scan["consistent"]["within"]
+    row = next(r for r in scan["rows"] if r["mu0"] == p.friction_law.mu0)
+    assert 1100.0 <= row["stave_dominant_hz_87rpm"] <= 1600.0
 
 
 def test_fe_preset_is_the_default_on_the_fe_shaft():
