@@ -196,21 +196,27 @@ def test_calibrated_multibody_mu_b_against_table1_at_every_speed(tmp_path):
 
 
 @pytest.mark.exudyn
-def test_calibrated_film_rundown_mu_b_against_table1_at_every_speed():
-    """The preset calibrated_film (water in the bearing, mu0 re-identified) through the campaign's protocol:
+@pytest.mark.parametrize("preset", ["calibrated_film", "calibrated_film_tight"])
+def test_calibrated_film_rundown_mu_b_against_table1_at_every_speed(preset):
+    """The presets calibrated_film (water in the bearing, mu0 re-identified) and calibrated_film_tight (the
+    same at a 0.1 mm clearance, mu0 0.810 identified there) through the campaign's protocol:
     realization 0 of its ensemble, one run-down 141 -> 22 rpm under 0.2 MPa (staves free, drive train, each
     speed from the previous one's final state; about 30 s of CPU). Its bearing-level mu_b is within 0.02 of
     Table 1 (published, models/table1_friction.csv; the issue's tolerance) at each of the 7 speeds.
     benchmarks/calibration_film_mu0_rundown.md measured the 4-realization mean at worst -0.017 (22 rpm) at
     mu0 0.765, and +0.021 (27 rpm) with the joint fit's 0.804, so the test fails if the film, the law or the
-    hand-over moves mu_b by about 0.003 toward the edge. Every case completes and none whirls (orbit below
-    0.1 mm peak to peak: the calibrated preset without water whirled at 22 rpm with 0.9-1.1 mm)."""
+    hand-over moves mu_b by about 0.003 toward the edge (calibrated_film_tight: worst +0.016 at 27 rpm in
+    benchmarks/calibration_film_mu0_rundown_clearance_0.1mm.md and in its campaign). Every case completes and
+    none whirls (orbit below 0.1 mm peak to peak: the calibrated preset without water whirled at 22 rpm with
+    0.9-1.1 mm). calibrated_film_tight also meets the second calibration target, the Fig 3 band: its analysed
+    stave at 87 rpm rings within 1.1-1.6 kHz (1595 Hz in its campaign; calibrated_film's 1640-1660 Hz does
+    not)."""
     from rotorbearing.case.ensemble import bearing_friction_coefficient, preset_ensemble, realization_spec
     from rotorbearing.case.rundown import RUNDOWN_SPEEDS_RPM, run_rundown, rundown_specs
     from rotorbearing.case.spec import CaseOutputs
 
-    settings = preset_ensemble("calibrated_film")
-    specs = rundown_specs("calibrated_film", "0.2mpa", RUNDOWN_SPEEDS_RPM, outputs=CaseOutputs(reference=False))
+    settings = preset_ensemble(preset)
+    specs = rundown_specs(preset, "0.2mpa", RUNDOWN_SPEEDS_RPM, outputs=CaseOutputs(reference=False))
     chain = run_rundown([realization_spec(s, settings, 0)[0] for s in specs])
     assert chain.started_from == ("rest",) + ("previous",) * 6
     v, mu_table = table1_targets()
@@ -219,6 +225,8 @@ def test_calibrated_film_rundown_mu_b_against_table1_at_every_speed():
     assert all(r.success for r in chain.results)
     assert all(abs(x) <= TABLE1_TOLERANCE for x in residuals.values()), residuals
     assert all(2e6 * max(r.summary.orbit_amplitude_y_m, r.summary.orbit_amplitude_z_m) < 100.0 for r in chain.results)
+    f87 = next(r.summary.stave_dominant_hz for r in chain.results if r.spec.speed_rpm == 87.0)
+    assert (1100.0 <= f87 <= 1600.0) == (preset == "calibrated_film_tight"), f87
 
 
 def test_fit_joint_bad_input_and_fixed_point():
