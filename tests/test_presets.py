@@ -196,6 +196,18 @@ def test_calibrated_tight_preset_is_the_calibrated_one_with_a_0_1_mm_clearance()
     assert p.stern_bearing.clearance_m < CaseSpec.from_preset("calibrated", "0.2mpa", 22.0).params.stern_bearing.clearance_m
 
 
+def _same_apart_from_mu0(a, b, name, base, mu0_a, mu0_b):
+    """Presets ``name`` (tables ``a``) and ``base`` (``b``), each already without the tables they differ in:
+    the local laws equal but for mu0 (``mu0_a``, ``mu0_b``), every other table value by value, the ensembles."""
+    from rotorbearing.case.ensemble import preset_ensemble
+
+    law_a, law_b = a["params"].pop("friction_law"), b["params"].pop("friction_law")
+    assert law_a.pop("mu0") == mu0_a and law_b.pop("mu0") == mu0_b and law_a == law_b
+    for table in ("params", "replay", "analysis"):
+        _same(a[table], b[table], f"{name}.{table}")
+    assert preset_ensemble(name) == preset_ensemble(base)
+
+
 def test_calibrated_film_preset_is_the_calibrated_one_with_water():
     """models/presets/calibrated_film.toml is the calibrated preset with two changes: the water in the bearing,
     stern_bearing.water_viscosity_pa_s = 1.0e-3 Pa s (fresh water at 20 C; land geometry the model's
@@ -208,17 +220,12 @@ def test_calibrated_film_preset_is_the_calibrated_one_with_water():
     from pathlib import Path
 
     from rotorbearing.calibration.record import record_use
-    from rotorbearing.case.ensemble import preset_ensemble
     from rotorbearing.case.spec import CaseSpec
     from rotorbearing.multibody.contact_law import contact_law_params
 
     c, f = presets_mod.read_preset("calibrated"), presets_mod.read_preset("calibrated_film")
     assert f["params"].pop("stern_bearing") == {"water_viscosity_pa_s": 1.0e-3}
-    law_f, law_c = f["params"].pop("friction_law"), c["params"].pop("friction_law")
-    assert law_f.pop("mu0") == 0.765 and law_c.pop("mu0") == 0.804 and law_f == law_c
-    for table in ("params", "replay", "analysis"):
-        _same(f[table], c[table], f"calibrated_film.{table}")
-    assert preset_ensemble("calibrated_film") == preset_ensemble("calibrated")
+    _same_apart_from_mu0(f, c, "calibrated_film", "calibrated", 0.765, 0.804)
     p = CaseSpec.from_preset("calibrated_film", "0.2mpa", 22.0).params
     assert p.stern_bearing.water_viscosity_pa_s == 1.0e-3
     assert contact_law_params(p).film_n_s_m2 == pytest.approx(1.0e-3 * (0.608 / 6) * 0.040**3, rel=1e-12)
@@ -239,16 +246,11 @@ def test_calibrated_film_tight_preset_is_calibrated_film_at_0_1_mm_with_mu0_iden
     import json
     from pathlib import Path
 
-    from rotorbearing.case.ensemble import preset_ensemble
     from rotorbearing.case.spec import CaseSpec
 
     f, t = presets_mod.read_preset("calibrated_film"), presets_mod.read_preset("calibrated_film_tight")
     assert t["params"]["stern_bearing"].pop("clearance_m") == 1.0e-4
-    law_t, law_f = t["params"].pop("friction_law"), f["params"].pop("friction_law")
-    assert law_t.pop("mu0") == 0.810 and law_f.pop("mu0") == 0.765 and law_t == law_f
-    for table in ("params", "replay", "analysis"):
-        _same(t[table], f[table], f"calibrated_film_tight.{table}")
-    assert preset_ensemble("calibrated_film_tight") == preset_ensemble("calibrated_film")
+    _same_apart_from_mu0(t, f, "calibrated_film_tight", "calibrated_film", 0.810, 0.765)
     p = CaseSpec.from_preset("calibrated_film_tight", "0.2mpa", 22.0).params
     assert p.stern_bearing.clearance_m == 1.0e-4 and p.stern_bearing.water_viscosity_pa_s == 1.0e-3
     scan = json.loads((Path(__file__).resolve().parents[1] / "benchmarks"
