@@ -168,10 +168,10 @@ def detection_rule_lines(rates) -> list:
              f"(`{rates['settings']['verdict_rule']}`).", "",
              "| rule | declared | load | false alarms | at most " + f"{limit:.0%}? | power | largest reference | "
              "smallest with FIV |", "|---|---|---|---|---|---|---|---|"]
-    units = {"prominence": ("{:.1f} dB", 1.0), "amplitude": ("{:.3g} m/s^2", 1.0)}
+    formats = {"prominence": "{:.1f} dB", "amplitude": "{:.3g} m/s^2"}
     pooled = rates["all"] or {}
     for rule, entry in pooled.items():
-        fmt, _ = units.get(rule, ("{:.3g}", 1.0))
+        fmt = formats.get(rule, "{:.3g}")
         rows = [("all", entry)] + [(label(lc), (per or {}).get(rule)) for lc, per in rates["per_load"].items()]
         for name, e in rows:
             if e is None:

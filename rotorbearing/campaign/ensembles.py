@@ -36,8 +36,8 @@ from scipy import stats as _sps
 
 from rotorbearing._validation import ParameterError
 from rotorbearing.analysis.detection import RULES
-from rotorbearing.analysis.stats import CONFIDENCE, Proportion, detection_probability, interval_verdict, range_verdict
-from rotorbearing.case.ensemble import ensemble_summary, mean_entry
+from rotorbearing.analysis.stats import CONFIDENCE, Proportion, interval_verdict, range_verdict
+from rotorbearing.case.ensemble import ensemble_summary, mean_entry, probability_entry
 from rotorbearing.case.false_alarm import MAX_FALSE_ALARM, rates_from_statistics
 from rotorbearing.campaign.mechanisms import compresses_range
 from rotorbearing.presets import load_cases_by_load
@@ -409,9 +409,8 @@ def rule_verdicts(groups, threshold=DETECTED_THRESHOLD) -> dict:
         for eid, g in groups.items():
             flags = [None if r.summary.detection_rules_fired is None else rule in r.summary.detection_rules_fired
                      for r in g["results"]]
-            flags = [f for f in flags if f is not None]
             entries[eid] = {"load_case": g["load_case"], "speed_rpm": g["speed_rpm"],
-                            "detection_probability": detection_probability(flags).to_dict() if flags else None}
+                            "detection_probability": probability_entry(flags)}
         out[rule] = {"detected_speeds": speed_verdicts(entries, "detected", threshold),
                      "range_verdict": load_range_verdicts(entries, threshold=threshold)["detected"]}
     return out

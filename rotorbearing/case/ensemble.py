@@ -55,7 +55,7 @@ from rotorbearing.multibody.loads import unbalance_kg_m
 
 __all__ = ["PROTOCOLS", "EnsembleSettings", "Realization", "EnsembleResult", "realization_seed", "realization_spec",
            "run_ensemble", "bearing_friction_coefficient", "ensemble_summary", "reference_records",
-           "preset_ensemble", "realization_record", "realization_from_record", "mean_entry"]
+           "preset_ensemble", "realization_record", "realization_from_record", "mean_entry", "probability_entry"]
 
 
 #: How a campaign's realizations are run (:attr:`EnsembleSettings.protocol`).
@@ -235,7 +235,11 @@ def mean_entry(values) -> dict | None:
     return None if not vals else mean_interval(vals).to_dict()
 
 
-def _prob_dict(flags):
+def probability_entry(flags) -> dict | None:
+    """The summary entry of a verdict's probability over realizations: :func:`detection_probability
+    <rotorbearing.analysis.stats.detection_probability>` of ``flags`` (bool or None per realization, None
+    not judged) as ``{"successes", "trials", "estimate", "ci95"}``; None when no realization was judged."""
+    flags = list(flags)
     return None if not any(f is not None for f in flags) else detection_probability(flags).to_dict()
 
 
@@ -260,9 +264,9 @@ def ensemble_summary(results) -> dict:
     return {
         "realizations": len(results),
         "completed": sum(1 for r in results if r.success),
-        "detection_probability": _prob_dict([x.detected for x in s]),
-        "fiv_present_probability": _prob_dict([x.fiv_present for x in s]),
-        "reference_detection_probability": _prob_dict([x.reference_detected for x in s]),
+        "detection_probability": probability_entry([x.detected for x in s]),
+        "fiv_present_probability": probability_entry([x.fiv_present for x in s]),
+        "reference_detection_probability": probability_entry([x.reference_detected for x in s]),
         "band_peak_m_s2": mean_entry([x.band_peak_m_s2 for x in s]),
         "measured_band_peak_m_s2": mean_entry([x.measured_band_peak_m_s2 for x in s]),
         "detection_prominence_db": mean_entry([x.detection_prominence_db for x in s]),
