@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 
+import numpy as np
 import pytest
 
 import rotorbearing as rb
@@ -190,7 +191,7 @@ def test_friction_law_record_checks_and_overrides():
     _, rec = _best_as_record()
     with pytest.raises(ParameterError, match=r"friction_law \(Stribeck\): mu0"):
         rb.override(rb.load_params(), {"friction_law": {**rec, "mu0": -1.0}})
-    with pytest.raises(ParameterError, match=r"kind = 'coulomb' is not one of \['quadratic', 'stribeck'\]"):
+    with pytest.raises(ParameterError, match=r"kind = 'coulomb' is not one of \['pchip', 'quadratic', 'stribeck'\]"):
         rb.override(rb.load_params(), {"friction_law": {"kind": "coulomb", "mu": 0.1}})
     with pytest.raises(ParameterError, match="friction_table = 'x.csv' is used only with friction_law = 'table'"):
         rb.override(rb.load_params(), {"friction_law": rec, "friction_table": "x.csv"})
@@ -198,6 +199,30 @@ def test_friction_law_record_checks_and_overrides():
     q = rb.override(p, {"friction_law.mu0": 0.7})
     assert (q.friction_law.mu0, q.friction_law.mu1) == (0.7, rec["mu1"])
     assert multibody_params_from_dict(q.to_dict()) == q
+
+
+def test_pchip_law_record_is_the_interpolation_through_its_nodes():
+    """A table record (kind "pchip") is the PCHIP law through its nodes: it gives the piecewise-cubic kernel
+    family, passes through every node (Fritsch-Carlson interpolates), agrees with scipy's PchipInterpolator
+    between them to 1e-12, is held beyond the last node (outside = "clip"), survives the parameter record's
+    round trip (lists from TOML become tuples), and refuses bad nodes by name."""
+    from scipy.interpolate import PchipInterpolator
+
+    from rotorbearing.kernels.friction import FAMILY_PIECEWISE_CUBIC
+
+    v, mu = [0.0, 0.5, 1.4, 1.9, 4.7], [0.76, 0.43, 0.17, 0.108, 0.115]
+    p = rb.override(rb.load_params(), {"friction_law": {"kind": "pchip", "v_nodes_m_s": v, "mu_nodes": mu}})
+    law = p.friction_law.law()
+    assert law.kernel()[0] == FAMILY_PIECEWISE_CUBIC
+    assert [float(law.mu(x)) for x in v] == pytest.approx(mu, abs=1e-14)
+    x = np.linspace(0.0, 4.7, 37)
+    assert np.asarray(law.mu(x), dtype=float) == pytest.approx(PchipInterpolator(v, mu)(x), rel=1e-12)
+    assert float(law.mu(9.0)) == pytest.approx(0.115, abs=1e-14)
+    assert multibody_params_from_dict(p.to_dict()) == p
+    with pytest.raises(ParameterError, match="v_nodes_m_s has 2 entries but mu_nodes has 5"):
+        rb.override(p, {"friction_law.v_nodes_m_s": [0.0, 1.0]})
+    with pytest.raises(ParameterError, match="friction_law.mu_nodes must be a list of numbers, got 0.3"):
+        rb.override(p, {"friction_law.mu_nodes": 0.3})
 
 
 def test_sweep_over_a_friction_law_coefficient(tmp_path):

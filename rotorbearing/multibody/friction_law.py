@@ -9,11 +9,12 @@ of the same name of a :class:`~rotorbearing.multibody.params_bearing.ContactBear
 
       friction_law = {kind = "stribeck", mu0 = 0.63, mu1 = 0.11, a_s_m = 3.15, b_s_m = 5.0e-4}
 
-  (:class:`StribeckLaw`, :class:`QuadraticLaw`; :data:`FRICTION_LAW_KINDS`). Its :meth:`law`
+  or a table law through nodes, ``{kind = "pchip", v_nodes_m_s = [...], mu_nodes = [...]}``
+  (:class:`StribeckLaw`, :class:`QuadraticLaw`, :class:`PchipLaw`; :data:`FRICTION_LAW_KINDS`). Its :meth:`law`
   is the law object of :mod:`rotorbearing.friction.laws`, whose class owns the compiled kernel
   family the bearing element and the stave sub-stepper evaluate
   (:mod:`rotorbearing.kernels.friction`: ``Stribeck`` -> ``FAMILY_STRIBECK``, ``Quadratic`` ->
-  ``FAMILY_POLY2``).
+  ``FAMILY_POLY2``, ``MonotoneInterpolation`` -> ``FAMILY_PIECEWISE_CUBIC``).
 
 :func:`resolve_friction_law` turns either into the law object.
 """
@@ -24,7 +25,7 @@ from dataclasses import dataclass
 
 from rotorbearing._validation import ParameterError, check_choice
 
-__all__ = ["resolve_friction_law", "StribeckLaw", "QuadraticLaw", "FRICTION_LAW_KINDS", "friction_law_record",
+__all__ = ["resolve_friction_law", "StribeckLaw", "QuadraticLaw", "PchipLaw", "FRICTION_LAW_KINDS", "friction_law_record",
            "check_friction_law"]
 
 
@@ -136,6 +137,50 @@ class QuadraticLaw:
         return _maybe_hersey(base, self.hersey)
 
 
+@dataclass(frozen=True)
+class PchipLaw:
+    """A law through tabulated nodes (kind ``"pchip"``): the shape-preserving cubic through
+    ``(v_i, mu_i)`` (:class:`rotorbearing.friction.laws.MonotoneInterpolation`, Fritsch-Carlson),
+    e.g. a local contact law identified node by node (benchmarks/calibration_local_table.py).
+
+    Parameters
+    ----------
+    v_nodes_m_s : sequence of float
+        Sliding speeds of the nodes [m/s], distinct, >= 0, at least 2.
+    mu_nodes : sequence of float
+        Friction coefficients at the nodes [-], as many as speeds.
+    outside : {"clip", "extrapolate", "warn"}
+        Beyond the nodes; default ``"clip"`` (the law is held at its end values).
+    hersey : bool
+        As :class:`StribeckLaw`.
+    kind : str
+        ``"pchip"``.
+    """
+
+    v_nodes_m_s: tuple = ()
+    mu_nodes: tuple = ()
+    outside: str = "clip"
+    hersey: bool = False
+    kind: str = "pchip"
+
+    def __post_init__(self):
+        check_choice("friction_law.kind", self.kind, ("pchip",))
+        for name in ("v_nodes_m_s", "mu_nodes"):
+            value = getattr(self, name)
+            if isinstance(value, (str, bytes)) or not hasattr(value, "__len__"):
+                raise ParameterError(f"friction_law.{name} must be a list of numbers, got {value!r}")
+            object.__setattr__(self, name, tuple(value))
+        self.law()
+
+    def law(self):
+        """The FrictionLaw object (its class owns the kernel family, FAMILY_PIECEWISE_CUBIC)."""
+        from rotorbearing.friction.laws import MonotoneInterpolation
+
+        base = _law_or_error(MonotoneInterpolation, v_nodes_m_s=self.v_nodes_m_s, mu_nodes=self.mu_nodes,
+                             outside=self.outside, name="pchip")
+        return _maybe_hersey(base, self.hersey)
+
+
 def _law_or_error(cls, **kwargs):
     try:
         return cls(**kwargs)
@@ -154,7 +199,7 @@ def _maybe_hersey(base, hersey):
 
 
 #: kind -> record class of a friction law given by its coefficients.
-FRICTION_LAW_KINDS = {"stribeck": StribeckLaw, "quadratic": QuadraticLaw}
+FRICTION_LAW_KINDS = {"stribeck": StribeckLaw, "quadratic": QuadraticLaw, "pchip": PchipLaw}
 
 
 def friction_law_record(table, *, where="friction_law"):
