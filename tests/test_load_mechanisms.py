@@ -172,20 +172,32 @@ def test_load_mechanisms_preset_option_and_folders():
         chosen_preset(study.parse_args(["--quick", "--preset", "calibrated"]))
 
 
-def test_a_study_run_without_preset_says_it_runs_the_uncalibrated_model(capsys):
-    """Without --preset (and without --quick) a campaign study runs preset `default`, whose friction is flat
-    against Table 1 (issue 15's measurement): it says so on stderr and names the calibrated preset, which
-    exists; a named preset, --quick included, prints nothing."""
+def test_a_study_without_preset_runs_the_calibrated_model_and_an_uncalibrated_preset_says_so(capsys):
+    """Without --preset (and without --quick) a campaign study runs the main job's preset, calibrated_film, the
+    model calibrated to Table 1, silently. A preset outside CALIBRATED_PRESETS (the defaults, whose friction is
+    flat against Table 1, issue 15's measurement; quick, its coarse version) says so on stderr, naming itself
+    and the calibrated preset; the calibrated presets print nothing. Every calibrated preset is a shipped one,
+    and each is covered by a Table 1 test: calibrated_film and calibrated_film_tight by the run-down test of
+    test_calibration_joint, full by being calibrated_film's model (test_presets)."""
+    from pathlib import Path
+
     from rotorbearing.presets import preset_names
     from rotorbearing.studies import load_mechanisms as study
-    from rotorbearing.studies.preset_option import chosen_preset
+    from rotorbearing.studies.preset_option import CALIBRATED_PRESETS, CAMPAIGN_PRESET, chosen_preset
 
-    assert chosen_preset(study.parse_args([])) == "default"
-    err = capsys.readouterr().err
-    assert "uncalibrated" in err and "--preset calibrated_film" in err and "calibrated_film" in preset_names()
-    for argv in (["--preset", "default"], ["--quick"], ["--preset", "calibrated_film"]):
+    assert CAMPAIGN_PRESET == "calibrated_film" and set(CALIBRATED_PRESETS) <= set(preset_names())
+    tested = Path(__file__).with_name("test_calibration_joint.py").read_text()
+    assert all(f'"{n}"' in tested for n in CALIBRATED_PRESETS if n != "full")
+    assert chosen_preset(study.parse_args([])) == "calibrated_film"
+    assert capsys.readouterr().err == ""
+    for argv in (["--preset", "calibrated_film"], ["--preset", "full"], ["--preset", "calibrated_film_tight"]):
         chosen_preset(study.parse_args(argv))
         assert capsys.readouterr().err == ""
+    for argv, name in ((["--preset", "default"], "default"), (["--quick"], "quick"),
+                       (["--preset", "calibrated"], "calibrated")):
+        chosen_preset(study.parse_args(argv))
+        err = capsys.readouterr().err
+        assert f"preset `{name}` is not calibrated to Table 1" in err and "calibrated_film" in err
 
 
 def _summary(load, n, fiv, detected, signal="stave_a"):

@@ -1,7 +1,8 @@
 """Zero load against 0.2 MPa over speed, and the multibody model against the reduced model.
 
-Run with ``rotorbearing run load-comparison [--quick] [--out DIR] [--workers N] [--realizations N]
-[--protocol rundown|rest]``.
+Run with ``rotorbearing run load-comparison [--preset NAME | --quick] [--out DIR] [--workers N]
+[--realizations N] [--protocol rundown|rest]``; without ``--preset`` on the model calibrated to Table 1
+(preset calibrated_film, :data:`rotorbearing.studies.preset_option.CAMPAIGN_PRESET`).
 Every case (load case x speed) is an ensemble of seeded realizations (the preset's ``[ensemble]``
 table, or ``--realizations``); every realization is run on local worker processes by the sweep
 engine, saved atomically as it finishes (an interrupted campaign resumes; a cached realization is
@@ -154,8 +155,9 @@ def _figure_bytes(records) -> float:
 
 
 def default_out_dir(preset) -> Path:
-    """Where a preset's campaign goes without ``--out``: the default preset's in results/load_comparison
-    (the README's), every other preset's in its own folder, results/load_comparison_<preset>, so that
+    """Where a preset's campaign goes without ``--out``: preset ``default``'s (the uncalibrated defaults) in
+    results/load_comparison, every other preset's in its own folder, results/load_comparison_<preset> (the
+    main job's, calibrated_film, the preset run without ``--preset``), so that
     no preset's run replaces another's summary (:func:`~rotorbearing.studies.preset_option.preset_out_dir`)."""
     return preset_out_dir(DEFAULT_OUT, preset)
 

@@ -3,8 +3,8 @@
 Run with ``rotorbearing run load-mechanisms [--quick | --preset NAME] [--out DIR] [--workers N]
 [--hypotheses NAME ...] [--speeds RPM ...] [--realizations N] [--executor processes|serial]
 [--no-onset-maps] [--no-progress]``. Every hypothesis of
-:mod:`rotorbearing.campaign.mechanisms` (a parameter-override set on the preset's model, default
-the default model; :func:`~rotorbearing.campaign.mechanisms.hypothesis_overrides`) is
+:mod:`rotorbearing.campaign.mechanisms` (a parameter-override set on the preset's model, without
+``--preset`` the main job's calibrated_film; :func:`~rotorbearing.campaign.mechanisms.hypothesis_overrides`) is
 run over the load comparison's 14 cases, each an ensemble of seeded realizations (the preset's
 ``[ensemble]`` table), through the same case function
 (:func:`rotorbearing.campaign.load_comparison.load_comparison_case`) and the sweep engine,
@@ -15,7 +15,8 @@ calibrated preset H4 and ``all`` are H0 and H1+H2+H3: the preset has the drive t
 default and quick presets, both loads' onset maps (H0, speed x stave damping ratio, with the
 linear-stability boundary) run through the fiv-onset-map study into ``onset_<load>/`` (they map the
 default model, so not on other presets). Outputs: summary.json, report.md, figures/ (default folder
-results/load_mechanisms, or results/load_mechanisms_<preset>, e.g. _quick with --quick).
+results/load_mechanisms_<preset>, e.g. _calibrated_film without --preset, _quick with --quick; preset
+default's results/load_mechanisms).
 """
 
 from __future__ import annotations
