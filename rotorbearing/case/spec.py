@@ -143,7 +143,8 @@ def preset_params(load_case, speed_rpm, preset="default", overrides=None):
 
     The model's defaults, the load case of ``models/load_cases/<load_case>.toml``, the preset's
     parameter overrides, the speed, then ``overrides`` (further nested tables, e.g.
-    ``{"stave": {"damping_ratio": 0.05}}``).
+    ``{"stave": {"damping_ratio": 0.05}}``, merged into the preset's; a record table with another
+    ``kind``, e.g. ``{"friction_law": {"kind": "pchip", ...}}`` over a Stribeck law, replaces it).
     """
     from rotorbearing.multibody.params import MultibodyParams, multibody_params_from_dict, read_load_case
 
@@ -153,10 +154,11 @@ def preset_params(load_case, speed_rpm, preset="default", overrides=None):
     table = {k: dict(v) for k, v in read_case_preset(preset).params_table().items()}
     table.setdefault("operating", {})["speed_rpm"] = float(speed_rpm)
     for name, sub in (overrides or {}).items():
-        if isinstance(sub, dict):
-            table.setdefault(name, {}).update(sub)
+        mine = table.get(name)
+        if isinstance(sub, dict) and isinstance(mine, dict) and sub.get("kind", mine.get("kind")) == mine.get("kind"):
+            mine.update(sub)  # fields of the preset's table (or of its record of the same kind)
         else:
-            table[name] = sub
+            table[name] = dict(sub) if isinstance(sub, dict) else sub  # a value, or a record of another kind
     return multibody_params_from_dict(table, where=f"case {load_case} {speed_rpm} rpm (preset {preset})", base=base)
 
 
