@@ -27,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
+from rotorbearing._validation import ParameterError
 from rotorbearing.calibration.joint import bearing_mean
 from rotorbearing.calibration.plot import plot_mu_b_against_table1
 from rotorbearing.calibration.inverse import PARAMETER_NAMES
@@ -100,28 +101,33 @@ def multibody_point(speed_rpm, preset, overrides=None, realizations=4, seed=0) -
             "stave_tol_v_m_s": spec.params.solver.stave_tol_v_m_s, "per_realization": reals}
 
 
-def stave_level_point(theta, speed_rpm) -> dict:
-    """Eq. (1) of calibration.joint at ``speed_rpm`` [rpm]: mu_b and the force-weighted stick fraction."""
-    b = bearing_mean(theta, float(rpm_to_surface_speed(speed_rpm)))
+def stave_level_point(theta, speed_rpm, law=None) -> dict:
+    """Eq. (1) of calibration.joint at ``speed_rpm`` [rpm]: mu_b and the force-weighted stick fraction
+    (``law``: the local law instead of ``theta``'s Stribeck law, e.g. a table law)."""
+    b = bearing_mean(theta, float(rpm_to_surface_speed(speed_rpm)), law=law)
     return {"stave_level_mu_b": b.mu_b, "stave_level_stick_fraction": b.stick_fraction}
 
 
 def run(speeds_rpm, out_dir, overrides=None, realizations=4, preset=None) -> dict:
     """All points, the summary and the figure (module docstring). ``preset``: the model (default the record's,
     ``calibrated``); the stave-level prediction takes the model's values of the identified parameters where
-    they differ from the record's (``record_use``: a re-identified mu0, an overridden stave frequency)."""
+    they differ from the record's (``record_use``: a re-identified mu0, an overridden stave frequency), and
+    the model's own law where it is not a Stribeck record (a table law: its coefficients are not the record's)."""
     rec = load_calibration()
     preset = rec.preset if preset is None else preset
     theta = record_theta(rec)
-    differs = record_use(CaseSpec.from_preset(preset, "0.2mpa", 87.0, overrides).params, rec)["differs"]
+    params = CaseSpec.from_preset(preset, "0.2mpa", 87.0, overrides).params
+    differs = record_use(params, rec)["differs"]
+    law = None if getattr(params.friction_law, "kind", None) == "stribeck" else params.friction_law.law()
     for name, value in differs.items():  # the stave-level prediction with the model's own values
-        theta[PARAMETER_NAMES.index(name)] = value
+        if value is not None:
+            theta[PARAMETER_NAMES.index(name)] = value
     table = load_table1()
     tab = dict(zip(map(float, table.speed_rpm), map(float, table.mu)))
     rows = []
     for n in speeds_rpm:
         row = {"speed_rpm": float(n), "table1": tab.get(float(n))}
-        row.update(stave_level_point(theta, n))
+        row.update(stave_level_point(theta, n, law))
         row.update(multibody_point(n, preset, overrides, realizations))
         for key in ("stave_level_mu_b", "multibody_mu_b"):
             mu = row[key]
@@ -129,7 +135,7 @@ def run(speeds_rpm, out_dir, overrides=None, realizations=4, preset=None) -> dic
         rows.append(row)
         print(f"{n:6.1f} rpm  Table 1 {row['table1']}  stave {row['stave_level_mu_b']:.4f}  "
               f"multibody {row['multibody_mu_b']}  cpu {row['cpu_s']} s", flush=True)
-    above = [{"speed_rpm": float(n), "table1": tab[float(n)], **stave_level_point(theta, n)}
+    above = [{"speed_rpm": float(n), "table1": tab[float(n)], **stave_level_point(theta, n, law)}
              for n in sorted(tab) if n > max(FIT_SPEEDS_RPM)]
     summary = {"preset": preset, "load_case": "0.2mpa", "overrides": overrides or {}, "model_differs": differs,
                "realizations": realizations, "points": rows,
@@ -139,6 +145,19 @@ def run(speeds_rpm, out_dir, overrides=None, realizations=4, preset=None) -> dic
     save_json(out_dir / "summary.json", summary)
     save_figure(plot_mu_b_against_table1(rows), out_dir / "mu_b_vs_table1.png")
     return summary
+
+
+def friction_law_table(path) -> dict:
+    """The ``friction_law`` table of a TOML file (checked when the model is built, with the field named)."""
+    import tomllib
+
+    try:
+        table = tomllib.loads(Path(path).read_text()).get("friction_law")
+    except (OSError, tomllib.TOMLDecodeError) as exc:
+        raise ParameterError(f"--friction-law {path}: {exc}") from None
+    if not isinstance(table, dict):
+        raise ParameterError(f"--friction-law {path}: no friction_law table in the file")
+    return table
 
 
 def main(argv=None) -> int:
@@ -151,6 +170,9 @@ def main(argv=None) -> int:
     ap.add_argument("--preset", choices=preset_names(), default=None,
                     help="the model (default the calibration record's preset, calibrated; calibrated_film: with water)")
     ap.add_argument("--realizations", type=int, default=None, help="ensemble size per speed (default 4; --quick 1)")
+    ap.add_argument("--friction-law", type=Path, default=None,
+                    help="TOML file whose friction_law table replaces the preset's local law (e.g. the table law "
+                         "of benchmarks/calibration_local_table.py)")
     ap.add_argument("--out", default="results/calibration_multibody", help="output folder")
     args = ap.parse_args(argv)
     speeds = args.speeds or ((87.0,) if args.quick else FIT_SPEEDS_RPM)
@@ -160,7 +182,13 @@ def main(argv=None) -> int:
             overrides.setdefault("operating", {})[key] = value
     if args.stave_hz:
         overrides["stave"] = {"natural_frequency_hz": args.stave_hz}
-    run(speeds, args.out, overrides, args.realizations or (1 if args.quick else 4), args.preset)
+    try:  # bad input (a law file, a speed) is refused before anything runs: exit 2, no traceback
+        if args.friction_law is not None:
+            overrides["friction_law"] = friction_law_table(args.friction_law)
+        run(speeds, args.out, overrides, args.realizations or (1 if args.quick else 4), args.preset)
+    except ParameterError as exc:
+        print(f"calibration_multibody: error: {exc}", file=sys.stderr)
+        return 2
     return 0
 
 
