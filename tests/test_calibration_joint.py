@@ -195,6 +195,28 @@ def test_calibrated_multibody_mu_b_against_table1_at_every_speed(tmp_path):
     assert (tmp_path / "mu_b_vs_table1.png").stat().st_size > 10000
 
 
+def test_calibration_scenario_refuses_a_bad_law_file_before_running(tmp_path, capsys):
+    """scenarios/calibration_multibody.py --friction-law: a missing file, a file without a friction_law table
+    and a law with bad nodes each exit 2 with the file or the field named, and nothing is written (the model is
+    built, and so checked, before any case runs)."""
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "scenarios" / "calibration_multibody.py"
+    spec = importlib.util.spec_from_file_location("calibration_multibody", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    empty, bad = tmp_path / "empty.toml", tmp_path / "bad.toml"
+    empty.write_text("x = 1\n")
+    bad.write_text('friction_law = {kind = "pchip", v_nodes_m_s = [0.0, 1.0], mu_nodes = [0.5]}\n')
+    out = tmp_path / "out"
+    for law, message in ((tmp_path / "missing.toml", "missing.toml"), (empty, "no friction_law table"),
+                         (bad, "mu_nodes needs at least 2 entries")):
+        assert mod.main(["--preset", "calibrated_film", "--friction-law", str(law), "--out", str(out)]) == 2
+        assert message in capsys.readouterr().err
+    assert not out.exists()
+
+
 @pytest.mark.exudyn
 @pytest.mark.parametrize("preset", ["calibrated_film", "calibrated_film_tight"])
 def test_calibrated_film_rundown_mu_b_against_table1_at_every_speed(preset):
