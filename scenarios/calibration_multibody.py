@@ -4,7 +4,10 @@ For each speed, an ensemble (:func:`rotorbearing.case.ensemble.run_ensemble`: st
 start drawn per realization, seeded) of the ``calibrated`` preset (``models/presets/calibrated.toml``: the
 set of ``models/calibration.toml``, the drive train, staves free, the calibration's sub-step tolerance)
 under the 0.2 MPa load case, each realization run through :func:`rotorbearing.case.run_case` without the
-constant-friction reference and without replays. Measured: the bearing-level coefficient
+constant-friction reference and without replays (``--protocol rundown``: realization i is instead one
+run-down over the speeds from the fastest, every speed from the previous one's final state, as the rig
+recorded Table 1). ``--preset`` and ``--friction-law`` choose another model or local law. Measured: the
+bearing-level coefficient
 ``mu_b = mean friction torque / (R x mean total normal force)`` over the record
 (:func:`rotorbearing.case.ensemble.bearing_friction_coefficient`) as the ensemble mean with its 95 %
 interval, per realization its value over the record's four quarters (its drift), the analysed stave's
@@ -80,25 +83,47 @@ def _mean(values):
     return float(np.mean(v)) if v else None
 
 
-def multibody_point(speed_rpm, preset, overrides=None, realizations=4, seed=0) -> dict:
-    """An ensemble of the calibrated multibody case at ``speed_rpm`` [rpm] under 0.2 MPa
-    (:func:`rotorbearing.case.ensemble.run_ensemble`, its default variations): mu_b as mean with
-    its 95 % interval, the regime (means over the realizations) and the CPU time [s]."""
-    spec = CaseSpec.from_preset(preset, "0.2mpa", speed_rpm, overrides,
-                                outputs=CaseOutputs(reference=False, keep_runs=True))
-    t0 = time.process_time()
-    ens = run_ensemble(spec, EnsembleSettings(realizations=realizations, base_seed=seed))
-    cpu_s = time.process_time() - t0
-    reals = [_realization(r, spec) for r in ens.results]
-    stats = ensemble_summary(ens.results)
+def _point(spec, results, cpu_s) -> dict:
+    """The measured quantities of one speed's realizations (CaseResults that kept their runs)."""
+    reals = [_realization(r, spec) for r in results]
+    stats = ensemble_summary(results)
     mu = stats["bearing_friction_coefficient"] or {}
-    return {"speed_rpm": float(speed_rpm), "realizations": realizations, "completed": stats["completed"],
+    return {"speed_rpm": float(spec.speed_rpm), "realizations": len(results), "completed": stats["completed"],
             "cpu_s": round(cpu_s, 1), "multibody_mu_b": mu.get("mean"), "multibody_mu_b_ci95": mu.get("ci95"),
             "stave_amplitude_um": _mean([x["stave_amplitude_um"] for x in reals]),
             "stave_dominant_hz": _mean([x["stave_dominant_hz"] for x in reals]),
             "stick_fraction": _mean([x["stick_fraction"] for x in reals]),
             "detection_probability": stats["detection_probability"], "record_s": spec.params.operating.record_s,
             "stave_tol_v_m_s": spec.params.solver.stave_tol_v_m_s, "per_realization": reals}
+
+
+def multibody_point(speed_rpm, preset, overrides=None, realizations=4, seed=0) -> dict:
+    """An ensemble of the calibrated multibody case at ``speed_rpm`` [rpm] under 0.2 MPa, each realization
+    from rest (:func:`rotorbearing.case.ensemble.run_ensemble`, its default variations): mu_b as mean with
+    its 95 % interval, the regime (means over the realizations) and the CPU time [s]."""
+    spec = CaseSpec.from_preset(preset, "0.2mpa", speed_rpm, overrides,
+                                outputs=CaseOutputs(reference=False, keep_runs=True))
+    t0 = time.process_time()
+    ens = run_ensemble(spec, EnsembleSettings(realizations=realizations, base_seed=seed))
+    return _point(spec, ens.results, time.process_time() - t0)
+
+
+def rundown_points(speeds_rpm, preset, overrides=None, realizations=4, seed=0) -> list:
+    """The run-down protocol: realization i is one chain over ``speeds_rpm`` from the fastest down, every
+    speed from the previous one's final state (:func:`rotorbearing.case.rundown.run_rundown`; the start-up
+    ramp and record start of realization i as in the ensemble), 0.2 MPa; per speed, as
+    :func:`multibody_point` (the CPU time is the chains' total over the speeds)."""
+    from rotorbearing.case.ensemble import realization_spec
+    from rotorbearing.case.rundown import run_rundown, rundown_specs
+
+    order = sorted((float(n) for n in speeds_rpm), reverse=True)
+    specs = rundown_specs(preset, "0.2mpa", order, overrides, outputs=CaseOutputs(reference=False, keep_runs=True))
+    settings = EnsembleSettings(realizations=realizations, base_seed=seed)
+    t0 = time.process_time()
+    chains = [run_rundown([realization_spec(s, settings, i)[0] for s in specs]).results for i in range(realizations)]
+    cpu = (time.process_time() - t0) / len(specs)
+    by_speed = {s.speed_rpm: _point(s, [c[j] for c in chains], cpu) for j, s in enumerate(specs)}
+    return [by_speed[float(n)] for n in speeds_rpm]
 
 
 def stave_level_point(theta, speed_rpm, law=None) -> dict:
@@ -108,11 +133,16 @@ def stave_level_point(theta, speed_rpm, law=None) -> dict:
     return {"stave_level_mu_b": b.mu_b, "stave_level_stick_fraction": b.stick_fraction}
 
 
-def run(speeds_rpm, out_dir, overrides=None, realizations=4, preset=None) -> dict:
+def run(speeds_rpm, out_dir, overrides=None, realizations=4, preset=None, protocol="rest") -> dict:
     """All points, the summary and the figure (module docstring). ``preset``: the model (default the record's,
     ``calibrated``); the stave-level prediction takes the model's values of the identified parameters where
     they differ from the record's (``record_use``: a re-identified mu0, an overridden stave frequency), and
-    the model's own law where it is not a Stribeck record (a table law: its coefficients are not the record's)."""
+    the model's own law where it is not a Stribeck record (a table law: its coefficients are not the record's).
+    ``protocol``: ``"rest"``, every speed's realizations from rest (:func:`multibody_point`), or ``"rundown"``,
+    each realization one run-down over the speeds (:func:`rundown_points`)."""
+    from rotorbearing._validation import check_choice
+
+    check_choice("protocol", protocol, ("rest", "rundown"))
     rec = load_calibration()
     preset = rec.preset if preset is None else preset
     theta = record_theta(rec)
@@ -125,10 +155,11 @@ def run(speeds_rpm, out_dir, overrides=None, realizations=4, preset=None) -> dic
     table = load_table1()
     tab = dict(zip(map(float, table.speed_rpm), map(float, table.mu)))
     rows = []
+    chained = iter(rundown_points(speeds_rpm, preset, overrides, realizations)) if protocol == "rundown" else None
     for n in speeds_rpm:
         row = {"speed_rpm": float(n), "table1": tab.get(float(n))}
         row.update(stave_level_point(theta, n, law))
-        row.update(multibody_point(n, preset, overrides, realizations))
+        row.update(next(chained) if chained is not None else multibody_point(n, preset, overrides, realizations))
         for key in ("stave_level_mu_b", "multibody_mu_b"):
             mu = row[key]
             row[key.replace("mu_b", "residual")] = None if mu is None or row["table1"] is None else mu - row["table1"]
@@ -137,7 +168,8 @@ def run(speeds_rpm, out_dir, overrides=None, realizations=4, preset=None) -> dic
               f"multibody {row['multibody_mu_b']}  cpu {row['cpu_s']} s", flush=True)
     above = [{"speed_rpm": float(n), "table1": tab[float(n)], **stave_level_point(theta, n, law)}
              for n in sorted(tab) if n > max(FIT_SPEEDS_RPM)]
-    summary = {"preset": preset, "load_case": "0.2mpa", "overrides": overrides or {}, "model_differs": differs,
+    summary = {"preset": preset, "load_case": "0.2mpa", "protocol": protocol, "overrides": overrides or {},
+               "model_differs": differs,
                "realizations": realizations, "points": rows,
                "stave_level_above_141_rpm": above, "calibration": rec.to_dict()}
     out_dir = Path(out_dir)
@@ -173,6 +205,9 @@ def main(argv=None) -> int:
     ap.add_argument("--friction-law", type=Path, default=None,
                     help="TOML file whose friction_law table replaces the preset's local law (e.g. the table law "
                          "of benchmarks/calibration_local_table.py)")
+    ap.add_argument("--protocol", choices=("rest", "rundown"), default="rest",
+                    help="rest: every speed from rest (default); rundown: each realization one run-down from the "
+                         "fastest of --speeds, every speed from the previous one's final state")
     ap.add_argument("--out", default="results/calibration_multibody", help="output folder")
     args = ap.parse_args(argv)
     speeds = args.speeds or ((87.0,) if args.quick else FIT_SPEEDS_RPM)
@@ -185,7 +220,7 @@ def main(argv=None) -> int:
     try:  # bad input (a law file, a speed) is refused before anything runs: exit 2, no traceback
         if args.friction_law is not None:
             overrides["friction_law"] = friction_law_table(args.friction_law)
-        run(speeds, args.out, overrides, args.realizations or (1 if args.quick else 4), args.preset)
+        run(speeds, args.out, overrides, args.realizations or (1 if args.quick else 4), args.preset, args.protocol)
     except ParameterError as exc:
         print(f"calibration_multibody: error: {exc}", file=sys.stderr)
         return 2
