@@ -24,6 +24,7 @@ Writes ``summary.json`` and ``mu_b_vs_table1.png`` into ``--out`` (default
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 import time
 from pathlib import Path
@@ -43,6 +44,9 @@ from rotorbearing.presets import preset_names
 from rotorbearing.units import rpm_to_surface_speed
 
 FIT_SPEEDS_RPM = (22.0, 27.0, 33.0, 43.0, 54.0, 87.0, 141.0)
+
+#: --protocol: every speed from rest; a run-down from the fastest speed started from rest, or in steady sliding.
+PROTOCOLS = ("rest", "rundown", "rundown_sliding")
 
 
 def stick_fraction(run, v_reg_m_s) -> float:
@@ -108,16 +112,23 @@ def multibody_point(speed_rpm, preset, overrides=None, realizations=4, seed=0) -
     return _point(spec, ens.results, time.process_time() - t0)
 
 
-def rundown_points(speeds_rpm, preset, overrides=None, realizations=4, seed=0) -> list:
+def rundown_points(speeds_rpm, preset, overrides=None, realizations=4, seed=0, sliding_start=False) -> list:
     """The run-down protocol: realization i is one chain over ``speeds_rpm`` from the fastest down, every
     speed from the previous one's final state (:func:`rotorbearing.case.rundown.run_rundown`; the start-up
     ramp and record start of realization i as in the ensemble), 0.2 MPa; per speed, as
-    :func:`multibody_point` (the CPU time is the chains' total over the speeds)."""
+    :func:`multibody_point` (the CPU time is the chains' total over the speeds). ``sliding_start``: the
+    fastest speed starts at speed in steady sliding (no ramp, staves preloaded at their friction deflection,
+    :func:`rotorbearing.multibody.simulate.simulate_multibody`) instead of a ramp from rest, whose stick-slip
+    can outlast the ramp where sliding and stick-slip coexist."""
     from rotorbearing.case.ensemble import realization_spec
     from rotorbearing.case.rundown import run_rundown, rundown_specs
 
     order = sorted((float(n) for n in speeds_rpm), reverse=True)
     specs = rundown_specs(preset, "0.2mpa", order, overrides, outputs=CaseOutputs(reference=False, keep_runs=True))
+    if sliding_start:  # ramp 0: the first case starts at speed with the staves preloaded (steady sliding)
+        first = specs[0].params
+        specs[0] = specs[0].replace(params=dataclasses.replace(first, operating=dataclasses.replace(first.operating,
+                                                                                                 ramp_s=0.0)))
     settings = EnsembleSettings(realizations=realizations, base_seed=seed)
     t0 = time.process_time()
     chains = [run_rundown([realization_spec(s, settings, i)[0] for s in specs]).results for i in range(realizations)]
@@ -138,11 +149,12 @@ def run(speeds_rpm, out_dir, overrides=None, realizations=4, preset=None, protoc
     ``calibrated``); the stave-level prediction takes the model's values of the identified parameters where
     they differ from the record's (``record_use``: a re-identified mu0, an overridden stave frequency), and
     the model's own law where it is not a Stribeck record (a table law: its coefficients are not the record's).
-    ``protocol``: ``"rest"``, every speed's realizations from rest (:func:`multibody_point`), or ``"rundown"``,
-    each realization one run-down over the speeds (:func:`rundown_points`)."""
+    ``protocol``: ``"rest"``, every speed's realizations from rest (:func:`multibody_point`), ``"rundown"``,
+    each realization one run-down over the speeds (:func:`rundown_points`), or ``"rundown_sliding"``, the same
+    with the fastest speed started in steady sliding."""
     from rotorbearing._validation import check_choice
 
-    check_choice("protocol", protocol, ("rest", "rundown"))
+    check_choice("protocol", protocol, PROTOCOLS)
     rec = load_calibration()
     preset = rec.preset if preset is None else preset
     theta = record_theta(rec)
@@ -155,7 +167,8 @@ def run(speeds_rpm, out_dir, overrides=None, realizations=4, preset=None, protoc
     table = load_table1()
     tab = dict(zip(map(float, table.speed_rpm), map(float, table.mu)))
     rows = []
-    chained = iter(rundown_points(speeds_rpm, preset, overrides, realizations)) if protocol == "rundown" else None
+    chained = (iter(rundown_points(speeds_rpm, preset, overrides, realizations, sliding_start=protocol.endswith("sliding")))
+               if protocol.startswith("rundown") else None)
     for n in speeds_rpm:
         row = {"speed_rpm": float(n), "table1": tab.get(float(n))}
         row.update(stave_level_point(theta, n, law))
@@ -205,9 +218,10 @@ def main(argv=None) -> int:
     ap.add_argument("--friction-law", type=Path, default=None,
                     help="TOML file whose friction_law table replaces the preset's local law (e.g. the table law "
                          "of benchmarks/calibration_local_table.py)")
-    ap.add_argument("--protocol", choices=("rest", "rundown"), default="rest",
+    ap.add_argument("--protocol", choices=PROTOCOLS, default="rest",
                     help="rest: every speed from rest (default); rundown: each realization one run-down from the "
-                         "fastest of --speeds, every speed from the previous one's final state")
+                         "fastest of --speeds, every speed from the previous one's final state; rundown_sliding: "
+                         "the same with the fastest speed started in steady sliding (no ramp, staves preloaded)")
     ap.add_argument("--out", default="results/calibration_multibody", help="output folder")
     args = ap.parse_args(argv)
     speeds = args.speeds or ((87.0,) if args.quick else FIT_SPEEDS_RPM)
