@@ -222,3 +222,19 @@ def test_cli_json_and_figure(tmp_path, capsys):
     growth = [r["growth_rate_1_s"] for r in sp["least_stable"]]
     assert growth == sorted(growth, reverse=True)
     assert math.isfinite(sp["wall_s"])
+
+
+def test_cli_failed_static_solve_is_reported_not_raised(monkeypatch, capsys):
+    """A steady-sliding static solve that fails (Exudyn raises SolverError from SolveStatic, it does not return
+    False; met with the calibrated film model at 423 rpm) is a solver fault of the model, not a crash: the scan
+    goes on, the point is flagged static_converged = False, the table says so on that speed and the command
+    exits 1 (the documented code for an unconverged point), with no traceback."""
+    import exudyn
+
+    def failing(*args, **kwargs):
+        raise exudyn.SolverError("SolveStatic terminated due to errors")
+
+    monkeypatch.setattr(exudyn.exudynCPP.MainSystem, "SolveStatic", failing)
+    assert cli_main(["stability", "--load-case", "zero-load", "--speeds", "141", "--n-modes", "2"]) == 1
+    out = capsys.readouterr().out
+    assert "did not converge at 141 rpm" in out and "unconverged state" in out

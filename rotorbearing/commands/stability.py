@@ -66,6 +66,9 @@ def _table(summary) -> str:
             lines.append(f"{'':6} stave-only c + N dmu/dv (most negative stave) = {d:.1f} N s/m -> "
                          f"{'unstable' if sp['stave_only_unstable'] else 'stable'}; whole model "
                          f"{len(sp['unstable'])} unstable mode(s); {sp['wall_s']:.1f} s")
+            if not sp["static_converged"]:
+                lines.append(f"{'':6} WARNING: the steady-sliding static solve did not converge at "
+                             f"{sp['speed_rpm']:g} rpm; these modes are about an unconverged state (exit 1)")
         lines.append("")
     return "\n".join(lines)
 

@@ -260,7 +260,10 @@ def _steady_state(built, omega):
     ok2 = True
     for _ in range(2):  # the tilt rates follow the tilts of the previous solve
         _set_steady_rates(sd, tilts, omega, cfgs)
-        ok2 = bool(built.mbs.SolveStatic(_static_settings(built.params), updateInitialValues=True)) and ok2
+        try:  # Exudyn raises when Newton fails (it does not return False): reported through `converged`
+            ok2 = bool(built.mbs.SolveStatic(_static_settings(built.params), updateInitialValues=True)) and ok2
+        except exu.SolverError:
+            ok2 = False
     _set_steady_rates(sd, tilts, omega, cfgs)
     return ok and ok2
 
