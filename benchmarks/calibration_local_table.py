@@ -37,6 +37,7 @@ from scipy.optimize import least_squares
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
+from calibration_rising_branch import residual_rows  # noqa: E402
 from rundown_record_length import write_report  # noqa: E402
 
 from rotorbearing.analysis.bands import FRICTION_BAND_HZ  # noqa: E402
@@ -142,17 +143,8 @@ def run(args) -> dict:
 
 def markdown(res) -> str:
     rpm = res["speeds_rpm"]
-    head = "| law | " + " | ".join(f"{n:g}" for n in rpm) + " | band [Hz] | worst 22-141 | worst 196-489 |"
-    rows = [head, "|---" * (len(rpm) + 4) + "|",
-            "| Table 1 | " + " | ".join(f"{x:.3f}" for x in res["targets"]) + " | 1100-1600 | | |"]
-
-    def row(label, e):
-        return (f"| {label} | " + " | ".join(f"{x:+.3f}" for x in e["residuals"])
-                + f" | {e['band_frequency_hz']:.0f} | {e['worst_falling']:.3f} | {e['worst_rising']:.3f} |")
-
-    rows.append(row(f"{res['preset']} (Stribeck)", res["baseline"]))
-    for f in res["fits"]:
-        rows.append(row(f"fit from start {f['start']}", f))
+    rows = residual_rows(rpm, res["targets"], [(f"{res['preset']} (Stribeck)", res["baseline"])]
+                         + [(f"fit from start {f['start']}", f) for f in res["fits"]])
     nodes = ["| node [m/s] | " + " | ".join(f"{v:.3f}" for v in res["nodes_v_m_s"]) + " |",
              "|---" * (len(res["nodes_v_m_s"]) + 1) + "|",
              f"| {res['preset']} law | " + " | ".join(f"{x:.3f}" for x in res["baseline"]["mu_nodes"]) + " |"]
