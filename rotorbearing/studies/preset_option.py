@@ -43,7 +43,8 @@ def add_preset_options(parser, quick_help):
     parser.add_argument("--quick", action="store_true", help=quick_help)
     parser.add_argument("--preset", default=None, choices=preset_names(),
                         help=f"preset (models/presets/<name>.toml; default: {CAMPAIGN_PRESET}, the model calibrated "
-                             "to Table 1, or quick with --quick; default: the model's uncalibrated defaults)")
+                             "to Table 1, or quick with --quick; preset 'default' is the model's uncalibrated "
+                             "parameter defaults)")
 
 
 def chosen_preset(args) -> str:
