@@ -27,8 +27,9 @@ __all__ = ["add_preset_options", "chosen_preset", "preset_out_dir", "CAMPAIGN_PR
 CAMPAIGN_PRESET = "calibrated_film"
 
 #: The presets whose multibody model holds Table 1 within 0.02 at 22-141 rpm under 0.2 MPa in the campaign's
-#: run-down (tests/test_presets.py, tests of the film presets' calibration): the main job's, its 0.1 mm
-#: clearance variant and the main job with the convergence study's ensemble size.
+#: run-down (tests/test_calibration_joint.py, the film presets' run-down test; full is calibrated_film's model,
+#: tests/test_presets.py): the main job's, its 0.1 mm clearance variant and the main job with the convergence
+#: study's ensemble size.
 CALIBRATED_PRESETS = ("calibrated_film", "calibrated_film_tight", "full")
 
 #: Printed (stderr) when a study runs a preset outside CALIBRATED_PRESETS (README, docs/water_film.md).
