@@ -178,3 +178,33 @@ def test_regime_result_validation():
     with pytest.raises(ParameterError, match="t_record"):
         classify_ode(lorenz, [1.0, 1.0, 1.0])
     assert RegimeResult("periodic", 3).period == 3
+
+
+def test_stave_record_in_steady_sliding_is_settled_not_an_error():
+    """A stave that slides steadily (its displacement constant at the friction deflection N mu / k up to
+    noise of 1e-6 of it) has no vibration to section: classify_regime alone refuses a record without section
+    points ("fewer than 2 Poincare points", met at 489 rpm started in steady sliding with a 0.05 s record), and
+    the mean crossings of noise would make a spurious section (periodic). The stave record's
+    classification calls it settled ("decaying", reason steady sliding) by the steady-sliding criterion
+    shared with the stave-level calibration (peak-to-peak <= 1e-3 of the mean deflection), and so is a
+    record without an oscillation cycle (a deflection following a slow load, fewer than 2 mean crossings). A
+    stick-slip-like record of the same mean still gets the section analysis (periodic, a 1 kHz sawtooth)."""
+    from rotorbearing.analysis.stave_regime import STEADY_SLIDING_REL, stave_regime_record, steady_sliding
+
+    t = np.arange(0.0, 0.05, 5e-5)
+    rng = np.random.default_rng(0)
+    x = 5.0e-5 * (1.0 + 1e-6 * rng.standard_normal(t.size))  # 50 um deflection, steady
+    aux = np.full_like(t, 3749.0)
+    with pytest.raises(ParameterError, match="fewer than 2 Poincare points"):
+        classify_regime(points=None, t=t, x=x)
+    r = stave_regime_record(t, x, np.zeros_like(t), aux)
+    assert r["regime"] == "decaying" and r["period"] is None and "steady sliding" in r["reasons"][0]
+    assert steady_sliding(x) and STEADY_SLIDING_REL == 1e-3
+    saw = 5.0e-5 * (1.0 + 0.5 * ((t * 1000.0) % 1.0 - 0.5))
+    assert not steady_sliding(saw)
+    assert stave_regime_record(t, saw, np.gradient(saw, t), aux)["regime"] == "periodic"
+    # a deflection that follows an 8 Hz load (the 1x of 489 rpm) for 0.05 s: 3 % peak-to-peak, one crossing
+    slow = 5.0e-5 * (1.0 + 0.015 * np.sin(2.0 * np.pi * 8.15 * t))
+    assert not steady_sliding(slow)
+    q = stave_regime_record(t, slow, np.gradient(slow, t), aux)
+    assert q["regime"] == "decaying" and "no oscillation cycle" in q["reasons"][0] and q["n_points"] < 2

@@ -13,12 +13,29 @@ import numpy as np
 from rotorbearing.analysis.chaos01 import zero_one_test
 from rotorbearing.analysis.classify import classify_regime
 
-__all__ = ["STAVE_SECTION_REL_TOL", "stave_regime_record"]
+__all__ = ["STAVE_SECTION_REL_TOL", "STEADY_SLIDING_REL", "steady_sliding", "stave_regime_record"]
 
 #: Poincare coincidence tolerance for sampled stave records: at 20 kHz a 0.4-1.3 kHz stick-slip
 #: cycle has 15-50 samples, and the section states are interpolated to about 1 % (a 2-D
 #: autonomous replay, which must be periodic, shows a spread of 1e-4 to 7e-3).
 STAVE_SECTION_REL_TOL = 3e-3
+
+#: A stave record whose peak-to-peak displacement is at most this fraction of its mean deflection is steady
+#: sliding: no vibration (the stave-level calibration's criterion, rotorbearing.calibration.stave_mean).
+STEADY_SLIDING_REL = 1e-3
+
+
+def steady_sliding(x) -> bool:
+    """Whether a stave displacement record ``x`` [m] is steady sliding: peak-to-peak at most
+    :data:`STEADY_SLIDING_REL` of its mean deflection (a record at rest at zero counts too).
+
+    Examples
+    --------
+    >>> steady_sliding([1.0e-4, 1.00004e-4, 0.99997e-4]), steady_sliding([1.0e-4, 1.2e-4, 0.8e-4])
+    (True, False)
+    """
+    x = np.asarray(x, dtype=float)
+    return bool(np.ptp(x) <= STEADY_SLIDING_REL * abs(float(np.mean(x))))
 
 
 def _section_points(t, x, v, aux):
@@ -58,6 +75,10 @@ def stave_regime_record(t, x, v, aux, *, rosenstein=True) -> dict:
         Also estimate Rosenstein's exponent (reported only; the regime does not depend on
         it). The replays leave it out: only their regime label is kept.
 
+    A record in steady sliding (:func:`steady_sliding`; its mean crossings, if any, are noise's) or without
+    an oscillation cycle (fewer than 2 mean crossings: a deflection that follows a slowly varying load) has
+    no vibration to section: its regime is ``"decaying"`` (the motion has settled), with that reason.
+
     Returns
     -------
     dict
@@ -72,6 +93,13 @@ def stave_regime_record(t, x, v, aux, *, rosenstein=True) -> dict:
     t = np.asarray(t, dtype=float)
     x = np.asarray(x, dtype=float)
     tc, pts = _section_points(t, x, np.asarray(v, dtype=float), np.asarray(aux, dtype=float))
+    if steady_sliding(x) or len(tc) < 2:  # no vibration to section: the stave slides steadily
+        why = (f"steady sliding: peak-to-peak {float(np.ptp(x)):.3g} m is at most {STEADY_SLIDING_REL:g} of the mean "
+               f"deflection {abs(float(np.mean(x))):.3g} m" if steady_sliding(x) else
+               f"no oscillation cycle: {len(tc)} upward mean crossing(s) in the {float(t[-1] - t[0]):.3g} s record "
+               "(the deflection follows the load quasi-statically)")
+        return {"regime": "decaying", "period": None, "n_points": int(len(tc)),
+                "reasons": [why + "; no vibration (settled)"]}
     lam = None
     k01 = None
     if len(tc) >= 30:  # the 0-1 test needs at least 30 samples
