@@ -195,10 +195,7 @@ def test_calibrated_multibody_mu_b_against_table1_at_every_speed(tmp_path):
     assert (tmp_path / "mu_b_vs_table1.png").stat().st_size > 10000
 
 
-def test_calibration_scenario_refuses_a_bad_law_file_before_running(tmp_path, capsys):
-    """scenarios/calibration_multibody.py --friction-law: a missing file, a file without a friction_law table
-    and a law with bad nodes each exit 2 with the file or the field named, and nothing is written (the model is
-    built, and so checked, before any case runs)."""
+def _calibration_scenario():
     import importlib.util
     from pathlib import Path
 
@@ -206,6 +203,45 @@ def test_calibration_scenario_refuses_a_bad_law_file_before_running(tmp_path, ca
     spec = importlib.util.spec_from_file_location("calibration_multibody", path)
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
+    return mod
+
+
+@pytest.mark.exudyn
+def test_steady_sliding_at_the_top_speeds_is_the_local_law_and_coexists_with_stick_slip(tmp_path):
+    """The rising-branch measurement's two states (benchmarks/calibration_local_table_multibody.md), one
+    realization, 0.05 s records. Started in steady sliding at 489 rpm and run down to 423 rpm
+    (--protocol rundown_sliding) the staves keep sliding (stick fraction 0), so the bearing-level mu_b is the
+    local law at the belt speed, mu1 + (mu0 - mu1) exp(-a pi D n / 60) (closed form, the preset's law: 0.013969
+    at 489 rpm, 0.018062 at 423 rpm), to 1e-4 (the film's and the journal's small motion). From rest (0.05 s
+    ramp) the same speed holds a stick-slip instead (stick fraction 0.037-0.045 over the committed 4
+    realizations, mu_b about 0.06): two states at one speed, so the start decides."""
+    import json
+    import math
+
+    mod = _calibration_scenario()
+    law = {"mu0": 0.765, "mu1": 0.010, "a": 1.108}
+
+    def stribeck(n):
+        return law["mu1"] + (law["mu0"] - law["mu1"]) * math.exp(-law["a"] * math.pi * 0.185 * n / 60.0)
+
+    common = ["--preset", "calibrated_film", "--realizations", "1", "--record-s", "0.05"]
+    slide, rest = tmp_path / "slide", tmp_path / "rest"
+    assert mod.main([*common, "--protocol", "rundown_sliding", "--speeds", "489", "423", "--out", str(slide)]) == 0
+    assert mod.main([*common, "--protocol", "rest", "--speeds", "489", "--out", str(rest)]) == 0
+    s = json.loads((slide / "summary.json").read_text())
+    assert s["protocol"] == "rundown_sliding"
+    for p in s["points"]:
+        assert p["stick_fraction"] == 0.0, p["speed_rpm"]
+        assert p["multibody_mu_b"] == pytest.approx(stribeck(p["speed_rpm"]), abs=1e-4), p["speed_rpm"]
+    r = json.loads((rest / "summary.json").read_text())["points"][0]
+    assert r["stick_fraction"] > 0.01 and r["multibody_mu_b"] > stribeck(489.0) + 0.02
+
+
+def test_calibration_scenario_refuses_a_bad_law_file_before_running(tmp_path, capsys):
+    """scenarios/calibration_multibody.py --friction-law: a missing file, a file without a friction_law table
+    and a law with bad nodes each exit 2 with the file or the field named, and nothing is written (the model is
+    built, and so checked, before any case runs)."""
+    mod = _calibration_scenario()
     empty, bad = tmp_path / "empty.toml", tmp_path / "bad.toml"
     empty.write_text("x = 1\n")
     bad.write_text('friction_law = {kind = "pchip", v_nodes_m_s = [0.0, 1.0], mu_nodes = [0.5]}\n')
