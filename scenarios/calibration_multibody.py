@@ -31,7 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
-from rotorbearing._validation import ParameterError
+from rotorbearing._validation import ParameterError, check_choice
 from rotorbearing.calibration.joint import bearing_mean
 from rotorbearing.calibration.plot import plot_mu_b_against_table1
 from rotorbearing.calibration.inverse import PARAMETER_NAMES
@@ -152,8 +152,6 @@ def run(speeds_rpm, out_dir, overrides=None, realizations=4, preset=None, protoc
     ``protocol``: ``"rest"``, every speed's realizations from rest (:func:`multibody_point`), ``"rundown"``,
     each realization one run-down over the speeds (:func:`rundown_points`), or ``"rundown_sliding"``, the same
     with the fastest speed started in steady sliding."""
-    from rotorbearing._validation import check_choice
-
     check_choice("protocol", protocol, PROTOCOLS)
     rec = load_calibration()
     preset = rec.preset if preset is None else preset

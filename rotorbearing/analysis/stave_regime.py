@@ -93,9 +93,10 @@ def stave_regime_record(t, x, v, aux, *, rosenstein=True) -> dict:
     t = np.asarray(t, dtype=float)
     x = np.asarray(x, dtype=float)
     tc, pts = _section_points(t, x, np.asarray(v, dtype=float), np.asarray(aux, dtype=float))
-    if steady_sliding(x) or len(tc) < 2:  # no vibration to section: the stave slides steadily
+    steady = steady_sliding(x)
+    if steady or len(tc) < 2:  # no vibration to section: the stave slides steadily
         why = (f"steady sliding: peak-to-peak {float(np.ptp(x)):.3g} m is at most {STEADY_SLIDING_REL:g} of the mean "
-               f"deflection {abs(float(np.mean(x))):.3g} m" if steady_sliding(x) else
+               f"deflection {abs(float(np.mean(x))):.3g} m" if steady else
                f"no oscillation cycle: {len(tc)} upward mean crossing(s) in the {float(t[-1] - t[0]):.3g} s record "
                "(the deflection follows the load quasi-statically)")
         return {"regime": "decaying", "period": None, "n_points": int(len(tc)),

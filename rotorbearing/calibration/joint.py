@@ -43,6 +43,7 @@ from scipy.optimize import least_squares
 
 from rotorbearing._validation import ParameterError, check_int, check_real
 from rotorbearing.analysis.bands import FRICTION_BAND_HZ
+from rotorbearing.analysis.stave_regime import STEADY_SLIDING_REL
 from rotorbearing.calibration.inverse import (
     FIT_SETTINGS,
     PARAMETER_NAMES,
@@ -52,7 +53,7 @@ from rotorbearing.calibration.inverse import (
     stave_of,
     table1_targets,
 )
-from rotorbearing.calibration.stave_mean import _STEADY_FRACTION, mean_friction
+from rotorbearing.calibration.stave_mean import mean_friction
 from rotorbearing.friction.pressure import TABLE1_SEGMENT_FORCES_N
 from rotorbearing.units import rpm_to_surface_speed
 
@@ -131,13 +132,13 @@ def bearing_mean(theta, speed_m_s, forces_n=None, settings=FIT_SETTINGS, law=Non
 def band_frequency_hz(theta, stave_mean, normal_force_n) -> float:
     """Friction-vibration frequency of a stave record [Hz]: its cycle rate, or ``f_n`` in steady sliding.
 
-    Steady sliding: a peak-to-peak displacement under ``_STEADY_FRACTION`` (1e-3) of the mean
-    deflection ``N mu_mean / k`` (the criterion of :func:`~rotorbearing.calibration.stave_mean.mean_friction`),
-    or fewer than 2 whole cycles.
+    Steady sliding: a peak-to-peak displacement under ``STEADY_SLIDING_REL`` (1e-3) of the mean
+    deflection ``N mu_mean / k`` (the criterion of :func:`rotorbearing.analysis.stave_regime.steady_sliding`,
+    which :func:`~rotorbearing.calibration.stave_mean.mean_friction` uses), or fewer than 2 whole cycles.
     """
     stave = stave_of(theta, normal_force_n)
     deflection_m = normal_force_n * abs(stave_mean.mu_mean) / stave.stiffness_n_m
-    moving = 2.0 * stave_mean.amplitude_m > _STEADY_FRACTION * deflection_m
+    moving = 2.0 * stave_mean.amplitude_m > STEADY_SLIDING_REL * deflection_m
     if moving and stave_mean.n_cycles >= 2 and stave_mean.averaged_s > 0.0:
         return stave_mean.n_cycles / stave_mean.averaged_s
     return stave.natural_frequency_hz

@@ -43,7 +43,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from rotorbearing._validation import ParameterError, check_choice, check_real
-from rotorbearing.analysis.stave_regime import STEADY_SLIDING_REL, steady_sliding
+from rotorbearing.analysis.stave_regime import steady_sliding
 from rotorbearing.friction import TABLE1_PRESSURE_PA
 from rotorbearing.kernels.oscillator import linearised_damping
 from rotorbearing.multibody.stave_stepper import StaveSubstepper
@@ -190,10 +190,6 @@ class StaveMean:
     amplitude_m: float
 
 
-#: Peak-to-peak displacement below this fraction of the mean: steady sliding, no re-run for cycles
-#: (the criterion of rotorbearing.analysis.stave_regime.steady_sliding, the multibody records' too).
-_STEADY_FRACTION = STEADY_SLIDING_REL
-
 #: Output samples per call of the sub-stepper (its largest sub-step): with 40 samples a period, an eighth of it.
 _CHUNK_SAMPLES = 5
 
@@ -268,7 +264,7 @@ def mean_friction(law, speed_m_s, stave=None, settings=None) -> StaveMean:
     t, x, v = _run(law, float(speed_m_s), stave, settings)
     xm, idx, tc, th = _crossings(t, x)
     total_s = settings.transient_s + settings.record_s
-    moving = not steady_sliding(x)
+    moving = not steady_sliding(x)  # steady sliding: no re-run for cycles
     if moving and len(idx) - 1 < settings.min_cycles and total_s < settings.max_record_s:
         scale = min(1.25 * settings.min_cycles / max(len(idx) - 1, 1), settings.max_record_s / total_s)
         settings = replace(settings, transient_s=settings.transient_s * scale, record_s=settings.record_s * scale)
