@@ -7,6 +7,12 @@ inside its block and raises ``KeyboardInterrupt`` at the end of the block if one
 whatever the compiled code made of it; code that turns exceptions into failed results asks
 :func:`interrupt_requested` first.
 
+Two places must not see the exception at all, and there the guard only notes the SIGINT and
+delivers it again once they have returned: an object's ``__del__`` (Python prints "Exception
+ignored" and drops it) and llvmlite, numba's binding to LLVM, whose ctypes callbacks (the
+object cache that saves and loads compiled kernels) return garbage to C when interrupted and
+the process dies of a segmentation fault (seen once in ``simulate``, on a cold numba cache).
+
 :func:`enable_ctrl_c` makes SIGINT raise ``KeyboardInterrupt`` in a process that inherited
 it ignored (a shell starts background jobs so), and :func:`ignore_in_worker` is the
 initializer of worker processes: a Ctrl-C from a terminal goes to the whole process group,
@@ -24,17 +30,30 @@ __all__ = ["interrupt_guard", "interrupt_requested", "enable_ctrl_c", "ignore_in
 
 _state = {"depth": 0, "requested": False}
 
-#: Delay before a SIGINT that arrived inside a finalizer is delivered again [s].
+#: Delay before a SIGINT that arrived where it must not raise is delivered again [s].
 FINALIZER_RETRY_S = 0.05
 
+#: Packages whose code calls back into Python from C through ctypes, where an exception
+#: raised by the SIGINT handler corrupts the C caller (llvmlite: a segmentation fault).
+NO_RAISE_PACKAGES = ("llvmlite",)
 
-def _in_finalizer(frame) -> bool:
-    """True when ``frame`` runs inside an object's ``__del__`` (where an exception would be ignored)."""
+
+def _must_not_raise(frame) -> bool:
+    """True when ``frame`` or a caller runs in a ``__del__`` or in a :data:`NO_RAISE_PACKAGES` module."""
     while frame is not None:
         if frame.f_code.co_name == "__del__":
             return True
+        module = frame.f_globals.get("__name__") or ""
+        if module.split(".", 1)[0] in NO_RAISE_PACKAGES:
+            return True
         frame = frame.f_back
     return False
+
+
+def _deliver_again() -> None:
+    """Deliver a deferred SIGINT to the main thread, unless its guard has ended (and raised) meanwhile."""
+    if _state["depth"] > 0:
+        _thread.interrupt_main()
 
 
 def interrupt_requested() -> bool:
@@ -79,10 +98,10 @@ def interrupt_guard():
 
     def on_sigint(signum, frame):
         _state["requested"] = True
-        if _in_finalizer(frame):
-            # an exception raised inside a finalizer (a garbage-collected numba/llvmlite object, say)
-            # is printed as "Exception ignored" and lost: deliver the signal again once it has returned
-            threading.Timer(FINALIZER_RETRY_S, _thread.interrupt_main).start()
+        if _must_not_raise(frame):
+            # in a finalizer the exception would be printed as "Exception ignored" and lost, in an
+            # llvmlite callback it would crash the process: deliver the signal again once out of it
+            threading.Timer(FINALIZER_RETRY_S, _deliver_again).start()
             return
         previous(signum, frame)
 

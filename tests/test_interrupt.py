@@ -185,3 +185,43 @@ def test_ctrl_c_arriving_inside_a_finalizer_is_delivered_again(capfd):
     assert not reached_end, "the SIGINT was lost inside the finalizer"
     err = capfd.readouterr().err
     assert "Exception ignored" not in err and "Traceback" not in err, err
+
+
+def test_ctrl_c_arriving_inside_an_llvmlite_callback_is_delivered_after_it(capfd):
+    """A SIGINT handled while llvmlite's ctypes callback ran (numba's object cache, called from C during
+    a kernel's compilation) raised KeyboardInterrupt inside the callback: "Exception ignored on calling
+    ctypes callback function", garbage returned to C and a segmentation fault (CI of 73de11e,
+    `simulate --preset quick` on a cold numba cache). Here a real ctypes callback (libc's qsort
+    comparator) runs as code of an llvmlite module and signals itself: the guard must let every call of
+    the callback finish and raise once qsort has returned, printing nothing."""
+    import ctypes
+    import ctypes.util
+
+    from rotorbearing.interrupt import FINALIZER_RETRY_S, interrupt_guard
+
+    libc = ctypes.CDLL(ctypes.util.find_library("c"))
+    compare_type = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.POINTER(ctypes.c_int), ctypes.POINTER(ctypes.c_int))
+    calls = []
+    namespace = {"__name__": "llvmlite.binding.executionengine", "os": os, "signal": signal, "calls": calls,
+                 "time": time, "wait_s": 4 * FINALIZER_RETRY_S}
+    exec(  # noqa: S102 -- a function that belongs to an llvmlite module, as the real callback does
+        "def compare(a, b):\n"
+        "    if not calls:\n"
+        "        os.kill(os.getpid(), signal.SIGINT)\n"
+        "        t0 = time.perf_counter()\n"
+        "        while time.perf_counter() - t0 < wait_s:  # the handler and its retries run in here\n"
+        "            sum(range(100))\n"
+        "    calls.append(1)\n"
+        "    return a[0] - b[0]\n", namespace)
+    values = (ctypes.c_int * 8)(5, 3, 8, 1, 7, 2, 6, 4)
+    sorted_in_c = None
+    with pytest.raises(KeyboardInterrupt):
+        with interrupt_guard():
+            libc.qsort(values, len(values), ctypes.sizeof(ctypes.c_int), compare_type(namespace["compare"]))
+            sorted_in_c = list(values)
+            t0 = time.perf_counter()
+            while time.perf_counter() - t0 < 50 * FINALIZER_RETRY_S:  # the retried delivery raises here
+                time.sleep(0.001)
+    assert sorted_in_c == [1, 2, 3, 4, 5, 6, 7, 8], "the callback was interrupted inside C"
+    err = capfd.readouterr().err
+    assert "Exception ignored" not in err and "Traceback" not in err, err
