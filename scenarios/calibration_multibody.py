@@ -40,6 +40,7 @@ from rotorbearing.case import CaseOutputs, CaseSpec
 from rotorbearing.case.ensemble import EnsembleSettings, bearing_friction_coefficient, ensemble_summary, run_ensemble
 from rotorbearing.friction import load_table1
 from rotorbearing.io import save_figure, save_json
+from rotorbearing.multibody.friction_law import params_friction_law
 from rotorbearing.presets import preset_names
 from rotorbearing.units import rpm_to_surface_speed
 
@@ -158,7 +159,11 @@ def run(speeds_rpm, out_dir, overrides=None, realizations=4, preset=None, protoc
     theta = record_theta(rec)
     params = CaseSpec.from_preset(preset, "0.2mpa", 87.0, overrides).params
     differs = record_use(params, rec)["differs"]
-    law = None if getattr(params.friction_law, "kind", None) == "stribeck" else params.friction_law.law()
+    stribeck = getattr(params.friction_law, "kind", None) == "stribeck"
+
+    def law(n):  # the model's own law at n [rpm] where it is not the record's Stribeck law (a table, a mean-speed term)
+        return None if stribeck else params_friction_law(CaseSpec.from_preset(preset, "0.2mpa", n, overrides).params)
+
     for name, value in differs.items():  # the stave-level prediction with the model's own values
         if value is not None:
             theta[PARAMETER_NAMES.index(name)] = value
@@ -169,7 +174,7 @@ def run(speeds_rpm, out_dir, overrides=None, realizations=4, preset=None, protoc
                if protocol.startswith("rundown") else None)
     for n in speeds_rpm:
         row = {"speed_rpm": float(n), "table1": tab.get(float(n))}
-        row.update(stave_level_point(theta, n, law))
+        row.update(stave_level_point(theta, n, law(n)))
         row.update(next(chained) if chained is not None else multibody_point(n, preset, overrides, realizations))
         for key in ("stave_level_mu_b", "multibody_mu_b"):
             mu = row[key]
@@ -177,7 +182,7 @@ def run(speeds_rpm, out_dir, overrides=None, realizations=4, preset=None, protoc
         rows.append(row)
         print(f"{n:6.1f} rpm  Table 1 {row['table1']}  stave {row['stave_level_mu_b']:.4f}  "
               f"multibody {row['multibody_mu_b']}  cpu {row['cpu_s']} s", flush=True)
-    above = [{"speed_rpm": float(n), "table1": tab[float(n)], **stave_level_point(theta, n, law)}
+    above = [{"speed_rpm": float(n), "table1": tab[float(n)], **stave_level_point(theta, n, law(n))}
              for n in sorted(tab) if n > max(FIT_SPEEDS_RPM)]
     summary = {"preset": preset, "load_case": "0.2mpa", "protocol": protocol, "overrides": overrides or {},
                "model_differs": differs,

@@ -237,6 +237,28 @@ def test_steady_sliding_at_the_top_speeds_is_the_local_law_and_coexists_with_sti
     assert r["stick_fraction"] > 0.01 and r["multibody_mu_b"] > stribeck(489.0) + 0.02
 
 
+@pytest.mark.exudyn
+def test_a_mean_speed_term_reaches_the_multibody_bearing_in_steady_sliding(tmp_path):
+    """benchmarks/calibration_mean_speed_law.toml: the main job's Stribeck law plus a term g(V) of the journal
+    speed (kind "mean_speed"), 0.1010 at 489 rpm's belt speed. Started in steady sliding at 489 rpm (one
+    realization, 0.05 s record) the staves slide (stick fraction 0), so mu_b is the base law at the belt speed
+    plus the term, 0.013969 + 0.1010 (closed form), to 1e-4 as for the plain law above: the term is applied by
+    the bearing element the simulation runs, not only by the records."""
+    import json
+    import math
+    from pathlib import Path
+
+    mod = _calibration_scenario()
+    law_file = Path(__file__).resolve().parents[1] / "benchmarks" / "calibration_mean_speed_law.toml"
+    out = tmp_path / "slide"
+    assert mod.main(["--preset", "calibrated_film", "--realizations", "1", "--record-s", "0.05", "--protocol",
+                     "rundown_sliding", "--speeds", "489", "--friction-law", str(law_file), "--out", str(out)]) == 0
+    point = json.loads((out / "summary.json").read_text())["points"][0]
+    base = 0.010 + 0.755 * math.exp(-1.108 * math.pi * 0.185 * 489.0 / 60.0)
+    assert point["stick_fraction"] == 0.0
+    assert point["multibody_mu_b"] == pytest.approx(base + 0.1010, abs=1e-4)
+
+
 def test_calibration_scenario_refuses_a_bad_law_file_before_running(tmp_path, capsys):
     """scenarios/calibration_multibody.py --friction-law: a missing file, a file without a friction_law table
     and a law with bad nodes each exit 2 with the file or the field named, and nothing is written (the model is

@@ -132,8 +132,11 @@ def model_theta(params) -> dict:
     """The identified parameters' values in a multibody parameter set (``MultibodyParams``): the local
     Stribeck law's ``mu0, mu1, a_s_m`` and the stave's damping ratio, stiffness ``m (2 pi f_n)^2`` [N/m]
     and mass [kg] (``StaveParams.stiffness_n_m``, over the reference length the record's mass refers to); None
-    for the law's entries when the model's law is not a Stribeck record."""
+    for the law's entries when the model's law is not a Stribeck record (a mean-speed law: its base law, the
+    instantaneous one the record identifies)."""
     law = params.friction_law
+    if getattr(law, "kind", None) == "mean_speed":
+        law = law.base
     stribeck = getattr(law, "kind", None) == "stribeck"
     st = params.stave
     return {"mu0": law.mu0 if stribeck else None, "mu1": law.mu1 if stribeck else None,

@@ -338,14 +338,14 @@ def evaluate_fiv_runs(params, *, replay=True, replay_rtol=None, replay_lyapunov=
         ``summary``, ``signals`` (as :func:`evaluate_fiv_case`), ``run`` and ``reference`` (the
         SimulationResults; ``reference`` None without the reference run).
     """
-    from rotorbearing.multibody.build import resolve_friction_law
+    from rotorbearing.multibody.friction_law import params_friction_law
     from rotorbearing.multibody.simulate import simulate_multibody
 
     if replay and not reference:
         raise ParameterError("evaluate_fiv_runs: replay=True needs reference=True (the replays are judged "
                              "against the reference's band peak)")
     fiv_settings = FIVSettings() if settings is None else settings
-    law = resolve_friction_law(params.friction_law, params.friction_table)
+    law = params_friction_law(params)
     v = _surface_speed_m_s(params)
     res = simulate_multibody(params, law=law, progress=progress, initial_state=initial_state)
     ref = reference_run(params, law, res) if reference else None

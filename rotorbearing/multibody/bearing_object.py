@@ -152,14 +152,14 @@ class SternBearing(Component):
         (:class:`~rotorbearing.multibody.linear_bearing.LinearBearing`). ``law`` None: the
         record's own friction law (when ``friction``).
         """
-        from rotorbearing.multibody.friction_law import resolve_friction_law
+        from rotorbearing.multibody.friction_law import params_friction_law
         from rotorbearing.multibody.linear_bearing import LinearBearing
 
         view = params.bearing_view(record)
         if record.bearing.model == "linear":
             return LinearBearing(view)
         if law is None and friction:
-            law = resolve_friction_law(record.friction_law, record.friction_table)
+            law = params_friction_law(params, record)
         return cls(view, law, friction, name=record.name)
 
     @property

@@ -10,7 +10,10 @@ of the same name of a :class:`~rotorbearing.multibody.params_bearing.ContactBear
       friction_law = {kind = "stribeck", mu0 = 0.63, mu1 = 0.11, a_s_m = 3.15, b_s_m = 5.0e-4}
 
   or a table law through nodes, ``{kind = "pchip", v_nodes_m_s = [...], mu_nodes = [...]}``
-  (:class:`StribeckLaw`, :class:`QuadraticLaw`, :class:`PchipLaw`; :data:`FRICTION_LAW_KINDS`). Its :meth:`law`
+  (:class:`StribeckLaw`, :class:`QuadraticLaw`, :class:`PchipLaw`; :data:`FRICTION_LAW_KINDS`), or one of these
+  plus a term of the journal's mean sliding speed, ``{kind = "mean_speed", base = {...}, v_nodes_m_s = [...],
+  mu_nodes = [...]}`` (:class:`MeanSpeedLaw`: the law at an operating speed is the base law shifted by the
+  term's value there, so it needs the speed, ``resolve_friction_law(..., speed_m_s=...)``). Its :meth:`law`
   is the law object of :mod:`rotorbearing.friction.laws`, whose class owns the compiled kernel
   family the bearing element and the stave sub-stepper evaluate
   (:mod:`rotorbearing.kernels.friction`: ``Stribeck`` -> ``FAMILY_STRIBECK``, ``Quadratic`` ->
@@ -21,17 +24,20 @@ of the same name of a :class:`~rotorbearing.multibody.params_bearing.ContactBear
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from rotorbearing._validation import ParameterError, check_choice
 
-__all__ = ["resolve_friction_law", "StribeckLaw", "QuadraticLaw", "PchipLaw", "FRICTION_LAW_KINDS", "friction_law_record",
-           "check_friction_law"]
+__all__ = ["resolve_friction_law", "journal_speed_m_s", "params_friction_law", "StribeckLaw", "QuadraticLaw", "PchipLaw", "MeanSpeedLaw", "FRICTION_LAW_KINDS",
+           "friction_law_record", "check_friction_law"]
 
 
-def resolve_friction_law(name, table=""):
+def resolve_friction_law(name, table="", speed_m_s=None):
     """Friction law for ``params.friction_law`` (and ``params.friction_table``); a law record
-    (:class:`StribeckLaw`, :class:`QuadraticLaw`) gives its :meth:`law`.
+    (:class:`StribeckLaw`, :class:`QuadraticLaw`, :class:`PchipLaw`) gives its :meth:`law`, a
+    :class:`MeanSpeedLaw` its law at the journal surface speed ``speed_m_s`` [m/s] (the operating
+    speed's ``Omega R``; required for it, ignored by the others).
 
     ``"best"`` = the best smooth fit to Table 1 (load-independent, the default);
     ``"best_hersey"`` = its Hersey scaling (Table 1 at 0.2 MPa); ``"table"`` = the CSV table
@@ -39,6 +45,8 @@ def resolve_friction_law(name, table=""):
     """
     from rotorbearing.friction import fit
 
+    if isinstance(name, MeanSpeedLaw):
+        return name.law(speed_m_s)
     if hasattr(name, "law"):
         return name.law()
     if name == "best":
@@ -50,6 +58,21 @@ def resolve_friction_law(name, table=""):
 
         return load_pressure_table(table)
     return fit.law_by_name(name)
+
+
+def journal_speed_m_s(params) -> float:
+    """The journal surface speed at the operating speed of ``params`` (a MultibodyParams),
+    ``pi D n / 60`` [m/s] (:func:`rotorbearing.units.rpm_to_surface_speed`)."""
+    from rotorbearing.units import rpm_to_surface_speed
+
+    return float(rpm_to_surface_speed(params.operating.speed_rpm, params.shaft.diameter_m))
+
+
+def params_friction_law(params, record=None):
+    """The friction law of ``params`` (or of its bearing record ``record``, a ContactBearingParams) at
+    its operating speed (:func:`resolve_friction_law` with :func:`journal_speed_m_s`)."""
+    rec = params if record is None else record
+    return resolve_friction_law(rec.friction_law, rec.friction_table, journal_speed_m_s(params))
 
 
 # --------------------------------------------------------------------------- law records
@@ -181,6 +204,91 @@ class PchipLaw:
         return _maybe_hersey(base, self.hersey)
 
 
+@dataclass(frozen=True)
+class MeanSpeedLaw:
+    """A law plus a term of the journal's mean sliding speed (kind ``"mean_speed"``):
+    ``mu(v_rel; V) = mu_base(v_rel) + g(V)``, with ``v_rel`` the instantaneous sliding speed of a stave
+    (what ``base`` reads) and ``V = Omega R`` the journal's surface speed at the operating speed, the
+    stave's mean sliding speed; ``g`` the shape-preserving cubic (PCHIP) through ``(v_nodes_m_s,
+    mu_nodes)``, held beyond the end nodes.
+
+    Why two speeds: the base law describes the asperity (boundary and mixed) contact, which follows the
+    stave's kHz stick-slip; ``g`` a friction that builds up with the mean entrainment speed (a
+    hydrodynamic or viscoelastic share of the load and the shear), which does not: the water in a
+    stave's contact is renewed in its transit time ``L / V`` (20-100 ms across a 48 mm wide stave at
+    0.5-2 m/s), much longer than a stick-slip period (0.5-1.2 ms at the model's 800-1900 Hz), so such a share sees the mean speed, not the
+    instantaneous one (cf. Hess & Soom, J. Tribol. 112 (1990) 147-152, on the lag of a lubricated
+    contact's friction behind an oscillating speed). A rising branch put into the instantaneous law
+    instead is sampled by the stick-slip of the lower speeds, whose slip phases reach about twice the
+    journal speed (docs/calibration.md). At a given operating speed the law is the base law shifted by
+    the constant ``g(V)`` (:meth:`at_speed`); where ``g(V) = 0`` it is the base law itself.
+
+    Parameters
+    ----------
+    base : dict or record
+        The instantaneous law: a :class:`StribeckLaw`, :class:`QuadraticLaw` or :class:`PchipLaw` record
+        (or its table).
+    v_nodes_m_s : sequence of float
+        Journal surface speeds of the term's nodes [m/s], strictly increasing, >= 0, at least 2.
+    mu_nodes : sequence of float
+        The term's values there [-], >= 0.
+    kind : str
+        ``"mean_speed"``.
+    """
+
+    base: object = None
+    v_nodes_m_s: tuple = ()
+    mu_nodes: tuple = ()
+    kind: str = "mean_speed"
+
+    def __post_init__(self):
+        check_choice("friction_law.kind", self.kind, ("mean_speed",))
+        base = self.base
+        if isinstance(base, dict) and base.get("kind") == "mean_speed" or isinstance(base, MeanSpeedLaw):
+            raise ParameterError("friction_law.base: a mean_speed law cannot be the base of another")
+        object.__setattr__(self, "base", friction_law_record(base, where="friction_law.base"))
+        for name in ("v_nodes_m_s", "mu_nodes"):
+            value = getattr(self, name)
+            if isinstance(value, (str, bytes)) or not hasattr(value, "__len__"):
+                raise ParameterError(f"friction_law.{name} must be a list of numbers, got {value!r}")
+            object.__setattr__(self, name, tuple(float(x) for x in value))
+        v, g = self.v_nodes_m_s, self.mu_nodes
+        if len(v) < 2 or len(v) != len(g):
+            raise ParameterError(f"friction_law.v_nodes_m_s and mu_nodes: at least 2 nodes and as many values as "
+                                 f"speeds, got {len(v)} speeds and {len(g)} values")
+        if v[0] < 0.0 or any(b <= a for a, b in zip(v, v[1:])) or not all(map(math.isfinite, v)):
+            raise ParameterError(f"friction_law.v_nodes_m_s must be finite, >= 0 and strictly increasing, got {list(v)}")
+        if any(not math.isfinite(x) or x < 0.0 or x > 1.0 for x in g):
+            raise ParameterError(f"friction_law.mu_nodes (the mean-speed term) must lie in [0, 1], got {list(g)}")
+
+    def term(self, speed_m_s) -> float:
+        """``g(V)`` at the journal surface speed ``speed_m_s`` [m/s] (held beyond the end nodes) [-]."""
+        from scipy.interpolate import PchipInterpolator
+
+        v = min(max(float(speed_m_s), self.v_nodes_m_s[0]), self.v_nodes_m_s[-1])
+        return float(PchipInterpolator(self.v_nodes_m_s, self.mu_nodes)(v))
+
+    def at_speed(self, speed_m_s):
+        """The base record shifted by ``g(speed_m_s)`` (the base record itself where the term is 0)."""
+        import dataclasses
+
+        if speed_m_s is None or not math.isfinite(float(speed_m_s)) or float(speed_m_s) < 0.0:
+            raise ParameterError(f"friction_law kind 'mean_speed' needs the operating surface speed [m/s] >= 0, "
+                                 f"got {speed_m_s!r}")
+        c, b = self.term(speed_m_s), self.base
+        if c == 0.0:
+            return b
+        if b.kind == "stribeck":
+            return dataclasses.replace(b, mu0=b.mu0 + c, mu1=b.mu1 + c)
+        if b.kind == "quadratic":
+            return dataclasses.replace(b, c0=b.c0 + c)
+        return dataclasses.replace(b, mu_nodes=tuple(m + c for m in b.mu_nodes))
+
+    def law(self, speed_m_s=None):
+        """The FrictionLaw object at the journal surface speed ``speed_m_s`` [m/s] (required)."""
+        return self.at_speed(speed_m_s).law()
+
+
 def _law_or_error(cls, **kwargs):
     try:
         return cls(**kwargs)
@@ -199,7 +307,7 @@ def _maybe_hersey(base, hersey):
 
 
 #: kind -> record class of a friction law given by its coefficients.
-FRICTION_LAW_KINDS = {"stribeck": StribeckLaw, "quadratic": QuadraticLaw, "pchip": PchipLaw}
+FRICTION_LAW_KINDS = {"stribeck": StribeckLaw, "quadratic": QuadraticLaw, "pchip": PchipLaw, "mean_speed": MeanSpeedLaw}
 
 
 def friction_law_record(table, *, where="friction_law"):

@@ -14,7 +14,7 @@ import numpy as np
 
 from rotorbearing._validation import check_real
 from rotorbearing.stability.shaft_basis import AssemblySettings, reduced_shaft
-from rotorbearing.units import rpm_to_rad_s
+from rotorbearing.units import rpm_to_rad_s, rpm_to_surface_speed
 
 __all__ = ["SteadySliding", "steady_sliding"]
 
@@ -96,19 +96,21 @@ def _segments(q, h, basis, bore, cpar, spec, omega, friction, housing=None):
 
 
 @lru_cache(maxsize=16)
-def _law_kernel(friction_law, friction_table):
-    """Kernel spec of a friction law record (cached: resolving ``"best"`` fits Table 1, ~25 ms)."""
+def _law_kernel(friction_law, friction_table, speed_m_s):
+    """Kernel spec of a friction law record at the journal surface speed ``speed_m_s`` [m/s] (cached:
+    resolving ``"best"`` fits Table 1, ~25 ms)."""
     from rotorbearing.multibody.friction_law import resolve_friction_law
 
-    return resolve_friction_law(friction_law, friction_table).kernel()
+    return resolve_friction_law(friction_law, friction_table, speed_m_s).kernel()
 
 
-def _contact_tables(params):
+def _contact_tables(params, speed_rpm):
     from rotorbearing.multibody.bearing_build import bore_centres_m
     from rotorbearing.multibody.contact_law import contact_law_params
 
     cpar = contact_law_params(params).as_array(area_m2=params.segment_area_m2)
-    return np.ascontiguousarray(bore_centres_m(params)), cpar, _law_kernel(params.friction_law, params.friction_table)
+    v = float(rpm_to_surface_speed(speed_rpm, params.shaft.diameter_m))  # the law at the speed analysed
+    return np.ascontiguousarray(bore_centres_m(params)), cpar, _law_kernel(params.friction_law, params.friction_table, v)
 
 
 def steady_sliding(params, speed_rpm, settings=None, *, basis=None, friction=True, q0=None) -> SteadySliding:
@@ -140,7 +142,7 @@ def steady_sliding(params, speed_rpm, settings=None, *, basis=None, friction=Tru
     settings = AssemblySettings() if settings is None else settings
     speed = check_real("speed_rpm", speed_rpm, 0.0, 2000.0, lo_open=True)
     basis = reduced_shaft(params, settings) if basis is None else basis
-    bore, cpar, spec = _contact_tables(params)
+    bore, cpar, spec = _contact_tables(params, speed_rpm)
     omega = float(rpm_to_rad_s(speed))
     hs = params.housing.enabled
     ns = basis.model.n_coordinates

@@ -80,9 +80,9 @@ def parse_args(argv):
 
 
 def _law_name(params):
-    from rotorbearing.multibody.build import resolve_friction_law
+    from rotorbearing.multibody.friction_law import params_friction_law
 
-    law = resolve_friction_law(params.friction_law)
+    law = params_friction_law(params)
     return f"{law.name}: " + ", ".join(f"{k} = {v:.4g}" for k, v in law.coefficients.items())
 
 
