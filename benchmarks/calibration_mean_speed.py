@@ -70,6 +70,7 @@ def identified_law() -> dict:
     import dataclasses
 
     base = CaseSpec.from_preset(PRESET, "0.2mpa", 87.0).params.friction_law
+    base = base.base if base.kind == "mean_speed" else base  # the preset carries the identified term since c9d368e
     if base.kind != "stribeck":
         raise SystemExit(f"preset {PRESET}: expected a Stribeck law, got {base.kind!r}")
     tab, law = table1(), base.law()

@@ -208,21 +208,25 @@ def _calibration_scenario():
 
 @pytest.mark.exudyn
 def test_steady_sliding_at_the_top_speeds_is_the_local_law_and_coexists_with_stick_slip(tmp_path):
-    """The rising-branch measurement's two states (benchmarks/calibration_local_table_multibody.md), one
-    realization, 0.05 s records. Started in steady sliding at 489 rpm and run down to 423 rpm
-    (--protocol rundown_sliding) the staves keep sliding (stick fraction 0), so the bearing-level mu_b is the
-    local law at the belt speed, mu1 + (mu0 - mu1) exp(-a pi D n / 60) (closed form, the preset's law: 0.013969
-    at 489 rpm, 0.018062 at 423 rpm), to 1e-4 (the film's and the journal's small motion). From rest (0.05 s
-    ramp) the same speed holds a stick-slip instead (stick fraction 0.037-0.045 over the committed 4
-    realizations, mu_b about 0.06): two states at one speed, so the start decides."""
+    """The rising-branch measurement's two states (benchmarks/calibration_mean_speed.md), one realization,
+    0.05 s records. Started in steady sliding at 489 rpm and run down to 423 rpm (--protocol rundown_sliding)
+    the staves keep sliding (stick fraction 0), so the bearing-level mu_b is the local law at the belt speed,
+    mu1 + (mu0 - mu1) exp(-a pi D n / 60) plus the preset's mean-speed term there, 0.1010 and 0.0949 (closed
+    form: 0.013969 + 0.1010 at 489 rpm, 0.018062 + 0.0949 at 423 rpm, Table 1's 0.115 and 0.113 to 1e-4), to
+    1e-4 (the film's and the journal's small motion): the term is applied by the bearing element the
+    simulation runs. From rest (0.05 s ramp) the same speed holds a stick-slip instead (stick fraction
+    0.05-0.07 over the committed 4 realizations, mu_b about 0.16): two states at one speed, the start decides."""
     import json
     import math
 
     mod = _calibration_scenario()
     law = {"mu0": 0.765, "mu1": 0.010, "a": 1.108}
 
+    term = {489.0: 0.1010, 423.0: 0.0949}  # the preset's mean-speed term at the two belt speeds (its nodes)
+
     def stribeck(n):
-        return law["mu1"] + (law["mu0"] - law["mu1"]) * math.exp(-law["a"] * math.pi * 0.185 * n / 60.0)
+        return (law["mu1"] + (law["mu0"] - law["mu1"]) * math.exp(-law["a"] * math.pi * 0.185 * n / 60.0)
+                + term[float(n)])
 
     common = ["--preset", "calibrated_film", "--realizations", "1", "--record-s", "0.05"]
     slide, rest = tmp_path / "slide", tmp_path / "rest"
@@ -235,28 +239,6 @@ def test_steady_sliding_at_the_top_speeds_is_the_local_law_and_coexists_with_sti
         assert p["multibody_mu_b"] == pytest.approx(stribeck(p["speed_rpm"]), abs=1e-4), p["speed_rpm"]
     r = json.loads((rest / "summary.json").read_text())["points"][0]
     assert r["stick_fraction"] > 0.01 and r["multibody_mu_b"] > stribeck(489.0) + 0.02
-
-
-@pytest.mark.exudyn
-def test_a_mean_speed_term_reaches_the_multibody_bearing_in_steady_sliding(tmp_path):
-    """benchmarks/calibration_mean_speed_law.toml: the main job's Stribeck law plus a term g(V) of the journal
-    speed (kind "mean_speed"), 0.1010 at 489 rpm's belt speed. Started in steady sliding at 489 rpm (one
-    realization, 0.05 s record) the staves slide (stick fraction 0), so mu_b is the base law at the belt speed
-    plus the term, 0.013969 + 0.1010 (closed form), to 1e-4 as for the plain law above: the term is applied by
-    the bearing element the simulation runs, not only by the records."""
-    import json
-    import math
-    from pathlib import Path
-
-    mod = _calibration_scenario()
-    law_file = Path(__file__).resolve().parents[1] / "benchmarks" / "calibration_mean_speed_law.toml"
-    out = tmp_path / "slide"
-    assert mod.main(["--preset", "calibrated_film", "--realizations", "1", "--record-s", "0.05", "--protocol",
-                     "rundown_sliding", "--speeds", "489", "--friction-law", str(law_file), "--out", str(out)]) == 0
-    point = json.loads((out / "summary.json").read_text())["points"][0]
-    base = 0.010 + 0.755 * math.exp(-1.108 * math.pi * 0.185 * 489.0 / 60.0)
-    assert point["stick_fraction"] == 0.0
-    assert point["multibody_mu_b"] == pytest.approx(base + 0.1010, abs=1e-4)
 
 
 def test_calibration_scenario_refuses_a_bad_law_file_before_running(tmp_path, capsys):

@@ -75,17 +75,27 @@ def test_preset_overrides_merge_fields_and_a_record_of_another_kind_replaces():
     """Overrides on a preset merge into its tables field by field (a Stribeck coefficient keeps the other
     coefficients), but a record table of another kind replaces the preset's record instead of being merged
     into it (a table law over the calibrated Stribeck law: merged, its fields would be refused as unknown to
-    the other kind, the failure the calibration scenario met). Expected values: the preset file's."""
-    law = CaseSpec.from_preset("calibrated_film", "0.2mpa", 87.0).params.friction_law
-    assert (law.kind, law.mu0, law.mu1) == ("stribeck", 0.765, 0.010)
-    one = CaseSpec.from_preset("calibrated_film", "0.2mpa", 87.0, {"friction_law": {"mu0": 0.7}}).params.friction_law
+    the other kind, the failure the calibration scenario met). Over a mean-speed law (calibrated_film's) a
+    kind-less table of base-law fields goes into its base law, and a table of its own fields into it.
+    Expected values: the preset files'."""
+    law = CaseSpec.from_preset("calibrated", "0.2mpa", 87.0).params.friction_law
+    assert (law.kind, law.mu0, law.mu1) == ("stribeck", 0.804, 0.010)
+    one = CaseSpec.from_preset("calibrated", "0.2mpa", 87.0, {"friction_law": {"mu0": 0.7}}).params.friction_law
     assert (one.kind, one.mu0, one.mu1, one.a_s_m) == ("stribeck", 0.7, law.mu1, law.a_s_m)
-    same = CaseSpec.from_preset("calibrated_film", "0.2mpa", 87.0,
+    same = CaseSpec.from_preset("calibrated", "0.2mpa", 87.0,
                                 {"friction_law": {"kind": "stribeck", "mu1": 0.02}}).params.friction_law
-    assert (same.mu0, same.mu1) == (0.765, 0.02)
+    assert (same.mu0, same.mu1) == (0.804, 0.02)
     table = {"kind": "pchip", "v_nodes_m_s": [0.0, 1.0, 4.7], "mu_nodes": [0.7, 0.2, 0.11]}
-    other = CaseSpec.from_preset("calibrated_film", "0.2mpa", 87.0, {"friction_law": table}).params.friction_law
-    assert (other.kind, other.v_nodes_m_s, other.mu_nodes) == ("pchip", (0.0, 1.0, 4.7), (0.7, 0.2, 0.11))
+    for preset in ("calibrated", "calibrated_film"):
+        other = CaseSpec.from_preset(preset, "0.2mpa", 87.0, {"friction_law": table}).params.friction_law
+        assert (other.kind, other.v_nodes_m_s, other.mu_nodes) == ("pchip", (0.0, 1.0, 4.7), (0.7, 0.2, 0.11))
+    film = CaseSpec.from_preset("calibrated_film", "0.2mpa", 87.0).params.friction_law
+    assert (film.kind, film.base.kind, film.base.mu0, film.mu_nodes[-1]) == ("mean_speed", "stribeck", 0.765, 0.1010)
+    mu0 = CaseSpec.from_preset("calibrated_film", "0.2mpa", 87.0, {"friction_law": {"mu0": 0.7}}).params.friction_law
+    assert (mu0.kind, mu0.base.mu0, mu0.base.a_s_m, mu0.mu_nodes) == ("mean_speed", 0.7, film.base.a_s_m, film.mu_nodes)
+    term = CaseSpec.from_preset("calibrated_film", "0.2mpa", 87.0,
+                                {"friction_law": {"mu_nodes": [0.0, 0.0, 0.05, 0.06]}}).params.friction_law
+    assert (term.base, term.v_nodes_m_s, term.mu_nodes) == (film.base, film.v_nodes_m_s, (0.0, 0.0, 0.05, 0.06))
     sb = CaseSpec.from_preset("calibrated_film", "0.2mpa", 87.0, {"stern_bearing": {"clearance_m": 1e-4}}).params
     assert sb.stern_bearing.clearance_m == 1e-4 and sb.stern_bearing.water_viscosity_pa_s == 1.0e-3
 

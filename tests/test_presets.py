@@ -205,6 +205,8 @@ def _same_apart_from_mu0(a, b, name, base, mu0_a, mu0_b):
     from rotorbearing.case.ensemble import preset_ensemble
 
     law_a, law_b = a["params"].pop("friction_law"), b["params"].pop("friction_law")
+    law_a = law_a["base"] if law_a["kind"] == "mean_speed" else law_a  # its term: test_calibrated_film_preset_...
+    law_b = law_b["base"] if law_b["kind"] == "mean_speed" else law_b
     assert law_a.pop("mu0") == mu0_a and law_b.pop("mu0") == mu0_b and law_a == law_b
     for table in ("params", "replay", "analysis"):
         _same(a[table], b[table], f"{name}.{table}")
@@ -218,7 +220,9 @@ def test_calibrated_film_preset_is_the_calibrated_one_with_water():
     both scans of benchmarks/calibration_film_mu0*.json (from rest and in the run-down); every other table value by
     value equal to calibrated.toml's, the ensemble too. The built parameters carry both, the kernels' film
     coefficient is mu_w L_seg w^3, and record_use names mu0 as the one identified parameter that differs from
-    models/calibration.toml (calibrated_tight carries the record's set unchanged)."""
+    models/calibration.toml (calibrated_tight carries the record's set unchanged). The law is that Stribeck law
+    plus the mean-speed term of benchmarks/calibration_mean_speed_law.toml (written by that script from Table 1;
+    0 up to 222 rpm, so the law at the campaign's speeds is the base law)."""
     import json
     from pathlib import Path
 
@@ -226,7 +230,13 @@ def test_calibrated_film_preset_is_the_calibrated_one_with_water():
     from rotorbearing.case.spec import CaseSpec
     from rotorbearing.multibody.contact_law import contact_law_params
 
+    import tomllib
+
     c, f = presets_mod.read_preset("calibrated"), presets_mod.read_preset("calibrated_film")
+    bench = Path(__file__).resolve().parents[1] / "benchmarks" / "calibration_mean_speed_law.toml"
+    term = {k: v for k, v in f["params"]["friction_law"].items() if k != "base"}
+    want = tomllib.loads(bench.read_text())["friction_law"]
+    assert term == {k: v for k, v in want.items() if k != "base"} and f["params"]["friction_law"]["base"] == want["base"]
     assert f["params"].pop("stern_bearing") == {"water_viscosity_pa_s": 1.0e-3}
     _same_apart_from_mu0(f, c, "calibrated_film", "calibrated", 0.765, 0.804)
     p = CaseSpec.from_preset("calibrated_film", "0.2mpa", 22.0).params
@@ -237,7 +247,7 @@ def test_calibrated_film_preset_is_the_calibrated_one_with_water():
     assert record_use(CaseSpec.from_preset("calibrated_tight", "0.2mpa", 22.0).params)["used"]
     for stem in ("calibration_film_mu0", "calibration_film_mu0_rundown"):
         path = Path(__file__).resolve().parents[1] / "benchmarks" / f"{stem}.json"
-        assert p.friction_law.mu0 in json.loads(path.read_text())["consistent"]["within"], stem
+        assert p.friction_law.base.mu0 in json.loads(path.read_text())["consistent"]["within"], stem
 
 
 def test_calibrated_film_tight_preset_is_calibrated_film_at_0_1_mm_with_mu0_identified_there():

@@ -304,7 +304,7 @@ def test_rig_signal_preset_is_that_presets_model_with_the_housing():
         p = sp.params
         assert p.housing.enabled and not bare.housing.enabled
         assert p.stern_bearing.water_viscosity_pa_s == 1.0e-3 and p.drive.model == "train"
-        assert p.friction_law == bare.friction_law and p.friction_law.mu0 == 0.765
+        assert p.friction_law == bare.friction_law and p.friction_law.base.mu0 == 0.765
         assert p.stave == bare.stave
     assert case_spec("0.2mpa", 87.0).params.stern_bearing.water_viscosity_pa_s == 0.0
     assert preset_out_dir(DEFAULT_OUT, "calibrated_film") == DEFAULT_OUT.parent / "rig_signal_calibrated_film"

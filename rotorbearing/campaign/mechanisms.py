@@ -348,7 +348,8 @@ def _overrides_on(hypothesis, preset, table) -> dict:
             raise ParameterError(f"hypothesis {hypothesis.name}: preset {preset!r} has friction_law = {law!r}, "
                                  "which has no Hersey scaling; allowed: 'best' or a coefficient record")
         friction_law_record(law, where=f"preset {preset} friction_law")  # the record's own checks
-        over["friction_law"] = {**law, "hersey": True}
+        over["friction_law"] = ({**law, "base": {**law["base"], "hersey": True}} if law.get("kind") == "mean_speed"
+                                else {**law, "hersey": True})  # a mean-speed law: its base law Hersey-scaled
     out = {}
     for key, value in over.items():
         if isinstance(value, dict) and isinstance(table.get(key), dict) and key != "friction_law":
