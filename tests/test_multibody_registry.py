@@ -191,7 +191,7 @@ def test_friction_law_record_checks_and_overrides():
     _, rec = _best_as_record()
     with pytest.raises(ParameterError, match=r"friction_law \(Stribeck\): mu0"):
         rb.override(rb.load_params(), {"friction_law": {**rec, "mu0": -1.0}})
-    with pytest.raises(ParameterError, match=r"kind = 'coulomb' is not one of \['pchip', 'quadratic', 'stribeck'\]"):
+    with pytest.raises(ParameterError, match=r"kind = 'coulomb' is not one of \['mean_speed', 'pchip', 'quadratic', 'stribeck'\]"):
         rb.override(rb.load_params(), {"friction_law": {"kind": "coulomb", "mu": 0.1}})
     with pytest.raises(ParameterError, match="friction_table = 'x.csv' is used only with friction_law = 'table'"):
         rb.override(rb.load_params(), {"friction_law": rec, "friction_table": "x.csv"})
