@@ -107,3 +107,19 @@ def test_the_record_round_trips_through_its_dict_and_is_hashable():
     rec = _record()
     assert friction_law_record(dataclasses.asdict(rec)) == rec
     assert isinstance(rec, MeanSpeedLaw) and hash(rec) == hash(_record())
+
+
+def test_the_steady_sliding_solver_reads_the_term_at_the_speed_it_analyses():
+    """rotorbearing.stability.steady.steady_sliding(params, speed) takes the speed apart from the parameters'
+    operating speed: with calibrated_film's law (imposed spin, the solver's model) built at 87 rpm and solved at
+    489 rpm, every segment's mu is the base law at 489 rpm's belt speed plus the term there, 0.013969 + 0.1010
+    (closed form, 1e-5: the regularised sign at a sliding speed far above v_reg); solved at 87 rpm it is the
+    base law alone, 0.010 + 0.755 exp(-1.108 x 0.8427)."""
+    from rotorbearing.case import CaseSpec
+    from rotorbearing.stability.steady import steady_sliding
+
+    params = CaseSpec.from_preset("calibrated_film", "0.2mpa", 87.0, {"drive": {"model": "imposed"}}).params
+    for n, term in ((489.0, 0.1010), (87.0, 0.0)):
+        v = float(rpm_to_surface_speed(n))
+        mu = steady_sliding(params, n).friction_coefficient
+        assert np.allclose(mu, 0.010 + 0.755 * math.exp(-1.108 * v) + term, atol=1e-5), (n, mu)

@@ -97,8 +97,8 @@ def _segments(q, h, basis, bore, cpar, spec, omega, friction, housing=None):
 
 @lru_cache(maxsize=16)
 def _law_kernel(friction_law, friction_table, speed_m_s):
-    """Kernel spec of a friction law record at the journal surface speed ``speed_m_s`` [m/s] (cached:
-    resolving ``"best"`` fits Table 1, ~25 ms)."""
+    """Kernel spec of a friction law record at the journal surface speed ``speed_m_s`` [m/s] (None for a law
+    that does not depend on it; cached: resolving ``"best"`` fits Table 1, ~25 ms)."""
     from rotorbearing.multibody.friction_law import resolve_friction_law
 
     return resolve_friction_law(friction_law, friction_table, speed_m_s).kernel()
@@ -109,7 +109,9 @@ def _contact_tables(params, speed_rpm):
     from rotorbearing.multibody.contact_law import contact_law_params
 
     cpar = contact_law_params(params).as_array(area_m2=params.segment_area_m2)
-    v = float(rpm_to_surface_speed(speed_rpm, params.shaft.diameter_m))  # the law at the speed analysed
+    # the law at the speed analysed; a speed in the cache key only where the law depends on it
+    v = (float(rpm_to_surface_speed(speed_rpm, params.shaft.diameter_m))
+         if getattr(params.friction_law, "kind", None) == "mean_speed" else None)
     return np.ascontiguousarray(bore_centres_m(params)), cpar, _law_kernel(params.friction_law, params.friction_table, v)
 
 
