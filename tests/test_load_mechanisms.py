@@ -102,6 +102,28 @@ def test_hypothesis_overrides_on_the_default_are_the_hypotheses_own():
     assert distinct_hypotheses(tuple(HYPOTHESES), "default") == tuple(HYPOTHESES)
 
 
+def test_h1_on_a_mean_speed_law_hersey_scales_its_base():
+    """On the main job's preset (calibrated_film: a Stribeck law plus a mean-speed term, kind "mean_speed") H1's
+    law is the preset's record with its *base* Hersey-scaled and the term kept, so at 87 rpm (term 0) the case
+    resolves to HerseyScaled of the preset's Stribeck law, as H1 did on that law before the term; at 489 rpm
+    the same plus the term (0.1010 at the reference pressure, where the Hersey law is the base law)."""
+    from rotorbearing.campaign.load_comparison import campaign_params
+    from rotorbearing.campaign.mechanisms import hypothesis_overrides
+    from rotorbearing.friction.laws import Stribeck
+    from rotorbearing.friction.pressure import HerseyScaled
+    from rotorbearing.multibody.friction_law import params_friction_law
+    from rotorbearing.presets import read_preset
+
+    table = read_preset("calibrated_film")["params"]["friction_law"]
+    h1 = hypothesis_overrides(HYPOTHESES["H1"], "calibrated_film")
+    assert h1 == {"friction_law": {**table, "base": {**table["base"], "hersey": True}}}
+    law = params_friction_law(campaign_params("0.2mpa", 87.0, "calibrated_film", h1))
+    assert isinstance(law, HerseyScaled) and isinstance(law.base, Stribeck)
+    assert (law.base.mu0, law.base.mu1, law.base.a) == (table["base"]["mu0"], table["base"]["mu1"], table["base"]["a_s_m"])
+    fast = params_friction_law(campaign_params("0.2mpa", 489.0, "calibrated_film", h1))
+    assert (fast.base.mu0, fast.base.mu1) == pytest.approx((table["base"]["mu0"] + 0.1010, table["base"]["mu1"] + 0.1010))
+
+
 def test_hypothesis_overrides_on_the_calibrated_preset():
     """On the calibrated preset (models/presets/calibrated.toml: local Stribeck law, drive train):
     H1's law is the preset's own record with hersey = true, so the case resolves to HerseyScaled of the
