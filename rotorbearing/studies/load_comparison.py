@@ -198,13 +198,22 @@ def _calibration_entry(preset):
     carries its identified set (``used_by_this_run``: every identified parameter equal to the record's;
     the default model is not calibrated) and the model's values of those that differ
     (``model_differs``: a preset that re-identifies one, e.g. ``calibrated_film``'s mu0).
-    :func:`rotorbearing.calibration.record.record_use` on the 0.2 MPa model at 87 rpm."""
+    :func:`rotorbearing.calibration.record.record_use` on the 0.2 MPa model at 87 rpm. ``mean_speed_term``:
+    the local law's term of the journal's mean speed where the model has one (its nodes, identified in closed
+    form at Table 1's rows where the staves slide steadily; benchmarks/calibration_mean_speed.md), else None."""
     from rotorbearing.calibration.record import load_calibration, record_use
     from rotorbearing.case.spec import CaseSpec
 
     rec = load_calibration()  # read once: the entry and the comparison (calibration_summary() is rec.to_dict())
-    use = record_use(CaseSpec.from_preset(preset, "0.2mpa", 87.0).params, rec)
-    return {"used_by_this_run": use["used"], "model_differs": use["differs"], **rec.to_dict()}
+    params = CaseSpec.from_preset(preset, "0.2mpa", 87.0).params
+    use = record_use(params, rec)
+    law = params.friction_law
+    term = None if getattr(law, "kind", None) != "mean_speed" else {
+        "v_nodes_m_s": list(law.v_nodes_m_s), "mu_nodes": list(law.mu_nodes),
+        "method": "closed form: 0 up to 222 rpm (where the model meets Table 1 without it); Table 1 less the base law "
+                  "at 423 and 489 rpm, where the staves slide steadily and mu_b is the law plus the term "
+                  "(benchmarks/calibration_mean_speed.md: run down from sliding, all 11 rows within 0.02, worst 0.017)"}
+    return {"used_by_this_run": use["used"], "model_differs": use["differs"], "mean_speed_term": term, **rec.to_dict()}
 
 
 def _run(args, preset, out, workers, records, ensemble):
