@@ -43,9 +43,8 @@ from rotorbearing.analysis.sensor import measure
 from rotorbearing.fiv.replay import dominant_hz, replay_reduced, stave_regime
 from rotorbearing.fiv.summary import FIVCaseSummary, NormalForceStats
 from rotorbearing.io import save_npz
-from rotorbearing.kernels.contact import surface_speed
 from rotorbearing.kernels.oscillator import linearised_damping
-from rotorbearing.units import rpm_to_rad_s
+from rotorbearing.multibody.friction_law import journal_speed_m_s, params_friction_law
 
 __all__ = ["REFERENCE_STEP_S", "fiv_case", "evaluate_fiv_case", "evaluate_fiv_runs", "FIVEvaluation", "case_output_bytes", "constant_law", "reference_run",
            "segment_pressure", "measured_signal", "measured_detection", "MeasuredDetection"]
@@ -111,11 +110,6 @@ def segment_pressure(params, result, segment):
 REFERENCE_STEP_S = 1e-4
 
 
-def _surface_speed_m_s(params):
-    """Journal surface speed Omega R at the operating speed [m/s]."""
-    return surface_speed(float(rpm_to_rad_s(params.operating.speed_rpm)), params.shaft.radius_m, 0.0)
-
-
 def _law_pressure(params, law, result, segment):
     """The pressure at which a pressure-dependent law is read for the reference and the linear damping
     [Pa]: the static pressure of the analysed segment (:func:`segment_pressure`); None for the others."""
@@ -141,7 +135,7 @@ def reference_run(params, law, result, segment=None):
     ref_params = dataclasses.replace(
         params, solver=dataclasses.replace(params.solver, step_s=max(params.solver.step_s, REFERENCE_STEP_S)),
         operating=dataclasses.replace(params.operating, start="rest"))
-    return simulate_multibody(ref_params, law=constant_law(law, _surface_speed_m_s(params),
+    return simulate_multibody(ref_params, law=constant_law(law, journal_speed_m_s(params),
                                                            _law_pressure(params, law, result, segment)))
 
 
@@ -338,7 +332,6 @@ def evaluate_fiv_runs(params, *, replay=True, replay_rtol=None, replay_lyapunov=
         ``summary``, ``signals`` (as :func:`evaluate_fiv_case`), ``run`` and ``reference`` (the
         SimulationResults; ``reference`` None without the reference run).
     """
-    from rotorbearing.multibody.friction_law import params_friction_law
     from rotorbearing.multibody.simulate import simulate_multibody
 
     if replay and not reference:
@@ -346,7 +339,7 @@ def evaluate_fiv_runs(params, *, replay=True, replay_rtol=None, replay_lyapunov=
                              "against the reference's band peak)")
     fiv_settings = FIVSettings() if settings is None else settings
     law = params_friction_law(params)
-    v = _surface_speed_m_s(params)
+    v = journal_speed_m_s(params)
     res = simulate_multibody(params, law=law, progress=progress, initial_state=initial_state)
     ref = reference_run(params, law, res) if reference else None
     head = _case_head(params, law, v, res, ref, fiv_settings)

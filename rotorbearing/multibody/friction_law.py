@@ -60,12 +60,14 @@ def resolve_friction_law(name, table="", speed_m_s=None):
     return fit.law_by_name(name)
 
 
-def journal_speed_m_s(params) -> float:
-    """The journal surface speed at the operating speed of ``params`` (a MultibodyParams),
-    ``pi D n / 60`` [m/s] (:func:`rotorbearing.units.rpm_to_surface_speed`)."""
-    from rotorbearing.units import rpm_to_surface_speed
+def journal_speed_m_s(params, speed_rpm=None) -> float:
+    """The journal surface speed ``Omega R`` of ``params`` (a MultibodyParams) at ``speed_rpm`` [rpm]
+    (default its operating speed) [m/s] (:func:`rotorbearing.kernels.contact.surface_speed`)."""
+    from rotorbearing.kernels.contact import surface_speed
+    from rotorbearing.units import rpm_to_rad_s
 
-    return float(rpm_to_surface_speed(params.operating.speed_rpm, params.shaft.diameter_m))
+    n = params.operating.speed_rpm if speed_rpm is None else speed_rpm
+    return float(surface_speed(float(rpm_to_rad_s(n)), params.shaft.radius_m, 0.0))
 
 
 def params_friction_law(params, record=None):

@@ -14,7 +14,8 @@ import numpy as np
 
 from rotorbearing._validation import check_real
 from rotorbearing.stability.shaft_basis import AssemblySettings, reduced_shaft
-from rotorbearing.units import rpm_to_rad_s, rpm_to_surface_speed
+from rotorbearing.multibody.friction_law import journal_speed_m_s
+from rotorbearing.units import rpm_to_rad_s
 
 __all__ = ["SteadySliding", "steady_sliding"]
 
@@ -110,8 +111,7 @@ def _contact_tables(params, speed_rpm):
 
     cpar = contact_law_params(params).as_array(area_m2=params.segment_area_m2)
     # the law at the speed analysed; a speed in the cache key only where the law depends on it
-    v = (float(rpm_to_surface_speed(speed_rpm, params.shaft.diameter_m))
-         if getattr(params.friction_law, "kind", None) == "mean_speed" else None)
+    v = journal_speed_m_s(params, speed_rpm) if getattr(params.friction_law, "kind", None) == "mean_speed" else None
     return np.ascontiguousarray(bore_centres_m(params)), cpar, _law_kernel(params.friction_law, params.friction_table, v)
 
 
