@@ -47,7 +47,7 @@ sys.path.insert(0, str(ROOT / "scenarios"))
 from rotorbearing.case import CaseSpec  # noqa: E402
 from rotorbearing.friction import load_table1  # noqa: E402
 from rotorbearing.io import atomic_write_text  # noqa: E402
-from rotorbearing.units import rpm_to_surface_speed  # noqa: E402
+from rotorbearing.multibody.friction_law import journal_speed_m_s  # noqa: E402
 
 PRESET = "calibrated_film"
 LAW_FILE = HERE / "calibration_mean_speed_law.toml"
@@ -69,13 +69,14 @@ def identified_law() -> dict:
     law at the steadily sliding rows (module docstring)."""
     import dataclasses
 
-    base = CaseSpec.from_preset(PRESET, "0.2mpa", 87.0).params.friction_law
+    params = CaseSpec.from_preset(PRESET, "0.2mpa", 87.0).params
+    base = params.friction_law
     base = base.base if base.kind == "mean_speed" else base  # the preset carries the identified term since c9d368e
     if base.kind != "stribeck":
         raise SystemExit(f"preset {PRESET}: expected a Stribeck law, got {base.kind!r}")
     tab, law = table1(), base.law()
-    v_zero = math.ceil(float(rpm_to_surface_speed(ZERO_UP_TO_RPM)) * 1e6) / 1e6
-    v_rows = [round(float(rpm_to_surface_speed(n)), 5) for n in SLIDING_ROWS_RPM]
+    v_zero = math.ceil(journal_speed_m_s(params, ZERO_UP_TO_RPM) * 1e6) / 1e6
+    v_rows = [round(journal_speed_m_s(params, n), 5) for n in SLIDING_ROWS_RPM]
     g_rows = [round(tab[n] - float(law.mu(v)), 4) for n, v in zip(SLIDING_ROWS_RPM, v_rows)]
     b = {k: v for k, v in dataclasses.asdict(base).items() if k in ("kind", "mu0", "mu1", "a_s_m")}
     return {"kind": "mean_speed", "base": b, "v_nodes_m_s": [0.0, v_zero, *v_rows], "mu_nodes": [0.0, 0.0, *g_rows]}
