@@ -37,6 +37,27 @@ def test_critical_damping_ratio_closed_form():
     assert mod.critical_damping_ratio(1e4, 87.0, law, p4) == pytest.approx(expected / 1.5, rel=1e-12)
 
 
+def test_critical_damping_ratio_reads_a_mean_speed_law_at_the_map_speed():
+    """With ``law=None`` the map reads ``params``' own law at the speed of the point. A ``mean_speed`` law
+    (the main job's, preset calibrated_film) is its base Stribeck law plus a constant g(V) at each speed, so
+    its slope, and with it zeta_crit, is the base law's: -N (mu1 - mu0) a exp(-a v) / (2 sqrt(k m)) by hand
+    at 87 rpm (g = 0) and at 489 rpm (g = 0.1010, where a law read without the speed would refuse).
+    The law's name carries the term."""
+    from rotorbearing.case import CaseSpec
+
+    mod = _scenario()
+    p = CaseSpec.from_preset("calibrated_film", "0.2mpa", 87.0).params
+    b = p.friction_law.base
+    m, k, _ = p.stave_modal()
+    for n in (87.0, 489.0):
+        v = math.pi * 0.185 * n / 60
+        slope = -(b.mu0 - b.mu1) * b.a_s_m * math.exp(-b.a_s_m * v)
+        expected = -1e4 * slope / (2 * math.sqrt(k * m))
+        assert mod.critical_damping_ratio(1e4, n, None, p) == pytest.approx(expected, rel=1e-9)
+    assert mod._law_name(p).endswith(" + g(V)")
+    assert mod._law_name(CaseSpec.from_preset("default", "0.2mpa", 87.0).params) == "stribeck_viscous"
+
+
 def test_quick_map_agrees_with_linear_stability_far_from_the_boundary(tmp_path):
     """The quick map writes its files; FIV is present at (33 rpm, zeta 0.02) and absent at (141 rpm, zeta 1)."""
     rc = _scenario().main(["--quick", "--out", str(tmp_path), "--no-progress", "--workers", "2"])

@@ -28,7 +28,6 @@ from rotorbearing.presets import LOAD_CASE_DIR, model_path  # noqa: E402
 from rotorbearing.studies import RESULTS_DIR  # noqa: E402
 from rotorbearing.studies.quick import quick_settings  # noqa: E402
 from rotorbearing.sweep.spec import parse_spec  # noqa: E402
-from rotorbearing.units import rpm_to_surface_speed  # noqa: E402
 
 DEFAULT_SPEC = model_path("sweeps", "fiv_onset.toml")
 
@@ -51,11 +50,28 @@ def critical_damping_ratio(segment_force_n, speed_rpm, law, params):
     """zeta at which c + N dmu/dv = 0 for one segment's stave: ``-N mu'(v) / (2 sqrt(k m))`` [-].
 
     ``k`` and ``m`` are the segment's stave (:meth:`MultibodyParams.stave_modal`), ``N`` its
-    normal force [N], ``v`` the journal surface speed at ``speed_rpm``.
+    normal force [N], ``v`` the journal surface speed at ``speed_rpm``
+    (:func:`rotorbearing.multibody.friction_law.journal_speed_m_s`). ``law`` is a FrictionLaw, or None
+    for ``params``' own law at ``speed_rpm`` (a ``mean_speed`` law needs the speed it is read at).
     """
+    from rotorbearing.multibody.friction_law import journal_speed_m_s, resolve_friction_law
+
     m, k, _ = params.stave_modal()
-    v = float(rpm_to_surface_speed(speed_rpm, params.shaft.diameter_m))
+    v = journal_speed_m_s(params, speed_rpm)
+    if law is None:
+        law = resolve_friction_law(params.friction_law, params.friction_table, v)
     return -segment_force_n * float(law.dmu_dv(v)) / (2.0 * math.sqrt(k * m))
+
+
+def _law_name(params) -> str:
+    """The name of ``params``' friction law; a ``mean_speed`` law's is its base law's name plus ``+ g(V)``
+    (the law differs from speed to speed only by the term)."""
+    from rotorbearing.multibody.friction_law import MeanSpeedLaw, resolve_friction_law
+
+    fl = params.friction_law
+    if isinstance(fl, MeanSpeedLaw):
+        return f"{fl.base.law().name} + g(V)"
+    return resolve_friction_law(fl, params.friction_table).name
 
 
 def with_load_case(data, load_case):
@@ -84,7 +100,6 @@ def _quick_spec(data):
 
 
 def main(argv=None) -> int:
-    from rotorbearing.multibody.build import resolve_friction_law
     from rotorbearing.multibody.params import load_multibody_params, multibody_params_from_dict
     from rotorbearing.sweep.cases import unflatten
 
@@ -101,7 +116,6 @@ def main(argv=None) -> int:
                                         scheduler=args.scheduler, progress=not args.no_progress)
     base = load_multibody_params(*[args.spec.parent / f for f in data.get("base_files", [])])
     case_params = multibody_params_from_dict(unflatten(dict(data.get("base", {}))), where=str(args.spec), base=base)
-    law = resolve_friction_law(base.friction_law)
     pts = []
     for o, rec in zip(outcomes, spec.records):
         if not o.ok or o.summary.get("fiv_present") is None:
@@ -116,7 +130,8 @@ def main(argv=None) -> int:
     P = np.array(pts, dtype=float)
     speeds = np.unique(P[:, 0])
     n_seg = {n: float(np.mean(P[P[:, 0] == n, 4])) for n in speeds}
-    zc = {n: critical_damping_ratio(n_seg[n], n, law, case_params) for n in speeds}
+    zc = {n: critical_damping_ratio(n_seg[n], n, None, case_params) for n in speeds}
+    law_name = _law_name(case_params)
     # agreement with linear stability: FIV present iff c + N dmu/dv < 0
     predicted = P[:, 5] < 0.0
     agree = int(np.sum(predicted == P[:, 3].astype(bool)))
@@ -133,7 +148,7 @@ def main(argv=None) -> int:
     save_figure(fig, out / "fiv_onset_map.png")
     result = {
         "load_case": base.load_case.name,
-        "friction_law": law.name,
+        "friction_law": law_name,
         "critical_damping_ratio": {f"{n:g}": zc[n] for n in speeds},
         "segment_force_mean_n": {f"{n:g}": n_seg[n] for n in speeds},
         "cases": len(P),
@@ -141,7 +156,7 @@ def main(argv=None) -> int:
         "agree_with_linear_stability": agree,
     }
     save_json(out / "fiv_onset.json", result)
-    lines = ["# FIV onset map", "", f"Load case {base.load_case.name}, friction law {law.name}.", "",
+    lines = ["# FIV onset map", "", f"Load case {base.load_case.name}, friction law {law_name}.", "",
              "![map](fiv_onset_map.png)", "",
              f"FIV present in {result['fiv_present']} of {len(P)} cases; the linear-stability rule "
              f"(FIV iff c + N dmu/dv < 0 at the mean force of the most loaded segment) agrees in {agree} of "
