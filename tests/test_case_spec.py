@@ -100,6 +100,24 @@ def test_preset_overrides_merge_fields_and_a_record_of_another_kind_replaces():
     assert sb.stern_bearing.clearance_m == 1e-4 and sb.stern_bearing.water_viscosity_pa_s == 1.0e-3
 
 
+def test_a_law_coefficient_over_a_mean_speed_law_goes_into_its_base_on_both_override_paths():
+    """One rule for a kind-less law override (``multibody.friction_law.merge_law_fields``): a dotted
+    ``friction_law.mu0`` given to ``multibody_params_from_dict`` over the main job's mean-speed law (preset
+    calibrated_film) changes its base law's mu0 and keeps the term, as the same override given to a preset
+    case does; before, that path refused mu0 as unknown to the mean-speed record. A field of the record itself (``mu_nodes``) still goes into it.
+    Expected values: the preset file's (base mu0 0.765, term nodes up to 0.1010)."""
+    from rotorbearing.multibody.params import multibody_params_from_dict
+    from rotorbearing.sweep.cases import unflatten
+
+    film = CaseSpec.from_preset("calibrated_film", "0.2mpa", 87.0).params
+    case = CaseSpec.from_preset("calibrated_film", "0.2mpa", 87.0, {"friction_law": {"mu0": 0.7}}).params
+    swept = multibody_params_from_dict(unflatten({"friction_law.mu0": 0.7}), base=film).friction_law
+    assert swept == case.friction_law
+    assert (swept.kind, swept.base.mu0, swept.base.mu1, swept.mu_nodes) == ("mean_speed", 0.7, 0.010, film.friction_law.mu_nodes)
+    nodes = multibody_params_from_dict(unflatten({"friction_law.mu_nodes": [0.0, 0.0, 0.05, 0.06]}), base=film).friction_law
+    assert (nodes.base, nodes.mu_nodes) == (film.friction_law.base, (0.0, 0.0, 0.05, 0.06))
+
+
 def test_sweep_preset_only_for_multibody_and_spec_values_win():
     from rotorbearing.sweep.spec import parse_spec
 

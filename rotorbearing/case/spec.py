@@ -138,19 +138,6 @@ def read_case_preset(name: str) -> CasePreset:
                       params_json=json.dumps(params), replay=replay, analysis=analysis)
 
 
-def _into_base(sub, mine) -> bool:
-    """True when override ``sub`` holds fields of the base law of the preset's mean-speed law ``mine``
-    (no ``kind``, none of the mean-speed record's own fields), e.g. ``{"mu0": 0.76}``."""
-    import dataclasses
-
-    from rotorbearing.multibody.friction_law import MeanSpeedLaw
-
-    if not (isinstance(sub, dict) and isinstance(mine, dict) and mine.get("kind") == "mean_speed"):
-        return False
-    own = {f.name for f in dataclasses.fields(MeanSpeedLaw)}
-    return "kind" not in sub and not (set(sub) & own)
-
-
 def preset_params(load_case, speed_rpm, preset="default", overrides=None):
     """MultibodyParams of load case ``load_case`` at ``speed_rpm`` [rpm] under ``preset`` (pure).
 
@@ -161,6 +148,7 @@ def preset_params(load_case, speed_rpm, preset="default", overrides=None):
     a law without a ``kind``, e.g. ``{"friction_law": {"mu0": 0.76}}``, over a mean-speed law go into its
     base law).
     """
+    from rotorbearing.multibody.friction_law import merge_law_fields
     from rotorbearing.multibody.params import MultibodyParams, multibody_params_from_dict, read_load_case
 
     check_choice("load_case", load_case, load_cases_by_load())
@@ -170,8 +158,8 @@ def preset_params(load_case, speed_rpm, preset="default", overrides=None):
     table.setdefault("operating", {})["speed_rpm"] = float(speed_rpm)
     for name, sub in (overrides or {}).items():
         mine = table.get(name)
-        if _into_base(sub, mine):  # base-law fields over a mean-speed law: into its base law
-            mine["base"] = {**mine["base"], **sub}
+        if name == "friction_law" and isinstance(sub, dict) and "kind" not in sub and isinstance(mine, dict):
+            table[name] = merge_law_fields(mine, sub)  # coefficients of the preset's law (a mean-speed law's: its base's)
         elif isinstance(sub, dict) and isinstance(mine, dict) and sub.get("kind", mine.get("kind")) == mine.get("kind"):
             mine.update(sub)  # fields of the preset's table (or of its record of the same kind)
         else:

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 from rotorbearing._validation import ParameterError, check_choice
 
-__all__ = ["resolve_friction_law", "journal_speed_m_s", "params_friction_law", "StribeckLaw", "QuadraticLaw", "PchipLaw", "MeanSpeedLaw", "FRICTION_LAW_KINDS",
+__all__ = ["resolve_friction_law", "journal_speed_m_s", "params_friction_law", "StribeckLaw", "QuadraticLaw", "PchipLaw", "MeanSpeedLaw", "FRICTION_LAW_KINDS", "merge_law_fields",
            "friction_law_record", "check_friction_law"]
 
 
@@ -325,6 +325,22 @@ def friction_law_record(table, *, where="friction_law"):
     if kind not in FRICTION_LAW_KINDS:
         raise ParameterError(f"{where}: kind = {kind!r} is not one of {sorted(FRICTION_LAW_KINDS)}")
     return dataclass_from_dict(FRICTION_LAW_KINDS[kind], dict(table), where=where)
+
+
+def merge_law_fields(current, fields) -> dict:
+    """The table of the law ``current`` (a record or its table) with the kind-less ``fields`` over it (pure).
+
+    The one rule for a coefficient override such as ``{"mu0": 0.76}`` (a preset case's overrides, a sweep's
+    dotted ``friction_law.mu0``): fields of the record itself replace its own; over a ``mean_speed`` law,
+    fields that are not its own (none of ``base``, ``v_nodes_m_s``, ``mu_nodes``) go into its base law.
+    """
+    import dataclasses
+
+    cur = dataclasses.asdict(current) if dataclasses.is_dataclass(current) else dict(current)
+    own = {f.name for f in dataclasses.fields(MeanSpeedLaw)}
+    if cur.get("kind") == "mean_speed" and not set(fields) & own:
+        return {**cur, "base": {**cur["base"], **fields}}
+    return {**cur, **fields}
 
 
 def check_friction_law(value, table, *, where=""):

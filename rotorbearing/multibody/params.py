@@ -511,7 +511,9 @@ def multibody_params_from_dict(data: dict, *, where: str = "multibody parameters
             kwargs[key] = data[key]
     law = kwargs.get("friction_law")
     if isinstance(law, dict) and "kind" not in law and dataclasses.is_dataclass(base.friction_law):
-        kwargs["friction_law"] = {**dataclasses.asdict(base.friction_law), **law}  # a coefficient of the record
+        from rotorbearing.multibody.friction_law import merge_law_fields
+
+        kwargs["friction_law"] = merge_law_fields(base.friction_law, law)  # a coefficient of the record
     entries = _component_entries(data, allowed, where)
     stern = [e for e in entries if e[0] == STERN_BEARING]
     entries = [e for e in entries if e[0] != STERN_BEARING]
