@@ -242,3 +242,36 @@ def test_rundown_static_equilibrium_is_at_rest(water):
     assert a["converged"] and b["converged"]
     assert b["stern_bearing_force_n"] == pytest.approx(a["stern_bearing_force_n"], rel=1e-4)
     np.testing.assert_allclose(b["segment_forces_n"], a["segment_forces_n"], rtol=1e-4)
+
+
+@pytest.mark.exudyn
+def test_a_start_at_speed_solves_its_static_equilibrium_at_rest_and_keeps_its_spin():
+    """A run that starts at speed (``operating.ramp_s = 0``, the steady-sliding start of a run-down from the top
+    speed) is assembled with the shaft spinning, and Exudyn's static solver evaluates the forces at the
+    velocities it is given: the friction and the water film of the spin entered the static solve (the main
+    job's model at 489 rpm: 12 % of force residual; with the 0.1 mm clearance of calibrated_film_tight no
+    solution, so every realization of its sliding-start run-down failed). The equilibrium is at rest, so it
+    equals the one of the same model started from rest (ramp 0.05 s): quick preset with water and a 0.1 mm
+    clearance at 489 rpm under 0.2 MPa, the segment forces within 1e-6 of the largest and the force residual
+    under 1e-9 of the load. The run then starts from it with the spin it was assembled with (the initial
+    velocities are given back, bit for bit)."""
+    from rotorbearing.case.spec import preset_params
+    from rotorbearing.multibody.build import build_multibody
+    from rotorbearing.multibody.run_state import SYSTEM_STATE_PARTS, capture_run_state
+    from rotorbearing.multibody.simulate import static_from
+
+    over = {"stern_bearing": {"water_viscosity_pa_s": 1e-3, "clearance_m": 1e-4}}
+    k = SYSTEM_STATE_PARTS.index("ode2_t")
+    got = {}
+    for ramp in (0.0, 0.05):
+        b = build_multibody(preset_params("0.2mpa", 489.0, "quick", {**over, "operating": {"ramp_s": ramp}}))
+        b.mbs.Assemble()
+        spin = np.asarray(capture_run_state(b, 0.0, configuration="Initial").system_state[k], dtype=float)
+        got[ramp] = static_from(b)
+        after = np.asarray(capture_run_state(b, 0.0, configuration="Initial").system_state[k], dtype=float)
+        assert np.array_equal(after, spin)
+        assert (np.max(np.abs(spin)) > 50.0) == (ramp == 0.0)  # 489 rpm = 51.2 rad/s, from rest all zero
+    a, r = got[0.0], got[0.05]
+    assert a.converged and r.converged
+    assert a.relative_residual < 1e-9 and r.relative_residual < 1e-9
+    np.testing.assert_allclose(a.segment_forces_n, r.segment_forces_n, rtol=0, atol=1e-6 * np.max(r.segment_forces_n))

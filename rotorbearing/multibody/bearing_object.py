@@ -229,8 +229,9 @@ class SternBearing(Component):
 
     # -- dynamic run ---------------------------------------------------------------------------
     def before_run(self, built, *, preload=True):
-        drive = built.handles.get("drive")
-        omega0 = float(drive.speed.omega(0.0)) if drive is not None else 0.0
+        from rotorbearing.multibody.drive import start_spin_rad_s
+
+        omega0 = start_spin_rad_s(built)
         if preload and omega0 > 0.0:
             return {"stave_preload_m": self.preload_staves(built, omega0).tolist()}
         return {}

@@ -251,3 +251,10 @@ def drive_torque_n_m(mbs, system):
         raise ParameterError("this shaft system has no drive (built with drive=False)")
     data = stored(mbs, system.sensors["drive_torque"])
     return data[:, 0].copy(), DRIVE_SENSOR_SIGN * data[:, 1]
+
+
+def start_spin_rad_s(built) -> float:
+    """The drive's speed at t = 0 of the assembled model ``built`` [rad/s]: 0 for a start from rest,
+    the operating speed's for a start at speed (``operating.ramp_s = 0``); 0 without a drive."""
+    drive = built.handles.get("drive")
+    return float(drive.speed.omega(0.0)) if drive is not None else 0.0

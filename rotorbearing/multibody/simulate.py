@@ -249,9 +249,13 @@ def simulate_multibody(params, *, t_end_s=None, progress=False, law=None, max_wa
     max_wall_s : float, optional
         Wall-clock limit [s]; the run stops with status "failed" beyond it.
     preload : bool
-        For a run that starts at speed (``ramp_s = 0``): start the staves at their static
-        friction deflection (:meth:`rotorbearing.multibody.bearing_object.SternBearing.preload_staves`); False starts them at rest, so the
-        friction force steps onto them at t = 0.
+        For a run that starts at speed (``ramp_s = 0``): start in steady sliding
+        (:func:`rotorbearing.multibody.steady_sliding.bring_to_steady_sliding`: the staves at their
+        friction deflection, the journal where contact and friction balance at the spin, the bent shaft's
+        steady tilt rates; ``info["steady_sliding_start"]``; the run fails if it does not converge). False
+        starts from the equilibrium at rest with the spin and the staves at rest, so the friction force
+        steps onto them at t = 0. Before 2026-12-18 (eighth session) True only preloaded the staves, from
+        a static solve that felt the spin's velocities (see :func:`static_from`).
     extra_components : sequence of Component
         Further parts of the model (:func:`rotorbearing.multibody.build.build_multibody`).
     initial_state : RunState, optional
@@ -311,7 +315,8 @@ def static_from(built, initial_state=None):
     built : BuiltModel
         Assembled, not yet solved.
     initial_state : RunState, optional
-        The guess; None: the assembled configuration.
+        The guess; None: the assembled configuration (at rest too; its velocities, the spin of a start at
+        speed, are given back afterwards).
 
     Returns
     -------
@@ -320,15 +325,41 @@ def static_from(built, initial_state=None):
     from rotorbearing.multibody.run_state import capture_run_state, restore_run_state
     from rotorbearing.multibody.static import equilibrate
 
-    if initial_state is None:
-        return equilibrate(built)
     assembled = capture_run_state(built, 0.0, configuration="Initial")
+    if initial_state is None:
+        return _static_at_rest(built, assembled)
     restore_run_state(built, at_rest(initial_state))
     static = equilibrate(built)
     if static.converged:
         return static
     restore_run_state(built, assembled)
-    return dataclasses.replace(equilibrate(built), retried_from_assembled=True)
+    return dataclasses.replace(_static_at_rest(built, assembled), retried_from_assembled=True)
+
+
+def _static_at_rest(built, assembled):
+    """:func:`equilibrate` from the assembled state ``assembled`` (a RunState) taken at rest, then its
+    velocities given back to the solution (a run that starts at speed, ``ramp_s = 0``, starts spinning from
+    the equilibrium at rest; :func:`simulate_multibody` then brings it to steady sliding). Before
+    (to 2026-12-18), a start at speed solved the static problem with the assembled spin, whose sagging
+    shaft, its rotating tilts without their steady rates, whirls the journal at the spin: the water film
+    resisted that whirl in the solve (under 0.2 MPa at 489 rpm the journal sat 5.7 um aside with the 0.25 mm
+    clearance, and with 0.1 mm Newton failed), and the force balance, read after it with friction on, showed
+    the spin's friction as a 12 % residual. A state already at rest is solved as it is (the runs from rest,
+    bit for bit)."""
+    from rotorbearing.multibody.run_state import SYSTEM_STATE_PARTS, capture_run_state, restore_run_state
+    from rotorbearing.multibody.static import equilibrate
+
+    k = SYSTEM_STATE_PARTS.index("ode2_t")
+    velocities = np.asarray(assembled.system_state[k], dtype=float)
+    if not np.any(velocities):
+        return equilibrate(built)
+    restore_run_state(built, at_rest(assembled))
+    static = equilibrate(built)
+    solved = capture_run_state(built, 0.0, configuration="Initial")
+    parts = list(solved.system_state)
+    parts[k] = velocities
+    restore_run_state(built, dataclasses.replace(solved, system_state=tuple(parts)))
+    return static
 
 
 def _simulate(params, *, t_end_s, progress, law, max_wall_s, preload, extra_components, initial_state=None):
@@ -369,12 +400,24 @@ def _simulate(params, *, t_end_s, progress, law, max_wall_s, preload, extra_comp
     info = {"static": static.to_dict()}
     if initial_state is not None:
         restore_run_state(built, initial_state)
+    from rotorbearing.multibody.drive import start_spin_rad_s
+
+    omega0 = start_spin_rad_s(built)
+    sliding = None
+    if initial_state is None and preload and omega0 > 0.0 and static.converged:
+        from rotorbearing.multibody.steady_sliding import bring_to_steady_sliding
+
+        sliding = bring_to_steady_sliding(built, omega0)  # a start at speed: from steady sliding
+        info["steady_sliding_start"] = sliding
     for c in built.components:
         info.update(c.before_run(built, preload=preload and initial_state is None))
-    if not static.converged:
+    failed = ("static equilibrium did not converge" if not static.converged else
+              "steady sliding at the start speed did not converge" if sliding is not None and not sliding["converged"]
+              else None)
+    if failed:
         return SimulationResult(
             t=np.zeros(0), signals={}, units=dict(SIGNAL_UNITS), status=STATUS_FAILED,
-            message="static equilibrium did not converge", t_fail=0.0, params=to_jsonable(params),
+            message=failed, t_fail=0.0, params=to_jsonable(params),
             settings=settings, info=info, wall_time_s=time.perf_counter() - wall0)
     n_samples = int(math.floor((t_end_s - t_rec0) * op.sample_rate_hz + 1e-9)) + 1
     for c in built.components:

@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["StaticResult", "equilibrate", "solve_static"]
+__all__ = ["StaticResult", "equilibrate", "solve_static", "static_solver_settings"]
 
 
 @dataclass
@@ -137,7 +137,10 @@ class StaticResult:
         }
 
 
-def _static_settings(params):
+def static_solver_settings(params):
+    """Exudyn static-solver settings of every static solve of the model (the equilibrium at rest, steady
+    sliding): full Newton, relative tolerance 1e-8, absolute 1e-3 N, a quasi-time so short that the drive
+    angle stays at phi(0) = 0."""
     from rotorbearing.multibody.build import solver_settings
 
     ss = solver_settings(params, 1.0)
@@ -173,7 +176,7 @@ def equilibrate(built):
     import exudyn as exu
 
     mbs, params = built.mbs, built.params
-    ss = _static_settings(params)
+    ss = static_solver_settings(params)
     stages, ok_all = [], True
     with contextlib.ExitStack() as modes:
         for c in built.components:

@@ -30,7 +30,9 @@ a periodic system. For the axisymmetric shaft the inertial tilts ``phi = R(Omega
 block of the transformed damping is ``J_p Omega``, the gyroscopic term of a spinning disc
 (tests/test_stability.py). For the same reason the steady state of the bent (sagging) shaft has
 non-zero rates of the rotating tilts, ``u' = -Omega J u``; they are set before and after the
-static solves, so that a time integration started there stays there.
+static solves, so that a time integration started there stays there
+(:func:`rotorbearing.multibody.steady_sliding.bring_to_steady_sliding`, which a run started at speed
+shares).
 
 Constraints: the coordinates that a constraint touches (the drive hub's fixed coordinates
 and its prescribed spin) are replaced by the null space of the constraint Jacobian there;
@@ -186,26 +188,22 @@ class LinearisedModel(LinearModel):
 
 
 def _coordinate_groups(built, n_full):
-    """Full-coordinate indices per named group; the spinning nodes' tilt pairs."""
+    """Full-coordinate indices per named group; the spinning nodes' tilt pairs
+    (:func:`rotorbearing.multibody.steady_sliding.spinning_tilt_pairs`)."""
+    from rotorbearing.multibody.steady_sliding import spinning_tilt_pairs
+
     sd = built.mbs.systemData
     groups = {"stave": [], "shaft bending": [], "torsion": [], "axial": [], "drive": []}
-    tilts = []
     for nd in built.shaft.node_numbers:
         ltg = list(sd.GetNodeLTGODE2(nd))
         groups["axial"].append(ltg[0])
         groups["shaft bending"] += [ltg[1], ltg[2], ltg[4], ltg[5]]
         groups["torsion"].append(ltg[3])
-        tilts.append((ltg[4], ltg[5]))
     for nd in built.bearing.stave_nodes:
         groups["stave"] += list(sd.GetNodeLTGODE2(nd))
     used = {i for v in groups.values() for i in v}
     groups["drive"] = [i for i in range(n_full) if i not in used]  # hub (and drive train, if any)
-    drive = built.handles.get("drive")
-    hub = getattr(drive, "hub_node", None)
-    if hub is not None:
-        ltg = list(sd.GetNodeLTGODE2(hub))
-        tilts.append((ltg[4], ltg[5]))
-    return {k: np.asarray(v, dtype=int) for k, v in groups.items()}, tilts
+    return {k: np.asarray(v, dtype=int) for k, v in groups.items()}, spinning_tilt_pairs(built)
 
 
 def _friction_slope(law, v_m_s, p_pa):
@@ -216,56 +214,14 @@ def _friction_slope(law, v_m_s, p_pa):
     return np.asarray(dmu, dtype=float)
 
 
-def _static_settings(params):
-    """Static-solver settings of the sliding equilibrium: full Newton, the relative and absolute [N]
-    tolerances of :func:`rotorbearing.multibody.static.equilibrate`'s solves, and a quasi-time so short
-    that the drive angle stays at phi(0) = 0."""
-    from rotorbearing.multibody.build import solver_settings
-
-    ss = solver_settings(params, 1.0)
-    st = ss.staticSolver
-    st.newton.relativeTolerance, st.newton.absoluteTolerance = 1e-8, 1e-3
-    st.newton.useModifiedNewton = False
-    st.loadStepDuration, st.numberOfLoadSteps, st.verboseMode = 1e-9, 1, 0
-    return ss
-
-
-def _set_steady_rates(sd, tilts, omega, cfgs):
-    """Spin ``omega`` on every spinning node and the tilt rates of a steadily turning bent shaft.
-
-    The inertial tilt ``phi = R(theta_x) u`` stays constant when ``u' = -Omega J u``
-    (module docstring): ``theta_y' = Omega theta_z``, ``theta_z' = -Omega theta_y``.
-    """
-    q = np.array(sd.GetODE2Coordinates(configuration=cfgs[0]))
-    qt = np.array(sd.GetODE2Coordinates_t(configuration=cfgs[0]))
-    for iy, iz in tilts:
-        qt[iy - 1], qt[iy], qt[iz] = omega, omega * q[iz], -omega * q[iy]
-    for c in cfgs:
-        sd.SetODE2Coordinates(q, configuration=c)
-        sd.SetODE2Coordinates_t(qt, configuration=c)
-
-
 def _steady_state(built, omega):
-    """Frictionless equilibrium, staves preloaded, static solve with friction at the spin. -> converged"""
-    import exudyn as exu
-
+    """Frictionless equilibrium, then steady sliding at the spin
+    (:func:`rotorbearing.multibody.steady_sliding.bring_to_steady_sliding`). -> converged"""
     from rotorbearing.multibody.static import equilibrate
+    from rotorbearing.multibody.steady_sliding import bring_to_steady_sliding
 
     ok = equilibrate(built).converged
-    bearing = next(c for c in built.components if c.name == "stern_bearing")
-    bearing.preload_staves(built, omega)
-    sd = built.mbs.systemData
-    cfgs = (exu.ConfigurationType.Initial, exu.ConfigurationType.Current)
-    _, tilts = _coordinate_groups(built, sd.ODE2Size())
-    ok2 = True
-    for _ in range(2):  # the tilt rates follow the tilts of the previous solve
-        _set_steady_rates(sd, tilts, omega, cfgs)
-        try:  # Exudyn raises when Newton fails (it does not return False): reported through `converged`
-            ok2 = bool(built.mbs.SolveStatic(_static_settings(built.params), updateInitialValues=True)) and ok2
-        except exu.SolverError:
-            ok2 = False
-    _set_steady_rates(sd, tilts, omega, cfgs)
-    return ok and ok2
+    return bring_to_steady_sliding(built, omega)["converged"] and ok
 
 
 def steady_sliding_model(params, speed_rpm):
