@@ -207,34 +207,39 @@ def _calibration_scenario():
 
 
 @pytest.mark.exudyn
-def test_steady_sliding_at_the_top_speeds_is_the_local_law_and_coexists_with_stick_slip(tmp_path):
-    """The rising-branch measurement's two states (benchmarks/calibration_mean_speed.md), one realization,
+@pytest.mark.parametrize("preset,law,term", [
+    ("calibrated_film", {"mu0": 0.765, "mu1": 0.010, "a": 1.108}, {489.0: 0.1010, 423.0: 0.0949}),
+    ("calibrated_film_tight", {"mu0": 0.810, "mu1": 0.010, "a": 1.108}, {489.0: 0.1008, 423.0: 0.0945}),
+])
+def test_steady_sliding_at_the_top_speeds_is_the_local_law_and_coexists_with_stick_slip(tmp_path, preset, law, term):
+    """The rising-branch measurement's two states (benchmarks/calibration_mean_speed*.md), one realization,
     0.05 s records. Started in steady sliding at 489 rpm and run down to 423 rpm (--protocol rundown_sliding)
     the staves keep sliding (stick fraction 0), so the bearing-level mu_b is the local law at the belt speed,
-    mu1 + (mu0 - mu1) exp(-a pi D n / 60) plus the preset's mean-speed term there, 0.1010 and 0.0949 (closed
-    form: 0.013969 + 0.1010 at 489 rpm, 0.018062 + 0.0949 at 423 rpm, Table 1's 0.115 and 0.113 to 1e-4), to
-    1e-4 (the film's and the journal's small motion): the term is applied by the bearing element the
-    simulation runs. From rest (0.05 s ramp) the same speed holds a stick-slip instead (stick fraction
-    0.05-0.07 over the committed 4 realizations, mu_b about 0.16): two states at one speed, the start decides."""
+    mu1 + (mu0 - mu1) exp(-a pi D n / 60) plus the preset's mean-speed term there (closed form from the preset
+    file's values: calibrated_film 0.013969 + 0.1010 at 489 rpm, 0.018062 + 0.0949 at 423 rpm, Table 1's 0.115
+    and 0.113 to 1e-4), to 1e-4 (the film's and the journal's small motion): the term is applied by the bearing
+    element the simulation runs. The start is the model's steady sliding
+    (rotorbearing.multibody.steady_sliding); for calibrated_film_tight, whose 0.1 mm clearance made the old
+    start's static solve fail, it needs the solver's continuation. From rest (0.05 s ramp) the same speed holds
+    a stick-slip instead (stick fraction 0.05-0.07 over the committed 4 realizations, mu_b about 0.16): two
+    states at one speed, the start decides."""
     import json
     import math
 
     mod = _calibration_scenario()
-    law = {"mu0": 0.765, "mu1": 0.010, "a": 1.108}
-
-    term = {489.0: 0.1010, 423.0: 0.0949}  # the preset's mean-speed term at the two belt speeds (its nodes)
 
     def stribeck(n):
         return (law["mu1"] + (law["mu0"] - law["mu1"]) * math.exp(-law["a"] * math.pi * 0.185 * n / 60.0)
                 + term[float(n)])
 
-    common = ["--preset", "calibrated_film", "--realizations", "1", "--record-s", "0.05"]
+    common = ["--preset", preset, "--realizations", "1", "--record-s", "0.05"]
     slide, rest = tmp_path / "slide", tmp_path / "rest"
     assert mod.main([*common, "--protocol", "rundown_sliding", "--speeds", "489", "423", "--out", str(slide)]) == 0
     assert mod.main([*common, "--protocol", "rest", "--speeds", "489", "--out", str(rest)]) == 0
     s = json.loads((slide / "summary.json").read_text())
     assert s["protocol"] == "rundown_sliding"
     for p in s["points"]:
+        assert p["completed"] == 1, p["speed_rpm"]
         assert p["stick_fraction"] == 0.0, p["speed_rpm"]
         assert p["multibody_mu_b"] == pytest.approx(stribeck(p["speed_rpm"]), abs=1e-4), p["speed_rpm"]
     r = json.loads((rest / "summary.json").read_text())["points"][0]

@@ -255,13 +255,24 @@ def test_calibrated_film_tight_preset_is_calibrated_film_at_0_1_mm_with_mu0_iden
     0.1 mm (stern_bearing.clearance_m, the low end of the 0.1-0.5 mm range) and mu0 = 0.810, a scanned point of
     benchmarks/calibration_film_mu0_rundown_clearance_0.1mm.json within 0.02 of Table 1 at all 7 speeds whose
     analysed stave at 87 rpm rings inside the Fig 3 band (<= 1600 Hz). Every other table value by value
-    equal to calibrated_film.toml's, the ensemble too; the built parameters carry both."""
+    equal to calibrated_film.toml's, the ensemble too; the built parameters carry both. Its law carries its
+    own mean-speed term, the one benchmarks/calibration_mean_speed.py --preset calibrated_film_tight writes from
+    Table 1 and this base law (calibration_mean_speed_calibrated_film_tight_law.toml), at the same nodes as
+    calibrated_film's."""
     import json
     from pathlib import Path
+
+    import tomllib
 
     from rotorbearing.case.spec import CaseSpec
 
     f, t = presets_mod.read_preset("calibrated_film"), presets_mod.read_preset("calibrated_film_tight")
+    bench = Path(__file__).resolve().parents[1] / "benchmarks" / "calibration_mean_speed_calibrated_film_tight_law.toml"
+    want = tomllib.loads(bench.read_text())["friction_law"]
+    law_t = t["params"]["friction_law"]
+    assert {k: v for k, v in law_t.items() if k != "mu_nodes"} == {k: v for k, v in want.items() if k != "mu_nodes"}
+    assert law_t["mu_nodes"] == want["mu_nodes"] == [0.0, 0.0, 0.0945, 0.1008]
+    assert law_t["v_nodes_m_s"] == f["params"]["friction_law"]["v_nodes_m_s"]
     assert t["params"]["stern_bearing"].pop("clearance_m") == 1.0e-4
     _same_apart_from_mu0(t, f, "calibrated_film_tight", "calibrated_film", 0.810, 0.765)
     p = CaseSpec.from_preset("calibrated_film_tight", "0.2mpa", 22.0).params
@@ -269,8 +280,8 @@ def test_calibrated_film_tight_preset_is_calibrated_film_at_0_1_mm_with_mu0_iden
     scan = json.loads((Path(__file__).resolve().parents[1] / "benchmarks"
                        / "calibration_film_mu0_rundown_clearance_0.1mm.json").read_text())
     assert scan["clearance_m"] == p.stern_bearing.clearance_m
-    assert p.friction_law.mu0 in scan["consistent"]["within"]
-    row = next(r for r in scan["rows"] if r["mu0"] == p.friction_law.mu0)
+    assert p.friction_law.base.mu0 in scan["consistent"]["within"]
+    row = next(r for r in scan["rows"] if r["mu0"] == p.friction_law.base.mu0)
     assert 1100.0 <= row["stave_dominant_hz_87rpm"] <= 1600.0
 
 
