@@ -195,22 +195,22 @@ def test_load_mechanisms_preset_option_and_folders():
 
 
 def test_a_study_without_preset_runs_the_calibrated_model_and_an_uncalibrated_preset_says_so(capsys):
-    """Without --preset (and without --quick) a campaign study runs the main job's preset, calibrated_film, the
-    model calibrated to Table 1, silently. A preset outside CALIBRATED_PRESETS (the defaults, whose friction is
+    """Without --preset (and without --quick) a campaign study runs the main job's preset, calibrated_film_tight,
+    the model calibrated to Table 1 and the Fig 3 band, silently. A preset outside CALIBRATED_PRESETS (the defaults, whose friction is
     flat against Table 1, issue 15's measurement; quick, its coarse version) says so on stderr, naming itself
     and the calibrated preset; the calibrated presets print nothing. Every calibrated preset is a shipped one,
     and each is covered by a Table 1 test: calibrated_film and calibrated_film_tight by the run-down test of
-    test_calibration_joint, full by being calibrated_film's model (test_presets)."""
+    test_calibration_joint, full by being the main job's model (test_presets)."""
     from pathlib import Path
 
     from rotorbearing.presets import preset_names
     from rotorbearing.studies import load_mechanisms as study
     from rotorbearing.studies.preset_option import CALIBRATED_PRESETS, CAMPAIGN_PRESET, chosen_preset
 
-    assert CAMPAIGN_PRESET == "calibrated_film" and set(CALIBRATED_PRESETS) <= set(preset_names())
+    assert CAMPAIGN_PRESET == "calibrated_film_tight" and set(CALIBRATED_PRESETS) <= set(preset_names())
     tested = Path(__file__).with_name("test_calibration_joint.py").read_text()
     assert all(f'"{n}"' in tested for n in CALIBRATED_PRESETS if n != "full")
-    assert chosen_preset(study.parse_args([])) == "calibrated_film"
+    assert chosen_preset(study.parse_args([])) == "calibrated_film_tight"
     assert capsys.readouterr().err == ""
     for argv in (["--preset", "calibrated_film"], ["--preset", "full"], ["--preset", "calibrated_film_tight"]):
         chosen_preset(study.parse_args(argv))
@@ -219,7 +219,7 @@ def test_a_study_without_preset_runs_the_calibrated_model_and_an_uncalibrated_pr
                        (["--preset", "calibrated"], "calibrated")):
         chosen_preset(study.parse_args(argv))
         err = capsys.readouterr().err
-        assert f"preset `{name}` is not calibrated to Table 1" in err and "calibrated_film" in err
+        assert f"preset `{name}` is not calibrated to Table 1" in err and "calibrated_film_tight" in err
 
 
 def _summary(load, n, fiv, detected, signal="stave_a"):

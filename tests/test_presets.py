@@ -153,20 +153,21 @@ def test_quick_settings_file_is_complete_and_strict(tmp_path):
 
 
 def test_full_preset_is_the_main_job_with_a_larger_ensemble():
-    """models/presets/full.toml repeats calibrated_film.toml's model, replay and analysis tables (a preset file is
-    read alone; calibrated_film is the README's main job, the model calibrated to Table 1): they must be equal
-    value by value, so that `full` differs only in its ensemble size (the 16 of
+    """models/presets/full.toml repeats the main job's model, replay and analysis tables (a preset file is read
+    alone; the main job is CAMPAIGN_PRESET, calibrated_film_tight, the model calibrated to Table 1 and the Fig 3
+    band): they must be equal value by value, so that `full` differs only in its ensemble size (the 16 of
     benchmarks/ensemble_convergence.md), its seeds, variations and protocol the same."""
     from rotorbearing.case.ensemble import preset_ensemble
+    from rotorbearing.studies.preset_option import CAMPAIGN_PRESET
 
-    d, f = presets_mod.read_preset("calibrated_film"), presets_mod.read_preset("full")
+    assert CAMPAIGN_PRESET == "calibrated_film_tight"
+    d, f = presets_mod.read_preset(CAMPAIGN_PRESET), presets_mod.read_preset("full")
     for table in ("params", "replay", "analysis"):
         _same(f[table], d[table], f"full.{table}")
-    a, b = preset_ensemble("calibrated_film"), preset_ensemble("full")
+    a, b = preset_ensemble(CAMPAIGN_PRESET), preset_ensemble("full")
     assert (a.base_seed, a.ramp_jitter, a.start_offset_max_s, a.protocol) == (b.base_seed, b.ramp_jitter,
                                                                              b.start_offset_max_s, b.protocol)
     assert (a.realizations, b.realizations) == (4, 16)
-
 
 def test_held_preset_is_the_default_held_longer_at_each_speed():
     """models/presets/held.toml is the default campaign with one change, the settling before each record:

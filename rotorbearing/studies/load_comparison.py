@@ -1,8 +1,8 @@
 """Zero load against 0.2 MPa over speed, and the multibody model against the reduced model.
 
 Run with ``rotorbearing run load-comparison [--preset NAME | --quick] [--out DIR] [--workers N]
-[--realizations N] [--protocol rundown|rest]``; without ``--preset`` on the model calibrated to Table 1
-(preset calibrated_film, :data:`rotorbearing.studies.preset_option.CAMPAIGN_PRESET`).
+[--realizations N] [--protocol rundown|rest]``; without ``--preset`` on the model calibrated to Table 1 and
+the Fig 3 band (preset calibrated_film_tight, :data:`rotorbearing.studies.preset_option.CAMPAIGN_PRESET`).
 Every case (load case x speed) is an ensemble of seeded realizations (the preset's ``[ensemble]``
 table, or ``--realizations``); every realization is run on local worker processes by the sweep
 engine, saved atomically as it finishes (an interrupted campaign resumes; a cached realization is

@@ -5,9 +5,9 @@ One definition for every study that runs the campaign on a preset of ``models/pr
 quick preset, and without ``--out`` each preset writes into its own folder, so that no preset's run
 replaces another's summary.
 
-Without ``--preset`` a study runs :data:`CAMPAIGN_PRESET`, the model calibrated to Table 1
-(``calibrated_film``, the README's main job); preset ``default`` is the model's uncalibrated parameter
-defaults. A study run on a preset outside :data:`CALIBRATED_PRESETS` says on stderr that its model is
+Without ``--preset`` a study runs :data:`CAMPAIGN_PRESET`, the model calibrated to both of the rig's
+measurements, Table 1 and the Fig 3 band (``calibrated_film_tight``, the README's main job); preset
+``default`` is the model's uncalibrated parameter defaults. A study run on a preset outside :data:`CALIBRATED_PRESETS` says on stderr that its model is
 not consistent with Table 1 (:data:`UNCALIBRATED_NOTICE`).
 """
 
@@ -22,21 +22,23 @@ from rotorbearing.presets import preset_names
 __all__ = ["add_preset_options", "chosen_preset", "preset_out_dir", "CAMPAIGN_PRESET", "CALIBRATED_PRESETS",
            "UNCALIBRATED_NOTICE"]
 
-#: The preset a campaign study runs without ``--preset``: the model calibrated to Table 1 with water in the
-#: bearing (README: the main job; docs/water_film.md).
-CAMPAIGN_PRESET = "calibrated_film"
+#: The preset a campaign study runs without ``--preset`` (README: the main job): the calibrated model with water
+#: in the bearing (docs/water_film.md) at the 0.1 mm clearance, the one preset that meets both calibration targets,
+#: Table 1 (all 11 rows in the rig's run-down) and the Fig 3 band at 87 rpm under 0.2 MPa (docs/calibration.md).
+#: Until 2026-12-18 (eighth session) it was calibrated_film, which meets Table 1 but rings 40-60 Hz above the band.
+CAMPAIGN_PRESET = "calibrated_film_tight"
 
 #: The presets whose multibody model holds Table 1 within 0.02 at 22-141 rpm under 0.2 MPa in the campaign's
-#: run-down (tests/test_calibration_joint.py, the film presets' run-down test; full is calibrated_film's model,
-#: tests/test_presets.py): the main job's, its 0.1 mm clearance variant and the main job with the convergence
-#: study's ensemble size.
+#: run-down (tests/test_calibration_joint.py, the film presets' run-down test; full is the main job's model,
+#: tests/test_presets.py): calibrated_film (Table 1 only), the main job's calibrated_film_tight (Table 1 and the
+#: band) and the main job with the convergence study's ensemble size.
 CALIBRATED_PRESETS = ("calibrated_film", "calibrated_film_tight", "full")
 
 #: Printed (stderr) when a study runs a preset outside CALIBRATED_PRESETS (README, docs/water_film.md).
 UNCALIBRATED_NOTICE = ("note: preset `{preset}` is not calibrated to Table 1 (the defaults' bearing-level friction "
                        "is flat: 0.18 -> 0.14 where the rig measured 0.39 -> 0.12; the calibrated preset without "
-                       "water whirls when held). The model calibrated to Table 1, with water in the bearing, is "
-                       "preset calibrated_film, which runs without --preset (README: the main job).")
+                       "water whirls when held). The model calibrated to Table 1 and the Fig 3 band, with water in the "
+                       "bearing, is preset calibrated_film_tight, which runs without --preset (README: the main job).")
 
 
 def add_preset_options(parser, quick_help):
@@ -44,8 +46,8 @@ def add_preset_options(parser, quick_help):
     parser.add_argument("--quick", action="store_true", help=quick_help)
     parser.add_argument("--preset", default=None, choices=preset_names(),
                         help=f"preset (models/presets/<name>.toml; default: {CAMPAIGN_PRESET}, the model calibrated "
-                             "to Table 1, or quick with --quick; preset 'default' is the model's uncalibrated "
-                             "parameter defaults)")
+                             "to Table 1 and the Fig 3 band, or quick with --quick; preset 'default' is the model's "
+                             "uncalibrated parameter defaults)")
 
 
 def chosen_preset(args) -> str:
