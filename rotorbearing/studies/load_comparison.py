@@ -157,7 +157,7 @@ def _figure_bytes(records) -> float:
 def default_out_dir(preset) -> Path:
     """Where a preset's campaign goes without ``--out``: preset ``default``'s (the uncalibrated defaults) in
     results/load_comparison, every other preset's in its own folder, results/load_comparison_<preset> (the
-    main job's, calibrated_film, the preset run without ``--preset``), so that
+    main job's, calibrated_film_tight, the preset run without ``--preset``), so that
     no preset's run replaces another's summary (:func:`~rotorbearing.studies.preset_option.preset_out_dir`)."""
     return preset_out_dir(DEFAULT_OUT, preset)
 

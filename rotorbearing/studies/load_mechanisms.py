@@ -4,7 +4,7 @@ Run with ``rotorbearing run load-mechanisms [--quick | --preset NAME] [--out DIR
 [--hypotheses NAME ...] [--speeds RPM ...] [--realizations N] [--executor processes|serial]
 [--no-onset-maps] [--no-progress]``. Every hypothesis of
 :mod:`rotorbearing.campaign.mechanisms` (a parameter-override set on the preset's model, without
-``--preset`` the main job's calibrated_film; :func:`~rotorbearing.campaign.mechanisms.hypothesis_overrides`) is
+``--preset`` the main job's calibrated_film_tight; :func:`~rotorbearing.campaign.mechanisms.hypothesis_overrides`) is
 run over the load comparison's 14 cases, each an ensemble of seeded realizations (the preset's
 ``[ensemble]`` table), through the same case function
 (:func:`rotorbearing.campaign.load_comparison.load_comparison_case`) and the sweep engine,

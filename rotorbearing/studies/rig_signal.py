@@ -32,7 +32,7 @@ detected and a not-detected case) and ``fig10_analog.png`` (zero load against 0.
 lateral region below 800 Hz marked).
 
 ``--quick``: the campaign's quick preset with a 0.1 s record (tests). ``--preset NAME``: the model
-of a preset of ``models/presets/`` (without ``--preset`` the main job's, ``calibrated_film``), with the
+of a preset of ``models/presets/`` (without ``--preset`` the main job's, ``calibrated_film_tight``), with the
 housing added as above; without ``--out`` it writes into ``results/rig_signal_<NAME>`` (preset
 ``default``'s into ``results/rig_signal``)
 (:mod:`rotorbearing.studies.preset_option`). Every run starts from rest (the study's runs are
