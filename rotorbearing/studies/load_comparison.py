@@ -200,7 +200,7 @@ def _calibration_entry(preset):
     (``model_differs``: a preset that re-identifies one, e.g. ``calibrated_film``'s mu0).
     :func:`rotorbearing.calibration.record.record_use` on the 0.2 MPa model at 87 rpm. ``mean_speed_term``:
     the local law's term of the journal's mean speed where the model has one (its nodes, identified in closed
-    form at Table 1's rows where the staves slide steadily; benchmarks/calibration_mean_speed.md), else None."""
+    form at Table 1's rows where the staves slide steadily; benchmarks/calibration_mean_speed*.md), else None."""
     from rotorbearing.calibration.record import load_calibration, record_use
     from rotorbearing.case.spec import CaseSpec
 
@@ -212,7 +212,8 @@ def _calibration_entry(preset):
         "v_nodes_m_s": list(law.v_nodes_m_s), "mu_nodes": list(law.mu_nodes),
         "method": "closed form: 0 up to 222 rpm (where the model meets Table 1 without it); Table 1 less the base law "
                   "at 423 and 489 rpm, where the staves slide steadily and mu_b is the law plus the term "
-                  "(benchmarks/calibration_mean_speed.md: run down from sliding, all 11 rows within 0.02, worst 0.017)"}
+                  "(benchmarks/calibration_mean_speed.py, one report per preset: the run-down from steady sliding "
+                  "against all 11 rows of Table 1)"}
     return {"used_by_this_run": use["used"], "model_differs": use["differs"], "mean_speed_term": term, **rec.to_dict()}
 
 
