@@ -127,20 +127,25 @@ def test_the_steady_sliding_solver_reads_the_term_at_the_speed_it_analyses():
 
 def test_the_campaign_summary_names_the_mean_speed_term_in_its_calibration_entry():
     """summary.json's ``calibration`` entry (rotorbearing.studies.load_comparison._calibration_entry) carries, beside
-    the joint calibration record (identified parameters with ranges and sources, Table 1 residuals), the main
-    job's mean-speed term with its nodes (the preset's: 0.0949, 0.1010 at 423 / 489 rpm's belt speeds) and the
-    method; the default model has none (None). And the committed main job's summary has it (regenerated from
-    its cases after the entry was added)."""
+    the joint calibration record (identified parameters with ranges and sources, Table 1 residuals), the preset's
+    mean-speed term with its nodes (calibrated_film's 0.0949, 0.1010 and the main job calibrated_film_tight's
+    0.0945, 0.1008 at 423 / 489 rpm's belt speeds; full carries the main job's) and the method; the default model
+    has none (None). And the committed summaries of both campaigns have it."""
     import json
     from pathlib import Path
 
     from rotorbearing.studies.load_comparison import _calibration_entry
 
     film, default = _calibration_entry("calibrated_film"), _calibration_entry("default")
+    tight, full = _calibration_entry("calibrated_film_tight"), _calibration_entry("full")
     assert film["mean_speed_term"]["v_nodes_m_s"] == V_NODES and film["mean_speed_term"]["mu_nodes"] == G_NODES
+    assert tight["mean_speed_term"]["v_nodes_m_s"] == V_NODES
+    assert tight["mean_speed_term"]["mu_nodes"] == [0.0, 0.0, 0.0945, 0.1008] and full == tight
     assert "closed form" in film["mean_speed_term"]["method"] and default["mean_speed_term"] is None
-    assert film["model_differs"] == {"mu0": 0.765} and set(film["parameters"]) >= {"mu0", "mu1", "a_s_m"}
+    assert film["model_differs"] == {"mu0": 0.765} and tight["model_differs"] == {"mu0": 0.810}
+    assert set(film["parameters"]) >= {"mu0", "mu1", "a_s_m"}
     assert all("range" in p and "source" in p for p in film["parameters"].values()) and film["table1_residuals"]
     root = Path(__file__).resolve().parents[1] / "results"
-    committed = json.loads((root / "load_comparison_calibrated_film" / "summary.json").read_text())["calibration"]
-    assert committed["mean_speed_term"] == film["mean_speed_term"]
+    for name, entry in (("load_comparison_calibrated_film", film), ("load_comparison_calibrated_film_tight", tight)):
+        committed = json.loads((root / name / "summary.json").read_text())["calibration"]
+        assert committed["mean_speed_term"] == entry["mean_speed_term"], name

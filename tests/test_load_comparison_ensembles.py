@@ -324,8 +324,8 @@ def test_case_signals_path_never_takes_the_other_protocols_file(tmp_path):
 
 def test_every_preset_has_its_own_default_folder_and_the_cli_offers_every_preset():
     """Without --out a preset's campaign goes to its own folder (the default preset's to
-    results/load_comparison, the calibrated_film preset's, the README's main job, to
-    results/load_comparison_calibrated_film), so that e.g. `--preset fe` cannot replace the committed
+    results/load_comparison, the calibrated_film_tight preset's, the README's main job, to
+    results/load_comparison_calibrated_film_tight), so that e.g. `--preset fe` cannot replace the committed
     campaign's summary; --preset offers every preset file (models/presets/*.toml) and refuses an
     unknown name with exit 2 (argparse)."""
     from rotorbearing.presets import preset_names
@@ -402,16 +402,18 @@ def test_unjudged_names_engine_failures_and_model_runs_that_did_not_complete():
 
 def test_rule_verdicts_of_the_verdict_rule_are_the_campaigns_own():
     """rotorbearing.campaign.ensembles.rule_verdicts on the committed main-job campaign
-    (results/load_comparison_calibrated_film/summary.json, its realizations' case summaries): the verdict
+    (results/load_comparison_calibrated_film_tight/summary.json, its realizations' case summaries): the verdict
     rule (prominence, as declared in the preset) recomputed from each realization's `detection_rules_fired`
     gives the campaign's own detected speeds (status and k of n at every case) and range verdict: one
     pipeline, two readings. The amplitude rule fires on every realization there (band amplitudes of at
-    least 50 m/s^2 against the 0.316 m/s^2 threshold), so it detects every speed under both loads and its
+    least 36 m/s^2 against the 0.316 m/s^2 threshold), so it detects every speed under both loads and its
     range verdict is "no"."""
     from rotorbearing.case import CaseResult
     from rotorbearing.campaign.ensembles import rule_verdicts
 
-    s = json.loads((Path(__file__).resolve().parents[1] / "results" / "load_comparison_calibrated_film"
+    from rotorbearing.studies.preset_option import CAMPAIGN_PRESET
+
+    s = json.loads((Path(__file__).resolve().parents[1] / "results" / f"load_comparison_{CAMPAIGN_PRESET}"
                     / "summary.json").read_text())
     assert s["ensemble"]["realizations"] == 4 and not s["errors"]
     groups = {}

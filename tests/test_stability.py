@@ -197,6 +197,7 @@ def test_eigenvalues_converged_in_shaft_mesh(model87):
     (["--speeds", "0"], ["--speeds", "0"]),
     (["--load-case", "half-load"], ["half-load", "0.2mpa"]),
     (["--n-modes", "0"], ["--n-modes", "0"]),
+    (["--preset", "calibrated_film_tight", "--params", "p.toml"], ["--preset", "--params"]),
 ])
 def test_cli_bad_input_exits_2(argv, words, capsys):
     """Bad input is exit code 2 with the option, the value and what is allowed, before any model runs."""
@@ -238,3 +239,22 @@ def test_cli_failed_static_solve_is_reported_not_raised(monkeypatch, capsys):
     assert cli_main(["stability", "--load-case", "zero-load", "--speeds", "141", "--n-modes", "2"]) == 1
     out = capsys.readouterr().out
     assert "did not converge at 141 rpm" in out and "unconverged state" in out
+
+
+@pytest.mark.parametrize("preset,speed", [("calibrated_film", 423.0), ("calibrated_film_tight", 489.0)])
+def test_cli_preset_the_calibrated_models_reach_steady_sliding_at_the_top_speeds(capsys, preset, speed):
+    """``--preset`` takes a preset's model: the calibrated models with water under 0.2 MPa at Table 1's top speeds.
+    Their steady-sliding static solve failed there before (calibrated_film at 423 rpm, the failure the test
+    above mocks; calibrated_film_tight at 489 rpm): the frictionless equilibrium was solved with the assembled
+    spin, the sagging journal whirling at it against the water film. It is now solved at rest
+    (multibody.simulate.static_from) and then brought to sliding (multibody.steady_sliding). Converged, and, as
+    the multibody runs started in steady sliding there show (stick fraction 0,
+    benchmarks/calibration_mean_speed*.md), stable: no unstable mode, and the stave-only c + N dmu/dv positive
+    (the law's slope at 4.1-4.7 m/s, -0.009 to -0.005 s/m, is too shallow to beat the stave's damping).
+    Still open: calibrated_film_tight at 423 rpm does not converge (exit 1, flagged)."""
+    import json
+
+    assert cli_main(["stability", "--preset", preset, "--speeds", str(speed), "--n-modes", "3", "--json"]) == 0
+    sp = json.loads(capsys.readouterr().out)["scans"][0]["speeds"][0]
+    assert sp["static_converged"] and not sp["unstable"] and not sp["stave_only_unstable"]
+    assert min(sp["stave_only_damping_n_s_m"]) > 0.0

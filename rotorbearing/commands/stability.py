@@ -9,7 +9,8 @@ damping ratio, where the energy sits, mechanism) and the stave-only criterion
 ("load_case", "speeds": [{"speed_rpm", "least_stable", "unstable", "stave_only_damping_n_s_m",
 "stave_only_unstable", "whole_model_unstable", ...}]). ``--out DIR`` writes
 ``DIR/stability.json`` and ``DIR/eigenvalues.png`` (growth rate and frequency against speed).
-``--load-case`` may be given more than once (one colour each in the figure).
+``--load-case`` may be given more than once (one colour each in the figure). ``--preset NAME`` takes a
+preset's model (e.g. ``calibrated_film_tight``, the main job's) instead of ``--params`` files.
 
 ``rotorbearing stability --map stave.damping_ratio --values 0.01 0.05 0.1 --load-case zero-load
 --load-case 0.2mpa`` maps the stability of the numpy-assembled linear model
@@ -25,7 +26,8 @@ import json
 import sys
 from pathlib import Path
 
-from rotorbearing._validation import check_int, check_real
+from rotorbearing._validation import ParameterError, check_int, check_real
+from rotorbearing.presets import preset_names
 
 #: The paper's test speeds below the friction minimum [rpm].
 DEFAULT_SPEEDS_RPM = (22.0, 54.0, 87.0, 141.0)
@@ -42,6 +44,9 @@ def add_parser(sub):
     p.add_argument("--speeds", type=float, nargs="+", default=list(DEFAULT_SPEEDS_RPM),
                    help="shaft speeds [rpm] (default 22 54 87 141)")
     p.add_argument("--params", type=Path, action="append", default=None, help="parameter TOML file(s) (repeatable)")
+    p.add_argument("--preset", choices=preset_names(), default=None,
+                   help="a preset's model (models/presets/NAME.toml, e.g. calibrated_film_tight, the main job's) "
+                        "instead of --params; default: the model's parameter defaults")
     p.add_argument("--n-modes", type=int, default=8, help="least stable modes listed per speed (default 8)")
     p.add_argument("--json", action="store_true", help="print a JSON object instead of the table")
     p.add_argument("--out", type=Path, default=None, help="write stability.json and eigenvalues.png to this folder")
@@ -90,10 +95,10 @@ def _map_table(maps) -> str:
 def _emit(args, summary, table, name, figure, *, figure_name=None):
     """Print ``summary`` as JSON (``--json``) or the text of ``table()``; with ``--out`` write
     ``<name>.json`` and the figure ``figure()`` as ``<figure_name or name>.png``."""
-    from rotorbearing.io import save_figure, save_json
+    from rotorbearing.io import save_figure, save_json, to_jsonable
 
     if args.json:
-        json.dump(summary, sys.stdout, indent=2, default=float)
+        json.dump(to_jsonable(summary), sys.stdout, indent=2)  # the law records too, as save_json writes them
         sys.stdout.write("\n")
     else:
         print(table())
@@ -102,18 +107,30 @@ def _emit(args, summary, table, name, figure, *, figure_name=None):
         save_figure(figure(), args.out / f"{figure_name or name}.png")
 
 
-def run_map(args, cases, paths, base) -> int:
+def _case_params(args, cases, paths, speeds):
+    """The model of every load case: ``--preset``'s (at the first speed; every scan sets its own), else the
+    load case file over ``--params`` (or the parameter defaults)."""
+    from rotorbearing.multibody.params import MultibodyParams, load_multibody_params
+
+    if args.preset is not None:
+        if args.params:
+            raise ParameterError("--preset and --params exclude each other: a preset is a complete parameter set")
+        from rotorbearing.api.params import load_comparison_params
+
+        return [load_comparison_params(case, speeds[0], args.preset) for case in cases]
+    base = load_multibody_params(*args.params) if args.params else MultibodyParams()
+    return [load_multibody_params(path, base=base) for path in paths]
+
+
+def run_map(args, cases, params) -> int:
     """``--map``: the stability map of every load case (module docstring)."""
-    from rotorbearing._validation import ParameterError
-    from rotorbearing.multibody.params import load_multibody_params
     from rotorbearing.stability.map_plot import plot_maps
     from rotorbearing.stability.maps import stability_map
 
     if not args.values:
         raise ParameterError("--map needs --values (one or more values of the parameter)")
     speeds = sorted(set(args.speeds))
-    maps = [stability_map(load_multibody_params(path, base=base), speeds, args.map, args.values, load_case=case)
-            for case, path in zip(cases, paths)]
+    maps = [stability_map(p, speeds, args.map, args.values, load_case=case) for case, p in zip(cases, params)]
     _emit(args, {"maps": [m.to_dict() for m in maps]}, lambda: _map_table(maps), "stability_map",
           lambda: plot_maps(maps))
     return 0 if all(bool(m.data["converged"].all()) for m in maps) else 1
@@ -122,20 +139,18 @@ def run_map(args, cases, paths, base) -> int:
 def run(args) -> int:
     from rotorbearing.argparsing import check_out_dir
     from rotorbearing.commands.static import load_case_path
-    from rotorbearing.multibody.params import MultibodyParams, load_multibody_params
     from rotorbearing.stability.scan import stability_scan
 
     n_modes = check_int("--n-modes", args.n_modes, 1, 200)
     speeds = [check_real("--speeds", s, 0.0, 2000.0, lo_open=True) for s in args.speeds]
     cases = args.load_case or ["0.2mpa"]
     paths = [load_case_path(c) for c in cases]  # unknown names fail before anything runs
-    base = load_multibody_params(*args.params) if args.params else MultibodyParams()
+    params = _case_params(args, cases, paths, speeds)
     if args.out is not None:
         check_out_dir(args.out)
     if args.map is not None:
-        return run_map(args, cases, paths, base)
-    scans = [stability_scan(load_multibody_params(path, base=base), speeds, load_case=case)
-             for case, path in zip(cases, paths)]
+        return run_map(args, cases, params)
+    scans = [stability_scan(p, speeds, load_case=case) for case, p in zip(cases, params)]
     summary = {"scans": [s.to_dict(n_modes) for s in scans]}
 
     def figure():

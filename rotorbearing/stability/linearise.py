@@ -215,17 +215,23 @@ def _friction_slope(law, v_m_s, p_pa):
 
 
 def _steady_state(built, omega):
-    """Frictionless equilibrium, then steady sliding at the spin
-    (:func:`rotorbearing.multibody.steady_sliding.bring_to_steady_sliding`). -> converged"""
-    from rotorbearing.multibody.static import equilibrate
+    """Frictionless equilibrium at rest (:func:`rotorbearing.multibody.simulate.static_from`: the model is
+    assembled spinning, and a static solve at those velocities would feel the sagging journal whirl), then
+    steady sliding at the spin (:func:`rotorbearing.multibody.steady_sliding.bring_to_steady_sliding`).
+    -> converged"""
+    from rotorbearing.multibody.simulate import static_from
     from rotorbearing.multibody.steady_sliding import bring_to_steady_sliding
 
-    ok = equilibrate(built).converged
+    ok = static_from(built).converged
     return bring_to_steady_sliding(built, omega)["converged"] and ok
 
 
 def steady_sliding_model(params, speed_rpm):
     """Build the model of :func:`steady_sliding_params` and bring it to steady sliding (module docstring).
+
+    What Exudyn prints from C++ during the static solves (a failed Newton stage of the continuation prints
+    "STATIC SOLVER FAILED") is kept off the terminal (:func:`rotorbearing.console.capture_console`; it would
+    corrupt ``rotorbearing stability --json``); the outcome is ``converged``.
 
     Returns
     -------
@@ -234,6 +240,7 @@ def steady_sliding_model(params, speed_rpm):
     converged : bool
         Both static solves converged.
     """
+    from rotorbearing.console import capture_console
     from rotorbearing.multibody.build import build_multibody
 
     p = steady_sliding_params(params, speed_rpm)
@@ -241,7 +248,9 @@ def steady_sliding_model(params, speed_rpm):
     if built.bearing is None:
         raise ParameterError("the stability analysis needs the contact stern bearing component")
     built.mbs.Assemble()
-    return built, _steady_state(built, float(rpm_to_rad_s(p.operating.speed_rpm)))
+    with capture_console(fds=(1,)):
+        converged = _steady_state(built, float(rpm_to_rad_s(p.operating.speed_rpm)))
+    return built, converged
 
 
 def linearise_built(built, converged=True) -> LinearisedModel:
