@@ -322,6 +322,30 @@ def test_case_signals_path_never_takes_the_other_protocols_file(tmp_path):
     assert case_signals_path(tmp_path, rec, "rundown") == down and case_signals_path(tmp_path, rec, "rest") == rest
 
 
+def test_the_setup_table_cites_the_preset_where_it_departs_from_the_defaults():
+    """The report's set-up table gives each value's source. A preset value that differs from the model's parameter
+    defaults cites the preset file (the main job's clearance, stave, law, water and drive train), not the defaults'
+    reasoning, which it used to print for every preset (the main job's report called its identified 0.1 mm
+    clearance "assumption: 0.27 % of D" and its identified law "lowest-rms smooth fit"); a value the preset keeps
+    keeps its source. A mean-speed law is written with its term's nodes. The default preset's table is the
+    defaults' own."""
+    from rotorbearing.case import CaseSpec
+    from rotorbearing.studies.load_comparison import _setup_table
+
+    p = CaseSpec.from_preset("calibrated_film_tight", "0.2mpa", 87.0).params
+    rows = {name: (value, source) for name, value, source in _setup_table(p, "rundown", "calibrated_film_tight")}
+    cited = "preset calibrated_film_tight (models/presets/calibrated_film_tight.toml"
+    for name in ("radial clearance", "stave", "friction law", "water in the bearing", "drive"):
+        assert rows[name][1].startswith(cited), name
+    for name in ("shaft", "stern bearing", "liner stiffness", "forward support", "time step"):
+        assert "models/presets/" not in rows[name][1], name
+    assert rows["radial clearance"][0] == "0.1 mm" and rows["drive"][0] == "train"
+    assert "mu0 = 0.81" in rows["friction law"][0] and "4.73674 m/s: 0.1008" in rows["friction law"][0]
+    d = CaseSpec.from_preset("default", "0.2mpa", 87.0).params
+    assert all("models/presets/" not in src for _, _, src in _setup_table(d, "rundown", "default"))
+    assert dict((n, v) for n, v, _ in _setup_table(d, "rundown", "default"))["water in the bearing"] == "none"
+
+
 def test_every_preset_has_its_own_default_folder_and_the_cli_offers_every_preset():
     """Without --out a preset's campaign goes to its own folder (the default preset's to
     results/load_comparison, the calibrated_film_tight preset's, the README's main job, to

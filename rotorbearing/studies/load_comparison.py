@@ -80,10 +80,16 @@ def parse_args(argv):
 
 
 def _law_name(params):
-    from rotorbearing.multibody.friction_law import params_friction_law
+    """The law of ``params`` as the setup table writes it; a mean-speed law: its base law plus its term's nodes."""
+    from rotorbearing.multibody.friction_law import MeanSpeedLaw, params_friction_law
 
-    law = params_friction_law(params)
-    return f"{law.name}: " + ", ".join(f"{k} = {v:.4g}" for k, v in law.coefficients.items())
+    rec = params.friction_law
+    law = rec.base.law() if isinstance(rec, MeanSpeedLaw) else params_friction_law(params)
+    text = f"{law.name}: " + ", ".join(f"{k} = {v:.4g}" for k, v in law.coefficients.items())
+    if isinstance(rec, MeanSpeedLaw):
+        text += " + g(V) of the journal speed, nodes " + ", ".join(
+            f"{v:g} m/s: {g:g}" for v, g in zip(rec.v_nodes_m_s, rec.mu_nodes))
+    return text
 
 
 #: How each protocol reaches a case's record (the setup table's wording).
@@ -94,7 +100,26 @@ PROTOCOL_TEXT = {
 }
 
 
-def _setup_table(params, protocol):
+def _setup_table(params, protocol, preset=None):
+    """The report's set-up table (parameter, value, source or reasoning) of ``params``. Where ``preset``'s value
+    differs from the model's parameter defaults, the source is the preset file (where the value is explained),
+    not the defaults' reasoning."""
+    rows = _setup_rows(params, protocol)
+    if preset is None or preset == "default":
+        return rows
+    import dataclasses
+
+    from rotorbearing.multibody.params import MultibodyParams
+
+    d = MultibodyParams(load_case=params.load_case, operating=params.operating)
+    d = dataclasses.replace(d, solver=dataclasses.replace(d.solver, step_s=params.solver.step_s))
+    defaults = {name: value for name, value, _ in _setup_rows(d, protocol)}
+    return [(name, value, source if defaults.get(name) == value else
+             f"preset {preset} (models/presets/{preset}.toml, where the value is explained)")
+            for name, value, source in rows]
+
+
+def _setup_rows(params, protocol):
     sh, sb, st, fs = params.shaft, params.stern_bearing, params.stave, params.forward_support
     return [
         ("protocol", *PROTOCOL_TEXT[protocol]),
@@ -109,6 +134,11 @@ def _setup_table(params, protocol):
         ("stave", f"{st.mass_kg:g} kg, {st.natural_frequency_hz:g} Hz, zeta {st.damping_ratio:g}",
          "assumption: bottom stave strip; frequency centred in the paper's 1.1-1.6 kHz FIV band"),
         ("friction law", _law_name(params), "lowest-rms smooth fit to Table 1 (`rotorbearing friction`)"),
+        ("water in the bearing", "none" if sb.water_viscosity_pa_s == 0.0 else
+         f"squeeze film of {sb.film_lands} lands of {1e3 * sb.film_land_width_m:g} mm, {sb.water_viscosity_pa_s:g} Pa s",
+         "none in the parameter defaults (docs/water_film.md)"),
+        ("drive", params.drive.model, "the spin imposed on the shaft (the parameter defaults; 'train': the rig's "
+                                      "motor, gear, coupling and speed controller)"),
         ("friction regularisation", f"v_reg = {params.solver.friction_v_reg_m_s:g} m/s", "numerical"),
         ("record window", f"{params.operating.record_s:g} s after {params.operating.ramp_s:g} s ramp + "
                           f"{params.operating.settle_s:g} s settling, {params.operating.sample_rate_hz:g} Hz",
@@ -262,7 +292,8 @@ def _run(args, preset, out, workers, records, ensemble):
         "failed realizations": str(len(unjudged(outcomes))),
         "sum of case wall times, including cases from earlier runs [s]": f"{sum(o.wall_time_s for o in outcomes):.1f}",
     }
-    text = report_markdown(rows, setup=_setup_table(next(iter(params_by_case.values())), ensemble.protocol), figures=figures,
+    text = report_markdown(rows, setup=_setup_table(next(iter(params_by_case.values())), ensemble.protocol, preset),
+                           figures=figures,
                            timing=timing, preset=preset, ensemble=block)
     key = [k for k in figures if k.endswith(f"_{KEY_SPEED_RPM:g}rpm")]
     if key:
