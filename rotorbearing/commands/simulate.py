@@ -1,6 +1,6 @@
 """``rotorbearing simulate``: one multibody run at a load case and speed; optionally store its solution.
 
-``rotorbearing simulate [--load-case zero-load|0.2mpa] [--speed RPM] [--preset quick|default |
+``rotorbearing simulate [--load-case zero-load|0.2mpa] [--speed RPM] [--preset NAME |
 --params FILE ...] [--set NAME=VALUE ...] [--out DIR] [--store-solution] [--json] [--no-progress]``
 
 Prints the status and a few numbers of the run; with ``--out DIR`` writes ``DIR/case.json``
@@ -47,8 +47,9 @@ def add_params_arguments(p):
     p.add_argument("--load-case", default=None, help="zero-load (default), 0.2mpa, or a [load_case] TOML file")
     p.add_argument("--speed", type=float, default=None, metavar="RPM", help="shaft speed [rpm] (default 87)")
     p.add_argument("--preset", choices=preset_names(), default=None,
-                   help="the load comparison's settings: quick (0.09 s, coarse) or default (0.3 s); "
-                        "default when no --params is given: quick")
+                   help="a preset of models/presets/ (its model and record window): e.g. quick (0.09 s, coarse), "
+                        "default (the uncalibrated parameter defaults, 0.3 s) or calibrated_film_tight (the main "
+                        "job's calibrated model); default when no --params is given: quick")
     p.add_argument("--params", type=Path, nargs="+", default=None, metavar="FILE",
                    help="parameter TOML files (models/stern_shaft.toml layout) instead of a preset")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
