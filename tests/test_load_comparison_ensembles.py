@@ -451,3 +451,36 @@ def test_rule_verdicts_of_the_verdict_rule_are_the_campaigns_own():
     for lc in ("zero-load", "0.2mpa"):
         assert [r["status"] for r in v["amplitude"]["detected_speeds"][lc]] == ["detected"] * 7
     assert v["amplitude"]["range_verdict"]["verdict"] == "no"
+
+
+def test_table1_check_against_its_closed_form_and_on_the_committed_main_job():
+    """campaign.ensembles.table1_check: per speed of the 0.2 MPa cases that Table 1 has, residual = mu_b - Table 1
+    (and its interval shifted by Table 1), within = |residual| <= 0.02; other load cases and speeds without a row
+    are left out; None without any. Synthetic entries with hand-computed residuals. And the committed main job's
+    summary.json carries it as calibration.this_run_table1: all 7 speeds within 0.02 (issue 15: the calibrated
+    default model meets Table 1 at the bearing level), its worst the README's 0.016, and its rows equal to the
+    cases' own bearing_friction_coefficient."""
+    import json
+
+    from rotorbearing.campaign.ensembles import table1_check
+    from rotorbearing.studies.preset_option import CAMPAIGN_PRESET
+
+    def e(load, n, mean, ci=None):
+        return {"load_case": load, "speed_rpm": n, "bearing_friction_coefficient": {"mean": mean, "ci95": ci}}
+
+    entries = {"a": e("0.2mpa", 22.0, 0.40, [0.39, 0.41]), "b": e("0.2mpa", 87.0, 0.185), "c": e("zero-load", 22.0, 0.1),
+               "d": e("0.2mpa", 100.0, 0.2)}
+    out = table1_check(entries, {22.0: 0.391, 87.0: 0.158})
+    assert [r["speed_rpm"] for r in out["rows"]] == [22.0, 87.0]
+    a, b = out["rows"]
+    assert a["residual"] == pytest.approx(0.009, abs=1e-12) and a["within"]
+    assert a["residual_ci95"] == pytest.approx([-0.001, 0.019], abs=1e-12)
+    assert b["residual"] == pytest.approx(0.027, abs=1e-12) and not b["within"] and b["residual_ci95"] is None
+    assert out["worst_abs_residual"] == pytest.approx(0.027, abs=1e-12) and not out["all_within"]
+    assert table1_check({"c": entries["c"]}, {22.0: 0.391}) is None
+    s = json.loads((Path(__file__).resolve().parents[1] / "results" / f"load_comparison_{CAMPAIGN_PRESET}"
+                    / "summary.json").read_text())
+    check = s["calibration"]["this_run_table1"]
+    assert check["all_within"] and len(check["rows"]) == 7 and round(check["worst_abs_residual"], 3) == 0.016
+    for r in check["rows"]:
+        assert r["mu_b"] == s["cases"][f"0.2mpa_{r['speed_rpm']:g}rpm"]["bearing_friction_coefficient"]["mean"]

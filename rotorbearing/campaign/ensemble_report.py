@@ -197,3 +197,22 @@ def detection_rule_lines(rates) -> list:
             lines.append(f"| {rule} | " + " | ".join(sure) + f" | {'-' if rv is None else rv['verdict']} |")
         lines.append("")
     return lines
+
+
+def table1_lines(check) -> list:
+    """The report's section on the calibration target: mu_b against Table 1 per speed (:func:`table1_check
+    <rotorbearing.campaign.ensembles.table1_check>`)."""
+    if not check:
+        return []
+    lines = [f"## Table 1 at the bearing level ({label(check['load_case'])}, the calibration target)", "",
+             f"mu_b = mean friction torque / (R x mean total normal force) over the record, ensemble mean with its "
+             f"95 % interval, against the rig's Table 1; allowed |mu_b - Table 1| <= {check['tolerance']:g}.", "",
+             "| n [rpm] | Table 1 | mu_b [95 % CI] | mu_b - Table 1 | within |", "|---|---|---|---|---|"]
+    for r in check["rows"]:
+        ci = "" if r["mu_b_ci95"] is None else f" [{r['mu_b_ci95'][0]:.3f}, {r['mu_b_ci95'][1]:.3f}]"
+        lines.append(f"| {r['speed_rpm']:g} | {r['table1']:.3f} | {r['mu_b']:.3f}{ci} | {r['residual']:+.3f} | "
+                     f"{'yes' if r['within'] else 'no'} |")
+    lines += ["", f"Worst |mu_b - Table 1| = {check['worst_abs_residual']:.3f}: "
+              + ("every speed within the tolerance." if check["all_within"] else "NOT within the tolerance at every "
+                 "speed (a model not calibrated to Table 1, or a calibration that fails here)."), ""]
+    return lines

@@ -45,7 +45,10 @@ from rotorbearing.presets import load_cases_by_load
 __all__ = ["DETECTED_THRESHOLD", "VERDICT_KEYS", "group_results", "case_entries", "speed_verdicts",
            "load_range_verdicts", "band_amplitude_trend", "decline_rate", "DECLINE_MAX_RPM", "LATERAL_KEYS",
            "normal_force_modulation_depth", "lateral_quantities", "lateral_premise", "detection_rule_rates",
-           "rule_verdicts"]
+           "rule_verdicts", "table1_check", "TABLE1_TOLERANCE"]
+
+#: The bearing-level friction coefficient must lie within this of Table 1 at each speed (issue 15) [-].
+TABLE1_TOLERANCE = 0.02
 
 #: A speed counts as detected when its probability's interval lies wholly above this (majority) [-].
 DETECTED_THRESHOLD = 0.5
@@ -414,3 +417,44 @@ def rule_verdicts(groups, threshold=DETECTED_THRESHOLD) -> dict:
         out[rule] = {"detected_speeds": speed_verdicts(entries, "detected", threshold),
                      "range_verdict": load_range_verdicts(entries, threshold=threshold)["detected"]}
     return out
+
+
+def table1_check(entries, table1, load_case="0.2mpa", tolerance=TABLE1_TOLERANCE) -> dict | None:
+    """The run's bearing-level friction coefficient against Table 1 (the calibration target), pure.
+
+    Parameters
+    ----------
+    entries : dict
+        :func:`case_entries` (each with ``bearing_friction_coefficient``: ``mean``, ``ci95``).
+    table1 : dict
+        Table 1, speed [rpm] -> coefficient [-] (measured at 0.2 MPa).
+    load_case : str
+        The load case Table 1 was measured at.
+    tolerance : float
+        Allowed ``|mu_b - Table 1|`` [-].
+
+    Returns
+    -------
+    dict or None
+        ``load_case``, ``tolerance``, ``rows`` (per speed of both: ``speed_rpm``, ``table1``, ``mu_b``,
+        ``mu_b_ci95``, ``residual`` = mu_b - Table 1 and ``residual_ci95``, ``within``: ``|residual|`` at most
+        the tolerance), ``worst_abs_residual`` and ``all_within``; None when no case of ``load_case`` has a
+        Table 1 row and a mean.
+    """
+    rows = []
+    for e in sorted(entries.values(), key=lambda e: e["speed_rpm"]):
+        mu = e.get("bearing_friction_coefficient") or {}
+        target = table1.get(float(e["speed_rpm"]))
+        if e["load_case"] != load_case or target is None or mu.get("mean") is None:
+            continue
+        r = float(mu["mean"]) - float(target)
+        ci = mu.get("ci95")
+        rows.append({"speed_rpm": float(e["speed_rpm"]), "table1": float(target), "mu_b": float(mu["mean"]),
+                     "mu_b_ci95": ci, "residual": r,
+                     "residual_ci95": None if ci is None else [float(ci[0]) - target, float(ci[1]) - target],
+                     "within": abs(r) <= tolerance})
+    if not rows:
+        return None
+    return {"load_case": load_case, "tolerance": tolerance, "rows": rows,
+            "worst_abs_residual": max(abs(r["residual"]) for r in rows),
+            "all_within": all(r["within"] for r in rows)}

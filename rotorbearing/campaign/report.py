@@ -207,12 +207,13 @@ def report_markdown(rows, *, setup, figures, timing, preset, ensemble=None):
     preset : str
     """
     from rotorbearing.campaign.ensemble_report import (detection_rule_lines, ensemble_lines, fig11_lines,
-                                                       lateral_premise_lines)
+                                                       lateral_premise_lines, table1_lines)
 
     ok = [r for r in first_realization_rows(rows) if r.get("status") == "success"]
     ranges = fiv_speed_ranges(ok)
     lines = _setup_and_cases_lines(ok, len(rows), setup, figures, ranges, preset, ensemble is not None)
     if ensemble is not None:
+        lines += table1_lines(ensemble.get("table1"))
         lines += ensemble_lines(ensemble)
         lines += fig11_lines(ensemble["fig11"], figures["fig11_ensemble"])
         if ensemble.get("lateral_premise") is not None:

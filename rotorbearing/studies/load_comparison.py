@@ -30,6 +30,7 @@ from rotorbearing.campaign.ensembles import (
     lateral_premise,
     load_range_verdicts,
     speed_verdicts,
+    table1_check,
 )
 from rotorbearing.campaign.load_comparison import LOAD_CASES, SPEEDS_RPM, campaign_ensemble, campaign_params
 from rotorbearing.campaign.load_comparison import campaign_records
@@ -219,7 +220,16 @@ def _ensemble_block(records, outcomes, ensemble):
                     "range_verdict": load_range_verdicts(entries),
                     "fig11": band_amplitude_trend(groups, entries),
                     "lateral_premise": lateral_premise(entries),
-                    "detection_rules": detection_rule_rates(groups)}
+                    "detection_rules": detection_rule_rates(groups),
+                    "table1": table1_check(entries, _table1())}
+
+
+def _table1() -> dict:
+    """Table 1: speed [rpm] -> the rig's bearing-level friction coefficient at 0.2 MPa [-]."""
+    from rotorbearing.friction import load_table1
+
+    t = load_table1()
+    return dict(zip(map(float, t.speed_rpm), map(float, t.mu)))
 
 
 def _calibration_entry(preset):
@@ -267,7 +277,7 @@ def _run(args, preset, out, workers, records, ensemble):
         "fig11": block["fig11"],
         "lateral_premise": block["lateral_premise"],
         "detection_rules": block["detection_rules"],
-        "calibration": _calibration_entry(preset),
+        "calibration": {**_calibration_entry(preset), "this_run_table1": block["table1"]},
         "realization_cases": {o.case_id: o.summary for o in outcomes if o.summary},
         "errors": {o.case_id: o.error for o in outcomes if not o.ok},
         "versions": versions(),
