@@ -241,7 +241,8 @@ def test_cli_failed_static_solve_is_reported_not_raised(monkeypatch, capsys):
     assert "did not converge at 141 rpm" in out and "unconverged state" in out
 
 
-@pytest.mark.parametrize("preset,speed", [("calibrated_film", 423.0), ("calibrated_film_tight", 489.0)])
+@pytest.mark.parametrize("preset,speed", [("calibrated_film", 423.0), ("calibrated_film_tight", 423.0),
+                                          ("calibrated_film_tight", 489.0)])
 def test_cli_preset_the_calibrated_models_reach_steady_sliding_at_the_top_speeds(capsys, preset, speed):
     """``--preset`` takes a preset's model: the calibrated models with water under 0.2 MPa at Table 1's top speeds.
     Their steady-sliding static solve failed there before (calibrated_film at 423 rpm, the failure the test
@@ -251,7 +252,8 @@ def test_cli_preset_the_calibrated_models_reach_steady_sliding_at_the_top_speeds
     the multibody runs started in steady sliding there show (stick fraction 0,
     benchmarks/calibration_mean_speed*.md), stable: no unstable mode, and the stave-only c + N dmu/dv positive
     (the law's slope at 4.1-4.7 m/s, -0.009 to -0.005 s/m, is too shallow to beat the stave's damping).
-    Still open: calibrated_film_tight at 423 rpm does not converge (exit 1, flagged)."""
+    calibrated_film_tight at 423 rpm needs the last fallback, the sliding solve without the squeeze film
+    (multibody.steady_sliding: the journal's centre stands still in steady sliding, so the film carries nothing)."""
     import json
 
     assert cli_main(["stability", "--preset", preset, "--speeds", str(speed), "--n-modes", "3", "--json"]) == 0

@@ -275,3 +275,27 @@ def test_a_start_at_speed_solves_its_static_equilibrium_at_rest_and_keeps_its_sp
     assert a.converged and r.converged
     assert a.relative_residual < 1e-9 and r.relative_residual < 1e-9
     np.testing.assert_allclose(a.segment_forces_n, r.segment_forces_n, rtol=0, atol=1e-6 * np.max(r.segment_forces_n))
+
+
+@pytest.mark.exudyn
+def test_the_bearing_elements_film_switch_zeroes_only_the_film_coefficient():
+    """SternBearing's evaluator ``film`` switch (used by multibody.steady_sliding's last fallback): off, the kernels'
+    constants carry a film coefficient of 0 and every other constant unchanged, also after the regularising
+    stiffness is set (which rebuilds the vector); on again, the coefficient is the model's mu_w L w^3 (quick preset
+    with water, 4 segments of 0.152 m, 40 mm lands)."""
+    from rotorbearing.case.spec import preset_params
+    from rotorbearing.kernels.contact import CPAR_FIELDS
+    from rotorbearing.multibody.build import build_multibody
+
+    b = build_multibody(preset_params("0.2mpa", 87.0, "quick", {"stern_bearing": {"water_viscosity_pa_s": 1e-3}}))
+    ev = b.handles["stern_bearing"].user_function
+    i = CPAR_FIELDS.index("film_n_s_m2")
+    on = ev._cpar().copy()
+    assert on[i] == pytest.approx(1e-3 * (0.608 / 4) * 0.040**3, rel=1e-12)
+    ev.film = False
+    ev.k_reg_n_m = 1e6
+    off = ev._cpar().copy()
+    assert off[i] == 0.0 and off[CPAR_FIELDS.index("k_reg_n_m")] == 1e6
+    assert all(off[j] == on[j] for j in range(len(on)) if CPAR_FIELDS[j] not in ("film_n_s_m2", "k_reg_n_m"))
+    ev.film, ev.k_reg_n_m = True, 0.0
+    assert np.array_equal(ev._cpar(), on)

@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from rotorbearing.kernels.bearing import bearing_force, bearing_jacobian, segment_series, stave_inputs
+from rotorbearing.kernels.contact import CPAR_FIELDS
 from rotorbearing.kernels.friction import NO_FRICTION
 
 __all__ = ["BearingKernel"]
@@ -87,6 +88,7 @@ class BearingKernel:
         self.cp, self.law = cp, law
         self.area = float(segment_area_m2)
         self.friction = friction
+        self._film = True
         self.k_reg_n_m = 0.0  # also sets the kernels' constants vector
         self.calls = 0
         self.jac_calls = 0
@@ -115,6 +117,19 @@ class BearingKernel:
     def k_reg_n_m(self, value):
         self._k_reg = float(value)
         self._cpar_arr = self.cp.as_array(k_reg_n_m=self._k_reg, area_m2=self.area)
+        if not self._film:
+            self._cpar_arr[CPAR_FIELDS.index("film_n_s_m2")] = 0.0
+
+    @property
+    def film(self):
+        """Whether the water film of the lands acts (False: its coefficient is 0 in the kernels' constants; the
+        steady-sliding solve, :mod:`rotorbearing.multibody.steady_sliding`)."""
+        return self._film
+
+    @film.setter
+    def film(self, on):
+        self._film = bool(on)
+        self.k_reg_n_m = self._k_reg  # rebuilds the constants vector
 
     def _cpar(self):
         return self._cpar_arr

@@ -21,7 +21,11 @@ If the direct solves fail (Newton, from the frictionless equilibrium; met with t
 preset ``calibrated_film_tight``), the solve is continued through the stern bearing's regularising
 stiffness (:data:`rotorbearing.multibody.bearing_object.K_REG_SEQUENCE`), each stage from the last
 converged state, and ends with the unregularised solve twice; the state is steady sliding only if those
-last two converge.
+last two converge. If they do not either, the two solves are repeated without the lands' squeeze film
+(its coefficient 0): in steady sliding the journal's centre stands still, so the film carries nothing, but
+at a 0.1 mm clearance its coefficient ``c0 / h^3`` on the loaded lands is so large that the velocities the
+bent shaft's segments are left with make Newton fail (calibrated_film_tight at 423 rpm). The result says
+which way it went (``continued``, ``film_off``, ``stages``).
 """
 
 from __future__ import annotations
@@ -85,8 +89,8 @@ def bring_to_steady_sliding(built, omega_rad_s) -> dict:
     -------
     dict
         ``converged`` (bool: the last two unregularised solves converged), ``continued`` (bool: the direct
-        solves failed and the regularised continuation ran), ``stages`` (per solve: ``k_reg_fraction``,
-        ``success``).
+        solves failed and the regularised continuation ran), ``film_off`` (bool: the last two solves ran
+        without the water film), ``stages`` (per solve: ``k_reg_fraction``, ``success``, ``film`` when off).
     """
     from rotorbearing.multibody.bearing_object import K_REG_SEQUENCE
     from rotorbearing.multibody.static import static_solver_settings
@@ -101,8 +105,8 @@ def bring_to_steady_sliding(built, omega_rad_s) -> dict:
         stages.append({"k_reg_fraction": 0.0, "success": _solve(built, settings)})
         ok = stages[-1]["success"] and ok
     continued = not ok
+    ev = built.handles[bearing.name].user_function
     if continued:
-        ev = built.handles[bearing.name].user_function
         try:
             for frac in (*K_REG_SEQUENCE, 0.0):  # ends with two unregularised solves
                 ev.k_reg_n_m = float(frac) * ev.cp.stiffness_n_m
@@ -111,5 +115,15 @@ def bring_to_steady_sliding(built, omega_rad_s) -> dict:
         finally:
             ev.k_reg_n_m = 0.0
         ok = stages[-1]["success"] and stages[-2]["success"]
+    film_off = not ok and ev.cp.film_n_s_m2 > 0.0
+    if film_off:  # the squeeze film carries nothing in steady sliding (the journal's centre stands still)
+        ev.film = False
+        try:
+            for _ in range(2):
+                set_steady_tilt_rates(built, omega_rad_s, pairs)
+                stages.append({"k_reg_fraction": 0.0, "film": False, "success": _solve(built, settings)})
+        finally:
+            ev.film = True
+        ok = stages[-1]["success"] and stages[-2]["success"]
     set_steady_tilt_rates(built, omega_rad_s, pairs)
-    return {"converged": bool(ok), "continued": continued, "stages": stages}
+    return {"converged": bool(ok), "continued": continued, "film_off": film_off, "stages": stages}
