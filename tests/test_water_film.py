@@ -299,3 +299,20 @@ def test_the_bearing_elements_film_switch_zeroes_only_the_film_coefficient():
     assert all(off[j] == on[j] for j in range(len(on)) if CPAR_FIELDS[j] not in ("film_n_s_m2", "k_reg_n_m"))
     ev.film, ev.k_reg_n_m = True, 0.0
     assert np.array_equal(ev._cpar(), on)
+
+
+@pytest.mark.exudyn
+def test_a_start_at_speed_on_the_linear_bearing_runs_without_a_steady_sliding_solve():
+    """The steady-sliding start (multibody.steady_sliding) needs the contact bearing's staves and friction. A model
+    with the linear bearing (stern_bearing.model = "linear", no staves) started at speed (ramp_s = 0) crashed there
+    (AttributeError: LinearBearing has no preload_staves) once simulate_multibody took every preloaded start at
+    speed to steady sliding; it runs again, from the equilibrium at rest with its spin, and records no
+    steady-sliding start."""
+    from rotorbearing.multibody.params import MultibodyParams, SternBearingParams
+    from rotorbearing.multibody.params_run import OperatingParams
+    from rotorbearing.multibody.simulate import simulate_multibody
+
+    p = MultibodyParams(stern_bearing=SternBearingParams(model="linear"),
+                        operating=OperatingParams(ramp_s=0.0, settle_s=0.0, record_s=0.002))
+    r = simulate_multibody(p)
+    assert r.status == "success" and "steady_sliding_start" not in r.info

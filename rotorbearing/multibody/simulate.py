@@ -404,7 +404,7 @@ def _simulate(params, *, t_end_s, progress, law, max_wall_s, preload, extra_comp
 
     omega0 = start_spin_rad_s(built)
     sliding = None
-    if initial_state is None and preload and omega0 > 0.0 and static.converged:
+    if initial_state is None and preload and omega0 > 0.0 and static.converged and built.bearing is not None:
         from rotorbearing.multibody.steady_sliding import bring_to_steady_sliding
 
         sliding = bring_to_steady_sliding(built, omega0)  # a start at speed: from steady sliding
