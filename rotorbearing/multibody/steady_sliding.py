@@ -99,31 +99,28 @@ def bring_to_steady_sliding(built, omega_rad_s) -> dict:
     bearing.preload_staves(built, omega_rad_s)
     settings = static_solver_settings(built.params)
     pairs = spinning_tilt_pairs(built)
-    ok, stages = True, []
-    for _ in range(2):  # the tilt rates follow the tilts of the previous solve
-        set_steady_tilt_rates(built, omega_rad_s, pairs)
-        stages.append({"k_reg_fraction": 0.0, "success": _solve(built, settings)})
-        ok = stages[-1]["success"] and ok
-    continued = not ok
     ev = built.handles[bearing.name].user_function
-    if continued:
-        try:
-            for frac in (*K_REG_SEQUENCE, 0.0):  # ends with two unregularised solves
-                ev.k_reg_n_m = float(frac) * ev.cp.stiffness_n_m
-                set_steady_tilt_rates(built, omega_rad_s, pairs)
-                stages.append({"k_reg_fraction": float(frac), "success": _solve(built, settings)})
-        finally:
-            ev.k_reg_n_m = 0.0
-        ok = stages[-1]["success"] and stages[-2]["success"]
-    film_off = not ok and ev.cp.film_n_s_m2 > 0.0
-    if film_off:  # the squeeze film carries nothing in steady sliding (the journal's centre stands still)
-        ev.film = False
-        try:
-            for _ in range(2):
-                set_steady_tilt_rates(built, omega_rad_s, pairs)
-                stages.append({"k_reg_fraction": 0.0, "film": False, "success": _solve(built, settings)})
-        finally:
-            ev.film = True
-        ok = stages[-1]["success"] and stages[-2]["success"]
+    stages = []
+
+    def solves(fractions, **mark) -> bool:
+        """One static solve per regularising-stiffness fraction, the tilt rates set before each (they follow
+        the tilts of the previous solve); True when the last two converged."""
+        for frac in fractions:
+            ev.k_reg_n_m = float(frac) * ev.cp.stiffness_n_m
+            set_steady_tilt_rates(built, omega_rad_s, pairs)
+            stages.append({"k_reg_fraction": float(frac), **mark, "success": _solve(built, settings)})
+        return stages[-1]["success"] and stages[-2]["success"]
+
+    try:
+        ok = solves((0.0, 0.0))
+        continued = not ok
+        if continued:
+            ok = solves((*K_REG_SEQUENCE, 0.0))  # ends with two unregularised solves
+        film_off = not ok and ev.cp.film_n_s_m2 > 0.0
+        if film_off:  # the squeeze film carries nothing in steady sliding (the journal's centre stands still)
+            ev.film = False
+            ok = solves((0.0, 0.0), film=False)
+    finally:
+        ev.k_reg_n_m, ev.film = 0.0, True
     set_steady_tilt_rates(built, omega_rad_s, pairs)
     return {"converged": bool(ok), "continued": continued, "film_off": film_off, "stages": stages}
