@@ -62,8 +62,7 @@ TOLERANCE = 0.02
 
 
 def table1() -> dict:
-    t = load_table1()
-    return dict(zip(map(float, t.speed_rpm), map(float, t.mu)))
+    return load_table1().mu_by_speed()
 
 
 def _stem(preset) -> str:

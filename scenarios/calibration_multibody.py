@@ -167,8 +167,7 @@ def run(speeds_rpm, out_dir, overrides=None, realizations=4, preset=None, protoc
     for name, value in differs.items():  # the stave-level prediction with the model's own values
         if value is not None:
             theta[PARAMETER_NAMES.index(name)] = value
-    table = load_table1()
-    tab = dict(zip(map(float, table.speed_rpm), map(float, table.mu)))
+    tab = load_table1().mu_by_speed()
     rows = []
     chained = (iter(rundown_points(speeds_rpm, preset, overrides, realizations, sliding_start=protocol.endswith("sliding")))
                if protocol.startswith("rundown") else None)

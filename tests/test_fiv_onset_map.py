@@ -54,8 +54,10 @@ def test_critical_damping_ratio_reads_a_mean_speed_law_at_the_map_speed():
         slope = -(b.mu0 - b.mu1) * b.a_s_m * math.exp(-b.a_s_m * v)
         expected = -1e4 * slope / (2 * math.sqrt(k * m))
         assert mod.critical_damping_ratio(1e4, n, None, p) == pytest.approx(expected, rel=1e-9)
-    assert mod._law_name(p).endswith(" + g(V)")
-    assert mod._law_name(CaseSpec.from_preset("default", "0.2mpa", 87.0).params) == "stribeck_viscous"
+    from rotorbearing.multibody.friction_law import describe_law
+
+    assert describe_law(p, coefficients=False) == "stribeck + g(V)"
+    assert describe_law(CaseSpec.from_preset("default", "0.2mpa", 87.0).params, coefficients=False) == "stribeck_viscous"
 
 
 def test_quick_map_agrees_with_linear_stability_far_from_the_boundary(tmp_path):

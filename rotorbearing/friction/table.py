@@ -109,6 +109,10 @@ class Table1:
         object.__setattr__(self, "velocity_m_s", _readonly(vel))
         object.__setattr__(self, "diameter_m", float(self.diameter_m))
 
+    def mu_by_speed(self) -> dict:
+        """The table as ``{speed [rpm]: friction coefficient [-]}`` (floats)."""
+        return dict(zip(map(float, self.speed_rpm), map(float, self.mu)))
+
     @property
     def n_rows(self) -> int:
         """Number of rows."""

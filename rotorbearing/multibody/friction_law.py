@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 from rotorbearing._validation import ParameterError, check_choice
 
-__all__ = ["resolve_friction_law", "journal_speed_m_s", "params_friction_law", "StribeckLaw", "QuadraticLaw", "PchipLaw", "MeanSpeedLaw", "FRICTION_LAW_KINDS", "merge_law_fields",
+__all__ = ["resolve_friction_law", "journal_speed_m_s", "params_friction_law", "StribeckLaw", "QuadraticLaw", "PchipLaw", "MeanSpeedLaw", "FRICTION_LAW_KINDS", "merge_law_fields", "describe_law",
            "friction_law_record", "check_friction_law"]
 
 
@@ -75,6 +75,24 @@ def params_friction_law(params, record=None):
     its operating speed (:func:`resolve_friction_law` with :func:`journal_speed_m_s`)."""
     rec = params if record is None else record
     return resolve_friction_law(rec.friction_law, rec.friction_table, journal_speed_m_s(params))
+
+
+def describe_law(params, coefficients=True) -> str:
+    """The friction law of ``params`` in words: its name (with ``coefficients``, ``name: mu0 = ..., ...``); a
+    ``mean_speed`` law is its base law's followed by ``+ g(V)`` (with ``coefficients``, the term's nodes), since
+    from speed to speed it differs only by the term. The reports' one wording of a law."""
+    rec = params.friction_law
+    mean = isinstance(rec, MeanSpeedLaw)
+    law = rec.base.law() if mean else params_friction_law(params)
+    text = law.name
+    if coefficients:
+        text += ": " + ", ".join(f"{k} = {v:.4g}" for k, v in law.coefficients.items())
+    if mean:
+        text += " + g(V)"
+        if coefficients:
+            text += " of the journal speed, nodes " + ", ".join(
+                f"{v:g} m/s: {g:g}" for v, g in zip(rec.v_nodes_m_s, rec.mu_nodes))
+    return text
 
 
 # --------------------------------------------------------------------------- law records

@@ -63,17 +63,6 @@ def critical_damping_ratio(segment_force_n, speed_rpm, law, params):
     return -segment_force_n * float(law.dmu_dv(v)) / (2.0 * math.sqrt(k * m))
 
 
-def _law_name(params) -> str:
-    """The name of ``params``' friction law; a ``mean_speed`` law's is its base law's name plus ``+ g(V)``
-    (the law differs from speed to speed only by the term)."""
-    from rotorbearing.multibody.friction_law import MeanSpeedLaw, resolve_friction_law
-
-    fl = params.friction_law
-    if isinstance(fl, MeanSpeedLaw):
-        return f"{fl.base.law().name} + g(V)"
-    return resolve_friction_law(fl, params.friction_table).name
-
-
 def with_load_case(data, load_case):
     """The spec table ``data`` with its load-case base file replaced by ``models/load_cases/<load_case>.toml``
     and ``_<load_case>`` appended to its name (pure).
@@ -100,6 +89,7 @@ def _quick_spec(data):
 
 
 def main(argv=None) -> int:
+    from rotorbearing.multibody.friction_law import describe_law
     from rotorbearing.multibody.params import load_multibody_params, multibody_params_from_dict
     from rotorbearing.sweep.cases import unflatten
 
@@ -131,7 +121,7 @@ def main(argv=None) -> int:
     speeds = np.unique(P[:, 0])
     n_seg = {n: float(np.mean(P[P[:, 0] == n, 4])) for n in speeds}
     zc = {n: critical_damping_ratio(n_seg[n], n, None, case_params) for n in speeds}
-    law_name = _law_name(case_params)
+    law_name = describe_law(case_params, coefficients=False)
     # agreement with linear stability: FIV present iff c + N dmu/dv < 0
     predicted = P[:, 5] < 0.0
     agree = int(np.sum(predicted == P[:, 3].astype(bool)))

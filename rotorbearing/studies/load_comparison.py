@@ -35,6 +35,7 @@ from rotorbearing.campaign.ensembles import (
 from rotorbearing.campaign.load_comparison import LOAD_CASES, SPEEDS_RPM, campaign_ensemble, campaign_params
 from rotorbearing.campaign.load_comparison import campaign_records
 from rotorbearing.fiv.summary import FIVCaseSummary
+from rotorbearing.multibody.friction_law import describe_law
 from rotorbearing.campaign.plot import (
     plot_band_peak_vs_speed,
     plot_case_orbit,
@@ -80,19 +81,6 @@ def parse_args(argv):
     return p.parse_args(argv)
 
 
-def _law_name(params):
-    """The law of ``params`` as the setup table writes it; a mean-speed law: its base law plus its term's nodes."""
-    from rotorbearing.multibody.friction_law import MeanSpeedLaw, params_friction_law
-
-    rec = params.friction_law
-    law = rec.base.law() if isinstance(rec, MeanSpeedLaw) else params_friction_law(params)
-    text = f"{law.name}: " + ", ".join(f"{k} = {v:.4g}" for k, v in law.coefficients.items())
-    if isinstance(rec, MeanSpeedLaw):
-        text += " + g(V) of the journal speed, nodes " + ", ".join(
-            f"{v:g} m/s: {g:g}" for v, g in zip(rec.v_nodes_m_s, rec.mu_nodes))
-    return text
-
-
 #: How each protocol reaches a case's record (the setup table's wording).
 PROTOCOL_TEXT = {
     "rundown": ("run-down 141 -> 22 rpm: each speed from the previous speed's final state, the ramp a transition "
@@ -134,7 +122,7 @@ def _setup_rows(params, protocol):
         ("forward support", f"x = {fs.position_m:g} m, {fs.stiffness_n_m:.3g} N/m", "assumption: oil-film bearing"),
         ("stave", f"{st.mass_kg:g} kg, {st.natural_frequency_hz:g} Hz, zeta {st.damping_ratio:g}",
          "assumption: bottom stave strip; frequency centred in the paper's 1.1-1.6 kHz FIV band"),
-        ("friction law", _law_name(params), "lowest-rms smooth fit to Table 1 (`rotorbearing friction`)"),
+        ("friction law", describe_law(params), "lowest-rms smooth fit to Table 1 (`rotorbearing friction`)"),
         ("water in the bearing", "none" if sb.water_viscosity_pa_s == 0.0 else
          f"squeeze film of {sb.film_lands} lands of {1e3 * sb.film_land_width_m:g} mm, {sb.water_viscosity_pa_s:g} Pa s",
          "none in the parameter defaults (docs/water_film.md)"),
@@ -228,8 +216,7 @@ def _table1() -> dict:
     """Table 1: speed [rpm] -> the rig's bearing-level friction coefficient at 0.2 MPa [-]."""
     from rotorbearing.friction import load_table1
 
-    t = load_table1()
-    return dict(zip(map(float, t.speed_rpm), map(float, t.mu)))
+    return load_table1().mu_by_speed()
 
 
 def _calibration_entry(preset):
